@@ -1,0 +1,30 @@
+"""springlab.model: the spring-mass-damper as a numerical library, free of Qt.
+
+    >>> from springlab.model import Oscillator, simulate
+    >>> sol = simulate(Oscillator(m=1, k=1, b=0.3), x0=3, v0=3, t_end=37.7, dt=0.0075, scheme="euler-cromer")
+    >>> sol.status
+    'complete'
+"""
+
+from .analysis import energy, steady_state_amplitude, steady_state_phase
+from .field import MAX_FIELD_POINTS, direction_field
+from .oscillator import Oscillator
+from .schemes import SCHEMES, Scheme, get_scheme
+from .simulate import MAX_SAMPLES, MAX_STEPS, Solution, simulate, simulate_many
+
+__all__ = [
+    "Oscillator",
+    "Solution",
+    "simulate",
+    "simulate_many",
+    "direction_field",
+    "SCHEMES",
+    "Scheme",
+    "get_scheme",
+    "steady_state_amplitude",
+    "steady_state_phase",
+    "energy",
+    "MAX_STEPS",
+    "MAX_SAMPLES",
+    "MAX_FIELD_POINTS",
+]

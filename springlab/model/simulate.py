@@ -1,0 +1,174 @@
+"""Run the oscillator in time: validated inputs in, a ``Solution`` out.
+
+``simulate`` is the one-trajectory call of the lesson; ``simulate_many`` runs a
+batch of initial conditions in one compiled loop (the phase-plane seeds) and
+can stop each one at a bounding box.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import kernels
+from .oscillator import Oscillator, check_finite
+from .schemes import Scheme, get_scheme
+
+__all__ = ["Solution", "simulate", "simulate_many", "MAX_STEPS", "MAX_SAMPLES"]
+
+#: Most time steps one trajectory may take.
+MAX_STEPS = 10_000_000
+#: Most samples a batch may hold in all (trajectories × (steps + 1)).
+MAX_SAMPLES = 20_000_000
+
+COMPLETE = "complete"
+DIVERGED = "diverged"
+ESCAPED = "escaped"
+_STATUS_NAMES = {
+    kernels.STATUS_COMPLETE: COMPLETE,
+    kernels.STATUS_DIVERGED: DIVERGED,
+    kernels.STATUS_ESCAPED: ESCAPED,
+}
+
+
+@dataclass(frozen=True, eq=False)
+class Solution:
+    """A computed trajectory: samples t_i = t0 + i·dt with x and v at each.
+
+    ``status`` is "complete", "diverged" (the state blew up; the arrays hold
+    the finite part) or "escaped" (it left the bounding box). ``message``
+    explains a status other than "complete" for a person; it is "" otherwise.
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    scheme: str
+    status: str = COMPLETE
+    message: str = ""
+
+    @property
+    def ok(self) -> bool:
+        """True when the run reached its end time."""
+        return self.status == COMPLETE
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+
+def _step_count(t_end: object, dt: object) -> tuple[float, float, int]:
+    t_end = check_finite("t_end", t_end, positive=True)
+    dt = check_finite("dt", dt, positive=True)
+    n = round(t_end / dt)
+    if n < 1:
+        raise ValueError(f"dt must not exceed t_end (one step at least); got dt={dt!r}, t_end={t_end!r}")
+    if n > MAX_STEPS:
+        raise ValueError(
+            f"t_end/dt must be at most {MAX_STEPS:,} steps; got {n:,} "
+            f"(t_end={t_end!r}, dt={dt!r}): use a larger dt or a shorter t_end"
+        )
+    return t_end, dt, n
+
+
+def _check_box(box: Sequence[float] | None) -> np.ndarray:
+    if box is None:
+        return np.array([-math.inf, math.inf, -math.inf, math.inf])
+    values = np.asarray(box, dtype=float)
+    if values.shape != (4,) or np.isnan(values).any() or values[0] >= values[1] or values[2] >= values[3]:
+        raise ValueError(f"box must be (x_min, x_max, v_min, v_max) with min < max; got {box!r}")
+    return values
+
+
+def _check_oscillator(osc: object) -> Oscillator:
+    if not isinstance(osc, Oscillator):
+        raise ValueError(f"osc must be an Oscillator; got {type(osc).__name__}")
+    return osc
+
+
+def _message(status: str, t_stop: float, scheme: Scheme) -> str:
+    if status == DIVERGED:
+        hint = "use a smaller dt or a stable scheme" if scheme.name != "rk4" else "use a smaller dt"
+        return f"diverged at t = {t_stop:.4g} s: {hint}"
+    if status == ESCAPED:
+        return f"left the bounding box at t = {t_stop:.4g} s"
+    return ""
+
+
+def simulate_many(
+    osc: Oscillator,
+    x0: Sequence[float] | np.ndarray,
+    v0: Sequence[float] | np.ndarray,
+    t_end: float,
+    dt: float,
+    scheme: str | Scheme = "rk4",
+    *,
+    t0: float = 0.0,
+    backward: bool = False,
+    box: Sequence[float] | None = None,
+) -> list[Solution]:
+    """Integrate several initial conditions (x0[j], v0[j]) in one compiled batch.
+
+    Same rules as :func:`simulate`; ``backward=True`` steps from ``t0`` toward
+    ``t0 - t_end``; ``box = (x_min, x_max, v_min, v_max)`` stops a trajectory
+    when it leaves that region (status "escaped"). Each ``Solution`` holds
+    views into one shared array, trimmed to its valid samples.
+    """
+    osc = _check_oscillator(osc)
+    scheme = get_scheme(scheme)
+    t_end, dt, n = _step_count(t_end, dt)
+    t0 = check_finite("t0", t0)
+    box_values = _check_box(box)
+    x0s = np.atleast_1d(np.asarray(x0, dtype=float))
+    v0s = np.atleast_1d(np.asarray(v0, dtype=float))
+    if x0s.ndim != 1 or x0s.shape != v0s.shape:
+        raise ValueError(f"x0 and v0 must be equal-length 1-D sequences; got shapes {x0s.shape} and {v0s.shape}")
+    for name, values in (("x0", x0s), ("v0", v0s)):
+        if not np.isfinite(values).all():
+            raise ValueError(f"{name} must hold finite real numbers; got {values[~np.isfinite(values)][0]!r}")
+    count = len(x0s)
+    if count * (n + 1) > MAX_SAMPLES:
+        raise ValueError(
+            f"a batch may hold at most {MAX_SAMPLES:,} samples; {count} trajectories × {n + 1:,} samples is too many"
+        )
+    signed_dt = -dt if backward else dt
+    xs = np.empty((count, n + 1))
+    vs = np.empty((count, n + 1))
+    counts = np.empty(count, dtype=np.int64)
+    codes = np.empty(count, dtype=np.int64)
+    t = np.empty(n + 1)
+    kernels.integrate(
+        scheme.index, osc.kernel_parameters, x0s, v0s, t0, signed_dt, n, box_values, t, xs, vs, counts, codes
+    )
+    solutions = []
+    for j in range(count):
+        used = int(counts[j])
+        status = _STATUS_NAMES[int(codes[j])]
+        t_stop = float(t[min(used, n)]) if status == DIVERGED else float(t[used - 1])
+        solutions.append(
+            Solution(t[:used], xs[j, :used], vs[j, :used], scheme.name, status, _message(status, t_stop, scheme))
+        )
+    return solutions
+
+
+def simulate(
+    osc: Oscillator,
+    x0: float,
+    v0: float,
+    t_end: float,
+    dt: float,
+    scheme: str | Scheme = "rk4",
+) -> Solution:
+    """Integrate from (x0, v0) at t = 0 to ``t_end`` in n = round(t_end/dt) steps.
+
+    Returns a ``Solution`` of n + 1 samples t_i = i·dt. ``scheme`` is a name
+    in ``SCHEMES``. A run that blows up stops there: the ``Solution`` holds the
+    finite part, with ``status == "diverged"`` and a ``message`` saying where.
+    Raises ``ValueError`` naming the argument for non-finite input,
+    t_end <= 0, dt <= 0, or more than ``MAX_STEPS`` steps.
+    """
+    x0 = check_finite("x0", x0)
+    v0 = check_finite("v0", v0)
+    return simulate_many(osc, [x0], [v0], t_end, dt, scheme)[0]
