@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -23,6 +24,8 @@ def _check_limits(name: str, limits: Sequence[float]) -> tuple[float, float]:
     high = check_finite(f"{name}[1]", high)
     if not low < high:
         raise ValueError(f"{name} must have min < max; got {limits!r}")
+    if not math.isfinite(high - low):
+        raise ValueError(f"{name} must span a finite range (max - min representable); got {limits!r}")
     return low, high
 
 
