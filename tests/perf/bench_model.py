@@ -1,0 +1,151 @@
+"""Benchmark the model against the lesson's own loop.  Run: python tests/perf/bench_model.py
+
+Prints medians over repeats for the lesson's Python loop (euler_cromer with
+drivenspring, one numpy array per step), ``simulate`` on the same case with
+Euler-Cromer and RK4, a batch of 20 RK4 trajectories through
+``simulate_many``, and the first call after import in a fresh interpreter with
+an empty numba cache (cold: compile) and with that cache filled (warm: load).
+Not collected by pytest (the name does not start with ``test_``).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))  # measure the checkout this file lives in
+
+from springlab.model import Oscillator, simulate, simulate_many  # noqa: E402
+
+# The lesson's driven case (section 4.3.10 of its Ref. [1]) with the phase-plane start.
+m, k, b, A, ω = 1.0, 1.0, 0.3, 0.5, 3.0
+x0, v0 = 3.0, 3.0
+T = 12 * numpy.pi
+N = 5000
+dt = T / N
+
+EC_TARGET, EC_AIM = 200.0, 500.0
+BATCH_TARGET_MS = 5.0
+WARM_TARGET_S = 0.5
+
+
+def F(time):
+    return A * math.sin(ω * time)
+
+
+def drivenspring(state, time):
+    derivs = numpy.array([state[1], 1 / m * (F(time) - k * state[0] - b * state[1])])
+    return derivs
+
+
+def euler_cromer(state, rhs, time, dt):
+    mid_state = state + rhs(state, time) * dt  # Euler step
+    mid_derivs = rhs(mid_state, time)  # update derivatives
+    next_state = numpy.array([mid_state[0], state[1] + mid_derivs[1] * dt])
+    return next_state
+
+
+def lesson_loop():
+    t = numpy.linspace(0, T, N)
+    num_sol = numpy.zeros([N, 2])
+    num_sol[0, 0] = x0
+    num_sol[0, 1] = v0
+    for i in range(N - 1):
+        num_sol[i + 1] = euler_cromer(num_sol[i], drivenspring, t[i], dt)
+    return num_sol
+
+
+def median_seconds(function, repeats):
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+FIRST_CALL = """
+import time
+start = time.perf_counter()
+import springlab.model
+from springlab.model import Oscillator, simulate
+simulate(Oscillator(m=1, k=1, b=0.3, A=0.5, omega=3), 3.0, 3.0, 37.69911184307752, 0.007539822368615503,
+         "euler-cromer")
+print(time.perf_counter() - start)
+"""
+
+
+def first_call(cache_dir):
+    """Seconds for ``import springlab.model`` + first ``simulate`` in a fresh interpreter."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": cache_dir,
+           "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))}
+    start = time.perf_counter()
+    result = subprocess.run([sys.executable, "-c", FIRST_CALL], env=env, capture_output=True, text=True,
+                            check=True)
+    wall = time.perf_counter() - start
+    return float(result.stdout.strip().splitlines()[-1]), wall
+
+
+def main():
+    osc = Oscillator(m=m, k=k, b=b, A=A, omega=ω)
+    x0s = numpy.linspace(-3, 3, 20)
+    v0s = numpy.linspace(3, -3, 20)
+
+    def ec():
+        return simulate(osc, x0, v0, T, dt, "euler-cromer")
+
+    def rk4():
+        return simulate(osc, x0, v0, T, dt, "rk4")
+
+    def batch():
+        return simulate_many(osc, x0s, v0s, T, dt, "rk4")
+
+    for warm_up in (ec, rk4, batch):  # compile (or load the cache) before timing
+        warm_up()
+
+    lesson = median_seconds(lesson_loop, 7)
+    t_ec = median_seconds(ec, 301)
+    t_rk4 = median_seconds(rk4, 301)
+    t_batch = median_seconds(batch, 101)
+
+    print(f"SpringLab model benchmark (Python {sys.version.split()[0]}, numpy {numpy.__version__})")
+    print(f"case: m={m} k={k} b={b} A={A} ω={ω}, x0=v0={x0}, T=12π, {N} steps; medians over repeats\n")
+    header = f"{'run':<44}{'median':>12}{'vs lesson':>12}   target"
+    print(header)
+    print("-" * (len(header) + 18))
+    rows = [
+        ("lesson loop (euler_cromer + drivenspring)", lesson, ""),
+        ("simulate, euler-cromer", t_ec, f"≥ {EC_TARGET:.0f}× (aim {EC_AIM:.0f}×)"),
+        ("simulate, rk4", t_rk4, ""),
+        ("simulate_many, 20 × 5,000 rk4 steps", t_batch, f"≤ {BATCH_TARGET_MS:.0f} ms"),
+    ]
+    for name, seconds, target in rows:
+        print(f"{name:<44}{seconds * 1e3:>9.3f} ms{lesson / seconds:>11.0f}×   {target}")
+
+    with tempfile.TemporaryDirectory(prefix="springlab-numba-") as cache_dir:
+        cold, cold_wall = first_call(cache_dir)
+        warm, warm_wall = first_call(cache_dir)
+    print("\nimport springlab.model + first simulate, fresh interpreter, NUMBA_CACHE_DIR set to a new folder:")
+    print(f"  cold (empty cache, compiles)  {cold:7.3f} s   (process wall {cold_wall:.3f} s)")
+    print(f"  warm (cache filled, loads)    {warm:7.3f} s   (process wall {warm_wall:.3f} s)"
+          f"   target ≤ {WARM_TARGET_S} s")
+
+    verdicts = [
+        ("euler-cromer speed-up", lesson / t_ec >= EC_TARGET),
+        ("batch time", t_batch * 1e3 <= BATCH_TARGET_MS),
+        ("warm first call", warm <= WARM_TARGET_S),
+    ]
+    print("\n" + "  ".join(f"{name}: {'met' if ok else 'MISSED'}" for name, ok in verdicts))
+
+
+if __name__ == "__main__":
+    main()
