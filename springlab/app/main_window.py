@@ -1,0 +1,234 @@
+"""The SpringLab main window: parameter panel, readout and the two live plots.
+
+The model computes, the views only draw: every accepted edit of the
+``SimulationState`` schedules one redraw, which runs ``simulate`` once and
+hands the ``Solution`` to the x(t) and phase-plane panels.
+"""
+
+from __future__ import annotations
+
+import time
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction, QActionGroup, QFont, QKeySequence
+from PySide6.QtWidgets import (
+    QApplication,
+    QDockWidget,
+    QLabel,
+    QMainWindow,
+    QMessageBox,
+    QScrollArea,
+    QSplitter,
+    QVBoxLayout,
+    QWidget,
+)
+
+import springlab
+from springlab.model import SCHEMES, Solution, simulate
+
+from .parameter_panel import ParameterPanel
+from .phase_panel import PhasePlot
+from .plot_style import apply_font_size
+from .presets import PRESETS, Preset
+from .readout import Readout
+from .redraw import RedrawScheduler
+from .state import SimulationState
+from .theme import LIGHT, THEMES, Theme
+from .time_panel import TimePlot
+
+__all__ = ["MainWindow"]
+
+ZOOM_STEP = 1.15
+ZOOM_LIMITS = (0.6, 3.0)
+BASE_POINT_SIZE = 11.0
+
+
+class MainWindow(QMainWindow):
+    """Sliders for m, k, b, A, ω beside live x(t) and phase-plane plots."""
+
+    def __init__(self, state: SimulationState | None = None, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("SpringLab")
+        self.setObjectName("main_window")
+        self.state = state if state is not None else SimulationState()
+        self.state.setParent(self)
+        self.theme: Theme = LIGHT
+        self.zoom = 1.0
+        self.solution: Solution | None = None
+        self.last_redraw_ms = 0.0
+
+        self.readout = Readout(self)
+        self.banner = QLabel(self)
+        self.banner.setObjectName("message_banner")
+        self.banner.setWordWrap(True)
+        self.banner.setVisible(False)
+        self.time_plot = TimePlot(self.theme, parent=self)
+        self.phase_plot = PhasePlot(self.theme, parent=self)
+
+        splitter = QSplitter(Qt.Orientation.Horizontal, self)
+        splitter.addWidget(self.time_plot)
+        splitter.addWidget(self.phase_plot)
+        splitter.setStretchFactor(0, 1)
+        splitter.setStretchFactor(1, 1)
+        central = QWidget(self)
+        layout = QVBoxLayout(central)
+        layout.setContentsMargins(4, 4, 4, 4)
+        layout.addWidget(self.readout)
+        layout.addWidget(self.banner)
+        layout.addWidget(splitter, 1)
+        self.setCentralWidget(central)
+
+        self.parameter_panel = ParameterPanel(self.state, self)
+        scroll = QScrollArea(self)
+        scroll.setWidget(self.parameter_panel)
+        scroll.setWidgetResizable(True)
+        scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.parameter_dock = QDockWidget("Parameters", self)
+        self.parameter_dock.setObjectName("parameter_dock")
+        self.parameter_dock.setWidget(scroll)
+        scroll.setMinimumWidth(430)
+        self.parameter_dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
+                                        | QDockWidget.DockWidgetFeature.DockWidgetFloatable)
+        self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, self.parameter_dock)
+
+        self._build_menus()
+        self.scheduler = RedrawScheduler(self.redraw, self)
+        self.state.changed.connect(self.scheduler.request)
+        self.state.rejected.connect(self._show_rejection)
+        self.apply_zoom(1.0)
+        self.set_theme(LIGHT.name)
+        self.resize(1400, 820)
+        self.redraw()
+
+    # -- menus ------------------------------------------------------------
+    def _action(self, text: str, slot, shortcut=None, tip: str = "", name: str = "") -> QAction:
+        action = QAction(text, self)
+        if shortcut is not None:
+            shortcuts = shortcut if isinstance(shortcut, list) else [shortcut]
+            action.setShortcuts([QKeySequence(s) for s in shortcuts])
+        action.setStatusTip(tip)
+        action.setToolTip(tip or text)
+        if name:
+            action.setObjectName(name)
+        action.triggered.connect(slot)
+        self.addAction(action)
+        return action
+
+    def _build_menus(self) -> None:
+        bar = self.menuBar()
+        file_menu = bar.addMenu("&File")
+        file_menu.addAction(self._action("&Quit", self.close, QKeySequence.StandardKey.Quit, "Close SpringLab"))
+
+        presets = bar.addMenu("&Presets")
+        for number, preset in enumerate(PRESETS, start=1):
+            presets.addAction(self._action(
+                preset.name, lambda _=False, p=preset: self.apply_preset(p), f"Ctrl+{number}",
+                preset.description, f"preset_{number}"))
+
+        view = bar.addMenu("&View")
+        view.addAction(self._action("&Reset view", self.reset_view, "Ctrl+R",
+                                    "Return both plots to automatic ranges", "action_reset_view"))
+        view.addSeparator()
+        view.addAction(self._action("Zoom &in", lambda: self.apply_zoom(self.zoom * ZOOM_STEP),
+                                    [QKeySequence.StandardKey.ZoomIn, "Ctrl+="], "Larger text for the projector",
+                                    "action_zoom_in"))
+        view.addAction(self._action("Zoom &out", lambda: self.apply_zoom(self.zoom / ZOOM_STEP),
+                                    QKeySequence.StandardKey.ZoomOut, "Smaller text", "action_zoom_out"))
+        view.addAction(self._action("&Actual size", lambda: self.apply_zoom(1.0), "Ctrl+0",
+                                    "Text at its normal size", "action_zoom_reset"))
+        view.addSeparator()
+        view.addAction(self._action("&Full screen", self.toggle_full_screen, "F11",
+                                    "Toggle full screen", "action_full_screen"))
+        themes = view.addMenu("&Theme")
+        group = QActionGroup(self)
+        for name in THEMES:
+            action = self._action(name.capitalize(), lambda _=False, n=name: self.set_theme(n),
+                                  tip=f"{name.capitalize()} plot background", name=f"theme_{name}")
+            action.setCheckable(True)
+            action.setChecked(name == self.theme.name)
+            group.addAction(action)
+            themes.addAction(action)
+        view.addAction(self.parameter_dock.toggleViewAction())
+
+        help_menu = bar.addMenu("&Help")
+        help_menu.addAction(self._action("&About SpringLab", self.show_about, tip="Version and credits"))
+
+    # -- drawing ----------------------------------------------------------
+    def redraw(self) -> None:
+        """Simulate the current state once and hand the result to both plots."""
+        started = time.perf_counter()
+        osc, run = self.state.oscillator, self.state.run
+        try:
+            solution = simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme)
+        except ValueError as error:  # the state validates, so this is a last guard
+            self._set_banner(str(error))
+            return
+        self.solution = solution
+        self.time_plot.show_solution(solution)
+        self.phase_plot.show_solution(osc, solution)
+        self.readout.show_oscillator(osc)
+        self._set_banner("" if solution.ok else f"{solution.scheme}: {solution.message}")
+        self.last_redraw_ms = (time.perf_counter() - started) * 1e3
+        preset = self.state.preset_name
+        steps = f"{len(solution) - 1:,} steps of {SCHEMES[solution.scheme].label}"
+        self.statusBar().showMessage(f"Preset: {preset} · {steps}" if preset else steps)
+
+    def _set_banner(self, text: str) -> None:
+        self.banner.setText(text)
+        self.banner.setVisible(bool(text))
+
+    def _show_rejection(self, message: str) -> None:
+        self.statusBar().showMessage(f"Not applied: {message}", 8000)
+        self._set_banner(f"Not applied: {message}")
+
+    # -- commands ---------------------------------------------------------
+    def apply_preset(self, preset: Preset) -> None:
+        self.state.apply_preset(preset)
+        self.reset_view()
+
+    def reset_view(self) -> None:
+        self.time_plot.ranges.reset()
+        self.phase_plot.ranges.reset()
+        self.scheduler.request()
+
+    def apply_zoom(self, factor: float) -> None:
+        """Scale the fonts of controls and plot axes together."""
+        self.zoom = min(max(factor, ZOOM_LIMITS[0]), ZOOM_LIMITS[1])
+        size = BASE_POINT_SIZE * self.zoom
+        font = QFont(self.font())
+        font.setPointSizeF(size)
+        self.setFont(font)
+        self.parameter_panel.setFont(font)
+        readout_font = QFont(font)
+        readout_font.setPointSizeF(size * 1.25)
+        self.readout.setFont(readout_font)
+        self.banner.setFont(readout_font)
+        for plot in (self.time_plot, self.phase_plot):
+            apply_font_size(plot, size)
+
+    def set_theme(self, name: str) -> None:
+        self.theme = THEMES[name]
+        for plot in (self.time_plot, self.phase_plot):
+            plot.set_theme(self.theme)
+        self.banner.setStyleSheet(f"QLabel {{ color: {self.theme.banner}; font-weight: bold; }}")
+        for action in self.actions():
+            if action.objectName() == f"theme_{name}":
+                action.setChecked(True)
+
+    def toggle_full_screen(self) -> None:
+        self.setWindowState(self.windowState() ^ Qt.WindowState.WindowFullScreen)
+
+    def show_about(self) -> None:
+        QMessageBox.about(
+            self,
+            "About SpringLab",
+            f"<h3>SpringLab {springlab.__version__}</h3>"
+            "<p>Explore the spring-mass-damper: damping, driving, resonance and the phase plane.</p>"
+            "<p>After Engineering Computations, module 3, lesson 4.</p>",
+        )
+
+
+def ensure_application() -> QApplication:
+    """The running ``QApplication``, created if there is none."""
+    app = QApplication.instance()
+    return app if app is not None else QApplication([])

@@ -1,0 +1,148 @@
+"""The side panel: a slider and spin box per oscillator parameter, and run settings.
+
+Widgets are named after the state field they edit (``param_<name>``,
+``slider_<name>``). User edits go to the state; the state's ``changed`` comes
+back and is written into the widgets with their signals blocked, so a slider
+and its spin box never feed back into each other.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QSignalBlocker, Qt
+from PySide6.QtWidgets import (
+    QComboBox,
+    QDoubleSpinBox,
+    QFormLayout,
+    QGridLayout,
+    QGroupBox,
+    QLabel,
+    QSlider,
+    QVBoxLayout,
+    QWidget,
+)
+
+from springlab.model import SCHEMES
+
+from .specs import OSCILLATOR_SPECS, RUN_SPECS, ParameterSpec
+from .state import SimulationState
+
+__all__ = ["ParameterPanel"]
+
+
+def _spin_box(spec: ParameterSpec, parent: QWidget) -> QDoubleSpinBox:
+    box = QDoubleSpinBox(parent)
+    box.setObjectName(f"param_{spec.name}")
+    box.setRange(*spec.limits)
+    box.setDecimals(spec.decimals)
+    box.setSingleStep(spec.step * (10 if spec.decimals >= 3 else 1))
+    box.setSuffix(f" {spec.unit}" if spec.unit else "")
+    box.setToolTip(spec.tooltip)
+    box.setAccelerated(True)
+    box.setKeyboardTracking(True)
+    box.setStepType(QDoubleSpinBox.StepType.AdaptiveDecimalStepType if spec.name == "dt"
+                    else QDoubleSpinBox.StepType.DefaultStepType)
+    box.setAccessibleName(spec.tooltip.split(":")[0])
+    return box
+
+
+class ParameterPanel(QWidget):
+    """Editors for m, k, b, A, ω (slider + spin box) and x₀, v₀, T, dt, scheme."""
+
+    def __init__(self, state: SimulationState, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setObjectName("parameter_panel")
+        self._state = state
+        self.spin_boxes: dict[str, QDoubleSpinBox] = {}
+        self.sliders: dict[str, QSlider] = {}
+
+        layout = QVBoxLayout(self)
+        layout.addWidget(self._build_oscillator_group())
+        layout.addWidget(self._build_run_group())
+        layout.addStretch(1)
+
+        state.changed.connect(self.sync_from_state)
+        self.sync_from_state()
+
+    # -- construction -----------------------------------------------------
+    def _build_oscillator_group(self) -> QGroupBox:
+        group = QGroupBox("Oscillator  m·x″ = A·sin(ωt) − b·v − k·x", self)
+        grid = QGridLayout(group)
+        grid.setColumnStretch(1, 1)
+        for row, spec in enumerate(OSCILLATOR_SPECS):
+            label = QLabel(spec.label, group)
+            label.setToolTip(spec.tooltip)
+            slider = QSlider(Qt.Orientation.Horizontal, group)
+            slider.setObjectName(f"slider_{spec.name}")
+            slider.setRange(0, spec.slider_steps)
+            slider.setSingleStep(1)
+            slider.setPageStep(max(1, spec.slider_steps // 20))
+            slider.setToolTip(spec.tooltip)
+            slider.setAccessibleName(f"{spec.symbol} slider")
+            slider.valueChanged.connect(lambda pos, s=spec: self._slider_moved(s, pos))
+            box = _spin_box(spec, group)
+            box.valueChanged.connect(lambda value, s=spec: self._state.set_value(s.name, value))
+            label.setBuddy(box)
+            grid.addWidget(label, row, 0)
+            grid.addWidget(slider, row, 1)
+            grid.addWidget(box, row, 2)
+            self.sliders[spec.name] = slider
+            self.spin_boxes[spec.name] = box
+        return group
+
+    def _build_run_group(self) -> QGroupBox:
+        group = QGroupBox("Run", self)
+        form = QFormLayout(group)
+        for spec in RUN_SPECS:
+            box = _spin_box(spec, group)
+            box.valueChanged.connect(lambda value, s=spec: self._state.set_value(s.name, value))
+            label = QLabel(spec.label, group)
+            label.setToolTip(spec.tooltip)
+            label.setBuddy(box)
+            form.addRow(label, box)
+            self.spin_boxes[spec.name] = box
+        self.steps_label = QLabel(group)
+        self.steps_label.setObjectName("steps_label")
+        form.addRow("", self.steps_label)
+        self.scheme_box = QComboBox(group)
+        self.scheme_box.setObjectName("param_scheme")
+        self.scheme_box.setToolTip("Time-stepping scheme used to integrate the motion.")
+        for scheme in SCHEMES.values():
+            self.scheme_box.addItem(scheme.label, scheme.name)
+            self.scheme_box.setItemData(self.scheme_box.count() - 1,
+                                        f"{scheme.description} Order {scheme.order}.", Qt.ItemDataRole.ToolTipRole)
+        self.scheme_box.currentIndexChanged.connect(
+            lambda index: self._state.set_value("scheme", self.scheme_box.itemData(index))
+        )
+        scheme_label = QLabel("Scheme", group)
+        scheme_label.setBuddy(self.scheme_box)
+        form.addRow(scheme_label, self.scheme_box)
+        return group
+
+    # -- two-way binding --------------------------------------------------
+    def _slider_moved(self, spec: ParameterSpec, position: int) -> None:
+        value = spec.from_slider(position)
+        # A slider can only reach its grid: leave a finer typed value alone
+        # when the slider merely re-reports the position it already shows.
+        if spec.to_slider(float(self._state.value(spec.name))) == position:
+            return
+        self._state.set_value(spec.name, value)
+
+    def sync_from_state(self) -> None:
+        """Write the state's values into every editor without re-emitting."""
+        state = self._state
+        for name, box in self.spin_boxes.items():
+            value = float(state.value(name))
+            if box.value() != round(value, box.decimals()):
+                with QSignalBlocker(box):
+                    box.setValue(value)
+        for spec in OSCILLATOR_SPECS:
+            slider = self.sliders[spec.name]
+            position = spec.to_slider(float(state.value(spec.name)))
+            if slider.value() != position:
+                with QSignalBlocker(slider):
+                    slider.setValue(position)
+        index = self.scheme_box.findData(state.run.scheme)
+        if index != self.scheme_box.currentIndex():
+            with QSignalBlocker(self.scheme_box):
+                self.scheme_box.setCurrentIndex(index)
+        self.steps_label.setText(f"n = {state.steps:,} steps")

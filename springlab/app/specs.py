@@ -1,0 +1,68 @@
+"""What each editable quantity is: symbol, unit, ranges, step and help text."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["ParameterSpec", "OSCILLATOR_SPECS", "RUN_SPECS", "SPECS"]
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """An editable number: the slider covers ``slider_range``, the spin box ``limits``."""
+
+    name: str
+    symbol: str
+    unit: str
+    slider_range: tuple[float, float]
+    limits: tuple[float, float]
+    step: float
+    decimals: int
+    tooltip: str
+
+    @property
+    def label(self) -> str:
+        return f"{self.symbol} [{self.unit}]" if self.unit else self.symbol
+
+    @property
+    def slider_steps(self) -> int:
+        low, high = self.slider_range
+        return round((high - low) / self.step)
+
+    def to_slider(self, value: float) -> int:
+        """The slider position for ``value``, clamped to the slider's ends."""
+        low, _ = self.slider_range
+        return min(max(round((value - low) / self.step), 0), self.slider_steps)
+
+    def from_slider(self, position: int) -> float:
+        return round(self.slider_range[0] + position * self.step, self.decimals)
+
+
+OSCILLATOR_SPECS: tuple[ParameterSpec, ...] = (
+    ParameterSpec("m", "m", "kg", (0.1, 10.0), (0.01, 1000.0), 0.01, 3,
+                  "Mass m [kg]: heavier masses oscillate more slowly (ω₀ = √(k/m)). Must be > 0."),
+    ParameterSpec("k", "k", "N/m", (0.0, 10.0), (-100.0, 1000.0), 0.01, 3,
+                  "Spring constant k [N/m]: the restoring force is −k·x. "
+                  "Type a negative value for an inverted spring."),
+    ParameterSpec("b", "b", "N·s/m", (0.0, 3.0), (-10.0, 100.0), 0.001, 3,
+                  "Damping coefficient b [N·s/m]: the friction force is −b·v. "
+                  "Critical damping is b = 2√(k·m)."),
+    ParameterSpec("A", "A", "N", (0.0, 5.0), (-100.0, 100.0), 0.01, 3,
+                  "Driving amplitude A [N] of the force F(t) = A·sin(ω·t). 0 switches the driving off."),
+    ParameterSpec("omega", "ω", "rad/s", (0.0, 5.0), (0.0, 100.0), 0.001, 3,
+                  "Driving frequency ω [rad/s]. Resonance is near ω₀ = √(k/m) when damping is light."),
+)
+
+RUN_SPECS: tuple[ParameterSpec, ...] = (
+    ParameterSpec("x0", "x₀", "m", (-5.0, 5.0), (-1000.0, 1000.0), 0.01, 3,
+                  "Initial position x₀ [m] at t = 0."),
+    ParameterSpec("v0", "v₀", "m/s", (-5.0, 5.0), (-1000.0, 1000.0), 0.01, 3,
+                  "Initial velocity v₀ [m/s] at t = 0."),
+    ParameterSpec("t_end", "T", "s", (1.0, 200.0), (0.01, 10000.0), 0.1, 3,
+                  "Duration T [s] of the run."),
+    ParameterSpec("dt", "dt", "s", (0.0001, 0.5), (0.00001, 10.0), 0.0001, 5,
+                  "Time step dt [s]. Smaller is more accurate and slower; "
+                  "Euler needs small steps to stay stable."),
+)
+
+SPECS: dict[str, ParameterSpec] = {spec.name: spec for spec in OSCILLATOR_SPECS + RUN_SPECS}

@@ -1,0 +1,109 @@
+"""The window's single source of truth: the current oscillator and run settings.
+
+Views never hold parameters of their own. They call the setters here with
+plain numbers; the state validates through the model, stores an immutable
+value and emits ``changed`` once. Invalid input is refused with a message on
+``rejected`` and leaves the state exactly as it was.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from PySide6.QtCore import QObject, Signal
+
+from springlab.model import Oscillator, get_scheme
+from springlab.model.oscillator import check_finite
+
+from .presets import DEFAULT_PRESET, Preset, RunSettings
+
+__all__ = ["SimulationState", "MAX_INTERACTIVE_STEPS"]
+
+#: Most time steps the window runs per trajectory, so a redraw stays instant.
+MAX_INTERACTIVE_STEPS = 200_000
+
+OSCILLATOR_FIELDS = ("m", "k", "b", "A", "omega")
+RUN_FIELDS = ("x0", "v0", "t_end", "dt", "scheme")
+
+
+class SimulationState(QObject):
+    """Holds an ``Oscillator`` and ``RunSettings``; emits ``changed`` on every accepted edit."""
+
+    changed = Signal()
+    rejected = Signal(str)
+
+    def __init__(self, preset: Preset = DEFAULT_PRESET, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self._oscillator = preset.oscillator
+        self._run = preset.run
+        self._preset_name: str | None = preset.name
+
+    @property
+    def oscillator(self) -> Oscillator:
+        return self._oscillator
+
+    @property
+    def run(self) -> RunSettings:
+        return self._run
+
+    @property
+    def preset_name(self) -> str | None:
+        """The preset the state still equals, or ``None`` once edited."""
+        return self._preset_name
+
+    @property
+    def steps(self) -> int:
+        return round(self._run.t_end / self._run.dt)
+
+    def value(self, name: str) -> float | str:
+        """The current value of any oscillator or run field, by name."""
+        if name in OSCILLATOR_FIELDS:
+            return getattr(self._oscillator, name)
+        return getattr(self._run, name)
+
+    def set_value(self, name: str, value: float | str) -> bool:
+        """Set one field; returns whether it was accepted."""
+        return self.update(**{name: value})
+
+    def update(self, **values: float | str) -> bool:
+        """Set several fields at once (one ``changed``), or refuse them all."""
+        unknown = set(values) - set(OSCILLATOR_FIELDS) - set(RUN_FIELDS)
+        if unknown:
+            raise KeyError(f"unknown field(s) {sorted(unknown)}; known: {OSCILLATOR_FIELDS + RUN_FIELDS}")
+        osc_values = {k: v for k, v in values.items() if k in OSCILLATOR_FIELDS}
+        run_values = {k: v for k, v in values.items() if k in RUN_FIELDS}
+        try:
+            oscillator = dataclasses.replace(self._oscillator, **osc_values) if osc_values else self._oscillator
+            run = self._validated_run(dataclasses.replace(self._run, **run_values)) if run_values else self._run
+        except ValueError as error:
+            self.rejected.emit(str(error))
+            return False
+        if oscillator == self._oscillator and run == self._run:
+            return True
+        self._oscillator, self._run = oscillator, run
+        self._preset_name = None
+        self.changed.emit()
+        return True
+
+    def apply_preset(self, preset: Preset) -> None:
+        """Replace everything with a preset's values."""
+        self._oscillator, self._run = preset.oscillator, preset.run
+        self._preset_name = preset.name
+        self.changed.emit()
+
+    @staticmethod
+    def _validated_run(run: RunSettings) -> RunSettings:
+        x0 = check_finite("x0", run.x0)
+        v0 = check_finite("v0", run.v0)
+        t_end = check_finite("t_end", run.t_end, positive=True)
+        dt = check_finite("dt", run.dt, positive=True)
+        scheme = get_scheme(run.scheme).name
+        steps = round(t_end / dt)
+        if steps < 1:
+            raise ValueError(f"dt must not exceed the duration T = {t_end:g} s; got dt = {dt:g} s")
+        if steps > MAX_INTERACTIVE_STEPS:
+            raise ValueError(
+                f"T/dt must be at most {MAX_INTERACTIVE_STEPS:,} steps for live drawing; "
+                f"T = {t_end:g} s with dt = {dt:g} s is {steps:,}: increase dt or shorten T"
+            )
+        return RunSettings(x0=x0, v0=v0, t_end=t_end, dt=dt, scheme=scheme)

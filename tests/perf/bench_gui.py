@@ -1,0 +1,186 @@
+"""Benchmark: parameter change to repainted window, beside a bare pyqtgraph floor.
+
+Run:  python tests/perf/bench_gui.py   (offscreen; prints medians)
+
+* springlab: set b on the state, which simulates, updates both plots and the
+  25×25 direction field, then ``repaint()`` paints the whole window.
+* floor: a bare window with two PlotWidgets of the same size, redrawing the
+  same content (curve, trajectory, field segments) from precomputed data:
+  the samples SpringLab draws after thinning to screen resolution. "naive"
+  is the same with every sample, as plain pyqtgraph code would draw it.
+* startup: a fresh process from interpreter start to the first painted
+  main window, with the JIT cache warm.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QEvent, QObject
+from PySide6.QtWidgets import QApplication, QHBoxLayout, QWidget
+
+REPEATS = 200
+
+
+class PaintCounter(QObject):
+    """Counts paint events of the plots' viewports, to prove each frame was painted."""
+
+    def __init__(self, plots) -> None:
+        super().__init__()
+        self.count = 0
+        for plot in plots:
+            plot.viewport().installEventFilter(self)
+
+    def eventFilter(self, obj, event) -> bool:
+        if event.type() == QEvent.Type.Paint:
+            self.count += 1
+        return False
+
+
+def _frame(app: QApplication, change, counter: PaintCounter, plots: int) -> float:
+    """Seconds from ``change()`` until every plot has painted the result."""
+    before = counter.count
+    start = time.perf_counter()
+    change()
+    app.processEvents()  # scene updates, then the paints they request
+    elapsed = time.perf_counter() - start
+    if counter.count - before < plots:
+        raise RuntimeError("a frame was not painted; the measurement would be wrong")
+    return elapsed
+
+
+def _median_ms(samples: list[float]) -> float:
+    return statistics.median(samples) * 1e3
+
+
+def bench_springlab(app: QApplication) -> tuple[float, object]:
+    from springlab.app import MainWindow
+
+    window = MainWindow()
+    window.show()
+    app.processEvents()
+    counter = PaintCounter([window.time_plot, window.phase_plot])
+    samples = []
+    for i in range(REPEATS):
+        b = 0.2 + 0.1 * (i % 2) + 1e-4 * i  # alternate so every change is real
+        samples.append(_frame(app, lambda b=b: window.state.set_value("b", b), counter, 2))
+    return _median_ms(samples), window
+
+
+def bench_floor(app: QApplication, window, thinned: bool) -> float:
+    """The same pictures from precomputed data, in bare PlotWidgets of the same size.
+
+    ``thinned`` draws exactly the samples SpringLab draws (the honest floor);
+    otherwise every sample, as a naive pyqtgraph program would.
+    """
+    solution = window.solution
+    if thinned:
+        t, x = window.time_plot.curve.getData()
+        px, pv = window.phase_plot.trajectory.getData()
+    else:
+        t, x, px, pv = solution.t, solution.x, solution.x, solution.v
+    field_x, field_y = window.phase_plot.field.getData()
+    bare = QWidget()
+    layout = QHBoxLayout(bare)
+    plots = []
+    for source in (window.time_plot, window.phase_plot):
+        plot = pg.PlotWidget(background="w")
+        plot.setFixedSize(source.size())
+        plot.showGrid(x=True, y=True, alpha=0.25)
+        (x0, x1), (y0, y1) = source.getPlotItem().getViewBox().viewRange()
+        plot.getPlotItem().getViewBox().disableAutoRange()
+        plot.setRange(xRange=(x0, x1), yRange=(y0, y1), padding=0)
+        layout.addWidget(plot)
+        plots.append(plot)
+    curve = pg.PlotCurveItem(pen=pg.mkPen("#0072B2", width=3))
+    trajectory = pg.PlotCurveItem(pen=pg.mkPen("#0072B2", width=3))
+    field = pg.PlotCurveItem(connect="pairs", pen=pg.mkPen((64, 64, 64, 150), width=1))
+    plots[0].addItem(curve)
+    plots[1].addItem(field)
+    plots[1].addItem(trajectory)
+    bare.show()
+    app.processEvents()
+    counter = PaintCounter(plots)
+    variants = [(x, px, pv), (x * 0.999, px * 0.999, pv * 0.999)]
+
+    def change(x, px, pv) -> None:
+        curve.setData(t, x, skipFiniteCheck=True)
+        trajectory.setData(px, pv, skipFiniteCheck=True)
+        field.setData(field_x, field_y, connect="pairs", skipFiniteCheck=True)
+
+    samples = [_frame(app, lambda i=i: change(*variants[i % 2]), counter, 2) for i in range(REPEATS)]
+    bare.close()
+    return _median_ms(samples)
+
+
+def bench_seeds(app: QApplication, window, count: int = 20) -> float | None:
+    """With ``count`` seeded trajectories: parameter change to repaint (needs seeds support)."""
+    seeds = getattr(window, "seeds", None)
+    if seeds is None:
+        return None
+    rng = np.random.default_rng(1)
+    for x, v in rng.uniform(-2, 2, size=(count, 2)):
+        seeds.add(float(x), float(v))
+    app.processEvents()
+    counter = PaintCounter([window.time_plot, window.phase_plot])
+    samples = []
+    for i in range(REPEATS):
+        b = 0.2 + 0.1 * (i % 2) + 1e-4 * i
+        samples.append(_frame(app, lambda b=b: window.state.set_value("b", b), counter, 2))
+    return _median_ms(samples)
+
+
+STARTUP_SCRIPT = """
+import time, os
+start = time.perf_counter()
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+from PySide6.QtWidgets import QApplication
+app = QApplication([])
+from springlab.app import MainWindow
+window = MainWindow()
+window.show()
+window.repaint()
+print(time.perf_counter() - start)
+"""
+
+
+def bench_startup(runs: int = 5) -> float:
+    subprocess.run([sys.executable, "-c", STARTUP_SCRIPT], check=True, capture_output=True)  # warm the cache
+    times = []
+    for _ in range(runs):
+        out = subprocess.run([sys.executable, "-c", STARTUP_SCRIPT], check=True, capture_output=True, text=True)
+        times.append(float(out.stdout.strip().splitlines()[-1]))
+    return statistics.median(times)
+
+
+def main() -> None:
+    app = QApplication.instance() or QApplication([])
+    ours, window = bench_springlab(app)
+    floor = bench_floor(app, window, thinned=True)
+    naive = bench_floor(app, window, thinned=False)
+    size = window.size()
+    print(f"window {size.width()}x{size.height()}, 25x25 field, {len(window.solution) - 1} steps, "
+          f"median of {REPEATS}")
+    print(f"{'case':<44}{'median ms':>12}{'target':>12}")
+    print(f"{'naive: bare pyqtgraph, all samples':<44}{naive:>12.2f}{'':>12}")
+    print(f"{'floor: bare pyqtgraph, same drawn samples':<44}{floor:>12.2f}{'':>12}")
+    print(f"{'springlab: parameter change -> repaint':<44}{ours:>12.2f}{'<= 16':>12}")
+    print(f"{'ratio springlab / floor':<44}{ours / floor:>12.2f}{'<= 1.3 aim':>12}")
+    seeds = bench_seeds(app, window)
+    if seeds is not None:
+        print(f"{'springlab with 20 seeds: change -> repaint':<44}{seeds:>12.2f}{'<= 33':>12}")
+    window.close()
+    startup = bench_startup()
+    print(f"{'startup to first painted window (warm), s':<44}{startup:>12.3f}{'<= 1.5':>12}")
+
+
+if __name__ == "__main__":
+    main()
