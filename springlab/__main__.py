@@ -22,10 +22,11 @@ def main(argv: list[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 2
-    import pyqtgraph as pg
     from PySide6.QtWidgets import QApplication
 
-    pg.setConfigOptions(antialias=True)
+    from springlab.pg_setup import configure_pyqtgraph
+
+    configure_pyqtgraph()
     app = QApplication.instance() or QApplication(argv)
     app.setApplicationName("SpringLab")
     app.setOrganizationName("SpringLab")
