@@ -78,21 +78,25 @@ import time
 start = time.perf_counter()
 import springlab.model
 from springlab.model import Oscillator, simulate
+imported = time.perf_counter()
 simulate(Oscillator(m=1, k=1, b=0.3, A=0.5, omega=3), 3.0, 3.0, 37.69911184307752, 0.007539822368615503,
          "euler-cromer")
-print(time.perf_counter() - start)
+done = time.perf_counter()
+print(done - start, imported - start, done - imported)
 """
 
 
 def first_call(cache_dir):
-    """Seconds for ``import springlab.model`` + first ``simulate`` in a fresh interpreter."""
+    """Seconds for ``import springlab.model`` + first ``simulate`` in a fresh interpreter:
+    (total, import alone, first call alone, process wall time)."""
     env = {**os.environ, "NUMBA_CACHE_DIR": cache_dir,
            "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))}
     start = time.perf_counter()
     result = subprocess.run([sys.executable, "-c", FIRST_CALL], env=env, capture_output=True, text=True,
                             check=True)
     wall = time.perf_counter() - start
-    return float(result.stdout.strip().splitlines()[-1]), wall
+    total, imported, call = (float(word) for word in result.stdout.split()[-3:])
+    return total, imported, call, wall
 
 
 def main():
@@ -122,22 +126,24 @@ def main():
     header = f"{'run':<44}{'median':>12}{'vs lesson':>12}   target"
     print(header)
     print("-" * (len(header) + 18))
+    batch_name = f"simulate_many, {len(x0s)} × {N:,} rk4 steps"
     rows = [
-        ("lesson loop (euler_cromer + drivenspring)", lesson, ""),
-        ("simulate, euler-cromer", t_ec, f"≥ {EC_TARGET:.0f}× (aim {EC_AIM:.0f}×)"),
-        ("simulate, rk4", t_rk4, ""),
-        ("simulate_many, 20 × 5,000 rk4 steps", t_batch, f"≤ {BATCH_TARGET_MS:.0f} ms"),
+        ("lesson loop (euler_cromer + drivenspring)", lesson, "1×", ""),
+        ("simulate, euler-cromer", t_ec, f"{lesson / t_ec:.0f}×", f"≥ {EC_TARGET:.0f}× (aim {EC_AIM:.0f}×)"),
+        ("simulate, rk4", t_rk4, f"{lesson / t_rk4:.0f}×", ""),
+        (batch_name, t_batch, f"{len(x0s) * lesson / t_batch:.0f}× each", f"≤ {BATCH_TARGET_MS:.0f} ms"),
     ]
-    for name, seconds, target in rows:
-        print(f"{name:<44}{seconds * 1e3:>9.3f} ms{lesson / seconds:>11.0f}×   {target}")
+    for name, seconds, ratio, target in rows:
+        print(f"{name:<44}{seconds * 1e3:>9.3f} ms{ratio:>12}   {target}")
 
     with tempfile.TemporaryDirectory(prefix="springlab-numba-") as cache_dir:
-        cold, cold_wall = first_call(cache_dir)
-        warm, warm_wall = first_call(cache_dir)
+        cold, cold_import, cold_call, cold_wall = first_call(cache_dir)
+        warm, warm_import, warm_call, warm_wall = first_call(cache_dir)
     print("\nimport springlab.model + first simulate, fresh interpreter, NUMBA_CACHE_DIR set to a new folder:")
-    print(f"  cold (empty cache, compiles)  {cold:7.3f} s   (process wall {cold_wall:.3f} s)")
-    print(f"  warm (cache filled, loads)    {warm:7.3f} s   (process wall {warm_wall:.3f} s)"
-          f"   target ≤ {WARM_TARGET_S} s")
+    print(f"  cold (empty cache, compiles)  {cold:7.3f} s = import {cold_import:.3f} s + first call {cold_call:.3f} s"
+          f"   (process wall {cold_wall:.3f} s)")
+    print(f"  warm (cache filled, loads)    {warm:7.3f} s = import {warm_import:.3f} s + first call {warm_call:.3f} s"
+          f"   (process wall {warm_wall:.3f} s)   target ≤ {WARM_TARGET_S} s")
 
     verdicts = [
         ("euler-cromer speed-up", lesson / t_ec >= EC_TARGET),
