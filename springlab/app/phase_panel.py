@@ -80,7 +80,7 @@ class PhasePlot(pg.PlotWidget):
         colour = QColor(theme.field)
         colour.setAlpha(theme.field_alpha)
         self.field.setPen(pg.mkPen(colour, width=1))  # width 1 strokes ~8x faster than 1.5
-        self.trajectory.setPen(pg.mkPen(theme.main_curve, width=3))
+        self.trajectory.setPen(pg.mkPen(theme.main_curve, width=1))
         self.start_marker.setBrush(pg.mkBrush(theme.main_curve))
         self.start_marker.setPen(pg.mkPen(theme.foreground, width=1.5))
         self.field_note.setColor(theme.foreground)

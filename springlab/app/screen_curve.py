@@ -1,4 +1,12 @@
-"""A curve item that keeps its full samples and draws them at screen resolution."""
+"""A curve item that keeps its full samples and draws them fast at screen resolution.
+
+Two costs dominate painting curves with Qt's raster engine: every sample
+becomes a segment, and pens wider than one pixel go through the path stroker,
+which is 20 to 100 times slower than the one-pixel cosmetic line. So a
+``ScreenCurve`` draws only the samples at least ``min_px`` apart on screen,
+and gets a bold line by drawing its one-pixel path again shifted by one pixel
+right and one pixel up ("passes"), which thickens it in every direction.
+"""
 
 from __future__ import annotations
 
@@ -9,20 +17,26 @@ from .polyline import thin_indices
 
 __all__ = ["ScreenCurve"]
 
+#: Pixel offsets of the passes that make a bold line out of a one-pixel pen.
+BOLD_OFFSETS = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0))
+
 
 class ScreenCurve(pg.PlotCurveItem):
-    """``PlotCurveItem`` fed with all samples; paints only those >= ``min_px`` apart on screen.
+    """``PlotCurveItem`` fed with all samples; paints those >= ``min_px`` apart on screen.
 
     ``samples`` keeps the full arrays and ``drawn`` the indices on screen,
-    recomputed when the view pans, zooms or resizes.
+    recomputed when the view pans, zooms or resizes. ``bold`` draws three
+    shifted passes of a one-pixel pen instead of one.
     """
 
-    def __init__(self, *args, min_px: float = 1.5, **kwargs) -> None:
+    def __init__(self, *args, min_px: float = 1.5, bold: bool = True, **kwargs) -> None:
         super().__init__(*args, **kwargs)
         self.min_px = min_px
+        self.bold = bold
         self.samples: tuple[np.ndarray, np.ndarray] = (np.empty(0), np.empty(0))
         self.drawn = np.empty(0, dtype=np.int64)
         self._view: pg.ViewBox | None = None
+        self._pixel = (0.0, 0.0)
 
     def attach(self, view: pg.ViewBox) -> None:
         """Re-thin whenever ``view`` changes range or size."""
@@ -37,6 +51,16 @@ class ScreenCurve(pg.PlotCurveItem):
 
     def refresh(self, *_args) -> None:
         x, y = self.samples
-        pixel = self._view.viewPixelSize() if self._view is not None else (0.0, 0.0)
-        self.drawn = thin_indices(x, y, pixel, self.min_px)
+        self._pixel = self._view.viewPixelSize() if self._view is not None else (0.0, 0.0)
+        self.drawn = thin_indices(x, y, self._pixel, self.min_px)
         self.setData(x[self.drawn], y[self.drawn], skipFiniteCheck=True)
+
+    def paint(self, painter, option, widget) -> None:
+        if not self.bold:
+            super().paint(painter, option, widget)
+            return
+        px, py = self._pixel
+        for dx, dy in BOLD_OFFSETS:
+            painter.translate(dx * px, dy * py)
+            super().paint(painter, option, widget)
+            painter.translate(-dx * px, -dy * py)

@@ -29,7 +29,7 @@ class TimePlot(pg.PlotWidget):
 
     def set_theme(self, theme: Theme) -> None:
         apply_theme(self, theme)
-        self.curve.setPen(pg.mkPen(theme.main_curve, width=3))
+        self.curve.setPen(pg.mkPen(theme.main_curve, width=1))
 
     def show_solution(self, solution: Solution) -> None:
         """Draw x(t); the solution's arrays are finite by the model's contract."""

@@ -6,8 +6,9 @@ Run:  python tests/perf/bench_gui.py   (offscreen; prints medians)
   25×25 direction field, then ``repaint()`` paints the whole window.
 * floor: a bare window with two PlotWidgets of the same size, redrawing the
   same content (curve, trajectory, field segments) from precomputed data:
-  the samples SpringLab draws after thinning to screen resolution. "naive"
-  is the same with every sample, as plain pyqtgraph code would draw it.
+  the samples SpringLab draws after thinning, painted the same way (bold
+  lines as three one-pixel passes). "naive" draws every sample with 3-px
+  pens, as plain pyqtgraph code would.
 * startup: a fresh process from interpreter start to the first painted
   main window, with the JIT cache warm.
 """
@@ -100,8 +101,17 @@ def bench_floor(app: QApplication, window, thinned: bool) -> float:
         plot.setRange(xRange=(x0, x1), yRange=(y0, y1), padding=0)
         layout.addWidget(plot)
         plots.append(plot)
-    curve = pg.PlotCurveItem(pen=pg.mkPen("#0072B2", width=3))
-    trajectory = pg.PlotCurveItem(pen=pg.mkPen("#0072B2", width=3))
+    if thinned:
+        # The same drawing as SpringLab's (bold = three 1-px passes), no computing.
+        from springlab.app.screen_curve import ScreenCurve
+
+        curve = ScreenCurve(pen=pg.mkPen("#0072B2", width=1), min_px=0.0)
+        trajectory = ScreenCurve(pen=pg.mkPen("#0072B2", width=1), min_px=0.0)
+        curve.attach(plots[0].getPlotItem().getViewBox())
+        trajectory.attach(plots[1].getPlotItem().getViewBox())
+    else:
+        curve = pg.PlotCurveItem(pen=pg.mkPen("#0072B2", width=3))
+        trajectory = pg.PlotCurveItem(pen=pg.mkPen("#0072B2", width=3))
     field = pg.PlotCurveItem(connect="pairs", pen=pg.mkPen((64, 64, 64, 150), width=1))
     plots[0].addItem(curve)
     plots[1].addItem(field)
@@ -112,8 +122,12 @@ def bench_floor(app: QApplication, window, thinned: bool) -> float:
     variants = [(x, px, pv), (x * 0.999, px * 0.999, pv * 0.999)]
 
     def change(x, px, pv) -> None:
-        curve.setData(t, x, skipFiniteCheck=True)
-        trajectory.setData(px, pv, skipFiniteCheck=True)
+        if thinned:
+            curve.set_samples(t, x)
+            trajectory.set_samples(px, pv)
+        else:
+            curve.setData(t, x, skipFiniteCheck=True)
+            trajectory.setData(px, pv, skipFiniteCheck=True)
         field.setData(field_x, field_y, connect="pairs", skipFiniteCheck=True)
 
     samples = [_frame(app, lambda i=i: change(*variants[i % 2]), counter, 2) for i in range(REPEATS)]
@@ -144,6 +158,8 @@ start = time.perf_counter()
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 from PySide6.QtWidgets import QApplication
 app = QApplication([])
+from springlab.pg_setup import configure_pyqtgraph
+configure_pyqtgraph()
 from springlab.app import MainWindow
 window = MainWindow()
 window.show()
@@ -163,6 +179,9 @@ def bench_startup(runs: int = 5) -> float:
 
 def main() -> None:
     app = QApplication.instance() or QApplication([])
+    from springlab.pg_setup import configure_pyqtgraph
+
+    configure_pyqtgraph()  # the app's own drawing options (antialiasing)
     ours, window = bench_springlab(app)
     floor = bench_floor(app, window, thinned=True)
     naive = bench_floor(app, window, thinned=False)
@@ -170,8 +189,8 @@ def main() -> None:
     print(f"window {size.width()}x{size.height()}, 25x25 field, {len(window.solution) - 1} steps, "
           f"median of {REPEATS}")
     print(f"{'case':<44}{'median ms':>12}{'target':>12}")
-    print(f"{'naive: bare pyqtgraph, all samples':<44}{naive:>12.2f}{'':>12}")
-    print(f"{'floor: bare pyqtgraph, same drawn samples':<44}{floor:>12.2f}{'':>12}")
+    print(f"{'naive: bare pyqtgraph, all samples, 3px pens':<44}{naive:>12.2f}{'':>12}")
+    print(f"{'floor: bare pyqtgraph, same drawing, no model':<44}{floor:>12.2f}{'':>12}")
     print(f"{'springlab: parameter change -> repaint':<44}{ours:>12.2f}{'<= 16':>12}")
     print(f"{'ratio springlab / floor':<44}{ours / floor:>12.2f}{'<= 1.3 aim':>12}")
     seeds = bench_seeds(app, window)
