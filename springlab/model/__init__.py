@@ -7,7 +7,9 @@
 """
 
 from .analysis import energy, steady_state_amplitude, steady_state_phase
+from .equilibria import Equilibrium, classify, find_equilibria, jacobian, saddle_manifolds
 from .field import MAX_FIELD_POINTS, direction_field
+from .nullclines import nullcline_segments, nullclines
 from .oscillator import Oscillator
 from .schemes import SCHEMES, Scheme, get_scheme
 from .simulate import MAX_SAMPLES, MAX_STEPS, Solution, simulate, simulate_many
@@ -27,4 +29,11 @@ __all__ = [
     "MAX_STEPS",
     "MAX_SAMPLES",
     "MAX_FIELD_POINTS",
+    "Equilibrium",
+    "find_equilibria",
+    "classify",
+    "jacobian",
+    "saddle_manifolds",
+    "nullclines",
+    "nullcline_segments",
 ]
