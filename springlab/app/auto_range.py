@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["stable_range", "nice_ceiling"]
+__all__ = ["stable_range", "nice_ceiling", "growth_cap"]
+
+#: Automatic ranges show at most this many times the scale of the motion.
+GROWTH_CAP_FACTOR = 20.0
 
 #: Fraction of the range the data may shrink to before the range shrinks.
 SHRINK_BELOW = 0.35
@@ -46,3 +49,17 @@ def stable_range(current: tuple[float, float] | None, low: float, high: float) -
         if inside and (high - low) >= SHRINK_BELOW * (c_high - c_low):
             return current
     return _snapped(low, high)
+
+
+def growth_cap(x0: float, v0: float, steady_amplitude: float | None = None) -> float:
+    """Half-size beyond which automatic ranges stop following a growing run.
+
+    ``GROWTH_CAP_FACTOR`` times the scale of the motion: the initial state and
+    the driven steady-state amplitude (when finite). Stable motion stays well
+    inside; an inverted spring or a diverging scheme would otherwise stretch
+    the axes to 10¹⁶ and flatten everything else.
+    """
+    scale = max(abs(x0), abs(v0), 0.05)
+    if steady_amplitude is not None and math.isfinite(steady_amplitude):
+        scale = max(scale, steady_amplitude)
+    return GROWTH_CAP_FACTOR * scale

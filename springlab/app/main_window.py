@@ -24,14 +24,19 @@ from PySide6.QtWidgets import (
 )
 
 import springlab
-from springlab.model import SCHEMES, Solution, simulate
+from springlab.model import SCHEMES, Solution, simulate, steady_state_amplitude
 
+from .auto_range import growth_cap
 from .parameter_panel import ParameterPanel
+from .phase_controls import PhaseControls
 from .phase_panel import PhasePlot
 from .plot_style import apply_font_size
 from .presets import PRESETS, Preset
 from .readout import Readout
 from .redraw import RedrawScheduler
+from .seed_panel import SeedPanel
+from .seed_runs import SeedRun, run_seeds
+from .seeds import SeedList
 from .state import SimulationState
 from .theme import LIGHT, THEMES, Theme
 from .time_panel import TimePlot
@@ -55,7 +60,9 @@ class MainWindow(QMainWindow):
         self.theme: Theme = LIGHT
         self.zoom = 1.0
         self.solution: Solution | None = None
+        self.seed_runs: dict[int, SeedRun] = {}
         self.last_redraw_ms = 0.0
+        self.seeds = SeedList(self)
 
         self.readout = Readout(self)
         self.banner = QLabel(self)
@@ -65,11 +72,21 @@ class MainWindow(QMainWindow):
         self.time_plot = TimePlot(self.theme, parent=self)
         self.phase_plot = PhasePlot(self.theme, parent=self)
 
+        self.phase_controls = PhaseControls(self.phase_plot, self)
+        phase_area = QWidget(self)
+        phase_layout = QVBoxLayout(phase_area)
+        phase_layout.setContentsMargins(0, 0, 0, 0)
+        phase_layout.addWidget(self.phase_controls)
+        phase_layout.addWidget(self.phase_plot, 1)
         splitter = QSplitter(Qt.Orientation.Horizontal, self)
         splitter.addWidget(self.time_plot)
-        splitter.addWidget(self.phase_plot)
+        splitter.addWidget(phase_area)
         splitter.setStretchFactor(0, 1)
         splitter.setStretchFactor(1, 1)
+        splitter.setChildrenCollapsible(False)
+        self.time_plot.setMinimumWidth(320)
+        phase_area.setMinimumWidth(320)
+        self.splitter = splitter
         central = QWidget(self)
         layout = QVBoxLayout(central)
         layout.setContentsMargins(4, 4, 4, 4)
@@ -86,18 +103,31 @@ class MainWindow(QMainWindow):
         self.parameter_dock = QDockWidget("Parameters", self)
         self.parameter_dock.setObjectName("parameter_dock")
         self.parameter_dock.setWidget(scroll)
-        scroll.setMinimumWidth(430)
+        scroll.setMinimumWidth(400)
         self.parameter_dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
                                         | QDockWidget.DockWidgetFeature.DockWidgetFloatable)
         self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, self.parameter_dock)
+        self.seed_panel = SeedPanel(self.seeds, self.theme, self)
+        self.seed_dock = QDockWidget("Seeds", self)
+        self.seed_dock.setObjectName("seed_dock")
+        self.seed_dock.setWidget(self.seed_panel)
+        self.seed_dock.setFeatures(self.parameter_dock.features())
+        self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, self.seed_dock)
+        self.splitDockWidget(self.parameter_dock, self.seed_dock, Qt.Orientation.Vertical)
 
         self._build_menus()
         self.scheduler = RedrawScheduler(self.redraw, self)
         self.state.changed.connect(self.scheduler.request)
         self.state.rejected.connect(self._show_rejection)
+        self.seeds.changed.connect(self.scheduler.request)
+        self.seeds.rejected.connect(self._show_rejection)
+        self.seeds.selected.connect(self._seed_selected)
+        self.phase_plot.clicked.connect(self._phase_clicked)
+        self.phase_controls.time_slider.valueChanged.connect(self._field_time_moved)
         self.apply_zoom(1.0)
         self.set_theme(LIGHT.name)
-        self.resize(1400, 820)
+        self.resize(1400, 860)
+        splitter.setSizes([1000, 1000])
         self.redraw()
 
     # -- menus ------------------------------------------------------------
@@ -118,6 +148,22 @@ class MainWindow(QMainWindow):
         bar = self.menuBar()
         file_menu = bar.addMenu("&File")
         file_menu.addAction(self._action("&Quit", self.close, QKeySequence.StandardKey.Quit, "Close SpringLab"))
+
+        edit = bar.addMenu("&Edit")
+        undo = self.seeds.undo_stack.createUndoAction(self, "&Undo")
+        undo.setShortcuts(QKeySequence.StandardKey.Undo)
+        undo.setObjectName("action_undo")
+        redo = self.seeds.undo_stack.createRedoAction(self, "&Redo")
+        redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
+        redo.setObjectName("action_redo")
+        for action in (undo, redo):
+            self.addAction(action)
+            edit.addAction(action)
+        edit.addSeparator()
+        edit.addAction(self._action("&Clear seeds", self.seeds.clear, "Ctrl+Shift+Delete",
+                                    "Remove every seeded trajectory (undoable)", "action_clear_seeds"))
+        edit.addAction(self._action("&Delete seed", self.seed_panel.delete_selected, None,
+                                    "Delete the selected seed", "action_delete_seed"))
 
         presets = bar.addMenu("&Presets")
         for number, preset in enumerate(PRESETS, start=1):
@@ -149,6 +195,7 @@ class MainWindow(QMainWindow):
             group.addAction(action)
             themes.addAction(action)
         view.addAction(self.parameter_dock.toggleViewAction())
+        view.addAction(self.seed_dock.toggleViewAction())
 
         help_menu = bar.addMenu("&Help")
         help_menu.addAction(self._action("&About SpringLab", self.show_about, tip="Version and credits"))
@@ -164,14 +211,32 @@ class MainWindow(QMainWindow):
             self._set_banner(str(error))
             return
         self.solution = solution
-        self.time_plot.show_solution(solution)
-        self.phase_plot.show_solution(osc, solution)
+        self.phase_controls.set_driving(osc.omega if osc.is_driven else 0.0, run.t_end)
+        self.phase_plot.field_time = self.phase_controls.field_time
+        cap = growth_cap(run.x0, run.v0, steady_state_amplitude(osc) if osc.is_driven else None)
+        self.phase_plot.show_solution(osc, solution, run, cap)
+        self.seed_runs = run_seeds(osc, self.seeds.seeds, run, self.phase_plot.escape_box())
+        self.phase_plot.show_seeds(self.seeds.seeds, self.seed_runs)
+        self.time_plot.show_solution(solution, self.seeds.seeds, self.seed_runs, cap)
+        self.time_plot.show_time_cursor(self.phase_plot.field_time if osc.is_driven else None)
+        self.seed_panel.set_runs(self.seed_runs)
         self.readout.show_oscillator(osc)
         self._set_banner("" if solution.ok else f"{solution.scheme}: {solution.message}")
         self.last_redraw_ms = (time.perf_counter() - started) * 1e3
         preset = self.state.preset_name
         steps = f"{len(solution) - 1:,} steps of {SCHEMES[solution.scheme].label}"
         self.statusBar().showMessage(f"Preset: {preset} · {steps}" if preset else steps)
+
+    def _phase_clicked(self, x: float, v: float, shift: bool) -> None:
+        self.seeds.add(x, v, "both" if shift else self.seed_panel.default_direction)
+
+    def _seed_selected(self, seed_id) -> None:
+        for layer in (self.phase_plot.seed_layer, self.time_plot.seed_layer):
+            layer.restyle(selected_id=seed_id)
+
+    def _field_time_moved(self, _position: int) -> None:
+        osc = self.state.oscillator
+        self.time_plot.show_time_cursor(self.phase_controls.field_time if osc.is_driven else None)
 
     def _set_banner(self, text: str) -> None:
         self.banner.setText(text)
@@ -210,6 +275,7 @@ class MainWindow(QMainWindow):
         self.theme = THEMES[name]
         for plot in (self.time_plot, self.phase_plot):
             plot.set_theme(self.theme)
+        self.seed_panel.set_theme(self.theme)
         self.banner.setStyleSheet(f"QLabel {{ color: {self.theme.banner}; font-weight: bold; }}")
         for action in self.actions():
             if action.objectName() == f"theme_{name}":

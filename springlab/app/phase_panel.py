@@ -1,37 +1,60 @@
-"""The phase plane: the direction field of the current oscillator and trajectories.
+"""The phase plane: direction field, nullclines, equilibria and trajectories.
 
 The field is computed by ``springlab.model.direction_field`` over the visible
-region and redrawn as one item of segment pairs. Segments are centred on the
-grid points and have equal length on screen, whatever the axis aspect.
+region whenever the view or the parameters change, and drawn as one item of
+segment pairs, centred on grid points and of equal length on screen whatever
+the axis aspect (or scaled by speed). Clicks become plain floats and leave
+through the ``clicked`` signal; this panel never changes the seeds itself.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pyqtgraph as pg
+from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor
 
-from springlab.model import Oscillator, Solution, direction_field
+from springlab.model import (
+    Oscillator,
+    Solution,
+    direction_field,
+    find_equilibria,
+    nullcline_segments,
+    saddle_manifolds,
+)
 
 from .plot_style import RangeKeeper, apply_theme, configure_plot
 from .screen_curve import ScreenCurve
+from .seed_layer import SeedLayer
+from .seed_runs import SeedRun, escape_box
 from .theme import Theme
 
-__all__ = ["PhasePlot", "field_segments"]
+__all__ = ["PhasePlot", "field_segments", "FIELD_DENSITY_RANGE"]
 
 #: Segment length as a fraction of the smaller grid cell side on screen.
 SEGMENT_FRACTION = 0.7
+#: Grid points per axis the user may choose.
+FIELD_DENSITY_RANGE = (10, 60)
+
+EQUILIBRIUM_SYMBOLS = {
+    "stable node": ("o", True), "stable spiral": ("o", True), "centre": ("o", False),
+    "unstable node": ("o", False), "unstable spiral": ("o", False), "saddle": ("x", True),
+    "degenerate": ("s", False),
+}
 
 
 def field_segments(
-    X: np.ndarray, Y: np.ndarray, U: np.ndarray, V: np.ndarray, pixel_size: tuple[float, float], length_px: float
+    X: np.ndarray, Y: np.ndarray, U: np.ndarray, V: np.ndarray,
+    pixel_size: tuple[float, float], length_px: float | np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Endpoints of segments centred on (X, Y), ``length_px`` long on screen.
 
-    ``pixel_size`` is the data size of one pixel along x and y; the unit field
-    vectors are re-normalised in screen space so every segment looks the same
-    length. Zero vectors give zero-length segments. Returns x and y arrays of
-    endpoint pairs for ``connect="pairs"``.
+    ``pixel_size`` is the data size of one pixel along x and y; the field
+    vectors are normalised in screen space, so every segment looks the same
+    length (or the given per-point lengths). Zero vectors give zero-length
+    segments. Returns x and y arrays of endpoint pairs for ``connect="pairs"``.
     """
     px, py = pixel_size
     su, sv = U / px, V / py
@@ -49,67 +72,164 @@ def field_segments(
 
 
 class PhasePlot(pg.PlotWidget):
-    """Velocity against position, with the direction field and the main trajectory."""
+    """Velocity against position: field, nullclines, equilibria, main and seeded trajectories."""
+
+    #: A left click (not a drag) at data point (x, v); the bool is True with Shift held.
+    clicked = Signal(float, float, bool)
 
     def __init__(self, theme: Theme, density: int = 25, parent=None) -> None:
         super().__init__(parent=parent)
         configure_plot(self, "phase_plot", "Position x [m]", "Velocity v [m/s]")
-        self.setToolTip("Phase plane: velocity v against position x, with the direction field.")
+        self.setToolTip("Phase plane: click to seed a trajectory (Shift+click: both directions). "
+                        "Drag to pan, wheel to zoom.")
+        self.theme = theme
         self.density = density
+        self.field_visible = True
+        self.field_scaled = False
+        self.show_nullclines = False
+        self.show_equilibria = True
+        self.show_manifolds = False
+        self.field_time = 0.0
+        self.equilibria: list = []
         self._oscillator: Oscillator | None = None
-        self._field_time = 0.0
+        self._solution: Solution | None = None
+        self._runs: dict[int, SeedRun] = {}
+        self._run_settings = None
+        view = self.getPlotItem().getViewBox()
+
         self.field = pg.PlotCurveItem(connect="pairs")
         self.field.setZValue(-10)
+        self.nullcline_x = pg.PlotCurveItem(connect="pairs")
+        self.nullcline_v = pg.PlotCurveItem(connect="pairs")
+        self.manifolds = pg.PlotCurveItem(connect="finite")
         self.trajectory = ScreenCurve(name="trajectory")
         self.start_marker = pg.ScatterPlotItem(size=14, symbol="o")
+        self.equilibrium_markers = pg.ScatterPlotItem(size=16, hoverable=True, tip=self._equilibrium_tip)
+        self.time_dots = pg.ScatterPlotItem(size=10, symbol="o")
+        for item, z in ((self.nullcline_x, -5), (self.nullcline_v, -5), (self.manifolds, -4),
+                        (self.equilibrium_markers, 18), (self.time_dots, 19), (self.start_marker, 16)):
+            item.setZValue(z)
+        for item in (self.field, self.nullcline_x, self.nullcline_v, self.manifolds, self.trajectory,
+                     self.start_marker, self.equilibrium_markers, self.time_dots):
+            self.addItem(item)
+        self.trajectory.attach(view)
+        self.seed_layer = SeedLayer(self, "phase", theme)
+
         self.field_note = pg.TextItem(anchor=(0, 0))
         self.field_note.setZValue(20)
-        for item in (self.field, self.trajectory, self.start_marker):
-            self.addItem(item)
-        self.field_note.setParentItem(self.getPlotItem().getViewBox())
+        self.field_note.setParentItem(view)
         self.field_note.setPos(6, 4)
         self.ranges = RangeKeeper(self)
-        view = self.getPlotItem().getViewBox()
-        self.trajectory.attach(view)
-        view.sigRangeChanged.connect(self._refresh_field)
-        view.sigResized.connect(self._refresh_field)
+        view.sigRangeChanged.connect(self._refresh_view_dependent)
+        view.sigResized.connect(self._refresh_view_dependent)
+        self.scene().sigMouseClicked.connect(self._scene_clicked)
         self.set_theme(theme)
 
+    # -- look -------------------------------------------------------------
     def set_theme(self, theme: Theme) -> None:
+        self.theme = theme
         apply_theme(self, theme)
         colour = QColor(theme.field)
         colour.setAlpha(theme.field_alpha)
         self.field.setPen(pg.mkPen(colour, width=1))  # width 1 strokes ~8x faster than 1.5
+        self.nullcline_x.setPen(pg.mkPen(theme.seed_colours[1], width=2, style=Qt.PenStyle.DashLine))
+        self.nullcline_v.setPen(pg.mkPen(theme.seed_colours[0], width=2, style=Qt.PenStyle.DashLine))
+        self.manifolds.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DashDotLine))
         self.trajectory.setPen(pg.mkPen(theme.main_curve, width=1))
         self.start_marker.setBrush(pg.mkBrush(theme.main_curve))
         self.start_marker.setPen(pg.mkPen(theme.foreground, width=1.5))
+        self.time_dots.setPen(pg.mkPen(theme.foreground, width=1.5))
+        self.time_dots.setBrush(pg.mkBrush(theme.background))
         self.field_note.setColor(theme.foreground)
         backdrop = QColor(theme.background)
         backdrop.setAlpha(210)
         self.field_note.fill = pg.mkBrush(backdrop)
+        self.seed_layer.restyle(theme)
+        self._draw_equilibria()
 
-    def show_solution(self, oscillator: Oscillator, solution: Solution) -> None:
-        """Draw the trajectory, its start, and the field of ``oscillator`` at t = 0."""
+    # -- data in ------------------------------------------------------------
+    def show_solution(self, oscillator: Oscillator, solution: Solution, run_settings=None,
+                      cap: float | None = None) -> None:
+        """Draw the main trajectory and its start, and the field of ``oscillator``.
+
+        ``cap`` limits how far the automatic range follows a growing run.
+        """
         self._oscillator = oscillator
+        self._solution = solution
+        self._run_settings = run_settings
         self.start_marker.setData([solution.x[0]], [solution.v[0]])
-        self.field_note.setText("Field at t = 0 (the driving makes it change with time)"
-                                if oscillator.is_driven else "")
         x_bounds = (min(float(np.min(solution.x)), 0.0), max(float(np.max(solution.x)), 0.0))
         v_bounds = (min(float(np.min(solution.v)), 0.0), max(float(np.max(solution.v)), 0.0))
-        self.ranges.fit(x_bounds, v_bounds)
+        self.ranges.fit(x_bounds, v_bounds, cap=cap)
         self.trajectory.set_samples(solution.x, solution.v)
-        self._refresh_field()
+        self._refresh_view_dependent()
+
+    def show_seeds(self, seeds, runs: dict[int, SeedRun]) -> None:
+        self._runs = runs
+        self.seed_layer.show(seeds, runs)
+        self._draw_time_dots()
+
+    def escape_box(self) -> tuple[float, float, float, float]:
+        """The region beyond which seeded trajectories stop (10× the view)."""
+        return escape_box(*self.view_limits())
 
     def view_limits(self) -> tuple[tuple[float, float], tuple[float, float]]:
         (x0, x1), (y0, y1) = self.getPlotItem().getViewBox().viewRange()
         return (x0, x1), (y0, y1)
 
-    def _refresh_field(self, *_args) -> None:
+    # -- options ------------------------------------------------------------
+    def set_field_options(self, *, visible: bool | None = None, density: int | None = None,
+                          scaled: bool | None = None) -> None:
+        if visible is not None:
+            self.field_visible = visible
+        if density is not None:
+            self.density = int(min(max(density, FIELD_DENSITY_RANGE[0]), FIELD_DENSITY_RANGE[1]))
+        if scaled is not None:
+            self.field_scaled = scaled
+        self._refresh_field()
+
+    def set_overlays(self, *, nullclines: bool | None = None, equilibria: bool | None = None,
+                     manifolds: bool | None = None) -> None:
+        if nullclines is not None:
+            self.show_nullclines = nullclines
+        if equilibria is not None:
+            self.show_equilibria = equilibria
+        if manifolds is not None:
+            self.show_manifolds = manifolds
+        self._refresh_view_dependent()
+
+    def set_field_time(self, t: float) -> None:
+        """Show the field (and the trajectories' dots) at time ``t`` of a driven system."""
+        self.field_time = float(t)
+        self._refresh_view_dependent()
+
+    # -- drawing --------------------------------------------------------------
+    def _refresh_view_dependent(self, *_args) -> None:
         if self._oscillator is None:
             return
-        view = self.getPlotItem().getViewBox()
-        pixel = view.viewPixelSize()
-        if not (pixel[0] > 0 and pixel[1] > 0):
+        self._refresh_field()
+        self._refresh_nullclines()
+        self._refresh_equilibria()
+        self._draw_time_dots()
+        self._update_note()
+
+    def _update_note(self) -> None:
+        osc = self._oscillator
+        if osc.is_driven:
+            phase = math.fmod(osc.omega * self.field_time, 2 * math.pi)
+            self.field_note.setText(f"Field at t = {self.field_time:.2f} s, ωt mod 2π = {phase:.2f} rad "
+                                    "(the driving makes it change with time)")
+        else:
+            self.field_note.setText("")
+
+    def _pixel(self) -> tuple[float, float] | None:
+        pixel = self.getPlotItem().getViewBox().viewPixelSize()
+        return pixel if pixel[0] > 0 and pixel[1] > 0 else None
+
+    def _refresh_field(self) -> None:
+        pixel = self._pixel()
+        if self._oscillator is None or pixel is None or not self.field_visible:
+            self.field.setData([], [])
             return
         xlim, ylim = self.view_limits()
         n = self.density
@@ -117,12 +237,102 @@ class PhasePlot(pg.PlotWidget):
         dx = (xlim[1] - xlim[0]) / n
         dy = (ylim[1] - ylim[0]) / n
         X, Y, U, V = direction_field(
-            self._oscillator,
-            (xlim[0] + dx / 2, xlim[1] - dx / 2),
-            (ylim[0] + dy / 2, ylim[1] - dy / 2),
-            n,
-            self._field_time,
+            self._oscillator, (xlim[0] + dx / 2, xlim[1] - dx / 2), (ylim[0] + dy / 2, ylim[1] - dy / 2),
+            n, self.field_time,
         )
         length = SEGMENT_FRACTION * min(dx / pixel[0], dy / pixel[1])
+        if self.field_scaled:
+            with np.errstate(all="ignore"):
+                raw_u, raw_v = self._oscillator.rhs([X, Y], self.field_time)
+                speed = np.hypot(raw_u / pixel[0], raw_v / pixel[1])
+                top = np.max(speed[np.isfinite(speed)], initial=0.0)
+                scale = np.where(np.isfinite(speed) & (top > 0), speed / (top if top > 0 else 1.0), 0.0)
+            length = length * scale
         xs, ys = field_segments(X, Y, U, V, pixel, length)
         self.field.setData(xs, ys, connect="pairs", skipFiniteCheck=True)
+
+    def _refresh_nullclines(self) -> None:
+        if not self.show_nullclines or self._oscillator is None:
+            self.nullcline_x.setData([], [])
+            self.nullcline_v.setData([], [])
+            return
+        xlim, ylim = self.view_limits()
+        segments = nullcline_segments(self._oscillator, xlim, ylim, 120, self.field_time)
+        self.nullcline_x.setData(*segments["x"], connect="pairs")
+        self.nullcline_v.setData(*segments["v"], connect="pairs")
+        self.nullcline_x.setToolTip("x-nullcline: x′ = v = 0")
+        self.nullcline_v.setToolTip("v-nullcline: v′ = 0 (the acceleration vanishes)")
+
+    def _refresh_equilibria(self) -> None:
+        if self._oscillator is None:
+            return
+        xlim, ylim = self.view_limits()
+        self.equilibria = [eq for eq in find_equilibria(self._oscillator, xlim, self.field_time)
+                           if ylim[0] <= eq.v <= ylim[1]]
+        self._draw_equilibria()
+        self._draw_manifolds()
+
+    def _draw_equilibria(self) -> None:
+        if not self.show_equilibria or not self.equilibria:
+            self.equilibrium_markers.setData([], [])
+            return
+        spots = []
+        for eq in self.equilibria:
+            symbol, filled = EQUILIBRIUM_SYMBOLS.get(eq.kind, ("s", False))
+            spots.append({
+                "pos": (eq.x, eq.v), "symbol": symbol, "data": eq,
+                "brush": pg.mkBrush(self.theme.foreground if filled else self.theme.background),
+                "pen": pg.mkPen(self.theme.foreground, width=2.5),
+            })
+        self.equilibrium_markers.setData(spots)
+
+    @staticmethod
+    def _equilibrium_tip(x, y, data) -> str:
+        return data.description
+
+    def _draw_manifolds(self) -> None:
+        saddles = [eq for eq in self.equilibria if eq.kind == "saddle"]
+        if not self.show_manifolds or not saddles or self._run_settings is None:
+            self.manifolds.setData([], [])
+            return
+        run = self._run_settings
+        xs, ys = [], []
+        for eq in saddles:
+            branches = saddle_manifolds(self._oscillator, eq, t_end=run.t_end, dt=run.dt, scheme="rk4",
+                                        box=self.escape_box())
+            for solution in branches["stable"] + branches["unstable"]:
+                xs.extend((solution.x, [np.nan]))
+                ys.extend((solution.v, [np.nan]))
+        self.manifolds.setData(np.concatenate(xs), np.concatenate(ys), connect="finite")
+
+    def _draw_time_dots(self) -> None:
+        """A dot on every trajectory at ``field_time`` (driven systems only)."""
+        osc, solution = self._oscillator, self._solution
+        if osc is None or solution is None or not osc.is_driven:
+            self.time_dots.setData([], [])
+            return
+        points = []
+        dt = float(solution.t[1] - solution.t[0]) if len(solution.t) > 1 else 0.0
+        if dt > 0:
+            index = round(self.field_time / dt)
+            if 0 <= index < len(solution.t):
+                points.append((solution.x[index], solution.v[index]))
+            for run in self._runs.values():
+                index = run.start + round(self.field_time / dt)
+                if 0 <= index < len(run.t) and run.t[index] >= 0:
+                    points.append((run.x[index], run.v[index]))
+        self.time_dots.setData([p[0] for p in points], [p[1] for p in points])
+
+    # -- input ----------------------------------------------------------------
+    def _scene_clicked(self, event) -> None:
+        """A click (pyqtgraph reports drags separately) inside the plot area seeds a trajectory."""
+        if event.button() != Qt.MouseButton.LeftButton or event.double():
+            return
+        view = self.getPlotItem().getViewBox()
+        position = event.scenePos()
+        if not view.sceneBoundingRect().contains(position):
+            return
+        point = view.mapSceneToView(position)
+        shift = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+        event.accept()
+        self.clicked.emit(float(point.x()), float(point.y()), shift)

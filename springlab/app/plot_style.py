@@ -54,6 +54,11 @@ def apply_font_size(plot: pg.PlotWidget, point_size: float) -> None:
             axis.setHeight(int(point_size * 4.0))
 
 
+def _clip(bounds: tuple[float, float], cap: float) -> tuple[float, float]:
+    low, high = bounds
+    return max(low, -cap), min(high, cap)
+
+
 class RangeKeeper(QObject):
     """Keeps a plot's view on its data with ``stable_range`` until the user pans or zooms.
 
@@ -72,13 +77,20 @@ class RangeKeeper(QObject):
     def _user_moved(self, *_args) -> None:
         self.automatic = False
 
-    def fit(self, x_bounds: tuple[float, float], y_bounds: tuple[float, float], *, exact_x: bool = False) -> None:
+    def fit(self, x_bounds: tuple[float, float], y_bounds: tuple[float, float], *, exact_x: bool = False,
+            cap: float | None = None) -> None:
         """Show the data bounds, changing the view only when it no longer fits well.
 
         ``exact_x`` shows ``x_bounds`` as they are (a time axis from 0 to T).
+        ``cap`` clips the data bounds to ±cap, so a run that grows without
+        bound shows its start instead of squashing everything to a line.
         """
         if not self.automatic:
             return
+        if cap is not None:
+            y_bounds = _clip(y_bounds, cap)
+            if not exact_x:
+                x_bounds = _clip(x_bounds, cap)
         x = tuple(x_bounds) if exact_x else stable_range(self._x, *x_bounds)
         y = stable_range(self._y, *y_bounds)
         if (x, y) != (self._x, self._y):

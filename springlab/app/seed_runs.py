@@ -1,0 +1,80 @@
+"""Integrate every seed in batches and say in words why each one stopped."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+from springlab.model import Oscillator, Solution, simulate_many
+
+from .presets import RunSettings
+from .seeds import Seed
+
+__all__ = ["SeedRun", "run_seeds", "escape_box", "ESCAPE_FACTOR"]
+
+#: A trajectory stops once it leaves a box this many times the view's size.
+ESCAPE_FACTOR = 10.0
+
+
+@dataclass(frozen=True, eq=False)
+class SeedRun:
+    """A seed's trajectory, backward part (if any) reversed in front of the forward part.
+
+    ``start`` is the index of the seed's own sample (t = 0).
+    """
+
+    seed_id: int
+    t: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    start: int
+    stop_reason: str
+
+
+def escape_box(xlim: tuple[float, float], ylim: tuple[float, float], factor: float = ESCAPE_FACTOR):
+    """(x_min, x_max, v_min, v_max) of a box ``factor`` times the view, on the same centre."""
+    (x0, x1), (y0, y1) = xlim, ylim
+    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+    hx, hy = 0.5 * factor * (x1 - x0), 0.5 * factor * (y1 - y0)
+    return (cx - hx, cx + hx, cy - hy, cy + hy)
+
+
+def _reason(solution: Solution, run: RunSettings, label: str) -> str:
+    if solution.status == "complete":
+        return f"{label}ran the full duration T = {run.t_end:g} s"
+    if solution.status == "escaped":
+        return f"{label}left the region {ESCAPE_FACTOR:g}× the view at t = {solution.t[-1]:.3g} s"
+    return f"{label}{solution.message}"
+
+
+def run_seeds(osc: Oscillator, seeds: Iterable[Seed], run: RunSettings, box) -> dict[int, SeedRun]:
+    """Trajectories of the visible seeds, one compiled batch per direction."""
+    visible = [seed for seed in seeds if seed.visible]
+    forward = [s for s in visible if s.direction in ("forward", "both")]
+    backward = [s for s in visible if s.direction in ("backward", "both")]
+    results: dict[int, dict[str, Solution]] = {s.id: {} for s in visible}
+    for group, is_backward in ((forward, False), (backward, True)):
+        if not group:
+            continue
+        solutions = simulate_many(osc, [s.x0 for s in group], [s.v0 for s in group], run.t_end, run.dt,
+                                  run.scheme, backward=is_backward, box=box)
+        for seed, solution in zip(group, solutions, strict=True):
+            results[seed.id]["backward" if is_backward else "forward"] = solution
+    runs = {}
+    for seed in visible:
+        parts = results[seed.id]
+        fwd, back = parts.get("forward"), parts.get("backward")
+        if fwd is not None and back is not None:
+            t = np.concatenate([back.t[::-1], fwd.t[1:]])
+            x = np.concatenate([back.x[::-1], fwd.x[1:]])
+            v = np.concatenate([back.v[::-1], fwd.v[1:]])
+            reason = f"{_reason(fwd, run, 'forward: ')}; {_reason(back, run, 'backward: ')}"
+            runs[seed.id] = SeedRun(seed.id, t, x, v, len(back.t) - 1, reason)
+        elif back is not None:
+            runs[seed.id] = SeedRun(seed.id, back.t[::-1], back.x[::-1], back.v[::-1], len(back.t) - 1,
+                                    _reason(back, run, "backward: "))
+        else:
+            runs[seed.id] = SeedRun(seed.id, fwd.t, fwd.x, fwd.v, 0, _reason(fwd, run, ""))
+    return runs

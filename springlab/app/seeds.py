@@ -1,0 +1,158 @@
+"""Seeded trajectories: initial conditions the user placed, with undo and redo.
+
+A ``SeedList`` holds plain ``Seed`` values and changes them only through
+``QUndoCommand``s, so every addition, removal, edit and clear can be undone.
+It knows nothing about plots: views listen to ``changed`` and ``selected``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+from dataclasses import dataclass
+
+from PySide6.QtCore import QObject, Signal
+from PySide6.QtGui import QUndoCommand, QUndoStack
+
+from springlab.model.oscillator import check_finite
+
+__all__ = ["Seed", "SeedList", "DIRECTIONS", "MAX_SEEDS"]
+
+#: Most seeds at once; more would make every slider move slow.
+MAX_SEEDS = 200
+#: Which way from its start a seed is integrated.
+DIRECTIONS = ("forward", "backward", "both")
+
+
+@dataclass(frozen=True)
+class Seed:
+    """One initial condition (x0, v0) and how to draw it."""
+
+    id: int
+    x0: float
+    v0: float
+    direction: str = "forward"
+    style: int = 0
+    visible: bool = True
+
+
+class _Replace(QUndoCommand):
+    """Swap the whole list of seeds for another; undo swaps back."""
+
+    def __init__(self, owner: SeedList, text: str, before: tuple[Seed, ...], after: tuple[Seed, ...]) -> None:
+        super().__init__(text)
+        self._owner, self._before, self._after = owner, before, after
+
+    def redo(self) -> None:
+        self._owner._set(self._after)
+
+    def undo(self) -> None:
+        self._owner._set(self._before)
+
+
+class SeedList(QObject):
+    """The ordered seeds of the phase plane, edited through an undo stack."""
+
+    changed = Signal()
+    selected = Signal(object)  # a seed id, or None
+    rejected = Signal(str)
+
+    def __init__(self, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self._seeds: tuple[Seed, ...] = ()
+        self._ids = itertools.count(1)
+        self.undo_stack = QUndoStack(self)
+        self.selected_id: int | None = None
+
+    # -- reading ----------------------------------------------------------
+    @property
+    def seeds(self) -> tuple[Seed, ...]:
+        return self._seeds
+
+    def __len__(self) -> int:
+        return len(self._seeds)
+
+    def __iter__(self):
+        return iter(self._seeds)
+
+    def get(self, seed_id: int) -> Seed:
+        for seed in self._seeds:
+            if seed.id == seed_id:
+                return seed
+        raise KeyError(f"no seed with id {seed_id}")
+
+    # -- editing (each one undoable) ---------------------------------------
+    def add(self, x0: float, v0: float, direction: str = "forward") -> Seed | None:
+        """Add a seed at (x0, v0) in the first style no other seed uses; ``None`` if refused."""
+        try:
+            x0 = check_finite("x0", x0)
+            v0 = check_finite("v0", v0)
+            direction = self._check_direction(direction)
+        except ValueError as error:
+            self.rejected.emit(str(error))
+            return None
+        if len(self._seeds) >= MAX_SEEDS:
+            self.rejected.emit(f"at most {MAX_SEEDS} seeds at once: delete or clear some first")
+            return None
+        used = {seed.style for seed in self._seeds}
+        style = next(i for i in itertools.count() if i not in used)
+        seed = Seed(next(self._ids), x0, v0, direction, style)
+        self._push(f"Add seed at ({x0:.3g}, {v0:.3g})", (*self._seeds, seed))
+        return seed
+
+    def remove(self, seed_id: int) -> None:
+        seed = self.get(seed_id)
+        self._push(f"Delete seed at ({seed.x0:.3g}, {seed.v0:.3g})",
+                   tuple(s for s in self._seeds if s.id != seed_id))
+
+    def clear(self) -> None:
+        if self._seeds:
+            self._push("Clear seeds", ())
+
+    def edit(self, seed_id: int, **changes) -> bool:
+        """Change x0, v0, direction or visible of one seed; returns whether it was accepted."""
+        seed = self.get(seed_id)
+        try:
+            for name in ("x0", "v0"):
+                if name in changes:
+                    changes[name] = check_finite(name, changes[name])
+            if "direction" in changes:
+                changes["direction"] = self._check_direction(changes["direction"])
+            updated = dataclasses.replace(seed, **changes)
+        except (ValueError, TypeError) as error:
+            self.rejected.emit(str(error))
+            return False
+        if updated != seed:
+            what = "Show/hide seed" if set(changes) == {"visible"} else "Edit seed"
+            self._push(what, tuple(updated if s.id == seed_id else s for s in self._seeds))
+        return True
+
+    def replace_all(self, seeds: list[tuple[float, float, str]]) -> None:
+        """Replace every seed at once (one undo step), e.g. when a session is opened."""
+        new = tuple(Seed(next(self._ids), x0, v0, direction, style)
+                    for style, (x0, v0, direction) in enumerate(seeds))
+        self._push("Replace seeds", new)
+
+    def select(self, seed_id: int | None) -> None:
+        if seed_id is not None and all(s.id != seed_id for s in self._seeds):
+            seed_id = None
+        if seed_id != self.selected_id:
+            self.selected_id = seed_id
+            self.selected.emit(seed_id)
+
+    # -- internals ----------------------------------------------------------
+    @staticmethod
+    def _check_direction(direction: str) -> str:
+        if direction not in DIRECTIONS:
+            raise ValueError(f"direction must be one of {', '.join(DIRECTIONS)}; got {direction!r}")
+        return direction
+
+    def _push(self, text: str, after: tuple[Seed, ...]) -> None:
+        self.undo_stack.push(_Replace(self, text, self._seeds, after))
+
+    def _set(self, seeds: tuple[Seed, ...]) -> None:
+        self._seeds = seeds
+        if self.selected_id is not None and all(s.id != self.selected_id for s in seeds):
+            self.selected_id = None
+            self.selected.emit(None)
+        self.changed.emit()
