@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import time
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QAction, QActionGroup, QFont, QKeySequence
 from PySide6.QtWidgets import (
     QApplication,
@@ -27,6 +27,7 @@ import springlab
 from springlab.model import SCHEMES, Solution, simulate, steady_state_amplitude
 
 from .auto_range import growth_cap
+from .features import install_features
 from .parameter_panel import ParameterPanel
 from .phase_controls import PhaseControls
 from .phase_panel import PhasePlot
@@ -49,7 +50,14 @@ BASE_POINT_SIZE = 11.0
 
 
 class MainWindow(QMainWindow):
-    """Sliders for m, k, b, A, ω beside live x(t) and phase-plane plots."""
+    """Sliders for m, k, b, A, ω beside live x(t) and phase-plane plots.
+
+    Optional features (in ``springlab.app.features``) add their docks and menu
+    entries through ``menus``, ``make_action`` and the ``redrawn`` signal.
+    """
+
+    #: Emitted after every redraw; ``solution`` and ``seed_runs`` are then current.
+    redrawn = Signal()
 
     def __init__(self, state: SimulationState | None = None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -128,10 +136,12 @@ class MainWindow(QMainWindow):
         self.set_theme(LIGHT.name)
         self.resize(1400, 860)
         splitter.setSizes([1000, 1000])
+        install_features(self)
         self.redraw()
 
     # -- menus ------------------------------------------------------------
-    def _action(self, text: str, slot, shortcut=None, tip: str = "", name: str = "") -> QAction:
+    def make_action(self, text: str, slot, shortcut=None, tip: str = "", name: str = "") -> QAction:
+        """A window-wide action with shortcut(s), tooltip, status tip and objectName."""
         action = QAction(text, self)
         if shortcut is not None:
             shortcuts = shortcut if isinstance(shortcut, list) else [shortcut]
@@ -147,7 +157,9 @@ class MainWindow(QMainWindow):
     def _build_menus(self) -> None:
         bar = self.menuBar()
         file_menu = bar.addMenu("&File")
-        file_menu.addAction(self._action("&Quit", self.close, QKeySequence.StandardKey.Quit, "Close SpringLab"))
+        self.quit_action = self.make_action("&Quit", self.close, QKeySequence.StandardKey.Quit, "Close SpringLab",
+                                            "action_quit")
+        file_menu.addAction(self.quit_action)
 
         edit = bar.addMenu("&Edit")
         undo = self.seeds.undo_stack.createUndoAction(self, "&Undo")
@@ -160,35 +172,35 @@ class MainWindow(QMainWindow):
             self.addAction(action)
             edit.addAction(action)
         edit.addSeparator()
-        edit.addAction(self._action("&Clear seeds", self.seeds.clear, "Ctrl+Shift+Delete",
+        edit.addAction(self.make_action("&Clear seeds", self.seeds.clear, "Ctrl+Shift+Delete",
                                     "Remove every seeded trajectory (undoable)", "action_clear_seeds"))
-        edit.addAction(self._action("&Delete seed", self.seed_panel.delete_selected, None,
+        edit.addAction(self.make_action("&Delete seed", self.seed_panel.delete_selected, None,
                                     "Delete the selected seed", "action_delete_seed"))
 
         presets = bar.addMenu("&Presets")
         for number, preset in enumerate(PRESETS, start=1):
-            presets.addAction(self._action(
+            presets.addAction(self.make_action(
                 preset.name, lambda _=False, p=preset: self.apply_preset(p), f"Ctrl+{number}",
                 preset.description, f"preset_{number}"))
 
         view = bar.addMenu("&View")
-        view.addAction(self._action("&Reset view", self.reset_view, "Ctrl+R",
+        view.addAction(self.make_action("&Reset view", self.reset_view, "Ctrl+R",
                                     "Return both plots to automatic ranges", "action_reset_view"))
         view.addSeparator()
-        view.addAction(self._action("Zoom &in", lambda: self.apply_zoom(self.zoom * ZOOM_STEP),
+        view.addAction(self.make_action("Zoom &in", lambda: self.apply_zoom(self.zoom * ZOOM_STEP),
                                     [QKeySequence.StandardKey.ZoomIn, "Ctrl+="], "Larger text for the projector",
                                     "action_zoom_in"))
-        view.addAction(self._action("Zoom &out", lambda: self.apply_zoom(self.zoom / ZOOM_STEP),
+        view.addAction(self.make_action("Zoom &out", lambda: self.apply_zoom(self.zoom / ZOOM_STEP),
                                     QKeySequence.StandardKey.ZoomOut, "Smaller text", "action_zoom_out"))
-        view.addAction(self._action("&Actual size", lambda: self.apply_zoom(1.0), "Ctrl+0",
+        view.addAction(self.make_action("&Actual size", lambda: self.apply_zoom(1.0), "Ctrl+0",
                                     "Text at its normal size", "action_zoom_reset"))
         view.addSeparator()
-        view.addAction(self._action("&Full screen", self.toggle_full_screen, "F11",
+        view.addAction(self.make_action("&Full screen", self.toggle_full_screen, "F11",
                                     "Toggle full screen", "action_full_screen"))
         themes = view.addMenu("&Theme")
         group = QActionGroup(self)
         for name in THEMES:
-            action = self._action(name.capitalize(), lambda _=False, n=name: self.set_theme(n),
+            action = self.make_action(name.capitalize(), lambda _=False, n=name: self.set_theme(n),
                                   tip=f"{name.capitalize()} plot background", name=f"theme_{name}")
             action.setCheckable(True)
             action.setChecked(name == self.theme.name)
@@ -198,7 +210,8 @@ class MainWindow(QMainWindow):
         view.addAction(self.seed_dock.toggleViewAction())
 
         help_menu = bar.addMenu("&Help")
-        help_menu.addAction(self._action("&About SpringLab", self.show_about, tip="Version and credits"))
+        self.menus = {"file": file_menu, "edit": edit, "presets": presets, "view": view, "help": help_menu}
+        help_menu.addAction(self.make_action("&About SpringLab", self.show_about, tip="Version and credits"))
 
     # -- drawing ----------------------------------------------------------
     def redraw(self) -> None:
@@ -223,6 +236,7 @@ class MainWindow(QMainWindow):
         self.readout.show_oscillator(osc)
         self._set_banner("" if solution.ok else f"{solution.scheme}: {solution.message}")
         self.last_redraw_ms = (time.perf_counter() - started) * 1e3
+        self.redrawn.emit()
         preset = self.state.preset_name
         steps = f"{len(solution) - 1:,} steps of {SCHEMES[solution.scheme].label}"
         self.statusBar().showMessage(f"Preset: {preset} · {steps}" if preset else steps)
@@ -250,6 +264,12 @@ class MainWindow(QMainWindow):
     def apply_preset(self, preset: Preset) -> None:
         self.state.apply_preset(preset)
         self.reset_view()
+
+    def add_menu(self, title: str):
+        """A new top-level menu, placed before Help."""
+        menu = self.menuBar().addMenu(title)
+        self.menuBar().insertMenu(self.menus["help"].menuAction(), menu)
+        return menu
 
     def reset_view(self) -> None:
         self.time_plot.ranges.reset()
