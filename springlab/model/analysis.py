@@ -39,8 +39,8 @@ def steady_state_phase(osc: Oscillator) -> float:
 
 
 def energy(osc: Oscillator, x, v):
-    """Mechanical energy ½·m·v² + ½·k·x² [J], elementwise for arrays."""
+    """Mechanical energy ½·m·v² + potential of the spring [J], elementwise for arrays."""
     x = np.asarray(x, dtype=float)
     v = np.asarray(v, dtype=float)
-    result = 0.5 * osc.m * v * v + 0.5 * osc.k * x * x
+    result = 0.5 * osc.m * v * v + osc.potential_energy(x)
     return float(result) if result.ndim == 0 else result

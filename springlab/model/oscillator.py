@@ -58,9 +58,24 @@ class Oscillator:
             object.__setattr__(self, field.name, value)
 
     # -- dynamics ---------------------------------------------------------
+    # The three laws, elementwise. Everything else (rhs, energy, equilibria)
+    # goes through them, so a nonlinear law changes them alone.
     def forcing(self, t: float | np.ndarray) -> float | np.ndarray:
         """The driving force F(t) = A·sin(ω·t) [N]."""
         return self.A * np.sin(self.omega * np.asarray(t, dtype=float))
+
+    def spring_force(self, x: float | np.ndarray) -> float | np.ndarray:
+        """The restoring force k(x) = k·x [N] (it acts as −k(x))."""
+        return self.k * np.asarray(x, dtype=float)
+
+    def damping_force(self, v: float | np.ndarray, x: float | np.ndarray = 0.0) -> float | np.ndarray:
+        """The damping force b(v) = b·v [N] (it acts as −b(v)); a law may also use x."""
+        return self.b * np.asarray(v, dtype=float)
+
+    def potential_energy(self, x: float | np.ndarray) -> float | np.ndarray:
+        """Spring potential energy ∫₀ˣ k(s) ds = ½·k·x² [J]."""
+        x = np.asarray(x, dtype=float)
+        return 0.5 * self.k * x * x
 
     def rhs(self, state, t: float = 0.0) -> np.ndarray:
         """Derivatives [v, a] of the state [x, v] at time ``t``.
@@ -73,7 +88,7 @@ class Oscillator:
             raise ValueError(f"state must be [x, v] (first dimension 2); got shape {state.shape}")
         x, v = state[0], state[1]
         with np.errstate(over="ignore", invalid="ignore"):
-            a = (self.forcing(t) - self.k * x - self.b * v) / self.m
+            a = (self.forcing(t) - self.spring_force(x) - self.damping_force(v, x)) / self.m
         return np.stack(np.broadcast_arrays(v, a))
 
     @property
