@@ -84,7 +84,7 @@ def test_is_driven_and_forcing():
     assert not Oscillator(A=0.7, omega=0.0).is_driven
     assert not Oscillator(A=0.0, omega=1.3).is_driven
     t = np.linspace(0, 5, 7)
-    np.testing.assert_allclose(DRIVEN.forcing(t), 0.7 * np.sin(1.3 * t), rtol=1e-15)
+    np.testing.assert_allclose(DRIVEN.driving_force(t), 0.7 * np.sin(1.3 * t), rtol=1e-15)
 
 
 def test_steady_state_amplitude_and_phase_formulae():

@@ -40,7 +40,7 @@ def test_exact_solution_helper_solves_the_equation():
     assert v[0] == pytest.approx(V0, abs=1e-14)
     inner = slice(2, -2)
     np.testing.assert_allclose(np.gradient(x, t)[inner], v[inner], atol=1e-8)
-    residual = DRIVEN.m * np.gradient(v, t) - (DRIVEN.forcing(t) - DRIVEN.k * x - DRIVEN.b * v)
+    residual = DRIVEN.m * np.gradient(v, t) - (DRIVEN.driving_force(t) - DRIVEN.k * x - DRIVEN.b * v)
     assert np.max(np.abs(residual[inner])) < 1e-7
 
 

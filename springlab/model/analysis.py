@@ -12,6 +12,9 @@ __all__ = ["steady_state_amplitude", "steady_state_phase", "energy"]
 
 
 def _response_terms(osc: Oscillator) -> tuple[float, float]:
+    if not osc.has_default_laws:
+        raise ValueError("the closed-form steady state needs the linear laws k*x, b*v and A*sin(omega*t); "
+                         "use frequency_response for other laws")
     return osc.k - osc.m * osc.omega**2, osc.b * osc.omega
 
 

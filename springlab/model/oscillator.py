@@ -1,23 +1,37 @@
 """The spring-mass-damper as an immutable, validated parameter value.
 
-``Oscillator`` holds m, k, b, A and omega of  m·x'' = F(t) − b·v − k·x  with the
-lesson's driving F(t) = A·sin(ω·t), and answers the questions a student asks of
-a linear oscillator: natural frequency, damping ratio, regime, quality factor
-and resonance frequency.
+``Oscillator`` holds m, k, b, A and omega and three force laws as formulas of
+m·x'' = F(t) − b(v) − k(x): by default the lesson's linear spring k·x, linear
+damper b·v and driving F(t) = A·sin(ω·t). It answers the questions a student
+asks of the linear oscillator (natural frequency, damping ratio, regime,
+quality factor, resonance frequency) from m, k and b.
 """
 
 from __future__ import annotations
 
+import functools
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from numbers import Real
+from types import ModuleType
 
 import numpy as np
+
+from .formula import Formula, parse_formula
 
 __all__ = ["Oscillator", "check_finite"]
 
 #: Relative tolerance under which a damping ratio counts as exactly critical.
 CRITICAL_TOLERANCE = 1e-9
+#: The lesson's laws: the defaults of ``spring``, ``damping`` and ``forcing``.
+LINEAR_LAWS = {"spring": "k*x", "damping": "b*v", "forcing": "A*sin(omega*t)"}
+NUMBER_FIELDS = ("m", "k", "b", "A", "omega")
+LAW_FIELDS = ("spring", "damping", "forcing")
+
+# Gauss-Legendre nodes on [0, 1] for the spring potential ∫₀ˣ k(s) ds.
+_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(24)
+_GL_NODES = 0.5 * (_GL_NODES + 1.0)
+_GL_WEIGHTS = 0.5 * _GL_WEIGHTS
 
 
 def check_finite(name: str, value: object, *, positive: bool = False) -> float:
@@ -35,15 +49,26 @@ def check_finite(name: str, value: object, *, positive: bool = False) -> float:
     return number
 
 
+@functools.lru_cache(maxsize=512)
+def _is_default_law(name: str, text: str) -> bool:
+    return parse_formula(name, text).canonical() == parse_formula(name, LINEAR_LAWS[name]).canonical()
+
+
 @dataclass(frozen=True)
 class Oscillator:
-    """A driven, damped linear spring-mass system, validated on construction.
+    """A driven, damped spring-mass system, validated on construction.
 
     Parameters are keyword arguments with SI units: ``m`` mass [kg] (> 0),
     ``k`` spring constant [N/m], ``b`` damping coefficient [N·s/m], ``A``
     driving amplitude [N] and ``omega`` driving frequency [rad/s]. ``k`` and
     ``b`` may be zero or negative (an inverted spring, negative damping).
-    Use ``dataclasses.replace(osc, b=0.1)`` for a changed copy.
+
+    The laws are formulas (see :mod:`springlab.model.formula`): ``spring`` is
+    the restoring force k(x) in x, ``damping`` the friction force b(v) in v
+    (and x), ``forcing`` the driving F(t) in t; each may use m, k, b, A and
+    omega. Example: ``Oscillator(k=1, b=0.1, A=0.5, omega=1.2,
+    spring="k*x + 0.2*x**3")``. Use ``dataclasses.replace(osc, b=0.1)`` for a
+    changed copy.
     """
 
     m: float = 1.0
@@ -51,31 +76,80 @@ class Oscillator:
     b: float = 0.0
     A: float = 0.0
     omega: float = 0.0
+    spring: str = LINEAR_LAWS["spring"]
+    damping: str = LINEAR_LAWS["damping"]
+    forcing: str = LINEAR_LAWS["forcing"]
 
     def __post_init__(self) -> None:
-        for field in fields(self):
-            value = check_finite(field.name, getattr(self, field.name), positive=field.name == "m")
-            object.__setattr__(self, field.name, value)
+        for name in NUMBER_FIELDS:
+            object.__setattr__(self, name, check_finite(name, getattr(self, name), positive=name == "m"))
+        for name in LAW_FIELDS:
+            object.__setattr__(self, name, parse_formula(name, getattr(self, name)).text)
+
+    # -- the laws ---------------------------------------------------------
+    def law(self, name: str) -> Formula:
+        """The parsed formula of law ``name`` ("spring", "damping" or "forcing")."""
+        return parse_formula(name, getattr(self, name))
+
+    def _is_default(self, name: str) -> bool:
+        return _is_default_law(name, getattr(self, name))
+
+    @property
+    def is_linear(self) -> bool:
+        """True when the spring and damper are the lesson's k·x and b·v (any driving is allowed)."""
+        return self._is_default("spring") and self._is_default("damping")
+
+    @property
+    def has_default_laws(self) -> bool:
+        """True for the lesson's three laws, which run in the built-in kernels."""
+        return self.is_linear and self._is_default("forcing")
+
+    @property
+    def kernels(self) -> ModuleType:
+        """The compiled kernel module for these laws (built in, or generated once and cached)."""
+        from .compiled_laws import kernel_module
+
+        return kernel_module(self.law("spring"), self.law("damping"), self.law("forcing"),
+                             default=self.has_default_laws)
+
+    def _values(self, **variables) -> dict[str, object]:
+        return {"m": self.m, "k": self.k, "b": self.b, "A": self.A, "omega": self.omega, **variables}
 
     # -- dynamics ---------------------------------------------------------
     # The three laws, elementwise. Everything else (rhs, energy, equilibria)
-    # goes through them, so a nonlinear law changes them alone.
-    def forcing(self, t: float | np.ndarray) -> float | np.ndarray:
-        """The driving force F(t) = A·sin(ω·t) [N]."""
-        return self.A * np.sin(self.omega * np.asarray(t, dtype=float))
+    # goes through them.
+    def driving_force(self, t: float | np.ndarray) -> float | np.ndarray:
+        """The driving force F(t) [N], by default A·sin(ω·t)."""
+        t = np.asarray(t, dtype=float)
+        if self._is_default("forcing"):
+            return self.A * np.sin(self.omega * t)
+        return np.broadcast_to(self.law("forcing").evaluate(self._values(t=t)), t.shape) + 0.0
 
     def spring_force(self, x: float | np.ndarray) -> float | np.ndarray:
-        """The restoring force k(x) = k·x [N] (it acts as −k(x))."""
-        return self.k * np.asarray(x, dtype=float)
+        """The restoring force k(x) [N], by default k·x (it acts as −k(x))."""
+        x = np.asarray(x, dtype=float)
+        if self._is_default("spring"):
+            return self.k * x
+        return np.broadcast_to(self.law("spring").evaluate(self._values(x=x)), x.shape) + 0.0
 
     def damping_force(self, v: float | np.ndarray, x: float | np.ndarray = 0.0) -> float | np.ndarray:
-        """The damping force b(v) = b·v [N] (it acts as −b(v)); a law may also use x."""
-        return self.b * np.asarray(v, dtype=float)
+        """The damping force b(v) [N], by default b·v (it acts as −b(v)); a law may also use x."""
+        v = np.asarray(v, dtype=float)
+        if self._is_default("damping"):
+            return self.b * v
+        x = np.asarray(x, dtype=float)
+        shape = np.broadcast_shapes(v.shape, x.shape)
+        return np.broadcast_to(self.law("damping").evaluate(self._values(v=v, x=x)), shape) + 0.0
 
     def potential_energy(self, x: float | np.ndarray) -> float | np.ndarray:
-        """Spring potential energy ∫₀ˣ k(s) ds = ½·k·x² [J]."""
+        """Spring potential energy ∫₀ˣ k(s) ds [J]: ½·k·x² for the linear spring,
+        24-point Gauss-Legendre quadrature of the spring law otherwise."""
         x = np.asarray(x, dtype=float)
-        return 0.5 * self.k * x * x
+        if self._is_default("spring"):
+            return 0.5 * self.k * x * x
+        with np.errstate(all="ignore"):
+            forces = self.spring_force(x[..., None] * _GL_NODES)
+            return x * np.sum(forces * _GL_WEIGHTS, axis=-1)
 
     def rhs(self, state, t: float = 0.0) -> np.ndarray:
         """Derivatives [v, a] of the state [x, v] at time ``t``.
@@ -87,8 +161,8 @@ class Oscillator:
         if state.shape[:1] != (2,):
             raise ValueError(f"state must be [x, v] (first dimension 2); got shape {state.shape}")
         x, v = state[0], state[1]
-        with np.errstate(over="ignore", invalid="ignore"):
-            a = (self.forcing(t) - self.spring_force(x) - self.damping_force(v, x)) / self.m
+        with np.errstate(all="ignore"):
+            a = (self.driving_force(t) - self.spring_force(x) - self.damping_force(v, x)) / self.m
         return np.stack(np.broadcast_arrays(v, a))
 
     @property
@@ -99,8 +173,10 @@ class Oscillator:
 
     @property
     def is_driven(self) -> bool:
-        """True when the driving force is not identically zero."""
-        return self.A != 0.0 and self.omega != 0.0
+        """True when the driving depends on time (so the phase plane changes with t)."""
+        if self._is_default("forcing"):
+            return self.A != 0.0 and self.omega != 0.0
+        return "t" in self.law("forcing").names()
 
     # -- analysis of the linear system ------------------------------------
     @property

@@ -1,10 +1,9 @@
-"""Time-stepping schemes: each is data (name, order, stages) plus one small step.
+"""Time-stepping schemes: each is data (name, order, index) plus one small step.
 
-A step advances (x, v) by ``dt`` given the driving force sampled at the start,
-middle and end of the step (``f0``, ``fh``, ``f1``); the integration loop in
-:mod:`springlab.model.kernels` supplies those samples and the acceleration law.
-Adding a scheme: write its step, add a ``Scheme`` below, and add one branch to
-``kernels.step``.
+A step (in :mod:`springlab.model.kernels`, beside the laws it calls) advances
+(x, v) by ``dt`` given the driving force sampled at the start, middle and end
+of the step (``f0``, ``fh``, ``f1``). Adding a scheme: write its step there,
+add one branch to ``kernels.step``, and a ``Scheme`` below.
 """
 
 from __future__ import annotations
@@ -13,58 +12,9 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 
-from numba import njit
-
-from .laws import acceleration
+from .kernels import euler_cromer_step, euler_step, rk2_step, rk4_step
 
 __all__ = ["Scheme", "SCHEMES", "get_scheme"]
-
-
-@njit(cache=True, inline="always")
-def euler_step(x, v, dt, f0, fh, f1, p):
-    """Explicit Euler: both updates use the derivatives at the start."""
-    a = acceleration(x, v, f0, p)
-    return x + v * dt, v + a * dt
-
-
-@njit(cache=True, inline="always")
-def euler_cromer_step(x, v, dt, f0, fh, f1, p):
-    """The lesson's ``euler_cromer``: an Euler step to a mid state, then the
-    velocity is updated with the acceleration of that mid state at t_n."""
-    a = acceleration(x, v, f0, p)
-    x_mid = x + v * dt
-    v_mid = v + a * dt
-    a_mid = acceleration(x_mid, v_mid, f0, p)
-    return x_mid, v + a_mid * dt
-
-
-@njit(cache=True, inline="always")
-def rk2_step(x, v, dt, f0, fh, f1, p):
-    """Explicit midpoint rule (second-order Runge-Kutta)."""
-    a1 = acceleration(x, v, f0, p)
-    x_mid = x + 0.5 * dt * v
-    v_mid = v + 0.5 * dt * a1
-    a2 = acceleration(x_mid, v_mid, fh, p)
-    return x + dt * v_mid, v + dt * a2
-
-
-@njit(cache=True, inline="always")
-def rk4_step(x, v, dt, f0, fh, f1, p):
-    """Classical fourth-order Runge-Kutta."""
-    h = 0.5 * dt
-    k1x = v
-    k1v = acceleration(x, v, f0, p)
-    k2x = v + h * k1v
-    k2v = acceleration(x + h * k1x, k2x, fh, p)
-    k3x = v + h * k2v
-    k3v = acceleration(x + h * k2x, k3x, fh, p)
-    k4x = v + dt * k3v
-    k4v = acceleration(x + dt * k3x, k4x, f1, p)
-    sixth = dt / 6.0
-    return (
-        x + sixth * (k1x + 2.0 * k2x + 2.0 * k3x + k4x),
-        v + sixth * (k1v + 2.0 * k2v + 2.0 * k3v + k4v),
-    )
 
 
 @dataclass(frozen=True)

@@ -77,10 +77,20 @@ def _step_count(t_end: object, dt: object) -> tuple[float, float, int]:
 def _check_box(box: Sequence[float] | None) -> np.ndarray:
     if box is None:
         return np.array([-math.inf, math.inf, -math.inf, math.inf])
-    values = np.asarray(box, dtype=float)
+    try:
+        values = np.asarray(box, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"box must be (x_min, x_max, v_min, v_max) of real numbers; got {box!r}") from None
     if values.shape != (4,) or np.isnan(values).any() or values[0] >= values[1] or values[2] >= values[3]:
         raise ValueError(f"box must be (x_min, x_max, v_min, v_max) with min < max; got {box!r}")
     return values
+
+
+def _as_floats(name: str, values: object) -> np.ndarray:
+    try:
+        return np.atleast_1d(np.asarray(values, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number or a sequence of real numbers; got {values!r}") from None
 
 
 def _check_oscillator(osc: object) -> Oscillator:
@@ -122,8 +132,8 @@ def simulate_many(
     t_end, dt, n = _step_count(t_end, dt)
     t0 = check_finite("t0", t0)
     box_values = _check_box(box)
-    x0s = np.atleast_1d(np.asarray(x0, dtype=float))
-    v0s = np.atleast_1d(np.asarray(v0, dtype=float))
+    x0s = _as_floats("x0", x0)
+    v0s = _as_floats("v0", v0)
     if x0s.ndim != 1 or x0s.shape != v0s.shape:
         raise ValueError(f"x0 and v0 must be equal-length 1-D sequences; got shapes {x0s.shape} and {v0s.shape}")
     for name, values in (("x0", x0s), ("v0", v0s)):
@@ -140,7 +150,7 @@ def simulate_many(
     counts = np.empty(count, dtype=np.int64)
     codes = np.empty(count, dtype=np.int64)
     t = np.empty(n + 1)
-    kernels.integrate(
+    osc.kernels.integrate(
         scheme.index, osc.kernel_parameters, x0s, v0s, t0, signed_dt, n, box_values, t, xs, vs, counts, codes
     )
     solutions = []

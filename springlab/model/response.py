@@ -1,0 +1,135 @@
+"""Frequency response and the stroboscopic (Poincaré) section of a driven oscillator."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .analysis import steady_state_amplitude
+from .oscillator import Oscillator, check_finite
+from .schemes import get_scheme
+from .simulate import simulate_many
+
+__all__ = ["FrequencyResponse", "frequency_response", "poincare_section", "MAX_SWEEP_POINTS"]
+
+#: Most driving frequencies one sweep may visit.
+MAX_SWEEP_POINTS = 5000
+
+
+@dataclass(frozen=True, eq=False)
+class FrequencyResponse:
+    """Steady-state amplitude of x at each driving frequency of a sweep.
+
+    ``valid`` is False where the motion diverged; ``amplitude`` is NaN there,
+    so check ``valid`` before using it. ``method`` says how it was found.
+    """
+
+    omegas: np.ndarray
+    amplitude: np.ndarray
+    valid: np.ndarray
+    sweep: str
+    method: str
+
+
+def _check_omegas(omegas: Sequence[float] | np.ndarray) -> np.ndarray:
+    values = np.atleast_1d(np.asarray(omegas, dtype=float))
+    if values.ndim != 1 or values.size == 0 or values.size > MAX_SWEEP_POINTS:
+        raise ValueError(
+            f"omegas must be a 1-D sequence of 1 to {MAX_SWEEP_POINTS} frequencies; got shape {values.shape}"
+        )
+    if not (np.isfinite(values).all() and (values > 0).all()):
+        raise ValueError("omegas must be finite driving frequencies greater than 0 rad/s")
+    return values
+
+
+def frequency_response(
+    osc: Oscillator,
+    omegas: Sequence[float] | np.ndarray,
+    sweep: str = "up",
+    *,
+    method: str = "auto",
+    x0: float = 0.0,
+    v0: float = 0.0,
+    steps_per_period: int = 64,
+    transient_periods: int = 60,
+    measure_periods: int = 10,
+    scheme: str = "rk4",
+) -> FrequencyResponse:
+    """Steady-state amplitude of x at each driving frequency in ``omegas``.
+
+    ``method="auto"`` uses the closed form for linear laws with sinusoidal
+    driving and simulates otherwise; ``"simulate"`` always simulates: for each
+    frequency, ``transient_periods`` driving periods settle and the half
+    peak-to-peak of x over ``measure_periods`` more is the amplitude. Each
+    frequency starts from the previous one's final state, taken in the sweep
+    direction ("up": increasing ω, "down": decreasing), so the two sweeps of a
+    nonlinear spring show its jump and hysteresis. Results are returned in the
+    order of ``omegas``.
+    """
+    if not isinstance(osc, Oscillator):
+        raise ValueError(f"osc must be an Oscillator; got {type(osc).__name__}")
+    values = _check_omegas(omegas)
+    if sweep not in ("up", "down"):
+        raise ValueError(f"sweep must be 'up' or 'down'; got {sweep!r}")
+    if method not in ("auto", "simulate", "analytic"):
+        raise ValueError(f"method must be 'auto', 'simulate' or 'analytic'; got {method!r}")
+    analytic_ok = osc.has_default_laws
+    if method == "analytic" and not analytic_ok:
+        raise ValueError("method='analytic' needs the linear laws k*x, b*v and A*sin(omega*t)")
+    if method == "analytic" or (method == "auto" and analytic_ok):
+        amplitude = np.array([steady_state_amplitude(dataclasses.replace(osc, omega=w)) for w in values])
+        return FrequencyResponse(values, amplitude, np.isfinite(amplitude), sweep, "analytic")
+    for name, value, low in (("steps_per_period", steps_per_period, 8), ("transient_periods", transient_periods, 0),
+                             ("measure_periods", measure_periods, 1)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not low <= value <= 100_000:
+            raise ValueError(f"{name} must be an integer from {low} to 100000; got {value!r}")
+    x0 = check_finite("x0", x0)
+    v0 = check_finite("v0", v0)
+    order = np.argsort(values, kind="stable")
+    if sweep == "down":
+        order = order[::-1]
+    swept = np.ascontiguousarray(values[order])
+    amplitude = np.empty_like(swept)
+    finals = np.empty((swept.size, 2))
+    osc.kernels.sweep(get_scheme(scheme).index, osc.kernel_parameters, swept, x0, v0, int(steps_per_period),
+                      int(transient_periods), int(measure_periods), amplitude, finals)
+    result = np.empty_like(amplitude)
+    result[order] = amplitude
+    return FrequencyResponse(values, result, np.isfinite(result), sweep, "simulate")
+
+
+def poincare_section(
+    osc: Oscillator,
+    x0: Sequence[float] | np.ndarray,
+    v0: Sequence[float] | np.ndarray,
+    *,
+    periods: int = 300,
+    transient: int = 50,
+    steps_per_period: int = 128,
+    scheme: str = "rk4",
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Stroboscopic samples (x, v) at t = j·2π/ω for each start (x0[j], v0[j]), after ``transient`` periods.
+
+    The driving period is 2π/ω, so the driving must be periodic with that
+    frequency (ω > 0). A start that diverges gives only its finite samples.
+    """
+    if not isinstance(osc, Oscillator):
+        raise ValueError(f"osc must be an Oscillator; got {type(osc).__name__}")
+    if not (osc.omega > 0):
+        raise ValueError(f"the Poincaré section needs a driving frequency omega > 0; got {osc.omega!r}")
+    for name, value, low, high in (("periods", periods, 1, 20_000), ("transient", transient, 0, 20_000),
+                                   ("steps_per_period", steps_per_period, 8, 4096)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not low <= value <= high:
+            raise ValueError(f"{name} must be an integer from {low} to {high}; got {value!r}")
+    period = 2.0 * math.pi / osc.omega
+    total = transient + periods
+    solutions = simulate_many(osc, x0, v0, total * period, period / steps_per_period, scheme)
+    sections = []
+    for solution in solutions:
+        picks = np.arange(transient * steps_per_period, len(solution.x), steps_per_period)
+        sections.append((solution.x[picks], solution.v[picks]))
+    return sections
