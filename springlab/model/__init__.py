@@ -9,8 +9,10 @@
 from .analysis import energy, steady_state_amplitude, steady_state_phase
 from .equilibria import Equilibrium, classify, find_equilibria, jacobian, saddle_manifolds
 from .field import MAX_FIELD_POINTS, direction_field
+from .formula import Formula, parse_formula, pretty
 from .nullclines import nullcline_segments, nullclines
-from .oscillator import Oscillator
+from .oscillator import LINEAR_LAWS, Oscillator
+from .response import FrequencyResponse, frequency_response, poincare_section
 from .schemes import SCHEMES, Scheme, get_scheme
 from .simulate import MAX_SAMPLES, MAX_STEPS, Solution, simulate, simulate_many
 
@@ -36,4 +38,11 @@ __all__ = [
     "saddle_manifolds",
     "nullclines",
     "nullcline_segments",
+    "LINEAR_LAWS",
+    "Formula",
+    "parse_formula",
+    "pretty",
+    "FrequencyResponse",
+    "frequency_response",
+    "poincare_section",
 ]
