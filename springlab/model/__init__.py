@@ -6,8 +6,10 @@
     'complete'
 """
 
-from .analysis import energy, steady_state_amplitude, steady_state_phase
+from .analysis import steady_state_amplitude, steady_state_phase
+from .energy import EnergyBudget, energy, energy_balance_error, energy_budget
 from .equilibria import Equilibrium, classify, find_equilibria, jacobian, saddle_manifolds
+from .exact import exact_solution, has_linear_laws
 from .field import MAX_FIELD_POINTS, direction_field
 from .formula import Formula, parse_formula, pretty
 from .nullclines import nullcline_segments, nullclines
@@ -28,6 +30,11 @@ __all__ = [
     "steady_state_amplitude",
     "steady_state_phase",
     "energy",
+    "EnergyBudget",
+    "energy_budget",
+    "energy_balance_error",
+    "exact_solution",
+    "has_linear_laws",
     "MAX_STEPS",
     "MAX_SAMPLES",
     "MAX_FIELD_POINTS",
