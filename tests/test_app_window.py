@@ -101,7 +101,8 @@ def test_starts_on_damped_preset_with_the_lesson_curve(window):
 
 @pytest.mark.parametrize("preset", PRESETS, ids=lambda p: p.name)
 def test_presets_plot_their_case(qtbot, window, preset):
-    window.apply_preset(preset)
+    window.apply_preset(preset)  # nonlinear laws compile in the background first
+    qtbot.waitUntil(lambda: window.state.preset_name == preset.name, timeout=30000)
     settle(qtbot, window)
     run = preset.run
     expected = simulate(preset.oscillator, run.x0, run.v0, run.t_end, run.dt, run.scheme)

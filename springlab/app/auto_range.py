@@ -55,11 +55,11 @@ def growth_cap(x0: float, v0: float, steady_amplitude: float | None = None) -> f
     """Half-size beyond which automatic ranges stop following a growing run.
 
     ``GROWTH_CAP_FACTOR`` times the scale of the motion: the initial state and
-    the driven steady-state amplitude (when finite). Stable motion stays well
+    the driven steady-state amplitude (when known and finite), at least 1. Stable motion stays well
     inside; an inverted spring or a diverging scheme would otherwise stretch
     the axes to 10¹⁶ and flatten everything else.
     """
-    scale = max(abs(x0), abs(v0), 0.05)
+    scale = max(abs(x0), abs(v0), 1.0)
     if steady_amplitude is not None and math.isfinite(steady_amplitude):
         scale = max(scale, steady_amplitude)
     return GROWTH_CAP_FACTOR * scale

@@ -7,6 +7,7 @@ hands the ``Solution`` to the x(t) and phase-plane panels.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 from PySide6.QtCore import Qt, Signal
@@ -28,6 +29,8 @@ from springlab.model import SCHEMES, Solution, simulate, steady_state_amplitude
 
 from .auto_range import growth_cap
 from .features import install_features
+from .law_compiler import LawCompiler
+from .law_panel import LawPanel
 from .parameter_panel import ParameterPanel
 from .phase_controls import PhaseControls
 from .phase_panel import PhasePlot
@@ -36,7 +39,7 @@ from .presets import PRESETS, Preset
 from .readout import Readout
 from .redraw import RedrawScheduler
 from .seed_panel import SeedPanel
-from .seed_runs import SeedRun, run_seeds
+from .seed_runs import SeedRun, run_seeds, seed_duration
 from .seeds import SeedList
 from .state import SimulationState
 from .theme import LIGHT, THEMES, Theme
@@ -58,6 +61,10 @@ class MainWindow(QMainWindow):
 
     #: Emitted after every redraw; ``solution`` and ``seed_runs`` are then current.
     redrawn = Signal()
+    #: Emitted with the new ``Theme`` when the plot theme changes.
+    theme_changed = Signal(object)
+    #: Emitted when the window closes, so features can stop background work.
+    closing = Signal()
 
     def __init__(self, state: SimulationState | None = None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -103,7 +110,12 @@ class MainWindow(QMainWindow):
         layout.addWidget(splitter, 1)
         self.setCentralWidget(central)
 
+        self.compiler = LawCompiler(self)
+        self.compiler.busy_changed.connect(self._compiling)
+        self.compiler.failed.connect(self._show_rejection)
         self.parameter_panel = ParameterPanel(self.state, self)
+        self.law_panel = LawPanel(self.state, self.apply_laws, self.parameter_panel)
+        self.parameter_panel.layout().insertWidget(1, self.law_panel)
         scroll = QScrollArea(self)
         scroll.setWidget(self.parameter_panel)
         scroll.setWidgetResizable(True)
@@ -122,6 +134,7 @@ class MainWindow(QMainWindow):
         self.seed_dock.setFeatures(self.parameter_dock.features())
         self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, self.seed_dock)
         self.splitDockWidget(self.parameter_dock, self.seed_dock, Qt.Orientation.Vertical)
+        self.resizeDocks([self.parameter_dock, self.seed_dock], [600, 220], Qt.Orientation.Vertical)
 
         self._build_menus()
         self.scheduler = RedrawScheduler(self.redraw, self)
@@ -226,7 +239,8 @@ class MainWindow(QMainWindow):
         self.solution = solution
         self.phase_controls.set_driving(osc.omega if osc.is_driven else 0.0, run.t_end)
         self.phase_plot.field_time = self.phase_controls.field_time
-        cap = growth_cap(run.x0, run.v0, steady_state_amplitude(osc) if osc.is_driven else None)
+        steady = steady_state_amplitude(osc) if osc.is_driven and osc.has_default_laws else None
+        cap = growth_cap(run.x0, run.v0, steady)
         self.phase_plot.show_solution(osc, solution, run, cap)
         self.seed_runs = run_seeds(osc, self.seeds.seeds, run, self.phase_plot.escape_box())
         self.phase_plot.show_seeds(self.seeds.seeds, self.seed_runs)
@@ -234,7 +248,13 @@ class MainWindow(QMainWindow):
         self.time_plot.show_time_cursor(self.phase_plot.field_time if osc.is_driven else None)
         self.seed_panel.set_runs(self.seed_runs)
         self.readout.show_oscillator(osc)
-        self._set_banner("" if solution.ok else f"{solution.scheme}: {solution.message}")
+        messages = [] if solution.ok else [f"{solution.scheme}: {solution.message}"]
+        seed_time = seed_duration(self.seeds.seeds, run)
+        if seed_time < run.t_end:
+            messages.append(f"Seeds are drawn to t = {seed_time:.3g} s only: {len(self.seeds)} seeds × "
+                            f"{self.state.steps:,} steps is more than a live redraw can take; "
+                            "increase dt, shorten T or delete seeds")
+        self._set_banner("\n".join(messages))
         self.last_redraw_ms = (time.perf_counter() - started) * 1e3
         self.redrawn.emit()
         preset = self.state.preset_name
@@ -262,8 +282,32 @@ class MainWindow(QMainWindow):
 
     # -- commands ---------------------------------------------------------
     def apply_preset(self, preset: Preset) -> None:
-        self.state.apply_preset(preset)
-        self.reset_view()
+        """Switch to a preset once its laws are compiled (at once for the lesson's laws)."""
+
+        def switch() -> None:
+            self.state.apply_preset(preset)
+            self.reset_view()
+
+        self.compiler.prepare(preset.oscillator, switch)
+
+    def apply_laws(self, **laws: str) -> bool:
+        """Use new force laws, compiling them in the background first; False if refused."""
+        try:
+            candidate = dataclasses.replace(self.state.oscillator, **laws)
+        except ValueError as error:
+            self._show_rejection(str(error))
+            return False
+        self.compiler.prepare(candidate, lambda: self.state.update(**laws))
+        return True
+
+    def _compiling(self, busy: bool) -> None:
+        self.statusBar().showMessage("Compiling the new law (once; then it is cached)…" if busy else "", 0)
+
+    def closeEvent(self, event) -> None:
+        super().closeEvent(event)
+        if event.isAccepted():
+            self.compiler.shutdown()
+            self.closing.emit()
 
     def add_menu(self, title: str):
         """A new top-level menu, placed before Help."""
@@ -300,6 +344,7 @@ class MainWindow(QMainWindow):
         for action in self.actions():
             if action.objectName() == f"theme_{name}":
                 action.setChecked(True)
+        self.theme_changed.emit(self.theme)
 
     def toggle_full_screen(self) -> None:
         self.setWindowState(self.windowState() ^ Qt.WindowState.WindowFullScreen)

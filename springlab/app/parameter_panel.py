@@ -65,7 +65,7 @@ class ParameterPanel(QWidget):
 
     # -- construction -----------------------------------------------------
     def _build_oscillator_group(self) -> QGroupBox:
-        group = QGroupBox("Oscillator  m·x″ = A·sin(ωt) − b·v − k·x", self)
+        group = QGroupBox("Parameters", self)
         grid = QGridLayout(group)
         grid.setColumnStretch(1, 1)
         for row, spec in enumerate(OSCILLATOR_SPECS):

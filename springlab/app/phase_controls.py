@@ -65,15 +65,19 @@ class PhaseControls(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setSpacing(2)
         options = QHBoxLayout()
-        for widget in (self.field_box, self.density_box, self.style_box, self.nullcline_box,
-                       self.equilibria_box, self.manifold_box):
+        for widget in (self.field_box, self.density_box, self.style_box):
             options.addWidget(widget)
         options.addStretch(1)
+        overlays = QHBoxLayout()
+        for widget in (self.nullcline_box, self.equilibria_box, self.manifold_box):
+            overlays.addWidget(widget)
+        overlays.addStretch(1)
         timing = QHBoxLayout()
         timing.addWidget(QLabel("Field time", self))
         timing.addWidget(self.time_slider, 1)
         timing.addWidget(self.time_label)
         layout.addLayout(options)
+        layout.addLayout(overlays)
         layout.addLayout(timing)
         self.set_driving(0.0, 1.0)
 

@@ -45,6 +45,18 @@ PRESETS: tuple[Preset, ...] = (
            Oscillator(m=1.0, k=1.0, b=0.3), RunSettings(x0=3.0, v0=3.0)),
     Preset("Phase plane, undamped", "No damping: a closed orbit around the origin.",
            Oscillator(m=1.0, k=1.0, b=0.0), RunSettings(x0=3.0, v0=3.0)),
+    Preset("Duffing, hardening", "A stiffening spring driven near resonance: sweep ω both ways to see the jump.",
+           Oscillator(m=1.0, k=1.0, b=0.1, A=0.3, omega=1.4, spring="k*x + 0.5*x**3"),
+           RunSettings(x0=0.0, v0=0.0, t_end=120.0, dt=0.01, scheme="rk4")),
+    Preset("Duffing, period 1", "Moderate driving: the Poincaré section settles on a single point.",
+           Oscillator(m=1.0, k=1.0, b=0.3, A=0.5, omega=1.2, spring="k*x + 0.2*x**3"),
+           RunSettings(x0=1.0, v0=0.0, t_end=80.0, dt=0.01, scheme="rk4")),
+    Preset("Ueda, chaotic", "Ueda's oscillator x'' + 0.05x' + x³ = 7.5 cos t: a strange attractor.",
+           Oscillator(m=1.0, k=1.0, b=0.05, A=7.5, omega=1.0, spring="k*x**3", forcing="A*cos(omega*t)"),
+           RunSettings(x0=2.5, v0=0.0, t_end=150.0, dt=0.01, scheme="rk4")),
+    Preset("Pendulum", "A damped pendulum started near the top: k·sin(x) instead of k·x.",
+           Oscillator(m=1.0, k=1.0, b=0.1, spring="k*sin(x)"),
+           RunSettings(x0=3.0, v0=0.0, t_end=60.0, dt=0.01, scheme="rk4")),
 )
 
 DEFAULT_PRESET = PRESETS[0]

@@ -6,12 +6,13 @@ The numbers come from the model (``Oscillator`` properties and
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QSizePolicy, QWidget
+from PySide6.QtWidgets import QGridLayout, QLabel, QSizePolicy, QWidget
 
-from springlab.model import Oscillator, steady_state_amplitude
+from springlab.model import Oscillator, find_equilibria, jacobian, steady_state_amplitude
 
 __all__ = ["Readout", "describe", "is_at_resonance"]
 
@@ -39,17 +40,56 @@ def is_at_resonance(osc: Oscillator) -> bool:
     return abs(osc.omega - w_r) <= RESONANCE_BAND * w_r
 
 
+def linearised(osc: Oscillator) -> tuple[Oscillator, float] | None:
+    """The linear oscillator that matches ``osc`` near its equilibrium closest to x = 0.
+
+    From the numerical Jacobian there: k_eff = −m·∂a/∂x, b_eff = −m·∂a/∂v.
+    Returns it with the equilibrium's x, or ``None`` when there is none nearby.
+    """
+    osc = dataclasses.replace(osc, forcing="0")  # about the rest state of the free oscillator
+    equilibria = find_equilibria(osc, (-10.0, 10.0))
+    if not equilibria:
+        return None
+    eq = min(equilibria, key=lambda e: abs(e.x))
+    J = jacobian(osc, eq.x, 0.0)
+    k_eff, b_eff = -osc.m * J[1, 0], -osc.m * J[1, 1]
+    if not (math.isfinite(k_eff) and math.isfinite(b_eff)):
+        return None
+    return Oscillator(m=osc.m, k=float(k_eff), b=float(b_eff)), eq.x
+
+
 def describe(osc: Oscillator) -> dict[str, str]:
-    """The readout's entries as text, keyed by the objectName suffix of each label."""
+    """The readout's entries as text, keyed by the objectName suffix of each label.
+
+    For nonlinear laws ω₀, ζ, Q and ω_r are those of the linearisation at the
+    equilibrium nearest 0 (the "note" entry says so), and the steady-state
+    amplitude is left to the resonance panel's simulated sweeps.
+    """
+    note = ""
+    amplitude = None
+    driven = osc.is_driven
+    if osc.has_default_laws:
+        amplitude = steady_state_amplitude(osc) if osc.is_driven else None
+    if not osc.is_linear:
+        linear = linearised(osc)
+        if linear is None:
+            note = "nonlinear laws: no equilibrium near 0 to linearise at"
+        else:
+            osc, x_eq = linear
+            note = f"nonlinear laws: linearised at x = {x_eq:.3g} m"
     zeta = osc.damping_ratio
-    amplitude = steady_state_amplitude(osc) if osc.is_driven else None
+    if amplitude is None:
+        amplitude_text = "X(ω) = — (no driving)" if not driven else "X(ω): see Resonance"
+    else:
+        amplitude_text = f"X(ω) = {_number(amplitude, 'm')}"
     return {
         "omega0": f"ω₀ = {_number(osc.natural_frequency, 'rad/s')}",
         "period": f"T₀ = {_number(osc.period, 's', 2)}",
         "zeta": f"ζ = {_number(zeta)}  ({osc.regime})",
         "quality": f"Q = {_number(osc.quality_factor, digits=2)}",
-        "amplitude": f"X(ω) = {_number(amplitude, 'm')}" if amplitude is not None else "X(ω) = — (no driving)",
+        "amplitude": amplitude_text,
         "resonance": f"ω_r = {_number(osc.resonance_frequency, 'rad/s')}",
+        "note": note,
     }
 
 
@@ -59,9 +99,10 @@ class Readout(QWidget):
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.setObjectName("readout")
-        layout = QHBoxLayout(self)
-        layout.setContentsMargins(8, 4, 8, 4)
-        layout.setSpacing(18)
+        grid = QGridLayout(self)
+        grid.setContentsMargins(8, 4, 8, 4)
+        grid.setHorizontalSpacing(18)
+        grid.setVerticalSpacing(2)
         tips = {
             "omega0": "Natural frequency ω₀ = √(k/m) of the undamped spring.",
             "period": "Natural period T₀ = 2π/ω₀.",
@@ -69,14 +110,17 @@ class Readout(QWidget):
             "quality": "Quality factor Q = 1/(2ζ): how sharp the resonance is.",
             "amplitude": "Steady-state amplitude X = A / √((k − mω²)² + (bω)²) at the current ω.",
             "resonance": "Resonance frequency ω_r = ω₀√(1 − 2ζ²), where X is largest.",
+            "note": "These readouts use the linear theory; for nonlinear laws, its linearisation.",
         }
         self.labels: dict[str, QLabel] = {}
+        places = {"omega0": (0, 0), "period": (0, 1), "zeta": (0, 2), "quality": (0, 3),
+                  "amplitude": (1, 0), "resonance": (1, 1), "note": (1, 2)}
         for key, tip in tips.items():
             label = QLabel(self)
             label.setObjectName(f"readout_{key}")
             label.setToolTip(tip)
             label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
-            layout.addWidget(label)
+            grid.addWidget(label, *places[key])
             self.labels[key] = label
         self.badge = QLabel("RESONANCE", self)
         self.badge.setObjectName("readout_badge")
@@ -85,11 +129,13 @@ class Readout(QWidget):
             "QLabel { background: #D55E00; color: white; font-weight: bold; padding: 2px 10px; border-radius: 4px; }"
         )
         self.badge.setVisible(False)
-        layout.addWidget(self.badge)
-        layout.addStretch(1)
+        grid.addWidget(self.badge, 1, 3)
+        grid.setColumnStretch(4, 1)
         self.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
 
     def show_oscillator(self, osc: Oscillator) -> None:
         for key, text in describe(osc).items():
-            self.labels[key].setText(text)
-        self.badge.setVisible(is_at_resonance(osc))
+            if self.labels[key].text() != text:
+                self.labels[key].setText(text)
+        self.labels["note"].setVisible(bool(self.labels["note"].text()))
+        self.badge.setVisible(osc.has_default_laws and is_at_resonance(osc))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Iterable
 from dataclasses import dataclass
 
@@ -12,10 +13,12 @@ from springlab.model import Oscillator, Solution, simulate_many
 from .presets import RunSettings
 from .seeds import Seed
 
-__all__ = ["SeedRun", "run_seeds", "escape_box", "ESCAPE_FACTOR"]
+__all__ = ["SeedRun", "run_seeds", "escape_box", "seed_duration", "ESCAPE_FACTOR", "SEED_SAMPLE_BUDGET"]
 
 #: A trajectory stops once it leaves a box this many times the view's size.
 ESCAPE_FACTOR = 10.0
+#: Most samples all seeds together may take per redraw, so a redraw stays well under 250 ms.
+SEED_SAMPLE_BUDGET = 1_500_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,9 +52,23 @@ def _reason(solution: Solution, run: RunSettings, label: str) -> str:
     return f"{label}{solution.message}"
 
 
+def seed_duration(seeds: Iterable[Seed], run: RunSettings, budget: int = SEED_SAMPLE_BUDGET) -> float:
+    """How long the seeds can run within ``budget`` samples: T, or less when there are many."""
+    runs = sum(2 if s.direction == "both" else 1 for s in seeds if s.visible)
+    steps = round(run.t_end / run.dt)
+    if runs == 0 or runs * (steps + 1) <= budget:
+        return run.t_end
+    return max(budget // runs - 1, 1) * run.dt
+
+
 def run_seeds(osc: Oscillator, seeds: Iterable[Seed], run: RunSettings, box) -> dict[int, SeedRun]:
-    """Trajectories of the visible seeds, one compiled batch per direction."""
+    """Trajectories of the visible seeds, one compiled batch per direction.
+
+    All seeds together take at most ``SEED_SAMPLE_BUDGET`` samples: with very
+    many seeds and steps they run for ``seed_duration`` instead of T.
+    """
     visible = [seed for seed in seeds if seed.visible]
+    run = dataclasses.replace(run, t_end=seed_duration(visible, run))
     forward = [s for s in visible if s.direction in ("forward", "both")]
     backward = [s for s in visible if s.direction in ("backward", "both")]
     results: dict[int, dict[str, Solution]] = {s.id: {} for s in visible}

@@ -22,7 +22,7 @@ __all__ = ["SimulationState", "MAX_INTERACTIVE_STEPS"]
 #: Most time steps the window runs per trajectory, so a redraw stays instant.
 MAX_INTERACTIVE_STEPS = 200_000
 
-OSCILLATOR_FIELDS = ("m", "k", "b", "A", "omega")
+OSCILLATOR_FIELDS = ("m", "k", "b", "A", "omega", "spring", "damping", "forcing")
 RUN_FIELDS = ("x0", "v0", "t_end", "dt", "scheme")
 
 

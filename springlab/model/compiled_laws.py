@@ -14,6 +14,7 @@ import importlib.util
 import os
 import sys
 import tempfile
+import threading
 from pathlib import Path
 from types import ModuleType
 
@@ -22,6 +23,7 @@ from .formula import Formula
 
 __all__ = ["kernel_module", "law_cache_dir"]
 
+_LOCK = threading.RLock()
 _BEGIN = "# --- laws: begin ---"
 _END = "# --- laws: end ---"
 
@@ -104,7 +106,8 @@ def kernel_module(spring: Formula, damping: Formula, forcing: Formula, *, defaul
     """The kernels for these laws: the built-in module for the default laws, else a generated one."""
     if default:
         return kernels
-    return _generated(spring, damping, forcing)
+    with _LOCK:  # the GUI compiles laws in a worker thread: load each module once
+        return _generated(spring, damping, forcing)
 
 
 @functools.lru_cache(maxsize=64)

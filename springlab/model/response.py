@@ -26,6 +26,8 @@ class FrequencyResponse:
 
     ``valid`` is False where the motion diverged; ``amplitude`` is NaN there,
     so check ``valid`` before using it. ``method`` says how it was found.
+    ``final`` is the state (x, v) after the last frequency swept, to continue
+    a sweep in chunks; ``None`` for the closed form.
     """
 
     omegas: np.ndarray
@@ -33,6 +35,7 @@ class FrequencyResponse:
     valid: np.ndarray
     sweep: str
     method: str
+    final: tuple[float, float] | None = None
 
 
 def _check_omegas(omegas: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -58,6 +61,7 @@ def frequency_response(
     transient_periods: int = 60,
     measure_periods: int = 10,
     scheme: str = "rk4",
+    return_final: bool = False,
 ) -> FrequencyResponse:
     """Steady-state amplitude of x at each driving frequency in ``omegas``.
 
@@ -67,8 +71,9 @@ def frequency_response(
     peak-to-peak of x over ``measure_periods`` more is the amplitude. Each
     frequency starts from the previous one's final state, taken in the sweep
     direction ("up": increasing ω, "down": decreasing), so the two sweeps of a
-    nonlinear spring show its jump and hysteresis. Results are returned in the
-    order of ``omegas``.
+    nonlinear spring show its jump and hysteresis, starting from (x0, v0).
+    Results are returned in the order of ``omegas``. (``return_final`` is
+    accepted for clarity; ``final`` is always filled when simulating.)
     """
     if not isinstance(osc, Oscillator):
         raise ValueError(f"osc must be an Oscillator; got {type(osc).__name__}")
@@ -99,7 +104,8 @@ def frequency_response(
                       int(transient_periods), int(measure_periods), amplitude, finals)
     result = np.empty_like(amplitude)
     result[order] = amplitude
-    return FrequencyResponse(values, result, np.isfinite(result), sweep, "simulate")
+    final = (float(finals[-1, 0]), float(finals[-1, 1]))
+    return FrequencyResponse(values, result, np.isfinite(result), sweep, "simulate", final)
 
 
 def poincare_section(

@@ -1,0 +1,199 @@
+"""Formula laws in the window, the resonance explorer and the Poincaré section."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtGui import QMouseEvent
+from PySide6.QtWidgets import QApplication, QComboBox, QLineEdit, QSlider
+
+from springlab.app import MainWindow
+from springlab.app.presets import find_preset
+from springlab.app.specs import SPECS
+from springlab.model import Oscillator, simulate, steady_state_amplitude
+from springlab.pg_setup import configure_pyqtgraph
+
+configure_pyqtgraph()
+
+
+@pytest.fixture
+def window(qtbot):
+    win = MainWindow()
+    qtbot.addWidget(win)
+    win.show()
+    qtbot.waitExposed(win)
+    return win
+
+
+def points(curve) -> int:
+    x, _ = curve.getData()
+    return 0 if x is None else len(x)
+
+
+def settle(qtbot, win) -> None:
+    qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=3000)
+
+
+def plotted_equals(win, osc: Oscillator) -> bool:
+    run = win.state.run
+    expected = simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme)
+    _t, x = win.time_plot.curve.samples
+    return len(x) == len(expected.x) and np.array_equal(x, expected.x)
+
+
+def drag(widget, start: QPoint, end: QPoint) -> None:
+    """Press, move with the button held, release (QTest's mouseMove cannot hold a button)."""
+    left, none = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
+
+    def send(kind, point, button, buttons):
+        event = QMouseEvent(kind, QPointF(point), QPointF(widget.mapToGlobal(point)), button, buttons,
+                            Qt.KeyboardModifier.NoModifier)
+        QApplication.sendEvent(widget, event)
+
+    send(QEvent.Type.MouseButtonPress, start, left, left)
+    for i in range(1, 11):
+        send(QEvent.Type.MouseMove, start + (end - start) * i / 10, none, left)
+    send(QEvent.Type.MouseButtonRelease, end, left, none)
+
+
+def test_typing_validates_and_applies_a_formula(qtbot, window):
+    field = window.findChild(QLineEdit, "law_spring")
+    before = window.state.oscillator
+    field.selectAll()
+    qtbot.keyClicks(field, "k*x + 0.2*x**")  # incomplete: invalid while typing
+    assert field.property("invalid")
+    assert "Not applied" in window.law_panel.errors["spring"].text()
+    assert window.state.oscillator == before  # the last valid law stays
+    qtbot.keyClicks(field, "3")
+    assert not field.property("invalid")
+    qtbot.waitUntil(lambda: window.state.oscillator.spring == "k*x + 0.2*x**3", timeout=30000)
+    settle(qtbot, window)
+    assert plotted_equals(window, dataclasses.replace(before, spring="k*x + 0.2*x**3"))
+    assert window.law_panel.shown["spring"].text() == "= k·x + 0.2·x³"
+
+
+@pytest.mark.parametrize("text", ["x.__class__", "__import__('os')", "open('f')", "lambda: 1", "x[0]", "y"])
+def test_injections_in_the_field_are_refused_without_a_crash(qtbot, window, text):
+    field = window.findChild(QLineEdit, "law_spring")
+    before = window.state.oscillator
+    field.selectAll()
+    qtbot.keyClicks(field, text)
+    qtbot.keyClick(field, Qt.Key.Key_Return)
+    qtbot.wait(50)
+    assert field.property("invalid")
+    assert "allowed" in window.law_panel.errors["spring"].text() or "not a formula" in \
+        window.law_panel.errors["spring"].text()
+    assert window.state.oscillator == before
+
+
+def test_named_law_picker_fills_the_formula(qtbot, window):
+    picker = window.findChild(QComboBox, "law_damping_picker")
+    picker.setCurrentIndex(picker.findText("Quadratic drag"))
+    picker.activated.emit(picker.currentIndex())
+    qtbot.waitUntil(lambda: window.state.oscillator.damping == "b*v*abs(v)", timeout=30000)
+    assert window.findChild(QLineEdit, "law_damping").text() == "b*v*abs(v)"
+    assert window.law_panel.shown["damping"].text() == "= b·v·|v|"
+    settle(qtbot, window)
+    assert plotted_equals(window, window.state.oscillator)
+
+
+def test_readout_says_when_it_linearises(qtbot, window):
+    window.apply_preset(find_preset("Pendulum"))
+    qtbot.waitUntil(lambda: window.state.preset_name == "Pendulum", timeout=30000)
+    settle(qtbot, window)
+    note = window.readout.labels["note"]
+    assert not note.isHidden() and "linearised at x = 0" in note.text()
+    assert window.readout.labels["omega0"].text() == "ω₀ = 1.000 rad/s"
+    kinds = {eq.kind for eq in window.phase_plot.equilibria}
+    assert "saddle" in kinds or window.phase_plot.view_limits()[0][1] < np.pi
+
+
+def test_resonance_panel_linear_curve_and_marker(qtbot, window):
+    window.apply_preset(find_preset("Resonance"))
+    window.resonance_dock.show()
+    settle(qtbot, window)
+    panel = window.resonance_panel
+    assert panel.plot.objectName() == "resonance_plot"
+    omegas, amplitude = panel.analytic.getData()
+    osc = window.state.oscillator
+    expected = [steady_state_amplitude(dataclasses.replace(osc, omega=w)) for w in omegas]
+    np.testing.assert_allclose(amplitude, expected)
+    assert panel.marker.value() == pytest.approx(1.0)
+    window.state.set_value("omega", 2.5)
+    assert panel.marker.value() == pytest.approx(2.5)
+
+
+def test_dragging_the_marker_moves_the_omega_slider(qtbot, window):
+    window.apply_preset(find_preset("Resonance"))
+    window.resonance_dock.show()
+    panel = window.resonance_panel
+    qtbot.waitExposed(panel.plot)
+    view = panel.plot.getPlotItem().getViewBox()
+    _, (y0, y1) = view.viewRange()
+    y = 0.5 * (y0 + y1)
+
+    def pixel(w: float) -> QPoint:
+        return panel.plot.mapFromScene(view.mapViewToScene(QPointF(w, y)))
+
+    drag(panel.plot.viewport(), pixel(1.0), pixel(2.0))
+    settle(qtbot, window)
+    omega = window.state.oscillator.omega
+    assert omega == pytest.approx(2.0, abs=0.05)
+    slider = window.findChild(QSlider, "slider_omega")
+    assert slider.value() == SPECS["omega"].to_slider(omega)
+
+
+def test_nonlinear_sweeps_run_in_the_background_and_show_hysteresis(qtbot, window):
+    window.resonance_dock.show()
+    window.apply_preset(find_preset("Duffing, hardening"))
+    panel = window.resonance_panel
+    qtbot.waitUntil(lambda: points(panel.up) > 0, timeout=60000)
+    omegas, up = panel.up.getData()
+    _, down = panel.down.getData()
+    assert len(omegas) == 200
+    assert np.nanmax(np.abs(up - down)) > 0.1  # the jump
+    assert "hysteresis" in panel.status.text()
+    assert points(panel.analytic) == 0
+
+
+def test_stale_sweeps_are_dropped(qtbot, window):
+    window.resonance_dock.show()
+    window.apply_preset(find_preset("Duffing, hardening"))
+    qtbot.waitUntil(lambda: window.state.preset_name == "Duffing, hardening", timeout=30000)
+    panel = window.resonance_panel
+    window.state.set_value("b", 0.2)
+    window.state.set_value("b", 0.3)  # supersedes the sweep for b = 0.2
+    qtbot.waitUntil(lambda: points(panel.up) > 0 and not panel.progress.isVisible(),
+                    timeout=60000)
+    from springlab.app.resonance_panel import sweep_both_ways, sweep_omegas
+
+    osc = window.state.oscillator
+    up, _ = sweep_both_ways(osc, sweep_omegas(osc))
+    np.testing.assert_allclose(panel.up.getData()[1], up)
+
+
+def test_poincare_section_and_click_to_seed(qtbot, window):
+    window.poincare_dock.show()
+    window.poincare_dock.raise_()
+    window.apply_preset(find_preset("Ueda, chaotic"))
+    panel = window.poincare_panel
+    qtbot.waitUntil(lambda: len(panel.sections) == 1, timeout=60000)
+    xs, vs = panel.sections[0]
+    assert panel.plot.objectName() == "poincare_plot"
+    assert len(xs) == panel.periods.value() + 1 and np.ptp(xs) > 1.0
+    view = panel.plot.getPlotItem().getViewBox()
+    qtbot.wait(300)  # let the automatic range settle on the new points before aiming
+    target = QPointF(float(np.mean(xs)), float(np.mean(vs)))
+    pixel = panel.plot.mapFromScene(view.mapViewToScene(target))
+    qtbot.mouseClick(panel.plot.viewport(), Qt.MouseButton.LeftButton, pos=pixel)
+    qtbot.waitUntil(lambda: len(panel.sections) == 2, timeout=60000)
+    assert panel.starts[0] == pytest.approx((target.x(), target.y()), rel=0.05, abs=0.05)
+    assert panel.colour(0) != panel.colour(1)
+
+
+def test_poincare_says_when_undriven(qtbot, window):
+    window.poincare_dock.show()
+    qtbot.waitUntil(lambda: "needs a periodic driving" in window.poincare_panel.status.text(), timeout=5000)
