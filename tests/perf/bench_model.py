@@ -24,7 +24,7 @@ import numpy
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # measure the checkout this file lives in
 
-from springlab.model import Oscillator, simulate, simulate_many  # noqa: E402
+from springlab.model import Oscillator, frequency_response, simulate, simulate_many  # noqa: E402
 
 # The lesson's driven case (section 4.3.10 of its Ref. [1]) with the phase-plane start.
 m, k, b, A, ω = 1.0, 1.0, 0.3, 0.5, 3.0
@@ -99,6 +99,73 @@ def first_call(cache_dir):
     return total, imported, call, wall
 
 
+FORMULA_COMPILE = """
+import time
+from springlab.model import Oscillator, simulate
+osc = Oscillator(m=1, k=1, b=0.1, A=0.3, omega=1.2, spring="k*x + 0.37*x**3")
+start = time.perf_counter()
+simulate(osc, 0.0, 0.0, 1.0, 0.01, "rk4")
+print(time.perf_counter() - start)
+"""
+FORMULA_COMPILE_TARGET_S = 2.0
+FORMULA_RATIO_TARGET = 2.0
+SWEEP_TARGET_S = 1.0
+
+
+def formula_compile(cache_dir):
+    """Seconds for the first simulate with a new formula law in a fresh interpreter."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": cache_dir, "SPRINGLAB_CACHE_DIR": cache_dir,
+           "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))}
+    result = subprocess.run([sys.executable, "-c", FORMULA_COMPILE], env=env, capture_output=True, text=True,
+                            check=True)
+    return float(result.stdout.split()[-1])
+
+
+def formula_section():
+    """Formula laws against the built-in linear kernels, their compile cost, and a Duffing sweep."""
+    linear = Oscillator(m=m, k=k, b=b, A=A, omega=ω)
+    laws = [
+        ("formula 'x*k' (same arithmetic)", {"spring": "x*k"}),
+        ("Duffing 'k*x + 0.2*x**3'", {"spring": "k*x + 0.2*x**3"}),
+        ("quadratic drag 'b*v*abs(v)'", {"damping": "b*v*abs(v)"}),
+        ("square wave 'A*sign(sin(omega*t))'", {"forcing": "A*sign(sin(omega*t))"}),
+    ]
+    print("\nformula laws vs the built-in linear kernels (5,000 steps, medians):")
+    print(f"{'law':<44}{'euler-cromer':>14}{'ratio':>8}{'rk4':>12}{'ratio':>8}   target ratio ≤ "
+          f"{FORMULA_RATIO_TARGET:.0f}×")
+    base = {}
+    for scheme in ("euler-cromer", "rk4"):
+        simulate(linear, x0, v0, T, dt, scheme)
+        base[scheme] = median_seconds(lambda s=scheme: simulate(linear, x0, v0, T, dt, s), 301)
+    print(f"{'built-in linear':<44}{base['euler-cromer'] * 1e3:>11.3f} ms{'1.00':>8}"
+          f"{base['rk4'] * 1e3:>9.3f} ms{'1.00':>8}")
+    worst = 0.0
+    for name, law in laws:
+        osc = Oscillator(m=m, k=k, b=b, A=A, omega=ω, **law)
+        times = {}
+        for scheme in ("euler-cromer", "rk4"):
+            simulate(osc, x0, v0, T, dt, scheme)
+            times[scheme] = median_seconds(lambda s=scheme, o=osc: simulate(o, x0, v0, T, dt, s), 301)
+        ratios = {s: times[s] / base[s] for s in times}
+        worst = max(worst, *ratios.values())
+        print(f"{name:<44}{times['euler-cromer'] * 1e3:>11.3f} ms{ratios['euler-cromer']:>8.2f}"
+              f"{times['rk4'] * 1e3:>9.3f} ms{ratios['rk4']:>8.2f}")
+    with tempfile.TemporaryDirectory(prefix="springlab-laws-") as cache_dir:
+        cold = formula_compile(cache_dir)
+        warm = formula_compile(cache_dir)
+    print(f"first simulate with a new formula, fresh interpreter: cold (compile) {cold:.3f} s, "
+          f"warm (disk cache) {warm:.3f} s   target compile ≤ {FORMULA_COMPILE_TARGET_S:.0f} s")
+    duffing = Oscillator(m=1.0, k=1.0, b=0.1, A=0.3, omega=1.0, spring="k*x + 0.5*x**3")
+    omegas = numpy.linspace(0.05, 5.0, 200)
+    frequency_response(duffing, omegas[:2])  # compile the sweep kernel
+    up = median_seconds(lambda: frequency_response(duffing, omegas, "up"), 5)
+    down = median_seconds(lambda: frequency_response(duffing, omegas, "down"), 5)
+    print(f"Duffing frequency response, 200 frequencies × 70 periods × 64 rk4 steps: up {up:.3f} s, "
+          f"down {down:.3f} s   target ≤ {SWEEP_TARGET_S:.0f} s each")
+    return [("formula ratio", worst <= FORMULA_RATIO_TARGET), ("formula compile", cold <= FORMULA_COMPILE_TARGET_S),
+            ("Duffing sweep", max(up, down) <= SWEEP_TARGET_S)]
+
+
 def main():
     osc = Oscillator(m=m, k=k, b=b, A=A, omega=ω)
     x0s = numpy.linspace(-3, 3, 20)
@@ -143,12 +210,13 @@ def main():
     print(f"  cold (empty cache, compiles)  {cold:7.3f} s = import {cold_import:.3f} s + first call {cold_call:.3f} s"
           f"   (process wall {cold_wall:.3f} s)")
     print(f"  warm (cache filled, loads)    {warm:7.3f} s = import {warm_import:.3f} s + first call {warm_call:.3f} s"
-          f"   (process wall {warm_wall:.3f} s)   target ≤ {WARM_TARGET_S} s")
+          f"   (process wall {warm_wall:.3f} s)   target: first call ≤ {WARM_TARGET_S} s")
 
     verdicts = [
         ("euler-cromer speed-up", lesson / t_ec >= EC_TARGET),
         ("batch time", t_batch * 1e3 <= BATCH_TARGET_MS),
-        ("warm first call", warm <= WARM_TARGET_S),
+        ("warm first call", warm_call <= WARM_TARGET_S),
+        *formula_section(),
     ]
     print("\n" + "  ".join(f"{name}: {'met' if ok else 'MISSED'}" for name, ok in verdicts))
 
