@@ -1,0 +1,369 @@
+"""The classroom demo in the window: playback, the shared cursor, animation, energy and schemes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QApplication, QDoubleSpinBox, QPushButton
+
+from springlab.app import MainWindow
+from springlab.app.animation_view import BLOCK_SIDE_LIMITS, COILS, WALL_X
+from springlab.app.comparison_panel import ERROR_FLOOR
+from springlab.app.theme import DARK
+from springlab.model import Oscillator, energy_budget, exact_solution, simulate
+from springlab.pg_setup import configure_pyqtgraph
+
+configure_pyqtgraph()
+
+
+@pytest.fixture
+def window(qtbot):
+    win = MainWindow()
+    qtbot.addWidget(win)
+    win.show()
+    qtbot.waitExposed(win)
+    settle(qtbot, win)
+    yield win
+    win.demo.clock.pause()
+
+
+def settle(qtbot, win) -> None:
+    qtbot.waitUntil(lambda: not win.scheduler.pending and not win.demo.comparison.scheduler.pending, timeout=5000)
+
+
+def index_at(win, t: float) -> int:
+    return min(round(t / win.state.run.dt), len(win.solution.t) - 1)
+
+
+def show_dock(qtbot, win, dock) -> None:
+    dock.raise_()
+    qtbot.waitUntil(lambda: dock.visibleRegion().isEmpty() is False, timeout=3000)
+    settle(qtbot, win)
+
+
+# -- layout ---------------------------------------------------------------------------------
+def test_docks_tabbed_at_the_bottom_with_animation_in_front(window):
+    demo = window.demo
+    docks = (demo.animation_dock, demo.energy_dock, demo.comparison_dock)
+    assert [d.windowTitle() for d in docks] == ["Animation", "Energy", "Schemes"]
+    for dock in docks:
+        assert window.dockWidgetArea(dock) == Qt.DockWidgetArea.BottomDockWidgetArea
+    assert set(window.tabifiedDockWidgets(demo.animation_dock)) == {demo.energy_dock, demo.comparison_dock}
+    assert demo.showing == {"animation": True, "energy": False, "comparison": False}
+    assert demo.animation.objectName() == "animation_view"
+    titles = [a.text() for a in window.menuBar().actions()]
+    assert "&Demo" in titles
+    play = demo.play_action
+    assert play.shortcut().toString() == "Space"
+    assert play.shortcutContext() == Qt.ShortcutContext.WindowShortcut
+    view_actions = {a.objectName() for a in window.menus["view"].actions()}
+    assert {"action_show_animation_dock", "action_show_energy_dock", "action_show_comparison_dock"} <= view_actions
+
+
+# -- playback and the shared cursor ---------------------------------------------------------
+def test_playing_advances_and_pause_stops(qtbot, window):
+    clock = window.demo.clock
+    assert clock.t == 0.0 and not clock.playing
+    clock.play()
+    qtbot.waitUntil(lambda: clock.t > 0.1, timeout=3000)
+    assert window.demo.cursors.line.value() > 0.0
+    clock.pause()
+    stopped = clock.t
+    qtbot.wait(150)
+    assert clock.t == stopped and not clock.playing
+    assert window.demo.cursors.line.value() == pytest.approx(stopped)
+    assert window.demo.controls.play_button.text() == "Play"
+
+
+def test_the_cursor_picks_sample_round_t_over_dt(qtbot, window):
+    demo = window.demo
+    sol = window.solution
+    for t in (0.0, 3.3, 10.01, 17.777, sol.t[-1]):
+        demo.clock.seek(t)
+        i = index_at(window, t)
+        assert demo.cursors.line.value() == pytest.approx(t)
+        (_, x, v), *_ = demo.cursors.points
+        assert (x, v) == (sol.x[i], sol.v[i])
+        dots_x, dots_y = demo.cursors.dots.getData()
+        assert dots_x[0] == sol.x[i] and dots_y[0] == sol.v[i]
+        # the animated block stands at the same x
+        assert demo.animation.displayed_x == pytest.approx(sol.x[i], abs=1e-12)
+    demo.clock.seek(5.0)
+    assert demo.controls.slider.value() == round(1000 * 5.0 / demo.clock.end)
+    assert demo.controls.time_label.text().startswith("t = 5.00 s")
+
+
+def test_the_time_slider_seeks(qtbot, window):
+    demo = window.demo
+    demo.controls.slider.setValue(250)
+    assert demo.clock.t == pytest.approx(0.25 * demo.clock.end)
+    i = index_at(window, demo.clock.t)
+    assert demo.animation.displayed_x == pytest.approx(window.solution.x[i], abs=1e-12)
+
+
+def test_seeded_trajectories_get_their_dot(qtbot, window):
+    window.seeds.add(0.5, 0.5)
+    window.seeds.add(-1.0, 0.2, "both")
+    settle(qtbot, window)
+    demo = window.demo
+    t = 6.0
+    demo.clock.seek(t)
+    offset = round(t / window.state.run.dt)
+    expected = {None: (window.solution.x[offset], window.solution.v[offset])}
+    for seed_id, run in window.seed_runs.items():
+        expected[seed_id] = (run.x[run.start + offset], run.v[run.start + offset])
+    assert {sid: (x, v) for sid, x, v in demo.cursors.points} == expected
+    assert len(demo.cursors.dots.getData()[0]) == 3
+
+
+def test_speed_two_advances_twice_as_fast_by_the_clock(qtbot, window):
+    clock = window.demo.clock
+    window.demo.controls.speed.setValue(2.0)
+    assert clock.speed == 2.0
+    clock.play()
+    qtbot.wait(300)
+    clock.pause()
+    assert clock.elapsed_real > 0.2
+    assert clock.advanced == pytest.approx(2.0 * clock.elapsed_real, rel=1e-9)
+    assert clock.t == pytest.approx(clock.advanced, rel=1e-9)
+
+
+def test_faster_and_slower_step_the_speed(window):
+    demo = window.demo
+    demo.step_speed(+1)
+    assert demo.clock.speed == 1.5 and demo.controls.speed.value() == 1.5
+    for _ in range(10):
+        demo.step_speed(+1)
+    assert demo.clock.speed == 4.0
+    for _ in range(20):
+        demo.step_speed(-1)
+    assert demo.clock.speed == pytest.approx(0.1)
+
+
+def test_changing_a_parameter_while_playing_keeps_the_time(qtbot, window):
+    demo = window.demo
+    demo.clock.play()
+    qtbot.waitUntil(lambda: demo.clock.t > 0.2, timeout=3000)
+    before = demo.clock.t
+    window.state.set_value("b", 0.05)
+    settle(qtbot, window)
+    assert demo.clock.playing and demo.clock.t >= before
+    demo.clock.pause()
+    t = demo.clock.t
+    i = index_at(window, t)
+    new = simulate(window.state.oscillator, 1.0, 0.0, window.state.run.t_end, window.state.run.dt, "euler-cromer")
+    np.testing.assert_array_equal(window.solution.x, new.x)  # the new trajectory ...
+    assert demo.cursors.points[0][1:] == (new.x[i], new.v[i])  # ... is what the cursor reads
+    assert demo.animation.displayed_x == pytest.approx(new.x[i], abs=1e-12)
+
+
+def test_it_stops_at_the_end_or_loops(qtbot, window):
+    clock = window.demo.clock
+    clock.set_speed(4.0)
+    clock.seek(clock.end - 0.2)
+    clock.play()
+    qtbot.waitUntil(lambda: not clock.playing, timeout=3000)
+    assert clock.t == clock.end
+    window.demo.controls.loop.setChecked(True)
+    assert clock.loop and window.demo.loop_action.isChecked()
+    clock.seek(clock.end - 0.2)
+    clock.play()
+    qtbot.waitUntil(lambda: clock.t < clock.end - 0.2, timeout=3000)  # wrapped around
+    assert clock.playing
+
+
+def test_space_plays_and_never_clicks_a_focused_button(qtbot, window):
+    window.activateWindow()
+    qtbot.waitUntil(lambda: QApplication.activeWindow() is window, timeout=3000)
+    add = window.findChild(QPushButton, "seed_add")
+    add.setFocus()
+    qtbot.waitUntil(add.hasFocus, timeout=3000)
+    clicks = []
+    add.clicked.connect(lambda: clicks.append(1))
+    qtbot.keyClick(add, Qt.Key.Key_Space)
+    assert window.demo.clock.playing and clicks == [] and len(window.seeds) == 0
+    spin = window.findChild(QDoubleSpinBox, "param_m")
+    spin.setFocus()
+    qtbot.waitUntil(spin.hasFocus, timeout=3000)
+    qtbot.keyClick(spin, Qt.Key.Key_Space)
+    assert not window.demo.clock.playing and window.state.oscillator.m == 1.0
+    assert window.demo.controls.play_button.focusPolicy() == Qt.FocusPolicy.NoFocus
+
+
+def test_the_time_cursor_can_be_hidden(window):
+    demo = window.demo
+    demo.cursor_action.setChecked(False)
+    assert not demo.cursors.line.isVisible() and not demo.cursors.dots.isVisible()
+    demo.cursor_action.setChecked(True)
+    assert demo.cursors.line.isVisible()
+    assert demo.cursors.line is not window.time_plot.cursor  # its own items, not the field-time ones
+    assert demo.cursors.dots is not window.phase_plot.time_dots
+
+
+# -- animation --------------------------------------------------------------------------------
+def test_the_drawing_follows_the_parameters(qtbot, window):
+    view = window.demo.animation
+    small = view.side
+    window.state.update(m=8.0, b=0.0, A=0.0)
+    settle(qtbot, window)
+    assert view.side > small and BLOCK_SIDE_LIMITS[0] <= view.side <= BLOCK_SIDE_LIMITS[1]
+    assert view.body.rect().width() == pytest.approx(view.side)
+    assert not view.cylinder.isVisible()  # no damping, no dashpot
+    assert not view.arrow.isVisible()  # no driving, no arrow
+    window.state.update(b=1.5, A=0.8, omega=2.0)
+    settle(qtbot, window)
+    assert view.cylinder.isVisible() and view.arrow.isVisible()
+    thin = view.fluid.rect().height()
+    window.state.update(b=3.0)
+    settle(qtbot, window)
+    assert view.fluid.rect().height() > thin  # a stronger damper is drawn bigger
+    osc = window.state.oscillator
+    for t in (0.4, 2.0):  # the arrow points along F(t)
+        window.demo.clock.seek(t)
+        t_i = window.solution.t[index_at(window, t)]
+        force = osc.A * np.sin(osc.omega * t_i)
+        rect = view.arrow.path().boundingRect()
+        centre = view.block.pos().x()
+        assert view.force == pytest.approx(force)
+        if force > 0:
+            assert rect.right() > centre + 1 and rect.left() >= centre - 1
+        else:
+            assert rect.left() < centre - 1 and rect.right() <= centre + 1
+
+
+def test_the_spring_keeps_its_coils_and_spans_wall_to_block(qtbot, window):
+    view = window.demo.animation
+    counts, widths = set(), []
+    for t in (0.0, 1.5, 3.0, 4.5):
+        window.demo.clock.seek(t)
+        path = view.spring.path()
+        counts.add(path.elementCount())
+        rect = path.boundingRect()
+        assert rect.left() == pytest.approx(WALL_X)
+        assert rect.right() == pytest.approx(view.block.pos().x() - view.side / 2)
+        widths.append(rect.width())
+    assert counts == {2 * COILS + 4}
+    assert len(set(np.round(widths, 6))) == 4  # it stretches and compresses
+
+
+def test_themes_reach_the_demo(qtbot, window):
+    window.set_theme("dark")
+    assert window.demo.animation.backgroundBrush().color().name().upper() == DARK.background.upper()
+    assert window.demo.energy.theme is DARK and window.demo.comparison.theme is DARK
+    window.set_theme("light")
+    assert window.demo.animation.theme.name == "light"
+
+
+# -- energy -------------------------------------------------------------------------------------
+def test_energy_panel_draws_the_model_budget_and_follows_the_cursor(qtbot, window):
+    demo = window.demo
+    show_dock(qtbot, window, demo.energy_dock)
+    budget = demo.energy.budget
+    expected = energy_budget(window.state.oscillator, window.solution)
+    for key in ("kinetic", "potential", "total", "dissipated", "driving_work"):
+        np.testing.assert_array_equal(demo.energy.curves[key].samples[1], getattr(expected, key))
+    assert budget is not None
+    assert demo.energy.plot.getPlotItem().getAxis("left").labelText == "Energy E [J]"
+    assert len(demo.energy.legend.items) == 5
+    demo.clock.seek(4.2)
+    i = index_at(window, 4.2)
+    heights = demo.energy.bars.opts["height"]
+    np.testing.assert_allclose(heights, [expected.kinetic[i], expected.potential[i], expected.total[i],
+                                         expected.dissipated[i], expected.driving_work[i]])
+    assert demo.energy.cursor.value() == pytest.approx(window.solution.t[i])
+
+
+def test_hidden_docks_do_no_work_until_shown(qtbot, window):
+    demo = window.demo
+    assert demo.energy.budget is None and demo.comparison.solutions == {}  # never shown yet
+    show_dock(qtbot, window, demo.energy_dock)
+    old = demo.energy.budget
+    show_dock(qtbot, window, demo.animation_dock)
+    window.state.set_value("k", 2.0)
+    settle(qtbot, window)
+    assert demo.energy.budget is old  # hidden: not recomputed
+    assert demo.comparison.solutions == {}
+    show_dock(qtbot, window, demo.energy_dock)
+    assert demo.energy.budget is not old
+    np.testing.assert_array_equal(demo.energy.budget.potential, 0.5 * 2.0 * window.solution.x ** 2)
+
+
+# -- schemes ------------------------------------------------------------------------------------
+def test_comparison_equals_simulate_and_the_error_equals_x_minus_exact(qtbot, window):
+    demo = window.demo
+    panel = demo.comparison
+    show_dock(qtbot, window, demo.comparison_dock)
+    panel.checks["rk4"].setChecked(True)
+    panel.set_dt(0.05)
+    settle(qtbot, window)
+    osc, run = window.state.oscillator, window.state.run
+    assert set(panel.solutions) == {"euler", "euler-cromer", "rk4"}
+    assert panel.error_plot.getPlotItem().ctrl.logYCheck.isChecked()
+    for name, solution in panel.solutions.items():
+        expected = simulate(osc, run.x0, run.v0, run.t_end, 0.05, name)
+        np.testing.assert_array_equal(solution.x, expected.x)
+        np.testing.assert_array_equal(panel.curves[name].samples[1], expected.x)
+        exact, _ = exact_solution(osc, run.x0, run.v0, expected.t)
+        error = np.maximum(np.abs(expected.x - exact), ERROR_FLOOR)
+        np.testing.assert_array_equal(panel.errors[name], error)
+        np.testing.assert_array_equal(panel.error_curves[name].yData, error)
+        assert panel.error_curves[name].isVisible()
+    assert not panel.curves["rk2"].isVisible()
+    np.testing.assert_array_equal(panel.exact_curve.samples[1],
+                                  exact_solution(osc, run.x0, run.v0, panel.exact_curve.samples[0])[0])
+    # Euler-Cromer beats Euler without damping at the same dt, and rk4 beats both
+    assert panel.errors["rk4"].max() < panel.errors["euler-cromer"].max() < panel.errors["euler"].max()
+
+
+def test_comparison_dt_is_live_and_follows_the_window(qtbot, window):
+    demo = window.demo
+    panel = demo.comparison
+    show_dock(qtbot, window, demo.comparison_dock)
+    panel.dt_slider.setValue(0)
+    settle(qtbot, window)
+    assert panel.dt == pytest.approx(0.001)
+    assert len(panel.solutions["euler"].t) == round(window.state.run.t_end / 0.001) + 1
+    window.state.set_value("b", 0.0)
+    settle(qtbot, window)
+    expected = simulate(window.state.oscillator, 1.0, 0.0, window.state.run.t_end, panel.dt, "euler")
+    np.testing.assert_array_equal(panel.solutions["euler"].x, expected.x)
+    assert window.state.run.dt != panel.dt  # its own dt: the window's run is untouched
+
+
+def test_comparison_explains_when_there_is_no_exact_solution(qtbot, window):
+    panel = window.demo.comparison
+    try:
+        nonlinear = Oscillator(k=1.0, b=0.1, spring="k*x + 0.5*x**3")
+    except TypeError:
+        pytest.skip("this Oscillator has no law formulas")
+    panel.set_active(True)
+    panel.set_case(nonlinear, window.state.run)
+    qtbot.waitUntil(lambda: not panel.scheduler.pending, timeout=5000)
+    assert "No exact solution" in panel.note.text() and panel.reference_kind.startswith("rk4")
+    assert all(np.all(error >= ERROR_FLOOR) for error in panel.errors.values())
+
+
+def test_presentation_zoom_reaches_the_demo(window):
+    axis = window.demo.energy.plot.getPlotItem().getAxis("left")
+    before = axis.label.font().pointSizeF()
+    window.apply_zoom(1.5)
+    assert axis.label.font().pointSizeF() > before
+    assert window.demo.animation.time_label.font().pointSizeF() == pytest.approx(window.font().pointSizeF())
+
+
+def test_frames_move_items_and_never_simulate(qtbot, window, monkeypatch):
+    import springlab.app.comparison_panel as comparison_module
+    import springlab.app.main_window as main_window_module
+
+    calls = []
+    for module in (main_window_module, comparison_module):
+        original = module.simulate
+        monkeypatch.setattr(module, "simulate", lambda *a, _f=original, **k: calls.append(1) or _f(*a, **k))
+    show_dock(qtbot, window, window.demo.animation_dock)
+    frames = window.scheduler.frames
+    clock = window.demo.clock
+    clock.play()
+    qtbot.waitUntil(lambda: clock.ticks >= 10, timeout=5000)
+    clock.pause()
+    assert calls == [] and window.scheduler.frames == frames
