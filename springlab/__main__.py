@@ -1,4 +1,4 @@
-"""Start SpringLab: ``springlab`` or ``python -m springlab``."""
+"""Start SpringLab: ``springlab`` or ``python -m springlab`` (arguments: see ``springlab --help``)."""
 
 from __future__ import annotations
 
@@ -13,28 +13,15 @@ def _display_available() -> bool:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Open the main window on the default example and run until it closes."""
-    argv = sys.argv if argv is None else argv
-    if not _display_available():
-        print(
-            "springlab: no display found (DISPLAY and WAYLAND_DISPLAY are unset). "
-            "Run it on a desktop, or set QT_QPA_PLATFORM=offscreen for headless use.",
-            file=sys.stderr,
-        )
-        return 2
-    from PySide6.QtWidgets import QApplication
+    """Run the command line (``springlab.cli``): the app, a preset, a session, or a headless export.
 
-    from springlab.pg_setup import configure_pyqtgraph
+    ``argv`` are the arguments after the program name (default ``sys.argv[1:]``).
+    With no display on Linux the app prints one line about QT_QPA_PLATFORM
+    instead of letting Qt abort.
+    """
+    from springlab.cli import main as cli_main
 
-    configure_pyqtgraph()
-    app = QApplication.instance() or QApplication(argv)
-    app.setApplicationName("SpringLab")
-    app.setOrganizationName("SpringLab")
-    from springlab.app import MainWindow
-
-    window = MainWindow()
-    window.show()
-    return app.exec()
+    return cli_main(sys.argv[1:] if argv is None else argv, display_available=_display_available)
 
 
 if __name__ == "__main__":

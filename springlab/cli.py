@@ -1,0 +1,224 @@
+"""The ``springlab`` command line: open the app on a session or preset, list presets, export headless.
+
+    springlab [SESSION]                 open the app (on a session file if given)
+    springlab --preset resonance        open the app on a preset (names are case-insensitive)
+    springlab --list-presets            print the presets and exit
+    springlab export --preset resonance --png fig.png --size 1600x900 --csv data.csv
+
+Parsing, ``--help``, ``--version`` and ``--list-presets`` import no Qt and need
+no display. Bad arguments print the usage and exit with status 2; a session
+file that cannot be used prints one line naming the problem and exits with 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import sys
+from collections.abc import Callable, Sequence
+
+import springlab
+
+__all__ = ["main", "build_parser", "build_export_parser", "parse_size", "NO_DISPLAY_MESSAGE"]
+
+NO_DISPLAY_MESSAGE = ("springlab: no display found (DISPLAY and WAYLAND_DISPLAY are unset). "
+                      "Run it on a desktop, or set QT_QPA_PLATFORM=offscreen for headless use.")
+DEFAULT_SIZE = (1600, 900)
+MAX_SIDE = 16384
+USAGE_ERROR = 2
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """``"1600x900"`` (or ``1600×900``) as (width, height) in pixels; ``ArgumentTypeError`` otherwise."""
+    match = re.fullmatch(r"\s*(\d{1,6})\s*[x×X*]\s*(\d{1,6})\s*", text)
+    if not match:
+        raise argparse.ArgumentTypeError(f"size must be WIDTHxHEIGHT in pixels, e.g. 1920x1080; got {text!r}")
+    width, height = int(match[1]), int(match[2])
+    if not (16 <= width <= MAX_SIDE and 16 <= height <= MAX_SIDE):
+        raise argparse.ArgumentTypeError(f"width and height must be 16 to {MAX_SIDE} pixels; got {width}x{height}")
+    return width, height
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="springlab",
+        description="SpringLab: explore spring-mass vibrations, resonance and the phase plane.",
+        epilog="Headless figures: springlab export (--preset NAME | --session FILE) --png OUT.png "
+               "[--size 1600x900] [--csv OUT.csv]; see 'springlab export --help'.",
+    )
+    parser.add_argument("session", nargs="?", metavar="SESSION",
+                        help="a session file (*.springlab.json) to open")
+    parser.add_argument("--preset", metavar="NAME",
+                        help="open on a preset, e.g. resonance (case-insensitive; see --list-presets)")
+    parser.add_argument("--list-presets", action="store_true", help="print the presets and exit")
+    parser.add_argument("--version", action="version", version=f"springlab {springlab.__version__}")
+    return parser
+
+
+def build_export_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="springlab export",
+        description="Render a preset or session headless (no window is shown) to a PNG or SVG image "
+                    "and/or a CSV of the trajectories.",
+    )
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("--preset", metavar="NAME", help="a preset, e.g. resonance (case-insensitive)")
+    source.add_argument("--session", metavar="FILE", help="a session file (*.springlab.json)")
+    parser.add_argument("--png", metavar="OUT.png", help="write a PNG image here")
+    parser.add_argument("--svg", metavar="OUT.svg", help="write an SVG image here")
+    parser.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
+                        help=f"PNG size in pixels (default {DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}; 1920x1080 for slides)")
+    parser.add_argument("--plot", choices=("window", "time", "phase"), default="window",
+                        help="what to draw: the whole window (default), the x(t) plot or the phase plane")
+    parser.add_argument("--csv", metavar="OUT.csv", help="write t, x, v of every trajectory here")
+    return parser
+
+
+def _print_presets() -> int:
+    from springlab.app.presets import PRESETS
+
+    width = max(len(p.name) for p in PRESETS)
+    for preset in PRESETS:
+        print(f"{preset.name:<{width}}  {preset.description}")
+    return 0
+
+
+def _find_preset(parser: argparse.ArgumentParser, name: str):
+    from springlab.app.presets import find_preset
+
+    try:
+        return find_preset(name)
+    except ValueError as error:
+        parser.error(str(error))  # exits with status 2 after the usage
+        raise  # pragma: no cover
+
+
+def _load_session(path: str):
+    """The validated session at ``path``, or ``None`` after printing one line about why not."""
+    from springlab.app.session_file import load
+    from springlab.session import SessionError
+
+    try:
+        return load(path)
+    except SessionError as error:
+        print(f"springlab: {path}: {error}", file=sys.stderr)
+    except OSError as error:
+        print(f"springlab: {path}: cannot read it: {error.strerror or error}", file=sys.stderr)
+    return None
+
+
+def _application():
+    """The ``QApplication``, named and iconed as the desktop app."""
+    from PySide6.QtGui import QGuiApplication
+    from PySide6.QtWidgets import QApplication
+
+    from springlab.pg_setup import configure_pyqtgraph
+
+    configure_pyqtgraph()
+    app = QApplication.instance() or QApplication([sys.argv[0] if sys.argv and sys.argv[0] else "springlab"])
+    app.setApplicationName("SpringLab")
+    app.setOrganizationName("SpringLab")
+    app.setApplicationVersion(springlab.__version__)
+    QGuiApplication.setDesktopFileName("springlab")
+    from springlab.app.help_dialogs import app_icon
+
+    app.setWindowIcon(app_icon())
+    return app
+
+
+def _quiet_offscreen_notices() -> None:
+    """Drop the offscreen platform's notice about docks (not a problem) so a script sees only real messages."""
+    from PySide6.QtCore import qInstallMessageHandler
+
+    def handler(_mode, _context, message: str) -> None:
+        if "propagateSizeHints" not in message:
+            print(message, file=sys.stderr)
+
+    qInstallMessageHandler(handler)
+
+
+def _run_export(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
+    if not (args.png or args.svg or args.csv):
+        parser.error("nothing to write: give --png OUT.png, --svg OUT.svg or --csv OUT.csv")
+    os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+    preset = _find_preset(parser, args.preset) if args.preset else None
+    session = _load_session(args.session) if args.session else None
+    if args.session and session is None:
+        return USAGE_ERROR
+    _quiet_offscreen_notices()
+    app = _application()
+    from PySide6.QtCore import Qt
+
+    from springlab.app import MainWindow, export, session_file
+
+    window = MainWindow()
+    window.setAttribute(Qt.WidgetAttribute.WA_DontShowOnScreen, True)
+    if preset is not None:
+        # Straight to the state, not window.apply_preset: that may compile a law in the
+        # background and switch later, after the picture was taken.
+        window.state.apply_preset(preset)
+        window.reset_view()
+    else:
+        session_file.apply(window, session)
+    window.show()
+    app.processEvents()
+    window.redraw()
+    app.processEvents()
+    target = {"window": window, "time": window.time_plot, "phase": window.phase_plot}[args.plot]
+    written = []
+    try:
+        for path, size in ((args.png, args.size), (args.svg, None)):
+            if path:
+                export.save_image(target, path, size)
+                written.append(path)
+        if args.csv:
+            export.save_csv(window, args.csv)
+            written.append(args.csv)
+    except (OSError, ValueError) as error:
+        reason = error.strerror if isinstance(error, OSError) and error.strerror else str(error)
+        print(f"springlab: cannot write {getattr(error, 'filename', None) or 'the output'}: {reason}",
+              file=sys.stderr)
+        return 1
+    finally:
+        window.close()
+    print("springlab: wrote " + ", ".join(written))
+    return 0
+
+
+def _run_app(session_path: str | None, preset) -> int:
+    app = _application()
+    from springlab.app import MainWindow
+
+    window = MainWindow()
+    sessions = window.sessions
+    sessions.start(restore_last=session_path is None and preset is None)
+    if session_path is not None:
+        sessions.open_path(session_path, confirmed=False)
+    elif preset is not None and sessions.maybe_discard():
+        window.apply_preset(preset)
+    window.show()
+    return app.exec()
+
+
+def main(argv: Sequence[str] | None = None, *, display_available: Callable[[], bool] = lambda: True) -> int:
+    """Run the command line; returns the exit status (argparse exits with 2 on bad arguments)."""
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    if args_list[:1] == ["export"]:
+        parser = build_export_parser()
+        return _run_export(parser, parser.parse_args(args_list[1:]))
+    parser = build_parser()
+    args = parser.parse_args(args_list)
+    if args.list_presets:
+        if args.session or args.preset:
+            parser.error("--list-presets takes no session or preset")
+        return _print_presets()
+    if args.session and args.preset:
+        parser.error("give a session file or --preset, not both")
+    preset = _find_preset(parser, args.preset) if args.preset else None
+    if args.session and _load_session(args.session) is None:
+        return USAGE_ERROR
+    if not display_available():
+        print(NO_DISPLAY_MESSAGE, file=sys.stderr)
+        return USAGE_ERROR
+    return _run_app(args.session, preset)
