@@ -367,3 +367,9 @@ def test_frames_move_items_and_never_simulate(qtbot, window, monkeypatch):
     qtbot.waitUntil(lambda: clock.ticks >= 10, timeout=5000)
     clock.pause()
     assert calls == [] and window.scheduler.frames == frames
+
+
+def test_the_docks_do_not_widen_the_window(qtbot, window):
+    qtbot.waitUntil(lambda: window.width() <= 1400, timeout=3000)  # the width MainWindow asks for
+    for dock in (window.demo.animation_dock, window.demo.energy_dock, window.demo.comparison_dock):
+        assert dock.minimumSizeHint().width() < 700

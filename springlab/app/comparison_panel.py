@@ -73,9 +73,11 @@ class ComparisonPanel(QWidget):
         self.reference_kind = "exact"
 
         self.checks: dict[str, QCheckBox] = {}
-        controls = QHBoxLayout()
-        controls.setContentsMargins(4, 2, 4, 0)
-        controls.addWidget(QLabel("Schemes:", self))
+        # A narrow column beside the plots: the bottom dock is short and must not widen the window.
+        controls = QVBoxLayout()
+        controls.setContentsMargins(4, 2, 4, 2)
+        controls.setSpacing(2)
+        controls.addWidget(QLabel("Compare", self))
         for name, scheme in SCHEMES.items():
             box = QCheckBox(scheme.label, self)
             box.setObjectName(f"compare_{name}")
@@ -84,13 +86,12 @@ class ComparisonPanel(QWidget):
             box.toggled.connect(self.request)
             controls.addWidget(box)
             self.checks[name] = box
-        controls.addStretch(1)
         dt_label = QLabel("Time step dt", self)
         controls.addWidget(dt_label)
         self.dt_slider = QSlider(Qt.Orientation.Horizontal, self)
         self.dt_slider.setObjectName("compare_dt_slider")
         self.dt_slider.setRange(0, SLIDER_STEPS)
-        self.dt_slider.setMinimumWidth(160)
+        self.dt_slider.setMinimumWidth(120)
         self.dt_slider.setToolTip("Time step of the compared runs (log scale, 0.001 s to 0.5 s)")
         self.dt_spin = QDoubleSpinBox(self)
         self.dt_spin.setObjectName("compare_dt")
@@ -102,6 +103,7 @@ class ComparisonPanel(QWidget):
         dt_label.setBuddy(self.dt_spin)
         controls.addWidget(self.dt_slider)
         controls.addWidget(self.dt_spin)
+        controls.addStretch(1)
         self.dt_spin.setValue(DEFAULT_DT)
         self.dt_slider.setValue(_slider_from_dt(DEFAULT_DT))
         self.dt_slider.valueChanged.connect(self._slider_moved)
@@ -142,12 +144,16 @@ class ComparisonPanel(QWidget):
         plots.setContentsMargins(0, 0, 0, 0)
         plots.addWidget(self.plot, 1)
         plots.addWidget(self.error_plot, 1)
-        layout = QVBoxLayout(self)
+        right = QVBoxLayout()
+        right.setContentsMargins(0, 0, 0, 0)
+        right.setSpacing(2)
+        right.addWidget(self.note)
+        right.addLayout(plots, 1)
+        layout = QHBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setSpacing(2)
         layout.addLayout(controls)
-        layout.addWidget(self.note)
-        layout.addLayout(plots, 1)
+        layout.addLayout(right, 1)
         self.scheduler = RedrawScheduler(self.recompute, self)
         self.set_theme(theme)
 

@@ -99,6 +99,10 @@ class ClassroomDemo(QObject):
         QTimer.singleShot(0, self._watch_spin_boxes)  # also those of features installed after this one
         self._wrap_window_methods()
 
+        # Tabbed docks make QMainWindow raise its minimum for a moment before the first show,
+        # which leaves the window wider than it was made; put the width back once it is shown.
+        self._intended_size = window.size()
+        window.installEventFilter(self)
         window.redrawn.connect(self.refresh)
         self.clock.timeChanged.connect(self.show_time)
         self.clock.playingChanged.connect(self._cache_plots)
@@ -106,6 +110,18 @@ class ClassroomDemo(QObject):
                           ("comparison", self.comparison_dock)):
             dock.visibilityChanged.connect(lambda shown, key=key: self._shown(key, shown))
         self.apply_zoom()
+
+    def eventFilter(self, obj: QObject, event: QEvent) -> bool:
+        if obj is self.window and event.type() == QEvent.Type.Show:
+            obj.removeEventFilter(self)
+            QTimer.singleShot(0, self._restore_size)
+        return False
+
+    def _restore_size(self) -> None:
+        w = self.window
+        full = Qt.WindowState.WindowMaximized | Qt.WindowState.WindowFullScreen
+        if not (w.windowState() & full) and w.width() > self._intended_size.width():
+            w.resize(self._intended_size.expandedTo(w.minimumSizeHint()))
 
     # -- window hooks ---------------------------------------------------------
     def _build_actions(self) -> None:
