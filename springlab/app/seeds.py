@@ -127,11 +127,19 @@ class SeedList(QObject):
             self._push(what, tuple(updated if s.id == seed_id else s for s in self._seeds))
         return True
 
-    def replace_all(self, seeds: list[tuple[float, float, str]]) -> None:
-        """Replace every seed at once (one undo step), e.g. when a session is opened."""
-        new = tuple(Seed(next(self._ids), x0, v0, direction, style)
-                    for style, (x0, v0, direction) in enumerate(seeds))
-        self._push("Replace seeds", new)
+    def replace_all(self, seeds: list[tuple]) -> None:
+        """Replace every seed at once (one undo step), e.g. when a session is opened.
+
+        Each entry is (x0, v0, direction), styled in order, or
+        (x0, v0, direction, style, visible) to keep saved colours and visibility.
+        """
+        new = []
+        for order, entry in enumerate(seeds):
+            x0, v0, direction, *rest = entry
+            style, visible = (rest + [order, True][len(rest):])[:2] if rest else (order, True)
+            new.append(Seed(next(self._ids), check_finite("x0", x0), check_finite("v0", v0),
+                            self._check_direction(direction), int(style), bool(visible)))
+        self._push("Replace seeds", tuple(new))
 
     def select(self, seed_id: int | None) -> None:
         if seed_id is not None and all(s.id != seed_id for s in self._seeds):

@@ -107,22 +107,10 @@ def _apply_state(window, session: Session) -> None:
 
 
 def _apply_seeds(window, seeds: tuple[SeedRecord, ...]) -> None:
-    """Replace the seeds, then give each its saved style and visibility; the loaded file starts a fresh history.
-
-    ``SeedList.replace_all`` numbers styles in order, so a style that differs
-    (a seed deleted before saving left a gap) is set with ``edit``.
-    """
+    """Replace the seeds with their saved styles and visibility; the loaded file starts a fresh history."""
     seed_list = window.seeds
     seed_list.select(None)
-    seed_list.replace_all([(s.x0, s.v0, s.direction) for s in seeds])
-    for current, saved in zip(seed_list.seeds, seeds, strict=True):
-        changes = {}
-        if current.style != saved.style:
-            changes["style"] = saved.style
-        if current.visible != saved.visible:
-            changes["visible"] = saved.visible
-        if changes:
-            seed_list.edit(current.id, **changes)
+    seed_list.replace_all([(s.x0, s.v0, s.direction, s.style, s.visible) for s in seeds])
     seed_list.undo_stack.clear()
 
 
