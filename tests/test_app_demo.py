@@ -85,8 +85,8 @@ def test_the_cursor_picks_sample_round_t_over_dt(qtbot, window):
         assert demo.cursors.line.value() == pytest.approx(t)
         (_, x, v), *_ = demo.cursors.points
         assert (x, v) == (sol.x[i], sol.v[i])
-        dots_x, dots_y = demo.cursors.dots.getData()
-        assert dots_x[0] == sol.x[i] and dots_y[0] == sol.v[i]
+        dot = demo.cursors.dots[0].pos()
+        assert (dot.x(), dot.y()) == (sol.x[i], sol.v[i])
         # the animated block stands at the same x
         assert demo.animation.displayed_x == pytest.approx(sol.x[i], abs=1e-12)
     demo.clock.seek(5.0)
@@ -114,7 +114,12 @@ def test_seeded_trajectories_get_their_dot(qtbot, window):
     for seed_id, run in window.seed_runs.items():
         expected[seed_id] = (run.x[run.start + offset], run.v[run.start + offset])
     assert {sid: (x, v) for sid, x, v in demo.cursors.points} == expected
-    assert len(demo.cursors.dots.getData()[0]) == 3
+    shown = [dot for dot in demo.cursors.dots if dot.isVisible()]
+    assert [(dot.pos().x(), dot.pos().y()) for dot in shown] == [p[1:] for p in demo.cursors.points]
+    assert len(shown) == 3
+    window.seeds.clear()
+    settle(qtbot, window)
+    assert sum(dot.isVisible() for dot in demo.cursors.dots) == 1  # dots of removed seeds go
 
 
 def test_speed_two_advances_twice_as_fast_by_the_clock(qtbot, window):
@@ -194,11 +199,11 @@ def test_space_plays_and_never_clicks_a_focused_button(qtbot, window):
 def test_the_time_cursor_can_be_hidden(window):
     demo = window.demo
     demo.cursor_action.setChecked(False)
-    assert not demo.cursors.line.isVisible() and not demo.cursors.dots.isVisible()
+    assert not demo.cursors.line.isVisible() and not demo.cursors.dots[0].isVisible()
     demo.cursor_action.setChecked(True)
     assert demo.cursors.line.isVisible()
     assert demo.cursors.line is not window.time_plot.cursor  # its own items, not the field-time ones
-    assert demo.cursors.dots is not window.phase_plot.time_dots
+    assert window.phase_plot.time_dots not in demo.cursors.items
 
 
 # -- animation --------------------------------------------------------------------------------
@@ -373,3 +378,20 @@ def test_the_docks_do_not_widen_the_window(qtbot, window):
     qtbot.waitUntil(lambda: window.width() <= 1400, timeout=3000)  # the width MainWindow asks for
     for dock in (window.demo.animation_dock, window.demo.energy_dock, window.demo.comparison_dock):
         assert dock.minimumSizeHint().width() < 700
+
+
+def test_plots_are_cached_only_while_playing(qtbot, window):
+    from PySide6.QtGui import QPixmapCache
+    from PySide6.QtWidgets import QGraphicsItem
+
+    for k in range(15):  # enough items that their pixmaps outgrow the default cache
+        window.seeds.add(-1.5 + 0.2 * k, 0.5)
+    settle(qtbot, window)
+    limit = QPixmapCache.cacheLimit()
+    curve = window.phase_plot.trajectory
+    window.demo.clock.play()
+    assert curve.cacheMode() == QGraphicsItem.CacheMode.DeviceCoordinateCache
+    assert window.demo.cursors.dots[0].cacheMode() == QGraphicsItem.CacheMode.NoCache
+    assert QPixmapCache.cacheLimit() > limit
+    window.demo.clock.pause()
+    assert curve.cacheMode() == QGraphicsItem.CacheMode.NoCache and QPixmapCache.cacheLimit() == limit

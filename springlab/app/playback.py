@@ -13,13 +13,13 @@ import math
 import time
 from collections.abc import Callable
 
-import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
-from PySide6.QtGui import QBrush, QColor
+from PySide6.QtGui import QBrush, QColor, QPen, QPixmapCache
 from PySide6.QtWidgets import (
     QCheckBox,
     QDoubleSpinBox,
+    QGraphicsEllipseItem,
     QGraphicsItem,
     QGridLayout,
     QLabel,
@@ -52,19 +52,42 @@ def sample_index(t: float, dt: float, count: int) -> int:
     return int(min(max(round(t / dt), 0), count - 1))
 
 
+#: Most memory the plots' pixmap caches may take while playing [KiB].
+CACHE_CEILING_KB = 256 * 1024
+_default_cache_limit: int | None = None
+
+
 def cache_plot_items(plots, on: bool, keep: set) -> None:
     """Cache (or stop caching) the drawn items of ``plots`` as pixmaps, all but ``keep``.
 
     While playing only the cursors move; with the curves and the field cached
-    a frame blits them instead of stroking every segment again, which makes a
-    frame several times cheaper with seeds. Off when paused, so a parameter
-    change repaints exactly as without the demo.
+    a frame blits a few pixels of each instead of stroking every segment again
+    (about half the frame time with 20 seeds). The cached pixmaps live in
+    ``QPixmapCache``, whose default 10 MiB holds far fewer than a plot's items,
+    so its limit is raised to what they need while playing and given back
+    (and the memory freed) on pause, when a parameter change repaints exactly
+    as without the demo.
     """
+    global _default_cache_limit
     mode = QGraphicsItem.CacheMode.DeviceCoordinateCache if on else QGraphicsItem.CacheMode.NoCache
+    needed_kb = 0
     for plot in plots:
+        viewport = plot.viewport()
+        ratio = viewport.devicePixelRatioF()
+        area_kb = viewport.width() * viewport.height() * 4 * ratio * ratio / 1024
         for item in plot.getPlotItem().getViewBox().addedItems:
-            if item not in keep and item.cacheMode() != mode:
+            if item in keep:
+                continue
+            if item.cacheMode() != mode:
                 item.setCacheMode(mode)
+            needed_kb += area_kb
+    if on:
+        if _default_cache_limit is None:
+            _default_cache_limit = QPixmapCache.cacheLimit()
+        QPixmapCache.setCacheLimit(int(min(max(_default_cache_limit, 1.25 * needed_kb), CACHE_CEILING_KB)))
+    elif _default_cache_limit is not None:
+        QPixmapCache.setCacheLimit(_default_cache_limit)
+        _default_cache_limit = None
 
 
 class PlaybackClock(QObject):
@@ -301,46 +324,71 @@ class PlaybackControls(QWidget):
             self.clock.seek(position / SLIDER_STEPS * self.clock.end)
 
 
+#: Diameter of a playback dot on the phase plane [px].
+DOT_SIZE = 13.0
+
+
+class _Dot(QGraphicsEllipseItem):
+    """A dot of fixed pixel size at a data point: a plain Qt item, so moving it repaints
+    only its own few pixels (one scatter item for all dots would repaint their whole
+    bounding box, most of the plot, on every frame)."""
+
+    def __init__(self) -> None:
+        super().__init__(-DOT_SIZE / 2, -DOT_SIZE / 2, DOT_SIZE, DOT_SIZE)
+        self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
+        self.setZValue(30)
+
+
 class PlaybackCursors:
     """The playback time in the plots: a line on x(t) and a dot on every phase trajectory.
 
     Own items, beside the plots' field-time cursor and dots, so the two times
-    never fight. ``points`` holds what the dots show: (seed id or None, x, v).
+    never fight. ``points`` holds what the dots show: (seed id or None, x, v),
+    and ``dots`` the dot items in the same order (the first is the main trajectory's).
     """
 
     def __init__(self, time_plot: pg.PlotWidget, phase_plot: pg.PlotWidget, theme: Theme) -> None:
         self.line = pg.InfiniteLine(angle=90, movable=False)
         self.line.setZValue(30)
         time_plot.addItem(self.line)
-        self.dots = pg.ScatterPlotItem(size=13, symbol="o")
-        self.dots.setZValue(30)
-        phase_plot.addItem(self.dots)
+        self._phase_plot = phase_plot
+        self.dots: list[_Dot] = []
         self.theme = theme
         self.points: list[tuple[int | None, float, float]] = []
         self.visible = True
         self.set_theme(theme)
+
+    @property
+    def items(self) -> set:
+        """Every item this object puts in the plots."""
+        return {self.line, *self.dots}
 
     def set_theme(self, theme: Theme) -> None:
         self.theme = theme
         colour = pg.mkColor(theme.foreground)
         colour.setAlpha(200)
         self.line.setPen(pg.mkPen(colour, width=2))
-        # The scatter item renders each (pen, brush) pair once and keys it by object, so
-        # frames reuse these objects instead of making new ones.
-        self._pen = pg.mkPen(theme.foreground, width=2)
-        self._brushes: dict[str, QBrush] = {}
-
-    def _brush(self, colour) -> QBrush:
-        key = QColor(colour).name()
-        brush = self._brushes.get(key)
-        if brush is None:
-            brush = self._brushes[key] = pg.mkBrush(colour)
-        return brush
+        pen = QPen(QColor(theme.foreground), 2.0)
+        pen.setCosmetic(True)
+        self._pen = pen
+        self._colours: list[str | None] = [None] * len(self.dots)  # restyle on the next frame
+        for dot in self.dots:
+            dot.setPen(pen)
 
     def set_visible(self, visible: bool) -> None:
         self.visible = visible
         self.line.setVisible(visible)
-        self.dots.setVisible(visible)
+        for dot in self.dots:
+            dot.setVisible(visible and dot.data(0) is not None)
+
+    def _dot(self, k: int) -> _Dot:
+        while len(self.dots) <= k:
+            dot = _Dot()
+            dot.setPen(self._pen)
+            self._phase_plot.addItem(dot)
+            self.dots.append(dot)
+            self._colours.append(None)
+        return self.dots[k]
 
     def show(self, t: float, solution, seed_runs: dict, seeds, dt: float) -> None:
         """Put the cursors at time ``t``: sample round(t/dt) of each trajectory."""
@@ -356,7 +404,16 @@ class PlaybackCursors:
             if 0 <= j < len(run.t):
                 points.append((seed_id, float(run.x[j]), float(run.v[j])))
         self.points = points
-        brushes = [self._brush(self.theme.main_curve if sid is None else seed_colour(self.theme, styles.get(sid, 0)))
-                   for sid, _, _ in points]
-        self.dots.setData(np.array([p[1] for p in points]), np.array([p[2] for p in points]), brush=brushes,
-                          pen=self._pen)
+        for k, (seed_id, x, v) in enumerate(points):
+            dot = self._dot(k)
+            colour = self.theme.main_curve if seed_id is None else seed_colour(self.theme, styles.get(seed_id, 0))
+            name = QColor(colour).name()
+            if self._colours[k] != name:
+                self._colours[k] = name
+                dot.setBrush(QBrush(QColor(colour)))
+            dot.setData(0, seed_id if seed_id is not None else -1)
+            dot.setPos(x, v)
+            dot.setVisible(True)
+        for dot in self.dots[len(points):]:
+            dot.setData(0, None)
+            dot.setVisible(False)

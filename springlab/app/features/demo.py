@@ -240,8 +240,7 @@ class ClassroomDemo(QObject):
         self.show_time(self.clock.t)
 
     def _cache_plots(self, playing: bool) -> None:
-        cache_plot_items((self.window.time_plot, self.window.phase_plot), playing,
-                         {self.cursors.line, self.cursors.dots})
+        cache_plot_items((self.window.time_plot, self.window.phase_plot), playing, self.cursors.items)
 
     def _update_panels(self) -> None:
         w = self.window
