@@ -132,8 +132,9 @@ class PhasePlot(pg.PlotWidget):
         colour = QColor(theme.field)
         colour.setAlpha(theme.field_alpha)
         self.field.setPen(pg.mkPen(colour, width=1))  # width 1 strokes ~8x faster than 1.5
-        self.nullcline_x.setPen(pg.mkPen(theme.seed_colours[1], width=2, style=Qt.PenStyle.DashLine))
-        self.nullcline_v.setPen(pg.mkPen(theme.seed_colours[0], width=2, style=Qt.PenStyle.DashLine))
+        # In the foreground colour, told apart by dash pattern: curve colours belong to trajectories.
+        self.nullcline_x.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DashLine))
+        self.nullcline_v.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DotLine))
         self.manifolds.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DashDotLine))
         self.trajectory.setPen(pg.mkPen(theme.main_curve, width=1))
         self.start_marker.setBrush(pg.mkBrush(theme.main_curve))
