@@ -79,6 +79,7 @@ class LawPanel(QGroupBox):
             grid.addWidget(error, 3 * row + 2, 0, 1, 2)
             self.pickers[law], self.fields[law], self.shown[law], self.errors[law] = picker, field, shown, error
             self._timers[law] = timer
+        self._shown_laws: tuple[str, str, str] | None = None
         state.changed.connect(self.sync_from_state)
         self.sync_from_state()
 
@@ -131,6 +132,10 @@ class LawPanel(QGroupBox):
     # -- state to widgets ----------------------------------------------------
     def sync_from_state(self) -> None:
         osc = self._state.oscillator
+        laws = (osc.spring, osc.damping, osc.forcing)
+        if laws == self._shown_laws:
+            return  # a parameter moved, not a law: nothing to redo on every slider tick
+        self._shown_laws = laws
         for law, field in self.fields.items():
             formula = osc.law(law)
             editing = bool(field.property("invalid")) or self._timers[law].isActive()

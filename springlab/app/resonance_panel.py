@@ -126,7 +126,13 @@ class ResonancePanel(QWidget):
         self.marker.setHoverPen(pg.mkPen(theme.banner, width=3))
 
     # -- following the state ---------------------------------------------------
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        self.refresh()
+
     def refresh(self) -> None:
+        if not self.isVisible():
+            return  # a hidden panel costs nothing; it catches up when shown
         osc = self._state.oscillator
         with QSignalBlocker(self.marker):
             self.marker.setValue(osc.omega)

@@ -75,6 +75,11 @@ def _describe(node: ast.AST, text: str) -> str:
     return f"{kind} {segment!r}" if segment else kind
 
 
+@functools.lru_cache(maxsize=1024)
+def _canonical_text(tree: ast.Expression) -> str:
+    return ast.unparse(tree)
+
+
 @dataclass(frozen=True)
 class Formula:
     """A validated law: its text, the tree, and fast evaluators built from the tree."""
@@ -110,7 +115,7 @@ class Formula:
 
     def canonical(self) -> str:
         """The formula re-rendered from its tree: equal for equal laws whatever the spacing."""
-        return ast.unparse(self.tree)
+        return _canonical_text(self.tree)
 
 
 def _check(node: ast.AST, law: str, text: str, depth: int) -> None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -86,7 +85,7 @@ def frequency_response(
     if method == "analytic" and not analytic_ok:
         raise ValueError("method='analytic' needs the linear laws k*x, b*v and A*sin(omega*t)")
     if method == "analytic" or (method == "auto" and analytic_ok):
-        amplitude = np.array([steady_state_amplitude(dataclasses.replace(osc, omega=w)) for w in values])
+        amplitude = steady_state_amplitude(osc, values)
         return FrequencyResponse(values, amplitude, np.isfinite(amplitude), sweep, "analytic")
     for name, value, low in (("steps_per_period", steps_per_period, 8), ("transient_periods", transient_periods, 0),
                              ("measure_periods", measure_periods, 1)):
