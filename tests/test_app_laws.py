@@ -132,6 +132,8 @@ def test_dragging_the_marker_moves_the_omega_slider(qtbot, window):
     panel = window.resonance_panel
     qtbot.waitExposed(panel.plot)
     view = panel.plot.getPlotItem().getViewBox()
+    qtbot.waitUntil(lambda: view.viewRange()[0][1] >= 4.9, timeout=3000)  # the sweep range is shown
+    qtbot.wait(50)
     _, (y0, y1) = view.viewRange()
     y = 0.5 * (y0 + y1)
 
