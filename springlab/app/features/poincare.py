@@ -23,5 +23,15 @@ def install(window) -> None:
     action.setObjectName("action_poincare")
     action.setToolTip("Stroboscopic section of a driven system; click to seed orbits")
     window.menus["view"].addAction(action)
+    dock.visibilityChanged.connect(lambda shown: _give_room(window, dock) if shown else None)
     window.theme_changed.connect(panel.set_theme)
     window.closing.connect(panel.shutdown)
+
+
+#: Width a right-hand dock gets when it opens, so its plot is readable.
+DOCK_WIDTH = 460
+
+
+def _give_room(window, dock) -> None:
+    if dock.width() < DOCK_WIDTH and not dock.isFloating():
+        window.resizeDocks([dock], [DOCK_WIDTH], Qt.Orientation.Horizontal)
