@@ -233,6 +233,7 @@ class ClassroomDemo(QObject):
         if w.theme is not self.theme:
             self.apply_theme(w.theme)
         self.clock.set_end(float(solution.t[-1]))
+        self.controls.show_time(self.clock.t)  # the label and slider read the new duration
         self._stale = {"animation": True, "energy": True}
         self._update_panels()
         self.comparison.set_case(w.state.oscillator, w.state.run)
