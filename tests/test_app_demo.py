@@ -395,3 +395,10 @@ def test_plots_are_cached_only_while_playing(qtbot, window):
     assert QPixmapCache.cacheLimit() > limit
     window.demo.clock.pause()
     assert curve.cacheMode() == QGraphicsItem.CacheMode.NoCache and QPixmapCache.cacheLimit() == limit
+
+
+def test_the_playback_label_shows_the_duration_before_playing(qtbot, window):
+    label = window.demo.controls.time_label.text()
+    assert label == f"t = 0.00 s of {window.state.run.t_end:.2f} s"
+    window.state.set_value("t_end", 20.0)
+    qtbot.waitUntil(lambda: window.demo.controls.time_label.text().endswith("of 20.00 s"), timeout=3000)
