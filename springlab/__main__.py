@@ -12,6 +12,21 @@ def _display_available() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
+def _guard_once_qt_runs(exc_type, exc, tb) -> None:
+    """sys.excepthook for real users: once a QApplication exists, an error in a slot is logged and
+    shown once (``springlab.app.error_guard``) and the session goes on; before that, the usual printout.
+
+    Imports the guard (and Qt) only when an error happens, so ``--help`` and friends stay Qt-free.
+    """
+    widgets = sys.modules.get("PySide6.QtWidgets")
+    if widgets is None or widgets.QApplication.instance() is None:
+        sys.__excepthook__(exc_type, exc, tb)
+        return
+    from springlab.app.error_guard import install_error_guard
+
+    install_error_guard().handle(exc_type, exc, tb)  # the guard is sys.excepthook from now on
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line (``springlab.cli``): the app, a preset, a session, or a headless export.
 
@@ -21,7 +36,12 @@ def main(argv: list[str] | None = None) -> int:
     """
     from springlab.cli import main as cli_main
 
-    return cli_main(sys.argv[1:] if argv is None else argv, display_available=_display_available)
+    previous_hook = sys.excepthook
+    sys.excepthook = _guard_once_qt_runs
+    try:
+        return cli_main(sys.argv[1:] if argv is None else argv, display_available=_display_available)
+    finally:
+        sys.excepthook = previous_hook
 
 
 if __name__ == "__main__":
