@@ -18,7 +18,7 @@ __all__ = ["SeedRun", "run_seeds", "escape_box", "seed_duration", "ESCAPE_FACTOR
 #: A trajectory stops once it leaves a box this many times the view's size.
 ESCAPE_FACTOR = 10.0
 #: Most samples all seeds together may take per redraw, so a redraw stays well under 250 ms.
-SEED_SAMPLE_BUDGET = 1_500_000
+SEED_SAMPLE_BUDGET = 1_000_000
 
 
 @dataclass(frozen=True, eq=False)
