@@ -239,8 +239,9 @@ class ComparisonPanel(QWidget):
         self.exact = reference
         for name, solution in self.solutions.items():
             if reference is not None:
-                n = len(solution.t)
-                self.errors[name] = np.maximum(np.abs(solution.x - reference[1][:n]), ERROR_FLOOR)
+                # Over the samples both have: either run may have stopped (diverged) first.
+                n = min(len(solution.t), len(reference[1]))
+                self.errors[name] = np.maximum(np.abs(solution.x[:n] - reference[1][:n]), ERROR_FLOOR)
         self.note.setText(" ".join(notes))
         self.note.setVisible(bool(notes))
         self._draw()

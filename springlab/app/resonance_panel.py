@@ -170,9 +170,16 @@ class ResonancePanel(QWidget):
         if not self.runner.is_current(generation) or dataclasses.replace(osc, omega=1.0) != self._key:
             return  # stale parameters
         self._busy(False)
-        self.up.setData(omegas, up, connect="finite")
-        self.down.setData(omegas, down, connect="finite")
-        gap = np.nanmax(np.abs(up - down)) if np.isfinite(up - down).any() else 0.0
+        if not (np.isfinite(up).any() or np.isfinite(down).any()):
+            self.up.setData([], [])
+            self.down.setData([], [])
+            self.status.setText("Nonlinear laws: the motion diverged at every frequency; nothing to draw.")
+            return
+        for curve, amplitude in ((self.up, up), (self.down, down)):
+            finite = np.isfinite(amplitude)  # diverged frequencies are left out, not drawn as NaN
+            curve.setData(omegas[finite], amplitude[finite])
+        both = np.isfinite(up) & np.isfinite(down)
+        gap = float(np.max(np.abs(up[both] - down[both]))) if both.any() else 0.0
         self.status.setText(f"Nonlinear laws: simulated sweeps ({len(omegas)} frequencies each way)"
                             + (f"; they differ by up to {gap:.3g} m: hysteresis" if gap > 1e-3 else ""))
         self._fit(omegas, np.concatenate([up, down]))

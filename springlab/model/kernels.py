@@ -168,10 +168,10 @@ def integrate(index, p, x0s, v0s, t0, dt, n, box, ts, xs, vs, counts, status):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def sweep(index, p, omegas, x0, v0, steps_per_period, transient_periods, measure_periods, amplitudes, finals):
+def sweep(index, p, omegas, x0, v0, steps, transient_periods, measure_periods, amplitudes, finals):
     """Steady-state amplitude at each driving frequency, continuing state from one to the next.
 
-    For each ω: ``transient_periods`` driving periods are stepped, then
+    For each ω (``steps[j]`` steps per driving period): ``transient_periods`` periods are stepped, then
     (max x − min x)/2 over ``measure_periods`` more. Whole periods keep the
     driving phase continuous between frequencies. A non-finite state gives
     NaN there and restarts the next frequency from rest. ``finals[j]`` is the
@@ -182,6 +182,7 @@ def sweep(index, p, omegas, x0, v0, steps_per_period, transient_periods, measure
     for j in range(omegas.shape[0]):
         w = omegas[j]
         q = (p[0], p[1], p[2], p[3], w, p[5])
+        steps_per_period = steps[j]
         dt = 2.0 * pi / w / steps_per_period
         sin_half, cos_half = sin(0.5 * w * dt), cos(0.5 * w * dt)
         x_max = -np.inf

@@ -99,7 +99,12 @@ def frequency_response(
     swept = np.ascontiguousarray(values[order])
     amplitude = np.empty_like(swept)
     finals = np.empty((swept.size, 2))
-    osc.kernels.sweep(get_scheme(scheme).index, osc.kernel_parameters, swept, x0, v0, int(steps_per_period),
+    # Whole steps per driving period keep the phase continuous; at low ω the step must
+    # still resolve the spring's own period, so slow driving gets more steps per period.
+    stiffness = math.sqrt(abs(osc.k) / osc.m) if osc.k else 0.0
+    steps = np.maximum(steps_per_period, np.ceil(steps_per_period * stiffness / swept)).astype(np.int64)
+    steps = np.minimum(steps, 100_000)
+    osc.kernels.sweep(get_scheme(scheme).index, osc.kernel_parameters, swept, x0, v0, steps,
                       int(transient_periods), int(measure_periods), amplitude, finals)
     result = np.empty_like(amplitude)
     result[order] = amplitude
