@@ -173,7 +173,7 @@ class ResonancePanel(QWidget):
         if not (np.isfinite(up).any() or np.isfinite(down).any()):
             self.up.setData([], [])
             self.down.setData([], [])
-            self.status.setText("Nonlinear laws: the motion diverged at every frequency; nothing to draw.")
+            self.status.setText("Nonlinear laws: simulated sweeps diverged at every frequency; nothing to draw.")
             return
         for curve, amplitude in ((self.up, up), (self.down, down)):
             finite = np.isfinite(amplitude)  # diverged frequencies are left out, not drawn as NaN
