@@ -1,0 +1,969 @@
+"""GUI soak: a class of students clicking everything, offscreen, with figures.
+
+One window takes a seeded random stream of user actions — slider drags to
+the ends (real mouse events) and ``setValue``, typed values and garbage into
+every spin box and formula field, clicks, drags and wheel turns on every plot,
+undo and redo, presets, schemes, phase-plane options, seed-table edits, play
+and pause, resizes — and after every action the test checks that no
+exception reached the event loop and Qt printed no warning. After a warm-up it
+measures memory (tracemalloc for Python and numpy, RSS for everything) and at
+the end checks the window still answers.
+
+The short soak runs with the suite; the long one on demand::
+
+    python -m pytest -m soak -s tests/test_app_soak.py
+    SPRINGLAB_SOAK_ACTIONS=20000 SPRINGLAB_SOAK_SEED=7 python -m pytest -m soak -s tests/test_app_soak.py
+
+A failure names the seed and the last actions, so it replays exactly.
+The limits (seeds, steps, redraw time) are tested through the GUI below.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import gc
+import os
+import random
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+import traceback
+import tracemalloc
+import warnings
+from collections import Counter, deque
+from dataclasses import dataclass, field
+
+import numpy as np
+import pyqtgraph as pg
+import pytest
+from PySide6.QtCore import QPoint, QPointF, QSettings, Qt, QTimer
+from PySide6.QtGui import QAction, QWheelEvent
+from PySide6.QtTest import QTest
+from PySide6.QtWidgets import (
+    QAbstractButton,
+    QAbstractSpinBox,
+    QApplication,
+    QCheckBox,
+    QComboBox,
+    QDialog,
+    QLineEdit,
+    QMenu,
+    QSlider,
+    QStyle,
+    QStyleOptionSlider,
+    QTableWidget,
+    QWidget,
+)
+
+from springlab.app import MainWindow
+from springlab.app.presets import PRESETS
+from springlab.app.seeds import MAX_SEEDS
+from springlab.app.state import MAX_INTERACTIVE_STEPS
+from springlab.model import MAX_SAMPLES, simulate
+from springlab.pg_setup import configure_pyqtgraph
+
+configure_pyqtgraph()
+
+SEED = int(os.environ.get("SPRINGLAB_SOAK_SEED", "20240908"))
+SHORT_ACTIONS = int(os.environ.get("SPRINGLAB_SOAK_SHORT", "300"))
+LONG_ACTIONS = int(os.environ.get("SPRINGLAB_SOAK_ACTIONS", "5000"))
+#: The promise of issue 8: no redraw takes longer.
+REDRAW_BUDGET_MS = 250.0
+#: Frames tracemalloc keeps per allocation: enough to name the SpringLab caller of a numpy allocation.
+TRACE_FRAMES = 6
+#: Actions slower than this are listed in the report with a profile of the GUI thread.
+SLOW_ACTION_MS = 1000.0
+#: Most memory a long session may gain after its warm-up.
+MEMORY_BUDGET_MB = 50.0
+
+#: RSS each compiled force-law kernel module keeps for the session (measured: about 3 MB; numba frees none).
+JIT_MB_PER_LAW = 4.0
+
+#: What students type. Valid numbers, the ends of every range, and garbage.
+TYPED = ["abc", "1e400", "", "-0", "nan", "1,5", "inf", "-inf", "1e-400", "0", "-1", "99999999", "0.0001",
+         "1e-5", "+", "-", ".", "1.2.3", " 7 ", "½", "0x10", "1_000", "0.5", "1", "2.5", "10", "-3", "0.01",
+         "100", "1000", "-100", "3.14159", "20", "0.3"]
+#: What students type as force laws: valid ones (few, so compiles are reused), typos and injections.
+FORMULAS = ["k*x", "k*x + 0.2*x**3", "k*sin(x)", "b*v*abs(v)", "b*sign(v)", "A*sin(omega*t)", "0", "x*", "sin(",
+            "__import__('os')", "x.real", "lambda: 1", "x**9**9**9", "1e400", "", "abc", "k*x +", "b*v", "v",
+            "((x))", "max(x, 0)", "2x", "1if x else 2", "k*x - 0.5*x**3"]
+#: Window actions the soak may trigger (by objectName prefix): none opens a modal dialog or quits.
+SAFE_ACTIONS = ("action_undo", "action_redo", "action_clear_seeds", "action_delete_seed", "preset_",
+                "action_reset_view", "action_zoom_", "theme_", "action_full_screen", "action_play",
+                "action_pause", "action_restart", "action_faster", "action_slower", "action_loop",
+                "action_time_cursor", "action_show_", "action_diagnostics", "action_poincare", "action_resonance")
+#: Keys pressed on whatever has focus (no modifiers: no Quit, no file dialogs).
+KEYS = [Qt.Key.Key_Tab, Qt.Key.Key_Escape, Qt.Key.Key_Delete, Qt.Key.Key_Space, Qt.Key.Key_Up, Qt.Key.Key_Down,
+        Qt.Key.Key_Left, Qt.Key.Key_Right, Qt.Key.Key_PageUp, Qt.Key.Key_PageDown, Qt.Key.Key_Home, Qt.Key.Key_End,
+        Qt.Key.Key_Return, Qt.Key.Key_BracketLeft, Qt.Key.Key_BracketRight]
+SIZES = [(200, 150), (640, 480), (1024, 700), (1400, 860), (1920, 1080), (3000, 2000), (900, 1400)]
+
+#: Exceptions from known bugs, each pinned by an xfail test: (message part, file part) -> the test's name.
+#: Counted and reported by the soak, not failed on, so the soak keeps finding new ones.
+KNOWN_BUGS: dict[tuple[str, str], str] = {}  # both found so far are fixed; their tests now pass
+#: SPRINGLAB_SOAK_KEEP_GOING=1: record every distinct error and Qt warning, fail only at the end (a survey).
+KEEP_GOING = os.environ.get("SPRINGLAB_SOAK_KEEP_GOING", "0") == "1"
+#: tracemalloc slows Python code about fourfold: the long soak traces (unless SPRINGLAB_SOAK_TRACEMALLOC=0),
+#: the short one measures RSS only (unless SPRINGLAB_SOAK_TRACEMALLOC=1).
+TRACEMALLOC = os.environ.get("SPRINGLAB_SOAK_TRACEMALLOC")
+
+
+# -- helpers ---------------------------------------------------------------
+def laws_compiled() -> int:
+    """How many formula-law kernel modules this process has compiled (0 before formulas existed)."""
+    try:
+        from springlab.model import compiled_laws
+    except ImportError:
+        return 0
+    generated = getattr(compiled_laws, "_generated", None)
+    return generated.cache_info().misses if hasattr(generated, "cache_info") else 0
+
+
+def rss_mb() -> float:
+    """Resident set size of this process [MB] (Linux /proc; 0 elsewhere)."""
+    try:
+        with open("/proc/self/statm") as statm:
+            pages = int(statm.read().split()[1])
+    except OSError:
+        return 0.0
+    return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+def settle(window, budget_s: float = 10.0) -> None:
+    """Let the event loop deliver everything queued, including the coalesced redraw."""
+    deadline = time.perf_counter() + budget_s
+    QApplication.processEvents()
+    while window.scheduler.pending and time.perf_counter() < deadline:
+        QApplication.processEvents()
+    QApplication.processEvents()
+
+
+def usable(widget: QWidget, window: QWidget) -> bool:
+    """A widget a student could reach: shown within the window, enabled, of some size."""
+    return widget.isVisibleTo(window) and widget.isEnabled() and widget.width() > 2 and widget.height() > 2
+
+
+def in_spin_box(widget: QWidget) -> bool:
+    parent = widget.parentWidget()
+    while parent is not None:
+        if isinstance(parent, (QAbstractSpinBox, QTableWidget)):
+            return True
+        parent = parent.parentWidget()
+    return False
+
+
+def slider_handle(slider: QSlider) -> QPoint:
+    option = QStyleOptionSlider()
+    slider.initStyleOption(option)
+    rect = slider.style().subControlRect(QStyle.ComplexControl.CC_Slider, option,
+                                         QStyle.SubControl.SC_SliderHandle, slider)
+    return rect.center()
+
+
+def data_to_pixel(plot: pg.PlotWidget, x: float, y: float) -> QPoint:
+    """Viewport pixel of data point (x, y), as the style guide says."""
+    view = plot.getPlotItem().getViewBox()
+    return plot.mapFromScene(view.mapViewToScene(QPointF(x, y)))
+
+
+def tame_sessions(window, tmp_path) -> None:
+    """Answer the sessions feature's prompts without a modal dialog and keep its files in ``tmp_path``."""
+    sessions = getattr(window, "sessions", None)
+    if sessions is None:
+        return
+    if hasattr(sessions, "settings"):
+        sessions.settings = QSettings(str(tmp_path / "soak-settings.ini"), QSettings.Format.IniFormat)
+    for name, answer in (("ask_unsaved", lambda: "discard"), ("ask_restore", lambda *_: False),
+                         ("ask_open_path", lambda *_: None), ("ask_save_path", lambda *_: None),
+                         ("show_error", lambda *_: None)):
+        if hasattr(sessions, name):
+            setattr(sessions, name, answer)
+
+
+class StackSampler:
+    """Samples the GUI thread's stack every few ms, so a slow action says where its time went.
+
+    The innermost SpringLab function on the stack is counted (or the library
+    function when no SpringLab code is on it); ``top()`` gives the most seen.
+    """
+
+    def __init__(self, interval_s: float = 0.01) -> None:
+        self.target = threading.get_ident()
+        self.interval_s = interval_s
+        self.counts: Counter[str] = Counter()
+        self.active = False
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="soak-sampler", daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        while not self._stop.wait(self.interval_s):
+            if not self.active:
+                continue
+            frame = sys._current_frames().get(self.target)
+            innermost = None
+            while frame is not None:
+                code = frame.f_code
+                if "springlab" in code.co_filename and "test_app_soak" not in code.co_filename:
+                    innermost = f"{os.path.basename(code.co_filename)}:{code.co_name}"
+                    break
+                frame = frame.f_back
+            self.counts[innermost or "outside springlab"] += 1
+
+    def start_action(self) -> None:
+        self.counts.clear()
+        self.active = True
+
+    def top(self, n: int = 3) -> str:
+        self.active = False
+        total = sum(self.counts.values()) or 1
+        return ", ".join(f"{name} {100 * count / total:.0f}%" for name, count in self.counts.most_common(n))
+
+    def stop(self) -> None:
+        self._stop.set()
+
+
+class ModalWatchdog:
+    """Closes any modal dialog or popup menu an action opened, so the soak never blocks; records them."""
+
+    def __init__(self) -> None:
+        self.closed: Counter[str] = Counter()
+        self.timer = QTimer()
+        self.timer.setInterval(50)
+        self.timer.timeout.connect(self.sweep)
+        self.timer.start()
+
+    def sweep(self) -> None:
+        for widget in (QApplication.activeModalWidget(), QApplication.activePopupWidget()):
+            if widget is not None:
+                self.closed[type(widget).__name__ + ":" + (widget.objectName() or widget.windowTitle())] += 1
+                if isinstance(widget, QDialog):
+                    widget.reject()
+                else:
+                    widget.close()
+
+    def stop(self) -> None:
+        self.timer.stop()
+
+
+@dataclass
+class SoakReport:
+    """The figures of one soak run."""
+
+    seed: int
+    actions: int = 0
+    seconds: float = 0.0
+    kinds: Counter = field(default_factory=Counter)
+    slowest: dict = field(default_factory=dict)
+    tracemalloc: bool = True
+    worst_action_ms: float = 0.0
+    worst_action: str = ""
+    worst_redraw_ms: float = 0.0
+    worst_redraw_action: str = ""
+    slow_redraws: Counter = field(default_factory=Counter)
+    redraws: int = 0
+    tracemalloc_growth_mb: float = 0.0
+    tracemalloc_peak_mb: float = 0.0
+    rss_growth_mb: float = 0.0
+    rss_start_mb: float = 0.0
+    rss_peak_mb: float = 0.0
+    known_bugs: Counter = field(default_factory=Counter)
+    dialogs_closed: Counter = field(default_factory=Counter)
+    max_seeds: int = 0
+    max_steps: int = 0
+    laws_compiled: int = 0
+    #: Where the memory still held at the end was allocated (tracemalloc, largest first).
+    growth_sites: list = field(default_factory=list)
+    #: Actions slower than SLOW_ACTION_MS, with where the GUI thread spent the time.
+    slow_actions: list = field(default_factory=list)
+    #: KEEP_GOING only: distinct problems -> [count, the action after which it first happened, details].
+    problems: dict = field(default_factory=dict)
+
+    def summary(self) -> str:
+        kinds = ", ".join(f"{name} {count} (max {self.slowest[name]:.0f} ms)"
+                          for name, count in self.kinds.most_common())
+        slow = ", ".join(f"{name} {count}" for name, count in self.slow_redraws.most_common()) or "none"
+        return (
+            f"soak seed {self.seed}: {self.actions} actions in {self.seconds:.1f} s "
+            f"({1e3 * self.seconds / max(self.actions, 1):.1f} ms each on average; "
+            f"tracemalloc {'on' if self.tracemalloc else 'off'})\n"
+            f"  worst action {self.worst_action_ms:.0f} ms ({self.worst_action})\n"
+            f"  redraws {self.redraws}, worst {self.worst_redraw_ms:.0f} ms ({self.worst_redraw_action}); "
+            f"over {REDRAW_BUDGET_MS:.0f} ms: {slow}\n"
+            f"  memory after warm-up: tracemalloc {self.tracemalloc_growth_mb:+.1f} MB "
+            f"(peak {self.tracemalloc_peak_mb:.0f} MB), RSS {self.rss_growth_mb:+.1f} MB "
+            f"(from {self.rss_start_mb:.0f} MB, peak {self.rss_peak_mb:.0f} MB)\n"
+            f"  force laws compiled after warm-up: {self.laws_compiled} "
+            f"(numba keeps each one's machine code: allowed {JIT_MB_PER_LAW:g} MB of RSS each)\n"
+            f"  most seeds {self.max_seeds}, most steps {self.max_steps:,}; "
+            f"known bugs hit: {dict(self.known_bugs) or 'none'}; "
+            f"dialogs closed: {dict(self.dialogs_closed) or 'none'}\n"
+            f"  actions: {kinds}"
+            + "".join(f"\n  HELD {site}" for site in self.growth_sites)
+            + f"\n  actions over {SLOW_ACTION_MS:.0f} ms: {len(self.slow_actions)}"
+            + "".join(f"\n  SLOW {line}: {where}" for _, line, where in sorted(self.slow_actions, reverse=True)[:15])
+            + "".join(f"\n  PROBLEM ×{count} first after {line}:\n{details}"
+                      for count, line, details in self.problems.values())
+        )
+
+
+class Student:
+    """Random user actions on one window; each returns a line describing what it did (for replays)."""
+
+    def __init__(self, window: MainWindow, rng: random.Random) -> None:
+        self.window = window
+        self.rng = rng
+        self.actions = [
+            (self.drag_slider, 10), (self.set_slider, 8), (self.slider_keys, 3),
+            (self.type_into_spin_box, 14), (self.set_spin_box_extreme, 4),
+            (self.click_plot, 10), (self.drag_plot, 5), (self.wheel_plot, 3), (self.right_click_plot, 1),
+            (self.undo_redo, 8), (self.trigger_action, 8), (self.choose_in_combo, 6), (self.toggle_check_box, 5),
+            (self.edit_seed_table, 5), (self.add_typed_seed, 2), (self.type_formula, 3), (self.resize, 3),
+            (self.press_key, 4), (self.play_pause, 3), (self.wait, 2),
+        ]
+        self.functions = [action for action, _ in self.actions]
+        self.weights = [weight for _, weight in self.actions]
+
+    # -- choosing ------------------------------------------------------------
+    def pick(self, kind: type, exclude=lambda widget: False):
+        widgets = [w for w in self.window.findChildren(kind) if usable(w, self.window) and not exclude(w)]
+        return self.rng.choice(widgets) if widgets else None
+
+    def plots(self) -> list[pg.PlotWidget]:
+        return [p for p in self.window.findChildren(pg.PlotWidget) if usable(p, self.window)]
+
+    def next_action(self):
+        return self.rng.choices(self.functions, self.weights)[0]
+
+    # -- sliders ---------------------------------------------------------------
+    def drag_slider(self) -> str:
+        slider = self.pick(QSlider)
+        if slider is None:
+            return "no slider"
+        start = slider_handle(slider)
+        horizontal = slider.orientation() == Qt.Orientation.Horizontal
+        length = slider.width() if horizontal else slider.height()
+        end_at = self.rng.choice([-40, 0, length - 1, length + 40, self.rng.randrange(max(length, 1))])
+        end = QPoint(end_at, start.y()) if horizontal else QPoint(start.x(), end_at)
+        QTest.mousePress(slider, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, start)
+        for i in range(1, 5):
+            QTest.mouseMove(slider, start + (end - start) * (i / 4))
+        QTest.mouseRelease(slider, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, end)
+        return f"drag {slider.objectName()} to pixel {end_at} -> {slider.value()}"
+
+    def set_slider(self) -> str:
+        slider = self.pick(QSlider)
+        if slider is None:
+            return "no slider"
+        value = self.rng.choice([slider.minimum(), slider.maximum(),
+                                 self.rng.randint(slider.minimum(), slider.maximum())])
+        slider.setValue(value)
+        return f"setValue {slider.objectName()} = {value}"
+
+    def slider_keys(self) -> str:
+        slider = self.pick(QSlider)
+        if slider is None:
+            return "no slider"
+        slider.setFocus()
+        key = self.rng.choice([Qt.Key.Key_Home, Qt.Key.Key_End, Qt.Key.Key_PageUp, Qt.Key.Key_PageDown,
+                               Qt.Key.Key_Left, Qt.Key.Key_Right])
+        QTest.keyClick(slider, key)
+        return f"key {key.name} on {slider.objectName()}"
+
+    # -- typing ----------------------------------------------------------------
+    def type_into_spin_box(self) -> str:
+        box = self.pick(QAbstractSpinBox)
+        if box is None:
+            return "no spin box"
+        text = self.rng.choice(TYPED)
+        box.setFocus()
+        box.selectAll()
+        QTest.keyClicks(box, text)
+        finish = self.rng.choice([Qt.Key.Key_Return, Qt.Key.Key_Enter, Qt.Key.Key_Tab])
+        QTest.keyClick(box, finish)
+        return f"type {text!r} + {finish.name} into {box.objectName()} -> {box.text()!r}"
+
+    def set_spin_box_extreme(self) -> str:
+        box = self.pick(QAbstractSpinBox, exclude=lambda b: not hasattr(b, "maximum"))
+        if box is None:
+            return "no spin box"
+        value = self.rng.choice([box.minimum(), box.maximum()])
+        box.setValue(value)
+        return f"setValue {box.objectName()} = {value}"
+
+    def type_formula(self) -> str:
+        field_ = self.pick(QLineEdit, exclude=lambda e: in_spin_box(e) or e.isReadOnly())
+        if field_ is None:
+            return "no text field"
+        text = self.rng.choice(FORMULAS)
+        field_.setFocus()
+        field_.selectAll()
+        QTest.keyClicks(field_, text)
+        QTest.keyClick(field_, Qt.Key.Key_Return)
+        return f"type formula {text!r} into {field_.objectName()}"
+
+    # -- plots -----------------------------------------------------------------
+    def _plot_point(self, plot: pg.PlotWidget) -> tuple[QPoint, tuple[float, float]]:
+        (x0, x1), (y0, y1) = plot.getPlotItem().getViewBox().viewRange()
+        x = self.rng.uniform(x0 - 0.1 * (x1 - x0), x1 + 0.1 * (x1 - x0))
+        y = self.rng.uniform(y0 - 0.1 * (y1 - y0), y1 + 0.1 * (y1 - y0))
+        return data_to_pixel(plot, x, y), (x, y)
+
+    def click_plot(self) -> str:
+        plots = self.plots()
+        if not plots:
+            return "no plot"
+        plot = self.rng.choice(plots)
+        pixel, (x, y) = self._plot_point(plot)
+        modifier = self.rng.choice([Qt.KeyboardModifier.NoModifier] * 3 + [Qt.KeyboardModifier.ShiftModifier])
+        if self.rng.random() < 0.1:
+            QTest.mouseDClick(plot.viewport(), Qt.MouseButton.LeftButton, modifier, pixel)
+            how = "double-click"
+        else:
+            QTest.mouseClick(plot.viewport(), Qt.MouseButton.LeftButton, modifier, pixel)
+            how = "click"
+        return f"{how} {plot.objectName()} at ({x:.3g}, {y:.3g}) {modifier.name}"
+
+    def drag_plot(self) -> str:
+        plots = self.plots()
+        if not plots:
+            return "no plot"
+        plot = self.rng.choice(plots)
+        start, _ = self._plot_point(plot)
+        end = start + QPoint(self.rng.randint(-300, 300), self.rng.randint(-300, 300))
+        button = self.rng.choice([Qt.MouseButton.LeftButton, Qt.MouseButton.LeftButton, Qt.MouseButton.RightButton])
+        viewport = plot.viewport()
+        QTest.mousePress(viewport, button, Qt.KeyboardModifier.NoModifier, start)
+        for i in range(1, 7):
+            QTest.mouseMove(viewport, start + (end - start) * (i / 6))
+        QTest.mouseRelease(viewport, button, Qt.KeyboardModifier.NoModifier, end)
+        return f"drag {plot.objectName()} {button.name} by {end - start}"
+
+    def wheel_plot(self) -> str:
+        plots = self.plots()
+        if not plots:
+            return "no plot"
+        plot = self.rng.choice(plots)
+        pixel, _ = self._plot_point(plot)
+        delta = self.rng.choice([-1200, -120, 120, 1200])
+        viewport = plot.viewport()
+        event = QWheelEvent(QPointF(pixel), QPointF(viewport.mapToGlobal(pixel)), QPoint(0, 0), QPoint(0, delta),
+                            Qt.MouseButton.NoButton, Qt.KeyboardModifier.NoModifier, Qt.ScrollPhase.NoScrollPhase,
+                            False)
+        QApplication.sendEvent(viewport, event)
+        return f"wheel {plot.objectName()} {delta}"
+
+    def right_click_plot(self) -> str:
+        plots = self.plots()
+        if not plots:
+            return "no plot"
+        plot = self.rng.choice(plots)
+        pixel, _ = self._plot_point(plot)
+        QTest.mouseClick(plot.viewport(), Qt.MouseButton.RightButton, Qt.KeyboardModifier.NoModifier, pixel)
+        return f"right-click {plot.objectName()}"
+
+    # -- commands --------------------------------------------------------------
+    def undo_redo(self) -> str:
+        redo = self.rng.random() < 0.4
+        modifiers = Qt.KeyboardModifier.ControlModifier
+        if redo:
+            modifiers |= Qt.KeyboardModifier.ShiftModifier
+        times = self.rng.choice([1, 1, 1, 3, 10])
+        for _ in range(times):
+            QTest.keyClick(self.window, Qt.Key.Key_Z, modifiers)
+        return f"{'redo' if redo else 'undo'} ×{times}"
+
+    def safe_actions(self) -> list[QAction]:
+        return [a for a in self.window.findChildren(QAction)
+                if a.objectName().startswith(SAFE_ACTIONS) and a.isEnabled()]
+
+    def trigger_action(self) -> str:
+        actions = self.safe_actions()
+        if not actions:
+            return "no action"
+        action = self.rng.choice(actions)
+        action.trigger()
+        if action.objectName() == "action_diagnostics" and self.rng.random() < 0.7:
+            dialog = getattr(self.window, "diagnostics_dialog", None)
+            if dialog is not None:
+                dialog.close()
+        return f"trigger {action.objectName()}"
+
+    def play_pause(self) -> str:
+        actions = [a for a in self.window.findChildren(QAction) if "play" in a.objectName()]
+        if not actions:
+            return "no play action"
+        if self.rng.random() < 0.5:
+            QTest.keyClick(self.window, Qt.Key.Key_Space)
+            return "Space"
+        self.rng.choice(actions).trigger()
+        return "trigger play/pause"
+
+    def choose_in_combo(self) -> str:
+        combo = self.pick(QComboBox)
+        if combo is None or combo.count() == 0:
+            return "no combo box"
+        combo.setFocus()
+        key = self.rng.choice([Qt.Key.Key_Down, Qt.Key.Key_Up, Qt.Key.Key_Home, Qt.Key.Key_End])
+        QTest.keyClick(combo, key)
+        return f"key {key.name} on {combo.objectName()} -> {combo.currentText()!r}"
+
+    def toggle_check_box(self) -> str:
+        box = self.pick(QCheckBox)
+        if box is None:
+            return "no check box"
+        QTest.mouseClick(box, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier,
+                         QPoint(min(8, box.width() // 2), box.height() // 2))
+        return f"click {box.objectName()} -> {box.isChecked()}"
+
+    def edit_seed_table(self) -> str:
+        table = self.window.seed_panel.table
+        if table.rowCount() == 0:
+            return "no seeds"
+        row = self.rng.randrange(table.rowCount())
+        choice = self.rng.random()
+        if choice < 0.3 and usable(table, self.window):
+            item = table.item(row, 0)
+            if item is None:
+                return "no item"
+            rect = table.visualItemRect(item)
+            QTest.mouseClick(table.viewport(), Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier,
+                             rect.center())
+            if self.rng.random() < 0.3:
+                QTest.keyClick(table, Qt.Key.Key_Delete)
+                return f"select row {row} + Delete"
+            return f"select row {row}"
+        column = self.rng.choice([1, 2])
+        item = table.item(row, column)
+        if item is None:
+            return "no item"
+        text = self.rng.choice(TYPED)
+        if choice < 0.7 and usable(table, self.window):
+            QTest.mouseDClick(table.viewport(), Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier,
+                              table.visualItemRect(item).center())
+            editor = QApplication.focusWidget()
+            if isinstance(editor, QLineEdit) and table.isAncestorOf(editor):
+                editor.selectAll()
+                QTest.keyClicks(editor, text)
+                QTest.keyClick(editor, Qt.Key.Key_Return)
+                return f"edit seed row {row} column {column}: {text!r}"
+        item.setText(text)
+        return f"setText seed row {row} column {column}: {text!r}"
+
+    def add_typed_seed(self) -> str:
+        panel = self.window.seed_panel
+        for box in (panel.x0_box, panel.v0_box):
+            box.setFocus()
+            box.selectAll()
+            QTest.keyClicks(box, self.rng.choice(TYPED))
+        add = panel.findChild(QAbstractButton, "seed_add")
+        QTest.mouseClick(add, Qt.MouseButton.LeftButton)
+        return f"add typed seed ({panel.x0_box.value()}, {panel.v0_box.value()})"
+
+    def resize(self) -> str:
+        width, height = self.rng.choice(SIZES)
+        self.window.resize(width, height)
+        return f"resize {width}×{height}"
+
+    def press_key(self) -> str:
+        key = self.rng.choice(KEYS)
+        target = QApplication.focusWidget() or self.window
+        if not target.isVisible():
+            target = self.window
+        QTest.keyClick(target, key)
+        return f"key {key.name} on {target.objectName() or type(target).__name__}"
+
+    def wait(self) -> str:
+        ms = self.rng.choice([0, 10, 40])
+        QTest.qWait(ms)
+        return f"wait {ms} ms"
+
+
+def _known_bug(exc: BaseException, tb=None) -> str | None:
+    text = str(exc)
+    files = " ".join(frame.filename for frame in traceback.extract_tb(tb if tb is not None else exc.__traceback__))
+    return next((test for (message, where), test in KNOWN_BUGS.items() if message in text and where in files), None)
+
+
+def _growth_sites(snapshot: tracemalloc.Snapshot, count: int = 8) -> list[str]:
+    """The allocation sites holding the most memory, each as size and a short call chain."""
+    snapshot = snapshot.filter_traces([tracemalloc.Filter(False, tracemalloc.__file__)])
+    sites = []
+    for stat in snapshot.statistics("traceback")[:count]:
+        chain = " < ".join(f"{os.path.basename(frame.filename)}:{frame.lineno}" for frame in reversed(stat.traceback))
+        sites.append(f"{stat.size / 2**20:.1f} MB in {stat.count} blocks: {chain}")
+    return sites
+
+
+def _known_warning(warning: warnings.WarningMessage) -> str | None:
+    text = str(warning.message)
+    return next((test for (message, where), test in KNOWN_BUGS.items()
+                 if message in text and where in warning.filename), None)
+
+
+def _qt_problems(qtlog, seen: int) -> list[str]:
+    records = qtlog.records[seen:]
+    return [f"{r.type_name}: {r.message}" for r in records
+            if not r.ignored and r.type_name in ("QtWarningMsg", "QtCriticalMsg", "QtFatalMsg")]
+
+
+def reset(window) -> None:
+    """Back to the base state: first preset, no seeds, default size and zoom; clean pointers and popups."""
+    for widget in QApplication.topLevelWidgets():
+        if widget is not window and widget.isVisible() and isinstance(widget, (QDialog, QMenu)):
+            widget.close()
+    window.seeds.clear()
+    window.seeds.undo_stack.clear()
+    window.apply_preset(PRESETS[0])
+    window.apply_zoom(1.0)
+    if window.isFullScreen():
+        window.toggle_full_screen()
+    window.resize(1400, 860)
+    settle(window)
+
+
+def measure(window) -> tuple[float, float]:
+    """(tracemalloc current, RSS) [MB] in the base state after a full collection."""
+    reset(window)
+    gc.collect()
+    QApplication.processEvents()
+    traced = tracemalloc.get_traced_memory()[0] / 2**20 if tracemalloc.is_tracing() else 0.0
+    return traced, rss_mb()
+
+
+def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: bool) -> SoakReport:
+    """Run ``actions`` random actions; fail fast, naming the seed and the last actions, on any error.
+
+    Memory is measured from action ``warm_up`` on: RSS always, Python and
+    numpy allocations too when ``trace`` (tracemalloc).
+    """
+    rng = random.Random(seed)
+    student = Student(window, rng)
+    report = SoakReport(seed, tracemalloc=trace)
+    recent: deque[str] = deque(maxlen=25)
+    watchdog = ModalWatchdog()
+    sampler = StackSampler()
+    started = time.perf_counter()
+    traced_start = rss_start = 0.0
+    measured = False
+    laws_at_start = 0
+    try:
+        # Warnings are recorded, not raised: raised inside a Qt virtual (a paint) they can crash Qt itself.
+        with qtbot.capture_exceptions() as exceptions, warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            seen_exceptions, seen_log = 0, len(qtlog.records)
+            for index in range(actions):
+                if index == warm_up:
+                    traced_start, rss_start = measure(window)
+                    if trace:
+                        tracemalloc.start(TRACE_FRAMES)
+                        traced_start = tracemalloc.get_traced_memory()[0] / 2**20
+                    report.rss_start_mb = rss_start
+                    laws_at_start = laws_compiled()
+                    measured = True
+                action = student.next_action()
+                frames = window.scheduler.frames
+                began = time.perf_counter()
+                sampler.start_action()
+                description = action()
+                settle(window)
+                elapsed_ms = 1e3 * (time.perf_counter() - began)
+                where = sampler.top()
+                line = f"#{index} {action.__name__}: {description} ({elapsed_ms:.0f} ms)"
+                if elapsed_ms > SLOW_ACTION_MS:
+                    report.slow_actions.append((elapsed_ms, line, where))
+                recent.append(line)
+                report.kinds[action.__name__] += 1
+                report.slowest[action.__name__] = max(report.slowest.get(action.__name__, 0.0), elapsed_ms)
+                report.actions += 1
+                if elapsed_ms > report.worst_action_ms:
+                    report.worst_action_ms, report.worst_action = elapsed_ms, line
+                if window.scheduler.frames != frames:
+                    report.redraws += window.scheduler.frames - frames
+                    if window.last_redraw_ms > report.worst_redraw_ms:
+                        report.worst_redraw_ms, report.worst_redraw_action = window.last_redraw_ms, line
+                    if window.last_redraw_ms > REDRAW_BUDGET_MS:
+                        report.slow_redraws[action.__name__] += 1
+                report.max_seeds = max(report.max_seeds, len(window.seeds))
+                report.max_steps = max(report.max_steps, window.state.steps)
+                if index % 50 == 0:
+                    report.rss_peak_mb = max(report.rss_peak_mb, rss_mb())
+                for exc_type, exc, tb in exceptions[seen_exceptions:]:
+                    bug = _known_bug(exc, tb)
+                    if bug is None and KEEP_GOING:
+                        places = tuple((f.filename, f.lineno) for f in traceback.extract_tb(tb))
+                        entry = report.problems.setdefault((exc_type.__name__, places), [0, line, "".join(
+                            traceback.format_exception(exc_type, exc, tb))])
+                        entry[0] += 1
+                    elif bug is None:
+                        history = "\n".join(recent)
+                        stack = "".join(traceback.format_exception(exc_type, exc, tb))
+                        pytest.fail(f"exception after action {index} (seed {seed}):\n{stack}\nlast actions:\n{history}"
+                                    f"\nstate: {window.state.oscillator!r}, {window.state.run!r}, "
+                                    f"{len(window.seeds)} seeds")
+                    report.known_bugs[bug] += 1
+                seen_exceptions = len(exceptions)
+                for warning in caught:
+                    bug = _known_warning(warning)
+                    if bug is not None:
+                        report.known_bugs[bug] += 1
+                        continue
+                    text = f"{warning.category.__name__}: {warning.message} ({warning.filename}:{warning.lineno})"
+                    if not KEEP_GOING:
+                        pytest.fail(f"warning after action {index} (seed {seed}): {text}\nlast actions:\n"
+                                    + "\n".join(recent))
+                    report.problems.setdefault(text, [0, line, text])[0] += 1
+                caught.clear()
+                problems = _qt_problems(qtlog, seen_log)
+                if problems and KEEP_GOING:
+                    for problem in problems:
+                        report.problems.setdefault(problem, [0, line, problem])[0] += 1
+                elif problems:
+                    history = "\n".join(recent)
+                    pytest.fail(f"Qt warning after action {index} (seed {seed}): {problems}\nlast actions:\n{history}")
+                seen_log = len(qtlog.records)
+            report.seconds = time.perf_counter() - started
+            if measured:
+                traced_end, rss_end = measure(window)
+                if tracemalloc.is_tracing():
+                    report.tracemalloc_peak_mb = tracemalloc.get_traced_memory()[1] / 2**20
+                    report.tracemalloc_growth_mb = traced_end - traced_start
+                    report.growth_sites = _growth_sites(tracemalloc.take_snapshot())
+                report.rss_growth_mb = rss_end - rss_start
+                report.rss_peak_mb = max(report.rss_peak_mb, rss_end)
+                report.laws_compiled = laws_compiled() - laws_at_start
+            fresh = [e for e in exceptions[seen_exceptions:] if _known_bug(e[1], e[2]) is None]
+            assert not fresh, fresh
+            exceptions.clear()  # recorded above: pytest-qt need not report them again
+    finally:
+        if tracemalloc.is_tracing():
+            tracemalloc.stop()
+        report.dialogs_closed = watchdog.closed
+        watchdog.stop()
+        sampler.stop()
+    return report
+
+
+def assert_still_answers(qtbot, window) -> None:
+    """After the soak: a typed parameter reaches the state and both plots show the model's new run."""
+    reset(window)
+    box = window.parameter_panel.spin_boxes["b"]
+    box.setFocus()
+    box.selectAll()
+    QTest.keyClicks(box, "0.7")
+    QTest.keyClick(box, Qt.Key.Key_Return)
+    settle(window)
+    assert window.state.oscillator.b == pytest.approx(0.7)
+    osc, run = window.state.oscillator, window.state.run
+    expected = simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme)
+    np.testing.assert_array_equal(window.solution.x, expected.x)
+    _, x_all = window.time_plot.curve.samples
+    np.testing.assert_array_equal(x_all, expected.x)
+    np.testing.assert_array_equal(window.phase_plot.trajectory.samples[1], expected.v)
+    assert window.isVisible()
+
+
+@pytest.fixture
+def window(qtbot, tmp_path):
+    win = MainWindow()
+    qtbot.addWidget(win)
+    tame_sessions(win, tmp_path)
+    win.show()
+    qtbot.waitExposed(win)
+    settle(win)
+    yield win
+    reset(win)
+
+
+def _run_soak(qtbot, qtlog, window, actions: int, warm_up: int, capsys, trace: bool) -> SoakReport:
+    if TRACEMALLOC is not None:
+        trace = TRACEMALLOC != "0"
+    report = soak(qtbot, qtlog, window, actions, SEED, warm_up, trace)
+    with capsys.disabled():
+        print("\n" + report.summary())
+    assert not report.problems, f"{len(report.problems)} distinct problems: see the summary above"
+    assert_still_answers(qtbot, window)
+    return report
+
+
+def test_short_soak(qtbot, qtlog, window, capsys):
+    """A few hundred random actions in the normal run: no exception, no Qt warning, still answering."""
+    report = _run_soak(qtbot, qtlog, window, SHORT_ACTIONS, warm_up=SHORT_ACTIONS // 3, capsys=capsys, trace=False)
+    assert report.actions == SHORT_ACTIONS
+    assert report.tracemalloc_growth_mb < MEMORY_BUDGET_MB
+    assert report.rss_growth_mb < MEMORY_BUDGET_MB + JIT_MB_PER_LAW * report.laws_compiled
+
+
+@pytest.mark.soak
+def test_long_soak(qtbot, qtlog, window, capsys):
+    """Thousands of actions (SPRINGLAB_SOAK_ACTIONS, default 5000): memory growth under 50 MB after warm-up."""
+    report = _run_soak(qtbot, qtlog, window, LONG_ACTIONS, warm_up=min(500, LONG_ACTIONS // 5), capsys=capsys,
+                       trace=True)
+    assert report.actions == LONG_ACTIONS
+    assert report.tracemalloc_growth_mb < MEMORY_BUDGET_MB, report.summary()
+    assert report.rss_growth_mb < MEMORY_BUDGET_MB + JIT_MB_PER_LAW * report.laws_compiled, report.summary()
+
+
+# -- the harness itself ----------------------------------------------------
+def test_pytest_qt_fails_on_an_exception_in_a_slot(qtbot, window):
+    """The soak relies on pytest-qt catching slot exceptions: show that it sees one."""
+
+    def broken() -> None:
+        raise RuntimeError("raised inside a slot")
+
+    with qtbot.capture_exceptions() as exceptions:
+        window.redrawn.connect(broken)
+        try:
+            window.state.set_value("b", 0.42)
+            settle(window)
+        finally:
+            window.redrawn.disconnect(broken)
+    assert [str(e[1]) for e in exceptions] == ["raised inside a slot"]
+
+
+def test_pytest_qt_fails_a_test_whose_slot_raises_by_default(tmp_path):
+    """And without an explicit capture: a test whose slot raises fails (pytest-qt's default), in a fresh run."""
+    (tmp_path / "test_slot.py").write_text(textwrap.dedent("""
+        from PySide6.QtCore import QObject, Signal
+
+        class Emitter(QObject):
+            fired = Signal()
+
+        def test_slot_raises(qtbot):
+            emitter = Emitter()
+            emitter.fired.connect(lambda: 1 / 0)
+            emitter.fired.emit()
+    """))
+    env = {**os.environ, "QT_QPA_PLATFORM": "offscreen"}
+    result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(tmp_path)],
+                            cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120, check=False)
+    assert result.returncode == 1, result.stdout
+    assert "Exceptions caught in Qt event loop" in result.stdout and "ZeroDivisionError" in result.stdout
+
+
+def test_the_same_seed_replays_the_same_actions(qtbot, window):
+    first = Student(window, random.Random(5))
+    second = Student(window, random.Random(5))
+    assert [first.next_action().__name__ for _ in range(50)] == [second.next_action().__name__ for _ in range(50)]
+
+
+# -- limits, through the GUI -----------------------------------------------
+def test_the_seed_limit_is_a_message_and_the_session_is_kept(qtbot, window):
+    """Clicking seed number MAX_SEEDS + 1 on the phase plane is refused, with a message in the banner."""
+    for i in range(MAX_SEEDS):
+        window.seeds.add(0.001 * i, 0.0)
+    settle(window)
+    before, undo_steps = window.seeds.seeds, window.seeds.undo_stack.count()
+    plot = window.phase_plot
+    with qtbot.waitSignal(window.seeds.rejected, timeout=2000) as blocker:
+        QTest.mouseClick(plot.viewport(), Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier,
+                         data_to_pixel(plot, 0.5, 0.5))
+    settle(window)
+    assert f"at most {MAX_SEEDS} seeds" in blocker.args[0]
+    assert f"at most {MAX_SEEDS} seeds" in window.banner.text() and window.banner.isVisible()
+    assert window.seeds.seeds == before and window.seeds.undo_stack.count() == undo_steps
+    assert window.seed_panel.table.rowCount() == MAX_SEEDS
+
+
+def test_the_step_limit_is_a_message_and_the_session_is_kept(qtbot, window):
+    """Typing a dt that makes T/dt exceed MAX_INTERACTIVE_STEPS is refused with a message naming the limit."""
+    before = (window.state.oscillator, window.state.run)
+    box = window.parameter_panel.spin_boxes["dt"]
+    t_end = window.state.run.t_end
+    too_small = t_end / (MAX_INTERACTIVE_STEPS * 2)
+    assert too_small >= box.minimum()
+    with qtbot.waitSignal(window.state.rejected, timeout=2000) as blocker:
+        box.setFocus()
+        box.selectAll()
+        QTest.keyClicks(box, f"{too_small:.5f}")
+        QTest.keyClick(box, Qt.Key.Key_Return)
+    settle(window)
+    assert f"{MAX_INTERACTIVE_STEPS:,} steps" in blocker.args[0]
+    assert f"{MAX_INTERACTIVE_STEPS:,} steps" in window.banner.text() and window.banner.isVisible()
+    assert (window.state.oscillator, window.state.run) == before
+    assert len(window.solution) == window.state.steps + 1
+
+
+def _fill_seeds(window, count: int, direction: str = "forward") -> None:
+    for i in range(count):
+        window.seeds.add(0.01 * i, 0.1, direction)
+
+
+def test_seeds_times_steps_beyond_the_sample_cap_still_draw(qtbot, window):
+    """Found by the soak: 100 seeds at 200,000 steps made run_seeds raise inside the redraw (fixed by a budget)."""
+    window.state.update(t_end=20.0, dt=0.0001)
+    assert window.state.steps == MAX_INTERACTIVE_STEPS
+    count = MAX_SAMPLES // (MAX_INTERACTIVE_STEPS + 1) + 1  # 100: one trajectory too many for one batch
+    with qtbot.capture_exceptions() as exceptions:
+        _fill_seeds(window, count)
+        settle(window)
+    assert not exceptions, "".join(traceback.format_exception(*exceptions[0]))
+    assert len(window.seed_runs) == len(window.seeds) == count
+
+
+def test_no_redraw_within_the_limits_takes_more_than_250_ms(qtbot, window):
+    """80 seeds at 200,000 steps (each within its own limit) took 0.7 s per redraw before the seed budget."""
+    window.state.update(t_end=20.0, dt=0.0001)
+    _fill_seeds(window, 80)
+    settle(window)
+    window.state.set_value("b", 0.31)
+    settle(window)
+    assert window.last_redraw_ms <= REDRAW_BUDGET_MS
+
+
+def test_demo_loop_action_toggles_the_loop_box(qtbot, window):
+    """Found by the soak: Demo ▸ Loop called the box's setChecked with no argument (TypeError); fixed."""
+    action = window.findChild(QAction, "action_loop")
+    box = window.findChild(QCheckBox, "playback_loop")
+    if action is None or box is None:
+        pytest.skip("no Demo ▸ Loop yet")
+    with qtbot.capture_exceptions() as exceptions:
+        action.trigger()
+        settle(window)
+    assert not exceptions, str(exceptions[0][1])
+    assert action.isChecked() and box.isChecked()
+
+
+def test_scheme_comparison_survives_a_reference_that_diverges_first(qtbot, window):
+    """Stiff damping written as a formula (no exact solution) at dt = 0.5: RK4 at dt/10 blows up before Euler."""
+    from springlab.app.comparison_panel import ComparisonPanel
+    from springlab.model import Oscillator
+
+    panel = ComparisonPanel(window.theme)
+    qtbot.addWidget(panel)
+    panel.set_dt(0.5)
+    for name, box in panel.checks.items():
+        box.setChecked(name in ("euler", "euler-cromer"))
+    panel.set_active(True)
+    case = Oscillator(m=1.0, k=1.0, b=100.0, damping="b*v + 0*v")
+    with qtbot.capture_exceptions() as exceptions:
+        panel.set_case(case, dataclasses.replace(window.state.run, x0=1.0, v0=0.0, t_end=60.0))
+        qtbot.wait(20)
+    if exceptions:
+        raise exceptions[0][1]
+    assert set(panel.errors) == {"euler", "euler-cromer"}
+
+
+def test_resonance_sweeps_that_all_diverge_draw_quietly(qtbot):
+    from springlab.app.resonance_panel import ResonancePanel
+    from springlab.app.state import SimulationState
+    from springlab.app.theme import LIGHT
+
+    state = SimulationState()
+    panel = ResonancePanel(state, LIGHT)
+    qtbot.addWidget(panel)
+    panel.resize(600, 400)
+    panel.show()
+    qtbot.waitExposed(panel)
+    # The soak's case: a stiff cubic spring whose every sweep run diverges. Warnings are recorded, not raised:
+    # raised inside a paint (pytest makes RuntimeWarning an error) they crash Qt.
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        state.update(m=0.1, k=1.0, b=100.0, A=7.5, omega=0.0, spring="k*x**3")
+        qtbot.waitUntil(lambda: "simulated sweeps" in panel.status.text(), timeout=60_000)
+        panel.plot.grab()
+    panel.shutdown()
+    messages = [str(w.message) for w in caught]
+    assert not [m for m in messages if "All-NaN" in m], messages
