@@ -48,6 +48,7 @@ from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
     QDialog,
+    QDockWidget,
     QLineEdit,
     QMenu,
     QSlider,
@@ -72,7 +73,7 @@ LONG_ACTIONS = int(os.environ.get("SPRINGLAB_SOAK_ACTIONS", "5000"))
 #: The promise of issue 8: no redraw takes longer.
 REDRAW_BUDGET_MS = 250.0
 #: Frames tracemalloc keeps per allocation: enough to name the SpringLab caller of a numpy allocation.
-TRACE_FRAMES = 6
+TRACE_FRAMES = 4
 #: Actions slower than this are listed in the report with a profile of the GUI thread.
 SLOW_ACTION_MS = 1000.0
 #: Most memory a long session may gain after its warm-up.
@@ -185,8 +186,8 @@ def tame_sessions(window, tmp_path) -> None:
 class StackSampler:
     """Samples the GUI thread's stack every few ms, so a slow action says where its time went.
 
-    The innermost SpringLab function on the stack is counted (or the library
-    function when no SpringLab code is on it); ``top()`` gives the most seen.
+    The three innermost SpringLab functions on the stack are counted as one
+    call chain (innermost first); ``top()`` gives the chains seen most.
     """
 
     def __init__(self, interval_s: float = 0.01) -> None:
@@ -203,14 +204,13 @@ class StackSampler:
             if not self.active:
                 continue
             frame = sys._current_frames().get(self.target)
-            innermost = None
-            while frame is not None:
+            chain: list[str] = []
+            while frame is not None and len(chain) < 3:
                 code = frame.f_code
                 if "springlab" in code.co_filename and "test_app_soak" not in code.co_filename:
-                    innermost = f"{os.path.basename(code.co_filename)}:{code.co_name}"
-                    break
+                    chain.append(f"{os.path.basename(code.co_filename)}:{code.co_name}")
                 frame = frame.f_back
-            self.counts[innermost or "outside springlab"] += 1
+            self.counts[" < ".join(chain) or "outside springlab"] += 1
 
     def start_action(self) -> None:
         self.counts.clear()
@@ -625,12 +625,27 @@ def reset(window) -> None:
 
 
 def measure(window) -> tuple[float, float]:
-    """(tracemalloc current, RSS) [MB] in the base state after a full collection."""
+    """(tracemalloc current, RSS) [MB] in the base state after a full collection.
+
+    Every dock is shown while measuring: a hidden panel keeps the arrays of
+    the last case it computed until it is shown again, which is bounded
+    retention, not a leak, and would blur the comparison of two measurements.
+    """
     reset(window)
+    hidden = [dock for dock in window.findChildren(QDockWidget) if dock.isHidden()]
+    for dock in hidden:
+        dock.show()
+    settle(window)
+    QTest.qWait(50)
+    settle(window)
     gc.collect()
     QApplication.processEvents()
     traced = tracemalloc.get_traced_memory()[0] / 2**20 if tracemalloc.is_tracing() else 0.0
-    return traced, rss_mb()
+    resident = rss_mb()
+    for dock in hidden:
+        dock.hide()
+    settle(window)
+    return traced, resident
 
 
 def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: bool) -> SoakReport:
