@@ -104,6 +104,9 @@ SIZES = [(200, 150), (640, 480), (1024, 700), (1400, 860), (1920, 1080), (3000, 
 #: Exceptions from known bugs, each pinned by an xfail test: (message part, file part) -> the test's name.
 #: Counted and reported by the soak, not failed on, so the soak keeps finding new ones.
 KNOWN_BUGS: dict[tuple[str, str], str] = {}  # both found so far are fixed; their tests now pass
+#: Widgets the soak leaves alone while a known freeze they trigger is open: objectName -> its xfail test.
+#: (Ticking Manifolds with a periodic law in a wide view froze the window for minutes and took 2 GB.)
+AVOIDED = {"show_manifolds": "test_manifolds_of_many_saddles_stay_within_the_redraw_budget"}
 #: SPRINGLAB_SOAK_KEEP_GOING=1: record every distinct error and Qt warning, fail only at the end (a survey).
 KEEP_GOING = os.environ.get("SPRINGLAB_SOAK_KEEP_GOING", "0") == "1"
 #: tracemalloc slows Python code about fourfold: the long soak traces (unless SPRINGLAB_SOAK_TRACEMALLOC=0),
@@ -328,7 +331,8 @@ class Student:
 
     # -- choosing ------------------------------------------------------------
     def pick(self, kind: type, exclude=lambda widget: False):
-        widgets = [w for w in self.window.findChildren(kind) if usable(w, self.window) and not exclude(w)]
+        widgets = [w for w in self.window.findChildren(kind)
+                   if usable(w, self.window) and not exclude(w) and w.objectName() not in AVOIDED]
         return self.rng.choice(widgets) if widgets else None
 
     def plots(self) -> list[pg.PlotWidget]:
@@ -982,3 +986,21 @@ def test_resonance_sweeps_that_all_diverge_draw_quietly(qtbot):
     panel.shutdown()
     messages = [str(w.message) for w in caught]
     assert not [m for m in messages if "All-NaN" in m], messages
+
+
+@pytest.mark.xfail(strict=True, reason="bug in phase_panel._draw_manifolds: every saddle in view gets four "
+                                       "branches of T/dt rk4 steps, on the GUI thread, on every pan or zoom: "
+                                       "pendulum law, x in ±50 (16 saddles): 4 s; ±200: 14 s; at 200,000 steps "
+                                       "one edit took 193 s and the soak saw 2.2 GB of RSS")
+def test_manifolds_of_many_saddles_stay_within_the_redraw_budget(qtbot, window):
+    window.state.update(spring="k*sin(x)", k=1.0, b=0.0)
+    window.phase_controls.manifold_box.setChecked(True)
+    settle(window)
+    view = window.phase_plot.getPlotItem().getViewBox()
+    began = time.perf_counter()
+    view.setXRange(-50.0, 50.0, padding=0)
+    settle(window)
+    elapsed_ms = 1e3 * (time.perf_counter() - began)
+    saddles = [eq for eq in window.phase_plot.equilibria if eq.kind == "saddle"]
+    assert len(saddles) >= 10
+    assert elapsed_ms <= REDRAW_BUDGET_MS, f"{len(saddles)} saddles: {elapsed_ms:.0f} ms"
