@@ -234,11 +234,18 @@ def test_saddle_manifolds_are_drawn(qtbot, window):
     window.state.update(k=-1.0, b=0.0)
     window.phase_controls.manifold_box.setChecked(True)
     settle(qtbot, window)
-    xs, vs = window.phase_plot.manifolds.getData()
+    layer = window.phase_plot.manifolds
+    xs, vs = layer.data()
     finite = np.isfinite(xs)
     assert finite.sum() > 100
-    # For k = -1, b = 0 the manifolds are the lines v = ±x.
+    # For k = -1, b = 0 the manifolds are the lines v = ±x: unstable v = x, stable v = -x.
     assert np.allclose(np.abs(vs[finite]), np.abs(xs[finite]), atol=1e-3 * np.abs(xs[finite]).max())
+    for name, sign in (("unstable", 1.0), ("stable", -1.0)):
+        x, v = getattr(layer, name).getData()
+        drawn = np.isfinite(x)
+        assert drawn.sum() > 10 and np.isnan(x).sum() == 1  # two branches, one break
+        assert np.allclose(v[drawn], sign * x[drawn], atol=1e-3 * np.abs(x[drawn]).max())
+    assert window.phase_plot.field_note.toPlainText() == ""  # one saddle, the full duration: nothing to say
 
 
 def test_nullclines_toggle(qtbot, window):

@@ -105,8 +105,9 @@ SIZES = [(200, 150), (640, 480), (1024, 700), (1400, 860), (1920, 1080), (3000, 
 #: Counted and reported by the soak, not failed on, so the soak keeps finding new ones.
 KNOWN_BUGS: dict[tuple[str, str], str] = {}  # both found so far are fixed; their tests now pass
 #: Widgets the soak leaves alone while a known freeze they trigger is open: objectName -> its xfail test.
-#: (Ticking Manifolds with a periodic law in a wide view froze the window for minutes and took 2 GB.)
-AVOIDED = {"show_manifolds": "test_manifolds_of_many_saddles_stay_within_the_redraw_budget"}
+#: (Ticking Manifolds with a periodic law in a wide view froze the window for minutes and took 2 GB, until
+#: the manifold layer got its budget.)
+AVOIDED: dict[str, str] = {}
 #: SPRINGLAB_SOAK_KEEP_GOING=1: record every distinct error and Qt warning, fail only at the end (a survey).
 KEEP_GOING = os.environ.get("SPRINGLAB_SOAK_KEEP_GOING", "0") == "1"
 #: tracemalloc slows Python code about fourfold: the long soak traces (unless SPRINGLAB_SOAK_TRACEMALLOC=0),
@@ -988,19 +989,31 @@ def test_resonance_sweeps_that_all_diverge_draw_quietly(qtbot):
     assert not [m for m in messages if "All-NaN" in m], messages
 
 
-@pytest.mark.xfail(strict=True, reason="bug in phase_panel._draw_manifolds: every saddle in view gets four "
-                                       "branches of T/dt rk4 steps, on the GUI thread, on every pan or zoom: "
-                                       "pendulum law, x in ±50 (16 saddles): 4 s; ±200: 14 s; at 200,000 steps "
-                                       "one edit took 193 s and the soak saw 2.2 GB of RSS")
-def test_manifolds_of_many_saddles_stay_within_the_redraw_budget(qtbot, window):
-    window.state.update(spring="k*sin(x)", k=1.0, b=0.0)
+def test_manifolds_of_many_saddles_stay_within_their_budget(qtbot, window):
+    """The soak's freeze: a pendulum law in a wide view at the step cap traced 16 saddles x 4 branches x
+    200,000 steps on every pan (193 s for one edit, 2.2 GB). Now the nearest saddles are traced, within a
+    sample budget, and the plot says so."""
+    from springlab.app.manifold_layer import MANIFOLD_SAMPLE_BUDGET, MAX_MANIFOLD_SADDLES
+    from springlab.app.state import MAX_INTERACTIVE_STEPS
+
+    run = window.state.run
+    window.state.update(spring="k*sin(x)", k=1.0, b=0.0, t_end=run.dt * MAX_INTERACTIVE_STEPS)
     window.phase_controls.manifold_box.setChecked(True)
     settle(window)
     view = window.phase_plot.getPlotItem().getViewBox()
-    began = time.perf_counter()
-    view.setXRange(-50.0, 50.0, padding=0)
+    view.setRange(xRange=(-50.0, 50.0), yRange=(-4.0, 4.0), padding=0)
     settle(window)
-    elapsed_ms = 1e3 * (time.perf_counter() - began)
+    layer = window.phase_plot.manifolds
     saddles = [eq for eq in window.phase_plot.equilibria if eq.kind == "saddle"]
     assert len(saddles) >= 10
-    assert elapsed_ms <= REDRAW_BUDGET_MS, f"{len(saddles)} saddles: {elapsed_ms:.0f} ms"
+    assert len(layer.saddles) == MAX_MANIFOLD_SADDLES
+    centre_distance = sorted(abs(eq.x) for eq in saddles)
+    assert sorted(abs(eq.x) for eq in layer.saddles) == pytest.approx(centre_distance[:MAX_MANIFOLD_SADDLES])
+    samples = sum(len(s.t) for branch in layer.branches.values() for s in branch)
+    assert 0 < samples <= MANIFOLD_SAMPLE_BUDGET
+    note = window.phase_plot.field_note.toPlainText()
+    assert f"{MAX_MANIFOLD_SADDLES} of {len(saddles)} saddles" in note and "traced for" in note
+    # Drawn thinned to the screen: far fewer points than samples, NaN breaks between branches.
+    drawn = layer.unstable.getData()[0]
+    assert 0 < len(drawn) < samples / 4
+    assert np.isnan(drawn).sum() == len(layer.branches["unstable"]) - 1

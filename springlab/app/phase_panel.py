@@ -22,9 +22,9 @@ from springlab.model import (
     direction_field,
     find_equilibria,
     nullcline_segments,
-    saddle_manifolds,
 )
 
+from .manifold_layer import ManifoldLayer
 from .plot_style import RangeKeeper, apply_theme, configure_plot
 from .screen_curve import ScreenCurve
 from .seed_layer import SeedLayer
@@ -101,18 +101,18 @@ class PhasePlot(pg.PlotWidget):
         self.field.setZValue(-10)
         self.nullcline_x = pg.PlotCurveItem(connect="pairs")
         self.nullcline_v = pg.PlotCurveItem(connect="pairs")
-        self.manifolds = pg.PlotCurveItem(connect="finite")
         self.trajectory = ScreenCurve(name="trajectory")
         self.start_marker = pg.ScatterPlotItem(size=14, symbol="o")
         self.equilibrium_markers = pg.ScatterPlotItem(size=16, hoverable=True, tip=self._equilibrium_tip)
         self.time_dots = pg.ScatterPlotItem(size=10, symbol="o")
-        for item, z in ((self.nullcline_x, -5), (self.nullcline_v, -5), (self.manifolds, -4),
+        for item, z in ((self.nullcline_x, -5), (self.nullcline_v, -5),
                         (self.equilibrium_markers, 18), (self.time_dots, 19), (self.start_marker, 16)):
             item.setZValue(z)
-        for item in (self.field, self.nullcline_x, self.nullcline_v, self.manifolds, self.trajectory,
+        for item in (self.field, self.nullcline_x, self.nullcline_v, self.trajectory,
                      self.start_marker, self.equilibrium_markers, self.time_dots):
             self.addItem(item)
         self.trajectory.attach(view)
+        self.manifolds = ManifoldLayer(self)
         self.seed_layer = SeedLayer(self, "phase", theme)
 
         self.field_note = pg.TextItem(anchor=(0, 0))
@@ -135,7 +135,7 @@ class PhasePlot(pg.PlotWidget):
         # In the foreground colour, told apart by dash pattern: curve colours belong to trajectories.
         self.nullcline_x.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DashLine))
         self.nullcline_v.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DotLine))
-        self.manifolds.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DashDotLine))
+        self.manifolds.set_theme(theme)
         self.trajectory.setPen(pg.mkPen(theme.main_curve, width=1))
         self.start_marker.setBrush(pg.mkBrush(theme.main_curve))
         self.start_marker.setPen(pg.mkPen(theme.foreground, width=1.5))
@@ -216,12 +216,14 @@ class PhasePlot(pg.PlotWidget):
 
     def _update_note(self) -> None:
         osc = self._oscillator
+        lines = []
         if osc.is_driven:
             phase = math.fmod(osc.omega * self.field_time, 2 * math.pi)
-            self.field_note.setText(f"Field at t = {self.field_time:.2f} s, ωt mod 2π = {phase:.2f} rad "
-                                    "(the driving makes it change with time)")
-        else:
-            self.field_note.setText("")
+            lines.append(f"Field at t = {self.field_time:.2f} s, ωt mod 2π = {phase:.2f} rad "
+                         "(the driving makes it change with time)")
+        if self.show_manifolds and self.manifolds.note:
+            lines.append(self.manifolds.note)
+        self.field_note.setText("\n".join(lines))
 
     def _pixel(self) -> tuple[float, float] | None:
         pixel = self.getPlotItem().getViewBox().viewPixelSize()
@@ -294,17 +296,12 @@ class PhasePlot(pg.PlotWidget):
     def _draw_manifolds(self) -> None:
         saddles = [eq for eq in self.equilibria if eq.kind == "saddle"]
         if not self.show_manifolds or not saddles or self._run_settings is None:
-            self.manifolds.setData([], [])
+            self.manifolds.clear()
             return
         run = self._run_settings
-        xs, ys = [], []
-        for eq in saddles:
-            branches = saddle_manifolds(self._oscillator, eq, t_end=run.t_end, dt=run.dt, scheme="rk4",
-                                        box=self.escape_box())
-            for solution in branches["stable"] + branches["unstable"]:
-                xs.extend((solution.x, [np.nan]))
-                ys.extend((solution.v, [np.nan]))
-        self.manifolds.setData(np.concatenate(xs), np.concatenate(ys), connect="finite")
+        xlim, ylim = self.view_limits()
+        self.manifolds.draw(self._oscillator, saddles, xlim=xlim, ylim=ylim, t_end=run.t_end, dt=run.dt,
+                            box=self.escape_box(), t=self.field_time)
 
     def _draw_time_dots(self) -> None:
         """A dot on every trajectory at ``field_time`` (driven systems only)."""

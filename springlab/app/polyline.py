@@ -5,7 +5,9 @@ milliseconds to paint although most of its segments are far shorter than a
 pixel. Keeping only samples at least ``min_px`` apart on screen (plus the
 first and last) changes the drawn line by less than ``min_px`` and makes the
 paint proportional to the curve's length on screen, not to its sample count.
-The kept samples are the solution's own, unchanged.
+The kept samples are the solution's own, unchanged. A NaN sample (a break
+between pieces drawn with ``connect="finite"``) is always kept, and so is the
+first sample after it, so thinning never joins two pieces.
 """
 
 from __future__ import annotations
@@ -27,17 +29,25 @@ def _greedy(x, y, inv_px, inv_py, min_px):
     count = 1
     last_x = x[0] * inv_px
     last_y = y[0] * inv_py
+    restart = not (np.isfinite(last_x) and np.isfinite(last_y))
     limit = min_px * min_px
     for i in range(1, n - 1):
         sx = x[i] * inv_px
         sy = y[i] * inv_py
+        if not (np.isfinite(sx) and np.isfinite(sy)):
+            if not restart:  # one break is enough between two pieces
+                keep[count] = i
+                count += 1
+            restart = True
+            continue
         dx = sx - last_x
         dy = sy - last_y
-        if dx * dx + dy * dy >= limit:
+        if restart or dx * dx + dy * dy >= limit:
             keep[count] = i
             count += 1
             last_x = sx
             last_y = sy
+            restart = False
     if n > 1:
         keep[count] = n - 1
         count += 1

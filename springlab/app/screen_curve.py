@@ -26,13 +26,15 @@ class ScreenCurve(pg.PlotCurveItem):
 
     ``samples`` keeps the full arrays and ``drawn`` the indices on screen,
     recomputed when the view pans, zooms or resizes. ``bold`` draws three
-    shifted passes of a one-pixel pen instead of one.
+    shifted passes of a one-pixel pen instead of one. ``finite=False`` allows
+    NaN samples as breaks between pieces (with ``connect="finite"``).
     """
 
-    def __init__(self, *args, min_px: float = 1.5, bold: bool = True, **kwargs) -> None:
+    def __init__(self, *args, min_px: float = 1.5, bold: bool = True, finite: bool = True, **kwargs) -> None:
         super().__init__(*args, **kwargs)
         self.min_px = min_px
         self.bold = bold
+        self.finite = finite
         self.samples: tuple[np.ndarray, np.ndarray] = (np.empty(0), np.empty(0))
         self.drawn = np.empty(0, dtype=np.int64)
         self._view: pg.ViewBox | None = None
@@ -45,7 +47,7 @@ class ScreenCurve(pg.PlotCurveItem):
         view.sigResized.connect(self.refresh)
 
     def set_samples(self, x: np.ndarray, y: np.ndarray) -> None:
-        """Replace the samples (finite by the model's contract) and draw them."""
+        """Replace the samples (finite by the model's contract, unless ``finite`` is off) and draw them."""
         self.samples = (x, y)
         self.refresh()
 
@@ -53,7 +55,7 @@ class ScreenCurve(pg.PlotCurveItem):
         x, y = self.samples
         self._pixel = self._view.viewPixelSize() if self._view is not None else (0.0, 0.0)
         self.drawn = thin_indices(x, y, self._pixel, self.min_px)
-        self.setData(x[self.drawn], y[self.drawn], skipFiniteCheck=True)
+        self.setData(x[self.drawn], y[self.drawn], skipFiniteCheck=self.finite)
 
     def paint(self, painter, option, widget) -> None:
         if not self.bold:
