@@ -10,7 +10,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from PySide6.QtCore import QObject, Signal
+from PySide6.QtCore import QEventLoop, QObject, Qt, Signal
+from PySide6.QtWidgets import QProgressDialog, QWidget
 
 from springlab.model import Oscillator, simulate
 
@@ -57,6 +58,46 @@ class LawCompiler(QObject):
         generation = self._runner.submit(compile_laws)
         self._pending[generation] = then
         self.busy_changed.emit(True)
+
+    def compile_modal(self, osc: Oscillator, parent: QWidget, what: str) -> str | None:
+        """Compile ``osc``'s laws while a modal progress dialog keeps the window painting.
+
+        For callers that must finish in one go (opening a session): returns
+        None once the laws are ready, else why not ("cancelled", or the error).
+        """
+        if self.is_ready(osc):
+            return None
+        outcome: list[str | None] = []
+        loop = QEventLoop()
+        dialog = QProgressDialog(f"Compiling the force laws of {what} (once; then they are cached)…",
+                                 "Cancel", 0, 0, parent)
+        dialog.setWindowTitle("SpringLab")
+        dialog.setWindowModality(Qt.WindowModality.ApplicationModal)
+        dialog.setMinimumDuration(300)
+
+        def failed(message: str) -> None:
+            outcome.append(message)
+            loop.quit()
+
+        def cancelled() -> None:
+            self._runner.cancel()
+            self._pending.clear()
+            self.busy_changed.emit(False)
+            outcome.append("cancelled")
+            loop.quit()
+
+        self.failed.connect(failed)
+        dialog.canceled.connect(cancelled)
+        try:
+            self.prepare(osc, lambda: (outcome.append(None), loop.quit()))
+            if not outcome:
+                loop.exec()
+        finally:
+            self.failed.disconnect(failed)
+            dialog.canceled.disconnect(cancelled)
+            dialog.reset()
+            dialog.deleteLater()
+        return outcome[0]
 
     def _done(self, generation: int, key) -> None:
         self._ready.add(key)
