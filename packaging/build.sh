@@ -5,7 +5,7 @@
 #   bash packaging/build.sh            (from anywhere; needs pip install '.[package]')
 #
 # Result: dist/springlab/springlab (the program) and dist/springlab/share/
-# (the .desktop file, AppStream metainfo and hicolor icons) ready to copy
+# (the .desktop file, AppStream metainfo, the session MIME type and hicolor icons) ready to copy
 # under ~/.local or /usr/local. Set PYTHON to choose the interpreter.
 set -euo pipefail
 
@@ -26,6 +26,7 @@ app="dist/springlab"
 share="$app/share"
 install -Dm644 packaging/springlab.desktop "$share/applications/springlab.desktop"
 install -Dm644 packaging/springlab.metainfo.xml "$share/metainfo/springlab.metainfo.xml"
+install -Dm644 packaging/springlab-mime.xml "$share/mime/packages/springlab.xml"
 for size in 16 32 48 64 128 256; do
     install -Dm644 "springlab/resources/springlab-$size.png" \
         "$share/icons/hicolor/${size}x${size}/apps/springlab.png"

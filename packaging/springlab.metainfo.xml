@@ -22,6 +22,7 @@
   <launchable type="desktop-id">springlab.desktop</launchable>
   <provides>
     <binary>springlab</binary>
+    <mediatype>application/x-springlab-session+json</mediatype>
   </provides>
   <categories>
     <category>Education</category>

@@ -74,6 +74,9 @@ def test_about_shows_the_version(window, monkeypatch):
     assert len(shown) == 2
 
 
+SESSION_MIME = "application/x-springlab-session+json"
+
+
 def test_desktop_entry():
     entry = configparser.ConfigParser(interpolation=None)
     entry.optionxform = str
@@ -82,6 +85,22 @@ def test_desktop_entry():
     assert desktop["Type"] == "Application" and desktop["Name"] == "SpringLab"
     assert desktop["Exec"].split()[0] == "springlab" and desktop["Icon"] == "springlab"
     assert "Education;" in desktop["Categories"]
+    assert desktop["MimeType"] == f"{SESSION_MIME};"
+    assert "%f" in desktop["Exec"].split()  # a double-clicked session file reaches the command line
+
+
+def test_session_mime_type_matches_the_session_suffix():
+    from springlab.session import SUFFIX
+
+    root = ET.parse(PACKAGING / "springlab-mime.xml").getroot()
+    ns = {"m": "http://www.freedesktop.org/standards/shared-mime-info"}
+    mime = root.find("m:mime-type", ns)
+    assert mime.get("type") == SESSION_MIME
+    assert [glob.get("pattern") for glob in mime.findall("m:glob", ns)] == [f"*{SUFFIX}"]
+    assert mime.find("m:sub-class-of", ns).get("type") == "application/json"
+    metainfo = ET.parse(PACKAGING / "springlab.metainfo.xml").getroot()
+    assert metainfo.findtext("provides/mediatype") == SESSION_MIME
+    assert "springlab-mime.xml" in (PACKAGING / "build.sh").read_text("utf-8")
 
 
 def test_appstream_metainfo():
