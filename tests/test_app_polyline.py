@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from springlab.app.polyline import thin_indices
+from springlab.app.polyline import column_extrema_indices, thin_indices
 
 
 def test_thinning_keeps_samples_a_pixel_apart_and_both_ends():
@@ -26,3 +26,64 @@ def test_thinning_never_joins_pieces_separated_by_nan():
     assert starts == [0.0, 5.0, 10.0]
     assert np.allclose(ends[-1], 11.0)
     assert all(e - s > 0.9 for s, e in zip(starts, ends, strict=True))
+
+
+def test_column_extrema_keep_every_column_envelope_and_order():
+    rng = np.random.default_rng(3)
+    t = np.linspace(0.0, 100.0, 200_001)
+    y = np.sin(7.0 * t) * (1 + 0.1 * rng.standard_normal(t.size))
+    kept = column_extrema_indices(t, y, 0.1)  # 1,000 columns
+    assert np.all(np.diff(kept) > 0) and kept[0] == 0 and kept[-1] == len(t) - 1
+    assert len(kept) <= 4 * 1001
+    columns = np.floor(t / 0.1)
+    for c in (0, 17, 500, 999):
+        in_column = columns == c
+        drawn = np.isin(np.flatnonzero(in_column), kept)
+        assert drawn.sum() <= 4
+        assert y[in_column].max() in y[kept] and y[in_column].min() in y[kept]
+
+
+def test_column_extrema_leave_short_curves_alone():
+    t = np.array([0.0, 1.0, 2.0])
+    assert list(column_extrema_indices(t, t, 1e-3)) == [0, 1, 2]
+
+
+def _plot(qtbot, curve):
+    import pyqtgraph as pg
+
+    plot = pg.PlotWidget()
+    qtbot.addWidget(plot)
+    plot.resize(800, 500)
+    plot.addItem(curve)
+    curve.attach(plot.getPlotItem().getViewBox())
+    plot.show()
+    qtbot.waitExposed(plot)
+    return plot
+
+
+def test_a_long_time_curve_draws_a_bounded_number_of_its_own_samples_with_its_envelope(qtbot):
+    from springlab.app.screen_curve import ScreenCurve
+
+    t = np.linspace(0.0, 1400.0, 185_001)
+    x = np.exp(-t / 700.0) * np.cos(t)
+    curve = ScreenCurve(increasing=True)
+    plot = _plot(qtbot, curve)
+    plot.getPlotItem().getViewBox().setRange(xRange=(0.0, 1400.0), yRange=(-1.1, 1.1), padding=0)
+    curve.set_samples(t, x)
+    drawn_t, drawn_x = curve.getData()
+    assert len(drawn_t) <= 4 * plot.width()
+    assert np.array_equal(drawn_t, t[curve.drawn]) and np.array_equal(drawn_x, x[curve.drawn])
+    assert drawn_x.max() == x.max() and abs(drawn_x.min() - x.min()) < 2e-3  # the envelope is kept
+
+
+def test_an_orbit_going_round_many_times_is_capped(qtbot):
+    from springlab.app.screen_curve import ScreenCurve
+
+    theta = np.linspace(0.0, 400 * np.pi, 200_001)
+    curve = ScreenCurve(max_points=5_000)
+    plot = _plot(qtbot, curve)
+    plot.getPlotItem().getViewBox().setRange(xRange=(-1.2, 1.2), yRange=(-1.2, 1.2), padding=0)
+    curve.set_samples(np.cos(theta), np.sin(theta))
+    drawn_x, drawn_y = curve.getData()
+    assert 1_000 < len(drawn_x) <= 5_000
+    assert np.allclose(np.hypot(drawn_x, drawn_y), 1.0)  # still the model's samples, on the circle

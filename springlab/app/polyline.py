@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["thin_indices"]
+__all__ = ["thin_indices", "column_extrema_indices"]
 
 
 @njit(cache=True)
@@ -52,6 +52,55 @@ def _greedy(x, y, inv_px, inv_py, min_px):
         keep[count] = n - 1
         count += 1
     return keep[:count]
+
+
+@njit(cache=True)
+def _m4(t, y, inv_pt):
+    n = t.shape[0]
+    keep = np.empty(n, dtype=np.int64)
+    count = 0
+    i = 0
+    while i < n:
+        column = np.floor(t[i] * inv_pt)
+        first = i
+        lo = i
+        hi = i
+        j = i + 1
+        while j < n and np.floor(t[j] * inv_pt) == column:
+            if y[j] < y[lo]:
+                lo = j
+            if y[j] > y[hi]:
+                hi = j
+            j += 1
+        last = j - 1
+        a = min(lo, hi)
+        b = max(lo, hi)
+        keep[count] = first
+        count += 1
+        if a != first:
+            keep[count] = a
+            count += 1
+        if b != a and b != first:
+            keep[count] = b
+            count += 1
+        if last != b and last != first:
+            keep[count] = last
+            count += 1
+        i = j
+    return keep[:count]
+
+
+def column_extrema_indices(t: np.ndarray, y: np.ndarray, pixel_width: float) -> np.ndarray:
+    """For increasing ``t``: per pixel column the first, lowest, highest and last sample, in order.
+
+    This "M4" reduction draws the same pixels as the full curve (its envelope
+    and its joins between columns) with at most four samples per column, so a
+    long run squeezed into a plot costs a fixed number of segments however
+    many periods it spans. ``t`` must be finite and non-decreasing.
+    """
+    if not (pixel_width > 0 and np.isfinite(pixel_width)) or len(t) < 5:
+        return np.arange(len(t))
+    return _m4(np.ascontiguousarray(t, dtype=float), np.ascontiguousarray(y, dtype=float), 1.0 / pixel_width)
 
 
 def thin_indices(x: np.ndarray, y: np.ndarray, pixel_size: tuple[float, float], min_px: float = 1.5) -> np.ndarray:

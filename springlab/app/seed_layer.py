@@ -20,6 +20,9 @@ __all__ = ["SeedLayer", "seed_colour", "seed_dash"]
 
 #: With more seeds than this, unselected ones are drawn in one pass, not bold.
 BOLD_LIMIT = 8
+#: Most samples all seeds' curves in one plot draw together (each gets at least ``MIN_POINTS_PER_SEED``).
+DRAWN_POINTS_BUDGET = 300_000
+MIN_POINTS_PER_SEED = 5_000
 DASHES = (Qt.PenStyle.SolidLine, Qt.PenStyle.DashLine, Qt.PenStyle.DotLine, Qt.PenStyle.DashDotLine)
 
 
@@ -55,13 +58,15 @@ class SeedLayer:
             if seed_id not in runs:
                 self._plot.removeItem(self.curves.pop(seed_id))
                 self._styled.pop(seed_id, None)
+        share = max(MIN_POINTS_PER_SEED, DRAWN_POINTS_BUDGET // max(1, len(runs)))
         for seed_id, run in runs.items():
             curve = self.curves.get(seed_id)
             if curve is None:
-                curve = ScreenCurve(min_px=2.5, bold=False)
+                curve = ScreenCurve(min_px=2.5, bold=False, increasing=self._axes == "time")
                 curve.attach(self._view)
                 self._plot.addItem(curve)
                 self.curves[seed_id] = curve
+            curve.max_points = share
             if self._axes == "phase":
                 curve.set_samples(run.x, run.v)
             else:
