@@ -317,3 +317,21 @@ def test_driven_field_time_control(qtbot, window):
     index = round(t / window.state.run.dt)
     assert (dots_x[0], dots_v[0]) == (solution.x[index], solution.v[index])
     assert window.time_plot.cursor.isVisible() and window.time_plot.cursor.value() == pytest.approx(t)
+
+
+def test_a_periodic_law_in_a_wide_view_marks_the_equilibria_nearest_the_centre(qtbot, window):
+    from springlab.app.phase_panel import MAX_EQUILIBRIA_SHOWN
+
+    window.state.update(spring="k*sin(x)", k=1.0, b=0.2)
+    settle(qtbot, window)
+    view = window.phase_plot.getPlotItem().getViewBox()
+    view.setRange(xRange=(-400.0, 400.0), yRange=(-3.0, 3.0), padding=0)
+    settle(qtbot, window)
+    marked = window.phase_plot.equilibria
+    assert len(marked) == MAX_EQUILIBRIA_SHOWN  # of about 255 in view
+    assert max(abs(eq.x) for eq in marked) < (MAX_EQUILIBRIA_SHOWN / 2 + 1) * np.pi
+    assert f"the {MAX_EQUILIBRIA_SHOWN} nearest the centre" in window.phase_plot.field_note.toPlainText()
+    view.setRange(xRange=(-4.0, 4.0), yRange=(-3.0, 3.0), padding=0)
+    settle(qtbot, window)
+    assert len(window.phase_plot.equilibria) == 3
+    assert window.phase_plot.field_note.toPlainText() == ""

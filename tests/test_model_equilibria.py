@@ -248,3 +248,18 @@ def test_saddle_manifolds_need_a_saddle():
     osc, eq = _saddle()
     with pytest.raises(ValueError, match="offset"):
         saddle_manifolds(osc, eq, t_end=1.0, dt=0.1, offset=0.0)
+
+
+def test_find_equilibria_can_keep_only_the_nearest_to_the_middle():
+    pendulum = Oscillator(k=1.0, b=0.1, spring="k*sin(x)")
+    every = find_equilibria(pendulum, (-100.0, 120.0))
+    assert len(every) == 70  # x = nπ for n = -31 ... 38: every multiple of π in the window
+    nearest = find_equilibria(pendulum, (-100.0, 120.0), max_count=5)
+    middle = 10.0
+    expected = sorted(every, key=lambda eq: abs(eq.x - middle))[:5]
+    assert [eq.x for eq in nearest] == sorted(eq.x for eq in expected)
+    assert [eq.kind for eq in nearest] == [eq.kind for eq in sorted(expected, key=lambda eq: eq.x)]
+    assert find_equilibria(pendulum, (-1.0, 1.0), max_count=5) == find_equilibria(pendulum, (-1.0, 1.0))
+    for bad in (0, -1, 2.5, True, "3"):
+        with pytest.raises(ValueError, match="max_count"):
+            find_equilibria(pendulum, (-1.0, 1.0), max_count=bad)

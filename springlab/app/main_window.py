@@ -31,6 +31,7 @@ from .auto_range import growth_cap
 from .features import install_features
 from .law_compiler import LawCompiler
 from .law_panel import LawPanel
+from .memory import IdleTrimmer
 from .parameter_panel import ParameterPanel
 from .phase_controls import PhaseControls
 from .phase_panel import PhasePlot
@@ -138,6 +139,8 @@ class MainWindow(QMainWindow):
 
         self._build_menus()
         self.scheduler = RedrawScheduler(self.redraw, self)
+        self.memory = IdleTrimmer(self)  # freed arrays go back to the system between bursts
+        self.redrawn.connect(self.memory.poke)
         self.state.changed.connect(self.scheduler.request)
         self.state.rejected.connect(self._show_rejection)
         self.seeds.changed.connect(self.scheduler.request)

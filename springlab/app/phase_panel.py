@@ -37,6 +37,8 @@ __all__ = ["PhasePlot", "field_segments", "FIELD_DENSITY_RANGE"]
 SEGMENT_FRACTION = 0.7
 #: Grid points per axis the user may choose.
 FIELD_DENSITY_RANGE = (10, 60)
+#: Most equilibria marked (those nearest the centre): a periodic law in a wide view has hundreds.
+MAX_EQUILIBRIA_SHOWN = 40
 
 EQUILIBRIUM_SYMBOLS = {
     "stable node": ("o", True), "stable spiral": ("o", True), "centre": ("o", False),
@@ -91,6 +93,7 @@ class PhasePlot(pg.PlotWidget):
         self.show_manifolds = False
         self.field_time = 0.0
         self.equilibria: list = []
+        self.equilibria_capped = False
         self._oscillator: Oscillator | None = None
         self._solution: Solution | None = None
         self._runs: dict[int, SeedRun] = {}
@@ -221,6 +224,8 @@ class PhasePlot(pg.PlotWidget):
             phase = math.fmod(osc.omega * self.field_time, 2 * math.pi)
             lines.append(f"Field at t = {self.field_time:.2f} s, ωt mod 2π = {phase:.2f} rad "
                          "(the driving makes it change with time)")
+        if self.equilibria_capped and (self.show_equilibria or self.show_manifolds):
+            lines.append(f"Equilibria: the {MAX_EQUILIBRIA_SHOWN} nearest the centre are marked")
         if self.show_manifolds and self.manifolds.note:
             lines.append(self.manifolds.note)
         self.field_note.setText("\n".join(lines))
@@ -270,8 +275,9 @@ class PhasePlot(pg.PlotWidget):
         if self._oscillator is None:
             return
         xlim, ylim = self.view_limits()
-        self.equilibria = [eq for eq in find_equilibria(self._oscillator, xlim, self.field_time)
-                           if ylim[0] <= eq.v <= ylim[1]]
+        found = find_equilibria(self._oscillator, xlim, self.field_time, max_count=MAX_EQUILIBRIA_SHOWN)
+        self.equilibria_capped = len(found) == MAX_EQUILIBRIA_SHOWN
+        self.equilibria = [eq for eq in found if ylim[0] <= eq.v <= ylim[1]]
         self._draw_equilibria()
         self._draw_manifolds()
 

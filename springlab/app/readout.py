@@ -47,10 +47,10 @@ def linearised(osc: Oscillator) -> tuple[Oscillator, float] | None:
     Returns it with the equilibrium's x, or ``None`` when there is none nearby.
     """
     osc = dataclasses.replace(osc, forcing="0")  # about the rest state of the free oscillator
-    equilibria = find_equilibria(osc, (-10.0, 10.0))
+    equilibria = find_equilibria(osc, (-10.0, 10.0), max_count=1)  # the one nearest x = 0
     if not equilibria:
         return None
-    eq = min(equilibria, key=lambda e: abs(e.x))
+    eq = equilibria[0]
     J = jacobian(osc, eq.x, 0.0)
     k_eff, b_eff = -osc.m * J[1, 0], -osc.m * J[1, 1]
     if not (math.isfinite(k_eff) and math.isfinite(b_eff)):

@@ -241,7 +241,9 @@ def _check_samples(samples: object) -> int:
     return int(samples)
 
 
-def find_equilibria(osc: Any, xlim: Sequence[float], t: float = 0.0, samples: int = 2001) -> list[Equilibrium]:
+def find_equilibria(
+    osc: Any, xlim: Sequence[float], t: float = 0.0, samples: int = 2001, max_count: int | None = None,
+) -> list[Equilibrium]:
     """Every equilibrium with x in ``xlim``, sorted by x, each classified by its Jacobian.
 
     Since x' = v, an equilibrium is a zero of the acceleration g(x) = a(x, 0, t)
@@ -256,12 +258,17 @@ def find_equilibria(osc: Any, xlim: Sequence[float], t: float = 0.0, samples: in
     equilibria), that run gives a single "degenerate" equilibrium at its point
     nearest x = 0. ``osc`` may be any object with an ``rhs(state, t)`` method
     that works elementwise on arrays. A point whose Jacobian overflows cannot
-    be classified and is left out.
+    be classified and is left out. ``max_count`` keeps only that many, the
+    nearest the middle of ``xlim`` (a periodic law in a wide view has
+    hundreds), and classifies only those.
     """
     _check_rhs(osc)
     low, high = _check_limits("xlim", xlim)
     t = check_finite("t", t)
     samples = _check_samples(samples)
+    if max_count is not None and (isinstance(max_count, bool) or not isinstance(max_count, (int, np.integer))
+                                  or max_count < 1):
+        raise ValueError(f"max_count must be a positive integer or None; got {max_count!r}")
     xs = np.linspace(low, high, samples)
     g = _acceleration(osc, xs, t)
     finite = np.isfinite(g)
@@ -295,6 +302,10 @@ def find_equilibria(osc: Any, xlim: Sequence[float], t: float = 0.0, samples: in
                 merged[-1] = (merged[-1][0], kind)
             continue
         merged.append((x, kind))
+    if max_count is not None and len(merged) > max_count:
+        middle = 0.5 * (low + high)
+        nearest = sorted(range(len(merged)), key=lambda i: abs(merged[i][0] - middle))[:max_count]
+        merged = [merged[i] for i in sorted(nearest)]
 
     points = np.array([x for x, _ in merged])
     jacobians = _jacobians(osc, points, np.zeros_like(points), t)

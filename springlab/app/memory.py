@@ -1,0 +1,67 @@
+"""Give memory the window freed back to the system once it is idle.
+
+A redraw of a long run allocates and frees arrays of megabytes. glibc's
+malloc keeps much of what is freed for reuse (it raises its mmap threshold
+after the first large free, so later large arrays come from the heap, and
+worker threads get heaps of their own), so the resident size of a session
+left running all lesson creeps up although nothing leaks: the GUI soak saw
+about 40 MB of its growth go away with one ``malloc_trim``. ``IdleTrimmer``
+calls it a few seconds after the last redraw, never during a burst.
+Elsewhere than glibc it does nothing.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import functools
+import sys
+
+from PySide6.QtCore import QObject, QTimer
+
+__all__ = ["IdleTrimmer", "release_free_memory", "IDLE_MS"]
+
+#: Quiet time after the last redraw before freed memory is returned.
+IDLE_MS = 3000
+
+
+@functools.cache
+def _malloc_trim():
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+        trim = libc.malloc_trim
+    except (OSError, AttributeError):  # not glibc (e.g. musl)
+        return None
+    trim.argtypes = [ctypes.c_size_t]
+    trim.restype = ctypes.c_int
+    return trim
+
+
+def release_free_memory() -> bool:
+    """Return the heap's free pages to the system; True if that was possible here."""
+    trim = _malloc_trim()
+    if trim is None:
+        return False
+    trim(0)
+    return True
+
+
+class IdleTrimmer(QObject):
+    """``poke()`` on every redraw; memory is released once none came for ``IDLE_MS``."""
+
+    def __init__(self, parent: QObject | None = None, idle_ms: int = IDLE_MS) -> None:
+        super().__init__(parent)
+        self.releases = 0
+        self._timer = QTimer(self)
+        self._timer.setSingleShot(True)
+        self._timer.setInterval(idle_ms)
+        self._timer.timeout.connect(self._release)
+
+    def poke(self, *_args) -> None:
+        self._timer.start()  # restarts: a burst of redraws postpones it
+
+    def _release(self) -> None:
+        if release_free_memory():
+            self.releases += 1
