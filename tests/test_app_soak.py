@@ -6,8 +6,9 @@ every spin box and formula field, clicks, drags and wheel turns on every plot,
 undo and redo, presets, schemes, phase-plane options, seed-table edits, play
 and pause, resizes — and after every action the test checks that no
 exception reached the event loop and Qt printed no warning. After a warm-up it
-measures memory (tracemalloc for Python and numpy, RSS for everything) and at
-the end checks the window still answers.
+measures memory (tracemalloc for Python and numpy, RSS for everything, each
+time after the window's idle release of freed heap) and at the end checks the
+window still answers.
 
 The short soak runs with the suite; the long one on demand::
 
@@ -59,6 +60,7 @@ from PySide6.QtWidgets import (
 )
 
 from springlab.app import MainWindow
+from springlab.app.memory import IDLE_MS
 from springlab.app.presets import PRESETS
 from springlab.app.seeds import MAX_SEEDS
 from springlab.app.state import MAX_INTERACTIVE_STEPS
@@ -645,6 +647,12 @@ def measure(window) -> tuple[float, float]:
     settle(window)
     gc.collect()
     QApplication.processEvents()
+    # What a window left alone for a few seconds does: give freed heap back to the system.
+    released = window.memory.releases
+    window.memory.poke()
+    deadline = time.perf_counter() + IDLE_MS / 1e3 + 5.0
+    while window.memory.releases == released and time.perf_counter() < deadline:
+        QTest.qWait(50)
     traced = tracemalloc.get_traced_memory()[0] / 2**20 if tracemalloc.is_tracing() else 0.0
     resident = rss_mb()
     for dock in hidden:
