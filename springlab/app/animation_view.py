@@ -29,9 +29,10 @@ from PySide6.QtWidgets import (
 from springlab.model import Oscillator
 from springlab.model.energy import driving_force
 
+from .auto_range import nice_ceiling
 from .theme import Theme
 
-__all__ = ["AnimationView", "block_side", "nice_ceiling", "COILS"]
+__all__ = ["AnimationView", "block_side", "COILS"]
 
 # Scene geometry, in scene units; y grows downward and the floor is y = 0.
 WALL_X = 0.0
@@ -54,18 +55,6 @@ BLOCK_SIDE_LIMITS = (24.0, 130.0)
 def block_side(m: float) -> float:
     """Side of the drawn block for mass ``m`` [kg]: ∝ m^(1/3), so its area reads as mass."""
     return float(min(max(BLOCK_SIDE_AT_1KG * m ** (1.0 / 3.0), BLOCK_SIDE_LIMITS[0]), BLOCK_SIDE_LIMITS[1]))
-
-
-def nice_ceiling(value: float) -> float:
-    """The smallest of 1, 2, 2.5, 5 × 10ⁿ at or above ``value`` (1 for zero or non-finite)."""
-    if not (value > 0 and math.isfinite(value)):
-        return 1.0
-    exponent = math.floor(math.log10(value))
-    for mantissa in (1.0, 2.0, 2.5, 5.0, 10.0):
-        candidate = mantissa * 10.0**exponent
-        if candidate >= value * (1 - 1e-12):
-            return candidate
-    return 10.0 ** (exponent + 1)
 
 
 def _pen(colour: QColor | str, width: float = 2.0, style: Qt.PenStyle = Qt.PenStyle.SolidLine) -> QPen:
