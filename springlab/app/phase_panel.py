@@ -94,6 +94,7 @@ class PhasePlot(pg.PlotWidget):
         self.field_time = 0.0
         self.equilibria: list = []
         self.equilibria_capped = False
+        self._drawn_for: tuple | None = None
         self._oscillator: Oscillator | None = None
         self._solution: Solution | None = None
         self._runs: dict[int, SeedRun] = {}
@@ -211,6 +212,13 @@ class PhasePlot(pg.PlotWidget):
     def _refresh_view_dependent(self, *_args) -> None:
         if self._oscillator is None:
             return
+        view = self.getPlotItem().getViewBox()
+        key = (self._oscillator, self._run_settings, self._solution, self.field_time, self.density,
+               self.field_visible, self.field_scaled, self.show_nullclines, self.show_equilibria,
+               self.show_manifolds, tuple(map(tuple, view.viewRange())), tuple(view.viewPixelSize()))
+        if key == self._drawn_for:  # a range change and the new solution both ask: draw once
+            return
+        self._drawn_for = key
         self._refresh_field()
         self._refresh_nullclines()
         self._refresh_equilibria()
