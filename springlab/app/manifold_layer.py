@@ -62,8 +62,9 @@ class ManifoldLayer:
 
     def __init__(self, plot: pg.PlotWidget) -> None:
         view = plot.getPlotItem().getViewBox()
-        self.stable = ScreenCurve(connect="finite", finite=False, name="stable manifolds")
-        self.unstable = ScreenCurve(connect="finite", finite=False, name="unstable manifolds")
+        # One pass, not bold: separatrices spiral into every sink nearby and must not hide the trajectories.
+        self.stable = ScreenCurve(connect="finite", finite=False, bold=False, name="stable manifolds")
+        self.unstable = ScreenCurve(connect="finite", finite=False, bold=False, name="unstable manifolds")
         for curve in (self.stable, self.unstable):
             curve.setZValue(-4)
             plot.addItem(curve)
@@ -76,7 +77,7 @@ class ManifoldLayer:
         self.note = ""
 
     def set_theme(self, theme: Theme) -> None:
-        # One-pixel (cosmetic) pens: Qt dashes those fast; the bold passes make them readable.
+        # One-pixel (cosmetic) pens: Qt dashes those fast, where a wider dashed pen took seconds.
         self.stable.setPen(pg.mkPen(theme.foreground, width=1, style=Qt.PenStyle.DashDotLine))
         self.unstable.setPen(pg.mkPen(theme.foreground, width=1))
 
