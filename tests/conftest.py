@@ -7,3 +7,13 @@ machine with no display.
 import os
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+import pytest
+
+
+@pytest.fixture
+def window(qtbot):
+    """A shown main window, its first redraw done (test files with other needs define their own)."""
+    from gui import shown_window
+
+    return shown_window(qtbot)

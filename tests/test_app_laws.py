@@ -6,11 +6,11 @@ import dataclasses
 
 import numpy as np
 import pytest
+from gui import settle
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QMouseEvent
 from PySide6.QtWidgets import QApplication, QComboBox, QLineEdit, QSlider
 
-from springlab.app import MainWindow
 from springlab.app.presets import find_preset
 from springlab.app.specs import SPECS
 from springlab.model import Oscillator, simulate, steady_state_amplitude
@@ -19,22 +19,9 @@ from springlab.pg_setup import configure_pyqtgraph
 configure_pyqtgraph()
 
 
-@pytest.fixture
-def window(qtbot):
-    win = MainWindow()
-    qtbot.addWidget(win)
-    win.show()
-    qtbot.waitExposed(win)
-    return win
-
-
 def points(curve) -> int:
     x, _ = curve.getData()
     return 0 if x is None else len(x)
-
-
-def settle(qtbot, win) -> None:
-    qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=3000)
 
 
 def plotted_equals(win, osc: Oscillator) -> bool:

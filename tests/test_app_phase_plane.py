@@ -4,31 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from gui import settle
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QAction, QMouseEvent
 from PySide6.QtWidgets import QApplication, QPushButton
 
-from springlab.app import MainWindow
 from springlab.app.presets import find_preset
 from springlab.app.seeds import MAX_SEEDS
 from springlab.model import Oscillator, simulate
 from springlab.pg_setup import configure_pyqtgraph
 
 configure_pyqtgraph()
-
-
-@pytest.fixture
-def window(qtbot):
-    win = MainWindow()
-    qtbot.addWidget(win)
-    win.show()
-    qtbot.waitExposed(win)
-    settle(qtbot, win)
-    return win
-
-
-def settle(qtbot, win) -> None:
-    qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=3000)
 
 
 def view_of(win):

@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 import pytest
+from gui import settle
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QComboBox, QDoubleSpinBox, QSlider
 
-from springlab.app import MainWindow
 from springlab.app.presets import PRESETS, find_preset
 from springlab.app.specs import SPECS
 from springlab.model import simulate
@@ -19,19 +19,6 @@ from springlab.pg_setup import configure_pyqtgraph
 configure_pyqtgraph()
 
 OSCILLATOR_FIELDS = ("m", "k", "b", "A", "omega")
-
-
-@pytest.fixture
-def window(qtbot):
-    win = MainWindow()
-    qtbot.addWidget(win)
-    win.show()
-    qtbot.waitExposed(win)
-    return win
-
-
-def settle(qtbot, win) -> None:
-    qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=3000)
 
 
 def expected_solution(win, **overrides):

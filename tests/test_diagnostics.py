@@ -10,27 +10,16 @@ import numba
 import numpy as np
 import pyqtgraph as pg
 import PySide6
-import pytest
 from PySide6.QtCore import Qt, qVersion
 from PySide6.QtGui import QAction, QGuiApplication
 from PySide6.QtWidgets import QApplication, QPushButton
 
 import springlab
 from springlab import jit_cache
-from springlab.app import MainWindow
 from springlab.app.diagnostics import DiagnosticsDialog, collect, report_text
 from springlab.pg_setup import configure_pyqtgraph
 
 configure_pyqtgraph()
-
-
-@pytest.fixture
-def window(qtbot):
-    win = MainWindow()
-    qtbot.addWidget(win)
-    win.show()
-    qtbot.waitExposed(win)
-    return win
 
 
 def test_collect_names_every_version_correctly(qapp):

@@ -8,9 +8,10 @@ import os
 
 import numpy as np
 import pytest
+from gui import settle, shown_window
 from PySide6.QtGui import QGuiApplication, QImage
 
-from springlab.app import MainWindow, export
+from springlab.app import export
 from springlab.app.features.exports import ExportDialog, ImageRequest
 from springlab.app.presets import find_preset
 from springlab.app.seed_runs import run_seeds
@@ -22,18 +23,17 @@ configure_pyqtgraph()
 
 @pytest.fixture
 def window(qtbot):
-    win = MainWindow()
-    qtbot.addWidget(win)
-    win.show()
-    qtbot.waitExposed(win)
+    """The resonance preset with two seeds, one hidden; export errors are collected, not shown."""
+    win = shown_window(qtbot)
     win.apply_preset(find_preset("resonance"))
     win.seeds.add(1.5, -0.5)
     win.seeds.add(-2.0, 1.0, "both")
     win.seeds.edit(win.seeds.seeds[1].id, visible=False)
-    qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=3000)
+    settle(qtbot, win)
     win.exports.errors = []
     win.exports.show_error = lambda title, text: win.exports.errors.append(text)
     return win
+
 
 
 def distinct_colours(image: QImage) -> int:
