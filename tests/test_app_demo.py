@@ -358,7 +358,7 @@ def test_presentation_zoom_reaches_the_demo(window):
 
 
 def test_frames_move_items_and_never_simulate(qtbot, window, monkeypatch):
-    import springlab.app.comparison_panel as comparison_module
+    import springlab.app.comparison_runs as comparison_module
     import springlab.app.main_window as main_window_module
 
     calls = []

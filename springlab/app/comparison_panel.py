@@ -4,9 +4,11 @@ The panel runs the current oscillator from the current (x0, v0) over the
 current duration T with each chosen scheme at its own time step dt, and
 draws x(t) of each beside its error |x − x_exact| on a log scale, so
 students see Euler's amplitude (its energy) grow where Euler-Cromer's stays
-bounded, and how each error shrinks with dt. Model calls only: ``simulate``
-and ``exact_solution``. For laws the exact solution does not cover, the
-error is measured against RK4 at a ten times smaller step, and a note says so.
+bounded, and how each error shrinks with dt. The numbers come from
+``comparison_runs.compare`` (model calls only); a long comparison (up to
+four schemes and the exact solution at 200,000 steps) runs off the GUI
+thread, with the previous curves faded under a "computing…" note until the
+result for the current case arrives.
 """
 
 from __future__ import annotations
@@ -18,28 +20,25 @@ import pyqtgraph as pg
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QCheckBox, QDoubleSpinBox, QHBoxLayout, QLabel, QSlider, QVBoxLayout, QWidget
 
-from springlab.model import SCHEMES, Oscillator, Solution, exact_solution, simulate
+from springlab.model import SCHEMES, Oscillator, Solution
 
-from .energy_panel import style_legend
+from .comparison_runs import ERROR_FLOOR, Case, Comparison, compare, comparison_cost
+from .energy_panel import PENDING_OPACITY, style_legend
+from .panel_jobs import PanelJobs
 from .plot_style import RangeKeeper, apply_font_size, apply_theme, configure_plot
 from .presets import RunSettings
 from .redraw import RedrawScheduler
 from .screen_curve import ScreenCurve
-from .state import MAX_INTERACTIVE_STEPS
 from .theme import Theme
 
 __all__ = ["ComparisonPanel", "DT_RANGE", "ERROR_FLOOR", "DEFAULT_DT", "DEFAULT_SCHEMES"]
 
 #: Time steps the panel offers [s].
 DT_RANGE = (0.001, 0.5)
-#: Errors are drawn no lower than this, so the log scale never meets log(0).
-ERROR_FLOOR = 1e-16
 #: The panel's own starting time step [s]: big enough for the schemes to differ visibly.
 DEFAULT_DT = 0.1
 DEFAULT_SCHEMES = ("euler", "euler-cromer")
 SLIDER_STEPS = 400
-#: Reference step divisor when there is no exact solution.
-REFERENCE_REFINEMENT = 10
 
 
 def _dt_from_slider(position: int) -> float:
@@ -71,6 +70,8 @@ class ComparisonPanel(QWidget):
         self.errors: dict[str, np.ndarray] = {}
         self.exact: tuple[np.ndarray, np.ndarray] | None = None
         self.reference_kind = "exact"
+        self.case: Case | None = None  # what the panel should show
+        self.shown: Case | None = None  # what it shows
 
         self.checks: dict[str, QCheckBox] = {}
         # A narrow column beside the plots: the bottom dock is short and must not widen the window.
@@ -125,7 +126,9 @@ class ComparisonPanel(QWidget):
         self.error_plot.getPlotItem().setClipToView(True)
         self.ranges = RangeKeeper(self.plot)
         view = self.plot.getPlotItem().getViewBox()
-        self.exact_curve = ScreenCurve(name="exact", bold=False)
+        # One-pixel pens throughout (the exact curve made bold by ScreenCurve's passes): a wider or dashed
+        # wide pen goes through Qt's path stroker, 50-70 ms per curve for a dense 200,000-step run.
+        self.exact_curve = ScreenCurve(name="exact", bold=True)
         self.exact_curve.attach(view)
         self.exact_curve.setZValue(20)
         self.plot.addItem(self.exact_curve)
@@ -155,6 +158,9 @@ class ComparisonPanel(QWidget):
         layout.addLayout(controls)
         layout.addLayout(right, 1)
         self.scheduler = RedrawScheduler(self.recompute, self)
+        self.jobs = PanelJobs("schemes", self)
+        self.jobs.done.connect(self._show)
+        self.jobs.failed.connect(self._failed)
         self.set_theme(theme)
 
     # -- options ------------------------------------------------------------
@@ -188,8 +194,8 @@ class ComparisonPanel(QWidget):
         colours = _colours(theme)
         for name, curve in self.curves.items():
             curve.setPen(pg.mkPen(colours[name], width=1))
-            self.error_curves[name].setPen(pg.mkPen(colours[name], width=2))
-        self.exact_curve.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DashLine))
+            self.error_curves[name].setPen(pg.mkPen(colours[name], width=1))
+        self.exact_curve.setPen(pg.mkPen(theme.foreground, width=1, style=Qt.PenStyle.DashLine))
         style_legend(self.legend, theme)
         self.note.setStyleSheet(f"QLabel {{ color: {theme.banner}; }}")
 
@@ -215,53 +221,49 @@ class ComparisonPanel(QWidget):
             self.scheduler.request()
 
     # -- computing ------------------------------------------------------------
+    @property
+    def pending(self) -> bool:
+        """True while a recompute is scheduled or running: the curves on screen are not yet the case's."""
+        return self.scheduler.pending or self.jobs.pending
+
     def recompute(self) -> None:
-        """Run each chosen scheme and the reference; draw x(t) and the errors."""
+        """Run each chosen scheme and the reference (in the worker for a long run); draw x(t) and the errors."""
         osc, run = self.oscillator, self.run
         if osc is None or run is None:
             return
         self.dirty = False
-        dt, t_end = self.dt, run.t_end
-        notes: list[str] = []
-        self.solutions, self.errors = {}, {}
-        steps = t_end / dt
-        if steps > MAX_INTERACTIVE_STEPS:
-            notes.append(f"T/dt = {steps:,.0f} steps is too many to compare live: increase dt or shorten T.")
-        elif dt > t_end:
-            notes.append(f"dt = {dt:g} s is longer than the duration T = {t_end:g} s.")
-        else:
-            for name in self.chosen:
-                solution = simulate(osc, run.x0, run.v0, t_end, dt, name)
-                self.solutions[name] = solution
-                if not solution.ok:
-                    notes.append(f"{SCHEMES[name].label}: {solution.message}.")
-        reference = self._reference(osc, run, dt, t_end, notes) if self.solutions or not notes else None
-        self.exact = reference
-        for name, solution in self.solutions.items():
-            if reference is not None:
-                # Over the samples both have: either run may have stopped (diverged) first.
-                n = min(len(solution.t), len(reference[1]))
-                self.errors[name] = np.maximum(np.abs(solution.x[:n] - reference[1][:n]), ERROR_FLOOR)
-        self.note.setText(" ".join(notes))
-        self.note.setVisible(bool(notes))
-        self._draw()
+        case = Case(osc, run.x0, run.v0, run.t_end, self.dt, tuple(self.chosen))
+        if case == (self.case if self.jobs.pending else self.shown):
+            return  # already computing it, or already on screen
+        self.case = case
+        if self.jobs.submit(lambda context: compare(case, context), comparison_cost(case)):
+            self._show_pending(case)
 
-    def _reference(self, osc: Oscillator, run: RunSettings, dt: float, t_end: float,
-                   notes: list[str]) -> tuple[np.ndarray, np.ndarray] | None:
-        t = np.arange(round(t_end / dt) + 1) * dt
-        try:
-            x, _ = exact_solution(osc, run.x0, run.v0, t)
-            self.reference_kind = "exact"
-            return t, x
-        except ValueError as error:
-            refine = REFERENCE_REFINEMENT
-            while refine > 1 and t_end / (dt / refine) > MAX_INTERACTIVE_STEPS:
-                refine -= 1
-            fine = simulate(osc, run.x0, run.v0, t_end, dt / refine, "rk4")
-            x = fine.x[::refine]
-            self.reference_kind = f"rk4 at dt/{refine}"
-            notes.append(f"No exact solution here ({error}); errors are against RK4 at dt/{refine}.")
-            return t[: len(x)], x
+    def _show_pending(self, case: Case) -> None:
+        for item in (self.exact_curve, *self.curves.values(), *self.error_curves.values()):
+            item.setOpacity(PENDING_OPACITY)
+        faded = " (faded: the previous case)" if self.shown is not None else ""
+        self._set_note(f"Computing {len(case.schemes)} scheme(s) and the reference over "
+                       f"{case.steps:,.0f} steps…{faded}")
+
+    def _failed(self, message: str) -> None:
+        self._set_note(f"Comparison failed: {message}")
+
+    def _set_note(self, text: str) -> None:
+        self.note.setText(text)
+        self.note.setVisible(bool(text))
+
+    def _show(self, result: Comparison) -> None:
+        if result.case != self.case:
+            return  # computed for an older case
+        self.shown = result.case
+        self.solutions, self.errors = result.solutions, result.errors
+        self.exact, self.reference_kind = result.reference, result.reference_kind
+        self._set_note(" ".join(result.notes))
+        for item in (self.exact_curve, *self.curves.values(), *self.error_curves.values()):
+            item.setOpacity(1.0)
+        self._draw()
+        self._fit(result)
 
     def _draw(self) -> None:
         reference = self.exact
@@ -281,7 +283,6 @@ class ComparisonPanel(QWidget):
                 if name in self.errors:
                     self.error_curves[name].setData(solution.t[: len(self.errors[name])], self.errors[name])
             self._legend_entry(curve, shown)
-        self._fit()
 
     def _rename(self, curve, label: str) -> None:
         if curve.opts.get("name") != label:
@@ -298,23 +299,19 @@ class ComparisonPanel(QWidget):
         elif present and not shown:
             self.legend.removeItem(curve)
 
-    def _fit(self) -> None:
-        run = self.run
-        if run is None:
-            return
-        if self.exact is not None and len(self.exact[1]):
-            x = self.exact[1]
-            low, high = float(np.min(x)), float(np.max(x))
+    def _fit(self, result: Comparison) -> None:
+        t_end = result.case.t_end
+        if result.x_range is not None:
+            low, high = result.x_range
             cap = 3.0 * max(abs(low), abs(high), 1e-12)
             high += 0.3 * (high - low)  # room for the legend
         else:
             low, high, cap = -1.0, 1.0, None
-        self.ranges.fit((0.0, run.t_end), (low, high), exact_x=True, cap=cap)
-        self.error_plot.setXRange(0.0, run.t_end, padding=0)
-        errors = [e for e in self.errors.values() if len(e)]
-        if errors:
-            everything = np.concatenate(errors)
-            top = math.log10(float(np.max(everything)))
-            bottom = math.log10(float(np.percentile(everything, 2)))
-            bottom = max(min(bottom, top - 1.0) - 0.5, math.log10(ERROR_FLOOR))
+        self.ranges.fit((0.0, t_end), (low, high), exact_x=True, cap=cap)
+        self.error_plot.setXRange(0.0, t_end, padding=0)
+        if result.error_range is not None:
+            bottom, top = result.error_range
             self.error_plot.setYRange(bottom, top + 0.3, padding=0)
+
+    def shutdown(self) -> None:
+        self.jobs.shutdown()

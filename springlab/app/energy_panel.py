@@ -4,25 +4,40 @@ The numbers come from ``springlab.model.energy_budget``; this panel only
 draws them. The bars show the split at the playback cursor, as PhET's
 energy charts do: kinetic + potential = total, and what the damping has
 turned into heat and the driving has put in since t = 0.
+
+A long run's budget (formula laws: 24 law evaluations per sample for the
+potential, half a second at 200,000 samples) is computed off the GUI thread
+by ``PanelJobs``; meanwhile the previous curves stay faded under a
+"computing…" note, and the budget is drawn when it arrives, if it is still
+the current trajectory's.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QHBoxLayout, QWidget
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QWidget
 
-from springlab.model import EnergyBudget, Oscillator, energy_budget
+from springlab.model import EnergyBudget, Oscillator, Solution, energy_budget
 
+from .background import JobContext
+from .panel_jobs import PanelJobs
 from .plot_style import apply_font_size, apply_theme, configure_plot
 from .screen_curve import ScreenCurve
 from .theme import Theme
 
-__all__ = ["EnergyPanel", "TERMS", "style_legend"]
+__all__ = ["EnergyPanel", "TERMS", "style_legend", "energy_cost", "EnergyView", "PENDING_OPACITY"]
 
 #: Room above the data for the legend, as a fraction of the data's span.
 LEGEND_HEADROOM = 0.32
+#: Cost per sample of a budget with formula laws, relative to the lesson's laws
+#: (the potential alone evaluates the spring law at 24 quadrature nodes).
+FORMULA_LAW_WEIGHT = 30
+#: Opacity of curves kept on screen while their replacement is being computed.
+PENDING_OPACITY = 0.3
 
 #: (key, legend name, bar label) of each term, in drawing order.
 TERMS = (
@@ -55,6 +70,36 @@ def _term(budget: EnergyBudget, key: str) -> np.ndarray:
     return getattr(budget, key)
 
 
+def energy_cost(osc: Oscillator, samples: int) -> int:
+    """Work of a budget over ``samples`` samples, in the units of ``PanelJobs`` (samples touched)."""
+    return samples * (1 if osc.has_default_laws else FORMULA_LAW_WEIGHT)
+
+
+@dataclass(frozen=True, eq=False)
+class EnergyView:
+    """What the panel draws for one trajectory: the budget, each term's array and the y range."""
+
+    solution: Solution
+    budget: EnergyBudget
+    terms: dict[str, np.ndarray]
+    low: float
+    high: float
+
+
+def energy_view(osc: Oscillator, solution: Solution, context: JobContext | None = None) -> EnergyView:
+    """The budget of ``solution`` and everything drawing it needs (runs in the worker for long runs)."""
+    budget = energy_budget(osc, solution)
+    if context is not None:
+        context.check()
+    terms = {key: _term(budget, key) for key, _, _ in TERMS}  # ``dissipated`` is made once, here
+    low, high = 0.0, 0.0
+    for values in terms.values():
+        finite = values[np.isfinite(values)]
+        low = min(low, float(np.min(finite, initial=0.0)))
+        high = max(high, float(np.max(finite, initial=0.0)))
+    return EnergyView(solution, budget, terms, low, high)
+
+
 class EnergyPanel(QWidget):
     """Energy [J] against time for the main trajectory, and a bar chart of the split at the cursor."""
 
@@ -62,7 +107,9 @@ class EnergyPanel(QWidget):
         super().__init__(parent)
         self.setObjectName("energy_panel")
         self.budget: EnergyBudget | None = None
+        self.terms: dict[str, np.ndarray] = {}
         self.index = 0
+        self.wanted: Solution | None = None  # the trajectory the panel should show
         self.plot = pg.PlotWidget(self)
         configure_plot(self.plot, "energy_plot", "Time t [s]", "Energy E [J]")
         self.plot.setToolTip("Kinetic, potential and total energy of the main trajectory, and the work done by "
@@ -98,6 +145,13 @@ class EnergyPanel(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.plot, 1)
         layout.addWidget(self.bars_plot)
+        # Over the plot, not in the layout: showing it must not resize the plots.
+        self.note = QLabel(self.plot)
+        self.note.setObjectName("energy_note")
+        self.note.setVisible(False)
+        self.jobs = PanelJobs("energy", self)
+        self.jobs.done.connect(self._draw)
+        self.jobs.failed.connect(self._failed)
         self.set_theme(theme)
 
     def set_theme(self, theme: Theme) -> None:
@@ -113,21 +167,52 @@ class EnergyPanel(QWidget):
         self.zero_line.setPen(pg.mkPen(theme.foreground, width=1))
         self.bars.setOpts(brushes=[pg.mkBrush(colours[key]) for key, _, _ in TERMS],
                           pens=[pg.mkPen(theme.foreground, width=1) for _ in TERMS])
+        self.note.setStyleSheet(f"QLabel {{ color: {theme.banner}; background: {theme.background}; "
+                                f"padding: 2px; }}")
 
     def set_font_size(self, point_size: float) -> None:
         for plot in (self.plot, self.bars_plot):
             apply_font_size(plot, point_size)
 
-    def show_solution(self, osc: Oscillator, solution) -> None:
-        """Compute the budget of ``solution`` (the model does) and draw it."""
-        budget = energy_budget(osc, solution)
-        self.budget = budget
+    @property
+    def pending(self) -> bool:
+        """True while the budget of the current trajectory is being computed (the drawn one is older)."""
+        return self.jobs.pending
+
+    def show_solution(self, osc: Oscillator, solution: Solution) -> None:
+        """Draw the budget of ``solution`` (the model computes it): now for a short run, else when ready."""
+        self.wanted = solution
+        if self.jobs.submit(lambda context: energy_view(osc, solution, context), energy_cost(osc, len(solution))):
+            self._show_pending(len(solution))
+
+    def _show_pending(self, samples: int) -> None:
+        for item in (*self.curves.values(), self.bars, self.cursor):
+            item.setOpacity(PENDING_OPACITY)
+        shown = " (faded: the previous run)" if self.budget is not None else ""
+        self._set_note(f"Computing the energy of {samples:,} samples…{shown}")
+
+    def _failed(self, message: str) -> None:
+        self._set_note(f"Energy failed: {message}")
+
+    def _set_note(self, text: str) -> None:
+        self.note.setText(text)
+        self.note.adjustSize()
+        self.note.move(64, max(self.plot.height() - self.note.height() - 36, 0))
+        self.note.setVisible(bool(text))
+        self.note.raise_()
+
+    def _draw(self, view: EnergyView) -> None:
+        if view.solution is not self.wanted:
+            return  # computed for an older trajectory
+        budget = view.budget
+        self.budget, self.terms = budget, view.terms
         for key, curve in self.curves.items():
-            curve.set_samples(budget.t, _term(budget, key))
-        values = np.concatenate([np.ravel(_term(budget, key)) for key, _, _ in TERMS])
-        values = values[np.isfinite(values)]
-        low = min(float(np.min(values, initial=0.0)), 0.0)
-        high = max(float(np.max(values, initial=0.0)), 0.0)
+            curve.set_samples(budget.t, view.terms[key])
+            curve.setOpacity(1.0)
+        self.bars.setOpacity(1.0)
+        self.cursor.setOpacity(1.0)
+        self._set_note("")
+        low, high = view.low, view.high
         span = (high - low) or 1.0
         self.plot.setXRange(float(budget.t[0]), float(budget.t[-1]), padding=0)
         self.plot.setYRange(low - 0.05 * span, high + LEGEND_HEADROOM * span, padding=0)
@@ -146,4 +231,7 @@ class EnergyPanel(QWidget):
 
     def split(self, index: int) -> np.ndarray:
         """The bar heights at sample ``index``: K, U, E, heat and W_F [J]."""
-        return np.array([float(_term(self.budget, key)[index]) for key, _, _ in TERMS])
+        return np.array([float(self.terms[key][index]) for key, _, _ in TERMS])
+
+    def shutdown(self) -> None:
+        self.jobs.shutdown()

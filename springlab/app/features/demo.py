@@ -199,6 +199,8 @@ class ClassroomDemo(QObject):
         closing = getattr(w, "closing", None)
         if closing is not None:
             closing.connect(self.clock.pause)
+            closing.connect(self.energy.shutdown)
+            closing.connect(self.comparison.shutdown)
 
     def apply_theme(self, theme: Theme) -> None:
         self.theme = theme
