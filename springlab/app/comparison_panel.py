@@ -23,8 +23,8 @@ from PySide6.QtWidgets import QCheckBox, QDoubleSpinBox, QHBoxLayout, QLabel, QS
 from springlab.model import SCHEMES, Oscillator, Solution
 
 from .comparison_runs import ERROR_FLOOR, Case, Comparison, compare, comparison_cost
-from .energy_panel import PENDING_OPACITY, style_legend
-from .panel_jobs import PanelJobs
+from .energy_panel import style_legend
+from .panel_jobs import PENDING_OPACITY, PanelJobs
 from .plot_style import RangeKeeper, apply_font_size, apply_theme, configure_plot
 from .presets import RunSettings
 from .redraw import RedrawScheduler

@@ -24,20 +24,18 @@ from PySide6.QtWidgets import QHBoxLayout, QLabel, QWidget
 from springlab.model import EnergyBudget, Oscillator, Solution, energy_budget
 
 from .background import JobContext
-from .panel_jobs import PanelJobs
+from .panel_jobs import PENDING_OPACITY, PanelJobs
 from .plot_style import apply_font_size, apply_theme, configure_plot
 from .screen_curve import ScreenCurve
 from .theme import Theme
 
-__all__ = ["EnergyPanel", "TERMS", "style_legend", "energy_cost", "EnergyView", "PENDING_OPACITY"]
+__all__ = ["EnergyPanel", "TERMS", "style_legend", "energy_cost", "EnergyView", "energy_view"]
 
 #: Room above the data for the legend, as a fraction of the data's span.
 LEGEND_HEADROOM = 0.32
 #: Cost per sample of a budget with formula laws, relative to the lesson's laws
 #: (the potential alone evaluates the spring law at 24 quadrature nodes).
 FORMULA_LAW_WEIGHT = 30
-#: Opacity of curves kept on screen while their replacement is being computed.
-PENDING_OPACITY = 0.3
 
 #: (key, legend name, bar label) of each term, in drawing order.
 TERMS = (

@@ -19,11 +19,13 @@ from PySide6.QtCore import QObject, Signal
 
 from .background import BackgroundRunner, JobContext
 
-__all__ = ["PanelJobs", "INLINE_COST"]
+__all__ = ["PanelJobs", "INLINE_COST", "PENDING_OPACITY"]
 
 #: Most work (in samples touched, weighted by the panel) a job may do on the GUI thread:
 #: about 5 ms, so a change stays far inside the 250 ms redraw budget even with every panel open.
 INLINE_COST = 50_000
+#: Opacity of what a panel keeps on screen while its replacement is computed: visibly not current.
+PENDING_OPACITY = 0.3
 
 
 class _InlineContext:

@@ -2,8 +2,11 @@
 
 The main initial condition gives the first orbit of the map; a click on the
 plot seeds another orbit, in its own colour, as on the phase plane. Orbits
-are computed in the background after the parameters settle; results for
-stale parameters are dropped.
+are computed in the background after the parameters settle, one orbit at a
+time (a long section of 24 orbits would otherwise hold 150 MB of samples at
+once, and a newer change cancels between orbits); meanwhile the old points
+are faded, and results for stale parameters are dropped. Changes the
+section does not depend on (the duration T, the time step) leave it alone.
 """
 
 from __future__ import annotations
@@ -15,7 +18,8 @@ from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSpinBox, QVBoxL
 
 from springlab.model import Oscillator, poincare_section
 
-from .background import BackgroundRunner
+from .background import BackgroundRunner, JobContext
+from .panel_jobs import PENDING_OPACITY
 from .plot_style import apply_theme, configure_plot
 from .state import SimulationState
 from .theme import Theme
@@ -28,6 +32,17 @@ SECTION_DELAY_MS = 200
 TRANSIENT_PERIODS = 50
 
 
+def sections_of(osc: Oscillator, starts: list[tuple[float, float]], periods: int,
+                context: JobContext | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The section of each start, one orbit at a time (bounded memory, cancellable between orbits)."""
+    sections = []
+    for x0, v0 in starts:
+        if context is not None:
+            context.check()
+        sections.extend(poincare_section(osc, [x0], [v0], periods=periods, transient=TRANSIENT_PERIODS))
+    return sections
+
+
 class PoincarePanel(QWidget):
     """Stroboscopic samples of the main and the clicked orbits."""
 
@@ -38,6 +53,8 @@ class PoincarePanel(QWidget):
         self.theme = theme
         self.starts: list[tuple[float, float]] = []  # clicked orbits; the main one comes from the state
         self.sections: list[tuple[np.ndarray, np.ndarray]] = []
+        self.shown_key: tuple | None = None  # (oscillator, starts, periods) of the drawn sections
+        self.pending_key: tuple | None = None  # of the job in the worker
         self.plot = pg.PlotWidget(self)
         configure_plot(self.plot, "poincare_plot", "Position x [m]", "Velocity v [m/s]")
         self.plot.setToolTip("Poincaré section: (x, v) sampled once per driving period after the transient. "
@@ -71,7 +88,7 @@ class PoincarePanel(QWidget):
 
         self.runner = BackgroundRunner("poincare", self)
         self.runner.finished.connect(self._done)
-        self.runner.failed.connect(lambda _g, message: self.status.setText(f"Section failed: {message}"))
+        self.runner.failed.connect(self._failed)
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
         self._timer.setInterval(SECTION_DELAY_MS)
@@ -111,37 +128,57 @@ class PoincarePanel(QWidget):
         super().showEvent(event)
         self.schedule()
 
+    def key(self) -> tuple:
+        """What the section depends on: the oscillator, the orbits' starts and the number of periods."""
+        run = self._state.run
+        return self._state.oscillator, ((run.x0, run.v0), *self.starts), self.periods.value()
+
+    @property
+    def pending(self) -> bool:
+        """True while a section is scheduled or computing: the points on screen are not the current ones."""
+        return self._timer.isActive() or self.pending_key is not None
+
     def _start(self) -> None:
         osc: Oscillator = self._state.oscillator
         if not (osc.omega > 0 and osc.is_driven):
             self.runner.cancel()
+            self.pending_key = self.shown_key = None
             self.sections = []
             self._draw()
             self.status.setText("The Poincaré section needs a periodic driving force with ω > 0.")
             return
-        run = self._state.run
-        starts = [(run.x0, run.v0), *self.starts]
-        periods = self.periods.value()
-        self.status.setText(f"Computing {len(starts)} orbit(s) of {periods} periods…")
-
-        def job(context):
-            xs, vs = zip(*starts, strict=True)
-            return osc, starts, poincare_section(osc, list(xs), list(vs), periods=periods,
-                                                 transient=TRANSIENT_PERIODS)
-
-        self.runner.submit(job)
+        key = self.key()
+        if key == (self.pending_key if self.pending_key is not None else self.shown_key):
+            return  # already computing it, or already on screen
+        _osc, starts, periods = key
+        self.pending_key = key
+        for item in self.scatters:
+            item.setOpacity(PENDING_OPACITY)
+        self.status.setText(f"Computing {len(starts)} orbit(s) of {periods} periods…"
+                            + (" (faded: the previous section)" if self.sections else ""))
+        self.runner.submit(lambda context: (key, sections_of(osc, list(starts), periods, context)))
 
     def _done(self, generation: int, result) -> None:
-        osc, starts, sections = result
-        run = self._state.run
-        if not self.runner.is_current(generation) or osc != self._state.oscillator \
-                or starts != [(run.x0, run.v0), *self.starts]:
-            return  # stale
+        key, sections = result
+        if not self.runner.is_current(generation):
+            return  # a newer job is running
+        self.pending_key = None
+        if key != self.key():
+            self.schedule()  # the inputs changed while it ran (the newer job waits for the timer)
+            return
+        self.shown_key = key
         self.sections = sections
+        for item in self.scatters:
+            item.setOpacity(1.0)
         self._draw()
         points = sum(len(x) for x, _ in sections)
         self.status.setText(f"{len(sections)} orbit(s), {points} points, sampled at t = j·2π/ω "
                             f"after {TRANSIENT_PERIODS} periods.")
+
+    def _failed(self, generation: int, message: str) -> None:
+        if self.runner.is_current(generation):
+            self.pending_key = None
+            self.status.setText(f"Section failed: {message}")
 
     def _draw(self) -> None:
         while len(self.scatters) < len(self.sections):

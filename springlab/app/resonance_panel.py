@@ -2,8 +2,9 @@
 
 Linear laws get the closed-form curve at once. Nonlinear laws get an up- and
 a down-sweep simulated in the background (in chunks, so progress shows and a
-newer parameter set cancels the old sweep); results for stale parameters are
-dropped. The current ω is a draggable line that moves the ω slider, and back.
+newer parameter set cancels the old sweep); the previous sweeps are faded
+meanwhile, and results for stale parameters are dropped. The current ω is a
+draggable line that moves the ω slider, and back.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from PySide6.QtWidgets import QHBoxLayout, QLabel, QProgressBar, QPushButton, QV
 from springlab.model import Oscillator, frequency_response
 
 from .background import BackgroundRunner, JobContext
+from .panel_jobs import PENDING_OPACITY
 from .plot_style import apply_theme, configure_plot
 from .specs import SPECS
 from .state import SimulationState
@@ -61,6 +63,12 @@ def sweep_both_ways(osc: Oscillator, omegas: np.ndarray, context: JobContext | N
     return results["up"], results["down"]
 
 
+def points(curve: pg.PlotDataItem) -> int:
+    """How many points ``curve`` draws."""
+    x, _ = curve.getData()
+    return 0 if x is None else len(x)
+
+
 class ResonancePanel(QWidget):
     """Amplitude against ω with a draggable marker at the current ω."""
 
@@ -69,6 +77,7 @@ class ResonancePanel(QWidget):
         self.setObjectName("resonance_panel")
         self._state = state
         self._key: Oscillator | None = None
+        self._sweeping = False
         self.plot = pg.PlotWidget(self)
         configure_plot(self.plot, "resonance_plot", "Driving frequency ω [rad/s]", "Amplitude X [m]")
         self.plot.setToolTip("Steady-state amplitude against driving frequency. Drag the line to change ω.")
@@ -150,11 +159,15 @@ class ResonancePanel(QWidget):
             self.analytic.setData(omegas, amplitude, connect="finite")
             self.up.setData([], [])
             self.down.setData([], [])
+            self._fade(False)
             self.status.setText("Linear laws: the closed-form amplitude A/√((k − mω²)² + (bω)²).")
             self._fit(omegas, amplitude)
         else:
             self.analytic.setData([], [])
-            self.status.setText("Nonlinear laws: sweeping up and down…")
+            self._fade(True)
+            shown = points(self.up) or points(self.down)
+            self.status.setText("Nonlinear laws: sweeping up and down…" + (" (faded: the previous parameters)"
+                                                                            if shown else ""))
             self._timer.start()
 
     def _start_sweep(self) -> None:
@@ -170,6 +183,7 @@ class ResonancePanel(QWidget):
         if not self.runner.is_current(generation) or dataclasses.replace(osc, omega=1.0) != self._key:
             return  # stale parameters
         self._busy(False)
+        self._fade(False)
         if not (np.isfinite(up).any() or np.isfinite(down).any()):
             self.up.setData([], [])
             self.down.setData([], [])
@@ -192,7 +206,17 @@ class ResonancePanel(QWidget):
         if self.runner.is_current(generation):
             self.progress.setValue(round(100 * fraction))
 
+    def _fade(self, faded: bool) -> None:
+        for curve in (self.up, self.down):
+            curve.setOpacity(PENDING_OPACITY if faded else 1.0)
+
+    @property
+    def pending(self) -> bool:
+        """True while a sweep is scheduled or running: the sweeps on screen are not the current ones."""
+        return self._timer.isActive() or self._sweeping
+
     def _busy(self, busy: bool) -> None:
+        self._sweeping = busy
         self.progress.setVisible(busy)
         self.cancel_button.setVisible(busy)
         if busy:

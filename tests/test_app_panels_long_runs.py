@@ -1,0 +1,352 @@
+"""Long runs never block the GUI thread: each analysis panel computes them in its worker (issue 8).
+
+Structural checks, no timings: a state change returns with the panel in a
+pending state (old curves faded, a note saying so), the model call ran in a
+worker thread, the data finally drawn equals what the model returns for the
+final parameters, and results of superseded jobs are never drawn. Timings
+are in tests/perf/bench_panels.py.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import gc
+import threading
+import weakref
+
+import numpy as np
+import pytest
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QDockWidget
+
+from springlab.app import MainWindow, comparison_runs, energy_panel, poincare_panel, resonance_panel
+from springlab.app.background import Cancelled
+from springlab.app.comparison_panel import ERROR_FLOOR, ComparisonPanel
+from springlab.app.comparison_runs import Case, comparison_cost
+from springlab.app.energy_panel import EnergyPanel, energy_cost
+from springlab.app.panel_jobs import INLINE_COST, PENDING_OPACITY, PanelJobs
+from springlab.app.poincare_panel import TRANSIENT_PERIODS, PoincarePanel, sections_of
+from springlab.app.presets import RunSettings, find_preset
+from springlab.app.resonance_panel import ResonancePanel, sweep_both_ways, sweep_omegas
+from springlab.app.state import MAX_INTERACTIVE_STEPS, SimulationState
+from springlab.app.theme import LIGHT
+from springlab.model import Oscillator, energy_budget, exact_solution, poincare_section, simulate
+from springlab.pg_setup import configure_pyqtgraph
+
+configure_pyqtgraph()
+
+DRIVEN = Oscillator(m=1.0, k=1.0, b=0.3, A=0.5, omega=3.0)
+DUFFING = Oscillator(m=1.0, k=1.0, b=0.3, A=0.5, omega=1.2, spring="k*x + 0.2*x**3")
+#: The step cap: 200,000 steps.
+LONG = RunSettings(x0=1.0, v0=0.0, t_end=20.0, dt=20.0 / MAX_INTERACTIVE_STEPS, scheme="euler-cromer")
+
+
+def in_worker() -> bool:
+    return threading.current_thread() is not threading.main_thread()
+
+
+@pytest.fixture
+def threads(monkeypatch):
+    """Records, per wrapped model call, whether it ran in a worker thread."""
+    seen: dict[str, list[bool]] = {}
+
+    def wrap(module, name: str) -> None:
+        original = getattr(module, name)
+
+        def recorded(*args, **kwargs):
+            seen.setdefault(name, []).append(in_worker())
+            return original(*args, **kwargs)
+
+        monkeypatch.setattr(module, name, recorded)
+
+    seen["wrap"] = wrap  # type: ignore[assignment]
+    return seen
+
+
+def long_solution(osc: Oscillator, b: float | None = None):
+    osc = osc if b is None else dataclasses.replace(osc, b=b)
+    return osc, simulate(osc, LONG.x0, LONG.v0, LONG.t_end, LONG.dt, LONG.scheme)
+
+
+# -- the job runner -------------------------------------------------------------------------
+def test_small_jobs_run_at_once_and_big_ones_in_the_worker(qtbot):
+    jobs = PanelJobs("test")
+    delivered = []
+    jobs.done.connect(delivered.append)
+    assert jobs.submit(lambda context: ("small", in_worker()), cost=INLINE_COST) is False
+    assert delivered == [("small", False)] and not jobs.pending
+    assert jobs.submit(lambda context: ("big", in_worker()), cost=INLINE_COST + 1) is True
+    assert jobs.pending and len(delivered) == 1  # not before the event loop delivers it
+    qtbot.waitUntil(lambda: not jobs.pending, timeout=5000)
+    assert delivered[-1] == ("big", True)
+    jobs.shutdown()
+
+
+def test_only_the_newest_job_is_delivered(qtbot):
+    jobs = PanelJobs("test")
+    delivered = []
+    jobs.done.connect(delivered.append)
+    for n in range(5):  # a burst in one event-loop turn: the older results arrive stale
+        jobs.submit(lambda context, n=n: n, cost=INLINE_COST + 1)
+    qtbot.waitUntil(lambda: not jobs.pending, timeout=5000)
+    qtbot.wait(50)
+    assert delivered == [4]
+    jobs.submit(lambda context: "late", cost=INLINE_COST + 1)
+    jobs.submit(lambda context: "now", cost=0)  # an inline job supersedes the one in the worker
+    qtbot.wait(100)
+    assert delivered == [4, "now"] and not jobs.pending
+    jobs.shutdown()
+
+
+# -- energy -------------------------------------------------------------------------------------
+@pytest.fixture
+def energy(qtbot):
+    panel = EnergyPanel(LIGHT)
+    qtbot.addWidget(panel)
+    panel.resize(800, 300)
+    panel.show()
+    yield panel
+    panel.shutdown()
+
+
+@pytest.mark.parametrize("osc", [DRIVEN, DUFFING], ids=["linear", "formula"])
+def test_a_long_energy_budget_is_computed_in_the_worker_and_drawn_when_ready(qtbot, energy, threads, osc):
+    threads["wrap"](energy_panel, "energy_budget")
+    osc, solution = long_solution(osc)
+    assert energy_cost(osc, len(solution)) > INLINE_COST
+    energy.show_solution(osc, solution)
+    assert energy.pending and energy.budget is None
+    assert "Computing the energy of 200,001 samples" in energy.note.text() and energy.note.isVisible()
+    qtbot.waitUntil(lambda: not energy.pending, timeout=20000)
+    assert threads["energy_budget"] == [True]
+    expected = energy_budget(osc, solution)
+    for key in ("kinetic", "potential", "total", "dissipated", "driving_work"):
+        np.testing.assert_array_equal(energy.curves[key].samples[1], getattr(expected, key))
+        assert energy.curves[key].opacity() == 1.0
+    assert not energy.note.isVisible()
+
+
+def test_a_short_energy_budget_is_drawn_at_once(qtbot, energy, threads):
+    threads["wrap"](energy_panel, "energy_budget")
+    solution = simulate(DRIVEN, 1.0, 0.0, 10.0, 0.01, "rk4")
+    energy.show_solution(DRIVEN, solution)
+    assert not energy.pending and threads["energy_budget"] == [False]
+    np.testing.assert_array_equal(energy.curves["total"].samples[1], energy_budget(DRIVEN, solution).total)
+
+
+def test_while_computing_the_old_energy_curves_are_faded_and_stale_results_dropped(qtbot, energy):
+    osc, first = long_solution(DRIVEN, b=0.1)
+    energy.show_solution(osc, first)
+    qtbot.waitUntil(lambda: not energy.pending, timeout=20000)
+    old = weakref.ref(energy.budget)
+    drawn = []
+    energy.jobs.done.connect(lambda view: drawn.append(view.solution))
+    burst = [long_solution(DRIVEN, b=b) for b in (0.2, 0.3, 0.4)]
+    for osc, solution in burst:
+        energy.show_solution(osc, solution)
+    assert all(curve.opacity() == PENDING_OPACITY for curve in energy.curves.values())
+    assert "previous run" in energy.note.text()
+    qtbot.waitUntil(lambda: not energy.pending, timeout=20000)
+    qtbot.wait(50)
+    osc, last = burst[-1]
+    assert drawn == [last]
+    np.testing.assert_array_equal(energy.budget.total, energy_budget(osc, last).total)
+    del burst, first
+    gc.collect()
+    assert old() is None  # the panel keeps one budget, not one per run
+
+
+# -- schemes ------------------------------------------------------------------------------------
+@pytest.fixture
+def comparison(qtbot):
+    panel = ComparisonPanel(LIGHT)
+    qtbot.addWidget(panel)
+    panel.resize(900, 300)
+    panel.show()
+    for box in panel.checks.values():
+        box.setChecked(True)
+    panel.set_dt(0.001)
+    panel.set_active(True)
+    qtbot.waitUntil(lambda: not panel.pending, timeout=5000)  # idle: the next case is taken at once
+    yield panel
+    panel.shutdown()
+
+
+@pytest.mark.parametrize("osc", [DRIVEN, DUFFING], ids=["exact", "rk4-reference"])
+def test_a_long_comparison_runs_in_the_worker_and_equals_the_model(qtbot, comparison, threads, osc):
+    threads["wrap"](comparison_runs, "simulate")
+    run = dataclasses.replace(LONG, t_end=200.0)  # 200,000 steps at the panel's dt
+    case = Case(osc, run.x0, run.v0, run.t_end, comparison.dt, tuple(comparison.chosen))
+    assert comparison_cost(case) > INLINE_COST
+    comparison.set_case(osc, run)
+    assert comparison.pending and "Computing 4 scheme(s)" in comparison.note.text()
+    qtbot.waitUntil(lambda: not comparison.pending, timeout=30000)
+    assert threads["simulate"] and all(threads["simulate"])
+    # Without an exact solution the reference is RK4 at dt/1 here: dt/10 would pass the step cap.
+    reference = None if osc.has_default_laws else simulate(osc, run.x0, run.v0, run.t_end, 0.001, "rk4").x
+    for name, solution in comparison.solutions.items():
+        expected = simulate(osc, run.x0, run.v0, run.t_end, 0.001, name)
+        np.testing.assert_array_equal(solution.x, expected.x)
+        np.testing.assert_array_equal(comparison.curves[name].samples[1], expected.x)
+        truth = exact_solution(osc, run.x0, run.v0, expected.t)[0] if reference is None else reference
+        n = min(len(expected.x), len(truth))
+        np.testing.assert_array_equal(comparison.errors[name], np.maximum(np.abs(expected.x[:n] - truth[:n]),
+                                                                          ERROR_FLOOR))
+        assert comparison.curves[name].opacity() == 1.0
+    assert set(comparison.solutions) == {"euler", "euler-cromer", "rk2", "rk4"}
+    if osc.has_default_laws:
+        assert not comparison.note.isVisible()
+    else:
+        assert comparison.note.text().startswith("No exact solution") and "dt/1." in comparison.note.text()
+
+
+def test_a_burst_of_cases_draws_only_the_last(qtbot, comparison):
+    run = dataclasses.replace(LONG, t_end=200.0)
+    delivered = []
+    comparison.jobs.done.connect(lambda result: delivered.append(result.case.oscillator.b))
+    for b in (0.1, 0.2, 0.3, 0.4):
+        comparison.set_case(dataclasses.replace(DRIVEN, b=b), run)
+    qtbot.waitUntil(lambda: not comparison.pending, timeout=30000)
+    qtbot.wait(50)
+    assert delivered[-1] == 0.4 and comparison.shown.oscillator.b == 0.4
+    expected = simulate(dataclasses.replace(DRIVEN, b=0.4), run.x0, run.v0, run.t_end, 0.001, "rk4")
+    np.testing.assert_array_equal(comparison.solutions["rk4"].x, expected.x)
+
+
+def test_an_unchanged_case_is_not_recomputed(qtbot, comparison, threads):
+    run = RunSettings(x0=1.0, v0=0.0, t_end=2.0)
+    comparison.set_case(DRIVEN, run)
+    qtbot.waitUntil(lambda: not comparison.pending, timeout=5000)
+    threads["wrap"](comparison_runs, "simulate")
+    comparison.set_case(DRIVEN, dataclasses.replace(run, dt=0.5))  # the window's dt: not the panel's
+    qtbot.waitUntil(lambda: not comparison.pending, timeout=5000)
+    assert "simulate" not in threads
+
+
+# -- Poincaré -----------------------------------------------------------------------------------
+@pytest.fixture
+def state():
+    preset = find_preset("Duffing, period 1")
+    return SimulationState(preset)
+
+
+@pytest.fixture
+def poincare(qtbot, state):
+    panel = PoincarePanel(state, LIGHT)
+    qtbot.addWidget(panel)
+    panel.resize(500, 400)
+    panel.show()
+    qtbot.waitExposed(panel)
+    qtbot.waitUntil(lambda: not panel.pending, timeout=30000)
+    yield panel
+    panel.shutdown()
+
+
+def test_the_poincare_section_is_computed_in_the_worker_orbit_by_orbit(qtbot, state, poincare, threads):
+    threads["wrap"](poincare_panel, "poincare_section")
+    poincare.starts.extend([(0.5, 0.5), (-1.0, 0.2)])
+    state.set_value("b", 0.25)
+    assert poincare.pending
+    qtbot.waitUntil(lambda: not poincare.pending, timeout=30000)
+    assert threads["poincare_section"] == [True, True, True]  # one call per orbit, in the worker
+    osc, run = state.oscillator, state.run
+    for (x0, v0), (xs, vs) in zip([(run.x0, run.v0), (0.5, 0.5), (-1.0, 0.2)], poincare.sections, strict=True):
+        (want_x, want_v), = poincare_section(osc, [x0], [v0], periods=poincare.periods.value(),
+                                             transient=TRANSIENT_PERIODS)
+        np.testing.assert_array_equal(xs, want_x)
+        np.testing.assert_array_equal(vs, want_v)
+    assert all(item.opacity() == 1.0 for item in poincare.scatters)
+
+
+def test_a_change_the_section_does_not_depend_on_leaves_it_alone(qtbot, state, poincare, threads):
+    threads["wrap"](poincare_panel, "poincare_section")
+    state.update(t_end=1400.0)
+    qtbot.waitUntil(lambda: not poincare.pending, timeout=5000)
+    assert "poincare_section" not in threads
+
+
+def test_stale_sections_are_faded_then_dropped(qtbot, state, poincare):
+    drawn = []
+    draw = poincare._draw
+    poincare._draw = lambda: (drawn.append(poincare.shown_key[0].b), draw())
+    state.set_value("b", 0.21)
+    poincare._start()  # now, not after the settling delay: the job for b = 0.21 is in the worker
+    assert all(item.opacity() == PENDING_OPACITY for item in poincare.scatters)
+    assert "faded" in poincare.status.text()
+    state.set_value("b", 0.22)
+    poincare._start()  # supersedes it before the event loop could deliver its result
+    qtbot.waitUntil(lambda: not poincare.pending, timeout=30000)
+    qtbot.wait(50)
+    assert drawn == [0.22] and poincare.shown_key[0].b == 0.22
+    (want_x, _), = poincare_section(state.oscillator, [state.run.x0], [state.run.v0],
+                                    periods=poincare.periods.value(), transient=TRANSIENT_PERIODS)
+    np.testing.assert_array_equal(poincare.sections[0][0], want_x)
+
+
+def test_sections_stop_between_orbits_when_cancelled():
+    class Cancelling:
+        def check(self) -> None:
+            raise Cancelled
+
+    with pytest.raises(Cancelled):
+        sections_of(DUFFING, [(1.0, 0.0), (0.5, 0.0)], 20, Cancelling())
+
+
+# -- resonance ----------------------------------------------------------------------------------
+def test_nonlinear_sweeps_fade_the_old_ones_and_run_in_the_worker(qtbot, threads):
+    threads["wrap"](resonance_panel, "frequency_response")
+    state = SimulationState(find_preset("Duffing, period 1"))
+    panel = ResonancePanel(state, LIGHT)
+    qtbot.addWidget(panel)
+    panel.resize(500, 400)
+    panel.show()
+    qtbot.waitUntil(lambda: not panel.pending, timeout=60000)
+    state.set_value("b", 0.35)
+    assert panel.pending and panel.up.opacity() == PENDING_OPACITY and "faded" in panel.status.text()
+    qtbot.waitUntil(lambda: not panel.pending, timeout=60000)
+    assert threads["frequency_response"] and all(threads["frequency_response"])
+    up, down = sweep_both_ways(state.oscillator, sweep_omegas(state.oscillator))
+    np.testing.assert_array_equal(panel.up.getData()[1], up[np.isfinite(up)])
+    np.testing.assert_array_equal(panel.down.getData()[1], down[np.isfinite(down)])
+    assert panel.up.opacity() == 1.0
+    panel.shutdown()
+
+
+# -- everything open in the window ----------------------------------------------------------
+def show_every_dock(window) -> None:
+    """Every dock on screen at once: the tabbed ones moved beside each other."""
+    demo = window.demo
+    for dock in window.findChildren(QDockWidget):
+        dock.show()
+    bottom, right = Qt.DockWidgetArea.BottomDockWidgetArea, Qt.DockWidgetArea.RightDockWidgetArea
+    for dock, area, orientation in ((demo.energy_dock, bottom, Qt.Orientation.Horizontal),
+                                    (demo.comparison_dock, bottom, Qt.Orientation.Horizontal),
+                                    (window.poincare_dock, right, Qt.Orientation.Vertical)):
+        window.removeDockWidget(dock)
+        window.addDockWidget(area, dock, orientation)
+        dock.show()
+
+
+def test_with_every_panel_open_a_change_at_the_step_cap_leaves_the_long_work_pending(qtbot):
+    window = MainWindow()
+    qtbot.addWidget(window)
+    window.show()
+    qtbot.waitExposed(window)
+    show_every_dock(window)
+    demo = window.demo
+    qtbot.waitUntil(lambda: all(demo.showing.values()), timeout=5000)
+    demo.comparison.set_dt(0.001)
+    window.state.update(A=0.5, omega=3.0, t_end=LONG.t_end, dt=LONG.dt)
+    qtbot.waitUntil(lambda: not (window.scheduler.pending or demo.energy.pending or demo.comparison.pending),
+                    timeout=30000)
+    window.state.set_value("b", 0.25)
+    assert window.state.steps == MAX_INTERACTIVE_STEPS and len(window.solution) == MAX_INTERACTIVE_STEPS + 1
+    assert demo.energy.pending and demo.comparison.pending  # the change returned; the work goes on
+    qtbot.waitUntil(lambda: not (demo.energy.pending or demo.comparison.pending or window.poincare_panel.pending),
+                    timeout=60000)
+    osc, run = window.state.oscillator, window.state.run
+    np.testing.assert_array_equal(demo.energy.curves["total"].samples[1], energy_budget(osc, window.solution).total)
+    expected = simulate(osc, run.x0, run.v0, run.t_end, 0.001, "euler")
+    np.testing.assert_array_equal(demo.comparison.solutions["euler"].x, expected.x)
+    assert window.poincare_panel.shown_key[0] == osc
+    window.close()
