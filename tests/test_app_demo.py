@@ -29,7 +29,9 @@ def window(qtbot):
 
 
 def settle(qtbot, win) -> None:
-    qtbot.waitUntil(lambda: not win.scheduler.pending and not win.demo.comparison.scheduler.pending, timeout=5000)
+    demo = win.demo  # long cases are computed in the panels' workers: wait for those too
+    qtbot.waitUntil(lambda: not (win.scheduler.pending or demo.comparison.pending or demo.energy.pending),
+                    timeout=10000)
 
 
 def index_at(win, t: float) -> int:
@@ -344,7 +346,7 @@ def test_comparison_explains_when_there_is_no_exact_solution(qtbot, window):
         pytest.skip("this Oscillator has no law formulas")
     panel.set_active(True)
     panel.set_case(nonlinear, window.state.run)
-    qtbot.waitUntil(lambda: not panel.scheduler.pending, timeout=5000)
+    qtbot.waitUntil(lambda: not panel.pending, timeout=5000)
     assert "No exact solution" in panel.note.text() and panel.reference_kind.startswith("rk4")
     assert all(np.all(error >= ERROR_FLOOR) for error in panel.errors.values())
 

@@ -179,7 +179,7 @@ def test_a_long_comparison_runs_in_the_worker_and_equals_the_model(qtbot, compar
     case = Case(osc, run.x0, run.v0, run.t_end, comparison.dt, tuple(comparison.chosen))
     assert comparison_cost(case) > INLINE_COST
     comparison.set_case(osc, run)
-    assert comparison.pending and "Computing 4 scheme(s)" in comparison.note.text()
+    assert comparison.pending and "Computing 4 scheme(s)" in comparison.pending_note.text()
     qtbot.waitUntil(lambda: not comparison.pending, timeout=30000)
     assert threads["simulate"] and all(threads["simulate"])
     # Without an exact solution the reference is RK4 at dt/1 here: dt/10 would pass the step cap.
@@ -193,6 +193,7 @@ def test_a_long_comparison_runs_in_the_worker_and_equals_the_model(qtbot, compar
         np.testing.assert_array_equal(comparison.errors[name], np.maximum(np.abs(expected.x[:n] - truth[:n]),
                                                                           ERROR_FLOOR))
         assert comparison.curves[name].opacity() == 1.0
+    assert not comparison.pending_note.isVisible()
     assert set(comparison.solutions) == {"euler", "euler-cromer", "rk2", "rk4"}
     if osc.has_default_laws:
         assert not comparison.note.isVisible()

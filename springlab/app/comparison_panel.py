@@ -24,6 +24,7 @@ from springlab.model import SCHEMES, Oscillator, Solution
 
 from .comparison_runs import ERROR_FLOOR, Case, Comparison, compare, comparison_cost
 from .energy_panel import style_legend
+from .overlay_note import OverlayNote
 from .panel_jobs import PENDING_OPACITY, PanelJobs
 from .plot_style import RangeKeeper, apply_font_size, apply_theme, configure_plot
 from .presets import RunSettings
@@ -124,18 +125,19 @@ class ComparisonPanel(QWidget):
         self.error_plot.setLogMode(x=False, y=True)
         self.error_plot.getPlotItem().setDownsampling(auto=True, mode="peak")
         self.error_plot.getPlotItem().setClipToView(True)
+        self.pending_note = OverlayNote(self.plot, "compare_pending")
         self.ranges = RangeKeeper(self.plot)
         view = self.plot.getPlotItem().getViewBox()
         # One-pixel pens throughout (the exact curve made bold by ScreenCurve's passes): a wider or dashed
         # wide pen goes through Qt's path stroker, 50-70 ms per curve for a dense 200,000-step run.
-        self.exact_curve = ScreenCurve(name="exact", bold=True)
+        self.exact_curve = ScreenCurve(name="exact", bold=True, monotonic_x=True)
         self.exact_curve.attach(view)
         self.exact_curve.setZValue(20)
         self.plot.addItem(self.exact_curve)
         self.curves: dict[str, ScreenCurve] = {}
         self.error_curves: dict[str, pg.PlotDataItem] = {}
         for name, scheme in SCHEMES.items():
-            curve = ScreenCurve(name=scheme.label, bold=True)
+            curve = ScreenCurve(name=scheme.label, bold=True, monotonic_x=True)
             curve.attach(view)
             self.plot.addItem(curve)
             self.curves[name] = curve
@@ -198,6 +200,7 @@ class ComparisonPanel(QWidget):
         self.exact_curve.setPen(pg.mkPen(theme.foreground, width=1, style=Qt.PenStyle.DashLine))
         style_legend(self.legend, theme)
         self.note.setStyleSheet(f"QLabel {{ color: {theme.banner}; }}")
+        self.pending_note.set_theme(theme)
 
     def set_font_size(self, point_size: float) -> None:
         for plot in (self.plot, self.error_plot):
@@ -243,11 +246,11 @@ class ComparisonPanel(QWidget):
         for item in (self.exact_curve, *self.curves.values(), *self.error_curves.values()):
             item.setOpacity(PENDING_OPACITY)
         faded = " (faded: the previous case)" if self.shown is not None else ""
-        self._set_note(f"Computing {len(case.schemes)} scheme(s) and the reference over "
-                       f"{case.steps:,.0f} steps…{faded}")
+        self.pending_note.show_text(f"Computing {len(case.schemes)} scheme(s) and the reference over "
+                                    f"{case.steps:,.0f} steps…{faded}")
 
     def _failed(self, message: str) -> None:
-        self._set_note(f"Comparison failed: {message}")
+        self.pending_note.show_text(f"Comparison failed: {message}")
 
     def _set_note(self, text: str) -> None:
         self.note.setText(text)
@@ -260,6 +263,7 @@ class ComparisonPanel(QWidget):
         self.solutions, self.errors = result.solutions, result.errors
         self.exact, self.reference_kind = result.reference, result.reference_kind
         self._set_note(" ".join(result.notes))
+        self.pending_note.show_text("")
         for item in (self.exact_curve, *self.curves.values(), *self.error_curves.values()):
             item.setOpacity(1.0)
         self._draw()

@@ -19,11 +19,12 @@ from dataclasses import dataclass
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QWidget
+from PySide6.QtWidgets import QHBoxLayout, QWidget
 
 from springlab.model import EnergyBudget, Oscillator, Solution, energy_budget
 
 from .background import JobContext
+from .overlay_note import OverlayNote
 from .panel_jobs import PENDING_OPACITY, PanelJobs
 from .plot_style import apply_font_size, apply_theme, configure_plot
 from .screen_curve import ScreenCurve
@@ -116,7 +117,7 @@ class EnergyPanel(QWidget):
         view = self.plot.getPlotItem().getViewBox()
         self.curves: dict[str, ScreenCurve] = {}
         for key, name, _ in TERMS:
-            curve = ScreenCurve(name=name, bold=key == "total")
+            curve = ScreenCurve(name=name, bold=key == "total", monotonic_x=True)
             curve.attach(view)
             self.plot.addItem(curve)
             self.curves[key] = curve
@@ -143,10 +144,7 @@ class EnergyPanel(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.plot, 1)
         layout.addWidget(self.bars_plot)
-        # Over the plot, not in the layout: showing it must not resize the plots.
-        self.note = QLabel(self.plot)
-        self.note.setObjectName("energy_note")
-        self.note.setVisible(False)
+        self.note = OverlayNote(self.plot, "energy_note")
         self.jobs = PanelJobs("energy", self)
         self.jobs.done.connect(self._draw)
         self.jobs.failed.connect(self._failed)
@@ -165,8 +163,7 @@ class EnergyPanel(QWidget):
         self.zero_line.setPen(pg.mkPen(theme.foreground, width=1))
         self.bars.setOpts(brushes=[pg.mkBrush(colours[key]) for key, _, _ in TERMS],
                           pens=[pg.mkPen(theme.foreground, width=1) for _ in TERMS])
-        self.note.setStyleSheet(f"QLabel {{ color: {theme.banner}; background: {theme.background}; "
-                                f"padding: 2px; }}")
+        self.note.set_theme(theme)
 
     def set_font_size(self, point_size: float) -> None:
         for plot in (self.plot, self.bars_plot):
@@ -187,17 +184,10 @@ class EnergyPanel(QWidget):
         for item in (*self.curves.values(), self.bars, self.cursor):
             item.setOpacity(PENDING_OPACITY)
         shown = " (faded: the previous run)" if self.budget is not None else ""
-        self._set_note(f"Computing the energy of {samples:,} samples…{shown}")
+        self.note.show_text(f"Computing the energy of {samples:,} samples…{shown}")
 
     def _failed(self, message: str) -> None:
-        self._set_note(f"Energy failed: {message}")
-
-    def _set_note(self, text: str) -> None:
-        self.note.setText(text)
-        self.note.adjustSize()
-        self.note.move(64, max(self.plot.height() - self.note.height() - 36, 0))
-        self.note.setVisible(bool(text))
-        self.note.raise_()
+        self.note.show_text(f"Energy failed: {message}")
 
     def _draw(self, view: EnergyView) -> None:
         if view.solution is not self.wanted:
@@ -209,7 +199,7 @@ class EnergyPanel(QWidget):
             curve.setOpacity(1.0)
         self.bars.setOpacity(1.0)
         self.cursor.setOpacity(1.0)
-        self._set_note("")
+        self.note.show_text("")
         low, high = view.low, view.high
         span = (high - low) or 1.0
         self.plot.setXRange(float(budget.t[0]), float(budget.t[-1]), padding=0)

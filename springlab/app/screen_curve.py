@@ -6,6 +6,8 @@ which is 20 to 100 times slower than the one-pixel cosmetic line. So a
 ``ScreenCurve`` draws only the samples at least ``min_px`` apart on screen,
 and gets a bold line by drawing its one-pixel path again shifted by one pixel
 right and one pixel up ("passes"), which thickens it in every direction.
+A curve against time (``monotonic_x``) is first reduced to each pixel
+column's envelope, so a dense run paints as fast as a short one.
 """
 
 from __future__ import annotations
@@ -26,13 +28,15 @@ class ScreenCurve(pg.PlotCurveItem):
 
     ``samples`` keeps the full arrays and ``drawn`` the indices on screen,
     recomputed when the view pans, zooms or resizes. ``bold`` draws three
-    shifted passes of a one-pixel pen instead of one.
+    shifted passes of a one-pixel pen instead of one. ``monotonic_x`` says x
+    never decreases (a curve against time).
     """
 
-    def __init__(self, *args, min_px: float = 1.5, bold: bool = True, **kwargs) -> None:
+    def __init__(self, *args, min_px: float = 1.5, bold: bool = True, monotonic_x: bool = False, **kwargs) -> None:
         super().__init__(*args, **kwargs)
         self.min_px = min_px
         self.bold = bold
+        self.monotonic_x = monotonic_x
         self.samples: tuple[np.ndarray, np.ndarray] = (np.empty(0), np.empty(0))
         self.drawn = np.empty(0, dtype=np.int64)
         self._view: pg.ViewBox | None = None
@@ -52,7 +56,7 @@ class ScreenCurve(pg.PlotCurveItem):
     def refresh(self, *_args) -> None:
         x, y = self.samples
         self._pixel = self._view.viewPixelSize() if self._view is not None else (0.0, 0.0)
-        self.drawn = thin_indices(x, y, self._pixel, self.min_px)
+        self.drawn = thin_indices(x, y, self._pixel, self.min_px, self.monotonic_x)
         self.setData(x[self.drawn], y[self.drawn], skipFiniteCheck=True)
 
     def paint(self, painter, option, widget) -> None:

@@ -24,7 +24,7 @@ class TimePlot(pg.PlotWidget):
         configure_plot(self, "time_plot", "Time t [s]", "Position x [m]")
         self.setToolTip("Position x(t). Drag to pan, wheel to zoom; View ▸ Reset view restores.")
         view = self.getPlotItem().getViewBox()
-        self.curve = ScreenCurve(name="x(t)")
+        self.curve = ScreenCurve(name="x(t)", monotonic_x=True)
         self.curve.setZValue(10)
         self.addItem(self.curve)
         self.curve.attach(view)
