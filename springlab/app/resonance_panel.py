@@ -102,6 +102,13 @@ class ResonancePanel(QWidget):
         self.cancel_button.clicked.connect(self.cancel)
         self.status = QLabel(self)
         self.status.setObjectName("resonance_status")
+        # Nothing in the row may resize the plot while a sweep starts or ends: a resize re-lays out
+        # and repaints every dock beside it.
+        self.status.setWordWrap(True)
+        for widget in (self.progress, self.cancel_button):
+            policy = widget.sizePolicy()
+            policy.setRetainSizeWhenHidden(True)
+            widget.setSizePolicy(policy)
         row = QHBoxLayout()
         row.addWidget(self.status, 1)
         row.addWidget(self.progress)
