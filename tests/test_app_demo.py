@@ -29,7 +29,9 @@ def window(qtbot):
 
 
 def settle(qtbot, win) -> None:
-    qtbot.waitUntil(lambda: not win.scheduler.pending and not win.demo.comparison.scheduler.pending, timeout=5000)
+    demo = win.demo  # long cases are computed in the panels' workers: wait for those too
+    qtbot.waitUntil(lambda: not (win.scheduler.pending or demo.comparison.pending or demo.energy.pending),
+                    timeout=10000)
 
 
 def index_at(win, t: float) -> int:
@@ -344,7 +346,7 @@ def test_comparison_explains_when_there_is_no_exact_solution(qtbot, window):
         pytest.skip("this Oscillator has no law formulas")
     panel.set_active(True)
     panel.set_case(nonlinear, window.state.run)
-    qtbot.waitUntil(lambda: not panel.scheduler.pending, timeout=5000)
+    qtbot.waitUntil(lambda: not panel.pending, timeout=5000)
     assert "No exact solution" in panel.note.text() and panel.reference_kind.startswith("rk4")
     assert all(np.all(error >= ERROR_FLOOR) for error in panel.errors.values())
 
@@ -358,7 +360,7 @@ def test_presentation_zoom_reaches_the_demo(window):
 
 
 def test_frames_move_items_and_never_simulate(qtbot, window, monkeypatch):
-    import springlab.app.comparison_panel as comparison_module
+    import springlab.app.comparison_runs as comparison_module
     import springlab.app.main_window as main_window_module
 
     calls = []

@@ -60,13 +60,14 @@ def _m4(t, y, inv_pt):
     keep = np.empty(n, dtype=np.int64)
     count = 0
     i = 0
+    origin = t[0] if n else 0.0  # columns counted from the first sample: exact for any time offset
     while i < n:
-        column = np.floor(t[i] * inv_pt)
+        column = np.floor((t[i] - origin) * inv_pt)
         first = i
         lo = i
         hi = i
         j = i + 1
-        while j < n and np.floor(t[j] * inv_pt) == column:
+        while j < n and np.floor((t[j] - origin) * inv_pt) == column:
             if y[j] < y[lo]:
                 lo = j
             if y[j] > y[hi]:
