@@ -215,3 +215,16 @@ def test_pretty_math():
     assert pretty(parse_formula("forcing", "A*sin(omega*t)")) == "A·sin(ω·t)"
     assert pretty(parse_formula("damping", "b*v*abs(v)")) == "b·v·|v|"
     assert pretty(parse_formula("spring", "k*(x - 1)**2")) == "k·(x − 1)²"
+
+
+@pytest.mark.parametrize("text, shown", [("x#__import__('os')", "'#' at column 2"), ("k*x \\\n+ 1", "'\\' at column 5"),
+                                         ("(x\n+1)", "'\\n' at column 3")])
+def test_text_python_reads_past_is_refused_by_name(text, shown):
+    """A comment or a line break leaves no node in the tree, so "x#__import__" parsed as plain x."""
+    with pytest.raises(ValueError, match="not part of a formula") as refused:
+        parse_formula("spring", text)
+    assert shown in str(refused.value)
+
+
+def test_a_tab_is_still_just_space():
+    assert parse_formula("spring", "k*x\t+ 1").text == "k*x\t+ 1"

@@ -509,7 +509,7 @@ def test_formula_random_text_raises_only_value_error(canary, field_name, text):
     "__import__('os').system('echo hacked')", "canary()", "canary.x", "().__class__.__bases__[0]",
     "(lambda: canary())()", "[canary() for _ in 'ab']", "x if canary() else x", "open('f')", "x.real",
     "k*x; canary()", "x**9**9**9", "9**9**9**9", "x" * 10_000, "(" * 500 + "x" + ")" * 500, "1j*x", "'x'",
-    "sin(x, canary())", "max()", "", "   ",
+    "sin(x, canary())", "max()", "", "   ", "x#__import__", "x # canary()", "x\\\n+ canary()", "(x\n+1)",
 ])
 def test_formula_injections_are_refused_or_harmless(canary, text):
     """Each kind of injection from issue 5 is refused without being evaluated; x**9**9**9 does not hang."""

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import ast
 import functools
+import unicodedata
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -175,6 +176,12 @@ def parse_formula(law: str, text: str) -> Formula:
         raise ValueError(f"{law}: the formula is empty; write e.g. {'k*x' if law == 'spring' else '0'}")
     if "\x00" in text:
         raise ValueError(f"{law}: the formula contains a NUL character")
+    # Python reads past these without a node in the tree ("x # anything" parses as "x"), so the tree
+    # check alone would accept text that is not in the grammar.
+    for column, char in enumerate(text.strip(), start=1):
+        if char in "#\\" or (unicodedata.category(char) == "Cc" and char != "\t"):
+            shown = repr(char) if unicodedata.category(char) == "Cc" else f"'{char}'"
+            raise ValueError(f"{law}: {shown} at column {column} is not part of a formula; {_allowed(law)}")
     try:
         with warnings.catch_warnings():  # e.g. "1if x" would print a SyntaxWarning on the terminal
             warnings.simplefilter("ignore")
