@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable
 
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QAction, QActionGroup, QFont, QKeySequence
@@ -31,6 +32,7 @@ from .auto_range import growth_cap
 from .features import install_features
 from .law_compiler import LawCompiler
 from .law_panel import LawPanel
+from .lazy_panel import LazyPanel
 from .parameter_panel import ParameterPanel
 from .phase_controls import PhaseControls
 from .phase_panel import PhasePlot
@@ -65,9 +67,12 @@ class MainWindow(QMainWindow):
     theme_changed = Signal(object)
     #: Emitted when the window closes, so features can stop background work.
     closing = Signal()
+    #: Emitted with each panel built on demand (``build_on_show``), so features can reach its widgets.
+    panel_built = Signal(object)
 
     def __init__(self, state: SimulationState | None = None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
+        self._lazy_attributes: dict[str, Callable[[], object]] = {}
         self.setWindowTitle("SpringLab")
         self.setObjectName("main_window")
         self.state = state if state is not None else SimulationState()
@@ -151,6 +156,37 @@ class MainWindow(QMainWindow):
         splitter.setSizes([1000, 1000])
         install_features(self)
         self.redraw()
+
+    # -- parts built on demand ----------------------------------------------
+    def add_lazy_attribute(self, name: str, build: Callable[[], object]) -> None:
+        """Make ``self.<name>`` the result of ``build()``, called the first time it is read.
+
+        Features use it for the panels of docks that start hidden: they are
+        built when first shown, or when code reads the attribute, whichever
+        comes first, so start-up does not pay for them.
+        """
+        self._lazy_attributes[name] = build
+
+    def build_on_show(self, dock: QDockWidget, build: Callable[[], QWidget], attribute: str = "") -> LazyPanel:
+        """Put the panel ``build()`` makes into ``dock`` when the dock is first shown or the panel first needed.
+
+        With ``attribute``, reading ``self.<attribute>`` is one way of needing it.
+        """
+        lazy = LazyPanel(dock, build)
+        lazy.built.connect(self.panel_built)
+        if attribute:
+            self.add_lazy_attribute(attribute, lazy.get)
+        return lazy
+
+    def __getattr__(self, name: str):
+        # Reached only when ordinary lookup fails.
+        build = self.__dict__.get("_lazy_attributes", {}).get(name)
+        if build is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        value = build()
+        self._lazy_attributes.pop(name, None)
+        setattr(self, name, value)
+        return value
 
     # -- menus ------------------------------------------------------------
     def make_action(self, text: str, slot, shortcut=None, tip: str = "", name: str = "") -> QAction:

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QDockWidget
+from PySide6.QtWidgets import QDockWidget, QWidget
 
 __all__ = ["add_side_dock", "DOCK_WIDTH"]
 
@@ -11,14 +13,18 @@ __all__ = ["add_side_dock", "DOCK_WIDTH"]
 DOCK_WIDTH = 460
 
 
-def add_side_dock(window, panel, *, title: str, name: str, action_text: str, shortcut: str, tip: str) -> QDockWidget:
-    """Dock ``panel`` on the right (tabbed with other side docks), hidden, with a View toggle.
+def add_side_dock(window, build: Callable[[], QWidget], *, title: str, name: str, action_text: str, shortcut: str,
+                  tip: str) -> QDockWidget:
+    """Dock the panel ``build()`` makes on the right (tabbed with other side docks), hidden, with a View toggle.
 
-    The panel follows the window's theme and stops its background work when the window closes.
+    The dock starts hidden, so the panel is built only when the dock is first
+    shown or ``window.<name>_panel`` is first read. From then on it follows
+    the window's theme and stops its background work when the window closes.
     """
     dock = QDockWidget(title, window)
     dock.setObjectName(f"{name}_dock")
-    dock.setWidget(panel)
+    lazy = window.build_on_show(dock, build, f"{name}_panel")
+    lazy.built.connect(lambda panel: _follow_window(window, panel))
     window.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock)
     others = [d for d in getattr(window, "side_docks", []) if d is not dock]
     if others:
@@ -32,9 +38,13 @@ def add_side_dock(window, panel, *, title: str, name: str, action_text: str, sho
     action.setToolTip(tip)
     window.menus["view"].addAction(action)
     dock.visibilityChanged.connect(lambda shown: _give_room(window, dock) if shown else None)
+    return dock
+
+
+def _follow_window(window, panel) -> None:
+    """From its build on (with the theme of that moment), the panel follows the window."""
     window.theme_changed.connect(panel.set_theme)
     window.closing.connect(panel.shutdown)
-    return dock
 
 
 def _give_room(window, dock: QDockWidget) -> None:

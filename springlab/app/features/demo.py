@@ -5,11 +5,16 @@ the playback controls, "Energy", "Schemes"), a Demo menu with Space for
 play/pause, and the playback cursors in the x(t) and phase plots. Everything
 follows ``window.redrawn``: a redraw only re-reads the new solution (the
 clock keeps its time, so a parameter changed while playing goes on
-smoothly), and a hidden dock does no work until it is shown. Frames move
-items; they never simulate.
+smoothly), and a hidden dock does no work until it is shown. The Energy
+and Schemes panels start tabbed behind the animation, so the first frame
+does not wait for them: they are built one per event-loop turn after the
+first redraw, or sooner when their tab is raised or ``demo.energy`` /
+``demo.comparison`` is read. Frames move items; they never simulate.
 """
 
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QEvent, QObject, Qt, QTimer
 from PySide6.QtWidgets import QAbstractSpinBox, QDockWidget, QHBoxLayout, QWidget
@@ -17,10 +22,12 @@ from PySide6.QtWidgets import QAbstractSpinBox, QDockWidget, QHBoxLayout, QWidge
 from springlab.model.energy import driving_force
 
 from ..animation_view import AnimationView
-from ..comparison_panel import ComparisonPanel
-from ..energy_panel import EnergyPanel
 from ..playback import PlaybackClock, PlaybackControls, PlaybackCursors, cache_plot_items, sample_index
 from ..theme import Theme
+
+if TYPE_CHECKING:
+    from ..comparison_panel import ComparisonPanel
+    from ..energy_panel import EnergyPanel
 
 __all__ = ["install", "ClassroomDemo", "SPEED_STEPS"]
 
@@ -46,10 +53,11 @@ class _SpaceToShortcut(QObject):
         return False
 
 
-def _dock(window, title: str, name: str, widget: QWidget) -> QDockWidget:
+def _dock(window, title: str, name: str, widget: QWidget | None = None) -> QDockWidget:
     dock = QDockWidget(title, window)
     dock.setObjectName(name)
-    dock.setWidget(widget)
+    if widget is not None:
+        dock.setWidget(widget)
     dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
                      | QDockWidget.DockWidgetFeature.DockWidgetFloatable
                      | QDockWidget.DockWidgetFeature.DockWidgetClosable)
@@ -75,12 +83,12 @@ class ClassroomDemo(QObject):
         layout.setSpacing(2)
         layout.addWidget(self.animation, 1)
         layout.addWidget(self.controls)
-        self.energy = EnergyPanel(self.theme)
-        self.comparison = ComparisonPanel(self.theme)
 
         self.animation_dock = _dock(window, "Animation", "animation_dock", animation_area)
-        self.energy_dock = _dock(window, "Energy", "energy_dock", self.energy)
-        self.comparison_dock = _dock(window, "Schemes", "comparison_dock", self.comparison)
+        self.energy_dock = _dock(window, "Energy", "energy_dock")
+        self.comparison_dock = _dock(window, "Schemes", "comparison_dock")
+        self._energy = window.build_on_show(self.energy_dock, self._build_energy)
+        self._comparison = window.build_on_show(self.comparison_dock, self._build_comparison)
         window.setCorner(Qt.Corner.BottomLeftCorner, Qt.DockWidgetArea.LeftDockWidgetArea)
         window.addDockWidget(Qt.DockWidgetArea.BottomDockWidgetArea, self.animation_dock)
         window.tabifyDockWidget(self.animation_dock, self.energy_dock)
@@ -92,11 +100,11 @@ class ClassroomDemo(QObject):
         # Which docks are on screen, from visibilityChanged: isVisible() stays True for a dock
         # tabbed behind another.
         self.showing = {"animation": False, "energy": False, "comparison": False}
-        self.comparison.set_active(False)
         self._build_actions()
         self._space_filter = _SpaceToShortcut(self)
         self._watch_spin_boxes()
         QTimer.singleShot(0, self._watch_spin_boxes)  # also those of features installed after this one
+        window.panel_built.connect(lambda _panel: self._watch_spin_boxes())  # and of panels built later
         self._wrap_window_methods()
 
         # Tabbed docks make QMainWindow raise its minimum for a moment before the first show,
@@ -104,12 +112,58 @@ class ClassroomDemo(QObject):
         self._intended_size = window.size()
         window.installEventFilter(self)
         window.redrawn.connect(self.refresh)
+        window.redrawn.connect(self._build_tabs_when_idle)
         self.clock.timeChanged.connect(self.show_time)
         self.clock.playingChanged.connect(self._cache_plots)
         for key, dock in (("animation", self.animation_dock), ("energy", self.energy_dock),
                           ("comparison", self.comparison_dock)):
             dock.visibilityChanged.connect(lambda shown, key=key: self._shown(key, shown))
         self.apply_zoom()
+
+    # -- the panels built on demand ---------------------------------------------
+    @property
+    def energy(self) -> EnergyPanel:
+        return self._energy.get()
+
+    @property
+    def comparison(self) -> ComparisonPanel:
+        return self._comparison.get()
+
+    def _build_energy(self) -> EnergyPanel:
+        from ..energy_panel import EnergyPanel
+
+        panel = EnergyPanel(self.theme)
+        panel.set_font_size(self.window.font().pointSizeF())
+        return panel
+
+    def _build_comparison(self) -> ComparisonPanel:
+        from ..comparison_panel import ComparisonPanel
+
+        panel = ComparisonPanel(self.theme)
+        panel.set_font_size(self.window.font().pointSizeF())
+        panel.set_active(self.showing["comparison"])
+        w = self.window
+        if w.solution is not None:
+            panel.set_case(w.state.oscillator, w.state.run)
+        return panel
+
+    def _build_tabs_when_idle(self) -> None:
+        """Once, after the first redraw: build the tabbed panels on the following turns, one per turn.
+
+        Behind their tab they cost the first frame nothing, and raising the tab later is instant.
+        """
+        self.window.redrawn.disconnect(self._build_tabs_when_idle)
+        waiting = [self._energy, self._comparison]
+
+        def build_next() -> None:
+            if waiting:
+                waiting.pop(0).get()
+                QTimer.singleShot(0, self, build_next)
+
+        QTimer.singleShot(0, self, build_next)
+
+    def _built_panels(self) -> list:
+        return [lazy.get() for lazy in (self._energy, self._comparison) if lazy.is_built]
 
     def eventFilter(self, obj: QObject, event: QEvent) -> bool:
         if obj is self.window and event.type() == QEvent.Type.Show:
@@ -204,14 +258,14 @@ class ClassroomDemo(QObject):
         self.theme = theme
         self.cursors.set_theme(theme)
         self.animation.set_theme(theme)
-        self.energy.set_theme(theme)
-        self.comparison.set_theme(theme)
+        for panel in self._built_panels():
+            panel.set_theme(theme)
         self.show_time(self.clock.t)
 
     def apply_zoom(self) -> None:
         font = self.window.font()
         self.animation.setFont(font)
-        for panel in (self.energy, self.comparison):
+        for panel in self._built_panels():
             panel.set_font_size(font.pointSizeF())
 
     def step_speed(self, direction: int) -> None:
@@ -236,7 +290,8 @@ class ClassroomDemo(QObject):
         self.controls.show_time(self.clock.t)  # the label and slider read the new duration
         self._stale = {"animation": True, "energy": True}
         self._update_panels()
-        self.comparison.set_case(w.state.oscillator, w.state.run)
+        if self._comparison.is_built:  # else it reads the case when it is built
+            self.comparison.set_case(w.state.oscillator, w.state.run)
         self._cache_plots(self.clock.playing)  # items made by this redraw too
         self.show_time(self.clock.t)
 
@@ -255,7 +310,8 @@ class ClassroomDemo(QObject):
     def _shown(self, which: str, shown: bool) -> None:
         self.showing[which] = shown
         if which == "comparison":
-            self.comparison.set_active(shown)
+            if shown or self._comparison.is_built:
+                self.comparison.set_active(shown)
         elif shown and self.window.solution is not None:
             self._update_panels()
             self.show_time(self.clock.t)

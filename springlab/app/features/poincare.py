@@ -1,13 +1,16 @@
-"""Feature: the Poincaré section dock."""
+"""Feature: the Poincaré section dock (its panel is built when the dock is first shown)."""
 
 from __future__ import annotations
 
-from ..poincare_panel import PoincarePanel
 from ..side_dock import add_side_dock
 
 
 def install(window) -> None:
-    window.poincare_panel = PoincarePanel(window.state, window.theme, window)
+    def build():
+        from ..poincare_panel import PoincarePanel
+
+        return PoincarePanel(window.state, window.theme, window)
+
     window.poincare_dock = add_side_dock(
-        window, window.poincare_panel, title="Poincaré section", name="poincare", action_text="&Poincaré section",
+        window, build, title="Poincaré section", name="poincare", action_text="&Poincaré section",
         shortcut="Ctrl+Shift+P", tip="Stroboscopic section of a driven system; click to seed orbits")

@@ -1,0 +1,195 @@
+"""Panels of docks that start hidden or behind a tab are built when first shown, and are then complete."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from PySide6.QtWidgets import QDockWidget, QLabel, QWidget
+
+from springlab.app import MainWindow
+from springlab.app.comparison_panel import ComparisonPanel
+from springlab.app.energy_panel import EnergyPanel
+from springlab.app.lazy_panel import LazyPanel
+from springlab.app.poincare_panel import PoincarePanel
+from springlab.app.presets import find_preset
+from springlab.app.resonance_panel import ResonancePanel
+from springlab.app.theme import DARK
+from springlab.model import energy_budget, steady_state_amplitude
+from springlab.pg_setup import configure_pyqtgraph
+
+configure_pyqtgraph()
+
+LAZY = (EnergyPanel, ComparisonPanel, ResonancePanel, PoincarePanel)
+
+
+@pytest.fixture
+def window(qtbot):
+    win = MainWindow()
+    qtbot.addWidget(win)
+    win.show()
+    qtbot.waitExposed(win)
+    settle(qtbot, win)
+    yield win
+    win.demo.clock.pause()
+
+
+def settle(qtbot, win) -> None:
+    qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=5000)
+
+
+def show_tab(qtbot, win, dock: QDockWidget) -> None:
+    dock.raise_()
+    qtbot.waitUntil(lambda: not dock.visibleRegion().isEmpty(), timeout=3000)
+    settle(qtbot, win)
+
+
+def built(win, kind) -> bool:
+    return bool(win.findChildren(kind))
+
+
+def test_construction_builds_no_hidden_or_tabbed_panel(qtbot):
+    win = MainWindow()
+    qtbot.addWidget(win)
+    for kind in LAZY:
+        assert not built(win, kind), kind.__name__
+    for dock in (win.demo.energy_dock, win.demo.comparison_dock, win.resonance_dock, win.poincare_dock):
+        assert dock.widget().objectName() == f"{dock.objectName()}_placeholder"
+    assert win.solution is not None  # the window itself is complete
+
+
+def test_tabbed_panels_are_built_on_the_turns_after_the_first_redraw_hidden_ones_stay_unbuilt(qtbot):
+    win = MainWindow()
+    qtbot.addWidget(win)
+    win.show()
+    qtbot.waitUntil(lambda: built(win, EnergyPanel) and built(win, ComparisonPanel), timeout=3000)
+    assert win.demo.energy_dock.widget() is win.demo.energy
+    assert win.demo.energy.budget is None and win.demo.comparison.solutions == {}  # built, but idle behind the tab
+    qtbot.wait(50)
+    assert not built(win, ResonancePanel) and not built(win, PoincarePanel)
+
+
+def test_a_tab_raised_before_its_panel_is_built_builds_it_at_once(qtbot):
+    win = MainWindow()
+    qtbot.addWidget(win)
+    win.show()
+    win.demo.comparison_dock.raise_()  # before the event loop has run: nothing was built yet
+    assert isinstance(win.demo.comparison_dock.widget(), ComparisonPanel) and not built(win, EnergyPanel)
+    win.demo.clock.pause()
+
+
+def test_the_energy_panel_shown_draws_the_budget(qtbot, window):
+    demo = window.demo
+    show_tab(qtbot, window, demo.energy_dock)
+    panel = demo.energy_dock.widget()
+    assert isinstance(panel, EnergyPanel) and panel is demo.energy and panel.isVisible()
+    expected = energy_budget(window.state.oscillator, window.solution)
+    np.testing.assert_array_equal(panel.curves["total"].samples[1], expected.total)
+
+
+def test_the_comparison_panel_built_on_show_computes_the_current_case(qtbot, window):
+    demo = window.demo
+    window.state.set_value("b", 0.0)
+    settle(qtbot, window)
+    show_tab(qtbot, window, demo.comparison_dock)
+    panel = demo.comparison_dock.widget()
+    assert isinstance(panel, ComparisonPanel) and panel is demo.comparison
+    qtbot.waitUntil(lambda: not panel.scheduler.pending and bool(panel.solutions), timeout=5000)
+    assert panel.oscillator == window.state.oscillator and panel.active
+    assert panel.dt_spin.property("space_plays")  # Space still plays and pauses from its spin box
+
+
+def test_reading_a_panel_builds_it_hidden_and_showing_keeps_it(qtbot):
+    win = MainWindow()
+    qtbot.addWidget(win)
+    panel = win.demo.comparison  # code that asks gets the panel, before any show or idle turn
+    assert isinstance(panel, ComparisonPanel) and not panel.active and panel.solutions == {}
+    win.show()
+    show_tab(qtbot, win, win.demo.comparison_dock)
+    assert win.demo.comparison_dock.widget() is panel and win.findChildren(ComparisonPanel) == [panel]
+    qtbot.waitUntil(lambda: bool(panel.solutions), timeout=5000)
+    assert panel.oscillator == win.state.oscillator
+    win.demo.clock.pause()
+
+
+def test_a_side_panel_is_built_on_show_with_the_current_theme_and_case(qtbot, window):
+    window.set_theme("dark")
+    window.apply_preset(find_preset("Resonance"))
+    settle(qtbot, window)
+    assert not built(window, ResonancePanel)
+    window.resonance_dock.show()
+    panel = window.resonance_dock.widget()
+    assert isinstance(panel, ResonancePanel) and panel is window.resonance_panel
+    osc = window.state.oscillator
+    omegas, amplitude = panel.analytic.getData()
+    np.testing.assert_allclose(amplitude, [steady_state_amplitude(dataclasses.replace(osc, omega=w)) for w in omegas])
+    assert panel.plot.backgroundBrush().color().name().upper() == DARK.background.upper()
+    window.set_theme("light")  # and follows the window from then on
+    assert panel.plot.backgroundBrush().color().name().upper() != DARK.background.upper()
+
+
+def test_the_poincare_panel_read_before_its_dock_opens_is_the_one_shown(qtbot, window):
+    panel = window.poincare_panel
+    assert isinstance(panel, PoincarePanel) and not panel.isVisible()
+    window.poincare_dock.show()
+    assert window.poincare_dock.widget() is panel and window.poincare_panel is panel
+    qtbot.waitUntil(lambda: "needs a periodic driving" in panel.status.text(), timeout=5000)
+
+
+def test_the_zoom_set_before_a_panel_is_built_reaches_it(qtbot):
+    win = MainWindow()
+    qtbot.addWidget(win)
+    win.apply_zoom(1.5)
+    assert not built(win, EnergyPanel)
+    axis = win.demo.energy.plot.getPlotItem().getAxis("left")
+    assert axis.label.font().pointSizeF() == pytest.approx(win.font().pointSizeF())
+    assert win.font().pointSizeF() == pytest.approx(11.0 * 1.5)
+
+
+# -- LazyPanel on its own -----------------------------------------------------------------------
+def test_lazy_panel_builds_once_on_first_show(qtbot):
+    host = QWidget()
+    qtbot.addWidget(host)
+    dock = QDockWidget("d", host)
+    dock.setObjectName("d")
+    calls = []
+    lazy = LazyPanel(dock, lambda: calls.append(1) or QLabel("panel"))
+    built = []
+    lazy.built.connect(built.append)
+    assert not lazy.is_built and calls == []
+    host.show()
+    dock.show()
+    assert lazy.is_built and calls == [1] and dock.widget() is lazy.get() and built == [dock.widget()]
+    dock.hide()
+    dock.show()
+    assert calls == [1] and built == [dock.widget()]
+
+
+def test_a_failed_build_raises_and_can_be_retried(qtbot):
+    host = QWidget()
+    qtbot.addWidget(host)
+    dock = QDockWidget("d", host)
+    attempts = []
+
+    def build() -> QWidget:
+        attempts.append(1)
+        if len(attempts) == 1:
+            raise ValueError("first build fails")
+        return QLabel("panel")
+
+    lazy = LazyPanel(dock, build)
+    with pytest.raises(ValueError):
+        lazy.get()
+    assert not lazy.is_built
+    assert isinstance(lazy.get(), QLabel) and len(attempts) == 2
+
+
+def test_asking_for_a_panel_while_it_is_built_is_an_error(qtbot):
+    host = QWidget()
+    qtbot.addWidget(host)
+    dock = QDockWidget("d", host)
+    dock.setObjectName("d")
+    lazy = LazyPanel(dock, lambda: lazy.get())
+    with pytest.raises(RuntimeError, match="while being built"):
+        lazy.get()
