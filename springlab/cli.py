@@ -190,7 +190,7 @@ def _run_app(session_path: str | None, preset) -> int:
     app = _application()
     from springlab.app import MainWindow
 
-    window = MainWindow()
+    window = MainWindow(paint_first=True)  # shown before the first simulation; the curves follow at once
     sessions = window.sessions
     sessions.start(restore_last=session_path is None and preset is None)
     if session_path is not None:

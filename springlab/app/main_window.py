@@ -11,7 +11,7 @@ import dataclasses
 import time
 from collections.abc import Callable
 
-from PySide6.QtCore import Qt, Signal
+from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QActionGroup, QFont, QKeySequence
 from PySide6.QtWidgets import (
     QApplication,
@@ -70,7 +70,11 @@ class MainWindow(QMainWindow):
     #: Emitted with each panel built on demand (``build_on_show``), so features can reach its widgets.
     panel_built = Signal(object)
 
-    def __init__(self, state: SimulationState | None = None, parent: QWidget | None = None) -> None:
+    def __init__(self, state: SimulationState | None = None, parent: QWidget | None = None, *,
+                 paint_first: bool = False) -> None:
+        """``paint_first``: the window paints once before the first simulation, which the event loop runs
+        on its next turn (the app's start: the window appears sooner). Otherwise the plots are drawn
+        before the constructor returns, as code that reads them at once expects."""
         super().__init__(parent)
         self._lazy_attributes: dict[str, Callable[[], object]] = {}
         self.setWindowTitle("SpringLab")
@@ -155,7 +159,10 @@ class MainWindow(QMainWindow):
         self.resize(1400, 860)
         splitter.setSizes([1000, 1000])
         install_features(self)
-        self.redraw()
+        if paint_first:
+            self._draw_after_first_paint()
+        else:
+            self.redraw()
 
     # -- parts built on demand ----------------------------------------------
     def add_lazy_attribute(self, name: str, build: Callable[[], object]) -> None:
@@ -263,6 +270,27 @@ class MainWindow(QMainWindow):
         help_menu.addAction(self.make_action("&About SpringLab", self.show_about, tip="Version and credits"))
 
     # -- drawing ----------------------------------------------------------
+    def _draw_after_first_paint(self) -> None:
+        """Hold the first draw (and any request before it) until the window has painted once.
+
+        The first simulation is the first call into numba in the process, a few tenths of a
+        second; painting first shows the window without waiting for it. The readout needs no
+        simulation, so it is filled in now.
+        """
+        self.readout.show_oscillator(self.state.oscillator)
+        self.scheduler.hold()
+        self.scheduler.request()
+        self._first_paint = _FirstPaint(self, self._first_draw)
+
+    def _first_draw(self) -> None:
+        self.flush_redraw()
+        if self.isVisible():
+            self.repaint()  # the curves reach the screen before anything queued meanwhile runs
+
+    def flush_redraw(self) -> None:
+        """Draw now if a draw is owed (also one held for the first paint): for code that needs the data."""
+        self.scheduler.release()
+
     def redraw(self) -> None:
         """Simulate the current state once and hand the result to both plots."""
         started = time.perf_counter()
@@ -393,6 +421,21 @@ class MainWindow(QMainWindow):
             "<p>Explore the spring-mass-damper: damping, driving, resonance and the phase plane.</p>"
             "<p>After Engineering Computations, module 3, lesson 4.</p>",
         )
+
+
+class _FirstPaint(QObject):
+    """Calls ``then`` on the event-loop turn after ``window`` first paints."""
+
+    def __init__(self, window: QWidget, then: Callable[[], None]) -> None:
+        super().__init__(window)
+        self._then = then
+        window.installEventFilter(self)
+
+    def eventFilter(self, obj: QObject, event: QEvent) -> bool:
+        if event.type() == QEvent.Type.Paint:
+            obj.removeEventFilter(self)
+            QTimer.singleShot(0, self, self._then)  # after the whole window is painted and shown
+        return False
 
 
 def ensure_application() -> QApplication:

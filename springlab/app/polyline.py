@@ -47,7 +47,9 @@ def _greedy(x, y, inv_px, inv_py, min_px):
 def thin_indices(x: np.ndarray, y: np.ndarray, pixel_size: tuple[float, float], min_px: float = 1.5) -> np.ndarray:
     """Indices of the samples to draw so that consecutive ones are >= ``min_px`` apart on screen."""
     px, py = pixel_size
-    if not (px > 0 and py > 0 and np.isfinite(px) and np.isfinite(py)):
+    if len(x) < 3 or not (px > 0 and py > 0 and np.isfinite(px) and np.isfinite(py)):
+        # Up to two samples are all kept anyway; an empty curve (a plot before its first draw)
+        # then never calls into numba, whose first call in a process costs a few tenths of a second.
         return np.arange(len(x))
     return _greedy(np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(y, dtype=float),
                    1.0 / px, 1.0 / py, float(min_px))

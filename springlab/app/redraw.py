@@ -3,6 +3,10 @@
 The first request draws at once. Requests that arrive while a frame is being
 drawn, or before the event loop has caught up, only mark the view dirty; one
 zero-delay timer then draws the newest state. Stale states are never drawn.
+
+A scheduler can also be held (``hold``): requests then only mark the view
+dirty until ``release``, which draws the newest state once. The window holds
+its first draw until it has painted, so it appears before the first simulation.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ class RedrawScheduler(QObject):
         self._draw = draw
         self._dirty = False
         self._drawing = False
+        self._held = False
         self.frames = 0
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
@@ -32,7 +37,14 @@ class RedrawScheduler(QObject):
     def pending(self) -> bool:
         return self._dirty or self._timer.isActive()
 
+    @property
+    def held(self) -> bool:
+        return self._held
+
     def request(self) -> None:
+        if self._held:
+            self._dirty = True
+            return
         if self._drawing or self._timer.isActive():
             self._dirty = True
             if not self._timer.isActive():
@@ -40,8 +52,18 @@ class RedrawScheduler(QObject):
             return
         self._run()
 
+    def hold(self) -> None:
+        """Draw nothing until ``release``: requests meanwhile are remembered as one."""
+        self._held = True
+
+    def release(self) -> None:
+        """End a hold (if any) and draw the newest state now if a draw is owed."""
+        self._held = False
+        if self._dirty and not self._drawing:
+            self._run()
+
     def _flush(self) -> None:
-        if self._dirty:
+        if self._dirty and not self._held:
             self._run()
 
     def _run(self) -> None:

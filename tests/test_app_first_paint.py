@@ -1,0 +1,119 @@
+"""The app's window paints before its first simulation, then draws the model's curves on the next turn."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from springlab.app import MainWindow
+from springlab.app.polyline import _greedy, thin_indices
+from springlab.app.readout import describe
+from springlab.app.redraw import RedrawScheduler
+from springlab.model import simulate
+from springlab.pg_setup import configure_pyqtgraph
+
+configure_pyqtgraph()
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def model_of(win):
+    osc, run = win.state.oscillator, win.state.run
+    return simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme)
+
+
+def assert_shows(win, expected) -> None:
+    np.testing.assert_array_equal(win.solution.x, expected.x)
+    np.testing.assert_array_equal(win.time_plot.curve.samples[1], expected.x)
+    np.testing.assert_array_equal(win.phase_plot.trajectory.samples[1], expected.v)
+
+
+def test_the_window_paints_first_and_draws_the_curves_on_the_next_turn(qtbot):
+    win = MainWindow(paint_first=True)
+    qtbot.addWidget(win)
+    assert win.solution is None and win.scheduler.held and win.scheduler.frames == 0
+    assert len(win.time_plot.curve.samples[0]) == 0
+    assert win.readout.labels["omega0"].text() == describe(win.state.oscillator)["omega0"]  # needs no simulation
+    win.show()
+    qtbot.waitUntil(lambda: win.solution is not None, timeout=10_000)
+    assert not win.scheduler.held and win.scheduler.frames == 1
+    assert_shows(win, model_of(win))
+
+
+def test_changes_before_the_first_paint_are_drawn_once_in_their_newest_state(qtbot):
+    win = MainWindow(paint_first=True)
+    qtbot.addWidget(win)
+    win.state.set_value("b", 0.5)
+    win.state.set_value("k", 2.0)
+    assert win.solution is None and win.scheduler.frames == 0
+    win.show()
+    qtbot.waitUntil(lambda: win.solution is not None, timeout=10_000)
+    qtbot.wait(20)
+    assert win.scheduler.frames == 1
+    assert (win.state.oscillator.b, win.state.oscillator.k) == (0.5, 2.0)
+    assert_shows(win, model_of(win))
+
+
+def test_flush_redraw_draws_a_held_window_that_never_painted(qtbot):
+    win = MainWindow(paint_first=True)
+    qtbot.addWidget(win)
+    win.flush_redraw()
+    assert win.solution is not None and not win.scheduler.held
+    assert_shows(win, model_of(win))
+
+
+def test_a_held_scheduler_draws_the_requests_as_one_on_release(qtbot):
+    draws = []
+    scheduler = RedrawScheduler(lambda: draws.append(1))
+    scheduler.hold()
+    for _ in range(3):
+        scheduler.request()
+    assert draws == [] and scheduler.pending
+    scheduler.release()
+    assert draws == [1]
+    scheduler.release()  # nothing owed: no draw
+    assert draws == [1]
+    qtbot.waitUntil(lambda: not scheduler.pending, timeout=1000)
+    scheduler.request()  # not held: at once, as before
+    assert draws == [1, 1]
+
+
+@pytest.mark.parametrize("n", [0, 1, 2])
+def test_short_curves_keep_every_sample_without_numba(n):
+    x = np.linspace(0.0, 1.0, n)
+    expected = _greedy(x, x, 100.0, 100.0, 1.5)
+    np.testing.assert_array_equal(thin_indices(x, x, (0.01, 0.01)), expected)
+    np.testing.assert_array_equal(expected, np.arange(n))
+
+
+FIRST_PAINT = textwrap.dedent("""
+    import os, sys
+    os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    from PySide6.QtWidgets import QApplication
+    app = QApplication([])
+    from numba.core.dispatcher import Dispatcher
+    from springlab.app import MainWindow
+    window = MainWindow(paint_first=True)
+    window.show()
+    window.repaint()
+    def used():
+        return sorted(f"{name}.{attr}" for name, module in list(sys.modules.items()) if name.startswith("springlab")
+                      for attr, value in vars(module).items() if isinstance(value, Dispatcher) and value.signatures)
+    before = used()
+    window.flush_redraw()
+    print(before, bool(used()))
+""")
+
+
+def test_nothing_calls_numba_before_the_first_paint():
+    """numba's first call in a process costs a few tenths of a second: the first frame must not wait for it."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    result = subprocess.run([sys.executable, "-c", FIRST_PAINT], cwd=ROOT, env=env, capture_output=True, text=True,
+                            timeout=300, check=True)
+    assert result.stdout.strip().splitlines()[-1] == "[] True"
