@@ -1,6 +1,6 @@
-"""Benchmark: parameter change to repainted window, beside a bare pyqtgraph floor.
+"""Benchmark: parameter change to repainted window, beside a bare pyqtgraph floor; and startup.
 
-Run:  python tests/perf/bench_gui.py   (offscreen; prints medians)
+Run:  python tests/perf/bench_gui.py [--startup-only] [--runs N]   (offscreen; prints medians)
 
 * springlab: set b on the state, which simulates, updates both plots and the
   25×25 direction field, then ``repaint()`` paints the whole window.
@@ -9,17 +9,29 @@ Run:  python tests/perf/bench_gui.py   (offscreen; prints medians)
   the samples SpringLab draws after thinning, painted the same way (bold
   lines as three one-pixel passes). "naive" draws every sample with 3-px
   pens, as plain pyqtgraph code would.
-* startup: a fresh process from interpreter start to the first painted
-  main window, with the JIT cache warm.
+* startup: fresh processes of the interpreter running this script, from the
+  first line of the process's script to the painted main window, with the
+  JIT cache warm (one run first warms it). The app's start
+  (``MainWindow(paint_first=True)``) paints the window before the first
+  simulation, so two figures are printed: the first painted window, and the
+  first painted window with the curves drawn (what the event loop's next
+  turn adds: the held first draw and its paint). A third row is the
+  constructor that draws before it returns (tests, scripts, the headless
+  export), shown and painted. The interpreter and whether scipy is
+  importable are printed too: numba imports scipy at its first compile or
+  cache load when it is installed (a few tenths of a second), and
+  ``pip install .`` does not bring it, so a dev environment reads slower.
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import statistics
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
@@ -29,6 +41,8 @@ from PySide6.QtCore import QEvent, QObject
 from PySide6.QtWidgets import QApplication, QHBoxLayout, QWidget
 
 REPEATS = 200
+#: The working tree this file is in: its springlab is the one measured (before any installed copy).
+ROOT = Path(__file__).resolve().parents[2]
 
 
 class PaintCounter(QObject):
@@ -153,31 +167,92 @@ def bench_seeds(app: QApplication, window, count: int = 20) -> float | None:
 
 
 STARTUP_SCRIPT = """
-import time, os
+import time
 start = time.perf_counter()
+import os
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
-from PySide6.QtWidgets import QApplication
-app = QApplication([])
-from springlab.pg_setup import configure_pyqtgraph
-configure_pyqtgraph()
+from springlab.cli import _application
+app = _application()  # the app's own QApplication set-up: names, icon, pyqtgraph options
 from springlab.app import MainWindow
-window = MainWindow()
+window = MainWindow(paint_first=PAINT_FIRST)
 window.show()
 window.repaint()
-print(time.perf_counter() - start)
+painted = time.perf_counter() - start
+window.flush_redraw()  # the event loop's next turn: the held first draw ...
+window.repaint()  # ... and the paint that shows its curves
+assert window.solution is not None
+print(painted, time.perf_counter() - start)
 """
 
 
-def bench_startup(runs: int = 5) -> float:
-    subprocess.run([sys.executable, "-c", STARTUP_SCRIPT], check=True, capture_output=True)  # warm the cache
-    times = []
+def _startup_run(paint_first: bool) -> tuple[float, float]:
+    script = STARTUP_SCRIPT.replace("PAINT_FIRST", str(paint_first))
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH"))))}
+    out = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True, text=True, env=env, cwd=ROOT)
+    painted, curves = out.stdout.strip().splitlines()[-1].split()
+    return float(painted), float(curves)
+
+
+def bench_startup(runs: int = 7) -> dict[str, tuple[float, float, float]]:
+    """Median, min and max seconds of each startup figure over ``runs`` fresh processes (runs alternate)."""
+    _startup_run(True)  # warm the JIT cache and the file cache
+    samples: dict[str, list[float]] = {"first": [], "curves": [], "sync": []}
     for _ in range(runs):
-        out = subprocess.run([sys.executable, "-c", STARTUP_SCRIPT], check=True, capture_output=True, text=True)
-        times.append(float(out.stdout.strip().splitlines()[-1]))
-    return statistics.median(times)
+        painted, curves = _startup_run(True)
+        samples["first"].append(painted)
+        samples["curves"].append(curves)
+        samples["sync"].append(_startup_run(False)[0])
+    return {key: (statistics.median(v), min(v), max(v)) for key, v in samples.items()}
+
+
+def describe_interpreter() -> list[str]:
+    """Which Python and environment the startup runs in, and whether numba will find scipy there."""
+    import importlib.metadata
+    import importlib.util
+
+    def version(name: str) -> str:
+        try:
+            return importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            return "-"
+
+    in_venv = sys.prefix != sys.base_prefix
+    scipy = importlib.util.find_spec("scipy") is not None
+    libraries = ", ".join(f"{name} {version(name)}" for name in ("numpy", "numba", "PySide6-Essentials", "PySide6",
+                                                                 "pyqtgraph"))
+    return [
+        f"interpreter: {sys.executable} (Python {sys.version.split()[0]}, "
+        f"{'virtual environment ' + sys.prefix if in_venv else 'no virtual environment'})",
+        f"libraries: {libraries}; springlab from {ROOT}",
+        "scipy importable: " + ("yes: numba imports it at its first call, so this startup is slower than "
+                                "a `pip install .` (which brings no scipy)" if scipy else
+                                "no, as after `pip install .`"),
+    ]
+
+
+def print_startup(runs: int) -> None:
+    for line in describe_interpreter():
+        print(line)
+    figures = bench_startup(runs)
+    print(f"startup with a warm JIT cache, {runs} fresh processes each, seconds:")
+    print(f"{'case':<56}{'median':>8}{'min':>8}{'max':>8}{'target':>10}")
+    rows = (("first", "first painted window (the app: curves follow)", "<= 1.5"),
+            ("curves", "first painted window with the curves drawn", ""),
+            ("sync", "MainWindow() that draws first, shown and painted", ""))
+    for key, label, target in rows:
+        median, low, high = figures[key]
+        print(f"{label:<56}{median:>8.3f}{low:>8.3f}{high:>8.3f}{target:>10}")
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--startup-only", action="store_true", help="only the startup figures (no redraw bench)")
+    parser.add_argument("--runs", type=int, default=7, help="fresh processes per startup figure (default 7)")
+    args = parser.parse_args()
+    sys.path.insert(0, str(ROOT))
+    if args.startup_only:
+        print_startup(args.runs)
+        return
     app = QApplication.instance() or QApplication([])
     from springlab.pg_setup import configure_pyqtgraph
 
@@ -197,8 +272,8 @@ def main() -> None:
     if seeds is not None:
         print(f"{'springlab with 20 seeds: change -> repaint':<44}{seeds:>12.2f}{'<= 33':>12}")
     window.close()
-    startup = bench_startup()
-    print(f"{'startup to first painted window (warm), s':<44}{startup:>12.3f}{'<= 1.5':>12}")
+    print()
+    print_startup(args.runs)
 
 
 if __name__ == "__main__":
