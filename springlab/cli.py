@@ -108,8 +108,19 @@ def _load_session(path: str):
     return None
 
 
+def _import_the_model_before_qt() -> None:
+    """numpy, numba and the model, before PySide6 is imported.
+
+    From its import on, PySide6 reads the source of every module imported after it (with
+    inspect.getsource, looking for its opt-in ``__feature__`` switches); numpy and numba are
+    some 250 modules of the start, about 70 ms of that reading when they come after Qt.
+    """
+    import springlab.model  # noqa: F401
+
+
 def _application():
     """The ``QApplication``, named and iconed as the desktop app."""
+    _import_the_model_before_qt()
     from PySide6.QtGui import QGuiApplication
     from PySide6.QtWidgets import QApplication
 
@@ -121,7 +132,7 @@ def _application():
     app.setOrganizationName("SpringLab")
     app.setApplicationVersion(springlab.__version__)
     QGuiApplication.setDesktopFileName("springlab")
-    from springlab.app.help_dialogs import app_icon
+    from springlab.app.icon import app_icon
 
     app.setWindowIcon(app_icon())
     return app

@@ -117,3 +117,30 @@ def test_nothing_calls_numba_before_the_first_paint():
     result = subprocess.run([sys.executable, "-c", FIRST_PAINT], cwd=ROOT, env=env, capture_output=True, text=True,
                             timeout=300, check=True)
     assert result.stdout.strip().splitlines()[-1] == "[] True"
+
+
+IMPORT_ORDER = textwrap.dedent("""
+    import os, sys
+    os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    order = []
+
+    class Recorder:
+        def find_spec(self, name, path=None, target=None):
+            if name in ("numba", "numpy", "PySide6") and name not in order:
+                order.append(name)
+            return None
+
+    sys.meta_path.insert(0, Recorder())
+    from springlab.cli import _application
+    _application()
+    print(" ".join(order))
+""")
+
+
+def test_the_app_imports_numpy_and_numba_before_qt():
+    """PySide6 reads the source of each module imported after it; the ~250 of numpy and numba need not be."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    result = subprocess.run([sys.executable, "-c", IMPORT_ORDER], cwd=ROOT, env=env, capture_output=True, text=True,
+                            timeout=300, check=True)
+    order = result.stdout.split()
+    assert order.index("numpy") < order.index("PySide6") and order.index("numba") < order.index("PySide6"), order

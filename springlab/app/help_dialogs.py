@@ -11,26 +11,16 @@ from __future__ import annotations
 import html
 import platform
 
-from PySide6.QtGui import QAction, QGuiApplication, QIcon, QKeySequence, QPixmap
+from PySide6.QtGui import QAction, QGuiApplication, QKeySequence
 from PySide6.QtWidgets import QDialog, QDialogButtonBox, QMenu, QMessageBox, QTextBrowser, QVBoxLayout, QWidget
 
 import springlab
 from springlab.model import SCHEMES
-from springlab.resources import ICON_SIZES, icon_png
 
+from .icon import app_icon
 from .specs import OSCILLATOR_SPECS, RUN_SPECS
 
 __all__ = ["app_icon", "shortcut_table", "guide_html", "about_html", "GuideDialog", "show_guide", "show_about"]
-
-
-def app_icon() -> QIcon:
-    """SpringLab's icon at every packaged size (loaded from the package with importlib.resources)."""
-    icon = QIcon()
-    for size in ICON_SIZES:
-        pixmap = QPixmap()
-        if pixmap.loadFromData(icon_png(size), "PNG"):
-            icon.addPixmap(pixmap)
-    return icon
 
 
 def _plain(text: str) -> str:

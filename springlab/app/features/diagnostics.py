@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from PySide6.QtGui import QGuiApplication
 
-from ..diagnostics import DiagnosticsDialog
+if TYPE_CHECKING:
+    from ..diagnostics import DiagnosticsDialog
 
 __all__ = ["install", "show_diagnostics"]
 
@@ -16,6 +19,8 @@ def show_diagnostics(window) -> DiagnosticsDialog:
     """Show the window's one diagnostics dialog, refreshed, without blocking the window."""
     dialog = getattr(window, "diagnostics_dialog", None)
     if dialog is None:
+        from ..diagnostics import DiagnosticsDialog  # imported when first asked for, not at start-up
+
         dialog = DiagnosticsDialog(window)
         window.diagnostics_dialog = dialog
     else:

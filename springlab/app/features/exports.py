@@ -26,9 +26,14 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from .. import export
-
 __all__ = ["ImageRequest", "ExportCommands", "ExportDialog", "install", "SIZE_CHOICES"]
+
+
+def _export():
+    """``springlab.app.export``, imported when a command first needs it, not at start-up."""
+    from .. import export
+
+    return export
 
 SIZE_CHOICES = (
     ("Slides, 1920 × 1080", (1920, 1080)),
@@ -68,7 +73,7 @@ class ExportDialog(QDialog):
         self.width_box, self.height_box = QSpinBox(self), QSpinBox(self)
         for box, name in ((self.width_box, "export_width"), (self.height_box, "export_height")):
             box.setObjectName(name)
-            box.setRange(16, export.MAX_SIDE)
+            box.setRange(16, _export().MAX_SIDE)
             box.setSuffix(" px")
         self.width_box.setValue(1920)
         self.height_box.setValue(1080)
@@ -124,7 +129,7 @@ class ExportCommands(QObject):
         try:
             QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
             try:
-                export.save_image(self.target(request.target), path, request.size)
+                _export().save_image(self.target(request.target), path, request.size)
             finally:
                 QApplication.restoreOverrideCursor()
         except (OSError, ValueError) as error:
@@ -138,7 +143,7 @@ class ExportCommands(QObject):
         """Write t, x, v of every trajectory as CSV to ``path``."""
         path = Path(path)
         try:
-            export.save_csv(self.window, path)
+            _export().save_csv(self.window, path)
         except OSError as error:
             self.show_error("Cannot export data", f"{path}: {error.strerror or error}")
             return False
@@ -147,7 +152,7 @@ class ExportCommands(QObject):
         return True
 
     def copy(self, target: str) -> None:
-        export.copy_image(self.target(target))
+        _export().copy_image(self.target(target))
         self.window.statusBar().showMessage("Copied the plot image to the clipboard", 4000)
 
     # -- menu entry points ---------------------------------------------------

@@ -6,16 +6,24 @@ import warnings
 
 from PySide6.QtGui import QKeySequence
 
-from ..help_dialogs import app_icon, show_about, show_guide
+from ..icon import app_icon
 
 __all__ = ["install"]
+
+
+def _dialogs():
+    """``springlab.app.help_dialogs``, imported when the guide or About is first opened."""
+    from .. import help_dialogs
+
+    return help_dialogs
 
 
 def install(window) -> None:
     """Set the window icon, put the guide first in Help, and make About show the versions."""
     window.setWindowIcon(app_icon())
     help_menu = window.menus["help"]
-    guide = window.make_action("SpringLab &guide", lambda: show_guide(window), QKeySequence.StandardKey.HelpContents,
+    guide = window.make_action("SpringLab &guide", lambda: _dialogs().show_guide(window),
+                               QKeySequence.StandardKey.HelpContents,
                                "What each control does, how to seed trajectories, and the shortcuts",
                                "action_guide")
     existing = help_menu.actions()
@@ -29,5 +37,5 @@ def install(window) -> None:
                     action.triggered.disconnect(window.show_about)
                 except (RuntimeError, TypeError):
                     continue
-            action.triggered.connect(lambda _=False: show_about(window))
+            action.triggered.connect(lambda _=False: _dialogs().show_about(window))
             action.setObjectName(action.objectName() or "action_about")
