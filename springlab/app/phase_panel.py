@@ -95,6 +95,8 @@ class PhasePlot(pg.PlotWidget):
         self._solution: Solution | None = None
         self._runs: dict[int, SeedRun] = {}
         self._run_settings = None
+        self._start: tuple[float, float] | None = None  # what start_marker shows
+        self._equilibria_key: tuple | None = None  # what equilibrium_markers show, and how
         view = self.getPlotItem().getViewBox()
 
         self.field = pg.PlotCurveItem(connect="pairs")
@@ -158,7 +160,10 @@ class PhasePlot(pg.PlotWidget):
         self._oscillator = oscillator
         self._solution = solution
         self._run_settings = run_settings
-        self.start_marker.setData([solution.x[0]], [solution.v[0]])
+        start = (float(solution.x[0]), float(solution.v[0]))
+        if start != self._start:  # a parameter change keeps the start; setData would rebuild the item
+            self._start = start
+            self.start_marker.setData([start[0]], [start[1]])
         x_bounds = (min(float(np.min(solution.x)), 0.0), max(float(np.max(solution.x)), 0.0))
         v_bounds = (min(float(np.min(solution.v)), 0.0), max(float(np.max(solution.v)), 0.0))
         self.ranges.fit(x_bounds, v_bounds, cap=cap)
@@ -274,7 +279,16 @@ class PhasePlot(pg.PlotWidget):
         self._draw_manifolds()
 
     def _draw_equilibria(self) -> None:
-        if not self.show_equilibria or not self.equilibria:
+        shown = self.equilibria if self.show_equilibria else []
+        key = (self.theme, tuple((eq.x, eq.v, eq.kind) for eq in shown))
+        if key == self._equilibria_key:
+            # The same markers (most parameter changes move no equilibrium and change no kind):
+            # only the tooltips' equilibria are new, which is far cheaper than rebuilding the spots.
+            if shown:
+                self.equilibrium_markers.setPointData(shown)
+            return
+        self._equilibria_key = key
+        if not shown:
             self.equilibrium_markers.setData([], [])
             return
         spots = []
@@ -310,7 +324,9 @@ class PhasePlot(pg.PlotWidget):
         """A dot on every trajectory at ``field_time`` (driven systems only)."""
         osc, solution = self._oscillator, self._solution
         if osc is None or solution is None or not osc.is_driven:
-            self.time_dots.setData([], [])
+            if len(self.time_dots.data):
+                self.time_dots.setData([], [])
+            self.time_dots.setVisible(False)  # even empty, a scatter item costs a paint (~0.15 ms)
             return
         points = []
         dt = float(solution.t[1] - solution.t[0]) if len(solution.t) > 1 else 0.0
@@ -322,7 +338,9 @@ class PhasePlot(pg.PlotWidget):
                 index = run.start + round(self.field_time / dt)
                 if 0 <= index < len(run.t) and run.t[index] >= 0:
                     points.append((run.x[index], run.v[index]))
-        self.time_dots.setData([p[0] for p in points], [p[1] for p in points])
+        if points or len(self.time_dots.data):
+            self.time_dots.setData([p[0] for p in points], [p[1] for p in points])
+        self.time_dots.setVisible(bool(points))
 
     # -- input ----------------------------------------------------------------
     def _scene_clicked(self, event) -> None:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QEvent, Qt
 from PySide6.QtWidgets import QGridLayout, QLabel, QSizePolicy, QWidget
 
 from springlab.model import Oscillator, find_equilibria, jacobian, steady_state_amplitude
@@ -113,6 +113,7 @@ class Readout(QWidget):
             "note": "These readouts use the linear theory; for nonlinear laws, its linearisation.",
         }
         self.labels: dict[str, QLabel] = {}
+        self._pads: dict[str, int] = {}  # per label: its size hint's width beyond the text's advance
         places = {"omega0": (0, 0), "period": (0, 1), "zeta": (0, 2), "quality": (0, 3),
                   "amplitude": (1, 0), "resonance": (1, 1), "note": (1, 2)}
         for key, tip in tips.items():
@@ -135,7 +136,33 @@ class Readout(QWidget):
 
     def show_oscillator(self, osc: Oscillator) -> None:
         for key, text in describe(osc).items():
-            if self.labels[key].text() != text:
-                self.labels[key].setText(text)
+            label = self.labels[key]
+            if label.text() != text:
+                label.setText(text)
+                self._hold_size(label)
         self.labels["note"].setVisible(bool(self.labels["note"].text()))
         self.badge.setVisible(osc.has_default_laws and is_at_resonance(osc))
+
+    def _hold_size(self, label: QLabel, shrink: bool = False) -> None:
+        """Fix ``label``'s size, growing it (never shrinking, unless asked) to fit its text.
+
+        A label of fixed size that gets a new text only repaints itself; one that may
+        resize makes the window lay out again and paint a second time. The numbers
+        change on every parameter edit, so the readout neither jitters nor costs that
+        second paint. Whether a text fits is judged from its advance plus the padding
+        the label's size hint added last time (the hint itself lays the text out: slow).
+        """
+        advance = label.fontMetrics().horizontalAdvance(label.text())
+        pad = self._pads.get(label.objectName())
+        if not shrink and pad is not None and advance + pad <= label.maximumWidth():
+            return
+        hint = label.sizeHint()
+        self._pads[label.objectName()] = hint.width() - advance
+        width = hint.width() if shrink else max(hint.width(), label.minimumWidth())
+        label.setFixedSize(width, hint.height())
+
+    def changeEvent(self, event) -> None:
+        super().changeEvent(event)
+        if event.type() == QEvent.Type.FontChange:  # the presentation zoom: sizes start again from the text
+            for label in self.labels.values():
+                self._hold_size(label, shrink=True)

@@ -44,6 +44,7 @@ class SeedLayer:
         self._styled: dict[int, tuple] = {}  # what each curve was last styled with
         self.selected_id: int | None = None
         self.starts = pg.ScatterPlotItem(size=11, symbol="o") if axes == "phase" else None
+        self._starts_key: tuple | None = None  # what the start markers show, and how
         if self.starts is not None:
             self.starts.setZValue(15)
             plot.addItem(self.starts)
@@ -71,6 +72,11 @@ class SeedLayer:
         self.restyle()
         if self.starts is not None:
             shown = [self._seeds[i] for i in runs]
+            key = (self.theme, tuple((s.id, s.x0, s.v0, s.style) for s in shown))
+            if key == self._starts_key:
+                return  # a parameter change moves no start: rebuilding the markers would be wasted
+            self._starts_key = key
+            self.starts.setVisible(bool(shown))  # even empty, a scatter item costs a paint (~0.15 ms)
             self.starts.setData(
                 [s.x0 for s in shown], [s.v0 for s in shown],
                 brush=[pg.mkBrush(seed_colour(self.theme, s.style)) for s in shown],

@@ -1,6 +1,6 @@
 """Benchmark: parameter change to repainted window, beside a bare pyqtgraph floor; and startup.
 
-Run:  python tests/perf/bench_gui.py [--startup-only] [--runs N]   (offscreen; prints medians)
+Run:  python tests/perf/bench_gui.py [--startup-only | --no-startup] [--runs N]   (offscreen; prints medians)
 
 * springlab: set b on the state, which simulates, updates both plots and the
   25×25 direction field, then ``repaint()`` paints the whole window.
@@ -247,6 +247,7 @@ def print_startup(runs: int) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--startup-only", action="store_true", help="only the startup figures (no redraw bench)")
+    parser.add_argument("--no-startup", action="store_true", help="only the redraw bench (no startup figures)")
     parser.add_argument("--runs", type=int, default=7, help="fresh processes per startup figure (default 7)")
     args = parser.parse_args()
     sys.path.insert(0, str(ROOT))
@@ -272,8 +273,9 @@ def main() -> None:
     if seeds is not None:
         print(f"{'springlab with 20 seeds: change -> repaint':<44}{seeds:>12.2f}{'<= 33':>12}")
     window.close()
-    print()
-    print_startup(args.runs)
+    if not args.no_startup:
+        print()
+        print_startup(args.runs)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,118 @@
+"""The redraw after a parameter change does only what changed: no relayout, no rebuilt markers, no idle items."""
+
+from __future__ import annotations
+
+import pytest
+from PySide6.QtCore import QEvent, QObject
+
+from springlab.app import MainWindow
+from springlab.app.presets import find_preset
+from springlab.pg_setup import configure_pyqtgraph
+
+configure_pyqtgraph()
+
+
+@pytest.fixture
+def window(qtbot):
+    win = MainWindow()
+    qtbot.addWidget(win)
+    win.show()
+    qtbot.waitExposed(win)
+    settle(qtbot, win)
+    yield win
+    win.demo.clock.pause()
+
+
+def settle(qtbot, win) -> None:
+    qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=5000)
+
+
+class LayoutRequests(QObject):
+    """Counts LayoutRequest events posted to a widget."""
+
+    def __init__(self, widget) -> None:
+        super().__init__()
+        self.count = 0
+        widget.installEventFilter(self)
+
+    def eventFilter(self, obj, event) -> bool:
+        if event.type() == QEvent.Type.LayoutRequest:
+            self.count += 1
+        return False
+
+
+def fits(label) -> bool:
+    return label.width() >= label.sizeHint().width() and label.height() >= label.sizeHint().height()
+
+
+def test_new_readout_numbers_repaint_the_labels_without_laying_the_window_out_again(qtbot, window):
+    labels = window.readout.labels
+    window.state.set_value("b", 0.25)  # the labels take the sizes of numbers like these
+    settle(qtbot, window)
+    requests = LayoutRequests(window.readout)
+    before = {key: label.geometry() for key, label in labels.items()}
+    window.state.set_value("b", 0.35)
+    settle(qtbot, window)
+    qtbot.wait(20)
+    assert labels["zeta"].text().startswith("ζ = 0.175")
+    assert requests.count == 0
+    assert {key: label.geometry() for key, label in labels.items()} == before
+
+
+def test_readout_labels_grow_to_fit_longer_texts_and_follow_the_zoom(qtbot, window):
+    labels = window.readout.labels
+    narrow = labels["zeta"].width()
+    window.state.update(b=2.0, k=1.0, m=1.0)  # "critically damped" is longer than "underdamped"
+    settle(qtbot, window)
+    assert "critically" in labels["zeta"].text() and labels["zeta"].width() > narrow
+    assert all(fits(label) for label in labels.values() if label.isVisible())
+    window.apply_zoom(1.6)
+    assert all(fits(label) for label in labels.values() if label.isVisible())
+    window.apply_zoom(1.0)  # and shrink back with the text
+    assert all(label.width() == label.sizeHint().width() for label in labels.values() if label.isVisible())
+
+
+def test_equilibrium_markers_are_rebuilt_only_when_an_equilibrium_moves_or_changes_kind(qtbot, window, monkeypatch):
+    plot = window.phase_plot
+    rebuilt = []
+    original = plot.equilibrium_markers.setData
+    monkeypatch.setattr(plot.equilibrium_markers, "setData", lambda *a, **k: rebuilt.append(1) or original(*a, **k))
+    window.state.set_value("b", 0.35)  # still a stable spiral at the origin
+    settle(qtbot, window)
+    assert rebuilt == []
+    spot_data = plot.equilibrium_markers.data["data"]
+    assert list(spot_data) == plot.equilibria  # the tooltips describe the new linearisation
+    assert plot.equilibria[0].eigenvalues[0].real == pytest.approx(-0.175)
+    window.state.set_value("b", 3.0)  # now a stable node: drawn again
+    settle(qtbot, window)
+    assert rebuilt == [1] and plot.equilibria[0].kind == "stable node"
+    window.set_theme("dark")  # new colours: drawn again
+    assert rebuilt == [1, 1]
+
+
+def test_empty_marker_items_are_hidden_and_shown_again_with_points(qtbot, window):
+    plot = window.phase_plot
+    assert not window.state.oscillator.is_driven
+    assert not plot.time_dots.isVisible() and not plot.seed_layer.starts.isVisible()
+    window.seeds.add(0.5, 0.5)
+    settle(qtbot, window)
+    assert plot.seed_layer.starts.isVisible() and len(plot.seed_layer.starts.data) == 1
+    window.apply_preset(find_preset("Driven"))
+    settle(qtbot, window)
+    assert plot.time_dots.isVisible() and len(plot.time_dots.data) >= 1
+    window.seeds.clear()
+    settle(qtbot, window)
+    assert not plot.seed_layer.starts.isVisible()
+
+
+def test_the_start_marker_follows_the_start_and_only_it(qtbot, window, monkeypatch):
+    plot = window.phase_plot
+    moved = []
+    original = plot.start_marker.setData
+    monkeypatch.setattr(plot.start_marker, "setData", lambda *a, **k: moved.append(1) or original(*a, **k))
+    window.state.set_value("k", 2.0)
+    settle(qtbot, window)
+    assert moved == []
+    window.state.set_value("x0", 0.5)
+    settle(qtbot, window)
+    assert moved == [1] and plot.start_marker.getData()[0][0] == 0.5
