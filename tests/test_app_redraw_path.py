@@ -116,3 +116,21 @@ def test_the_start_marker_follows_the_start_and_only_it(qtbot, window, monkeypat
     window.state.set_value("x0", 0.5)
     settle(qtbot, window)
     assert moved == [1] and plot.start_marker.getData()[0][0] == 0.5
+
+
+def test_a_redraw_that_moves_the_view_draws_the_field_and_equilibria_once(qtbot, window, monkeypatch):
+    import springlab.app.phase_panel as phase_panel
+
+    fields, scans = [], []
+    field, scan = phase_panel.direction_field, phase_panel.find_equilibria
+    monkeypatch.setattr(phase_panel, "direction_field", lambda *a, **k: fields.append(1) or field(*a, **k))
+    monkeypatch.setattr(phase_panel, "find_equilibria", lambda *a, **k: scans.append(1) or scan(*a, **k))
+    view = window.phase_plot.getPlotItem().getViewBox()
+    before = view.viewRange()
+    window.state.set_value("x0", 4.0)  # a wider trajectory: the view grows
+    settle(qtbot, window)
+    assert view.viewRange() != before
+    assert (len(fields), len(scans)) == (1, 1)
+    xs, _ = window.phase_plot.field.getData()
+    (x0, x1), _ = view.viewRange()
+    assert xs.min() >= x0 and xs.max() <= x1 and xs.max() - xs.min() > 0.8 * (x1 - x0)  # drawn for the new view

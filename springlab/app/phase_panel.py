@@ -97,6 +97,7 @@ class PhasePlot(pg.PlotWidget):
         self._run_settings = None
         self._start: tuple[float, float] | None = None  # what start_marker shows
         self._equilibria_key: tuple | None = None  # what equilibrium_markers show, and how
+        self._fitting = False  # show_solution is moving the view, and redraws what depends on it once after
         view = self.getPlotItem().getViewBox()
 
         self.field = pg.PlotCurveItem(connect="pairs")
@@ -166,7 +167,11 @@ class PhasePlot(pg.PlotWidget):
             self.start_marker.setData([start[0]], [start[1]])
         x_bounds = (min(float(np.min(solution.x)), 0.0), max(float(np.max(solution.x)), 0.0))
         v_bounds = (min(float(np.min(solution.v)), 0.0), max(float(np.max(solution.v)), 0.0))
-        self.ranges.fit(x_bounds, v_bounds, cap=cap)
+        self._fitting = True  # a new range would draw the field and equilibria here, and again below
+        try:
+            self.ranges.fit(x_bounds, v_bounds, cap=cap)
+        finally:
+            self._fitting = False
         self.trajectory.set_samples(solution.x, solution.v)
         self._refresh_view_dependent()
 
@@ -211,7 +216,7 @@ class PhasePlot(pg.PlotWidget):
 
     # -- drawing --------------------------------------------------------------
     def _refresh_view_dependent(self, *_args) -> None:
-        if self._oscillator is None:
+        if self._oscillator is None or self._fitting:
             return
         self._refresh_field()
         self._refresh_nullclines()
