@@ -11,7 +11,7 @@ Run:  python tests/perf/bench_gui.py [--startup-only | --no-startup] [--runs N] 
   pens, as plain pyqtgraph code would.
 * startup: fresh processes of the interpreter running this script, from the
   first line of the process's script to the painted main window, with the
-  JIT cache warm (one run first warms it). The app's start
+  JIT cache and the bytecode (.pyc) cache warm (one run first warms them). The app's start
   (``MainWindow(paint_first=True)``) paints the window before the first
   simulation, so two figures are printed: the first painted window, and the
   first painted window with the curves drawn (what the event loop's next
@@ -188,6 +188,7 @@ print(painted, time.perf_counter() - start)
 def _startup_run(paint_first: bool) -> tuple[float, float]:
     script = STARTUP_SCRIPT.replace("PAINT_FIRST", str(paint_first))
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH"))))}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)  # an installed package has its .pyc; compiling each run is ~0.15 s
     out = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True, text=True, env=env, cwd=ROOT)
     painted, curves = out.stdout.strip().splitlines()[-1].split()
     return float(painted), float(curves)
@@ -224,6 +225,9 @@ def describe_interpreter() -> list[str]:
         f"interpreter: {sys.executable} (Python {sys.version.split()[0]}, "
         f"{'virtual environment ' + sys.prefix if in_venv else 'no virtual environment'})",
         f"libraries: {libraries}; springlab from {ROOT}",
+        "bytecode: the runs write and reuse .pyc files, as an installed package has them"
+        + (" (PYTHONDONTWRITEBYTECODE is set here: cleared for the runs)" if os.environ.get("PYTHONDONTWRITEBYTECODE")
+           else ""),
         "scipy importable: " + ("yes: numba imports it at its first call, so this startup is slower than "
                                 "a `pip install .` (which brings no scipy)" if scipy else
                                 "no, as after `pip install .`"),
