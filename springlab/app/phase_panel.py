@@ -78,7 +78,7 @@ class PhasePlot(pg.PlotWidget):
     clicked = Signal(float, float, bool)
 
     def __init__(self, theme: Theme, density: int = 25, parent=None) -> None:
-        super().__init__(parent=parent)
+        super().__init__(parent=parent, enableMenu=False)  # configure_plot turns the menus off: build none
         configure_plot(self, "phase_plot", "Position x [m]", "Velocity v [m/s]")
         self.setToolTip("Phase plane: click to seed a trajectory (Shift+click: both directions). "
                         "Drag to pan, wheel to zoom.")

@@ -20,7 +20,7 @@ class TimePlot(pg.PlotWidget):
     """x(t) of the main trajectory in the main colour, and of each seed in its own."""
 
     def __init__(self, theme: Theme, parent=None) -> None:
-        super().__init__(parent=parent)
+        super().__init__(parent=parent, enableMenu=False)  # configure_plot turns the menus off: build none
         configure_plot(self, "time_plot", "Time t [s]", "Position x [m]")
         self.setToolTip("Position x(t). Drag to pan, wheel to zoom; View ▸ Reset view restores.")
         view = self.getPlotItem().getViewBox()
