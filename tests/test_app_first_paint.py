@@ -40,9 +40,9 @@ def test_the_window_paints_first_and_draws_the_curves_on_the_next_turn(qtbot):
     assert win.solution is None and win.scheduler.held and win.scheduler.frames == 0
     assert len(win.time_plot.curve.samples[0]) == 0
     assert win.readout.labels["omega0"].text() == describe(win.state.oscillator)["omega0"]  # needs no simulation
-    win.show()
-    qtbot.waitUntil(lambda: win.solution is not None, timeout=10_000)
-    assert not win.scheduler.held and win.scheduler.frames == 1
+    with qtbot.waitSignal(win.first_drawn, timeout=10_000):
+        win.show()
+    assert win.solution is not None and not win.scheduler.held and win.scheduler.frames == 1
     assert_shows(win, model_of(win))
 
 

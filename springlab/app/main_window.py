@@ -69,6 +69,8 @@ class MainWindow(QMainWindow):
     closing = Signal()
     #: Emitted with each panel built on demand (``build_on_show``), so features can reach its widgets.
     panel_built = Signal(object)
+    #: Emitted once by a ``paint_first`` window when its first draw is painted: the curves are on screen.
+    first_drawn = Signal()
 
     def __init__(self, state: SimulationState | None = None, parent: QWidget | None = None, *,
                  paint_first: bool = False) -> None:
@@ -286,6 +288,7 @@ class MainWindow(QMainWindow):
         self.flush_redraw()
         if self.isVisible():
             self.repaint()  # the curves reach the screen before anything queued meanwhile runs
+        self.first_drawn.emit()
 
     def flush_redraw(self) -> None:
         """Draw now if a draw is owed (also one held for the first paint): for code that needs the data."""

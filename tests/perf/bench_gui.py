@@ -11,16 +11,18 @@ Run:  python tests/perf/bench_gui.py [--startup-only | --no-startup] [--runs N] 
   pens, as plain pyqtgraph code would.
 * startup: fresh processes of the interpreter running this script, from the
   first line of the process's script to the painted main window, with the
-  JIT cache and the bytecode (.pyc) cache warm (one run first warms them). The app's start
-  (``MainWindow(paint_first=True)``) paints the window before the first
-  simulation, so two figures are printed: the first painted window, and the
-  first painted window with the curves drawn (what the event loop's next
-  turn adds: the held first draw and its paint). A third row is the
-  constructor that draws before it returns (tests, scripts, the headless
-  export), shown and painted. The interpreter and whether scipy is
-  importable are printed too: numba imports scipy at its first compile or
-  cache load when it is installed (a few tenths of a second), and
-  ``pip install .`` does not bring it, so a dev environment reads slower.
+  JIT cache and the bytecode (.pyc) cache warm (one run first warms them).
+  The app's start (``MainWindow(paint_first=True)``) paints the window
+  before the first simulation, so two figures are printed: the first
+  painted window, and the first painted window with the curves drawn (the
+  held first draw on the event loop's next turn, and its paint), each timed
+  to the end of that paint with the event loop run as ``app.exec()`` would.
+  A third row is the constructor that draws before it returns (tests,
+  scripts, the headless export), to the end of the first event-loop turn
+  that paints it. The interpreter and whether scipy is importable are
+  printed too: numba imports scipy at its first compile or cache load when
+  it is installed (a few tenths of a second), and ``pip install .`` does
+  not bring it, so a dev environment reads slower.
 """
 
 from __future__ import annotations
@@ -173,15 +175,41 @@ import os
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 from springlab.cli import _application
 app = _application()  # the app's own QApplication set-up: names, icon, pyqtgraph options
+from PySide6.QtCore import QEvent, QObject, Qt, Signal
 from springlab.app import MainWindow
+
+
+class PaintClock(QObject):
+    # When the window's first paint is done: a paint starts with the window's Paint event, and a
+    # queued call posted then is delivered after that paint and its flush to the screen.
+    painted = Signal()
+
+    def __init__(self, window):
+        super().__init__()
+        self.window = window
+        self.at = None
+        self.armed = False
+        self.painted.connect(self._stamp, Qt.ConnectionType.QueuedConnection)
+        window.installEventFilter(self)
+
+    def eventFilter(self, obj, event):
+        if obj is self.window and event.type() == QEvent.Type.Paint and not self.armed:
+            self.armed = True
+            self.painted.emit()
+        return False
+
+    def _stamp(self):
+        self.at = time.perf_counter() - start
+
+
 window = MainWindow(paint_first=PAINT_FIRST)
-window.show()
-window.repaint()
-painted = time.perf_counter() - start
-window.flush_redraw()  # the event loop's next turn: the held first draw ...
-window.repaint()  # ... and the paint that shows its curves
-assert window.solution is not None
-print(painted, time.perf_counter() - start)
+clock = PaintClock(window)
+drawn = []  # a paint_first window says when its held first draw is painted
+window.first_drawn.connect(lambda: drawn.append(time.perf_counter() - start))
+window.show()  # then the event loop, as app.exec() would run it
+while clock.at is None or (PAINT_FIRST and not drawn):
+    app.processEvents()
+print(clock.at, drawn[0] if PAINT_FIRST else clock.at)
 """
 
 
@@ -242,7 +270,7 @@ def print_startup(runs: int) -> None:
     print(f"{'case':<56}{'median':>8}{'min':>8}{'max':>8}{'target':>10}")
     rows = (("first", "first painted window (the app: curves follow)", "<= 1.5"),
             ("curves", "first painted window with the curves drawn", ""),
-            ("sync", "MainWindow() that draws first, shown and painted", ""))
+            ("sync", "MainWindow() that draws first, its first turn painted", ""))
     for key, label, target in rows:
         median, low, high = figures[key]
         print(f"{label:<56}{median:>8.3f}{low:>8.3f}{high:>8.3f}{target:>10}")
