@@ -59,9 +59,11 @@ def test_construction_builds_no_hidden_or_tabbed_panel(qtbot):
     assert win.solution is not None  # the window itself is complete
 
 
-def test_tabbed_panels_are_built_on_the_turns_after_the_first_redraw_hidden_ones_stay_unbuilt(qtbot):
+def test_tabbed_panels_wait_for_the_first_paint_then_are_built_hidden_ones_stay_unbuilt(qtbot):
     win = MainWindow()
     qtbot.addWidget(win)
+    qtbot.wait(30)  # event-loop turns, but nothing painted yet: the first frame never waits for them
+    assert not built(win, EnergyPanel) and not built(win, ComparisonPanel)
     win.show()
     qtbot.waitUntil(lambda: built(win, EnergyPanel) and built(win, ComparisonPanel), timeout=3000)
     assert win.demo.energy_dock.widget() is win.demo.energy

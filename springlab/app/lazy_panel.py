@@ -5,17 +5,36 @@ comparison, resonance, Poincaré) are plots with legends and controls that
 cost start-up time for something a user may never open. ``LazyPanel`` gives
 such a dock an empty placeholder and builds the real panel when the dock is
 first shown, or earlier when code asks for it (``get``), so callers always
-receive the finished panel.
+receive the finished panel. ``after_next_paint`` runs such work once a
+window has painted, so that it never delays a frame.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 
-from PySide6.QtCore import QObject, Signal
+from PySide6.QtCore import QEvent, QObject, QTimer, Signal
 from PySide6.QtWidgets import QDockWidget, QWidget
 
-__all__ = ["LazyPanel"]
+__all__ = ["LazyPanel", "after_next_paint"]
+
+
+class _AfterNextPaint(QObject):
+    def __init__(self, widget: QWidget, then: Callable[[], None]) -> None:
+        super().__init__(widget)
+        self._then = then
+        widget.installEventFilter(self)
+
+    def eventFilter(self, obj: QObject, event: QEvent) -> bool:
+        if event.type() == QEvent.Type.Paint:
+            obj.removeEventFilter(self)
+            QTimer.singleShot(0, self, self._then)  # once the whole window is painted and on screen
+        return False
+
+
+def after_next_paint(widget: QWidget, then: Callable[[], None]) -> None:
+    """Call ``then`` on an event-loop turn after ``widget`` next paints (it never runs if it never paints)."""
+    _AfterNextPaint(widget, then)
 
 
 class LazyPanel(QObject):

@@ -11,7 +11,7 @@ import dataclasses
 import time
 from collections.abc import Callable
 
-from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
+from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QAction, QActionGroup, QFont, QKeySequence
 from PySide6.QtWidgets import (
     QApplication,
@@ -32,7 +32,7 @@ from .auto_range import growth_cap
 from .features import install_features
 from .law_compiler import LawCompiler
 from .law_panel import LawPanel
-from .lazy_panel import LazyPanel
+from .lazy_panel import LazyPanel, after_next_paint
 from .parameter_panel import ParameterPanel
 from .phase_controls import PhaseControls
 from .phase_panel import PhasePlot
@@ -282,7 +282,7 @@ class MainWindow(QMainWindow):
         self.readout.show_oscillator(self.state.oscillator)
         self.scheduler.hold()
         self.scheduler.request()
-        self._first_paint = _FirstPaint(self, self._first_draw)
+        after_next_paint(self, self._first_draw)
 
     def _first_draw(self) -> None:
         self.flush_redraw()
@@ -424,21 +424,6 @@ class MainWindow(QMainWindow):
             "<p>Explore the spring-mass-damper: damping, driving, resonance and the phase plane.</p>"
             "<p>After Engineering Computations, module 3, lesson 4.</p>",
         )
-
-
-class _FirstPaint(QObject):
-    """Calls ``then`` on the event-loop turn after ``window`` first paints."""
-
-    def __init__(self, window: QWidget, then: Callable[[], None]) -> None:
-        super().__init__(window)
-        self._then = then
-        window.installEventFilter(self)
-
-    def eventFilter(self, obj: QObject, event: QEvent) -> bool:
-        if event.type() == QEvent.Type.Paint:
-            obj.removeEventFilter(self)
-            QTimer.singleShot(0, self, self._then)  # after the whole window is painted and shown
-        return False
 
 
 def ensure_application() -> QApplication:

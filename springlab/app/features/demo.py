@@ -7,9 +7,10 @@ follows ``window.redrawn``: a redraw only re-reads the new solution (the
 clock keeps its time, so a parameter changed while playing goes on
 smoothly), and a hidden dock does no work until it is shown. The Energy
 and Schemes panels start tabbed behind the animation, so the first frame
-does not wait for them: they are built one per event-loop turn after the
-first redraw, or sooner when their tab is raised or ``demo.energy`` /
-``demo.comparison`` is read. Frames move items; they never simulate.
+does not wait for them: they are built on the event-loop turn after the
+window first paints its plots, or sooner when their tab is raised or
+``demo.energy`` / ``demo.comparison`` is read. Frames move items; they never
+simulate.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from PySide6.QtWidgets import QAbstractSpinBox, QDockWidget, QHBoxLayout, QWidge
 from springlab.model.energy import driving_force
 
 from ..animation_view import AnimationView
+from ..lazy_panel import after_next_paint
 from ..playback import PlaybackClock, PlaybackControls, PlaybackCursors, cache_plot_items, sample_index
 from ..theme import Theme
 
@@ -148,19 +150,12 @@ class ClassroomDemo(QObject):
         return panel
 
     def _build_tabs_when_idle(self) -> None:
-        """Once, after the first redraw: build the tabbed panels on the following turns, one per turn.
+        """Once, after the first redraw: build the tabbed panels when that redraw has been painted.
 
         Behind their tab they cost the first frame nothing, and raising the tab later is instant.
         """
         self.window.redrawn.disconnect(self._build_tabs_when_idle)
-        waiting = [self._energy, self._comparison]
-
-        def build_next() -> None:
-            if waiting:
-                waiting.pop(0).get()
-                QTimer.singleShot(0, self, build_next)
-
-        QTimer.singleShot(0, self, build_next)
+        after_next_paint(self.window, lambda: (self._energy.get(), self._comparison.get()))
 
     def _built_panels(self) -> list:
         return [lazy.get() for lazy in (self._energy, self._comparison) if lazy.is_built]
