@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable
 
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QAction, QActionGroup, QFont, QKeySequence
@@ -31,6 +32,7 @@ from .auto_range import growth_cap
 from .features import install_features
 from .law_compiler import LawCompiler
 from .law_panel import LawPanel
+from .lazy_panel import LazyPanel, after_next_paint
 from .memory import IdleTrimmer
 from .parameter_panel import ParameterPanel
 from .phase_controls import PhaseControls
@@ -66,9 +68,18 @@ class MainWindow(QMainWindow):
     theme_changed = Signal(object)
     #: Emitted when the window closes, so features can stop background work.
     closing = Signal()
+    #: Emitted with each panel built on demand (``build_on_show``), so features can reach its widgets.
+    panel_built = Signal(object)
+    #: Emitted once by a ``paint_first`` window when its first draw is painted: the curves are on screen.
+    first_drawn = Signal()
 
-    def __init__(self, state: SimulationState | None = None, parent: QWidget | None = None) -> None:
+    def __init__(self, state: SimulationState | None = None, parent: QWidget | None = None, *,
+                 paint_first: bool = False) -> None:
+        """``paint_first``: the window paints once before the first simulation, which the event loop runs
+        on its next turn (the app's start: the window appears sooner). Otherwise the plots are drawn
+        before the constructor returns, as code that reads them at once expects."""
         super().__init__(parent)
+        self._lazy_attributes: dict[str, Callable[[], object]] = {}
         self.setWindowTitle("SpringLab")
         self.setObjectName("main_window")
         self.state = state if state is not None else SimulationState()
@@ -153,7 +164,41 @@ class MainWindow(QMainWindow):
         self.resize(1400, 860)
         splitter.setSizes([1000, 1000])
         install_features(self)
-        self.redraw()
+        if paint_first:
+            self._draw_after_first_paint()
+        else:
+            self.redraw()
+
+    # -- parts built on demand ----------------------------------------------
+    def add_lazy_attribute(self, name: str, build: Callable[[], object]) -> None:
+        """Make ``self.<name>`` the result of ``build()``, called the first time it is read.
+
+        Features use it for the panels of docks that start hidden: they are
+        built when first shown, or when code reads the attribute, whichever
+        comes first, so start-up does not pay for them.
+        """
+        self._lazy_attributes[name] = build
+
+    def build_on_show(self, dock: QDockWidget, build: Callable[[], QWidget], attribute: str = "") -> LazyPanel:
+        """Put the panel ``build()`` makes into ``dock`` when the dock is first shown or the panel first needed.
+
+        With ``attribute``, reading ``self.<attribute>`` is one way of needing it.
+        """
+        lazy = LazyPanel(dock, build)
+        lazy.built.connect(self.panel_built)
+        if attribute:
+            self.add_lazy_attribute(attribute, lazy.get)
+        return lazy
+
+    def __getattr__(self, name: str):
+        # Reached only when ordinary lookup fails.
+        build = self.__dict__.get("_lazy_attributes", {}).get(name)
+        if build is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        value = build()
+        self._lazy_attributes.pop(name, None)
+        setattr(self, name, value)
+        return value
 
     # -- menus ------------------------------------------------------------
     def make_action(self, text: str, slot, shortcut=None, tip: str = "", name: str = "") -> QAction:
@@ -230,6 +275,28 @@ class MainWindow(QMainWindow):
         help_menu.addAction(self.make_action("&About SpringLab", self.show_about, tip="Version and credits"))
 
     # -- drawing ----------------------------------------------------------
+    def _draw_after_first_paint(self) -> None:
+        """Hold the first draw (and any request before it) until the window has painted once.
+
+        The first simulation is the first call into numba in the process, a few tenths of a
+        second; painting first shows the window without waiting for it. The readout needs no
+        simulation, so it is filled in now.
+        """
+        self.readout.show_oscillator(self.state.oscillator)
+        self.scheduler.hold()
+        self.scheduler.request()
+        after_next_paint(self, self._first_draw)
+
+    def _first_draw(self) -> None:
+        self.flush_redraw()
+        if self.isVisible():
+            self.repaint()  # the curves reach the screen before anything queued meanwhile runs
+        self.first_drawn.emit()
+
+    def flush_redraw(self) -> None:
+        """Draw now if a draw is owed (also one held for the first paint): for code that needs the data."""
+        self.scheduler.release()
+
     def redraw(self) -> None:
         """Simulate the current state once and hand the result to both plots."""
         started = time.perf_counter()
