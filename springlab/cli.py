@@ -113,7 +113,7 @@ def _import_the_model_before_qt() -> None:
 
     From its import on, PySide6 reads the source of every module imported after it (with
     inspect.getsource, looking for its opt-in ``__feature__`` switches); numpy and numba are
-    some 250 modules of the start, about 70 ms of that reading when they come after Qt.
+    some 300 modules of the start, about 70 ms of that reading when they come after Qt.
     """
     import springlab.model  # noqa: F401
 

@@ -138,7 +138,7 @@ IMPORT_ORDER = textwrap.dedent("""
 
 
 def test_the_app_imports_numpy_and_numba_before_qt():
-    """PySide6 reads the source of each module imported after it; the ~250 of numpy and numba need not be."""
+    """PySide6 reads the source of each module imported after it; the ~300 of numpy and numba need not be."""
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
     result = subprocess.run([sys.executable, "-c", IMPORT_ORDER], cwd=ROOT, env=env, capture_output=True, text=True,
                             timeout=300, check=True)
