@@ -16,4 +16,8 @@ def window(qtbot):
     """A shown main window, its first redraw done (test files with other needs define their own)."""
     from gui import shown_window
 
-    return shown_window(qtbot)
+    win = shown_window(qtbot)
+    yield win
+    demo = getattr(win, "demo", None)
+    if demo is not None:
+        demo.clock.pause()  # a playing animation would keep ticking into the next test

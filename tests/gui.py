@@ -10,7 +10,7 @@ __all__ = ["settle", "shown_window"]
 configure_pyqtgraph()  # the app's own drawing options (antialiasing), as in the running app
 
 
-def settle(qtbot, win, timeout: int = 3000) -> None:
+def settle(qtbot, win, timeout: int = 5000) -> None:
     """Wait until the window has drawn every change asked of it."""
     qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=timeout)
 

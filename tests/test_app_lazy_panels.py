@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from gui import settle
 from PySide6.QtWidgets import QDockWidget, QLabel, QWidget
 
 from springlab.app import MainWindow
@@ -22,21 +23,6 @@ from springlab.pg_setup import configure_pyqtgraph
 configure_pyqtgraph()
 
 LAZY = (EnergyPanel, ComparisonPanel, ResonancePanel, PoincarePanel)
-
-
-@pytest.fixture
-def window(qtbot):
-    win = MainWindow()
-    qtbot.addWidget(win)
-    win.show()
-    qtbot.waitExposed(win)
-    settle(qtbot, win)
-    yield win
-    win.demo.clock.pause()
-
-
-def settle(qtbot, win) -> None:
-    qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=5000)
 
 
 def show_tab(qtbot, win, dock: QDockWidget) -> None:

@@ -3,28 +3,13 @@
 from __future__ import annotations
 
 import pytest
+from gui import settle
 from PySide6.QtCore import QEvent, QObject
 
-from springlab.app import MainWindow
 from springlab.app.presets import find_preset
 from springlab.pg_setup import configure_pyqtgraph
 
 configure_pyqtgraph()
-
-
-@pytest.fixture
-def window(qtbot):
-    win = MainWindow()
-    qtbot.addWidget(win)
-    win.show()
-    qtbot.waitExposed(win)
-    settle(qtbot, win)
-    yield win
-    win.demo.clock.pause()
-
-
-def settle(qtbot, win) -> None:
-    qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=5000)
 
 
 class LayoutRequests(QObject):
