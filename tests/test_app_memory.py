@@ -25,7 +25,15 @@ def test_release_returns_freed_heap_to_the_system():
     assert rss_mb() < before - 50
 
 
-def test_the_window_releases_memory_only_after_a_quiet_spell(qtbot):
+def test_the_window_releases_memory_only_after_a_quiet_spell_and_off_the_gui_thread(qtbot, monkeypatch):
+    import threading
+
+    from springlab.app import memory
+
+    threads: list[str] = []
+    real = memory.release_free_memory
+    monkeypatch.setattr(memory, "release_free_memory", lambda: (threads.append(threading.current_thread().name),
+                                                                real())[1])
     window = MainWindow()
     qtbot.addWidget(window)
     window.memory = trimmer = IdleTrimmer(window, idle_ms=200)
@@ -39,3 +47,4 @@ def test_the_window_releases_memory_only_after_a_quiet_spell(qtbot):
     qtbot.waitUntil(lambda: trimmer.releases == 1, timeout=3000)
     qtbot.wait(400)
     assert trimmer.releases == 1  # once per quiet spell, not on a timer
+    assert threads == ["springlab-memory"]  # a trim of a big heap takes a while: never on the GUI thread

@@ -6,7 +6,9 @@ after the first large free, so later large arrays come from the heap, and
 worker threads get heaps of their own), so the resident size of a session
 left running all lesson creeps up although nothing leaks: the GUI soak saw
 about 40 MB of its growth go away with one ``malloc_trim``. ``IdleTrimmer``
-calls it a few seconds after the last redraw, never during a burst.
+calls it a few seconds after the last redraw, never during a burst, in a
+thread of its own: on a heap of a few hundred MB the call takes up to a
+couple of hundred ms, and ctypes lets the GUI thread run meanwhile.
 Elsewhere than glibc it does nothing.
 """
 
@@ -16,6 +18,7 @@ import ctypes
 import ctypes.util
 import functools
 import sys
+import threading
 
 from PySide6.QtCore import QObject, QTimer
 
@@ -54,6 +57,7 @@ class IdleTrimmer(QObject):
     def __init__(self, parent: QObject | None = None, idle_ms: int = IDLE_MS) -> None:
         super().__init__(parent)
         self.releases = 0
+        self._worker: threading.Thread | None = None
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
         self._timer.setInterval(idle_ms)
@@ -63,5 +67,11 @@ class IdleTrimmer(QObject):
         self._timer.start()  # restarts: a burst of redraws postpones it
 
     def _release(self) -> None:
+        if self._worker is not None and self._worker.is_alive():
+            return  # the last release is still running
+        self._worker = threading.Thread(target=self._run, name="springlab-memory", daemon=True)
+        self._worker.start()
+
+    def _run(self) -> None:
         if release_free_memory():
-            self.releases += 1
+            self.releases += 1  # read by the GUI thread (tests, the soak) only
