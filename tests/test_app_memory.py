@@ -36,15 +36,20 @@ def test_the_window_releases_memory_only_after_a_quiet_spell_and_off_the_gui_thr
                                                                 real())[1])
     window = MainWindow()
     qtbot.addWidget(window)
-    window.memory = trimmer = IdleTrimmer(window, idle_ms=200)
+    window.redrawn.disconnect(window.memory.poke)  # the window's own trimmer: replaced by one to watch
+    window.memory.stop()
+    window.memory = trimmer = IdleTrimmer(window, idle_ms=5000)
     window.redrawn.connect(trimmer.poke)
     window.show()
     qtbot.waitExposed(window)
-    for b in np.linspace(0.1, 1.0, 10):  # a burst: each redraw postpones the release
+    for b in np.linspace(0.1, 1.0, 10):  # a burst: each redraw starts the wait again (no timing assumed)
         window.state.update(b=float(b))
-        qtbot.wait(50)
+        qtbot.waitUntil(lambda: not window.scheduler.pending, timeout=5000)
+        assert trimmer.remaining_ms > 3000
         assert trimmer.releases == 0
-    qtbot.waitUntil(lambda: trimmer.releases == 1, timeout=3000)
+    trimmer.set_idle_ms(100)
+    trimmer.poke()
+    qtbot.waitUntil(lambda: trimmer.releases == 1, timeout=5000)
     qtbot.wait(400)
     assert trimmer.releases == 1  # once per quiet spell, not on a timer
     assert threads == ["springlab-memory"]  # a trim of a big heap takes a while: never on the GUI thread

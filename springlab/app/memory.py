@@ -63,6 +63,18 @@ class IdleTrimmer(QObject):
         self._timer.setInterval(idle_ms)
         self._timer.timeout.connect(self._release)
 
+    @property
+    def remaining_ms(self) -> int:
+        """How long until the release, if one is due (-1 when none is)."""
+        return self._timer.remainingTime() if self._timer.isActive() else -1
+
+    def set_idle_ms(self, idle_ms: int) -> None:
+        self._timer.setInterval(idle_ms)
+
+    def stop(self) -> None:
+        """Cancel a release that is due (one running finishes)."""
+        self._timer.stop()
+
     def poke(self, *_args) -> None:
         self._timer.start()  # restarts: a burst of redraws postpones it
 
