@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from gui import shown_window
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication, QDoubleSpinBox, QPushButton
 
-from springlab.app import MainWindow
 from springlab.app.animation_view import BLOCK_SIDE_LIMITS, COILS, WALL_X
 from springlab.app.comparison_panel import ERROR_FLOOR
 from springlab.app.theme import DARK
@@ -19,10 +19,8 @@ configure_pyqtgraph()
 
 @pytest.fixture
 def window(qtbot):
-    win = MainWindow()
-    qtbot.addWidget(win)
-    win.show()
-    qtbot.waitExposed(win)
+    """The shared shown window, once the demo's panels have also drawn their first case."""
+    win = shown_window(qtbot)
     settle(qtbot, win)
     yield win
     win.demo.clock.pause()

@@ -30,7 +30,6 @@ from PySide6.QtWidgets import QApplication, QMessageBox
 
 import springlab
 import springlab.__main__ as springlab_main
-from springlab.app import MainWindow
 from springlab.app.error_guard import MAX_OPEN_BOXES, ErrorGuard, error_key
 from springlab.model import simulate
 from springlab.pg_setup import configure_pyqtgraph
@@ -187,14 +186,7 @@ def test_no_display_prints_one_helpful_line_instead_of_aborting(tmp_path, args):
 
 
 # -- (c) an exception inside a slot ------------------------------------------------
-@pytest.fixture
-def window(qtbot):
-    win = MainWindow()
-    qtbot.addWidget(win)
-    win.show()
-    qtbot.waitExposed(win)
-    return win
-
+# ``window``: the shared shown window (conftest.py).
 
 @pytest.fixture
 def guard(window):
