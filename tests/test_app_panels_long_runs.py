@@ -16,8 +16,7 @@ import weakref
 
 import numpy as np
 import pytest
-from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QDockWidget
+from gui import show_every_dock
 
 from springlab.app import MainWindow, comparison_runs, energy_panel, poincare_panel, resonance_panel
 from springlab.app.background import Cancelled
@@ -314,20 +313,6 @@ def test_nonlinear_sweeps_fade_the_old_ones_and_run_in_the_worker(qtbot, threads
 
 
 # -- everything open in the window ----------------------------------------------------------
-def show_every_dock(window) -> None:
-    """Every dock on screen at once: the tabbed ones moved beside each other."""
-    demo = window.demo
-    for dock in window.findChildren(QDockWidget):
-        dock.show()
-    bottom, right = Qt.DockWidgetArea.BottomDockWidgetArea, Qt.DockWidgetArea.RightDockWidgetArea
-    for dock, area, orientation in ((demo.energy_dock, bottom, Qt.Orientation.Horizontal),
-                                    (demo.comparison_dock, bottom, Qt.Orientation.Horizontal),
-                                    (window.poincare_dock, right, Qt.Orientation.Vertical)):
-        window.removeDockWidget(dock)
-        window.addDockWidget(area, dock, orientation)
-        dock.show()
-
-
 def test_with_every_panel_open_a_change_at_the_step_cap_leaves_the_long_work_pending(qtbot):
     window = MainWindow()
     qtbot.addWidget(window)

@@ -40,9 +40,11 @@ from pathlib import Path
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # measure the checkout this file lives in
+sys.path.insert(0, str(ROOT / "tests"))  # and share the GUI tests' helpers
 
+from gui import show_every_dock  # noqa: E402
 from PySide6.QtCore import Qt, QTimer  # noqa: E402
-from PySide6.QtWidgets import QApplication, QDockWidget  # noqa: E402
+from PySide6.QtWidgets import QApplication  # noqa: E402
 
 BUDGET_MS = 250.0
 TICK_MS = 2
@@ -75,20 +77,6 @@ class StallProbe:
     def start(self) -> None:
         self.reset()
         self.timer.start()
-
-
-def show_every_dock(window) -> None:
-    demo = window.demo
-    for dock in window.findChildren(QDockWidget):
-        dock.show()
-    bottom, right = Qt.DockWidgetArea.BottomDockWidgetArea, Qt.DockWidgetArea.RightDockWidgetArea
-    for dock, area, orientation in ((demo.energy_dock, bottom, Qt.Orientation.Horizontal),
-                                    (demo.comparison_dock, bottom, Qt.Orientation.Horizontal),
-                                    (window.poincare_dock, right, Qt.Orientation.Vertical)):
-        window.removeDockWidget(dock)
-        window.addDockWidget(area, dock, orientation)
-        dock.show()
-    window.resize(1900, 1100)
 
 
 def panels_pending(window) -> bool | None:
@@ -149,6 +137,7 @@ def main() -> None:
     window.show()
     app.processEvents()
     show_every_dock(window)
+    window.resize(1900, 1100)
     settle(app, window)
     comparison = window.demo.comparison
     for box in comparison.checks.values():
