@@ -34,12 +34,17 @@ def main(argv: list[str] | None = None) -> int:
     With no display on Linux the app prints one line about QT_QPA_PLATFORM
     instead of letting Qt abort.
     """
+    arguments = sys.argv[1:] if argv is None else argv
+    if arguments == ["--compile-helper"]:  # the frozen app, started as its own law-compile helper
+        from springlab.model.compile_helper import serve
+
+        return serve()
     from springlab.cli import main as cli_main
 
     previous_hook = sys.excepthook
     sys.excepthook = _guard_once_qt_runs
     try:
-        return cli_main(sys.argv[1:] if argv is None else argv, display_available=_display_available)
+        return cli_main(arguments, display_available=_display_available)
     finally:
         sys.excepthook = previous_hook
 

@@ -81,9 +81,6 @@ SLOW_ACTION_MS = 1000.0
 #: Most memory a long session may gain after its warm-up.
 MEMORY_BUDGET_MB = 50.0
 
-#: RSS each compiled force-law kernel module keeps for the session (measured: about 3 MB; numba frees none).
-JIT_MB_PER_LAW = 4.0
-
 #: What students type. Valid numbers, the ends of every range, and garbage.
 TYPED = ["abc", "1e400", "", "-0", "nan", "1,5", "inf", "-inf", "1e-400", "0", "-1", "99999999", "0.0001",
          "1e-5", "+", "-", ".", "1.2.3", " 7 ", "½", "0x10", "1_000", "0.5", "1", "2.5", "10", "-3", "0.01",
@@ -302,7 +299,7 @@ class SoakReport:
             f"(peak {self.tracemalloc_peak_mb:.0f} MB), RSS {self.rss_growth_mb:+.1f} MB "
             f"(from {self.rss_start_mb:.0f} MB, peak {self.rss_peak_mb:.0f} MB)\n"
             f"  force laws compiled after warm-up: {self.laws_compiled} "
-            f"(numba keeps each one's machine code: allowed {JIT_MB_PER_LAW:g} MB of RSS each)\n"
+            f"(in the compile helper; this process loads each from the disk cache, about 0.3 MB)\n"
             f"  most seeds {self.max_seeds}, most steps {self.max_steps:,}; "
             f"known bugs hit: {dict(self.known_bugs) or 'none'}; "
             f"dialogs closed: {dict(self.dialogs_closed) or 'none'}\n"
@@ -821,7 +818,7 @@ def test_short_soak(qtbot, qtlog, window, capsys):
     report = _run_soak(qtbot, qtlog, window, SHORT_ACTIONS, warm_up=SHORT_ACTIONS // 3, capsys=capsys, trace=False)
     assert report.actions == SHORT_ACTIONS
     assert report.tracemalloc_growth_mb < MEMORY_BUDGET_MB
-    assert report.rss_growth_mb < MEMORY_BUDGET_MB + JIT_MB_PER_LAW * report.laws_compiled
+    assert report.rss_growth_mb < MEMORY_BUDGET_MB
 
 
 @pytest.mark.soak
@@ -831,7 +828,7 @@ def test_long_soak(qtbot, qtlog, window, capsys):
                        trace=True)
     assert report.actions == LONG_ACTIONS
     assert report.tracemalloc_growth_mb < MEMORY_BUDGET_MB, report.summary()
-    assert report.rss_growth_mb < MEMORY_BUDGET_MB + JIT_MB_PER_LAW * report.laws_compiled, report.summary()
+    assert report.rss_growth_mb < MEMORY_BUDGET_MB, report.summary()
 
 
 # -- the harness itself ----------------------------------------------------

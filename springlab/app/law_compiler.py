@@ -3,7 +3,9 @@
 A new formula costs numba a compile of a second or two the first time (later
 starts load it from the disk cache). ``LawCompiler.prepare`` does that in the
 background and only then calls back, so typing or choosing a law never
-freezes the window; the last ready law stays in use meanwhile.
+freezes the window; the last ready law stays in use meanwhile. The compile
+itself runs in a helper process (``springlab.model.compile_helper``): its
+memory is not kept by the app, and the window keeps its GIL.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from collections.abc import Callable
 from PySide6.QtCore import QEventLoop, QObject, Qt, Signal
 from PySide6.QtWidgets import QProgressDialog, QWidget
 
-from springlab.model import Oscillator, simulate
+from springlab.model import Oscillator, compile_helper, simulate
 
 from .background import BackgroundRunner
 
@@ -37,6 +39,11 @@ class LawCompiler(QObject):
         self._runner = BackgroundRunner("laws", self)
         self._runner.finished.connect(self._done)
         self._runner.failed.connect(self._failed)
+        compile_helper.set_enabled(True)
+
+    def warm_up(self) -> None:
+        """Start the compile helper now (a formula is being typed), so the law need not wait for it."""
+        compile_helper.start()
 
     def is_ready(self, osc: Oscillator) -> bool:
         return osc.has_default_laws or _key(osc) in self._ready
@@ -113,3 +120,4 @@ class LawCompiler(QObject):
 
     def shutdown(self) -> None:
         self._runner.shutdown()
+        compile_helper.shutdown()

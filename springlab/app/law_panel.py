@@ -7,7 +7,7 @@ Enter), once its kernels are compiled. The law in use is shown in math form.
 
 from __future__ import annotations
 
-from PySide6.QtCore import QSignalBlocker, QTimer
+from PySide6.QtCore import QSignalBlocker, QTimer, Signal
 from PySide6.QtWidgets import QComboBox, QGridLayout, QGroupBox, QLabel, QLineEdit, QWidget
 
 from springlab.model import parse_formula, pretty
@@ -29,7 +29,9 @@ def _canonical(law: str, text: str) -> str:
 
 
 class LawPanel(QGroupBox):
-    """Pick or type the spring, damping and driving laws."""
+    """Pick or type the spring, damping and driving laws; ``typing`` says a formula is being typed."""
+
+    typing = Signal()
 
     def __init__(self, state: SimulationState, apply, parent: QWidget | None = None) -> None:
         """``apply(**laws)`` sets laws on the window (compiling them first)."""
@@ -95,6 +97,7 @@ class LawPanel(QGroupBox):
 
     def _edited(self, law: str, text: str) -> None:
         """Validate as the user types; apply only after a pause."""
+        self.typing.emit()
         try:
             formula = parse_formula(law, text)
         except ValueError as error:

@@ -127,6 +127,7 @@ class MainWindow(QMainWindow):
         self.compiler.failed.connect(self._show_rejection)
         self.parameter_panel = ParameterPanel(self.state, self)
         self.law_panel = LawPanel(self.state, self.apply_laws, self.parameter_panel)
+        self.law_panel.typing.connect(self.compiler.warm_up)
         self.parameter_panel.layout().insertWidget(2, self.law_panel)  # after the run settings
         scroll = QScrollArea(self)
         scroll.setWidget(self.parameter_panel)

@@ -3,11 +3,15 @@
 The kernel module's source is the template: its ``laws:`` block is replaced
 by an ``acceleration`` and a ``forcing`` rendered from validated formulas, the
 result is written once to a cache folder named by its hash, and imported, so
-numba's on-disk cache makes the compile a one-time cost per law.
+numba's on-disk cache makes the compile a one-time cost per law. A kernel is
+compiled in a helper process (``compile_helper``) and loaded here from that
+cache, because a compile in this process would keep about 3 MB for good; a
+marker file beside the module records that the cache holds it.
 """
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import importlib.util
@@ -18,10 +22,10 @@ import threading
 from pathlib import Path
 from types import ModuleType
 
-from . import kernels
+from . import compile_helper, kernels
 from .formula import Formula
 
-__all__ = ["kernel_module", "law_cache_dir"]
+__all__ = ["kernel", "kernel_module", "law_cache_dir"]
 
 _LOCK = threading.RLock()
 _BEGIN = "# --- laws: begin ---"
@@ -108,6 +112,34 @@ def kernel_module(spring: Formula, damping: Formula, forcing: Formula, *, defaul
         return kernels
     with _LOCK:  # the GUI compiles laws in a worker thread: load each module once
         return _generated(spring, damping, forcing)
+
+
+def kernel(spring: Formula, damping: Formula, forcing: Formula, name: str, *, default: bool):
+    """Kernel ``name`` ("integrate" or "sweep") for these laws, compiled (in the helper) if it was not yet."""
+    module = kernel_module(spring, damping, forcing, default=default)
+    function = getattr(module, name)
+    if default or function.overloads:
+        return function
+    marker = _marker(module, name)
+    if marker is not None and marker.exists():
+        return function  # the disk cache holds it: the first call loads it
+    if compile_helper.compile_in_helper((spring.text, damping.text, forcing.text), name) and marker is not None:
+        with contextlib.suppress(OSError):  # without it, the next start asks the helper again
+            marker.write_text(_numba_version(), encoding="utf-8")
+    return function
+
+
+def _marker(module: ModuleType, name: str) -> Path | None:
+    """The file that says numba's cache holds kernel ``name`` of a generated module."""
+    path = getattr(module, "__file__", None)
+    return None if path is None else Path(path).with_suffix(f".{name}.numba-{_numba_version()}.ok")
+
+
+@functools.cache
+def _numba_version() -> str:
+    import numba
+
+    return numba.__version__
 
 
 @functools.lru_cache(maxsize=64)

@@ -112,6 +112,13 @@ class Oscillator:
         return kernel_module(self.law("spring"), self.law("damping"), self.law("forcing"),
                              default=self.has_default_laws)
 
+    def kernel(self, name: str):
+        """Compiled kernel ``name`` ("integrate" or "sweep") for these laws, ready to call."""
+        from .compiled_laws import kernel
+
+        return kernel(self.law("spring"), self.law("damping"), self.law("forcing"), name,
+                      default=self.has_default_laws)
+
     def _values(self, **variables) -> dict[str, object]:
         return {"m": self.m, "k": self.k, "b": self.b, "A": self.A, "omega": self.omega, **variables}
 

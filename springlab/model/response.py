@@ -104,8 +104,8 @@ def frequency_response(
     stiffness = math.sqrt(abs(osc.k) / osc.m) if osc.k else 0.0
     steps = np.maximum(steps_per_period, np.ceil(steps_per_period * stiffness / swept)).astype(np.int64)
     steps = np.minimum(steps, 100_000)
-    osc.kernels.sweep(get_scheme(scheme).index, osc.kernel_parameters, swept, x0, v0, steps,
-                      int(transient_periods), int(measure_periods), amplitude, finals)
+    osc.kernel("sweep")(get_scheme(scheme).index, osc.kernel_parameters, swept, x0, v0, steps,
+                        int(transient_periods), int(measure_periods), amplitude, finals)
     result = np.empty_like(amplitude)
     result[order] = amplitude
     final = (float(finals[-1, 0]), float(finals[-1, 1]))

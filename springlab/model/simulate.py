@@ -150,7 +150,7 @@ def simulate_many(
     counts = np.empty(count, dtype=np.int64)
     codes = np.empty(count, dtype=np.int64)
     t = np.empty(n + 1)
-    osc.kernels.integrate(
+    osc.kernel("integrate")(
         scheme.index, osc.kernel_parameters, x0s, v0s, t0, signed_dt, n, box_values, t, xs, vs, counts, codes
     )
     solutions = []
