@@ -154,3 +154,14 @@ def test_the_app_entry_point_serves_as_the_frozen_helper(tmp_path):
     answers = [json.loads(line) for line in result.stdout.splitlines()]
     assert answers[0] == {"ok": True}
     assert answers[1]["ok"] is False and "kernel must be one of" in answers[1]["error"]
+
+
+def test_diagnostics_say_where_laws_compile_and_why(helper, monkeypatch):
+    assert helper.describe() == "in a helper process (started when needed)"
+    helper.start()
+    assert helper.describe() == f"in a helper process (running, pid {helper.helper_pid()})"
+    helper.set_enabled(False)
+    assert helper.describe() == "in this process (the helper is off)"
+    helper.set_enabled(True)
+    monkeypatch.setattr(compile_helper, "_failures", compile_helper.MAX_FAILURES)
+    assert helper.describe() == "in this process (the helper failed 2 times)"

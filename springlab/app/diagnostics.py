@@ -16,6 +16,7 @@ from PySide6.QtGui import QFontDatabase, QGuiApplication
 from PySide6.QtWidgets import QDialog, QDialogButtonBox, QLabel, QPlainTextEdit, QPushButton, QVBoxLayout, QWidget
 
 import springlab
+from springlab.model import compile_helper
 
 __all__ = ["collect", "report_text", "DiagnosticsDialog"]
 
@@ -82,6 +83,7 @@ def collect() -> dict[str, str]:
         "Screens": _screens(),
         "Locale": QLocale().name() + f" (decimal point {QLocale().decimalPoint()!r})",
         "JIT cache": _jit_cache(),
+        "Law compiles": compile_helper.describe(),
     })
     return info
 

@@ -37,7 +37,7 @@ import sys
 import threading
 from pathlib import Path
 
-__all__ = ["available", "compile_in_helper", "helper_pid", "serve", "set_enabled", "shutdown", "start",
+__all__ = ["available", "compile_in_helper", "describe", "helper_pid", "serve", "set_enabled", "shutdown", "start",
            "IDLE_SHUTDOWN_S", "TASKS_PER_HELPER"]
 
 logger = logging.getLogger(__name__)
@@ -146,6 +146,24 @@ def helper_pid() -> int | None:
     """The running helper's process id, or None (for tests and diagnostics)."""
     helper = _helper
     return helper.pid if helper is not None and helper.poll() is None else None
+
+
+def describe() -> str:
+    """One line for Help ▸ Diagnostics: where new laws compile, and why there."""
+    if available():
+        pid = helper_pid()
+        return f"in a helper process ({f'running, pid {pid}' if pid else 'started when needed'})"
+    if os.environ.get(_IN_HELPER) == "1":
+        why = "this is the helper"
+    elif not _enabled:
+        why = "the helper is off"
+    elif os.environ.get("SPRINGLAB_COMPILE_IN_PROCESS") == "1":
+        why = "SPRINGLAB_COMPILE_IN_PROCESS=1"
+    elif _failures >= MAX_FAILURES:
+        why = f"the helper failed {_failures} times"
+    else:
+        why = "no disk cache to share with a helper"
+    return f"in this process ({why})"
 
 
 # -- the caller's side -------------------------------------------------------
