@@ -33,7 +33,7 @@ from .features import install_features
 from .law_compiler import LawCompiler
 from .law_panel import LawPanel
 from .lazy_panel import LazyPanel, after_next_paint
-from .memory import IdleTrimmer
+from .memory import IdleTrimmer, tune_allocator
 from .parameter_panel import ParameterPanel
 from .phase_controls import PhaseControls
 from .phase_panel import PhasePlot
@@ -151,6 +151,7 @@ class MainWindow(QMainWindow):
 
         self._build_menus()
         self.scheduler = RedrawScheduler(self.redraw, self)
+        tune_allocator()  # large arrays get pages of their own, so freeing them never leaves holes
         self.memory = IdleTrimmer(self)  # freed arrays go back to the system between bursts
         self.redrawn.connect(self.memory.poke)
         self.state.changed.connect(self.scheduler.request)
