@@ -614,7 +614,14 @@ def _qt_problems(qtlog, seen: int) -> list[str]:
 
 
 def reset(window) -> None:
-    """Back to the base state: first preset, no seeds, default size and zoom; clean pointers and popups."""
+    """Back to the base state: first preset, no seeds, default size and zoom, paused; clean pointers and popups.
+
+    Paused, because playing caches each plot item as a window-sized pixmap
+    (bounded, freed on pause), which would blur the comparison of two measurements.
+    """
+    demo = getattr(window, "demo", None)
+    if demo is not None:
+        demo.clock.pause()
     for widget in QApplication.topLevelWidgets():
         if widget is not window and widget.isVisible() and isinstance(widget, (QDialog, QMenu)):
             widget.close()
