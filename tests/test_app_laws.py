@@ -62,6 +62,26 @@ def test_typing_validates_and_applies_a_formula(qtbot, window):
     assert window.law_panel.shown["spring"].text() == "= k·x + 0.2·x³"
 
 
+def test_typing_a_formula_starts_the_compile_helper_and_a_new_law_is_compiled_there(qtbot, window, tmp_path,
+                                                                                     monkeypatch):
+    from springlab.model import compile_helper
+
+    monkeypatch.setenv("SPRINGLAB_CACHE_DIR", str(tmp_path))  # a law new to this disk
+    compile_helper.shutdown()
+    field = window.findChild(QLineEdit, "law_damping")
+    field.selectAll()
+    qtbot.keyClicks(field, "b*v + 0.0111*v**3")
+    if not compile_helper.available():
+        pytest.skip(f"laws compile {compile_helper.describe()}")
+    assert compile_helper.helper_pid() is not None  # started while typing, before the law is applied
+    qtbot.waitUntil(lambda: window.state.oscillator.damping == "b*v + 0.0111*v**3", timeout=30000)
+    settle(qtbot, window)
+    integrate = window.state.oscillator.kernels.integrate
+    assert integrate.stats.cache_hits and not integrate.stats.cache_misses  # loaded here, compiled there
+    window.close()
+    assert compile_helper.helper_pid() is None  # the window takes its helper with it
+
+
 @pytest.mark.parametrize("text", ["x.__class__", "__import__('os')", "open('f')", "lambda: 1", "x[0]", "y"])
 def test_injections_in_the_field_are_refused_without_a_crash(qtbot, window, text):
     field = window.findChild(QLineEdit, "law_spring")

@@ -181,8 +181,10 @@ def _running_helper() -> subprocess.Popen:
         package_root = str(Path(__file__).resolve().parents[2])  # import this very springlab
         path = os.pathsep.join(filter(None, [package_root, os.environ.get("PYTHONPATH")]))
         env = {**os.environ, _IN_HELPER: "1", "PYTHONPATH": path}
+        no_console = getattr(subprocess, "CREATE_NO_WINDOW", 0)  # Windows: no console flashing up
         _helper = subprocess.Popen(_command(), stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env,
-                                   text=True, encoding="utf-8", bufsize=1, close_fds=True)
+                                   text=True, encoding="utf-8", bufsize=1, close_fds=True,
+                                   creationflags=no_console)
         return _helper
 
 
