@@ -74,8 +74,8 @@ if sys.argv[1] == "tuned":
 big = np.ones(16 * 2**20 // 8)  # untuned, glibc raises its mmap threshold to 16 MB when this is freed
 del big
 before = mapped()
-array = np.ones(2**20 // 8)
-print(mapped() - before >= 2**20)  # the 1 MB array got pages of its own: freeing it returns them at once
+array = np.ones(2 * 2**20 // 8)
+print(mapped() - before >= 2 * 2**20)  # the 2 MB array got pages of its own: freeing it returns them at once
 """
 
 

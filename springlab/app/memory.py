@@ -14,8 +14,9 @@ Trimming cannot return a page that still holds one small live object, so
 ``tune_allocator`` also stops the fragmentation at its source, once at
 start: a fixed mmap threshold gives every array of ``MMAP_THRESHOLD`` or more
 pages of its own, unmapped the moment it is freed, and ``ARENA_MAX`` heaps
-serve all threads. In the 5,000-action soak that halved the growth after
-warm-up (+60 MB to +29 MB) and the peak (571 MB to 408 MB). Variables
+serve all threads. In the 5,000-action soak with no new law typed, that
+halved the growth after warm-up (+60 MB to +29 MB) and cut the peak (571 MB
+to 408 MB); with 40 new laws it grows +42 MB, at 128 KiB or 1 MiB. Variables
 ``MALLOC_MMAP_THRESHOLD_`` or ``MALLOC_ARENA_MAX`` set by the user win.
 Elsewhere than glibc all of this does nothing.
 """
@@ -37,8 +38,9 @@ __all__ = ["IdleTrimmer", "release_free_memory", "tune_allocator", "IDLE_MS", "M
 IDLE_MS = 3000
 
 
-#: Allocations of at least this many bytes get pages of their own (glibc's starting value, kept fixed).
-MMAP_THRESHOLD = 128 * 1024
+#: Allocations of at least this many bytes get pages of their own. glibc starts at 128 KiB; that
+#: gave the same soak figures but cost 20 seeds ~2 ms a redraw in fresh pages (bench_gui.py).
+MMAP_THRESHOLD = 1024 * 1024
 #: Most malloc heaps (arenas) for all threads together.
 ARENA_MAX = 2
 _M_MMAP_THRESHOLD = -3  # mallopt parameters, from glibc's malloc.h
