@@ -272,6 +272,23 @@ def test_segments_have_equal_length_on_screen(qtbot, window):
     assert np.allclose(nonzero, nonzero[0], rtol=1e-6)
 
 
+@pytest.mark.parametrize("span", [(1e-300, 2e-300), (-1e300, 1e300), (1e8, 1e8 + 1e-6)])
+def test_extreme_views_draw_equal_segments_without_a_warning(qtbot, window, span):
+    """Zoomed to a pixel of 1e-303, the screen direction U/px overflowed and the segments were NaN
+    (a RuntimeWarning, an error here); out at ±1e300 pyqtgraph's own pixel size is off by 1e17."""
+    view = view_of(window)
+    view.setRange(xRange=span, yRange=span, padding=0)
+    settle(qtbot, window)
+    xs, ys = field_endpoints(window)
+    assert xs.size and np.isfinite(xs).all() and np.isfinite(ys).all()
+    px, py = window.phase_plot._pixel()
+    lengths = np.hypot((xs[:, 1] - xs[:, 0]) / px, (ys[:, 1] - ys[:, 0]) / py)
+    nonzero = lengths[lengths > 0]
+    if span[1] - span[0] > 1e-5:  # (at 1e8 ± 1e-6 the grid itself is below double precision)
+        assert nonzero.size > 0.9 * lengths.size
+        assert np.allclose(nonzero, nonzero[0], rtol=1e-3)
+
+
 def test_field_density_style_and_hiding(qtbot, window):
     window.phase_controls.density_box.setValue(40)
     assert field_endpoints(window)[0].shape[0] == 40 * 40

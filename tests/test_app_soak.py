@@ -321,7 +321,8 @@ class Student:
         self.actions = [
             (self.drag_slider, 10), (self.set_slider, 8), (self.slider_keys, 3),
             (self.type_into_spin_box, 14), (self.set_spin_box_extreme, 4),
-            (self.click_plot, 10), (self.drag_plot, 5), (self.wheel_plot, 3), (self.right_click_plot, 1),
+            (self.click_plot, 10), (self.drag_plot, 5), (self.wheel_plot, 3), (self.zoom_far, 1),
+            (self.right_click_plot, 1),
             (self.undo_redo, 8), (self.trigger_action, 8), (self.choose_in_combo, 6), (self.toggle_check_box, 5),
             (self.edit_seed_table, 5), (self.add_typed_seed, 2), (self.type_formula, 3), (self.resize, 3),
             (self.press_key, 4), (self.play_pause, 3), (self.wait, 2),
@@ -458,6 +459,17 @@ class Student:
                             False)
         QApplication.sendEvent(viewport, event)
         return f"wheel {plot.objectName()} {delta}"
+
+    def zoom_far(self) -> str:
+        """A wheel spun for a while or a long right-drag: a million times in or out; repeated, it
+        reaches the views where pixel sizes underflow or overflow."""
+        plots = self.plots()
+        if not plots:
+            return "no plot"
+        plot = self.rng.choice(plots)
+        factor = self.rng.choice([1e-6, 1e6])
+        plot.getPlotItem().getViewBox().scaleBy((factor, factor))
+        return f"zoom {plot.objectName()} ×{factor:g}"
 
     def right_click_plot(self) -> str:
         plots = self.plots()

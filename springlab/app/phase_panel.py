@@ -59,7 +59,9 @@ def field_segments(
     segments. Returns x and y arrays of endpoint pairs for ``connect="pairs"``.
     """
     px, py = pixel_size
-    su, sv = U / px, V / py
+    # The screen direction (U/px, V/py) is parallel to (U·py, V·px). Products of unit components and
+    # pixel sizes cannot overflow; at a pixel of 1e-300 the quotients were inf and the segments NaN.
+    su, sv = U * py, V * px
     norm = np.hypot(su, sv)
     norm[norm == 0] = 1.0
     half_x = 0.5 * length_px * (su / norm) * px
@@ -244,8 +246,19 @@ class PhasePlot(pg.PlotWidget):
         self.field_note.setText("\n".join(lines))
 
     def _pixel(self) -> tuple[float, float] | None:
-        pixel = self.getPlotItem().getViewBox().viewPixelSize()
-        return pixel if pixel[0] > 0 and pixel[1] > 0 else None
+        """Data size of one screen pixel along x and v, or None when the view has none to speak of.
+
+        Computed from the range and the view's size: pyqtgraph's ``viewPixelSize`` goes through
+        the scene transform, which at a range of ±1e300 gives 1e-317 for x and 1e-297 for v.
+        """
+        view = self.getPlotItem().getViewBox()
+        (x0, x1), (y0, y1) = view.viewRange()
+        width, height = view.width(), view.height()
+        if width < 1 or height < 1:
+            return None
+        with np.errstate(over="ignore"):
+            pixel = ((x1 - x0) / width, (y1 - y0) / height)
+        return pixel if all(0 < size < np.inf for size in pixel) else None
 
     def _refresh_field(self) -> None:
         pixel = self._pixel()
@@ -257,6 +270,9 @@ class PhasePlot(pg.PlotWidget):
         # Grid points sit at cell centres, so no segment is cut at the border.
         dx = (xlim[1] - xlim[0]) / n
         dy = (ylim[1] - ylim[0]) / n
+        if not (np.isfinite(dx) and np.isfinite(dy)):
+            self.field.setData([], [])
+            return
         X, Y, U, V = direction_field(
             self._oscillator, (xlim[0] + dx / 2, xlim[1] - dx / 2), (ylim[0] + dy / 2, ylim[1] - dy / 2),
             n, self.field_time,
