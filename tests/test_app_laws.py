@@ -203,6 +203,23 @@ def test_poincare_section_and_click_to_seed(qtbot, window):
     assert panel.colour(0) != panel.colour(1)
 
 
+def test_a_click_on_the_section_points_seeds_an_orbit_without_picking_points(qtbot, window):
+    """pyqtgraph's point picking built a SpotItem for every point on each click (the soak saw 78,000
+    of them and clicks of 3 s); the section's points leave the click to the panel."""
+    window.poincare_dock.show()
+    window.poincare_dock.raise_()
+    window.apply_preset(find_preset("Ueda, chaotic"))
+    panel = window.poincare_panel
+    qtbot.waitUntil(lambda: len(panel.sections) == 1 and not panel.pending, timeout=60000)
+    qtbot.wait(300)  # let the automatic range settle on the new points before aiming
+    xs, vs = panel.sections[0]
+    view = panel.plot.getPlotItem().getViewBox()
+    pixel = panel.plot.mapFromScene(view.mapViewToScene(QPointF(float(xs[5]), float(vs[5]))))  # on a point
+    qtbot.mouseClick(panel.plot.viewport(), Qt.MouseButton.LeftButton, pos=pixel)
+    assert all(spot is None for spot in panel.scatters[0].data["item"])  # no per-point objects made
+    qtbot.waitUntil(lambda: len(panel.sections) == 2, timeout=60000)  # and the click still seeded an orbit
+
+
 def test_poincare_says_when_undriven(qtbot, window):
     window.poincare_dock.show()
     qtbot.waitUntil(lambda: "needs a periodic driving" in window.poincare_panel.status.text(), timeout=5000)

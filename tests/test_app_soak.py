@@ -661,6 +661,13 @@ def measure(window) -> tuple[float, float]:
     settle(window)
     QTest.qWait(50)
     settle(window)
+    # Each panel recomputes the base case on its own timer and worker: until it is done it still
+    # shows (and holds) the last case of the soak, e.g. thousands of Poincaré points.
+    panels = [w for w in window.findChildren(QWidget) if isinstance(getattr(type(w), "pending", None), property)]
+    deadline = time.perf_counter() + 30.0
+    while any(panel.pending for panel in panels) and time.perf_counter() < deadline:
+        QTest.qWait(20)
+    settle(window)
     gc.collect()
     QApplication.processEvents()
     # What a window left alone for a few seconds does: give freed heap back to the system.

@@ -43,6 +43,15 @@ def sections_of(osc: Oscillator, starts: list[tuple[float, float]], periods: int
     return sections
 
 
+class SectionPoints(pg.ScatterPlotItem):
+    """The points of one orbit's section. A click on them seeds an orbit (the panel's scene handler);
+    pyqtgraph's own point picking would first build a SpotItem object for every point, tens of
+    thousands, on each click: seconds, and megabytes kept until the next section."""
+
+    def mouseClickEvent(self, ev) -> None:
+        ev.ignore()
+
+
 class PoincarePanel(QWidget):
     """Stroboscopic samples of the main and the clicked orbits."""
 
@@ -60,7 +69,7 @@ class PoincarePanel(QWidget):
         self.plot.setToolTip("Poincaré section: (x, v) sampled once per driving period after the transient. "
                              "Click to start another orbit.")
         self.plot.getPlotItem().getViewBox().enableAutoRange()
-        self.scatters: list[pg.ScatterPlotItem] = []
+        self.scatters: list[SectionPoints] = []
         self.plot.scene().sigMouseClicked.connect(self._clicked)
 
         self.periods = QSpinBox(self)
@@ -182,7 +191,7 @@ class PoincarePanel(QWidget):
 
     def _draw(self) -> None:
         while len(self.scatters) < len(self.sections):
-            item = pg.ScatterPlotItem(size=4, pen=None)
+            item = SectionPoints(size=4, pen=None)
             self.plot.addItem(item)
             self.scatters.append(item)
         for index, item in enumerate(self.scatters):
