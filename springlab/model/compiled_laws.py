@@ -19,6 +19,7 @@ import os
 import sys
 import tempfile
 import threading
+from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
 
@@ -114,7 +115,7 @@ def kernel_module(spring: Formula, damping: Formula, forcing: Formula, *, defaul
         return _generated(spring, damping, forcing)
 
 
-def kernel(spring: Formula, damping: Formula, forcing: Formula, name: str, *, default: bool):
+def kernel(spring: Formula, damping: Formula, forcing: Formula, name: str, *, default: bool) -> Callable[..., None]:
     """Kernel ``name`` ("integrate" or "sweep") for these laws, compiled (in the helper) if it was not yet."""
     module = kernel_module(spring, damping, forcing, default=default)
     function = getattr(module, name)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from numbers import Real
 from types import ModuleType
@@ -112,7 +113,7 @@ class Oscillator:
         return kernel_module(self.law("spring"), self.law("damping"), self.law("forcing"),
                              default=self.has_default_laws)
 
-    def kernel(self, name: str):
+    def kernel(self, name: str) -> Callable[..., None]:
         """Compiled kernel ``name`` ("integrate" or "sweep") for these laws, ready to call."""
         from .compiled_laws import kernel
 
