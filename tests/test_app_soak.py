@@ -270,6 +270,7 @@ class SoakReport:
     tracemalloc_growth_mb: float = 0.0
     tracemalloc_peak_mb: float = 0.0
     rss_growth_mb: float = 0.0
+    tracer_mb: float = 0.0  # tracemalloc's own traces, in RSS but not the app's: not counted in the growth
     rss_start_mb: float = 0.0
     rss_peak_mb: float = 0.0
     known_bugs: Counter = field(default_factory=Counter)
@@ -297,7 +298,8 @@ class SoakReport:
             f"over {REDRAW_BUDGET_MS:.0f} ms: {slow}\n"
             f"  memory after warm-up: tracemalloc {self.tracemalloc_growth_mb:+.1f} MB "
             f"(peak {self.tracemalloc_peak_mb:.0f} MB), RSS {self.rss_growth_mb:+.1f} MB "
-            f"(from {self.rss_start_mb:.0f} MB, peak {self.rss_peak_mb:.0f} MB)\n"
+            f"(from {self.rss_start_mb:.0f} MB, peak {self.rss_peak_mb:.0f} MB"
+            + (f"; not counting tracemalloc's own {self.tracer_mb:.1f} MB" if self.tracer_mb else "") + ")\n"
             f"  force laws compiled after warm-up: {self.laws_compiled} "
             f"(in the compile helper; this process loads each from the disk cache, about 0.3 MB)\n"
             f"  most seeds {self.max_seeds}, most steps {self.max_steps:,}; "
@@ -779,10 +781,11 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
             if measured:
                 traced_end, rss_end = measure(window)
                 if tracemalloc.is_tracing():
+                    report.tracer_mb = tracemalloc.get_tracemalloc_memory() / 2**20
                     report.tracemalloc_peak_mb = tracemalloc.get_traced_memory()[1] / 2**20
                     report.tracemalloc_growth_mb = traced_end - traced_start
                     report.growth_sites = _growth_sites(tracemalloc.take_snapshot())
-                report.rss_growth_mb = rss_end - rss_start
+                report.rss_growth_mb = rss_end - rss_start - report.tracer_mb
                 report.rss_peak_mb = max(report.rss_peak_mb, rss_end)
                 report.laws_compiled = laws_compiled() - laws_at_start
             fresh = [e for e in exceptions[seen_exceptions:] if _known_bug(e[1], e[2]) is None]
