@@ -97,13 +97,18 @@ def test_only_the_newest_job_is_delivered(qtbot):
     jobs.shutdown()
 
 
+def shown(qtbot, panel, width: int, height: int):
+    """``panel`` on screen at ``width`` × ``height``, closed with the test."""
+    qtbot.addWidget(panel)
+    panel.resize(width, height)
+    panel.show()
+    return panel
+
+
 # -- energy -------------------------------------------------------------------------------------
 @pytest.fixture
 def energy(qtbot):
-    panel = EnergyPanel(LIGHT)
-    qtbot.addWidget(panel)
-    panel.resize(800, 300)
-    panel.show()
+    panel = shown(qtbot, EnergyPanel(LIGHT), 800, 300)
     yield panel
     panel.shutdown()
 
@@ -158,10 +163,7 @@ def test_while_computing_the_old_energy_curves_are_faded_and_stale_results_dropp
 # -- schemes ------------------------------------------------------------------------------------
 @pytest.fixture
 def comparison(qtbot):
-    panel = ComparisonPanel(LIGHT)
-    qtbot.addWidget(panel)
-    panel.resize(900, 300)
-    panel.show()
+    panel = shown(qtbot, ComparisonPanel(LIGHT), 900, 300)
     for box in panel.checks.values():
         box.setChecked(True)
     panel.set_dt(0.001)
@@ -232,10 +234,7 @@ def state():
 
 @pytest.fixture
 def poincare(qtbot, state):
-    panel = PoincarePanel(state, LIGHT)
-    qtbot.addWidget(panel)
-    panel.resize(500, 400)
-    panel.show()
+    panel = shown(qtbot, PoincarePanel(state, LIGHT), 500, 400)
     qtbot.waitExposed(panel)
     qtbot.waitUntil(lambda: not panel.pending, timeout=30000)
     yield panel
@@ -296,10 +295,7 @@ def test_sections_stop_between_orbits_when_cancelled():
 def test_nonlinear_sweeps_fade_the_old_ones_and_run_in_the_worker(qtbot, threads):
     threads["wrap"](resonance_panel, "frequency_response")
     state = SimulationState(find_preset("Duffing, period 1"))
-    panel = ResonancePanel(state, LIGHT)
-    qtbot.addWidget(panel)
-    panel.resize(500, 400)
-    panel.show()
+    panel = shown(qtbot, ResonancePanel(state, LIGHT), 500, 400)
     qtbot.waitUntil(lambda: not panel.pending, timeout=60000)
     state.set_value("b", 0.35)
     assert panel.pending and panel.up.opacity() == PENDING_OPACITY and "faded" in panel.status.text()
