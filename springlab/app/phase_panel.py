@@ -270,9 +270,6 @@ class PhasePlot(pg.PlotWidget):
         # Grid points sit at cell centres, so no segment is cut at the border.
         dx = (xlim[1] - xlim[0]) / n
         dy = (ylim[1] - ylim[0]) / n
-        if not (np.isfinite(dx) and np.isfinite(dy)):
-            self.field.setData([], [])
-            return
         X, Y, U, V = direction_field(
             self._oscillator, (xlim[0] + dx / 2, xlim[1] - dx / 2), (ylim[0] + dy / 2, ylim[1] - dy / 2),
             n, self.field_time,
