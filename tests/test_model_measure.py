@@ -408,3 +408,16 @@ def test_transient_and_steady_of_a_scalar_and_a_grid():
 def test_transient_and_steady_refuses(osc, x0, t, match):
     with pytest.raises(ValueError, match=match):
         transient_and_steady(osc, x0, 0.0, t)
+
+
+def test_public_names():
+    """Exported from springlab.model (where the name ``measure`` is the function, as ``simulate`` is)."""
+    import importlib
+
+    import springlab.model
+
+    module = importlib.import_module("springlab.model.measure")
+    for name in ("Spectrum", "spectrum", "Peaks", "peaks", "Measurement", "measure", "decrement",
+                 "transient_and_steady", "MAX_MEASURE_SAMPLES"):
+        assert name in springlab.model.__all__
+        assert getattr(springlab.model, name) is getattr(module, name)

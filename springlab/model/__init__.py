@@ -13,6 +13,17 @@ from .equilibria import Equilibrium, classify, find_equilibria, jacobian, saddle
 from .exact import exact_solution, has_linear_laws
 from .field import MAX_FIELD_POINTS, direction_field
 from .formula import Formula, parse_formula, pretty
+from .measure import (
+    MAX_MEASURE_SAMPLES,
+    Measurement,
+    Peaks,
+    Spectrum,
+    decrement,
+    measure,
+    peaks,
+    spectrum,
+    transient_and_steady,
+)
 from .nullclines import nullcline_segments, nullclines
 from .oscillator import LINEAR_LAWS, Oscillator
 from .response import FrequencyResponse, frequency_response, poincare_section
@@ -53,4 +64,13 @@ __all__ = [
     "FrequencyResponse",
     "frequency_response",
     "poincare_section",
+    "Spectrum",
+    "spectrum",
+    "Peaks",
+    "peaks",
+    "Measurement",
+    "measure",
+    "decrement",
+    "transient_and_steady",
+    "MAX_MEASURE_SAMPLES",
 ]
