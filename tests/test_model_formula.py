@@ -40,45 +40,56 @@ def test_supported_functions_are_the_documented_list():
                               "min", "max"}
 
 
+_AST_CLASS_NAMES = ("BinOp", "UnaryOp", "Attribute", "Subscript", "Lambda", "ListComp", "IfExp", "Compare",
+                    "BoolOp", "JoinedStr", "Dict", "Tuple", "Call", "Name", "Constant", "Expression", "ast.")
+
+
 @pytest.mark.parametrize(
     "text, mentions",
     [
-        ("x.__class__", "Attribute"),
-        ("().__class__.__bases__[0]", "Subscript"),
-        ("x[0]", "Subscript"),
-        ("__import__('os').system('echo hacked')", "__import__"),
-        ("open('/etc/passwd')", "open"),
-        ("eval('1')", "eval"),
-        ("lambda: 1", "Lambda"),
-        ("[x for x in range(3)]", "ListComp"),
-        ("sum(x for x in [1])", "sum"),
-        ("x if x > 0 else 0", "IfExp"),
-        ("x > 0", "Compare"),
-        ("x and 1", "BoolOp"),
-        ("'abc'", "'abc'"),
-        ("1j*x", "1j"),
-        ("True", "True"),
-        ("y*x", "'y'"),
-        ("t*x", "'t'"),
-        ("__builtins__", "__builtins__"),
-        ("x = 1", "not a formula"),
-        ("import os", "not a formula"),
-        ("x; 1", "not a formula"),
-        ("x % 2", "operator"),
-        ("x // 2", "operator"),
-        ("~x", "UnaryOp"),
-        ("not x", "UnaryOp"),
+        ("x.__class__", "attribute access (x.__class__)"),
+        ("().__class__.__bases__[0]", "indexing with [ ]"),
+        ("x[0]", "indexing with [ ] (x[0])"),
+        ("__import__('os').system('echo hacked')", "no function"),
+        ("open('/etc/passwd')", "no function 'open'"),
+        ("eval('1')", "no function 'eval'"),
+        ("lambda: 1", "lambda"),
+        ("[x for x in range(3)]", "list comprehension"),
+        ("sum(x for x in [1])", "no function 'sum'"),
+        ("x if x > 0 else 0", "if-else"),
+        ("x > 0", "comparison"),
+        ("x and 1", "and/or"),
+        ("'abc'", "text in quotes"),
+        ("1j*x", "imaginary"),
+        ("True", "True is not a number"),
+        ("t*x", "not a variable of the spring law, which may use x"),
+        ("__builtins__", "cannot be used"),
+        ("sin", "sin is a function"),
+        ("x = 1", "without ="),
+        ("import os", "not a statement"),
+        ("x; 1", "not a statement"),
+        ("x % 2", "operator %"),
+        ("x // 2", "operator //"),
+        ("~x", "operator ~"),
+        ("not x", "operator not"),
+        ("x^3", "use ** for powers"),
+        ("x/0", "division by zero in x/0"),
+        ("x/(-0.0)", "division by zero"),
+        ("2x", "write * between a number"),
+        ("(x+1", "parentheses do not match"),
         ("sin(x=1)", "positional"),
         ("sin(*[x])", "positional"),
-        ("sin(x, x)", "takes 1"),
-        ("min(x)", "takes 2"),
+        ("sin(x, x)", "takes 1 argument, got 2"),
+        ("min(x)", "takes 2 to 8 arguments"),
         ("", "empty"),
-        ("f'{x}'", "JoinedStr"),
-        ("{x: 1}", "Dict"),
-        ("(x, x)", "Tuple"),
-        ("x @ x", "operator"),
+        ("f'{x}'", "f-string"),
+        ("{x: 1}", "dict"),
+        ("(x, x)", "comma-separated"),
+        ("x @ x", "operator @"),
         ("1e400*x", "too large"),
         ("x" + " + x" * 100, "characters"),
+        ("k*\uff58", "FULLWIDTH LATIN SMALL LETTER X"),
+        ("\u212f*x", "not plain ASCII"),
     ],
 )
 def test_injections_are_refused_naming_the_part(text, mentions):
@@ -87,11 +98,26 @@ def test_injections_are_refused_naming_the_part(text, mentions):
     message = str(info.value)
     assert message.startswith("spring")
     assert mentions in message
+    assert not any(name in message for name in _AST_CLASS_NAMES), message
+    assert "set_int_max_str_digits" not in message
 
 
-def test_refusals_list_what_is_allowed():
-    with pytest.raises(ValueError, match=r"allowed: numbers, the names x, m, k, b, A, omega, pi, e.*sin, cos"):
-        parse_formula("spring", "q*x")
+def test_lookalike_letters_are_refused_by_name_not_read_as_ascii():
+    with pytest.raises(ValueError, match=r"'ｘ' \(FULLWIDTH LATIN SMALL LETTER X\) at column 3 .*looks like 'x'"):
+        parse_formula("spring", "k*ｘ")
+    with pytest.raises(ValueError, match="SCRIPT SMALL E"):
+        Oscillator(spring="ℯ*x")
+
+
+def test_a_name_that_is_not_a_known_one_is_a_constant_to_declare():
+    assert parse_formula("spring", "k*x + eps*x**3").constant_names() == ("eps",)
+    with pytest.raises(ValueError, match=r"spring: the name 'y' is not defined; declare it .*constants=\{'y': 1.0\}"):
+        Oscillator(spring="y*x")
+
+
+def test_unknown_function_lists_the_allowed_ones():
+    with pytest.raises(ValueError, match=r"there is no function 'foo'; the functions are sin, cos, tan"):
+        parse_formula("spring", "foo(x)")
 
 
 def test_nothing_is_evaluated_while_parsing_or_evaluating(monkeypatch):
@@ -149,7 +175,7 @@ def test_defaults_are_the_lesson_laws():
 def test_formula_kernels_reproduce_the_linear_results(scheme, laws):
     builtin = Oscillator(m=1.3, k=2.0, b=0.3, A=0.5, omega=3.0)
     formula = dataclasses.replace(builtin, **laws)
-    assert formula.kernels is not builtin.kernels  # really the generated path
+    assert formula.program.native is not None and builtin.program.native is None  # really the native path
     expected = simulate(builtin, 3.0, 3.0, T, DT, scheme)
     got = simulate(formula, 3.0, 3.0, T, DT, scheme)
     np.testing.assert_allclose(got.x, expected.x, rtol=0, atol=1e-12)
@@ -164,7 +190,7 @@ def test_lesson_number_through_a_formula_spring():
 
 
 def test_pendulum_matches_solve_ivp():
-    scipy_integrate = pytest.importorskip("scipy.integrate")
+    import scipy.integrate as scipy_integrate
     osc = Oscillator(m=1.0, k=4.0, b=0.25, A=0.4, omega=1.7, spring="k*sin(x)")
 
     def rhs(t, y):

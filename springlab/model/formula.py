@@ -1,17 +1,20 @@
 """Force laws typed as formulas, parsed with a whitelist over Python's ``ast``.
 
 A formula is checked node by node against a small grammar: numbers, the
-parameter names, the law's own variables, ``pi`` and ``e``, ``+ - * / **``,
-unary minus, parentheses and a list of functions. Nothing the user typed is
-ever evaluated: a validated tree is either walked with numpy (for arrays) or
-rendered back to source from its own whitelisted pieces for the compiled
-kernels.
+parameter names, the law's own variables, ``pi`` and ``e``, constants of the
+law's own (``eps`` in ``k*x + eps*x**3``), ``+ - * / **``, unary minus,
+parentheses and a list of functions. Nothing the user typed is ever
+evaluated: a validated tree is walked with numpy (for arrays) or turned into
+a register program for the compiled kernels (:mod:`springlab.model.program`).
+Refusals are worded for the person who typed the formula.
 """
 
 from __future__ import annotations
 
 import ast
 import functools
+import keyword
+import re
 import unicodedata
 import warnings
 from collections.abc import Callable
@@ -28,6 +31,7 @@ __all__ = [
     "LAW_VARIABLES",
     "MAX_FORMULA_LENGTH",
     "pretty",
+    "check_constant_name",
 ]
 
 #: Longest formula accepted, in characters.
@@ -41,39 +45,78 @@ CONSTANTS = {"pi": np.pi, "e": np.e}
 #: Which variables each law may use.
 LAW_VARIABLES = {"spring": ("x",), "damping": ("v", "x"), "forcing": ("t",)}
 
-#: name -> (minimum args, maximum args, numpy implementation, kernel source name)
-FUNCTIONS: dict[str, tuple[int, int, Callable, str]] = {
-    "sin": (1, 1, np.sin, "np.sin"),
-    "cos": (1, 1, np.cos, "np.cos"),
-    "tan": (1, 1, np.tan, "np.tan"),
-    "exp": (1, 1, np.exp, "np.exp"),
-    "log": (1, 1, np.log, "np.log"),
-    "sqrt": (1, 1, np.sqrt, "np.sqrt"),
-    "abs": (1, 1, np.abs, "abs"),
-    "sign": (1, 1, np.sign, "np.sign"),
-    "tanh": (1, 1, np.tanh, "np.tanh"),
-    "sinh": (1, 1, np.sinh, "np.sinh"),
-    "cosh": (1, 1, np.cosh, "np.cosh"),
-    "min": (2, 8, None, "min"),
-    "max": (2, 8, None, "max"),
+#: name -> (minimum args, maximum args, numpy implementation)
+FUNCTIONS: dict[str, tuple[int, int, Callable | None]] = {
+    "sin": (1, 1, np.sin),
+    "cos": (1, 1, np.cos),
+    "tan": (1, 1, np.tan),
+    "exp": (1, 1, np.exp),
+    "log": (1, 1, np.log),
+    "sqrt": (1, 1, np.sqrt),
+    "abs": (1, 1, np.abs),
+    "sign": (1, 1, np.sign),
+    "tanh": (1, 1, np.tanh),
+    "sinh": (1, 1, np.sinh),
+    "cosh": (1, 1, np.cosh),
+    "min": (2, 8, None),
+    "max": (2, 8, None),
 }
 
 _BINARY = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}
 _NUMPY_BINARY = {ast.Add: np.add, ast.Sub: np.subtract, ast.Mult: np.multiply, ast.Div: np.divide,
                  ast.Pow: np.power}
+_OTHER_OPERATORS = {ast.Mod: "%", ast.FloorDiv: "//", ast.MatMult: "@", ast.LShift: "<<", ast.RShift: ">>",
+                    ast.BitOr: "|", ast.BitAnd: "&"}
+#: Longest name a law's own constant may have.
+MAX_CONSTANT_NAME = 24
+_CONSTANT_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
 
 
 def _allowed(law: str) -> str:
     names = ", ".join((*LAW_VARIABLES[law], *PARAMETERS, *CONSTANTS))
     functions = ", ".join(FUNCTIONS)
-    return (f"allowed: numbers, the names {names}, the operators + - * / ** and unary minus, "
-            f"parentheses, and the functions {functions}")
+    return (f"allowed: numbers, the names {names}, constants of your own (e.g. eps), "
+            f"the operators + - * / ** and unary minus, parentheses, and the functions {functions}")
+
+
+#: What a refused piece of Python is called in a message, in the words of the person who typed it.
+_KINDS = {
+    ast.Attribute: "attribute access", ast.Subscript: "indexing with [ ]", ast.Lambda: "lambda",
+    ast.ListComp: "a list comprehension", ast.SetComp: "a set comprehension", ast.DictComp: "a dict comprehension",
+    ast.GeneratorExp: "a generator expression", ast.IfExp: "an if-else expression", ast.Compare: "a comparison",
+    ast.BoolOp: "and/or", ast.JoinedStr: "an f-string", ast.Dict: "a dict { }", ast.Set: "a set { }",
+    ast.List: "a list [ ]", ast.Tuple: "a comma-separated list", ast.Starred: "a starred argument",
+    ast.NamedExpr: "an assignment :=", ast.Await: "await", ast.Yield: "yield", ast.YieldFrom: "yield",
+    ast.Slice: "a slice",
+}
 
 
 def _describe(node: ast.AST, text: str) -> str:
     segment = ast.get_source_segment(text, node)
-    kind = type(node).__name__
-    return f"{kind} {segment!r}" if segment else kind
+    kind = _KINDS.get(type(node), "this")
+    return f"{kind} ({segment})" if segment else kind
+
+
+def check_constant_name(name: object) -> str:
+    """Return ``name`` if it may name a law's own constant, else raise ``ValueError`` saying why.
+
+    A constant is a plain ASCII name (a letter, then letters, digits or _)
+    that shadows nothing a formula already means: not x, v, t, a parameter,
+    pi, e or a function.
+    """
+    if not isinstance(name, str):
+        raise ValueError(f"constants: a constant's name must be text; got {type(name).__name__}")
+    shown = name if len(name) <= 30 else name[:27] + "..."
+    if not _CONSTANT_NAME.match(name) or not name.isascii():
+        raise ValueError(f"constants: {shown!r} is not a constant name: use plain letters, digits and _, "
+                         f"starting with a letter (e.g. eps, c2)")
+    if len(name) > MAX_CONSTANT_NAME:
+        raise ValueError(f"constants: the name {shown!r} is too long (at most {MAX_CONSTANT_NAME} characters)")
+    reserved = {variable for variables in LAW_VARIABLES.values() for variable in variables}
+    if name in reserved or name in PARAMETERS or name in CONSTANTS or name in FUNCTIONS or keyword.iskeyword(name):
+        raise ValueError(f"constants: {name!r} already has a meaning in formulas (a variable, a parameter, "
+                         f"pi, e or a function); choose another name")
+    return name
 
 
 @functools.lru_cache(maxsize=1024)
@@ -106,58 +149,102 @@ class Formula:
         with np.errstate(all="ignore"):
             return _evaluate(self.tree.body, values)
 
-    def kernel_source(self, phasor: bool = False) -> str:
-        """Python source for the compiled kernels, rendered from the validated tree only.
-
-        With ``phasor``, sin(omega*t) and cos(omega*t) become the loop's
-        running values ``s`` and ``c``: no trigonometry per step.
-        """
-        return _render(self.tree.body, phasor)
+    def constant_names(self) -> tuple[str, ...]:
+        """The names the formula uses that are constants of its own (to be declared), sorted."""
+        known = {*self.variables, *PARAMETERS, *CONSTANTS, *FUNCTIONS}
+        return tuple(sorted(self.names() - known))
 
     def canonical(self) -> str:
         """The formula re-rendered from its tree: equal for equal laws whatever the spacing."""
         return _canonical_text(self.tree)
 
 
+def _is_zero(node: ast.AST) -> bool:
+    while isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
+        node = node.operand
+    return isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and node.value == 0
+
+
 def _check(node: ast.AST, law: str, text: str, depth: int) -> None:
     if depth > MAX_DEPTH:
         raise ValueError(f"{law}: formula nests too deeply (at most {MAX_DEPTH} levels)")
     if isinstance(node, ast.BinOp):
+        if isinstance(node.op, ast.BitXor):
+            raise ValueError(f"{law}: ^ is not a power here: use ** for powers, e.g. x**3")
         if type(node.op) not in _BINARY:
-            raise ValueError(f"{law}: operator in {_describe(node, text)} is not allowed; {_allowed(law)}")
+            symbol = _OTHER_OPERATORS.get(type(node.op), "this operator")
+            raise ValueError(f"{law}: the operator {symbol} is not allowed; the operators are + - * / and **")
+        if isinstance(node.op, ast.Div) and _is_zero(node.right):
+            segment = ast.get_source_segment(text, node) or "/ 0"
+            raise ValueError(f"{law}: division by zero in {segment}")
         _check(node.left, law, text, depth + 1)
         _check(node.right, law, text, depth + 1)
     elif isinstance(node, ast.UnaryOp):
         if not isinstance(node.op, (ast.USub, ast.UAdd)):
-            raise ValueError(f"{law}: {_describe(node, text)} is not allowed; {_allowed(law)}")
+            symbol = "not" if isinstance(node.op, ast.Not) else "~"
+            raise ValueError(f"{law}: the operator {symbol} is not allowed; only - and + go before a number or name")
         _check(node.operand, law, text, depth + 1)
     elif isinstance(node, ast.Constant):
         value = node.value
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ValueError(f"{law}: the constant {value!r} is not a real number; {_allowed(law)}")
+        if isinstance(value, str):
+            raise ValueError(f"{law}: text in quotes ({value[:20]!r}) is not a number; {_allowed(law)}")
+        if isinstance(value, complex):
+            raise ValueError(f"{law}: {ast.get_source_segment(text, node) or value} is an imaginary number; "
+                             f"formulas use real numbers only")
+        if isinstance(value, bool) or value is None or not isinstance(value, (int, float)):
+            raise ValueError(f"{law}: {value!r} is not a number; {_allowed(law)}")
         try:
             finite = np.isfinite(float(value))
         except OverflowError:
             finite = False
         if not finite:
-            raise ValueError(f"{law}: the constant {_describe(node, text)} is too large (not a finite float)")
+            segment = ast.get_source_segment(text, node) or "a number"
+            shown = segment if len(segment) <= 20 else f"a number of {len(segment)} digits"
+            raise ValueError(f"{law}: the number {shown} is too large (at most about 1.8e308)")
     elif isinstance(node, ast.Name):
-        allowed = (*LAW_VARIABLES[law], *PARAMETERS, *CONSTANTS)
-        if node.id not in allowed:
-            raise ValueError(f"{law}: the name {node.id!r} is not allowed; {_allowed(law)}")
+        _check_name(node.id, law)
     elif isinstance(node, ast.Call):
         if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
-            raise ValueError(f"{law}: the call {_describe(node, text)} is not allowed; {_allowed(law)}")
+            called = node.func.id if isinstance(node.func, ast.Name) else ast.get_source_segment(text, node.func)
+            raise ValueError(f"{law}: there is no function {called!r}; the functions are {', '.join(FUNCTIONS)}")
         if node.keywords or any(isinstance(arg, ast.Starred) for arg in node.args):
-            raise ValueError(f"{law}: {node.func.id}() takes plain positional arguments only")
-        low, high, _, _ = FUNCTIONS[node.func.id]
+            raise ValueError(f"{law}: {node.func.id}() takes plain positional arguments only, e.g. "
+                             f"{node.func.id}(x)")
+        low, high, _ = FUNCTIONS[node.func.id]
         if not low <= len(node.args) <= high:
-            expected = str(low) if low == high else f"{low} to {high}"
-            raise ValueError(f"{law}: {node.func.id}() takes {expected} argument(s), got {len(node.args)}")
+            expected = f"{low} argument" + ("s" if low > 1 else "") if low == high else f"{low} to {high} arguments"
+            raise ValueError(f"{law}: {node.func.id}() takes {expected}, got {len(node.args)}")
         for arg in node.args:
             _check(arg, law, text, depth + 1)
     else:
-        raise ValueError(f"{law}: {_describe(node, text)} is not allowed; {_allowed(law)}")
+        raise ValueError(f"{law}: {_describe(node, text)} is not allowed in a formula; {_allowed(law)}")
+
+
+def _check_name(name: str, law: str) -> None:
+    if name in LAW_VARIABLES[law] or name in PARAMETERS or name in CONSTANTS:
+        return
+    if name in FUNCTIONS:
+        raise ValueError(f"{law}: {name} is a function: write it with its argument, e.g. {name}(x)")
+    others = {variable for variables in LAW_VARIABLES.values() for variable in variables}
+    if name in others:
+        own = " and ".join(LAW_VARIABLES[law])
+        raise ValueError(f"{law}: the name {name!r} is not a variable of the {law} law, which may use {own}")
+    try:
+        check_constant_name(name)
+    except ValueError as error:
+        reason = str(error).removeprefix("constants: ")
+        raise ValueError(f"{law}: the name {name!r} cannot be used: {reason}") from None
+
+
+def _refuse_non_ascii(law: str, text: str) -> None:
+    """Only plain ASCII: Python would read a fullwidth ｘ or a script ℯ as x and e (NFKC), the user would not."""
+    for column, char in enumerate(text, start=1):
+        if char.isascii():
+            continue
+        name = unicodedata.name(char, f"U+{ord(char):04X}")
+        plain = unicodedata.normalize("NFKC", char)
+        hint = f"; it looks like {plain!r}: type that instead" if plain.isascii() and plain.strip() else ""
+        raise ValueError(f"{law}: {char!r} ({name}) at column {column} is not plain ASCII{hint}")
 
 
 @functools.lru_cache(maxsize=256)
@@ -176,26 +263,40 @@ def parse_formula(law: str, text: str) -> Formula:
         raise ValueError(f"{law}: the formula is empty; write e.g. {'k*x' if law == 'spring' else '0'}")
     if "\x00" in text:
         raise ValueError(f"{law}: the formula contains a NUL character")
+    _refuse_non_ascii(law, text.strip())
     # Python reads past these without a node in the tree ("x # anything" parses as "x"), so the tree
     # check alone would accept text that is not in the grammar.
     for column, char in enumerate(text.strip(), start=1):
         if char in "#\\" or (unicodedata.category(char) == "Cc" and char != "\t"):
             shown = repr(char) if unicodedata.category(char) == "Cc" else f"'{char}'"
-            raise ValueError(f"{law}: {shown} at column {column} is not part of a formula; {_allowed(law)}")
+            raise ValueError(f"{law}: {shown} at column {column} is not part of a formula")
     try:
         with warnings.catch_warnings():  # e.g. "1if x" would print a SyntaxWarning on the terminal
             warnings.simplefilter("ignore")
             tree = ast.parse(text.strip(), mode="eval")
     except SyntaxError as error:
-        where = f" at column {error.offset}" if error.offset else ""
-        raise ValueError(f"{law}: not a formula{where} ({error.msg}); {_allowed(law)}") from None
-    except (ValueError, MemoryError, RecursionError) as error:
-        raise ValueError(f"{law}: cannot read the formula ({type(error).__name__})") from None
+        raise ValueError(f"{law}: not a formula: {_syntax_words(text.strip(), error)}") from None
+    except (ValueError, MemoryError, RecursionError):
+        raise ValueError(f"{law}: cannot read the formula: it nests too deeply or is too long") from None
     count = sum(1 for _ in ast.walk(tree))
     if count > MAX_NODES:
         raise ValueError(f"{law}: formula has {count} parts; at most {MAX_NODES} are allowed")
     _check(tree.body, law, text.strip(), 0)
     return Formula(law, text.strip(), tree)
+
+
+def _syntax_words(text: str, error: SyntaxError) -> str:
+    """Python's syntax error, said for a formula: where, and the likely slip."""
+    where = f" at column {error.offset}" if error.offset else ""
+    if "=" in text.replace("==", "").replace("<=", "").replace(">=", "").replace("!=", ""):
+        return f"write the right-hand side only, without ={where}"
+    if text.count("(") != text.count(")"):
+        return f"the parentheses do not match ({text.count('(')} open, {text.count(')')} close)"
+    if re.search(r"\d[A-Za-z(]", text):
+        return f"write * between a number and what it multiplies (2*x, not 2x){where}"
+    if re.match(r"\s*(import|from|def|class|for|while|if|return|with)\b", text) or ";" in text:
+        return "a formula is one expression, not a statement"
+    return f"it cannot be read{where}: check for a missing operator, number or parenthesis"
 
 
 # -- evaluation on numpy arrays, by walking the validated tree ---------------
@@ -223,38 +324,6 @@ def _evaluate(node: ast.AST, values: dict[str, object]):
 
 def _as_float(value):
     return np.asarray(value, dtype=float) if not isinstance(value, float) else value
-
-
-# -- rendering for the compiled kernels ------------------------------------------
-_SMALL_POWERS = {2: "({0}*{0})", 3: "({0}*{0}*{0})", 4: "(({0}*{0})*({0}*{0}))"}
-
-
-_PHASOR = {"sin(omega * t)": "s", "cos(omega * t)": "c", "sin(t * omega)": "s", "cos(t * omega)": "c"}
-
-
-def _render(node: ast.AST, phasor: bool = False) -> str:
-    if phasor and isinstance(node, ast.Call) and ast.unparse(node) in _PHASOR:
-        return _PHASOR[ast.unparse(node)]
-    if isinstance(node, ast.BinOp):
-        left, right = _render(node.left, phasor), _render(node.right, phasor)
-        if isinstance(node.op, ast.Pow) and isinstance(node.right, ast.Constant):
-            exponent = float(node.right.value)
-            if exponent in _SMALL_POWERS:  # a multiplication is ~10x cheaper than pow()
-                return _SMALL_POWERS[int(exponent)].format(left)
-            if exponent == 0.5:
-                return f"np.sqrt({left})"
-        return f"({left} {_BINARY[type(node.op)]} {right})"
-    if isinstance(node, ast.UnaryOp):
-        operand = _render(node.operand, phasor)
-        return f"(-{operand})" if isinstance(node.op, ast.USub) else operand
-    if isinstance(node, ast.Constant):
-        return repr(float(node.value))
-    if isinstance(node, ast.Name):
-        return repr(float(CONSTANTS[node.id])) if node.id in CONSTANTS else node.id
-    if isinstance(node, ast.Call):
-        args = ", ".join(_render(arg, phasor) for arg in node.args)
-        return f"{FUNCTIONS[node.func.id][3]}({args})"
-    raise AssertionError(f"unvalidated node {type(node).__name__}")
 
 
 # -- readable math ------------------------------------------------------------------

@@ -1,22 +1,31 @@
-"""The compiled kernels: force laws, the scheme steps and the integration loops.
+"""The compiled kernels: the force laws, the scheme steps and the integration loops.
 
-This file is also the template for formula laws: ``compiled_laws`` copies it
-with the block between the ``laws:`` markers replaced by code rendered from a
-validated formula, so every law runs through the very same schemes and loops.
-Keep it free of relative imports for that reason.
+Compiled by numba once and cached on disk, they run every force law: a law
+arrives as ``law = (registers, restoring, driving)`` (see
+:mod:`springlab.model.program`), where the lesson's linear spring and
+damper and its A·sin(ω·t) driving are ``None`` and evaluated here, and any
+other formula is the address of its own native code
+(:mod:`springlab.model.native`), called through a pointer.
 
-The loop steps a batch of initial conditions with the chosen scheme and stops
-each trajectory on its own when it diverges or leaves a bounding box. The
-loop carries sin(ω·t) and cos(ω·t) as a rotating phasor (re-anchored with
-exact sin/cos every ``ANCHOR`` steps), so no trigonometry runs in the inner
-loop: the driving law receives them, and a formula's sin(omega*t) and
-cos(omega*t) become those values. Compiled by numba once, cached on disk.
+The driving F(t) depends on t alone, so the loops table it once per block
+of steps for every trajectory of a batch (``driving_table``). The table
+carries sin(ω·t) and cos(ω·t) as a rotating phasor, re-anchored with exact
+sin/cos whenever the step index is a multiple of ``ANCHOR``, so no
+trigonometry runs per step: the driving law receives them as registers.
+
+Every loop is resumable: it does a bounded slice of the work and records
+where it stopped, so the Python side can run long work in slices, checking
+for Ctrl-C and Cancel in between (see :mod:`springlab.model.work`). Slices
+start on multiples of ``ANCHOR``, so a sliced run does the very same
+arithmetic as one in a single call.
 """
 
 from math import cos, pi, sin
 
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic, overload
 
 #: |x| or |v| beyond this, or a non-finite value, ends a run as diverged.
 DIVERGENCE_BOUND = 1e100
@@ -26,79 +35,149 @@ ANCHOR = 64
 STATUS_COMPLETE = 0
 STATUS_DIVERGED = 1
 STATUS_ESCAPED = 2
+STATUS_RUNNING = 3
 
-# p is Oscillator.kernel_parameters: (m, k, b, A, omega, 1/m).
-# --- laws: begin ---
-@njit(cache=True, inline="always", error_model="numpy")
-def acceleration(x, v, f, p):
-    """a = (1/m)·(F − k·x − b·v), the lesson's arithmetic."""
-    return p[5] * (f - p[1] * x - p[2] * v)
+# Registers (see program.py).
+_M, _K, _B, _A, _OMEGA, _INV_M = range(5, 11)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def forcing(t, s, c, p):
-    """F(t) = A·sin(ω·t); ``s`` and ``c`` are sin(ω·t) and cos(ω·t), supplied by the loop."""
-    return p[3] * s
+@intrinsic
+def _data_pointer(typingctx, array):
+    """The address of an array's first element, for the native law functions."""
+    def codegen(context, builder, signature, args):
+        return context.make_array(signature.args[0])(context, builder, args[0]).data
+
+    return types.CPointer(array.dtype)(array), codegen
 
 
-# --- laws: end ---
+@intrinsic
+def _call_law(typingctx, address, a, b, c, registers):
+    """Call the native law at ``address``: double law(double, double, double, double* registers)."""
+    def codegen(context, builder, signature, args):
+        double = ir.DoubleType()
+        function = ir.FunctionType(double, [double, double, double, double.as_pointer()])
+        pointer = builder.inttoptr(args[0], function.as_pointer())
+        return builder.call(pointer, list(args[1:]))
+
+    return types.float64(address, a, b, c, registers), codegen
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def forcing_samples(index, t, dt, s, c, s1, c1, sin_half, cos_half, p):
-    """F at the start, middle and end of a step, evaluated only where scheme ``index`` uses them.
+def acceleration(x, v, f, law):
+    """a = (1/m)·(F − k(x) − b(v)), the lesson's arithmetic; compiled per kind of law (see below)."""
 
-    (s, c) and (s1, c1) are sin and cos of ω·t at the start and end of the step.
+
+def forcing(t, s, c, law):
+    """F(t); ``s`` and ``c`` are sin(ω·t) and cos(ω·t), supplied by the loop."""
+
+
+# A law tuple is (registers, restoring law, driving law). A law given as None is the lesson's
+# k·x + b·v or A·sin(ω·t), evaluated here; otherwise it is the address of its native code. The
+# kernels are compiled once for each of these kinds, so the lesson's laws never make a call.
+@overload(acceleration, inline="always", jit_options={"error_model": "numpy"})
+def _acceleration(x, v, f, law):
+    if isinstance(law.types[1], types.NoneType):
+        def linear(x, v, f, law):
+            reg = law[0]
+            return reg[_INV_M] * (f - reg[_K] * x - reg[_B] * v)
+
+        return linear
+
+    def native(x, v, f, law):
+        return _call_law(law[1], x, v, f, _data_pointer(law[0]))
+
+    return native
+
+
+@overload(forcing, inline="always", jit_options={"error_model": "numpy"})
+def _forcing(t, s, c, law):
+    if isinstance(law.types[2], types.NoneType):
+        def sine(t, s, c, law):
+            return law[0][_A] * s
+
+        return sine
+
+    def native(t, s, c, law):
+        return _call_law(law[2], t, s, c, _data_pointer(law[0]))
+
+    return native
+
+
+@njit(cache=True, error_model="numpy")
+def driving_table(index, law, t0, dt, i_from, i_to, table):
+    """F at the start, middle and end of steps ``i_from`` to ``i_to``, into rows of ``table``.
+
+    F depends on t alone, so one table serves every trajectory of a batch and
+    the interpreter runs once per time sample, not once per trajectory. The
+    phasor (sin, cos of ω·t) is advanced step by step from an exact anchor
+    at ``i_from`` and at every multiple of ``ANCHOR``; only the samples that
+    scheme ``index`` uses are evaluated (the others repeat F at the start).
     """
-    f0 = forcing(t, s, c, p)
-    if index < 2:
-        return f0, f0, f0
-    fh = forcing(t + 0.5 * dt, s * cos_half + c * sin_half, c * cos_half - s * sin_half, p)
-    if index == 2:
-        return f0, fh, f0
-    return f0, fh, forcing(t + dt, s1, c1, p)
+    omega = law[0][_OMEGA]
+    sin_half, cos_half = sin(0.5 * omega * dt), cos(0.5 * omega * dt)
+    sin_full, cos_full = sin(omega * dt), cos(omega * dt)
+    s = 0.0
+    c = 1.0
+    for i in range(i_from, i_to):
+        if i == i_from or i % ANCHOR == 0:
+            phase = omega * (t0 + i * dt)
+            s = sin(phase)
+            c = cos(phase)
+        s_next = s * cos_full + c * sin_full
+        c_next = c * cos_full - s * sin_full
+        row = i - i_from
+        t = t0 + i * dt
+        f0 = forcing(t, s, c, law)
+        table[row, 0] = f0
+        if index < 2:
+            table[row, 1] = f0
+            table[row, 2] = f0
+        else:
+            table[row, 1] = forcing(t + 0.5 * dt, s * cos_half + c * sin_half, c * cos_half - s * sin_half, law)
+            table[row, 2] = forcing(t + dt, s_next, c_next, law) if index == 3 else f0
+        s = s_next
+        c = c_next
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def euler_step(x, v, dt, f0, fh, f1, p):
+def euler_step(x, v, dt, f0, fh, f1, law):
     """Explicit Euler: both updates use the derivatives at the start."""
-    a = acceleration(x, v, f0, p)
+    a = acceleration(x, v, f0, law)
     return x + v * dt, v + a * dt
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def euler_cromer_step(x, v, dt, f0, fh, f1, p):
+def euler_cromer_step(x, v, dt, f0, fh, f1, law):
     """The lesson's ``euler_cromer``: an Euler step to a mid state, then the
     velocity is updated with the acceleration of that mid state at t_n."""
-    a = acceleration(x, v, f0, p)
+    a = acceleration(x, v, f0, law)
     x_mid = x + v * dt
     v_mid = v + a * dt
-    a_mid = acceleration(x_mid, v_mid, f0, p)
+    a_mid = acceleration(x_mid, v_mid, f0, law)
     return x_mid, v + a_mid * dt
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def rk2_step(x, v, dt, f0, fh, f1, p):
+def rk2_step(x, v, dt, f0, fh, f1, law):
     """Explicit midpoint rule (second-order Runge-Kutta)."""
-    a1 = acceleration(x, v, f0, p)
+    a1 = acceleration(x, v, f0, law)
     x_mid = x + 0.5 * dt * v
     v_mid = v + 0.5 * dt * a1
-    a2 = acceleration(x_mid, v_mid, fh, p)
+    a2 = acceleration(x_mid, v_mid, fh, law)
     return x + dt * v_mid, v + dt * a2
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def rk4_step(x, v, dt, f0, fh, f1, p):
+def rk4_step(x, v, dt, f0, fh, f1, law):
     """Classical fourth-order Runge-Kutta."""
     h = 0.5 * dt
     k1x = v
-    k1v = acceleration(x, v, f0, p)
+    k1v = acceleration(x, v, f0, law)
     k2x = v + h * k1v
-    k2v = acceleration(x + h * k1x, k2x, fh, p)
+    k2v = acceleration(x + h * k1x, k2x, fh, law)
     k3x = v + h * k2v
-    k3v = acceleration(x + h * k2x, k3x, fh, p)
+    k3v = acceleration(x + h * k2x, k3x, fh, law)
     k4x = v + dt * k3v
-    k4v = acceleration(x + dt * k3x, k4x, f1, p)
+    k4v = acceleration(x + dt * k3x, k4x, f1, law)
     sixth = dt / 6.0
     return (
         x + sixth * (k1x + 2.0 * k2x + 2.0 * k3x + k4x),
@@ -107,101 +186,150 @@ def rk4_step(x, v, dt, f0, fh, f1, p):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def step(index, x, v, dt, f0, fh, f1, p):
+def step(index, x, v, dt, f0, fh, f1, law):
     """Dispatch to the step of scheme number ``index`` (see ``schemes.SCHEMES``)."""
     if index == 0:
-        return euler_step(x, v, dt, f0, fh, f1, p)
+        return euler_step(x, v, dt, f0, fh, f1, law)
     if index == 1:
-        return euler_cromer_step(x, v, dt, f0, fh, f1, p)
+        return euler_cromer_step(x, v, dt, f0, fh, f1, law)
     if index == 2:
-        return rk2_step(x, v, dt, f0, fh, f1, p)
-    return rk4_step(x, v, dt, f0, fh, f1, p)
+        return rk2_step(x, v, dt, f0, fh, f1, law)
+    return rk4_step(x, v, dt, f0, fh, f1, law)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def own_law(law):
+    """A private copy of the law's registers, which a sweep writes: one per running loop."""
+    return (law[0].copy(), law[1], law[2])
+
+
+#: Steps whose driving samples are tabled at once inside a loop (a multiple of ANCHOR).
+BLOCK = 4096
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def integrate(index, p, x0s, v0s, t0, dt, n, box, ts, xs, vs, counts, status):
-    """Step every (x0s[j], v0s[j]) ``n`` times from ``t0`` into rows of ``xs``/``vs``.
+def integrate(index, law, x0s, v0s, t0, dt, n, box, i_from, i_to, ts, xs, vs, counts, status):
+    """Steps ``i_from`` to ``i_to`` (of ``n``) of every running (x0s[j], v0s[j]) into rows of ``xs``/``vs``.
 
-    ``ts`` receives the sample times t0 + i·dt (filled here, where it is free).
-    ``box`` is (x_min, x_max, v_min, v_max): the first sample outside it is
-    kept and the run stops as escaped. ``counts[j]`` receives the number of
-    valid samples and ``status[j]`` one of the ``STATUS_*`` codes. A negative
-    ``dt`` integrates backward in time.
+    A first call has ``i_from = 0`` and ``status`` all ``STATUS_RUNNING``;
+    later calls continue from the last sample. ``ts`` receives the sample
+    times t0 + i·dt. ``box`` is (x_min, x_max, v_min, v_max): the first
+    sample outside it is kept and the run stops as escaped. ``counts[j]``
+    receives the number of valid samples and ``status[j]`` a ``STATUS_*``
+    code once trajectory j ends. A negative ``dt`` integrates backward.
     """
-    omega = p[4]
-    sin_half, cos_half = sin(0.5 * omega * dt), cos(0.5 * omega * dt)
-    sin_full, cos_full = sin(omega * dt), cos(omega * dt)
-    for i in range(n + 1):
+    own = own_law(law)
+    last = min(i_to, n)
+    for i in range(i_from, last + 1):
         ts[i] = t0 + i * dt
-    for j in range(x0s.shape[0]):
-        x = x0s[j]
-        v = v0s[j]
-        xs[j, 0] = x
-        vs[j, 0] = v
-        count = n + 1
-        code = STATUS_COMPLETE
-        s = sin(omega * t0)
-        c = cos(omega * t0)
-        for i in range(n):
-            if i % ANCHOR == 0 and i > 0:
-                phase = omega * (t0 + i * dt)
-                s = sin(phase)
-                c = cos(phase)
-            s_next = s * cos_full + c * sin_full
-            c_next = c * cos_full - s * sin_full
-            f0, fh, f1 = forcing_samples(index, t0 + i * dt, dt, s, c, s_next, c_next, sin_half, cos_half, p)
-            x, v = step(index, x, v, dt, f0, fh, f1, p)
-            if not (abs(x) <= DIVERGENCE_BOUND and abs(v) <= DIVERGENCE_BOUND):
-                count = i + 1
-                code = STATUS_DIVERGED
-                break
-            xs[j, i + 1] = x
-            vs[j, i + 1] = v
-            if x < box[0] or x > box[1] or v < box[2] or v > box[3]:
-                count = i + 2
-                code = STATUS_ESCAPED
-                break
-            s = s_next
-            c = c_next
-        counts[j] = count
-        status[j] = code
+    if i_from == 0:
+        for j in range(x0s.shape[0]):
+            xs[j, 0] = x0s[j]
+            vs[j, 0] = v0s[j]
+    table = np.empty((min(BLOCK, max(last - i_from, 1)), 3))
+    for block in range(i_from, last, BLOCK):
+        block_end = min(block + BLOCK, last)
+        driving_table(index, own, t0, dt, block, block_end, table)
+        for j in range(x0s.shape[0]):
+            if status[j] != STATUS_RUNNING:
+                continue
+            x = xs[j, block]
+            v = vs[j, block]
+            for i in range(block, block_end):
+                row = i - block
+                x, v = step(index, x, v, dt, table[row, 0], table[row, 1], table[row, 2], own)
+                if not (abs(x) <= DIVERGENCE_BOUND and abs(v) <= DIVERGENCE_BOUND):
+                    counts[j] = i + 1
+                    status[j] = STATUS_DIVERGED
+                    break
+                xs[j, i + 1] = x
+                vs[j, i + 1] = v
+                if x < box[0] or x > box[1] or v < box[2] or v > box[3]:
+                    counts[j] = i + 2
+                    status[j] = STATUS_ESCAPED
+                    break
+    if last == n:
+        for j in range(x0s.shape[0]):
+            if status[j] == STATUS_RUNNING:
+                counts[j] = n + 1
+                status[j] = STATUS_COMPLETE
+
+
+@njit(cache=True, error_model="numpy")
+def period_table(index, law, dt, steps_per_period, table):
+    """F at the start, middle and end of each step of one driving period, at t = (i mod steps)·dt."""
+    w = law[0][_OMEGA]
+    sin_half, cos_half = sin(0.5 * w * dt), cos(0.5 * w * dt)
+    for i in range(steps_per_period):
+        t = i * dt
+        t1 = t + dt
+        s = sin(w * t)
+        c = cos(w * t)
+        f0 = forcing(t, s, c, law)
+        table[i, 0] = f0
+        if index < 2:
+            table[i, 1] = f0
+            table[i, 2] = f0
+        else:
+            table[i, 1] = forcing(t + 0.5 * dt, s * cos_half + c * sin_half, c * cos_half - s * sin_half, law)
+            table[i, 2] = forcing(t1, sin(w * t1), cos(w * t1), law) if index == 3 else f0
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def sweep(index, p, omegas, x0, v0, steps, transient_periods, measure_periods, amplitudes, finals):
-    """Steady-state amplitude at each driving frequency, continuing state from one to the next.
+def sweep(index, law, slot, values, steps, transient_periods, measure_periods, position, state, budget,
+          amplitudes, finals):
+    """Steady-state amplitude at each value of one register, continuing state from one value to the next.
 
-    For each ω (``steps[j]`` steps per driving period): ``transient_periods`` periods are stepped, then
-    (max x − min x)/2 over ``measure_periods`` more. Whole periods keep the
-    driving phase continuous between frequencies. A non-finite state gives
-    NaN there and restarts the next frequency from rest. ``finals[j]`` is the
-    state after frequency j.
+    Register ``slot`` (ω for a frequency response) takes ``values[j]`` in
+    turn, and ``steps[j]`` is the steps per driving period 2π/ω there. For
+    each: ``transient_periods`` periods are stepped, then (max x − min x)/2
+    over ``measure_periods`` more. Whole periods keep the driving phase
+    continuous between values. A non-finite state gives NaN there and
+    restarts the next value from rest. ``finals[j]`` is the state after value j.
+
+    Resumable: ``position`` is (value index, step within it) and ``state``
+    is (x, v, min x, max x); at most about ``budget`` steps run per call.
+    Returns True when every value is done.
     """
-    x = x0
-    v = v0
-    for j in range(omegas.shape[0]):
-        w = omegas[j]
-        q = (p[0], p[1], p[2], p[3], w, p[5])
+    own = own_law(law)
+    reg = own[0]
+    j = position[0]
+    i = position[1]
+    x = state[0]
+    v = state[1]
+    x_min = state[2]
+    x_max = state[3]
+    done = 0
+    while j < values.shape[0]:
+        reg[slot] = values[j]
+        if slot == _M:
+            reg[_INV_M] = 1.0 / values[j]
         steps_per_period = steps[j]
-        dt = 2.0 * pi / w / steps_per_period
-        sin_half, cos_half = sin(0.5 * w * dt), cos(0.5 * w * dt)
-        x_max = -np.inf
-        x_min = np.inf
+        dt = 2.0 * pi / reg[_OMEGA] / steps_per_period
+        table = np.empty((steps_per_period, 3))
+        period_table(index, own, dt, steps_per_period, table)
         total = (transient_periods + measure_periods) * steps_per_period
         measure_from = transient_periods * steps_per_period
         ok = True
-        for i in range(total):
-            t = (i % steps_per_period) * dt
-            t1 = t + dt
-            f0, fh, f1 = forcing_samples(index, t, dt, sin(w * t), cos(w * t), sin(w * t1), cos(w * t1),
-                                         sin_half, cos_half, q)
-            x, v = step(index, x, v, dt, f0, fh, f1, q)
+        while i < total:
+            if done >= budget:
+                position[0] = j
+                position[1] = i
+                state[0] = x
+                state[1] = v
+                state[2] = x_min
+                state[3] = x_max
+                return False
+            row = i % steps_per_period
+            x, v = step(index, x, v, dt, table[row, 0], table[row, 1], table[row, 2], own)
+            done += 1
             if not (abs(x) <= DIVERGENCE_BOUND and abs(v) <= DIVERGENCE_BOUND):
                 ok = False
                 break
             if i >= measure_from:
                 x_max = max(x_max, x)
                 x_min = min(x_min, x)
+            i += 1
         if ok:
             amplitudes[j] = 0.5 * (x_max - x_min)
         else:
@@ -210,3 +338,42 @@ def sweep(index, p, omegas, x0, v0, steps, transient_periods, measure_periods, a
             v = 0.0
         finals[j, 0] = x
         finals[j, 1] = v
+        x_max = -np.inf
+        x_min = np.inf
+        i = 0
+        j += 1
+    position[0] = j
+    position[1] = 0
+    return True
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def strobe(index, law, xs, vs, status, t0, dt, every, r_from, r_to, skip, out_x, out_v):
+    """Stroboscopic samples: every ``every`` steps, the state of each running trajectory.
+
+    ``xs``/``vs`` hold each trajectory's current state and are updated.
+    Records ``r_from`` to ``r_to`` are stepped (record r spans steps
+    r·every to (r + 1)·every from ``t0``); the state at the end of record
+    r, for r >= ``skip``, goes to ``out_x[j, r - skip]``. A trajectory that
+    diverges gets ``STATUS_DIVERGED`` and keeps the records it did not reach
+    as they were (fill them with NaN first).
+    """
+    own = own_law(law)
+    table = np.empty((every, 3))
+    for r in range(r_from, r_to):
+        driving_table(index, own, t0, dt, r * every, (r + 1) * every, table)
+        for j in range(xs.shape[0]):
+            if status[j] != STATUS_RUNNING:
+                continue
+            x = xs[j]
+            v = vs[j]
+            for i in range(every):
+                x, v = step(index, x, v, dt, table[i, 0], table[i, 1], table[i, 2], own)
+            if not (abs(x) <= DIVERGENCE_BOUND and abs(v) <= DIVERGENCE_BOUND):
+                status[j] = STATUS_DIVERGED
+                continue
+            xs[j] = x
+            vs[j] = v
+            if r >= skip:
+                out_x[j, r - skip] = x
+                out_v[j, r - skip] = v

@@ -11,16 +11,21 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass, field
 from numbers import Real
 from types import ModuleType
 
 import numpy as np
 
-from .formula import Formula, parse_formula
+from . import kernels
+from .formula import Formula, check_constant_name, parse_formula
+from .program import LawProgram, compile_laws
 
-__all__ = ["Oscillator", "check_finite"]
+__all__ = ["Oscillator", "Constants", "check_finite", "MAX_CONSTANTS"]
+
+#: Most named constants one oscillator's laws may declare.
+MAX_CONSTANTS = 16
 
 #: Relative tolerance under which a damping ratio counts as exactly critical.
 CRITICAL_TOLERANCE = 1e-9
@@ -43,11 +48,66 @@ def check_finite(name: str, value: object, *, positive: bool = False) -> float:
     """
     allowed = "a finite real number" + (" greater than 0" if positive else "")
     if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
-        raise ValueError(f"{name} must be {allowed}; got {value!r} ({type(value).__name__})")
-    number = float(value)
+        raise ValueError(f"{name} must be {allowed}; got {_shown(value)} ({type(value).__name__})")
+    try:
+        number = float(value)
+    except OverflowError:  # an int past the float range, e.g. 10**400
+        number = math.inf
     if not math.isfinite(number) or (positive and number <= 0.0):
-        raise ValueError(f"{name} must be {allowed}; got {value!r}")
+        raise ValueError(f"{name} must be {allowed}; got {_shown(value)}")
     return number
+
+
+def _shown(value: object) -> str:
+    """A value as a message shows it: short, and never Python's advice about long integers."""
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 10**15:
+        digits = len(str(abs(value))) if abs(value) < 10**4000 else "over 4000"
+        return f"an integer of {digits} digits"
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+class Constants(Mapping):
+    """A law's named constants, name → value: an immutable, hashable mapping (so an Oscillator stays a value).
+
+    Built from any mapping; names are checked by the formula rules and
+    values must be finite. Compares equal to a dict with the same items.
+    """
+
+    __slots__ = ("_items",)
+
+    def __init__(self, values: Mapping[str, float] | None = None) -> None:
+        values = dict(values or {})
+        if len(values) > MAX_CONSTANTS:
+            raise ValueError(f"constants: at most {MAX_CONSTANTS} named constants are allowed; got {len(values)}")
+        items = []
+        for name, value in values.items():
+            check_constant_name(name)
+            items.append((name, check_finite(f"constants[{name!r}]", value)))
+        self._items = tuple(sorted(items))
+
+    def __getitem__(self, name: str) -> float:
+        for key, value in self._items:
+            if key == name:
+                return value
+        raise KeyError(name)
+
+    def __iter__(self) -> Iterator[str]:
+        return (key for key, _ in self._items)
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    def __hash__(self) -> int:
+        return hash(self._items)
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Constants):
+            return self._items == other._items
+        return isinstance(other, Mapping) and dict(self._items) == dict(other)
+
+    def __repr__(self) -> str:
+        return repr(dict(self._items))
 
 
 @functools.lru_cache(maxsize=512)
@@ -67,8 +127,9 @@ class Oscillator:
     The laws are formulas (see :mod:`springlab.model.formula`): ``spring`` is
     the restoring force k(x) in x, ``damping`` the friction force b(v) in v
     (and x), ``forcing`` the driving F(t) in t; each may use m, k, b, A and
-    omega. Example: ``Oscillator(k=1, b=0.1, A=0.5, omega=1.2,
-    spring="k*x + 0.2*x**3")``. Use ``dataclasses.replace(osc, b=0.1)`` for a
+    omega, and constants of its own declared in ``constants``. Example:
+    ``Oscillator(k=1, b=0.1, A=0.5, omega=1.2, spring="k*x + eps*x**3",
+    constants={"eps": 0.2})``. Use ``dataclasses.replace(osc, b=0.1)`` for a
     changed copy.
     """
 
@@ -80,12 +141,23 @@ class Oscillator:
     spring: str = LINEAR_LAWS["spring"]
     damping: str = LINEAR_LAWS["damping"]
     forcing: str = LINEAR_LAWS["forcing"]
+    constants: Mapping[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         for name in NUMBER_FIELDS:
             object.__setattr__(self, name, check_finite(name, getattr(self, name), positive=name == "m"))
+        if not isinstance(self.constants, Mapping):
+            raise ValueError(f"constants must be a mapping of names to numbers, e.g. {{'eps': 0.3}}; "
+                             f"got {type(self.constants).__name__}")
+        object.__setattr__(self, "constants", Constants(self.constants))
         for name in LAW_FIELDS:
-            object.__setattr__(self, name, parse_formula(name, getattr(self, name)).text)
+            formula = parse_formula(name, getattr(self, name))
+            object.__setattr__(self, name, formula.text)
+            for constant in formula.constant_names():
+                if constant not in self.constants:
+                    raise ValueError(f"{name}: the name {constant!r} is not defined; declare it as a constant of "
+                                     f"the law, e.g. Oscillator(..., constants={{{constant!r}: 1.0}})")
+            _check_somewhere_finite(name, formula, self.constants)
 
     # -- the laws ---------------------------------------------------------
     def law(self, name: str) -> Formula:
@@ -107,21 +179,21 @@ class Oscillator:
 
     @property
     def kernels(self) -> ModuleType:
-        """The compiled kernel module for these laws (built in, or generated once and cached)."""
-        from .compiled_laws import kernel_module
-
-        return kernel_module(self.law("spring"), self.law("damping"), self.law("forcing"),
-                             default=self.has_default_laws)
+        """The compiled kernel module: one for every law, since laws reach it as data."""
+        return kernels
 
     def kernel(self, name: str) -> Callable[..., None]:
-        """Compiled kernel ``name`` ("integrate" or "sweep") for these laws, ready to call."""
-        from .compiled_laws import kernel
+        """Compiled kernel ``name`` ("integrate", "sweep" or "strobe"), ready to call with ``kernel_parameters``."""
+        return getattr(kernels, name)
 
-        return kernel(self.law("spring"), self.law("damping"), self.law("forcing"), name,
-                      default=self.has_default_laws)
+    @property
+    def program(self) -> LawProgram:
+        """The laws as a register program for the kernels (built from the formulas, cached per law)."""
+        return _program(self)
 
     def _values(self, **variables) -> dict[str, object]:
-        return {"m": self.m, "k": self.k, "b": self.b, "A": self.A, "omega": self.omega, **variables}
+        return {**self.constants, "m": self.m, "k": self.k, "b": self.b, "A": self.A, "omega": self.omega,
+                **variables}
 
     # -- dynamics ---------------------------------------------------------
     # The three laws, elementwise. Everything else (rhs, energy, equilibria)
@@ -174,10 +246,9 @@ class Oscillator:
         return np.stack(np.broadcast_arrays(v, a))
 
     @property
-    def kernel_parameters(self) -> tuple[float, ...]:
-        """``(m, k, b, A, omega, 1/m)``: what the compiled laws read, as a tuple
-        so the values live in registers inside the loop."""
-        return (self.m, self.k, self.b, self.A, self.omega, 1.0 / self.m)
+    def kernel_parameters(self) -> tuple:
+        """What the compiled kernels read: the laws' program with its registers set to this oscillator."""
+        return self.program.kernel_data
 
     @property
     def is_driven(self) -> bool:
@@ -255,3 +326,31 @@ class Oscillator:
         if abs(zeta - 1.0) <= CRITICAL_TOLERANCE:
             return "critically damped"
         return "underdamped" if zeta < 1.0 else "overdamped"
+
+
+@functools.lru_cache(maxsize=256)
+def _program(osc: Oscillator) -> LawProgram:
+    parameters = {name: getattr(osc, name) for name in NUMBER_FIELDS}
+    return compile_laws(osc.law("spring"), osc.law("damping"), osc.law("forcing"), parameters, osc.constants,
+                        linear_restoring=osc.is_linear, sine_driving=osc._is_default("forcing"))
+
+
+#: Where a law is tried at construction: a law that is not a number at any of these points is refused.
+_PROBES = {"spring": ("x", np.linspace(-10.0, 10.0, 41)), "damping": ("v", np.linspace(-10.0, 10.0, 41)),
+           "forcing": ("t", np.linspace(0.0, 20.0, 41))}
+
+
+def _check_somewhere_finite(law: str, formula: Formula, constants: Constants) -> None:
+    """Refuse a law that is not a number anywhere it is tried (``1/(x-x)``, ``log(-1) + x``), in words about the law.
+
+    The parameters are taken as 1 here: the check is about the formula, and
+    a law that is finite for some parameter values is accepted.
+    """
+    variable, points = _PROBES[law]
+    values = {**dict.fromkeys(("m", "k", "b", "A", "omega", "x", "v", "t"), 1.0), **constants, variable: points}
+    result = np.broadcast_to(formula.evaluate(values), points.shape)
+    if not np.isfinite(result).any():
+        at_one = float(np.asarray(formula.evaluate({**values, variable: 1.0})))
+        what = "not a number" if math.isnan(at_one) else "infinite"
+        raise ValueError(f"{law}: the {law} law is {what} at {variable} = 1, and not finite anywhere from "
+                         f"{variable} = {points[0]:g} to {points[-1]:g}")

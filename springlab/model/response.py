@@ -8,10 +8,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import kernels
 from .analysis import steady_state_amplitude
 from .oscillator import Oscillator, check_finite
 from .schemes import get_scheme
 from .simulate import simulate_many
+from .work import SLICE_STEPS, check_work, checkpoint
 
 __all__ = ["FrequencyResponse", "frequency_response", "poincare_section", "MAX_SWEEP_POINTS"]
 
@@ -104,12 +106,30 @@ def frequency_response(
     stiffness = math.sqrt(abs(osc.k) / osc.m) if osc.k else 0.0
     steps = np.maximum(steps_per_period, np.ceil(steps_per_period * stiffness / swept)).astype(np.int64)
     steps = np.minimum(steps, 100_000)
-    osc.kernel("sweep")(get_scheme(scheme).index, osc.kernel_parameters, swept, x0, v0, steps,
-                        int(transient_periods), int(measure_periods), amplitude, finals)
+    check_work("frequencies × (transient_periods + measure_periods) × steps per period",
+               float(np.sum(steps, dtype=float)) * (transient_periods + measure_periods),
+               "use fewer frequencies, periods or steps_per_period")
+    run_sweep(osc, get_scheme(scheme).index, "omega", swept, steps, int(transient_periods), int(measure_periods),
+              (x0, v0), amplitude, finals)
     result = np.empty_like(amplitude)
     result[order] = amplitude
     final = (float(finals[-1, 0]), float(finals[-1, 1]))
     return FrequencyResponse(values, result, np.isfinite(result), sweep, "simulate", final)
+
+
+def run_sweep(osc: Oscillator, scheme_index: int, parameter: str, values: np.ndarray, steps: np.ndarray,
+              transient_periods: int, measure_periods: int, start: tuple[float, float], amplitudes: np.ndarray,
+              finals: np.ndarray) -> None:
+    """The sweep kernel over ``values`` of one parameter or constant, in slices (Ctrl-C and Cancel in between)."""
+    program = osc.program
+    position = np.zeros(2, dtype=np.int64)
+    state = np.array([start[0], start[1], np.inf, -np.inf])
+    total = float(np.sum(steps, dtype=float)) * (transient_periods + measure_periods)
+    done = 0.0
+    while not kernels.sweep(scheme_index, program.kernel_data, program.slots[parameter], values, steps,
+                            transient_periods, measure_periods, position, state, SLICE_STEPS, amplitudes, finals):
+        done += SLICE_STEPS
+        checkpoint(done / total)
 
 
 def poincare_section(

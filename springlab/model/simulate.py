@@ -16,6 +16,7 @@ import numpy as np
 from . import kernels
 from .oscillator import Oscillator, check_finite
 from .schemes import Scheme, get_scheme
+from .work import SLICE_STEPS, checkpoint
 
 __all__ = ["Solution", "simulate", "simulate_many", "MAX_STEPS", "MAX_SAMPLES"]
 
@@ -147,12 +148,23 @@ def simulate_many(
     signed_dt = -dt if backward else dt
     xs = np.empty((count, n + 1))
     vs = np.empty((count, n + 1))
-    counts = np.empty(count, dtype=np.int64)
-    codes = np.empty(count, dtype=np.int64)
+    counts = np.zeros(count, dtype=np.int64)
+    codes = np.full(count, kernels.STATUS_RUNNING, dtype=np.int64)
     t = np.empty(n + 1)
-    osc.kernel("integrate")(
-        scheme.index, osc.kernel_parameters, x0s, v0s, t0, signed_dt, n, box_values, t, xs, vs, counts, codes
-    )
+    law = osc.kernel_parameters
+    per_slice = max(kernels.ANCHOR, SLICE_STEPS // count // kernels.ANCHOR * kernels.ANCHOR)
+    start = 0
+    while True:  # slices on multiples of ANCHOR: the same arithmetic as one call, and Ctrl-C in between
+        stop = min(n, start + per_slice)
+        kernels.integrate(scheme.index, law, x0s, v0s, t0, signed_dt, n, box_values, start, stop, t, xs, vs,
+                          counts, codes)
+        if stop == n:
+            break
+        if not (codes == kernels.STATUS_RUNNING).any():
+            t[stop + 1:] = t0 + np.arange(stop + 1, n + 1) * signed_dt
+            break
+        start = stop
+        checkpoint(stop / n)
     solutions = []
     for j in range(count):
         used = int(counts[j])

@@ -1,0 +1,218 @@
+"""Law programs as machine code: a few lines of LLVM IR per law, compiled by llvmlite in milliseconds.
+
+The kernels (:mod:`springlab.model.kernels`) are compiled by numba once and
+cached on disk; a law reaches them as the address of a small native
+function, called through a pointer. That function is emitted here from a
+law program's rows (:mod:`springlab.model.program`), never from the text the
+user typed, so only the whitelisted operations can appear in it. Two
+functions per oscillator's laws:
+
+* ``double restoring(double x, double v, double f, double* reg)`` returns the
+  acceleration (1/m)·(f − k(x) − b(v)), the lesson's arithmetic;
+* ``double driving(double t, double s, double c, double* reg)`` returns F(t),
+  with s and c the loop's sin(ω·t) and cos(ω·t).
+
+Parameters and named constants are loaded from ``reg``, so moving a slider
+never recompiles. A compiled law lives in its own execution engine, freed
+when the last program using it is gone; a small cache keeps the recent
+ones, so memory stays flat however many laws are tried.
+"""
+
+from __future__ import annotations
+
+import collections
+import functools
+import math
+import threading
+
+import llvmlite.binding as llvm
+import numpy as np
+
+__all__ = ["NativeLaw", "compile_native", "CACHED_LAWS"]
+
+#: Compiled laws kept after their last user is gone (each engine holds about 0.75 MB).
+CACHED_LAWS = 8
+
+_LOCK = threading.Lock()
+_INTRINSIC = {"sqrt": "llvm.sqrt.f64", "sin": "llvm.sin.f64", "cos": "llvm.cos.f64", "exp": "llvm.exp.f64",
+              "log": "llvm.log.f64", "abs": "llvm.fabs.f64"}
+_LIBM = ("tan", "tanh", "sinh", "cosh")
+
+
+@functools.cache
+def _target():
+    llvm.initialize_native_target()
+    llvm.initialize_native_asmprinter()
+    return llvm.Target.from_default_triple()
+
+
+class NativeLaw:
+    """The machine code of one law program: its two function addresses, valid while this object lives."""
+
+    def __init__(self, ir_text: str) -> None:
+        with _compiler_lock():
+            module = llvm.parse_assembly(ir_text)
+            module.verify()
+            # The engine owns its target machine, so each engine gets its own.
+            self._engine = llvm.create_mcjit_compiler(module, _target().create_target_machine(opt=2, jit=True))
+            self._engine.finalize_object()
+            self.restoring = self._engine.get_function_address("restoring")
+            self.driving = self._engine.get_function_address("driving")
+
+
+def _compiler_lock():
+    """numba's compiler lock: LLVM is not to be used from two threads at once."""
+    from numba.core.compiler_lock import global_compiler_lock
+
+    return global_compiler_lock
+
+
+_RECENT: collections.OrderedDict[tuple, NativeLaw] = collections.OrderedDict()
+
+
+def compile_native(key: tuple, restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray,
+                   numbers: dict[int, float]) -> NativeLaw:
+    """The native code of a law program (cached by ``key``, the program's identity)."""
+    with _LOCK:
+        law = _RECENT.get(key)
+        if law is not None:
+            _RECENT.move_to_end(key)
+            return law
+    law = NativeLaw(emit_ir(restoring, driving, outputs, numbers))
+    with _LOCK:
+        _RECENT[key] = law
+        while len(_RECENT) > CACHED_LAWS:
+            _RECENT.popitem(last=False)
+    return law
+
+
+# -- IR emission -----------------------------------------------------------------------
+def _number(value: float) -> str:
+    if math.isnan(value):
+        return "0x7FF8000000000000"
+    return f"0x{np.float64(value).view(np.uint64):016X}"
+
+
+def emit_ir(restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray, numbers: dict[int, float]) -> str:
+    """LLVM IR of the two functions, from the program rows ``(op, a, b, out)``.
+
+    ``numbers`` maps the registers of the law's literal numbers to their
+    values, which become constants in the code; every other register below
+    the first instruction's is loaded from ``reg``.
+    """
+    from .program import INV_M, OPCODE_NAMES, C, S, T, V, X
+
+    declarations = [f"declare double @{name}(double)" for name in _INTRINSIC.values()]
+    declarations.append("declare double @llvm.pow.f64(double, double)")
+    declarations += [f"declare double @{name}(double)" for name in _LIBM]
+
+    def body(rows: np.ndarray, inputs: dict[int, str]) -> tuple[list[str], dict[int, str]]:
+        lines: list[str] = []
+        values: dict[int, str] = dict(inputs)
+        counter = iter(range(1_000_000))
+
+        def value(slot: int) -> str:
+            if slot not in values:
+                if slot in numbers:
+                    values[slot] = _number(numbers[slot])
+                else:
+                    name = f"%r{slot}"
+                    lines.append(f"  %p{slot} = getelementptr double, double* %reg, i64 {slot}")
+                    lines.append(f"  {name} = load double, double* %p{slot}")
+                    values[slot] = name
+            return values[slot]
+
+        def fresh() -> str:
+            return f"%t{next(counter)}"
+
+        for op, a, b, out in rows.tolist():
+            name = OPCODE_NAMES[op]
+            x = value(a)
+            result = f"%s{out}"
+            if name in ("mul", "add", "sub", "div"):
+                lines.append(f"  {result} = f{name} double {x}, {value(b)}")
+            elif name == "neg":
+                lines.append(f"  {result} = fneg double {x}")
+            elif name == "square":
+                lines.append(f"  {result} = fmul double {x}, {x}")
+            elif name == "cube":
+                square = fresh()
+                lines += [f"  {square} = fmul double {x}, {x}", f"  {result} = fmul double {square}, {x}"]
+            elif name == "fourth":
+                square = fresh()
+                lines += [f"  {square} = fmul double {x}, {x}", f"  {result} = fmul double {square}, {square}"]
+            elif name == "pow":
+                lines += _pow_lines(result, x, value(b), fresh)
+            elif name in _INTRINSIC:
+                lines.append(f"  {result} = call double @{_INTRINSIC[name]}(double {x})")
+            elif name in _LIBM:
+                lines.append(f"  {result} = call double @{name}(double {x})")
+            elif name == "sign":
+                positive, negative, one = fresh(), fresh(), fresh()
+                lines += [f"  {positive} = fcmp ogt double {x}, 0.0", f"  {negative} = fcmp olt double {x}, 0.0",
+                          f"  {one} = select i1 {negative}, double -1.0, double {x}",
+                          f"  {result} = select i1 {positive}, double 1.0, double {one}"]
+            elif name in ("min", "max"):
+                y = value(b)
+                test = fresh()
+                relation = "olt" if name == "min" else "ogt"
+                lines += [f"  {test} = fcmp {relation} double {y}, {x}",
+                          f"  {result} = select i1 {test}, double {y}, double {x}"]
+            else:  # program.py emits only the opcodes above
+                raise AssertionError(f"unknown opcode {op}")
+            values[out] = result
+        return lines, values
+
+    restoring_lines, values = body(restoring, {X: "%x", V: "%v"})
+
+    def output(slot: int, known: dict[int, str], extra: list[str]) -> str:
+        if slot in known:
+            return known[slot]
+        if slot in numbers:
+            return _number(numbers[slot])
+        extra.append(f"  %p{slot} = getelementptr double, double* %reg, i64 {slot}")
+        extra.append(f"  %o{slot} = load double, double* %p{slot}")
+        return f"%o{slot}"
+
+    spring = output(int(outputs[0]), values, restoring_lines)
+    damping = output(int(outputs[1]), values, restoring_lines)
+    inverse_mass = output(INV_M, values, restoring_lines)
+    restoring_lines += [f"  %a1 = fsub double %f, {spring}", f"  %a2 = fsub double %a1, {damping}",
+                        f"  %a3 = fmul double {inverse_mass}, %a2", "  ret double %a3"]
+
+    driving_lines, driving_values = body(driving, {T: "%t", S: "%s", C: "%c"})
+    force = output(int(outputs[2]), driving_values, driving_lines)
+    driving_lines.append(f"  ret double {force}")
+
+    return "\n".join([
+        *declarations,
+        "define double @restoring(double %x, double %v, double %f, double* %reg) {",
+        *restoring_lines,
+        "}",
+        "define double @driving(double %t, double %s, double %c, double* %reg) {",
+        *driving_lines,
+        "}",
+        "",
+    ])
+
+
+def _pow_lines(result: str, x: str, y: str, fresh) -> list[str]:
+    """x**y with the literal exponents' arithmetic when y is 2, 3, 4 or 0.5, whatever register holds y."""
+    x2, x3, x4, root, general = fresh(), fresh(), fresh(), fresh(), fresh()
+    is2, is3, is4, is_half = fresh(), fresh(), fresh(), fresh()
+    pick_half, pick4, pick3 = fresh(), fresh(), fresh()
+    return [
+        f"  {x2} = fmul double {x}, {x}",
+        f"  {x3} = fmul double {x2}, {x}",
+        f"  {x4} = fmul double {x2}, {x2}",
+        f"  {root} = call double @llvm.sqrt.f64(double {x})",
+        f"  {general} = call double @llvm.pow.f64(double {x}, double {y})",
+        f"  {is2} = fcmp oeq double {y}, 2.0",
+        f"  {is3} = fcmp oeq double {y}, 3.0",
+        f"  {is4} = fcmp oeq double {y}, 4.0",
+        f"  {is_half} = fcmp oeq double {y}, 0.5",
+        f"  {pick_half} = select i1 {is_half}, double {root}, double {general}",
+        f"  {pick4} = select i1 {is4}, double {x4}, double {pick_half}",
+        f"  {pick3} = select i1 {is3}, double {x3}, double {pick4}",
+        f"  {result} = select i1 {is2}, double {x2}, double {pick3}",
+    ]

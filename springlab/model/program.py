@@ -1,0 +1,193 @@
+"""Force laws as data: validated formulas turned into a small register program.
+
+The compiled kernels (:mod:`springlab.model.kernels`) are built once and run
+any law. A law's program is straight-line code over one register file, and
+:mod:`springlab.model.native` turns it into a few machine instructions the
+kernels call through a pointer:
+
+* registers ``X V T S C`` hold the state, the time and sin(ω·t), cos(ω·t);
+* registers ``M K B A OMEGA INV_M PI E`` hold the parameters and constants;
+* then one register per number and named constant the laws use;
+* then one register per instruction result.
+
+Each instruction is a row ``(op, a, b, out)``: ``reg[out] = op(reg[a], reg[b])``.
+Identical sub-expressions are computed once (value numbering), and a
+formula's sin(omega*t) and cos(omega*t) read the loop's running phasor
+registers. Named constants are operands like the law's own numbers, so
+``eps*x**3`` with eps = 0.3 runs exactly the arithmetic of ``0.3*x**3``.
+Changing a parameter or a constant changes only the register values, never
+the code, so a slider never recompiles anything.
+"""
+
+from __future__ import annotations
+
+import ast
+import functools
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from .formula import CONSTANTS, Formula
+from .native import NativeLaw, compile_native
+
+__all__ = ["LawProgram", "compile_laws", "OPCODES", "REGISTERS"]
+
+# Fixed registers.
+X, V, T, S, C, M, K, B, A, OMEGA, INV_M, PI, E = range(13)
+REGISTERS = {"x": X, "v": V, "t": T, "m": M, "k": K, "b": B, "A": A, "omega": OMEGA, "pi": PI, "e": E}
+FIRST_FREE = 13
+
+#: Operation codes of the instructions; the kernels' interpreter branches on them.
+OPCODES = {
+    "mul": 0, "add": 1, "sub": 2, "div": 3, "neg": 4, "pow": 5, "square": 6, "cube": 7, "fourth": 8,
+    "sqrt": 9, "sin": 10, "cos": 11, "tan": 12, "exp": 13, "log": 14, "abs": 15, "sign": 16,
+    "tanh": 17, "sinh": 18, "cosh": 19, "min": 20, "max": 21,
+}
+OPCODE_NAMES = {code: name for name, code in OPCODES.items()}
+_BINARY = {ast.Add: "add", ast.Sub: "sub", ast.Mult: "mul", ast.Div: "div", ast.Pow: "pow"}
+_POWERS = {2.0: "square", 3.0: "cube", 4.0: "fourth", 0.5: "sqrt"}
+_PHASOR = {"sin(omega * t)": S, "cos(omega * t)": C, "sin(t * omega)": S, "cos(t * omega)": C}
+
+#: Mode bits: the lesson's linear spring and damper, and its A·sin(ω·t) driving, skip the interpreter.
+LINEAR_RESTORING = 1
+SINE_DRIVING = 2
+
+
+@dataclass(frozen=True, eq=False)
+class LawProgram:
+    """The three laws of an oscillator as a program, its registers set, and its native code.
+
+    ``kernel_data`` is what the kernels take: ``(registers, restoring
+    address, driving address)``, with ``None`` for the lesson's linear
+    restoring force and sine driving, which the kernels evaluate directly.
+    The addresses are valid while this object lives: hold it during the
+    kernel call. ``slots`` maps every parameter and named constant to its
+    register, so a sweep over one of them writes that register.
+    """
+
+    registers: np.ndarray
+    restoring: np.ndarray
+    driving: np.ndarray
+    outputs: np.ndarray
+    mode: int
+    slots: Mapping[str, int]
+    native: NativeLaw | None
+
+    @property
+    def kernel_data(self) -> tuple:
+        native = self.native
+        return (self.registers, None if self.mode & LINEAR_RESTORING else native.restoring,
+                None if self.mode & SINE_DRIVING else native.driving)
+
+
+class _Builder:
+    """Value numbering over one register file: each distinct leaf or instruction gets one register."""
+
+    def __init__(self, constants: tuple[str, ...]) -> None:
+        self.slots: dict[object, int] = {name: slot for name, slot in REGISTERS.items()}
+        self.values: list[float] = []
+        self.numbers: dict[int, float] = {}
+        self.names = dict(self.slots)
+        for name in constants:
+            self.names[name] = self._new(("name", name), 0.0)
+        self.code: list[tuple[int, int, int, int]] = []
+        self.pending: list[tuple[tuple, int]] = []
+
+    def _new(self, key: object, value: float) -> int:
+        slot = FIRST_FREE + len(self.values)
+        self.values.append(value)
+        self.slots[key] = slot
+        return slot
+
+    def number(self, value: float) -> int:
+        key = ("number", value.hex() if math.isfinite(value) else repr(value))
+        if key not in self.slots:
+            self.numbers[self._new(key, value)] = value
+        return self.slots[key]
+
+    def emit(self, op: str, a: int, b: int = 0) -> int:
+        key = (op, a, b)
+        if key in self.slots:
+            return self.slots[key]
+        slot = FIRST_FREE + len(self.values)
+        self.values.append(0.0)
+        self.slots[key] = slot
+        self.pending.append((key, slot))
+        return slot
+
+    def take_code(self) -> np.ndarray:
+        rows = [(OPCODES[op], a, b, out) for (op, a, b), out in self.pending]
+        self.pending = []
+        return np.array(rows, dtype=np.int64).reshape(-1, 4)
+
+    def build(self, node: ast.AST, phasor: bool) -> int:
+        if phasor and isinstance(node, ast.Call) and ast.unparse(node) in _PHASOR:
+            return _PHASOR[ast.unparse(node)]
+        if isinstance(node, ast.BinOp):
+            left = self.build(node.left, phasor)
+            if isinstance(node.op, ast.Pow) and isinstance(node.right, ast.Constant):
+                special = _POWERS.get(float(node.right.value))
+                if special:  # a multiplication is ~10x cheaper than pow()
+                    return self.emit(special, left)
+            return self.emit(_BINARY[type(node.op)], left, self.build(node.right, phasor))
+        if isinstance(node, ast.UnaryOp):
+            operand = self.build(node.operand, phasor)
+            return self.emit("neg", operand) if isinstance(node.op, ast.USub) else operand
+        if isinstance(node, ast.Constant):
+            return self.number(float(node.value))
+        if isinstance(node, ast.Name):
+            return self.names[node.id]
+        if isinstance(node, ast.Call):
+            name = node.func.id
+            args = [self.build(arg, phasor) for arg in node.args]
+            if name in ("min", "max"):
+                slot = args[0]
+                for arg in args[1:]:
+                    slot = self.emit(name, slot, arg)
+                return slot
+            return self.emit(name, args[0])
+        raise AssertionError(f"unvalidated node {type(node).__name__}")  # parse_formula rules this out
+
+
+@functools.lru_cache(maxsize=512)
+def _code(spring: Formula, damping: Formula, forcing: Formula, constants: tuple[str, ...]) -> tuple:
+    """The laws' code and register layout, which depend on the formulas and constant names only."""
+    builder = _Builder(constants)
+    spring_out = builder.build(spring.tree.body, phasor=False)
+    damping_out = builder.build(damping.tree.body, phasor=False)
+    restoring = builder.take_code()
+    forcing_out = builder.build(forcing.tree.body, phasor=True)
+    driving = builder.take_code()
+    template = np.zeros(FIRST_FREE + len(builder.values))
+    template[FIRST_FREE:] = builder.values
+    template[PI], template[E] = CONSTANTS["pi"], CONSTANTS["e"]
+    outputs = np.array([spring_out, damping_out, forcing_out], dtype=np.int64)
+    for array in (template, restoring, driving, outputs):
+        array.setflags(write=False)
+    slots = {name: slot for name, slot in builder.names.items() if name not in ("x", "v", "t", "pi", "e")}
+    return template, restoring, driving, outputs, slots, builder.numbers
+
+
+def compile_laws(spring: Formula, damping: Formula, forcing: Formula, parameters: Mapping[str, float],
+                 constants: Mapping[str, float], *, linear_restoring: bool = False,
+                 sine_driving: bool = False) -> LawProgram:
+    """The program of three validated laws, with the registers set to ``parameters`` and ``constants``.
+
+    ``linear_restoring`` and ``sine_driving`` say that the laws are the
+    lesson's k·x + b·v and A·sin(ω·t), which the kernels evaluate directly;
+    otherwise the program gets its native code (compiled once per law, in
+    milliseconds, and kept while in use).
+    """
+    key = (spring, damping, forcing, tuple(sorted(constants)))
+    template, restoring, driving, outputs, slots, numbers = _code(*key)
+    registers = template.copy()
+    for name, value in (*parameters.items(), *constants.items()):
+        registers[slots[name]] = value
+    registers[INV_M] = 1.0 / parameters["m"]
+    mode = (LINEAR_RESTORING if linear_restoring else 0) | (SINE_DRIVING if sine_driving else 0)
+    native = None
+    if mode != LINEAR_RESTORING | SINE_DRIVING:
+        native = compile_native(key, restoring, driving, outputs, numbers)
+    return LawProgram(registers, restoring, driving, outputs, mode, slots, native)
