@@ -12,7 +12,7 @@ from . import kernels
 from .analysis import steady_state_amplitude
 from .oscillator import Oscillator, check_finite
 from .schemes import get_scheme
-from .simulate import simulate_many
+from .simulate import MAX_SAMPLES
 from .work import SLICE_STEPS, check_work, checkpoint
 
 __all__ = ["FrequencyResponse", "frequency_response", "poincare_section", "MAX_SWEEP_POINTS"]
@@ -156,10 +156,53 @@ def poincare_section(
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not low <= value <= high:
             raise ValueError(f"{name} must be an integer from {low} to {high}; got {value!r}")
     period = 2.0 * math.pi / osc.omega
-    total = transient + periods
-    solutions = simulate_many(osc, x0, v0, total * period, period / steps_per_period, scheme)
+    x0s = np.atleast_1d(np.asarray(x0, dtype=float))
+    v0s = np.atleast_1d(np.asarray(v0, dtype=float))
+    # Samples at t = transient·T, ..., (transient + periods)·T: records end at (r + 1)·T.
+    skip, records = (transient - 1, periods + 1) if transient else (0, periods)
+    x_out, v_out, _ = stroboscope(osc, x0s, v0s, period / steps_per_period, steps_per_period, skip, records,
+                                  scheme)
+    if not transient:
+        x_out = np.column_stack([x0s, x_out])
+        v_out = np.column_stack([v0s, v_out])
     sections = []
-    for solution in solutions:
-        picks = np.arange(transient * steps_per_period, len(solution.x), steps_per_period)
-        sections.append((solution.x[picks], solution.v[picks]))
+    for xs, vs in zip(x_out, v_out, strict=True):
+        reached = np.isfinite(xs)
+        sections.append((xs[reached], vs[reached]))
     return sections
+
+
+def stroboscope(osc: Oscillator, x0: Sequence[float] | np.ndarray, v0: Sequence[float] | np.ndarray, dt: float,
+                every: int, skip: int, records: int, scheme: str = "rk4", *,
+                t0: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The state of each start every ``every`` steps of ``dt``, after ``skip`` such records: the strobe kernel.
+
+    Returns ``(x, v, diverged)``: arrays of shape (starts, records), NaN
+    where a start diverged before that record, and a flag per start. Runs in
+    slices (Ctrl-C and Cancel in between). Shared by the Poincaré section,
+    the orbit diagram and the basins.
+    """
+    x0s = np.array(np.atleast_1d(np.asarray(x0, dtype=float)))
+    v0s = np.array(np.atleast_1d(np.asarray(v0, dtype=float)))
+    if x0s.ndim != 1 or x0s.shape != v0s.shape:
+        raise ValueError(f"x0 and v0 must be equal-length 1-D sequences; got shapes {x0s.shape} and {v0s.shape}")
+    if not (np.isfinite(x0s).all() and np.isfinite(v0s).all()):
+        raise ValueError("x0 and v0 must hold finite real numbers")
+    count = x0s.size
+    check_work("starts × (skip + records) × steps per record", float(count) * (skip + records) * every,
+               "use fewer starts, records or steps")
+    if count * records > MAX_SAMPLES:
+        raise ValueError(f"at most {MAX_SAMPLES:,} records may be kept; {count} starts × {records} records is too many")
+    program = osc.program
+    law = program.kernel_data
+    index = get_scheme(scheme).index
+    x_out = np.full((count, records), np.nan)
+    v_out = np.full((count, records), np.nan)
+    status = np.full(count, kernels.STATUS_RUNNING, dtype=np.int64)
+    per_slice = max(1, SLICE_STEPS // max(1, count * every))
+    total = skip + records
+    for start in range(0, total, per_slice):
+        kernels.strobe(index, law, x0s, v0s, status, t0, dt, every, start, min(total, start + per_slice), skip,
+                       x_out, v_out)
+        checkpoint(min(total, start + per_slice) / total)
+    return x_out, v_out, status == kernels.STATUS_DIVERGED
