@@ -35,10 +35,6 @@ def main(argv: list[str] | None = None) -> int:
     instead of letting Qt abort.
     """
     arguments = sys.argv[1:] if argv is None else argv
-    if arguments == ["--compile-helper"]:  # the frozen app, started as its own law-compile helper
-        from springlab.model.compile_helper import serve
-
-        return serve()
     from springlab.cli import main as cli_main
 
     previous_hook = sys.excepthook

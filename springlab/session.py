@@ -15,11 +15,14 @@ import dataclasses
 import json
 import math
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import springlab
 from springlab.model import SCHEMES, Oscillator
+from springlab.model.formula import check_constant_name
+from springlab.model.oscillator import MAX_CONSTANTS
 
 __all__ = [
     "FORMAT",
@@ -166,13 +169,18 @@ def to_dict(session: Session) -> dict[str, Any]:
         "app_version": springlab.__version__,
         "preset": session.preset,
         # Every dataclass field, so law fields added to Oscillator are saved with no edit here.
-        "oscillator": {f.name: getattr(session.oscillator, f.name) for f in dataclasses.fields(Oscillator)},
+        "oscillator": {f.name: _plain(getattr(session.oscillator, f.name)) for f in dataclasses.fields(Oscillator)},
         "run": dataclasses.asdict(session.run),
         "seeds": [dataclasses.asdict(seed) for seed in session.seeds],
         "view": views,
         "phase_plane": dataclasses.asdict(session.phase),
         "display": dataclasses.asdict(session.display),
     }
+
+
+def _plain(value: object) -> object:
+    """A field value as JSON has it: a mapping (a law's constants) becomes an object."""
+    return dict(value) if isinstance(value, Mapping) else value
 
 
 def dumps(session: Session) -> str:
@@ -298,10 +306,30 @@ def _field_kind(field: dataclasses.Field) -> str:
         return "text"
     if isinstance(default, (int, float)):
         return "number"
+    if isinstance(default, Mapping):
+        return "mapping"
     annotation = str(field.type)
     if "str" in annotation:
         return "text"
     return "flag" if "bool" in annotation else "number"
+
+
+def _numbers_by_name(value: object, path: str) -> dict[str, float]:
+    """An object of name → finite number (a law's constants); the names are checked by the model."""
+    if not isinstance(value, dict):
+        raise SessionError(path, f"must be a JSON object of names and numbers, e.g. {{\"eps\": 0.3}}, "
+                                 f"got {_shown(value)}")
+    if len(value) > MAX_CONSTANTS:
+        raise SessionError(path, f"may hold at most {MAX_CONSTANTS} constants, got {len(value)}")
+    numbers = {}
+    for name, number in value.items():
+        where = f"{path}.{name}" if len(name) <= 40 else f"{path}[a name of {len(name)} characters]"
+        try:
+            check_constant_name(name)
+        except ValueError as error:
+            raise SessionError(where, str(error).removeprefix("constants: ")) from None
+        numbers[name] = _number(number, where)
+    return numbers
 
 
 def _oscillator(value: object, path: str, cls: type = Oscillator) -> Oscillator:
@@ -326,6 +354,8 @@ def _oscillator(value: object, path: str, cls: type = Oscillator) -> Oscillator:
             values[field.name] = _text(raw, where)
         elif kind == "flag":
             values[field.name] = _boolean(raw, where)
+        elif kind == "mapping":
+            values[field.name] = _numbers_by_name(raw, where)
         else:
             values[field.name] = _number(raw, where)
     try:

@@ -9,7 +9,7 @@ import pytest
 from gui import settle
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QMouseEvent
-from PySide6.QtWidgets import QApplication, QComboBox, QLineEdit, QSlider
+from PySide6.QtWidgets import QApplication, QComboBox, QDoubleSpinBox, QLineEdit, QSlider
 
 from springlab.app.presets import find_preset
 from springlab.app.specs import SPECS
@@ -62,27 +62,85 @@ def test_typing_validates_and_applies_a_formula(qtbot, window):
     assert window.law_panel.shown["spring"].text() == "= k·x + 0.2·x³"
 
 
-def test_typing_a_formula_starts_the_compile_helper_and_a_new_law_is_compiled_there(qtbot, window, tmp_path,
-                                                                                     monkeypatch):
-    from springlab.model import compile_helper
+def test_a_never_seen_formula_is_applied_at_once_on_enter_with_no_helper_and_no_file(qtbot, window, tmp_path,
+                                                                                  monkeypatch):
+    import multiprocessing
+    import subprocess
 
-    monkeypatch.setenv("SPRINGLAB_CACHE_DIR", str(tmp_path))  # a law new to this disk
-    compile_helper.shutdown()
+    started = []
+    monkeypatch.setattr(subprocess.Popen, "__init__", lambda *a, **k: started.append(a) or None)
+    monkeypatch.setattr(multiprocessing.Process, "start", lambda *a, **k: started.append(a))
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     field = window.findChild(QLineEdit, "law_damping")
     field.selectAll()
-    qtbot.keyClicks(field, "b*v + 0.0111*v**3")
-    if not compile_helper.available():
-        pytest.skip(f"laws compile {compile_helper.describe()}")
-    assert compile_helper.helper_pid() is not None  # started while typing, before the law is applied
-    qtbot.waitUntil(lambda: window.state.oscillator.damping == "b*v + 0.0111*v**3", timeout=30000)
+    qtbot.keyClicks(field, "b*v + 0.0111*v**3 + 0.00123*v*abs(v)")
+    qtbot.keyClick(field, Qt.Key.Key_Return)
+    assert window.state.oscillator.damping == "b*v + 0.0111*v**3 + 0.00123*v*abs(v)"  # applied now, not later
     settle(qtbot, window)
-    integrate = window.state.oscillator.kernels.integrate
-    assert integrate.stats.cache_hits and not integrate.stats.cache_misses  # loaded here, compiled there
-    window.close()
-    assert compile_helper.helper_pid() is None  # the window takes its helper with it
+    assert plotted_equals(window, window.state.oscillator)
+    assert window.law_panel.shown["damping"].text().startswith("= b·v + 0.0111·v³")
+    assert "applying" not in window.law_panel.shown["damping"].text()
+    assert started == [] and list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("text", ["x.__class__", "__import__('os')", "open('f')", "lambda: 1", "x[0]", "y"])
+def test_a_formula_with_a_new_name_gets_a_slider_that_redraws_and_goes_when_unused(qtbot, window):
+    field = window.findChild(QLineEdit, "law_spring")
+    field.selectAll()
+    qtbot.keyClicks(field, "k*x + eps*x**3")
+    qtbot.keyClick(field, Qt.Key.Key_Return)
+    assert window.state.oscillator.constants == {"eps": 1.0}
+    slider = window.findChild(QSlider, "slider_eps")
+    box = window.findChild(QDoubleSpinBox, "param_eps")
+    assert slider is not None and box is not None and box.value() == 1.0
+    box.setValue(0.3)
+    assert window.state.oscillator.constants == {"eps": 0.3}
+    settle(qtbot, window)
+    literal = dataclasses.replace(window.state.oscillator, spring="k*x + 0.3*x**3", constants={})
+    assert plotted_equals(window, literal)  # exactly the literal law's arithmetic
+    slider.setValue(slider.value() + 50)  # a slider step is 0.02: 0.3 + 1.0
+    assert window.state.oscillator.constants["eps"] == pytest.approx(1.3)
+    settle(qtbot, window)
+    assert "eps = 1.3" in window.readout.labels["note"].text()
+    field.selectAll()
+    qtbot.keyClicks(field, "k*x")
+    qtbot.keyClick(field, Qt.Key.Key_Return)
+    assert window.state.oscillator.constants == {}
+    settle(qtbot, window)
+    assert window.findChild(QSlider, "slider_eps") is None
+    field.selectAll()
+    qtbot.keyClicks(field, "k*x + eps*x**3")  # the name comes back with the value it had
+    qtbot.keyClick(field, Qt.Key.Key_Return)
+    assert window.state.oscillator.constants["eps"] == pytest.approx(1.3)
+
+
+def test_a_constant_slider_range_can_be_changed_and_a_typed_value_widens_it(qtbot, window):
+    assert window.apply_laws(forcing="A*sin(omega*t) + A2*sin(2*omega*t)")
+    panel = window.parameter_panel
+    panel.set_constant_range("A2", 0.0, 2.0)
+    slider = window.findChild(QSlider, "slider_A2")
+    slider.setValue(slider.maximum())
+    assert window.state.oscillator.constants["A2"] == pytest.approx(2.0)
+    window.findChild(QDoubleSpinBox, "param_A2").setValue(50.0)
+    assert window.state.oscillator.constants["A2"] == 50.0
+    assert panel.specs["A2"].slider_range[1] >= 50.0 and slider.value() < slider.maximum()
+    with pytest.raises(ValueError, match="low < high"):
+        panel.set_constant_range("A2", 3.0, 1.0)
+
+
+def test_a_constant_may_not_shadow_a_name_with_a_meaning(qtbot, window):
+    for text, words in (("k*x + omega2*x", None), ("k*x + sin*x", "sin is a function"),
+                        ("k*x + t*x", "not a variable of the spring law"), ("k*x + x0*x", "already has a meaning")):
+        field = window.findChild(QLineEdit, "law_spring")
+        field.selectAll()
+        qtbot.keyClicks(field, text)
+        qtbot.keyClick(field, Qt.Key.Key_Return)
+        if words is None:
+            assert window.state.oscillator.constants == {"omega2": 1.0}
+        else:
+            assert words in window.law_panel.errors["spring"].text()
+
+
+@pytest.mark.parametrize("text", ["x.__class__", "__import__('os')", "open('f')", "lambda: 1", "x[0]", "x^2"])
 def test_injections_in_the_field_are_refused_without_a_crash(qtbot, window, text):
     field = window.findChild(QLineEdit, "law_spring")
     before = window.state.oscillator
@@ -91,8 +149,9 @@ def test_injections_in_the_field_are_refused_without_a_crash(qtbot, window, text
     qtbot.keyClick(field, Qt.Key.Key_Return)
     qtbot.wait(50)
     assert field.property("invalid")
-    assert "allowed" in window.law_panel.errors["spring"].text() or "not a formula" in \
-        window.law_panel.errors["spring"].text()
+    message = window.law_panel.errors["spring"].text()
+    assert message.startswith("Not applied: spring: ") and message.endswith("The last valid law stays in use.")
+    assert not any(name in message for name in ("Attribute", "Subscript", "Lambda", "BinOp", "Call"))
     assert window.state.oscillator == before
 
 

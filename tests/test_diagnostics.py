@@ -17,7 +17,7 @@ from PySide6.QtWidgets import QApplication, QPushButton
 import springlab
 from springlab import jit_cache
 from springlab.app.diagnostics import DiagnosticsDialog, collect, report_text
-from springlab.model import compile_helper
+from springlab.model import native
 from springlab.pg_setup import configure_pyqtgraph
 
 configure_pyqtgraph()
@@ -36,7 +36,7 @@ def test_collect_names_every_version_correctly(qapp):
     assert info["Platform"] == platform.platform()
     assert info["Qt platform plugin"] == QGuiApplication.platformName() == "offscreen"
     assert info["JIT cache"] == jit_cache.describe()
-    assert info["Law compiles"] == compile_helper.describe()
+    assert info["Force laws"] == native.describe()
     assert all(isinstance(value, str) and value for value in info.values())
 
 

@@ -103,7 +103,8 @@ def test_csv_rows_equal_simulate_and_the_header_records_everything(window, tmp_p
     np.testing.assert_array_equal(main[:, 2], expected.v)
     text = "\n".join(header)
     for field in dataclasses.fields(Oscillator):
-        assert f"oscillator.{field.name} = " in text
+        if field.name != "constants":  # one line per constant (see the test below)
+            assert f"oscillator.{field.name} = " in text
     assert f"run.dt = {run.dt!r} s" in text and '"euler-cromer"' in text
     # Every seed, the hidden one too, as the window integrates it.
     seeds = window.seeds.seeds
@@ -158,3 +159,13 @@ def test_export_menu_entries(window):
     assert names["action_copy_phase"].shortcut().toString() == "Ctrl+Shift+C"
     file_texts = [a.text() for a in window.menus["file"].actions()]
     assert file_texts.index("Export &image…") < file_texts.index("&Quit")
+
+
+def test_csv_header_names_each_constant_of_the_laws(window, tmp_path):
+    assert window.apply_laws(spring="k*x + eps*x**3", forcing="A*sin(omega*t) + A2*sin(2*omega*t)")
+    window.state.set_value("eps", 0.25)
+    path = tmp_path / "data.csv"
+    assert window.exports.export_data(path)
+    header = "\n".join(line for line in path.read_text("utf-8").splitlines() if line.startswith("#"))
+    assert "#   oscillator.constants.A2 = 1.0" in header and "#   oscillator.constants.eps = 0.25" in header
+    assert '#   oscillator.spring = "k*x + eps*x**3"' in header

@@ -129,3 +129,35 @@ def test_each_broken_file_gives_one_clear_error(name):
     assert EXPECTED[name] in message
     assert "\n" not in message and len(message) < 300
     assert "Traceback" not in message
+
+
+def test_a_laws_constants_round_trip_and_are_validated_like_every_field():
+    session = dataclasses.replace(sample_session(), oscillator=Oscillator(
+        spring="k*x + eps*x**3", forcing="A*sin(omega*t) + A2*sin(2*omega*t)", constants={"eps": 0.3, "A2": -1.5}))
+    document = json.loads(dumps(session))
+    assert document["oscillator"]["constants"] == {"A2": -1.5, "eps": 0.3}
+    assert loads(dumps(session), APP_LIMITS) == session
+
+    def refused(edit) -> str:
+        broken = json.loads(dumps(session))
+        edit(broken["oscillator"])
+        with pytest.raises(SessionError) as caught:
+            from_dict(broken, APP_LIMITS)
+        return str(caught.value)
+
+    assert "oscillator.constants.eps: must be a finite number, got \"NaN\"" in refused(
+        lambda o: o["constants"].update(eps="NaN"))
+    assert "oscillator.constants.eps: must be a finite number, got true" in refused(
+        lambda o: o["constants"].update(eps=True))
+    assert "oscillator.constants: must be a JSON object of names and numbers" in refused(
+        lambda o: o.update(constants=[0.3]))
+    assert "oscillator.constants.x: 'x' already has a meaning" in refused(lambda o: o["constants"].update(x=1.0))
+    assert "oscillator.spring: the name 'eps' is not defined; declare it" in refused(
+        lambda o: o["constants"].pop("eps"))
+    assert "at most 16 constants" in refused(lambda o: o.update(constants={f"c{i}": 1.0 for i in range(17)}))
+
+
+def test_a_version_1_file_without_constants_still_opens():
+    document = to_dict(sample_session())
+    del document["oscillator"]["constants"]
+    assert from_dict(document, APP_LIMITS).oscillator.constants == {}

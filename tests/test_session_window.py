@@ -413,50 +413,15 @@ def test_closing_asks_about_unsaved_changes(qtbot, settings_dir):
     assert not win.sessions.recovery_file.exists()  # a clean exit leaves no recovery file
 
 
-def _law_session(qtbot, tmp_path, spring: str) -> Path:
-    """A session file with a formula spring, written by one window for another to open."""
+def test_opening_a_session_with_a_new_law_and_constants_applies_it_at_once(qtbot, tmp_path, settings_dir):
     writer = make_window(qtbot)
-    assert writer.state.update(spring=spring, k=1.0)
+    assert writer.apply_laws(spring="k*x + eps*x**3 + 0.0317*x**5")
+    assert writer.state.set_value("eps", 0.4)
     path = tmp_path / "law.springlab.json"
     assert writer.sessions.save_to(path)
-    return path
-
-
-def test_opening_a_session_compiles_its_law_off_the_gui_thread_first(qtbot, tmp_path, settings_dir, monkeypatch):
-    import threading
-
-    from springlab.app import law_compiler
-
-    path = _law_session(qtbot, tmp_path, "k*x + 0.3*x**3")
     win = make_window(qtbot)
-    compiled_in: list[str] = []
-    real_simulate = law_compiler.simulate
-
-    def recording_simulate(*args, **kwargs):
-        compiled_in.append(threading.current_thread().name)
-        return real_simulate(*args, **kwargs)
-
-    monkeypatch.setattr(law_compiler, "simulate", recording_simulate)
-    assert win.sessions.open_path(path)
-    assert compiled_in and all(name.startswith("springlab-laws") for name in compiled_in)
-    assert win.state.oscillator.spring == "k*x + 0.3*x**3"
-    assert win.compiler.is_ready(win.state.oscillator)
+    assert win.sessions.open_path(path)  # nothing to compile first, no dialog
+    assert win.state.oscillator.spring == "k*x + eps*x**3 + 0.0317*x**5"
+    assert win.state.oscillator.constants == {"eps": 0.4}
+    assert win.parameter_panel.spin_boxes["eps"].value() == 0.4
     assert not win.sessions.errors
-
-
-def test_a_session_whose_law_cannot_compile_changes_nothing(qtbot, tmp_path, settings_dir, monkeypatch):
-    from springlab.app import law_compiler
-
-    path = _law_session(qtbot, tmp_path, "k*x + 0.4*x**3")
-    win = make_window(qtbot)
-    before = capture(win)
-
-    def broken(*args, **kwargs):
-        raise RuntimeError("the compiler ran out of memory")
-
-    monkeypatch.setattr(law_compiler, "simulate", broken)
-    assert not win.sessions.open_path(path)
-    assert capture(win) == before
-    assert len(win.sessions.errors) == 1
-    assert "ran out of memory" in win.sessions.errors[0] and "unchanged" in win.sessions.errors[0]
-    assert win.sessions.path is None

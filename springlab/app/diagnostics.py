@@ -16,7 +16,7 @@ from PySide6.QtGui import QFontDatabase, QGuiApplication
 from PySide6.QtWidgets import QDialog, QDialogButtonBox, QLabel, QPlainTextEdit, QPushButton, QVBoxLayout, QWidget
 
 import springlab
-from springlab.model import compile_helper
+from springlab.model import native
 
 __all__ = ["collect", "report_text", "DiagnosticsDialog"]
 
@@ -83,7 +83,7 @@ def collect() -> dict[str, str]:
         "Screens": _screens(),
         "Locale": QLocale().name() + f" (decimal point {QLocale().decimalPoint()!r})",
         "JIT cache": _jit_cache(),
-        "Law compiles": compile_helper.describe(),
+        "Force laws": native.describe(),
     })
     return info
 

@@ -186,7 +186,8 @@ def csv_text(oscillator: Oscillator, run: RunSettings, solution: Solution, seeds
         "# parameters and laws (every Oscillator field):",
     ]
     lines += [f"#   oscillator.{f.name} = {_value(getattr(oscillator, f.name))}"
-              for f in dataclasses.fields(oscillator)]
+              for f in dataclasses.fields(oscillator) if f.name != "constants"]
+    lines += [f"#   oscillator.constants.{name} = {value!r}" for name, value in oscillator.constants.items()]
     lines += [
         "# run:",
         f"#   run.scheme = {_value(run.scheme)} ({scheme.label}, order {scheme.order})",

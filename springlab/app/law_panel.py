@@ -2,7 +2,9 @@
 
 The field validates as you type: an invalid formula is marked with the reason
 and never applied; a valid one is applied after a short pause (or at once on
-Enter), once its kernels are compiled. The law in use is shown in math form.
+Enter). A name the formula introduces (``eps`` in ``k*x + eps*x**3``) becomes
+a constant with its own slider in the parameter panel. The law in use is
+shown in math form.
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ class LawPanel(QGroupBox):
     typing = Signal()
 
     def __init__(self, state: SimulationState, apply, parent: QWidget | None = None) -> None:
-        """``apply(**laws)`` sets laws on the window (compiling them first)."""
+        """``apply(**laws)`` sets laws on the window."""
         super().__init__("Force laws   m·x″ = F(t) − b(v) − k(x)", parent)
         self.setObjectName("law_panel")
         self._state = state
@@ -44,6 +46,7 @@ class LawPanel(QGroupBox):
         self.shown: dict[str, QLabel] = {}
         self.errors: dict[str, QLabel] = {}
         self._timers: dict[str, QTimer] = {}
+        self._tips: dict[str, str] = {}
         grid = QGridLayout(self)
         grid.setColumnStretch(1, 1)
         for row, law in enumerate(LAW_VARIABLES):
@@ -60,7 +63,9 @@ class LawPanel(QGroupBox):
             field.setClearButtonEnabled(True)
             variables = ", ".join(LAW_VARIABLES[law])
             field.setToolTip(f"The {law} force as a formula in {variables} and m, k, b, A, omega, pi, e; "
-                             "functions sin cos tan exp log sqrt abs sign tanh sinh cosh min max")
+                             "functions sin cos tan exp log sqrt abs sign tanh sinh cosh min max. "
+                             "A new name (eps, c2, …) becomes a constant with a slider of its own.")
+            self._tips[law] = field.toolTip()
             field.textEdited.connect(lambda text, law=law: self._edited(law, text))
             field.returnPressed.connect(lambda law=law: self._commit(law))
             shown = QLabel(self)
@@ -105,7 +110,7 @@ class LawPanel(QGroupBox):
             self._timers[law].stop()
             return
         self._show_error(law, "")
-        self.shown[law].setText(f"= {pretty(formula)}   (applying…)")
+        self.shown[law].setText(f"= {pretty(formula)}")
         self._timers[law].start()
 
     def _commit(self, law: str) -> None:
@@ -123,7 +128,7 @@ class LawPanel(QGroupBox):
         field = self.fields[law]
         field.setProperty("invalid", bool(message))
         field.setStyleSheet("QLineEdit { border: 2px solid #B00020; }" if message else "")
-        field.setToolTip(message or field.toolTip())
+        field.setToolTip(message or self._tips[law])
         self.errors[law].setText(f"Not applied: {message}. The last valid law stays in use." if message else "")
         self.errors[law].setVisible(bool(message))
         self.shown[law].setVisible(not message)
@@ -138,13 +143,19 @@ class LawPanel(QGroupBox):
         laws = (osc.spring, osc.damping, osc.forcing)
         if laws == self._shown_laws:
             return  # a parameter moved, not a law: nothing to redo on every slider tick
+        changed = {law for law, text, before in zip(LAW_VARIABLES, laws, self._shown_laws or ("",) * 3, strict=True)
+                   if text != before}
         self._shown_laws = laws
         for law, field in self.fields.items():
             formula = osc.law(law)
-            editing = bool(field.property("invalid")) or self._timers[law].isActive()
-            if not editing and field.text().strip() != formula.text:
+            # A law set from elsewhere (a preset, a session, undo) replaces whatever the field holds,
+            # a rejected formula included; an edit in progress in another field is left alone.
+            if law in changed and field.text().strip() != formula.text:
+                self._timers[law].stop()
                 with QSignalBlocker(field):
                     field.setText(formula.text)
+            if law in changed:
+                self._show_error(law, "")
             self.shown[law].setText(f"= {pretty(formula)}")
             label = name_of(law, formula.canonical(), _canonical) or CUSTOM
             picker = self.pickers[law]

@@ -7,7 +7,6 @@ hands the ``Solution`` to the x(t) and phase-plane panels.
 
 from __future__ import annotations
 
-import dataclasses
 import time
 from collections.abc import Callable
 
@@ -30,7 +29,6 @@ from springlab.model import SCHEMES, Solution, simulate, steady_state_amplitude
 
 from .auto_range import growth_cap
 from .features import install_features
-from .law_compiler import LawCompiler
 from .law_panel import LawPanel
 from .lazy_panel import LazyPanel, after_next_paint
 from .memory import IdleTrimmer, tune_allocator
@@ -122,12 +120,8 @@ class MainWindow(QMainWindow):
         layout.addWidget(splitter, 1)
         self.setCentralWidget(central)
 
-        self.compiler = LawCompiler(self)
-        self.compiler.busy_changed.connect(self._compiling)
-        self.compiler.failed.connect(self._show_rejection)
         self.parameter_panel = ParameterPanel(self.state, self)
         self.law_panel = LawPanel(self.state, self.apply_laws, self.parameter_panel)
-        self.law_panel.typing.connect(self.compiler.warm_up)
         self.parameter_panel.layout().insertWidget(2, self.law_panel)  # after the run settings
         scroll = QScrollArea(self)
         scroll.setWidget(self.parameter_panel)
@@ -354,31 +348,17 @@ class MainWindow(QMainWindow):
 
     # -- commands ---------------------------------------------------------
     def apply_preset(self, preset: Preset) -> None:
-        """Switch to a preset once its laws are compiled (at once for the lesson's laws)."""
-
-        def switch() -> None:
-            self.state.apply_preset(preset)
-            self.reset_view()
-
-        self.compiler.prepare(preset.oscillator, switch)
+        """Switch to a preset: its parameters, laws and run settings, and a view fitted to it."""
+        self.state.apply_preset(preset)
+        self.reset_view()
 
     def apply_laws(self, **laws: str) -> bool:
-        """Use new force laws, compiling them in the background first; False if refused."""
-        try:
-            candidate = dataclasses.replace(self.state.oscillator, **laws)
-        except ValueError as error:
-            self._show_rejection(str(error))
-            return False
-        self.compiler.prepare(candidate, lambda: self.state.update(**laws))
-        return True
-
-    def _compiling(self, busy: bool) -> None:
-        self.statusBar().showMessage("Compiling the new law (once; then it is cached)…" if busy else "", 0)
+        """Use new force laws at once, declaring the constants they name; False if refused."""
+        return self.state.set_laws(**laws)
 
     def closeEvent(self, event) -> None:
         super().closeEvent(event)
         if event.isAccepted():
-            self.compiler.shutdown()
             self.closing.emit()
 
     def add_menu(self, title: str):

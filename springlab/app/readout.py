@@ -68,6 +68,7 @@ def describe(osc: Oscillator) -> dict[str, str]:
     note = ""
     amplitude = None
     driven = osc.is_driven
+    constants = ", ".join(f"{name} = {value:.4g}" for name, value in osc.constants.items())
     if osc.has_default_laws:
         amplitude = steady_state_amplitude(osc) if osc.is_driven else None
     if not osc.is_linear:
@@ -77,6 +78,8 @@ def describe(osc: Oscillator) -> dict[str, str]:
         else:
             osc, x_eq = linear
             note = f"nonlinear laws: linearised at x = {x_eq:.3g} m"
+    if constants:
+        note = f"{note} · {constants}" if note else constants
     zeta = osc.damping_ratio
     if amplitude is None:
         amplitude_text = "X(ω) = — (no driving)" if not driven else "X(ω): see Resonance"

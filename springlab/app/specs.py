@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
-__all__ = ["ParameterSpec", "OSCILLATOR_SPECS", "RUN_SPECS", "SPECS"]
+__all__ = ["ParameterSpec", "OSCILLATOR_SPECS", "RUN_SPECS", "SPECS", "constant_spec", "CONSTANT_LIMITS"]
 
 
 @dataclass(frozen=True)
@@ -66,3 +67,20 @@ RUN_SPECS: tuple[ParameterSpec, ...] = (
 )
 
 SPECS: dict[str, ParameterSpec] = {spec.name: spec for spec in OSCILLATOR_SPECS + RUN_SPECS}
+
+
+#: What a law's own constant may be typed as; its slider covers a range the user can change.
+CONSTANT_LIMITS = (-1e6, 1e6)
+CONSTANT_SLIDER_STEPS = 1000
+
+
+def constant_spec(name: str, value: float, slider_range: tuple[float, float] | None = None) -> ParameterSpec:
+    """The editor of a formula's own constant: by default a slider over −10 … 10, widened to hold ``value``."""
+    if slider_range is None:
+        reach = max(10.0, 2.0 * abs(value))
+        slider_range = (-reach, reach)
+    low, high = slider_range
+    step = (high - low) / CONSTANT_SLIDER_STEPS
+    decimals = max(3, min(6, 3 - math.floor(math.log10(step)) if step > 0 else 3))
+    return ParameterSpec(name, name, "", (low, high), CONSTANT_LIMITS, step, decimals,
+                         f"{name}: a constant of your force law. Right-click the slider to change its range.")

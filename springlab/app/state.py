@@ -12,7 +12,7 @@ import dataclasses
 
 from PySide6.QtCore import QObject, Signal
 
-from springlab.model import Oscillator, get_scheme
+from springlab.model import Oscillator, get_scheme, parse_formula
 from springlab.model.oscillator import check_finite
 
 from .presets import DEFAULT_PRESET, Preset, RunSettings
@@ -22,8 +22,11 @@ __all__ = ["SimulationState", "MAX_INTERACTIVE_STEPS"]
 #: Most time steps the window runs per trajectory, so a redraw stays instant.
 MAX_INTERACTIVE_STEPS = 200_000
 
-OSCILLATOR_FIELDS = ("m", "k", "b", "A", "omega", "spring", "damping", "forcing")
+OSCILLATOR_FIELDS = ("m", "k", "b", "A", "omega", "spring", "damping", "forcing", "constants")
 RUN_FIELDS = ("x0", "v0", "t_end", "dt", "scheme")
+LAW_FIELDS = ("spring", "damping", "forcing")
+#: The value a constant gets when a formula first names it.
+DEFAULT_CONSTANT = 1.0
 
 
 class SimulationState(QObject):
@@ -37,6 +40,7 @@ class SimulationState(QObject):
         self._oscillator = preset.oscillator
         self._run = preset.run
         self._preset_name: str | None = preset.name
+        self._dropped: dict[str, float] = {}
 
     @property
     def oscillator(self) -> Oscillator:
@@ -56,16 +60,39 @@ class SimulationState(QObject):
         return round(self._run.t_end / self._run.dt)
 
     def value(self, name: str) -> float | str:
-        """The current value of any oscillator or run field, by name."""
+        """The current value of any oscillator or run field, or of a law's own constant, by name."""
         if name in OSCILLATOR_FIELDS:
             return getattr(self._oscillator, name)
+        if name in self._oscillator.constants:
+            return self._oscillator.constants[name]
         return getattr(self._run, name)
 
     def set_value(self, name: str, value: float | str) -> bool:
-        """Set one field; returns whether it was accepted."""
+        """Set one field, or one of the laws' constants; returns whether it was accepted."""
+        if name in self._oscillator.constants:
+            return self.update(constants={**self._oscillator.constants, name: value})
         return self.update(**{name: value})
 
-    def update(self, **values: float | str) -> bool:
+    def set_laws(self, **laws: str) -> bool:
+        """Set force laws, declaring the constants they name and dropping those no law uses any more.
+
+        A new name starts at the value it had when last dropped in this
+        session, else at ``DEFAULT_CONSTANT``; the user then moves its slider.
+        """
+        try:
+            texts = {name: laws.get(name, getattr(self._oscillator, name)) for name in LAW_FIELDS}
+            names = {constant for law, text in texts.items() for constant in parse_formula(law, text).constant_names()}
+        except ValueError as error:
+            self.rejected.emit(str(error))
+            return False
+        current = self._oscillator.constants
+        constants = {name: current.get(name, self._dropped.get(name, DEFAULT_CONSTANT)) for name in sorted(names)}
+        accepted = self.update(**laws, constants=constants)
+        if accepted:
+            self._dropped.update({name: value for name, value in current.items() if name not in names})
+        return accepted
+
+    def update(self, **values: object) -> bool:
         """Set several fields at once (one ``changed``), or refuse them all."""
         unknown = set(values) - set(OSCILLATOR_FIELDS) - set(RUN_FIELDS)
         if unknown:

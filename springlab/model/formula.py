@@ -67,6 +67,8 @@ _NUMPY_BINARY = {ast.Add: np.add, ast.Sub: np.subtract, ast.Mult: np.multiply, a
                  ast.Pow: np.power}
 _OTHER_OPERATORS = {ast.Mod: "%", ast.FloorDiv: "//", ast.MatMult: "@", ast.LShift: "<<", ast.RShift: ">>",
                     ast.BitOr: "|", ast.BitAnd: "&"}
+#: The run's own names (initial state, duration, step), which a constant may not take either.
+RUN_NAMES = frozenset({"x0", "v0", "t0", "t_end", "dt", "T"})
 #: Longest name a law's own constant may have.
 MAX_CONSTANT_NAME = 24
 _CONSTANT_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
@@ -102,7 +104,7 @@ def check_constant_name(name: object) -> str:
 
     A constant is a plain ASCII name (a letter, then letters, digits or _)
     that shadows nothing a formula already means: not x, v, t, a parameter,
-    pi, e or a function.
+    pi, e or a function, nor the run's x0, v0, t0, t_end, dt or T.
     """
     if not isinstance(name, str):
         raise ValueError(f"constants: a constant's name must be text; got {type(name).__name__}")
@@ -112,7 +114,7 @@ def check_constant_name(name: object) -> str:
                          f"starting with a letter (e.g. eps, c2)")
     if len(name) > MAX_CONSTANT_NAME:
         raise ValueError(f"constants: the name {shown!r} is too long (at most {MAX_CONSTANT_NAME} characters)")
-    reserved = {variable for variables in LAW_VARIABLES.values() for variable in variables}
+    reserved = {variable for variables in LAW_VARIABLES.values() for variable in variables} | RUN_NAMES
     if name in reserved or name in PARAMETERS or name in CONSTANTS or name in FUNCTIONS or keyword.iskeyword(name):
         raise ValueError(f"constants: {name!r} already has a meaning in formulas (a variable, a parameter, "
                          f"pi, e or a function); choose another name")

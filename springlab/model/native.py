@@ -28,7 +28,7 @@ import threading
 import llvmlite.binding as llvm
 import numpy as np
 
-__all__ = ["NativeLaw", "compile_native", "CACHED_LAWS"]
+__all__ = ["NativeLaw", "compile_native", "describe", "CACHED_LAWS"]
 
 #: Compiled laws kept after their last user is gone (each engine holds about 0.75 MB).
 CACHED_LAWS = 8
@@ -84,6 +84,14 @@ def compile_native(key: tuple, restoring: np.ndarray, driving: np.ndarray, outpu
         while len(_RECENT) > CACHED_LAWS:
             _RECENT.popitem(last=False)
     return law
+
+
+def describe() -> str:
+    """Where laws are compiled, for Help ▸ Diagnostics."""
+    import llvmlite
+
+    return (f"to machine code in this process by llvmlite {llvmlite.__version__} "
+            f"({len(_RECENT)} of the last {CACHED_LAWS} laws kept)")
 
 
 # -- IR emission -----------------------------------------------------------------------

@@ -165,12 +165,6 @@ class SessionController(QObject):
         return True
 
     def _apply(self, session: Session) -> bool:
-        # A law never compiled on this machine takes numba a second or two: do it with the window painting.
-        problem = self.window.compiler.compile_modal(session.oscillator, self.window, "the session")
-        if problem is not None:
-            if problem != "cancelled":
-                self.show_error("Cannot open session", f"{problem}\n\nThe current session is unchanged.")
-            return False
         self._applying = True
         try:
             session_file.apply(self.window, session)
