@@ -121,7 +121,7 @@ def check_constant_name(name: object) -> str:
     return name
 
 
-@functools.lru_cache(maxsize=1024)
+@functools.lru_cache(maxsize=128)
 def _canonical_text(tree: ast.Expression) -> str:
     return ast.unparse(tree)
 
@@ -249,7 +249,7 @@ def _refuse_non_ascii(law: str, text: str) -> None:
         raise ValueError(f"{law}: {char!r} ({name}) at column {column} is not plain ASCII{hint}")
 
 
-@functools.lru_cache(maxsize=256)
+@functools.lru_cache(maxsize=128)
 def parse_formula(law: str, text: str) -> Formula:
     """Parse and validate ``text`` as the ``law`` ("spring", "damping" or "forcing").
 

@@ -110,7 +110,7 @@ class Constants(Mapping):
         return repr(dict(self._items))
 
 
-@functools.lru_cache(maxsize=512)
+@functools.lru_cache(maxsize=128)
 def _is_default_law(name: str, text: str) -> bool:
     return parse_formula(name, text).canonical() == parse_formula(name, LINEAR_LAWS[name]).canonical()
 
@@ -188,7 +188,7 @@ class Oscillator:
 
     @property
     def program(self) -> LawProgram:
-        """The laws as a register program for the kernels (built from the formulas, cached per law)."""
+        """The laws as a register program with native code, for the kernels; hold it while they run."""
         return _program(self)
 
     def _values(self, **variables) -> dict[str, object]:
@@ -328,8 +328,8 @@ class Oscillator:
         return "underdamped" if zeta < 1.0 else "overdamped"
 
 
-@functools.lru_cache(maxsize=256)
 def _program(osc: Oscillator) -> LawProgram:
+    """Built per call (microseconds): the code is cached per law, only the registers are this oscillator's."""
     parameters = {name: getattr(osc, name) for name in NUMBER_FIELDS}
     return compile_laws(osc.law("spring"), osc.law("damping"), osc.law("forcing"), parameters, osc.constants,
                         linear_restoring=osc.is_linear, sine_driving=osc._is_default("forcing"))

@@ -151,7 +151,7 @@ class _Builder:
         raise AssertionError(f"unvalidated node {type(node).__name__}")  # parse_formula rules this out
 
 
-@functools.lru_cache(maxsize=512)
+@functools.lru_cache(maxsize=64)
 def _code(spring: Formula, damping: Formula, forcing: Formula, constants: tuple[str, ...]) -> tuple:
     """The laws' code and register layout, which depend on the formulas and constant names only."""
     builder = _Builder(constants)

@@ -100,12 +100,39 @@ def _check_oscillator(osc: object) -> Oscillator:
     return osc
 
 
-def _message(status: str, t_stop: float, scheme: Scheme) -> str:
+def _message(status: str, t_stop: float, scheme: Scheme, osc: Oscillator | None = None,
+             last: tuple[float, float, float] | None = None, dt: float = 0.0) -> str:
     if status == DIVERGED:
+        if osc is not None and last is not None:
+            blame = _law_not_finite(osc, *last, dt)
+            if blame:
+                return blame
         hint = "use a smaller dt or a stable scheme" if scheme.name != "rk4" else "use a smaller dt"
         return f"diverged at t = {t_stop:.4g} s: {hint}"
     if status == ESCAPED:
         return f"left the bounding box at t = {t_stop:.4g} s"
+    return ""
+
+
+def _law_not_finite(osc: Oscillator, t: float, x: float, v: float, dt: float) -> str:
+    """Words about the law when a run stopped because a law is not a number near its last state, else "".
+
+    Tried at the last finite state and at the Euler guesses of a step ahead
+    (where the scheme's stages evaluate the laws), so ``1/(x-x)`` or
+    ``log(x)`` past x = 0 is named as the law's fault, not the time step's.
+    """
+    with np.errstate(all="ignore"):
+        a = float(osc.rhs(np.array([x, v]), t)[1])
+    for fraction in (0.0, 0.5, 1.0):
+        xi, vi, ti = x + fraction * dt * v, v + fraction * dt * a if math.isfinite(a) else v, t + fraction * dt
+        for law, value, where in (("spring", osc.spring_force(xi), f"x = {xi:.4g}"),
+                                  ("damping", osc.damping_force(vi, xi), f"v = {vi:.4g}, x = {xi:.4g}"),
+                                  ("forcing", osc.driving_force(ti), f"t = {ti:.4g} s")):
+            value = float(value)
+            if not math.isfinite(value):
+                what = "not a number" if math.isnan(value) else "infinite"
+                name = {"spring": "spring law k(x)", "damping": "damping law b(v)", "forcing": "driving law F(t)"}
+                return f"stopped at t = {t:.4g} s: the {name[law]} is {what} at {where}"
     return ""
 
 
@@ -170,9 +197,9 @@ def simulate_many(
         used = int(counts[j])
         status = _STATUS_NAMES[int(codes[j])]
         t_stop = float(t[min(used, n)]) if status == DIVERGED else float(t[used - 1])
-        solutions.append(
-            Solution(t[:used], xs[j, :used], vs[j, :used], scheme.name, status, _message(status, t_stop, scheme))
-        )
+        message = _message(status, t_stop, scheme, osc, (float(t[used - 1]), float(xs[j, used - 1]),
+                                                         float(vs[j, used - 1])), signed_dt)
+        solutions.append(Solution(t[:used], xs[j, :used], vs[j, :used], scheme.name, status, message))
     return solutions
 
 
