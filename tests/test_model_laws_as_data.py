@@ -15,8 +15,7 @@ import time
 import numpy as np
 import pytest
 
-from springlab.model import Oscillator, frequency_response, poincare_section, simulate, simulate_many
-from springlab.model import native
+from springlab.model import Oscillator, frequency_response, native, poincare_section, simulate, simulate_many
 from springlab.model.work import CancelledError, CancelToken, cancellable
 
 T = 12 * math.pi
