@@ -97,12 +97,15 @@ def _find_preset(parser: argparse.ArgumentParser, name: str):
 def _load_session(path: str):
     """The validated session at ``path``, or ``None`` after printing one line about why not."""
     from springlab.app.session_file import load
+    from springlab.regular_files import NotRegularFileError
     from springlab.session import SessionError
 
     try:
         return load(path)
     except SessionError as error:
         print(f"springlab: {path}: {error}", file=sys.stderr)
+    except NotRegularFileError as error:
+        print(f"springlab: {error}", file=sys.stderr)
     except OSError as error:
         print(f"springlab: {path}: cannot read it: {error.strerror or error}", file=sys.stderr)
     return None
@@ -149,10 +152,30 @@ def _quiet_offscreen_notices() -> None:
     qInstallMessageHandler(handler)
 
 
+def _targets_writable(args: argparse.Namespace) -> bool:
+    """False, after one line per problem, if an output names a folder, a pipe or a device."""
+    from springlab.regular_files import NotRegularFileError, check_target
+
+    fine = True
+    for path in (args.png, args.svg, args.csv):
+        if not path:
+            continue
+        try:
+            check_target(path)
+        except NotRegularFileError as error:
+            print(f"springlab: {error}", file=sys.stderr)
+            fine = False
+        except OSError:  # not readable here: the write itself says why
+            pass
+    return fine
+
+
 def _run_export(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
     if not (args.png or args.svg or args.csv):
         parser.error("nothing to write: give --png OUT.png, --svg OUT.svg or --csv OUT.csv")
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+    if not _targets_writable(args):
+        return USAGE_ERROR
     preset = _find_preset(parser, args.preset) if args.preset else None
     session = _load_session(args.session) if args.session else None
     if args.session and session is None:

@@ -23,6 +23,7 @@ import springlab
 from springlab.model import SCHEMES, Oscillator
 from springlab.model.formula import check_constant_name
 from springlab.model.oscillator import MAX_CONSTANTS
+from springlab.regular_files import open_regular
 
 __all__ = [
     "FORMAT",
@@ -528,9 +529,10 @@ def loads(data: bytes | str, limits: SessionLimits) -> Session:
 def read_session(path: str | os.PathLike, limits: SessionLimits) -> Session:
     """Read and validate the session file at ``path``; size-checked before it is read.
 
-    Raises ``SessionError`` for a bad document and ``OSError`` when the file cannot be read.
+    Raises ``SessionError`` for a bad document and ``OSError`` when the file cannot be read
+    (``NotRegularFileError``, before any blocking open, for a named pipe, a folder or a device).
     """
-    with open(path, "rb") as handle:
+    with open_regular(path) as handle:
         size = os.fstat(handle.fileno()).st_size
         if size > MAX_FILE_BYTES:
             raise SessionError("", f"the file is {size:,} bytes; a session may be at most {MAX_FILE_BYTES:,}")

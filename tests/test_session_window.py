@@ -89,6 +89,13 @@ def decorate(qtbot, win) -> None:
     settle(qtbot, win)
 
 
+def abandon(win) -> None:
+    """As if the window's process died: its recovery file stays, its lock names a pid that no longer runs."""
+    from sessions_support import abandon_recovery
+
+    abandon_recovery(win.sessions)
+
+
 def snapshot(win) -> dict:
     """Everything a refused file must leave as it was."""
     seeds = win.seeds
@@ -342,6 +349,7 @@ def test_after_a_crash_the_autosaved_work_is_offered_back(qtbot, settings_dir, t
     assert crashed.sessions.autosave_now()
     lost = capture(crashed)
     crashed.sessions.started = False  # as if the process died: no close handling
+    abandon(crashed)
 
     win = make_window(qtbot)
     offers = []
@@ -351,6 +359,8 @@ def test_after_a_crash_the_autosaved_work_is_offered_back(qtbot, settings_dir, t
     assert offers == ["an unsaved session"]
     assert capture(win) == lost
     assert win.sessions.dirty and win.windowTitle() == "Untitled[*] — SpringLab"
+    assert not crashed.sessions.recovery_file.exists()  # now kept in the new window's own file
+    assert win.sessions.recovery_file.exists()
     win.sessions.started = False
 
 
@@ -358,10 +368,12 @@ def test_declined_or_stale_recovery_is_removed(qtbot, settings_dir, tmp_path):
     first = make_window(qtbot)
     first.state.update(b=0.31)
     assert first.sessions.autosave_now()
+    declined = first.sessions.recovery_file
+    abandon(first)
     win = make_window(qtbot)
     win.sessions.ask_restore = lambda what: False
     win.sessions.start()
-    assert not win.sessions.recovery_file.exists()
+    assert not declined.exists()
     assert win.state.oscillator.b == DEFAULT_PRESET.oscillator.b
     win.sessions.started = False
 
@@ -371,7 +383,8 @@ def test_declined_or_stale_recovery_is_removed(qtbot, settings_dir, tmp_path):
     assert first.sessions.autosave_now()
     recovery = first.sessions.recovery_file
     os.utime(saved, (recovery.stat().st_mtime + 10, recovery.stat().st_mtime + 10))  # saved after the autosave
-    assert not first.sessions.offer_recovery()  # nothing to offer: the file is newer
+    abandon(first)
+    assert not win.sessions.offer_recovery()  # nothing to offer: the file is newer
     assert not recovery.exists()
 
 

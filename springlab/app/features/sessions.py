@@ -9,28 +9,39 @@ blocks. What touches the user's settings and files on its own (restoring the
 last session and geometry, autosave, the prompt on close) starts only with
 ``start()``, which the application's ``main`` calls: a window built in a test
 or a script never reads or writes them.
+
+Each window autosaves to a recovery file of its own, under a lock
+(``springlab.app.recovery``), so two windows never overwrite or delete each
+other's work, and a start offers back only the work of windows that are gone.
+Saving over the open file asks first when another program changed it since it
+was opened or saved. A failed autosave shows a banner that stays until a save
+succeeds.
 """
 
 from __future__ import annotations
 
-import contextlib
+import logging
 import os
 from collections.abc import Callable
 from pathlib import Path
 
 from PySide6.QtCore import QEvent, QObject, QSettings, QTimer
 from PySide6.QtGui import QKeySequence
-from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox
+from PySide6.QtWidgets import QFileDialog, QLabel, QMenu, QMessageBox
 
-from springlab.session import SUFFIX, Session, SessionError
+from springlab.regular_files import NotRegularFileError, check_regular
+from springlab.session import SUFFIX, Session, SessionError, dumps
 
 from .. import session_file, session_io
+from ..recovery import InstanceRecovery, find_orphans
 
 __all__ = ["SessionController", "install", "AUTOSAVE_MS"]
 
 #: How often unsaved work is written to the recovery file.
 AUTOSAVE_MS = 5000
 FILE_FILTER = "SpringLab sessions (*.springlab.json);;JSON files (*.json);;All files (*)"
+
+logger = logging.getLogger(__name__)
 
 
 class SessionController(QObject):
@@ -47,10 +58,22 @@ class SessionController(QObject):
         self._generation = 0
         self._autosaved = 0
         self._fresh: Session = session_file.capture(window)
+        self._recovery: InstanceRecovery | None = None
+        self._stamp: session_io.FileStamp | None = None
+        self.autosave_banner = QLabel(window)
+        self.autosave_banner.setObjectName("autosave_banner")
+        self.autosave_banner.setWordWrap(True)
+        self.autosave_banner.setVisible(False)
+        self.autosave_banner.setStyleSheet("QLabel { background: #b3261e; color: white; font-weight: bold;"
+                                           " padding: 4px 8px; }")
+        central = window.centralWidget()
+        if central is not None and central.layout() is not None:
+            central.layout().insertWidget(0, self.autosave_banner)
         self.ask_open_path: Callable[[], str | None] = self._dialog_open_path
         self.ask_save_path: Callable[[str], str | None] = self._dialog_save_path
         self.ask_unsaved: Callable[[], str] = self._dialog_unsaved
         self.ask_restore: Callable[[str], bool] = self._dialog_restore
+        self.ask_overwrite_changed: Callable[[str], bool] = self._dialog_overwrite_changed
         self.show_error: Callable[[str, str], None] = self._dialog_error
         self.autosave_timer = QTimer(self)
         self.autosave_timer.setInterval(AUTOSAVE_MS)
@@ -77,8 +100,15 @@ class SessionController(QObject):
         self._settings = settings
 
     @property
+    def recovery(self) -> InstanceRecovery:
+        """This window's recovery file and lock (made on first use, in the settings' folder)."""
+        if self._recovery is None:
+            self._recovery = InstanceRecovery(session_io.recovery_dir(self.settings))
+        return self._recovery
+
+    @property
     def recovery_file(self) -> Path:
-        return session_io.recovery_path(self.settings)
+        return self.recovery.file
 
     # -- the dirty flag and title ---------------------------------------------
     def mark_dirty(self, *_args) -> None:
@@ -126,6 +156,7 @@ class SessionController(QObject):
                         current.display, self._fresh.preset)
         self._apply(fresh)
         self.path = None
+        self._stamp = None
         self._set_clean()
         self.clear_recovery()
         self._status("New session")
@@ -148,6 +179,9 @@ class SessionController(QObject):
         except SessionError as error:
             self.show_error("Cannot open session", f"{path.name}: {error}\n\nThe current session is unchanged.")
             return False
+        except NotRegularFileError as error:
+            self.show_error("Cannot open session", f"{error}\n\nThe current session is unchanged.")
+            return False
         except OSError as error:
             if isinstance(error, FileNotFoundError):
                 session_io.remove_recent(self.settings, path)
@@ -158,6 +192,7 @@ class SessionController(QObject):
         if not self._apply(session):
             return False
         self.path = path.resolve()
+        self._stamp = session_io.stamp_of(self.path)
         self._set_clean()
         session_io.add_recent(self.settings, self.path)
         self.clear_recovery()
@@ -187,15 +222,26 @@ class SessionController(QObject):
         return self.save_to(path) if path else False
 
     def save_to(self, path: str | os.PathLike) -> bool:
-        """Write the session to ``path`` atomically; the old file survives any failure."""
+        """Write the session to ``path`` atomically; the old file survives any failure.
+
+        Over the open file, when another program changed it since it was opened or
+        last saved here, ``ask_overwrite_changed`` decides first.
+        """
         path = Path(path)
+        if (self.path is not None and path.resolve() == self.path
+                and session_io.changed_since(path, self._stamp) and not self.ask_overwrite_changed(path.name)):
+            self._status(f"Not saved: {path.name} was changed by another program")
+            return False
+        data = dumps(session_file.capture(self.window)).encode("utf-8")
         try:
-            session_io.save_session(session_file.capture(self.window), path)
+            session_io.atomic_write(path, data)
         except OSError as error:
             self.show_error("Cannot save session", f"{path}: {error.strerror or error}\n\n"
                                                    "Nothing was overwritten.")
             return False
         self.path = path.resolve()
+        self._stamp = session_io.stamp_of(self.path, data)
+        self._set_autosave_problem("")
         self._set_clean()
         session_io.add_recent(self.settings, self.path)
         self.clear_recovery()
@@ -207,46 +253,81 @@ class SessionController(QObject):
         """Write unsaved work to the recovery file (atomically) if it changed since the last autosave."""
         if not self.dirty or self._autosaved == self._generation:
             return False
+        recovery = self.recovery
         try:
-            self.recovery_file.parent.mkdir(parents=True, exist_ok=True)
-            session_io.save_session(session_file.capture(self.window), self.recovery_file)
+            recovery.claim()
+            session_io.save_session(session_file.capture(self.window), recovery.file)
+            recovery.write_source(str(self.path) if self.path else "")
         except OSError as error:
-            self._status(f"Autosave failed: {error.strerror or error}")
+            self._set_autosave_problem(error.strerror or str(error))
             return False
-        self.settings.setValue(session_io.RECOVERY_SOURCE_KEY, str(self.path) if self.path else "")
+        self._set_autosave_problem("")
         self._autosaved = self._generation
         return True
 
+    def _set_autosave_problem(self, reason: str) -> None:
+        """Show (or, with "", hide) the banner that says unsaved work is not being autosaved."""
+        banner = self.autosave_banner
+        if reason:
+            banner.setText(f"Autosave failed: {reason}. Unsaved changes are not protected against a crash "
+                           "until a save succeeds: use File ▸ Save As… to keep them somewhere writable.")
+        banner.setVisible(bool(reason))
+
+    @property
+    def autosave_failing(self) -> bool:
+        return not self.autosave_banner.isHidden()
+
     def clear_recovery(self) -> None:
-        with contextlib.suppress(OSError):
-            self.recovery_file.unlink(missing_ok=True)
-        self.settings.remove(session_io.RECOVERY_SOURCE_KEY)
+        """Delete this window's recovery file (never another window's) and let go of its lock."""
+        if self._recovery is not None:
+            self._recovery.clear()
 
     def offer_recovery(self) -> bool:
-        """After a crash: offer the autosaved work if it is newer than its saved file; True if restored."""
-        recovery = self.recovery_file
-        if not recovery.exists():
-            return False
-        source = str(self.settings.value(session_io.RECOVERY_SOURCE_KEY, "") or "")
-        with contextlib.suppress(OSError):
-            if source and Path(source).stat().st_mtime >= recovery.stat().st_mtime:
-                self.clear_recovery()  # the file was saved after the autosave: nothing is lost
+        """Offer the autosaved work of windows that are gone (a crash, a kill); True if one was restored.
+
+        Work newer than its saved file is offered, newest first, one at a time: a
+        declined or outdated one is deleted, the first accepted one is restored here
+        (and the rest wait for the next start). Work of a window still running is
+        never touched.
+        """
+        orphans = find_orphans(self.recovery.directory, self.recovery.instance)
+        restored = False
+        for orphan in orphans:
+            if restored:
+                orphan.release()
+                continue
+            restored = self._offer(orphan)
+        return restored
+
+    def _offer(self, orphan) -> bool:
+        source = orphan.source
+        try:
+            if source and Path(source).stat().st_mtime >= orphan.file.stat().st_mtime:
+                orphan.discard()  # the file was saved after the autosave: nothing is lost
                 return False
+        except OSError:
+            pass
         what = f"unsaved changes to {Path(source).name}" if source else "an unsaved session"
         if not self.ask_restore(what):
-            self.clear_recovery()
+            orphan.discard()
             return False
         try:
-            session = session_file.load(recovery)
+            session = session_file.load(orphan.file)
         except (SessionError, OSError) as error:
             self.show_error("Cannot recover session", f"The recovery file is unusable: {error}")
-            self.clear_recovery()
+            orphan.discard()
             return False
         if not self._apply(session):
+            orphan.release()
             return False
         self.path = Path(source) if source else None
+        self._stamp = session_io.stamp_of(self.path) if self.path is not None else None
         self.dirty = False
         self.mark_dirty()  # recovered work is not saved yet
+        if self.autosave_now():  # the work is safe in this window's own file before the orphan goes
+            orphan.discard()
+        else:
+            orphan.release()
         self._status("Recovered unsaved work")
         return True
 
@@ -256,20 +337,41 @@ class SessionController(QObject):
         self.started = True
         window = self.window
         window.installEventFilter(self)
-        geometry = self.settings.value(session_io.GEOMETRY_KEY)
-        if geometry is not None:
-            window.restoreGeometry(geometry)
-        state = self.settings.value(session_io.WINDOW_STATE_KEY)
-        if state is not None:
-            window.restoreState(state)
-        last = str(self.settings.value(session_io.LAST_KEY, "") or "")
+        settings = self.settings
+        geometry = session_io.read_bytes(settings, session_io.GEOMETRY_KEY)
+        if geometry is not None and not window.restoreGeometry(geometry):
+            logger.warning("Settings %s: %s is not a saved window geometry; ignored",
+                           settings.fileName(), session_io.GEOMETRY_KEY)
+        state = session_io.read_bytes(settings, session_io.WINDOW_STATE_KEY)
+        if state is not None and not window.restoreState(state):
+            logger.warning("Settings %s: %s is not a saved window layout; ignored",
+                           settings.fileName(), session_io.WINDOW_STATE_KEY)
+        self._remove_stale_temporaries()
+        last = session_io.read_text(settings, session_io.LAST_KEY)
         if restore_last and last:
-            if Path(last).exists():
-                self.open_path(last)
-            else:
-                self._status(f"Last session {last} is gone")
+            self._open_last(last)
         self.offer_recovery()
         self.autosave_timer.start()
+
+    def _open_last(self, last: str) -> None:
+        """Reopen the last session; one that is gone or not a regular file is only noted, never opened."""
+        try:
+            check_regular(last)
+        except FileNotFoundError:
+            self._status(f"Last session {last} is gone")
+            return
+        except OSError as error:
+            logger.warning("Settings %s: the last session %s: %s; not opened", self.settings.fileName(), last,
+                           error.strerror or error)
+            self._status(f"Last session not opened: {error.strerror or error}")
+            return
+        self.open_path(last)
+
+    def _remove_stale_temporaries(self) -> None:
+        """Delete what a crash during a save left beside the recovery files and the recent sessions."""
+        folders = [self.recovery.directory]
+        folders += [Path(path).parent for path in session_io.recent_files(self.settings)]
+        session_io.remove_stale_temporaries(folders)
 
     def eventFilter(self, watched: QObject, event: QEvent) -> bool:
         if watched is self.window and event.type() == QEvent.Type.Close and self.started:
@@ -323,6 +425,15 @@ class SessionController(QObject):
         answer = QMessageBox.question(self.window, "Recover unsaved work",
                                       f"SpringLab did not close properly. Restore {what}?")
         return answer == QMessageBox.StandardButton.Yes
+
+    def _dialog_overwrite_changed(self, name: str) -> bool:
+        answer = QMessageBox.question(
+            self.window, "File changed on disk",
+            f"{name} was changed by another program since it was opened or saved here. "
+            "Save over it, replacing those changes?",
+            QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Cancel,
+            QMessageBox.StandardButton.Cancel)
+        return answer == QMessageBox.StandardButton.Save
 
     def _dialog_error(self, title: str, text: str) -> None:
         QMessageBox.warning(self.window, title, text)
