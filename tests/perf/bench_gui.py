@@ -92,6 +92,31 @@ def bench_springlab(app: QApplication) -> tuple[float, object]:
     return _median_ms(samples), window
 
 
+def bench_new_law(app: QApplication, window, count: int = 60) -> tuple[float, float]:
+    """A never-seen formula typed and applied with Enter, beside a change of b, alternating: median ms of each.
+
+    Both on the Duffing law k*x + c*x**3, so the two differ only in the law being new.
+    """
+    from PySide6.QtWidgets import QLineEdit
+
+    field = window.findChild(QLineEdit, "law_spring")
+    counter = PaintCounter([window.time_plot, window.phase_plot])
+
+    def type_law(i: int) -> None:
+        field.setText(f"k*x + {0.1 + i / 1009!r}*x**3 - x**5/{i + 13}")
+        field.returnPressed.emit()
+
+    _frame(app, lambda: type_law(-1), counter, 2)
+    laws, changes = [], []
+    for i in range(count):
+        laws.append(_frame(app, lambda i=i: type_law(i), counter, 2))
+        b = 0.2 + 0.1 * (i % 2) + 1e-4 * i
+        changes.append(_frame(app, lambda b=b: window.state.set_value("b", b), counter, 2))
+    if window.state.oscillator.spring != f"k*x + {0.1 + (count - 1) / 1009!r}*x**3 - x**5/{count - 1 + 13}":
+        raise RuntimeError("the typed law was not applied; the measurement would be wrong")
+    return _median_ms(laws), _median_ms(changes)
+
+
 def bench_floor(app: QApplication, window, thinned: bool) -> float:
     """The same pictures from precomputed data, in bare PlotWidgets of the same size.
 
@@ -304,6 +329,10 @@ def main() -> None:
     seeds = bench_seeds(app, window)
     if seeds is not None:
         print(f"{'springlab with 20 seeds: change -> repaint':<44}{seeds:>12.2f}{'<= 33':>12}")
+    new_law, change_b = bench_new_law(app, window)
+    print(f"{'a new formula law (Enter) -> repaint':<44}{new_law:>12.2f}{'<= 5x b':>12}")
+    print(f"{'  beside: a change of b -> repaint':<44}{change_b:>12.2f}{'':>12}")
+    print(f"{'  ratio new law / change of b':<44}{new_law / change_b:>12.2f}{'<= 5':>12}")
     window.close()
     if not args.no_startup:
         print()

@@ -100,46 +100,64 @@ def first_call(cache_dir):
 
 
 FORMULA_COMPILE = """
-import time
+import sys, time
 from springlab.model import Oscillator, simulate
+simulate(Oscillator(m=1, k=1, b=0.1, A=0.3, omega=1.2), 0.0, 0.0, 1.0, 0.01, "rk4")  # the built-in kernels
 osc = Oscillator(m=1, k=1, b=0.1, A=0.3, omega=1.2, spring="k*x + 0.37*x**3")
 start = time.perf_counter()
 simulate(osc, 0.0, 0.0, 1.0, 0.01, "rk4")
 print(time.perf_counter() - start)
 """
-FORMULA_COMPILE_TARGET_S = 2.0
-FORMULA_RATIO_TARGET = 2.0
-SWEEP_TARGET_S = 1.0
+FORMULA_VS_LESSON_TARGET = 50.0
+FORMULA_RATIO_AIM = 2.0
+NEW_LAW_TARGET_MS = 20.0
+SWEEP_TARGET_S = 1.5
 
 
-def formula_compile(cache_dir):
-    """Seconds for the first simulate with a new formula law in a fresh interpreter."""
-    env = {**os.environ, "NUMBA_CACHE_DIR": cache_dir, "SPRINGLAB_CACHE_DIR": cache_dir,
+def formula_first_call(cache_dir):
+    """Seconds for the first simulate with a formula law in a fresh interpreter, kernels already loaded."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": cache_dir,
            "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))}
     result = subprocess.run([sys.executable, "-c", FORMULA_COMPILE], env=env, capture_output=True, text=True,
                             check=True)
     return float(result.stdout.split()[-1])
 
 
-def formula_section():
-    """Formula laws against the built-in linear kernels, their compile cost, and a Duffing sweep."""
+def new_law_ms(count: int = 41) -> tuple[float, float]:
+    """Median wall and CPU milliseconds of a simulate with a law never seen before, in this process."""
+    walls, cpus = [], []
+    for i in range(count):
+        osc = Oscillator(m=m, k=k, b=b, A=A, omega=ω, spring=f"k*x + {0.1 + i / 997!r}*x**3 - x**5/{i + 11}")
+        wall, cpu = time.perf_counter(), time.process_time()
+        simulate(osc, x0, v0, T, dt, "rk4")
+        walls.append(time.perf_counter() - wall)
+        cpus.append(time.process_time() - cpu)
+    return statistics.median(walls) * 1e3, statistics.median(cpus) * 1e3
+
+
+def formula_section(lesson: float):
+    """Formula laws against the built-in linear kernels and the lesson's loop, new laws, and a Duffing sweep."""
     linear = Oscillator(m=m, k=k, b=b, A=A, omega=ω)
     laws = [
         ("formula 'x*k' (same arithmetic)", {"spring": "x*k"}),
         ("Duffing 'k*x + 0.2*x**3'", {"spring": "k*x + 0.2*x**3"}),
+        ("Duffing 'k*x + eps*x**3', eps = 0.2", {"spring": "k*x + eps*x**3", "constants": {"eps": 0.2}}),
         ("quadratic drag 'b*v*abs(v)'", {"damping": "b*v*abs(v)"}),
         ("square wave 'A*sign(sin(omega*t))'", {"forcing": "A*sign(sin(omega*t))"}),
+        ("pendulum, drag, two tones", {"spring": "k*sin(x)", "damping": "b*v*abs(v)",
+                                       "forcing": "A*cos(omega*t) + A2*sin(2*omega*t)", "constants": {"A2": 0.1}}),
     ]
     print("\nformula laws vs the built-in linear kernels (5,000 steps, medians):")
-    print(f"{'law':<44}{'euler-cromer':>14}{'ratio':>8}{'rk4':>12}{'ratio':>8}   target ratio ≤ "
-          f"{FORMULA_RATIO_TARGET:.0f}×")
+    print(f"{'law':<44}{'euler-cromer':>14}{'ratio':>8}{'rk4':>12}{'ratio':>8}{'vs lesson':>11}   "
+          f"target ≥ {FORMULA_VS_LESSON_TARGET:.0f}× the lesson (aim: ratio ≤ {FORMULA_RATIO_AIM:.0f})")
     base = {}
     for scheme in ("euler-cromer", "rk4"):
         simulate(linear, x0, v0, T, dt, scheme)
         base[scheme] = median_seconds(lambda s=scheme: simulate(linear, x0, v0, T, dt, s), 301)
     print(f"{'built-in linear':<44}{base['euler-cromer'] * 1e3:>11.3f} ms{'1.00':>8}"
-          f"{base['rk4'] * 1e3:>9.3f} ms{'1.00':>8}")
+          f"{base['rk4'] * 1e3:>9.3f} ms{'1.00':>8}{lesson / base['rk4']:>10.0f}×")
     worst = 0.0
+    slowest = 0.0
     for name, law in laws:
         osc = Oscillator(m=m, k=k, b=b, A=A, omega=ω, **law)
         times = {}
@@ -148,22 +166,27 @@ def formula_section():
             times[scheme] = median_seconds(lambda s=scheme, o=osc: simulate(o, x0, v0, T, dt, s), 301)
         ratios = {s: times[s] / base[s] for s in times}
         worst = max(worst, *ratios.values())
+        slowest = max(slowest, times["rk4"])
         print(f"{name:<44}{times['euler-cromer'] * 1e3:>11.3f} ms{ratios['euler-cromer']:>8.2f}"
-              f"{times['rk4'] * 1e3:>9.3f} ms{ratios['rk4']:>8.2f}")
+              f"{times['rk4'] * 1e3:>9.3f} ms{ratios['rk4']:>8.2f}{lesson / times['rk4']:>10.0f}×")
+    wall, cpu = new_law_ms()
+    print(f"a law never seen before, in a running process (native code + 5,000 rk4 steps): "
+          f"{wall:.2f} ms wall, {cpu:.2f} ms CPU   target ≤ {NEW_LAW_TARGET_MS:.0f} ms")
     with tempfile.TemporaryDirectory(prefix="springlab-laws-") as cache_dir:
-        cold = formula_compile(cache_dir)
-        warm = formula_compile(cache_dir)
-    print(f"first simulate with a new formula, fresh interpreter: cold (compile) {cold:.3f} s, "
-          f"warm (disk cache) {warm:.3f} s   target compile ≤ {FORMULA_COMPILE_TARGET_S:.0f} s")
+        cold = formula_first_call(cache_dir)
+        warm = formula_first_call(cache_dir)
+    print(f"first formula law in a fresh interpreter: empty numba cache {cold:.3f} s (the formula kernels compile "
+          f"once per machine), cache filled {warm:.3f} s")
     duffing = Oscillator(m=1.0, k=1.0, b=0.1, A=0.3, omega=1.0, spring="k*x + 0.5*x**3")
     omegas = numpy.linspace(0.05, 5.0, 200)
-    frequency_response(duffing, omegas[:2])  # compile the sweep kernel
+    frequency_response(duffing, omegas[:2])  # load the sweep kernel
     up = median_seconds(lambda: frequency_response(duffing, omegas, "up"), 5)
     down = median_seconds(lambda: frequency_response(duffing, omegas, "down"), 5)
-    print(f"Duffing frequency response, 200 frequencies × 70 periods × 64 rk4 steps: up {up:.3f} s, "
-          f"down {down:.3f} s   target ≤ {SWEEP_TARGET_S:.0f} s each")
-    return [("formula ratio", worst <= FORMULA_RATIO_TARGET), ("formula compile", cold <= FORMULA_COMPILE_TARGET_S),
-            ("Duffing sweep", max(up, down) <= SWEEP_TARGET_S)]
+    print(f"Duffing frequency response, 200 frequencies × 70 periods × 64 rk4 steps: up {up:.3f} s + "
+          f"down {down:.3f} s = {up + down:.3f} s   target ≤ {SWEEP_TARGET_S} s for both")
+    return [("formula vs lesson", lesson / slowest >= FORMULA_VS_LESSON_TARGET),
+            ("formula ratio (aim)", worst <= FORMULA_RATIO_AIM), ("new law", wall <= NEW_LAW_TARGET_MS),
+            ("Duffing sweeps", up + down <= SWEEP_TARGET_S)]
 
 
 def main():
@@ -216,7 +239,7 @@ def main():
         ("euler-cromer speed-up", lesson / t_ec >= EC_TARGET),
         ("batch time", t_batch * 1e3 <= BATCH_TARGET_MS),
         ("warm first call", warm_call <= WARM_TARGET_S),
-        *formula_section(),
+        *formula_section(lesson),
     ]
     print("\n" + "  ".join(f"{name}: {'met' if ok else 'MISSED'}" for name, ok in verdicts))
 
