@@ -197,10 +197,35 @@ class _NonFinite:
         self.literal = literal
 
 
+#: Longest integer literal read as a number: past 309 digits no float holds it, and Python refuses
+#: to convert one of thousands of digits at all.
+MAX_INTEGER_DIGITS = 400
+
+
+class _HugeInteger:
+    """Stands in for an integer literal of more than ``MAX_INTEGER_DIGITS`` digits, so a message can say so."""
+
+    def __init__(self, digits: int) -> None:
+        self.digits = digits
+
+
+def _figure(value: float) -> str:
+    """A number for a message: its shortest exact form when that is short (1e-300, 0.01), else 10 digits."""
+    text = repr(float(value))
+    return text if len(text) <= 12 else f"{value:.10g}"
+
+
+def _count(value: float) -> str:
+    """A count for a message: with thousands separators, or as a power of ten when that would be long."""
+    return f"{value:,.0f}" if value < 1e15 else f"about {value:.2g}"
+
+
 def _shown(value: object) -> str:
     """A short, safe rendering of a JSON value for an error message."""
     if isinstance(value, _NonFinite):
         return value.literal
+    if isinstance(value, _HugeInteger):
+        return f"an integer with {value.digits:,} digits, which is too large"
     if value is None:
         return "null"
     if isinstance(value, bool):
@@ -211,8 +236,7 @@ def _shown(value: object) -> str:
     if isinstance(value, float):
         return repr(value)
     if isinstance(value, int):
-        text = str(value) if abs(value) < 10**30 else f"an integer of {len(str(abs(value)))} digits"
-        return text
+        return str(value) if abs(value) < 10**30 else f"an integer with {len(str(abs(value))):,} digits"
     if isinstance(value, list):
         return f"a list of {len(value):,} item{'' if len(value) == 1 else 's'}"
     if isinstance(value, dict):
@@ -291,7 +315,8 @@ def _pair(value: object, path: str) -> tuple[float, float]:
     low = _number(value[0], f"{path}[0]", low=-MAX_VIEW, high=MAX_VIEW)
     high = _number(value[1], f"{path}[1]", low=-MAX_VIEW, high=MAX_VIEW)
     if not low < high or not math.isfinite(high - low) or (high - low) <= 1e-12 * max(abs(low), abs(high)):
-        raise SessionError(path, f"must have low < high (a range of non-zero width), got [{low!r}, {high!r}]")
+        raise SessionError(path, f"must have low < high (a range of non-zero width), "
+                                 f"got [{_figure(low)}, {_figure(high)}]")
     return low, high
 
 
@@ -379,10 +404,11 @@ def _run(value: object, path: str, limits: SessionLimits) -> RunRecord:
     scheme = _text(obj["scheme"], f"{path}.scheme", tuple(SCHEMES))
     ratio = t_end / dt
     if ratio < 0.5:
-        raise SessionError(f"{path}.dt", f"must not exceed the duration t_end = {t_end:g} s, got {dt:g}")
+        raise SessionError(f"{path}.dt", f"must not exceed the duration t_end = {_figure(t_end)} s, "
+                                         f"got {_figure(dt)}")
     if ratio > limits.max_steps + 0.5:
         raise SessionError(f"{path}.dt", f"t_end/dt must be at most {limits.max_steps:,} steps; "
-                                         f"t_end = {t_end:g} s with dt = {dt:g} s is {ratio:,.0f}")
+                                         f"t_end = {_figure(t_end)} s with dt = {_figure(dt)} s is {_count(ratio)}")
     return RunRecord(x0, v0, t_end, dt, scheme)
 
 
@@ -494,6 +520,12 @@ def _float(literal: str) -> float | _NonFinite:
     return number if math.isfinite(number) else _NonFinite(literal)
 
 
+def _int(literal: str) -> int | _HugeInteger:
+    """A JSON integer; one of more than ``MAX_INTEGER_DIGITS`` digits keeps only its length for the message."""
+    digits = len(literal.lstrip("-"))
+    return _HugeInteger(digits) if digits > MAX_INTEGER_DIGITS else int(literal)
+
+
 def _unique_keys(pairs: list[tuple[str, object]]) -> dict:
     """A JSON object as a dict, refusing a key given twice (which one would win is a guess)."""
     result: dict = {}
@@ -512,17 +544,20 @@ def loads(data: bytes | str, limits: SessionLimits) -> Session:
         raise SessionError("", f"the file is {len(data):,} bytes; a session may be at most {MAX_FILE_BYTES:,}")
     text = _text_of(data)
     try:
-        document = json.loads(text, parse_constant=_NonFinite, parse_float=_float, object_pairs_hook=_unique_keys)
+        document = json.loads(text, parse_constant=_NonFinite, parse_float=_float, parse_int=_int,
+                              object_pairs_hook=_unique_keys)
     except SessionError:
         raise
     except json.JSONDecodeError as error:
         ends_there = "\n" not in text[error.pos:].strip()
-        raise SessionError("", f"not valid JSON: {error.msg} at line {error.lineno}, column {error.colno}"
+        # Some of json's messages end in "at" already ("Unterminated string starting at").
+        where = " " if error.msg.endswith(" at") else " at "
+        raise SessionError("", f"not valid JSON: {error.msg}{where}line {error.lineno}, column {error.colno}"
                                + (" (where the file ends: is it truncated?)" if ends_there else "")) from None
     except RecursionError:
         raise SessionError("", "not a usable JSON document: nested too deeply") from None
-    except ValueError as error:  # e.g. an integer literal of thousands of digits
-        raise SessionError("", f"not a usable JSON document: {error}") from None
+    except ValueError:  # json's own refusals that are no JSONDecodeError
+        raise SessionError("", "not a usable JSON document") from None
     return from_dict(document, limits)
 
 

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import json
 import math
+import re
 from pathlib import Path
 
 import pytest
@@ -129,6 +131,38 @@ def test_each_broken_file_gives_one_clear_error(name):
     assert EXPECTED[name] in message
     assert "\n" not in message and len(message) < 300
     assert "Traceback" not in message
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_each_message_reads_well(name):
+    """Proofread: no doubled word, no number of dozens of digits, none of Python's own advice."""
+    with pytest.raises(SessionError) as caught:
+        read_session(CORPUS / name, APP_LIMITS)
+    message = str(caught.value)
+    words = re.findall(r"[A-Za-z]+", re.sub(r'"[^"]*"', '""', message))  # the file's own text aside
+    doubled = [a for a, b in itertools.pairwise(words) if a.lower() == b.lower() and len(a) > 1]
+    assert not doubled, f"doubled word in {message!r}"
+    assert not re.search(r"\d{16,}", message.replace(",", "")), message
+    assert "sys." not in message and "set_int_max_str_digits" not in message
+
+
+@pytest.mark.parametrize("dt, shown", [(1e-300, "dt = 1e-300 s is about 3.8e+301"),
+                                        (1.2345678901234e-9, "dt = 1.23456789e-09 s is 30,536,280,868"),
+                                        (1e-4, "dt = 0.0001 s is 376,991")])
+def test_numbers_in_messages_are_compact_and_exact_enough(dt, shown):
+    document = json.loads((CORPUS / "valid.springlab.json").read_text("utf-8"))
+    document["run"]["dt"] = dt
+    with pytest.raises(SessionError) as caught:
+        loads(json.dumps(document), APP_LIMITS)
+    assert shown in str(caught.value)
+
+
+def test_a_huge_integer_is_named_by_its_length_in_any_field():
+    document = (CORPUS / "valid.springlab.json").read_text("utf-8")
+    for field in ('"style": 0', '"density": 30'):
+        huge = document.replace(field, field.split(":")[0] + ": -" + "9" * 8000)
+        with pytest.raises(SessionError, match="an integer with 8,000 digits, which is too large"):
+            loads(huge, APP_LIMITS)
 
 
 def test_a_laws_constants_round_trip_and_are_validated_like_every_field():

@@ -81,6 +81,11 @@ EXPECTED = {
     "utf16_no_bom.springlab.json": "NUL bytes",
     "latin1.springlab.json": "the file is not UTF-8 text (byte 0xE9",
     "binary.springlab.json": "NUL bytes",
+    "unterminated_string.springlab.json": "not valid JSON: Unterminated string starting at line 5, column 13",
+    "tiny_dt.springlab.json": "run.dt: t_end/dt must be at most 200,000 steps; t_end = 37.69911184 s with "
+                              "dt = 1e-300 s is about 3.8e+301",
+    "huge_integer.springlab.json": "oscillator.k: must be a finite number, got an integer with 5,000 digits, "
+                                   "which is too large",
 }
 
 
@@ -135,6 +140,9 @@ def main() -> None:
         "utf16_no_bom.springlab.json": text.encode("utf-16-le"),
         "latin1.springlab.json": changed(lambda d: d.update(preset="Résonance")).encode("latin-1"),
         "binary.springlab.json": bytes(range(256)) * 4,
+        "unterminated_string.springlab.json": text[: text.index('"preset"')] + '"preset": "Reso',
+        "tiny_dt.springlab.json": changed(lambda d: d["run"].update(dt=1e-300)),
+        "huge_integer.springlab.json": text.replace('"k": 1.0', '"k": 1' + "0" * 4999),
     }
     assert set(files) - {"valid.springlab.json"} == set(EXPECTED)
     (HERE / "expected.json").write_text(json.dumps(EXPECTED, indent=2, ensure_ascii=False) + "\n", "utf-8")
