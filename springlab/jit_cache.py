@@ -22,7 +22,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["CacheChoice", "configure", "choice", "describe"]
+__all__ = ["CacheChoice", "configure", "choice", "describe", "will_compile"]
 
 logger = logging.getLogger(__name__)
 
@@ -148,6 +148,28 @@ def describe() -> str:
     current = choice()
     where = "off (compiled in memory each start)" if current.path is None else f"{current.kind}: {current.path}"
     return f"{where}" + (f" — because {current.reason}" if current.reason else "")
+
+
+def will_compile(dispatcher: object) -> bool:
+    """True when calling the numba ``dispatcher`` now would compile it: nothing is in its disk cache yet.
+
+    Reads only the cache's small index file, which numba itself reads first and
+    finds empty (or made for another version of the source) when the kernel was
+    never compiled on this machine. False for a dispatcher that has compiled in
+    this process already or is not a cached numba function.
+    """
+    if getattr(dispatcher, "overloads", None):
+        return False
+    cache = getattr(dispatcher, "_cache", None)
+    index_file = getattr(cache, "_cache_file", None)
+    if cache is None:
+        return False
+    if index_file is None:  # caching is off: every start compiles
+        return type(cache).__name__ == "NullCache"
+    try:
+        return not index_file._load_index()
+    except Exception:  # an unreadable index: numba compiles, as it would
+        return True
 
 
 configure()

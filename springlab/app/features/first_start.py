@@ -1,0 +1,78 @@
+"""On a cold first start, a note over the plots says the numerical kernels are being prepared.
+
+The first simulation is the first call into numba; with its disk cache empty
+(a new install, a new Python, changed sources) that call compiles the kernels
+for a few seconds, and the freshly painted window would show empty plots with
+no word about why. ``install`` checks the cache index of the kernel the first
+draw runs (``springlab.jit_cache.will_compile``: one small file read) and, only
+when it is empty, shows a note centred over both plots that goes the moment
+the first curves are drawn.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QEvent, QObject, Qt
+from PySide6.QtWidgets import QLabel
+
+from springlab import jit_cache
+
+__all__ = ["install", "COLD_START_S", "NOTE_TEXT", "kernels_will_compile"]
+
+#: Roughly how long the first draw takes with an empty cache on a 2-core machine [s].
+COLD_START_S = 5
+NOTE_TEXT = f"Preparing the numerical kernels (first start only, about {COLD_START_S} s)…"
+
+
+def kernels_will_compile() -> bool:
+    """True when the first simulation will compile the model's kernels (their disk cache is empty)."""
+    from springlab.model import kernels
+
+    integrate = getattr(kernels, "integrate", None)
+    return integrate is not None and jit_cache.will_compile(integrate)
+
+
+class FirstStartNote(QLabel):
+    """A label centred over ``area`` (the plots), hidden after the window's first redraw."""
+
+    def __init__(self, window, text: str) -> None:
+        area = window.splitter
+        super().__init__(text, area)
+        self.setObjectName("first_start_note")
+        self.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        self.setWordWrap(True)
+        self.setStyleSheet("QLabel { background: rgba(30, 30, 30, 215); color: white; font-weight: bold;"
+                           " padding: 14px 20px; border-radius: 6px; }")
+        self._window = window
+        self._area = area
+        area.installEventFilter(self)
+        window.redrawn.connect(self.done)
+        self._place()
+        self.show()
+        self.raise_()
+
+    def _place(self) -> None:
+        area = self._area
+        width = min(max(area.width() - 40, 200), 640)
+        self.setFixedWidth(width)
+        self.adjustSize()
+        self.move((area.width() - self.width()) // 2, max((area.height() - self.height()) // 2, 0))
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        if watched is self._area and event.type() == QEvent.Type.Resize:
+            self._place()
+        return False
+
+    def done(self) -> None:
+        """The first curves are drawn: the note goes for good."""
+        self._window.redrawn.disconnect(self.done)
+        self._area.removeEventFilter(self)
+        self.hide()
+        self.deleteLater()
+        self._window.first_start_note = None
+
+
+def install(window) -> None:
+    """Show the note if the window's first draw is still to come and will compile the kernels."""
+    window.first_start_note = None
+    if window.solution is None and kernels_will_compile():
+        window.first_start_note = FirstStartNote(window, NOTE_TEXT)
