@@ -122,7 +122,11 @@ def _law_not_finite(osc: Oscillator, t: float, x: float, v: float, dt: float) ->
     ``log(x)`` past x = 0 is named as the law's fault, not the time step's.
     """
     with np.errstate(all="ignore"):
-        a = float(osc.rhs(np.array([x, v]), t)[1])
+        return _first_law_not_finite(osc, t, x, v, dt)
+
+
+def _first_law_not_finite(osc: Oscillator, t: float, x: float, v: float, dt: float) -> str:
+    a = float(osc.rhs(np.array([x, v]), t)[1])
     for fraction in (0.0, 0.5, 1.0):
         xi, vi, ti = x + fraction * dt * v, v + fraction * dt * a if math.isfinite(a) else v, t + fraction * dt
         for law, value, where in (("spring", osc.spring_force(xi), f"x = {xi:.4g}"),
