@@ -1,11 +1,13 @@
 """The route to chaos: orbit (bifurcation) diagrams, basins of attraction and the largest Lyapunov exponent.
 
 All three sample the motion stroboscopically, at whole driving periods
-T = 2π/ω (the driving must repeat with that period), through the strobe
-kernel of :mod:`springlab.model.kernels`, so they take the very samples of
-:func:`~springlab.model.response.poincare_section`. A system that is not
-driven has no such period: its samples are T = 2π·√(m/|k|) apart (2π when
-k = 0), a time scale only.
+T = 2π/ω (the driving must repeat with that period). The orbit diagram and
+the basins step through the strobe kernel of :mod:`springlab.model.kernels`,
+so at the same step they take the very samples of
+:func:`~springlab.model.response.poincare_section`; the Lyapunov exponent
+has a kernel here that steps a companion with the same driving. A system
+that is not driven has no such period: its samples are T = 2π·√(m/|k|)
+apart (2π when k = 0), a time scale only.
 
 Long work runs in slices and calls :func:`~springlab.model.work.checkpoint`
 between them, so Ctrl-C and a Cancel button stop it within a slice. Work
@@ -43,7 +45,10 @@ MAX_ORBIT_VALUES = 5000
 #: Most grid points along each side of a basin picture.
 MAX_BASIN_SIDE = 2000
 #: Threads for work that splits into independent starts (the kernels release the GIL).
-WORKERS = max(1, min(8, os.cpu_count() or 1))
+WORKERS = max(1, min(8, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1))
+#: Most lattice cells one non-repeating set of a chunk may visit (16 times a 64 × 64 view); beyond, undecided.
+MAX_CELLS = 65_536
+
 
 # -- validation --------------------------------------------------------------------------------------------------
 def _check_oscillator(osc: object) -> Oscillator:
@@ -381,7 +386,8 @@ class Basins:
     """Which attractor each start of a grid ends on.
 
     ``labels[i, j]`` is the attractor of the start (x[j], v[i]), -1 where
-    undecided (diverged, or still on its way at t_end). Attractor number
+    undecided (diverged, as ``diverged`` shows, or still on its way at
+    ``t_end``: see :func:`basins`). Attractor number
     ``a`` has the representative point ``attractors[a]`` (x, v), the period
     ``periods[a]`` (its number of stroboscopic points: 1 for a fixed point
     or an equilibrium; 0 for an attractor that does not repeat: chaotic,
@@ -451,12 +457,15 @@ def _classify(x: np.ndarray, v: np.ndarray, tol: float, max_period: int, cell: t
     if rest.size:
         keys = _cell_keys(x[rest], v[rest], cell, wrap)
         component = _components(keys)
-        for number in range(int(component.max()) + 1):
-            rows = np.flatnonzero(component == number)
-            cells.append(np.unique(keys[rows]))
-            first = rest[rows[0]]
-            samples.append(np.column_stack([_wrapped(x[first], wrap), v[first]]))
-        labels[rest] = len(orbits) + component
+        order = np.argsort(component, kind="stable")
+        groups = np.split(order, np.flatnonzero(np.diff(component[order])) + 1)
+        for rows in groups:  # in component order, each group's rows in grid order
+            visited = np.unique(keys[rows])
+            if visited.size > MAX_CELLS:  # spread far beyond the view: no attractor to show, and bounded memory
+                continue
+            labels[rest[rows]] = len(orbits) + len(cells)
+            cells.append(visited)
+            samples.append(np.column_stack([_wrapped(x[rest[rows[0]]], wrap), v[rest[rows[0]]]]))
     return _Chunk(labels, orbits, cells, samples, diverged)
 
 
@@ -466,15 +475,13 @@ class _Merge:
     def __init__(self, tol: float, wrap: float | None) -> None:
         self.tol = tol
         self.wrap = wrap
-        self.orbits: list[np.ndarray] = []  # per global number; None for a non-repeating one
-        self.samples: list[np.ndarray] = []
+        self.orbits: list[np.ndarray] = []  # per global number: a periodic orbit, or a sample of a set
         self.periodic: list[bool] = []
         self.parent: list[int] = []
         self.owner: dict[int, int] = {}  # cell key -> a global number of a non-repeating attractor
 
     def _new(self, orbit: np.ndarray, periodic: bool) -> int:
         self.orbits.append(orbit)
-        self.samples.append(orbit)
         self.periodic.append(periodic)
         self.parent.append(len(self.parent))
         return len(self.parent) - 1
@@ -545,7 +552,7 @@ class _Merge:
             order = present[np.argsort(first)].tolist()
         renumber = np.full(len(self.parent) + 1, -1, dtype=np.int64)
         renumber[order] = np.arange(len(order))
-        return renumber[labels], [self.samples[number] for number in order], \
+        return renumber[labels], [self.orbits[number] for number in order], \
             [len(self.orbits[number]) if self.periodic[number] else 0 for number in order]
 
 
@@ -576,9 +583,11 @@ def basins(
     ``cell`` (default 1/64 of each side of the grid), so each connected set
     is one attractor; such a set that touches a periodic orbit's cell is
     a slow approach to it, and one reached by fewer than max(3, n²/10⁴)
-    starts a chaotic transient: their starts stay undecided. Distinct attractors closer
-    than a cell may be joined. ``wrap`` compares x modulo an angle's
-    period (2π for a pendulum). The grid's rows run in parallel threads.
+    starts a chaotic transient: their starts stay undecided (-1), as do
+    starts that diverge. Distinct attractors closer than a cell may be
+    joined. ``wrap`` compares x modulo an angle's period (2π for a
+    pendulum). A start stops as soon as its samples repeat; chunks of the
+    grid run in parallel threads.
     """
     osc = _check_oscillator(osc)
     x_low, x_high = _check_limits("xlim", xlim)
