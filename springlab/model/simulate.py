@@ -125,6 +125,10 @@ def _law_not_finite(osc: Oscillator, t: float, x: float, v: float, dt: float) ->
         return _first_law_not_finite(osc, t, x, v, dt)
 
 
+#: Below this |x| and |v|, an infinite law value is the law's pole, not an overflow of a diverging motion.
+MODERATE_STATE = 1e6
+
+
 def _first_law_not_finite(osc: Oscillator, t: float, x: float, v: float, dt: float) -> str:
     a = float(osc.rhs(np.array([x, v]), t)[1])
     for fraction in (0.0, 0.5, 1.0):
@@ -133,7 +137,10 @@ def _first_law_not_finite(osc: Oscillator, t: float, x: float, v: float, dt: flo
                                   ("damping", osc.damping_force(vi, xi), f"v = {vi:.4g}, x = {xi:.4g}"),
                                   ("forcing", osc.driving_force(ti), f"t = {ti:.4g} s")):
             value = float(value)
-            if not math.isfinite(value):
+            # A NaN is the law's own (log of a negative, 0/0); an infinity counts only at a moderate state,
+            # where it is a pole of the law (1/(x-1)) rather than the overflow of a motion that blew up.
+            moderate = max(abs(xi), abs(vi)) < MODERATE_STATE
+            if math.isnan(value) or (math.isinf(value) and moderate):
                 what = "not a number" if math.isnan(value) else "infinite"
                 name = {"spring": "spring law k(x)", "damping": "damping law b(v)", "forcing": "driving law F(t)"}
                 return f"stopped at t = {t:.4g} s: the {name[law]} is {what} at {where}"
