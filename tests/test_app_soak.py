@@ -27,6 +27,7 @@ import os
 import random
 import subprocess
 import sys
+import tempfile
 import textwrap
 import threading
 import time
@@ -686,6 +687,88 @@ def measure(window) -> tuple[float, float]:
     return traced, resident
 
 
+#: What the offscreen platform says of every dock and raise_() (pyproject's qt_log_ignore): not ours.
+PLATFORM_NOTICES = ("This plugin does not support propagateSizeHints", "This plugin does not support raise")
+
+
+class QtOutputGuard:
+    """Every Qt message, and every byte written to file descriptor 2, while the soak runs.
+
+    Qt prints some messages straight to stderr, past pytest-qt's capture (and a
+    message handler replaced for a moment lets them through too), so both are
+    watched: a handler of its own, chained to pytest-qt's so ``qtlog`` still
+    records everything, and fd 2 redirected at the OS level into a file that is
+    read after each action. ``new_problems`` returns what appeared since its last call.
+    """
+
+    def __init__(self) -> None:
+        self.messages: list[str] = []
+        self._read_messages = 0
+        self._read_bytes = 0
+        self._previous = None
+        self._saved_fd: int | None = None
+        self._file = None
+
+    def start(self) -> None:
+        from PySide6.QtCore import qInstallMessageHandler
+
+        def record(mode, context, message: str) -> None:
+            self.messages.append(message)
+            if self._previous is not None:
+                self._previous(mode, context, message)
+
+        self._previous = qInstallMessageHandler(record)
+        sys.stderr.flush()
+        self._file = tempfile.TemporaryFile()  # noqa: SIM115 (open until stop())
+        self._saved_fd = os.dup(2)
+        os.dup2(self._file.fileno(), 2)
+
+    def new_problems(self) -> list[str]:
+        problems = [f"Qt message: {m}" for m in self.messages[self._read_messages:]
+                    if not any(notice in m for notice in PLATFORM_NOTICES)]
+        self._read_messages = len(self.messages)
+        if self._file is not None:
+            size = os.fstat(self._file.fileno()).st_size
+            if size > self._read_bytes:
+                self._file.seek(self._read_bytes)
+                text = self._file.read(size - self._read_bytes).decode("utf-8", "replace")
+                self._read_bytes = size
+                problems += [f"on stderr: {line}" for line in text.splitlines()
+                             if line.strip() and not any(notice in line for notice in PLATFORM_NOTICES)]
+        return problems
+
+    def stop(self) -> None:
+        from PySide6.QtCore import qInstallMessageHandler
+
+        if self._saved_fd is not None:
+            os.dup2(self._saved_fd, 2)
+            os.close(self._saved_fd)
+            self._saved_fd = None
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+        qInstallMessageHandler(self._previous)
+
+
+@pytest.mark.qt_log_ignore("QPainter::begin", extend=True)
+def test_the_output_guard_sees_what_bypasses_pytest_qt(qtlog):
+    """A message printed to fd 2 by C code, and one Qt sends to its handler, are both reported."""
+    from PySide6.QtCore import qWarning
+
+    guard = QtOutputGuard()
+    guard.start()
+    try:
+        qWarning("QPainter::begin: Paint device returned engine == 0, type: 2")
+        os.write(2, b"printed straight to stderr\n")
+        qWarning("This plugin does not support propagateSizeHints()")
+        problems = guard.new_problems()
+    finally:
+        guard.stop()
+    assert problems == ["Qt message: QPainter::begin: Paint device returned engine == 0, type: 2",
+                        "on stderr: printed straight to stderr"]
+    assert any("QPainter::begin" in r.message for r in qtlog.records)  # pytest-qt still saw it
+
+
 def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: bool) -> SoakReport:
     """Run ``actions`` random actions; fail fast, naming the seed and the last actions, on any error.
 
@@ -702,6 +785,8 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
     traced_start = rss_start = 0.0
     measured = False
     laws_at_start = 0
+    output = QtOutputGuard()
+    output.start()
     try:
         # Warnings are recorded, not raised: raised inside a Qt virtual (a paint) they can crash Qt itself.
         with qtbot.capture_exceptions() as exceptions, warnings.catch_warnings(record=True) as caught:
@@ -777,6 +862,13 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                     history = "\n".join(recent)
                     pytest.fail(f"Qt warning after action {index} (seed {seed}): {problems}\nlast actions:\n{history}")
                 seen_log = len(qtlog.records)
+                printed = output.new_problems()
+                if printed and KEEP_GOING:
+                    for problem in printed:
+                        report.problems.setdefault(problem, [0, line, problem])[0] += 1
+                elif printed:
+                    history = "\n".join(recent)
+                    pytest.fail(f"Qt output after action {index} (seed {seed}): {printed}\nlast actions:\n{history}")
             report.seconds = time.perf_counter() - started
             if measured:
                 traced_end, rss_end = measure(window)
@@ -792,6 +884,7 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
             assert not fresh, fresh
             exceptions.clear()  # recorded above: pytest-qt need not report them again
     finally:
+        output.stop()
         if tracemalloc.is_tracing():
             tracemalloc.stop()
         report.dialogs_closed = watchdog.closed
