@@ -696,9 +696,11 @@ def lyapunov_exponent(
     distance in the (x, v) plane is logged and the companion is brought
     back to that distance along the same direction. The exponent is the
     mean log growth per second over ``periods`` periods after
-    ``transient`` (which also aligns the companion). Rounding costs about
-    1e-7 per period at d0 = 1e-8; the limit is the averaging time: an
-    O(1/(periods·T)) bias for regular motion, the ``error`` for chaos.
+    ``transient`` (which also aligns the companion). Rounding perturbs each
+    period's log growth by about 1e-16·|state|/d0 (1e-8 at d0 = 1e-8), which
+    averages out; the limit is the averaging time: an O(1/(periods·T)) bias
+    for regular motion (within 1e-5 of −b/2m for a linear oscillator over
+    the default 2000 periods), the ``error`` for chaos.
     """
     osc = _check_oscillator(osc)
     x0 = check_finite("x0", x0)
