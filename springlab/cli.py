@@ -122,7 +122,15 @@ def _import_the_model_before_qt() -> None:
 
 
 def _application():
-    """The ``QApplication``, named and iconed as the desktop app."""
+    """The ``QApplication``, named and iconed as the desktop app.
+
+    Exits with status 1 after naming the missing libraries (and their Debian
+    packages) when Qt's X11 platform plugin cannot load, where Qt would abort.
+    """
+    from springlab import qt_platform
+
+    if not qt_platform.check():
+        raise SystemExit(1)
     _import_the_model_before_qt()
     from PySide6.QtGui import QGuiApplication
     from PySide6.QtWidgets import QApplication
