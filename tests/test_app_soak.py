@@ -913,7 +913,27 @@ def assert_still_answers(qtbot, window) -> None:
 
 
 @pytest.fixture
-def window(qtbot, tmp_path):
+def qt_output():
+    """The guard around a whole test, its window's setup and teardown included.
+
+    Requested before ``qtbot``, it is set up first and torn down last, after
+    qtbot has closed the window: pytest-qt no longer captures then, so a message
+    Qt prints while the window goes (a last paint, a pixmap cache freed) reaches
+    stderr, and this fails the test on it.
+    """
+    guard = QtOutputGuard()
+    guard.start()
+    yield guard
+    try:
+        problems = guard.new_problems()
+    finally:
+        guard.stop()
+    if problems:
+        pytest.fail(f"Qt output outside the test's own actions: {problems}")
+
+
+@pytest.fixture
+def window(qt_output, qtbot, tmp_path):
     win = MainWindow()
     qtbot.addWidget(win)
     tame_sessions(win, tmp_path)
