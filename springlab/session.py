@@ -23,6 +23,7 @@ import springlab
 from springlab.model import SCHEMES, Oscillator
 from springlab.model.formula import check_constant_name
 from springlab.model.oscillator import MAX_CONSTANTS
+from springlab.model.run import RunSettings, format_figure
 from springlab.regular_files import open_regular
 
 __all__ = [
@@ -96,15 +97,8 @@ class SeedRecord:
     visible: bool = True
 
 
-@dataclass(frozen=True)
-class RunRecord:
-    """Initial state, duration, time step and scheme (mirrors the app's ``RunSettings``)."""
-
-    x0: float
-    v0: float
-    t_end: float
-    dt: float
-    scheme: str
+#: The run of a session is the model's ``RunSettings``, validated by the same one rule for steps.
+RunRecord = RunSettings
 
 
 @dataclass(frozen=True)
@@ -209,17 +203,6 @@ class _HugeInteger:
         self.digits = digits
 
 
-def _figure(value: float) -> str:
-    """A number for a message: its shortest exact form when that is short (1e-300, 0.01), else 10 digits."""
-    text = repr(float(value))
-    return text if len(text) <= 12 else f"{value:.10g}"
-
-
-def _count(value: float) -> str:
-    """A count for a message: with thousands separators, or as a power of ten when that would be long."""
-    return f"{value:,.0f}" if value < 1e15 else f"about {value:.2g}"
-
-
 def _shown(value: object) -> str:
     """A short, safe rendering of a JSON value for an error message."""
     if isinstance(value, _NonFinite):
@@ -316,7 +299,7 @@ def _pair(value: object, path: str) -> tuple[float, float]:
     high = _number(value[1], f"{path}[1]", low=-MAX_VIEW, high=MAX_VIEW)
     if not low < high or not math.isfinite(high - low) or (high - low) <= 1e-12 * max(abs(low), abs(high)):
         raise SessionError(path, f"must have low < high (a range of non-zero width), "
-                                 f"got [{_figure(low)}, {_figure(high)}]")
+                                 f"got [{format_figure(low)}, {format_figure(high)}]")
     return low, high
 
 
@@ -402,14 +385,12 @@ def _run(value: object, path: str, limits: SessionLimits) -> RunRecord:
     t_end = _number(obj["t_end"], f"{path}.t_end", positive=True)
     dt = _number(obj["dt"], f"{path}.dt", positive=True)
     scheme = _text(obj["scheme"], f"{path}.scheme", tuple(SCHEMES))
-    ratio = t_end / dt
-    if ratio < 0.5:
-        raise SessionError(f"{path}.dt", f"must not exceed the duration t_end = {_figure(t_end)} s, "
-                                         f"got {_figure(dt)}")
-    if ratio > limits.max_steps + 0.5:
-        raise SessionError(f"{path}.dt", f"t_end/dt must be at most {limits.max_steps:,} steps; "
-                                         f"t_end = {_figure(t_end)} s with dt = {_figure(dt)} s is {_count(ratio)}")
-    return RunRecord(x0, v0, t_end, dt, scheme)
+    try:
+        run = RunSettings(x0, v0, t_end, dt, scheme)
+        run.steps_within(limits.max_steps)
+    except ValueError as error:  # the steps rule: its words, on the dt field
+        raise SessionError(f"{path}.dt", str(error).removeprefix("dt ")) from None
+    return run
 
 
 def _seeds(value: object, path: str, limits: SessionLimits) -> tuple[SeedRecord, ...]:

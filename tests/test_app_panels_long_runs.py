@@ -25,11 +25,11 @@ from springlab.app.comparison_runs import Case, comparison_cost
 from springlab.app.energy_panel import EnergyPanel, energy_cost
 from springlab.app.panel_jobs import INLINE_COST, PENDING_OPACITY, PanelJobs
 from springlab.app.poincare_panel import TRANSIENT_PERIODS, PoincarePanel, sections_of
-from springlab.app.presets import RunSettings, find_preset
+from springlab.app.presets import find_preset
 from springlab.app.resonance_panel import ResonancePanel, sweep_both_ways, sweep_omegas
 from springlab.app.state import MAX_INTERACTIVE_STEPS, SimulationState
 from springlab.app.theme import LIGHT
-from springlab.model import Oscillator, energy_budget, exact_solution, poincare_section, simulate
+from springlab.model import Oscillator, RunSettings, energy_budget, exact_solution, poincare_section, simulate
 from springlab.pg_setup import configure_pyqtgraph
 
 configure_pyqtgraph()

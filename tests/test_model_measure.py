@@ -1,4 +1,4 @@
-"""springlab.model.measure against independent computations: scipy.signal, closed forms, hand formulas."""
+"""springlab.model.measurement against independent computations: scipy.signal, closed forms, hand formulas."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 import scipy.signal
 
 from springlab.model import Oscillator, exact_solution, steady_state_amplitude, steady_state_phase
-from springlab.model.measure import (
+from springlab.model.measurement import (
     MAX_MEASURE_SAMPLES,
     MIN_SPECTRUM_SAMPLES,
     Measurement,
@@ -411,12 +411,12 @@ def test_transient_and_steady_refuses(osc, x0, t, match):
 
 
 def test_public_names():
-    """Exported from springlab.model (where the name ``measure`` is the function, as ``simulate`` is)."""
+    """Exported from springlab.model (the module is measurement, so the name ``measure`` is the function)."""
     import importlib
 
     import springlab.model
 
-    module = importlib.import_module("springlab.model.measure")
+    module = importlib.import_module("springlab.model.measurement")
     for name in ("Spectrum", "spectrum", "Peaks", "peaks", "Measurement", "measure", "decrement",
                  "transient_and_steady", "MAX_MEASURE_SAMPLES"):
         assert name in springlab.model.__all__

@@ -20,14 +20,13 @@ import pyqtgraph as pg
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QCheckBox, QDoubleSpinBox, QHBoxLayout, QLabel, QSlider, QVBoxLayout, QWidget
 
-from springlab.model import SCHEMES, Oscillator, Solution
+from springlab.model import SCHEMES, Oscillator, RunSettings, Solution
 
 from .comparison_runs import ERROR_FLOOR, Case, Comparison, compare, comparison_cost
 from .energy_panel import style_legend
 from .overlay_note import OverlayNote
 from .panel_jobs import PENDING_OPACITY, PanelJobs
 from .plot_style import RangeKeeper, apply_font_size, apply_theme, configure_plot
-from .presets import RunSettings
 from .redraw import RedrawScheduler
 from .screen_curve import ScreenCurve
 from .theme import Theme

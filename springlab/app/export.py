@@ -25,9 +25,8 @@ from PySide6.QtGui import QColor, QGuiApplication, QImage, QPainter, QRegion
 from PySide6.QtWidgets import QApplication, QWidget
 
 import springlab
-from springlab.model import SCHEMES, Oscillator, Solution, simulate
+from springlab.model import SCHEMES, Oscillator, RunSettings, Solution, simulate
 
-from .presets import RunSettings
 from .seed_runs import SeedRun, run_seeds
 from .seeds import Seed
 from .session_io import atomic_write

@@ -1,9 +1,9 @@
 """The lesson's cases as named starting points, plain data with no Qt.
 
-Names, descriptions and run settings need nothing else, so ``springlab
---list-presets`` reads them without loading the numerical model (numpy and
-numba, most of a start): each preset's ``Oscillator`` is built from its
-keyword arguments the first time ``preset.oscillator`` is read.
+Names and descriptions need nothing else, so ``springlab --list-presets``
+reads them without loading the numerical model (numpy and numba, most of a
+start): each preset's ``Oscillator`` and ``RunSettings`` are built from
+their keyword arguments the first time they are read.
 """
 
 from __future__ import annotations
@@ -13,23 +13,12 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from springlab.model import Oscillator
+    from springlab.model import Oscillator, RunSettings
 
-__all__ = ["RunSettings", "Preset", "PRESETS", "DEFAULT_PRESET", "find_preset"]
+__all__ = ["Preset", "PRESETS", "DEFAULT_PRESET", "find_preset", "LESSON_DT"]
 
-LESSON_T = 12 * math.pi
-LESSON_DT = LESSON_T / 5000
-
-
-@dataclass(frozen=True)
-class RunSettings:
-    """How to run a trajectory: initial state, duration, time step and scheme."""
-
-    x0: float = 1.0
-    v0: float = 0.0
-    t_end: float = LESSON_T
-    dt: float = LESSON_DT
-    scheme: str = "euler-cromer"
+#: The lesson's time step (its run: 12π s in 5,000 steps, the defaults of ``RunSettings``).
+LESSON_DT = 12 * math.pi / 5000
 
 
 @dataclass(frozen=True)
@@ -43,8 +32,9 @@ class Preset:
     name: str
     description: str
     laws: tuple[tuple[str, object], ...]
-    run: RunSettings
+    run_values: tuple[tuple[str, object], ...] = ()
     _oscillator: Oscillator | None = field(default=None, init=False, repr=False, compare=False)
+    _run: RunSettings | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def oscillator(self) -> Oscillator:
@@ -54,34 +44,43 @@ class Preset:
             object.__setattr__(self, "_oscillator", Oscillator(**dict(self.laws)))
         return self._oscillator
 
+    @property
+    def run(self) -> RunSettings:
+        if self._run is None:
+            from springlab.model import RunSettings
 
-def _laws(**values: object) -> tuple[tuple[str, object], ...]:
+            object.__setattr__(self, "_run", RunSettings(**dict(self.run_values)))
+        return self._run
+
+
+def _values(**values: object) -> tuple[tuple[str, object], ...]:
     return tuple(values.items())
+
 
 
 PRESETS: tuple[Preset, ...] = (
     Preset("Damped", "Linear damping, no driving: the oscillation dies down (lesson, Fig. 4.27).",
-           _laws(m=1.0, k=1.0, b=0.3), RunSettings()),
+           _values(m=1.0, k=1.0, b=0.3), _values()),
     Preset("Driven", "Damped and driven at ω = 3: the driving takes over (lesson, Fig. 4.28).",
-           _laws(m=1.0, k=1.0, b=0.3, A=0.5, omega=3.0), RunSettings()),
+           _values(m=1.0, k=1.0, b=0.3, A=0.5, omega=3.0), _values()),
     Preset("Resonance", "Light damping, driven at the natural frequency: the amplitude grows (Fig. 4.29).",
-           _laws(m=1.0, k=1.0, b=0.1, A=0.5, omega=1.0), RunSettings()),
+           _values(m=1.0, k=1.0, b=0.1, A=0.5, omega=1.0), _values()),
     Preset("Phase plane, damped", "The lesson's phase-plane case: a spiral into the origin.",
-           _laws(m=1.0, k=1.0, b=0.3), RunSettings(x0=3.0, v0=3.0)),
+           _values(m=1.0, k=1.0, b=0.3), _values(x0=3.0, v0=3.0)),
     Preset("Phase plane, undamped", "No damping: a closed orbit around the origin.",
-           _laws(m=1.0, k=1.0, b=0.0), RunSettings(x0=3.0, v0=3.0)),
+           _values(m=1.0, k=1.0, b=0.0), _values(x0=3.0, v0=3.0)),
     Preset("Duffing, hardening", "A stiffening spring driven near resonance: sweep ω both ways to see the jump.",
-           _laws(m=1.0, k=1.0, b=0.1, A=0.3, omega=1.4, spring="k*x + 0.5*x**3"),
-           RunSettings(x0=0.0, v0=0.0, t_end=120.0, dt=0.01, scheme="rk4")),
+           _values(m=1.0, k=1.0, b=0.1, A=0.3, omega=1.4, spring="k*x + 0.5*x**3"),
+           _values(x0=0.0, v0=0.0, t_end=120.0, dt=0.01, scheme="rk4")),
     Preset("Duffing, period 1", "Moderate driving: the Poincaré section settles on a single point.",
-           _laws(m=1.0, k=1.0, b=0.3, A=0.5, omega=1.2, spring="k*x + 0.2*x**3"),
-           RunSettings(x0=1.0, v0=0.0, t_end=80.0, dt=0.01, scheme="rk4")),
+           _values(m=1.0, k=1.0, b=0.3, A=0.5, omega=1.2, spring="k*x + 0.2*x**3"),
+           _values(x0=1.0, v0=0.0, t_end=80.0, dt=0.01, scheme="rk4")),
     Preset("Ueda, chaotic", "Ueda's oscillator x'' + 0.05x' + x³ = 7.5 cos t: a strange attractor.",
-           _laws(m=1.0, k=1.0, b=0.05, A=7.5, omega=1.0, spring="k*x**3", forcing="A*cos(omega*t)"),
-           RunSettings(x0=2.5, v0=0.0, t_end=150.0, dt=0.01, scheme="rk4")),
+           _values(m=1.0, k=1.0, b=0.05, A=7.5, omega=1.0, spring="k*x**3", forcing="A*cos(omega*t)"),
+           _values(x0=2.5, v0=0.0, t_end=150.0, dt=0.01, scheme="rk4")),
     Preset("Pendulum", "A damped pendulum started near the top: k·sin(x) instead of k·x.",
-           _laws(m=1.0, k=1.0, b=0.1, spring="k*sin(x)"),
-           RunSettings(x0=3.0, v0=0.0, t_end=60.0, dt=0.01, scheme="rk4")),
+           _values(m=1.0, k=1.0, b=0.1, spring="k*sin(x)"),
+           _values(x0=3.0, v0=0.0, t_end=60.0, dt=0.01, scheme="rk4")),
 )
 
 DEFAULT_PRESET = PRESETS[0]

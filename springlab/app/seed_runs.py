@@ -8,9 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from springlab.model import Oscillator, Solution, simulate_many
+from springlab.model import Oscillator, RunSettings, Solution, simulate_many
 
-from .presets import RunSettings
 from .seeds import Seed
 
 __all__ = ["SeedRun", "run_seeds", "escape_box", "seed_duration", "ESCAPE_FACTOR", "SEED_SAMPLE_BUDGET"]

@@ -12,10 +12,9 @@ import dataclasses
 
 from PySide6.QtCore import QObject, Signal
 
-from springlab.model import Oscillator, get_scheme, parse_formula
-from springlab.model.oscillator import check_finite
+from springlab.model import Oscillator, RunSettings, parse_formula
 
-from .presets import DEFAULT_PRESET, Preset, RunSettings
+from .presets import DEFAULT_PRESET, Preset
 
 __all__ = ["SimulationState", "MAX_INTERACTIVE_STEPS"]
 
@@ -57,7 +56,7 @@ class SimulationState(QObject):
 
     @property
     def steps(self) -> int:
-        return round(self._run.t_end / self._run.dt)
+        return self._run.steps
 
     def value(self, name: str) -> float | str:
         """The current value of any oscillator or run field, or of a law's own constant, by name."""
@@ -120,17 +119,10 @@ class SimulationState(QObject):
 
     @staticmethod
     def _validated_run(run: RunSettings) -> RunSettings:
-        x0 = check_finite("x0", run.x0)
-        v0 = check_finite("v0", run.v0)
-        t_end = check_finite("t_end", run.t_end, positive=True)
-        dt = check_finite("dt", run.dt, positive=True)
-        scheme = get_scheme(run.scheme).name
-        steps = round(t_end / dt)
-        if steps < 1:
-            raise ValueError(f"dt must not exceed the duration T = {t_end:g} s; got dt = {dt:g} s")
-        if steps > MAX_INTERACTIVE_STEPS:
-            raise ValueError(
-                f"T/dt must be at most {MAX_INTERACTIVE_STEPS:,} steps for live drawing; "
-                f"T = {t_end:g} s with dt = {dt:g} s is {steps:,}: increase dt or shorten T"
-            )
-        return RunSettings(x0=x0, v0=v0, t_end=t_end, dt=dt, scheme=scheme)
+        """A run the window can draw live: valid (``RunSettings`` checks itself) and within the step limit."""
+        run = RunSettings(run.x0, run.v0, run.t_end, run.dt, run.scheme)
+        try:
+            run.steps_within(MAX_INTERACTIVE_STEPS)
+        except ValueError as error:
+            raise ValueError(f"{error} (the most the window draws live)") from None
+        return run

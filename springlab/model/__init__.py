@@ -8,12 +8,13 @@
 
 from .. import jit_cache  # noqa: F401  first: picks a writable numba cache before anything compiles
 from .analysis import steady_state_amplitude, steady_state_phase
+from .chaos import Basins, LyapunovExponent, OrbitDiagram, basins, lyapunov_exponent, orbit_diagram
 from .energy import EnergyBudget, energy, energy_balance_error, energy_budget
 from .equilibria import Equilibrium, classify, find_equilibria, jacobian, saddle_manifolds
 from .exact import exact_solution, has_linear_laws
 from .field import MAX_FIELD_POINTS, direction_field
 from .formula import Formula, parse_formula, pretty
-from .measure import (
+from .measurement import (
     MAX_MEASURE_SAMPLES,
     Measurement,
     Peaks,
@@ -27,10 +28,19 @@ from .measure import (
 from .nullclines import nullcline_segments, nullclines
 from .oscillator import LINEAR_LAWS, Oscillator
 from .response import FrequencyResponse, frequency_response, poincare_section
+from .run import RunSettings, step_count
 from .schemes import SCHEMES, Scheme, get_scheme
 from .simulate import MAX_SAMPLES, MAX_STEPS, Solution, simulate, simulate_many
 
 __all__ = [
+    "orbit_diagram",
+    "OrbitDiagram",
+    "basins",
+    "Basins",
+    "lyapunov_exponent",
+    "LyapunovExponent",
+    "RunSettings",
+    "step_count",
     "Oscillator",
     "Solution",
     "simulate",

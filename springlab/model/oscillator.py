@@ -13,12 +13,12 @@ import functools
 import math
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
-from numbers import Real
 from types import ModuleType
 
 import numpy as np
 
 from . import kernels
+from .checks import check_finite
 from .formula import Formula, check_constant_name, parse_formula
 from .program import LawProgram, compile_laws
 
@@ -38,33 +38,6 @@ LAW_FIELDS = ("spring", "damping", "forcing")
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(24)
 _GL_NODES = 0.5 * (_GL_NODES + 1.0)
 _GL_WEIGHTS = 0.5 * _GL_WEIGHTS
-
-
-def check_finite(name: str, value: object, *, positive: bool = False) -> float:
-    """Return ``value`` as a float, or raise ``ValueError`` naming ``name``.
-
-    Shared by every validating entry point so that messages read the same:
-    the argument, the value given, and what is allowed.
-    """
-    allowed = "a finite real number" + (" greater than 0" if positive else "")
-    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
-        raise ValueError(f"{name} must be {allowed}; got {_shown(value)} ({type(value).__name__})")
-    try:
-        number = float(value)
-    except OverflowError:  # an int past the float range, e.g. 10**400
-        number = math.inf
-    if not math.isfinite(number) or (positive and number <= 0.0):
-        raise ValueError(f"{name} must be {allowed}; got {_shown(value)}")
-    return number
-
-
-def _shown(value: object) -> str:
-    """A value as a message shows it: short, and never Python's advice about long integers."""
-    if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 10**15:
-        digits = len(str(abs(value))) if abs(value) < 10**4000 else "over 4000"
-        return f"an integer of {digits} digits"
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
 
 
 class Constants(Mapping):

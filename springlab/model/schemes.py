@@ -12,31 +12,40 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 
-from .kernels import euler_cromer_step, euler_step, rk2_step, rk4_step
-
 __all__ = ["Scheme", "SCHEMES", "get_scheme"]
 
 
 @dataclass(frozen=True)
 class Scheme:
-    """A time-stepping scheme: its identity, its accuracy, and its step."""
+    """A time-stepping scheme: its identity, its accuracy, and its step.
+
+    The registry is plain data, so naming or checking a scheme loads no
+    compiled code; ``step`` (the compiled step, for tests and scripts)
+    loads the kernels the first time it is read.
+    """
 
     name: str
     label: str
     order: int
     index: int
-    step: Callable
+    step_name: str
     description: str
+
+    @property
+    def step(self) -> Callable:
+        from . import kernels
+
+        return getattr(kernels, self.step_name)
 
 
 _ALL = (
-    Scheme("euler", "Euler", 1, 0, euler_step,
+    Scheme("euler", "Euler", 1, 0, "euler_step",
            "Explicit Euler: simple, but energy grows without damping."),
-    Scheme("euler-cromer", "Euler-Cromer", 1, 1, euler_cromer_step,
+    Scheme("euler-cromer", "Euler-Cromer", 1, 1, "euler_cromer_step",
            "Semi-implicit Euler from the lesson: energy stays bounded without damping."),
-    Scheme("rk2", "RK2 (midpoint)", 2, 2, rk2_step,
+    Scheme("rk2", "RK2 (midpoint)", 2, 2, "rk2_step",
            "Second-order Runge-Kutta, explicit midpoint rule."),
-    Scheme("rk4", "RK4", 4, 3, rk4_step,
+    Scheme("rk4", "RK4", 4, 3, "rk4_step",
            "Classical fourth-order Runge-Kutta: accurate at moderate dt."),
 )
 

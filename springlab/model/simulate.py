@@ -15,6 +15,7 @@ import numpy as np
 
 from . import kernels
 from .oscillator import Oscillator, check_finite
+from .run import step_count
 from .schemes import Scheme, get_scheme
 from .work import SLICE_STEPS, checkpoint
 
@@ -63,16 +64,7 @@ class Solution:
 def _step_count(t_end: object, dt: object) -> tuple[float, float, int]:
     t_end = check_finite("t_end", t_end, positive=True)
     dt = check_finite("dt", dt, positive=True)
-    ratio = t_end / dt  # may overflow to inf, so check it before round()
-    if ratio > MAX_STEPS + 0.5:
-        raise ValueError(
-            f"t_end/dt must be at most {MAX_STEPS:,} steps; got {ratio:,.0f} "
-            f"(t_end={t_end!r}, dt={dt!r}): use a larger dt or a shorter t_end"
-        )
-    n = round(ratio)
-    if n < 1:
-        raise ValueError(f"dt must not exceed t_end (one step at least); got dt={dt!r}, t_end={t_end!r}")
-    return t_end, dt, n
+    return t_end, dt, step_count(t_end, dt, MAX_STEPS)
 
 
 def _check_box(box: Sequence[float] | None) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""Benchmark springlab.model.measure.  Run: python tests/perf/bench_measure.py
+"""Benchmark springlab.model.measurement.  Run: python tests/perf/bench_measure.py
 
 Prints the median time and the peak memory numpy allocates (tracemalloc, over
 the input) of ``spectrum``, ``peaks`` and ``measure`` on a lightly damped
@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # measure the checkout this file lives in
 
 from springlab.model import Oscillator  # noqa: E402
-from springlab.model.measure import MAX_MEASURE_SAMPLES, measure, peaks, spectrum, transient_and_steady  # noqa: E402
+from springlab.model.measurement import MAX_MEASURE_SAMPLES, measure, peaks, spectrum, transient_and_steady  # noqa: E402
 
 
 @dataclass(frozen=True)
