@@ -254,3 +254,24 @@ def test_a_failed_autosave_shows_a_banner_until_a_save_succeeds(qtbot, settings_
     assert win.sessions.save_to(tmp_path / "kept.springlab.json")
     assert not banner.isVisible()
     assert capture(win).oscillator.b == 0.45
+
+
+def test_the_single_recovery_file_of_an_older_version_is_offered_once(qtbot, settings_dir, tmp_path):
+    settings = session_io.open_settings()
+    legacy = Path(settings.fileName()).parent / "recovery.springlab.json"
+    legacy.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(VALID, legacy)
+    source = tmp_path / "lesson.springlab.json"
+    settings.setValue(session_io.LEGACY_SOURCE_KEY, str(source))
+    settings.sync()
+    win = make_window(qtbot, restore=True)
+    win.sessions.start()
+    assert win.sessions.offers == ["unsaved changes to lesson.springlab.json"]
+    assert win.state.oscillator.b == pytest.approx(0.1) and win.sessions.dirty
+    assert win.sessions.path == source
+    assert not legacy.exists() and win.sessions.recovery_file.exists()
+    assert win.sessions.settings.value(session_io.LEGACY_SOURCE_KEY) is None
+    again = make_window(qtbot)
+    again.sessions.start()  # offered once: nothing now (the first window's own file is live)
+    assert again.sessions.offers == []
+    win.sessions.started = again.sessions.started = False

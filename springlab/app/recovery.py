@@ -26,13 +26,15 @@ from PySide6.QtCore import QLockFile
 
 from springlab.regular_files import open_regular
 
-__all__ = ["RECOVERY_DIR", "Orphan", "InstanceRecovery", "find_orphans"]
+__all__ = ["RECOVERY_DIR", "LEGACY_FILE", "Orphan", "InstanceRecovery", "find_orphans", "legacy_orphan"]
 
 logger = logging.getLogger(__name__)
 
 #: The folder, beside the settings file, that holds every window's recovery files.
 RECOVERY_DIR = "recovery"
 SUFFIX = ".springlab.json"
+#: The one recovery file per user of SpringLab 0.1, beside the settings (its source was a settings key).
+LEGACY_FILE = "recovery.springlab.json"
 #: Longest ``.source`` file read: a path, not a document.
 MAX_SOURCE_BYTES = 8192
 _ID = re.compile(r"^[0-9]+-[0-9a-f]{6,32}$")
@@ -114,6 +116,25 @@ def find_orphans(directory: Path, own: str = "") -> list[Orphan]:
         found.append((modified, Orphan(instance, path, _read_source(directory / f"{instance}.source"), lock)))
     found.sort(key=lambda item: item[0], reverse=True)
     return [orphan for _, orphan in found]
+
+
+def legacy_orphan(settings_dir: Path, source: str) -> Orphan | None:
+    """SpringLab 0.1's single recovery file, if one is left, as an orphan to offer once.
+
+    That version kept no lock, so its file counts as left behind; a lock in the
+    recovery folder still keeps two starting windows from both offering it.
+    """
+    path = settings_dir / LEGACY_FILE
+    try:
+        if not path.is_file():
+            return None
+        (settings_dir / RECOVERY_DIR).mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    lock = _lock(settings_dir / RECOVERY_DIR / "legacy.lock")
+    if not lock.tryLock(0):
+        return None
+    return Orphan("legacy", path, source, lock)
 
 
 class InstanceRecovery:

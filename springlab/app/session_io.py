@@ -58,6 +58,8 @@ ORGANIZATION = "SpringLab"
 APPLICATION = "SpringLab"
 RECENT_KEY = "sessions/recent"
 LAST_KEY = "sessions/last"
+#: Where SpringLab 0.1 noted the session its single recovery file belonged to.
+LEGACY_SOURCE_KEY = "sessions/recovery_source"
 GEOMETRY_KEY = "window/geometry"
 WINDOW_STATE_KEY = "window/state"
 

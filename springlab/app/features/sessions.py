@@ -33,7 +33,7 @@ from springlab.regular_files import NotRegularFileError, check_regular
 from springlab.session import SUFFIX, Session, SessionError, dumps
 
 from .. import session_file, session_io
-from ..recovery import InstanceRecovery, find_orphans
+from ..recovery import InstanceRecovery, find_orphans, legacy_orphan
 
 __all__ = ["SessionController", "install", "AUTOSAVE_MS"]
 
@@ -291,12 +291,18 @@ class SessionController(QObject):
         never touched.
         """
         orphans = find_orphans(self.recovery.directory, self.recovery.instance)
+        legacy = legacy_orphan(self.recovery.directory.parent,
+                               session_io.read_text(self.settings, session_io.LEGACY_SOURCE_KEY))
+        if legacy is not None:
+            orphans.append(legacy)
         restored = False
         for orphan in orphans:
             if restored:
                 orphan.release()
                 continue
             restored = self._offer(orphan)
+        if legacy is not None and not legacy.file.exists():
+            self.settings.remove(session_io.LEGACY_SOURCE_KEY)
         return restored
 
     def _offer(self, orphan) -> bool:
