@@ -282,3 +282,16 @@ def test_a_click_on_the_section_points_seeds_an_orbit_without_picking_points(qtb
 def test_poincare_says_when_undriven(qtbot, window):
     window.poincare_dock.show()
     qtbot.waitUntil(lambda: "needs a periodic driving" in window.poincare_panel.status.text(), timeout=5000)
+
+
+def test_a_constant_row_that_the_laws_drop_edits_nothing_while_it_goes(qtbot, window):
+    """Found by the soak: a slider of a dropped constant still reported a move before it was deleted."""
+    assert window.apply_laws(spring="k*x + abc*x**3")
+    slider = window.findChild(QSlider, "slider_abc")
+    box = window.findChild(QDoubleSpinBox, "param_abc")
+    assert window.apply_laws(spring="k*x")
+    slider.valueChanged.emit(3)  # as a drag in progress would, before deleteLater runs
+    box.valueChanged.emit(2.5)
+    window.parameter_panel._slider_moved("abc", 7)
+    window.parameter_panel._box_changed("abc", 1.5)
+    assert window.state.oscillator.constants == {} and window.state.oscillator.spring == "k*x"

@@ -93,9 +93,9 @@ class ParameterPanel(QWidget):
         slider.setPageStep(max(1, spec.slider_steps // 20))
         slider.setToolTip(spec.tooltip)
         slider.setAccessibleName(f"{spec.symbol} slider")
-        slider.valueChanged.connect(lambda pos, name=spec.name: self._slider_moved(self.specs[name], pos))
+        slider.valueChanged.connect(lambda pos, name=spec.name: self._slider_moved(name, pos))
         box = _spin_box(spec, parent)
-        box.valueChanged.connect(lambda value, name=spec.name: self._state.set_value(name, value))
+        box.valueChanged.connect(lambda value, name=spec.name: self._box_changed(name, value))
         label.setBuddy(box)
         grid.addWidget(label, row, 0)
         grid.addWidget(slider, row, 1)
@@ -113,7 +113,9 @@ class ParameterPanel(QWidget):
             return
         for name in list(self._constant_rows):
             for widget in self._constant_rows.pop(name):
+                widget.blockSignals(True)  # a row on its way out edits nothing (a drag may still be under way)
                 self._grid.removeWidget(widget)
+                widget.hide()
                 widget.deleteLater()
             del self.sliders[name], self.spin_boxes[name], self.specs[name]
         for row, (name, value) in enumerate(constants.items(), start=self._first_constant_row):
@@ -179,7 +181,14 @@ class ParameterPanel(QWidget):
         return group
 
     # -- two-way binding --------------------------------------------------
-    def _slider_moved(self, spec: ParameterSpec, position: int) -> None:
+    def _box_changed(self, name: str, value: float) -> None:
+        if name in self.specs:  # not a constant whose row the laws just dropped
+            self._state.set_value(name, value)
+
+    def _slider_moved(self, name: str, position: int) -> None:
+        spec = self.specs.get(name)
+        if spec is None:  # a constant whose row the laws just dropped
+            return
         value = spec.from_slider(position)
         # A slider can only reach its grid: leave a finer typed value alone
         # when the slider merely re-reports the position it already shows.

@@ -238,6 +238,70 @@ print(clock.at, drawn[0] if PAINT_FIRST else clock.at)
 """
 
 
+BARE_STARTUP_SCRIPT = """
+import time
+start = time.perf_counter()
+import os
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QEvent, QObject, Qt, Signal
+from PySide6.QtWidgets import QApplication, QHBoxLayout, QMainWindow, QWidget
+
+app = QApplication([])
+pg.setConfigOptions(antialias=True)
+t = np.linspace(0.0, 12 * np.pi, 5001)
+x = 3.0 * np.exp(-0.15 * t) * np.cos(t) + 0.1 * np.sin(3 * t)  # curves of the same size as the app's first
+v = np.gradient(x, t)
+window = QMainWindow()
+central = QWidget()
+row = QHBoxLayout(central)
+for xs, ys, bottom, left in ((t, x, "t [s]", "x [m]"), (x, v, "x [m]", "v [m/s]")):
+    plot = pg.PlotWidget()
+    plot.setLabel("bottom", bottom)
+    plot.setLabel("left", left)
+    plot.showGrid(x=True, y=True, alpha=0.25)
+    plot.plot(xs, ys, pen=pg.mkPen("#0072B2", width=2))
+    row.addWidget(plot)
+window.setCentralWidget(central)
+window.resize(1400, 860)
+
+
+class PaintClock(QObject):
+    painted = Signal()
+
+    def __init__(self, window):
+        super().__init__()
+        self.window = window
+        self.at = None
+        self.armed = False
+        self.painted.connect(self._stamp, Qt.ConnectionType.QueuedConnection)
+        window.installEventFilter(self)
+
+    def eventFilter(self, obj, event):
+        if obj is self.window and event.type() == QEvent.Type.Paint and not self.armed:
+            self.armed = True
+            self.painted.emit()
+        return False
+
+    def _stamp(self):
+        self.at = time.perf_counter() - start
+
+
+clock = PaintClock(window)
+window.show()
+while clock.at is None:
+    app.processEvents()
+print(clock.at, clock.at)
+"""
+
+
+def _bare_startup_run() -> float:
+    out = subprocess.run([sys.executable, "-c", BARE_STARTUP_SCRIPT], check=True, capture_output=True, text=True,
+                         cwd=ROOT)
+    return float(out.stdout.strip().splitlines()[-1].split()[0])
+
+
 def _startup_run(paint_first: bool) -> tuple[float, float]:
     script = STARTUP_SCRIPT.replace("PAINT_FIRST", str(paint_first))
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH"))))}
@@ -250,12 +314,14 @@ def _startup_run(paint_first: bool) -> tuple[float, float]:
 def bench_startup(runs: int = 7) -> dict[str, tuple[float, float, float]]:
     """Median, min and max seconds of each startup figure over ``runs`` fresh processes (runs alternate)."""
     _startup_run(True)  # warm the JIT cache and the file cache
-    samples: dict[str, list[float]] = {"first": [], "curves": [], "sync": []}
+    _bare_startup_run()
+    samples: dict[str, list[float]] = {"first": [], "curves": [], "sync": [], "bare": []}
     for _ in range(runs):
         painted, curves = _startup_run(True)
         samples["first"].append(painted)
         samples["curves"].append(curves)
         samples["sync"].append(_startup_run(False)[0])
+        samples["bare"].append(_bare_startup_run())
     return {key: (statistics.median(v), min(v), max(v)) for key, v in samples.items()}
 
 
@@ -293,12 +359,15 @@ def print_startup(runs: int) -> None:
     figures = bench_startup(runs)
     print(f"startup with a warm JIT cache, {runs} fresh processes each, seconds:")
     print(f"{'case':<56}{'median':>8}{'min':>8}{'max':>8}{'target':>10}")
-    rows = (("first", "first painted window (the app: curves follow)", "<= 1.5"),
-            ("curves", "first painted window with the curves drawn", ""),
+    rows = (("bare", "bare pyqtgraph window painting two plots (the floor)", ""),
+            ("first", "first painted window (the app: curves follow)", ""),
+            ("curves", "first painted window with the curves drawn", "<= 1.5x"),
             ("sync", "MainWindow() that draws first, its first turn painted", ""))
     for key, label, target in rows:
         median, low, high = figures[key]
         print(f"{label:<56}{median:>8.3f}{low:>8.3f}{high:>8.3f}{target:>10}")
+    print(f"{'ratio: curves drawn / bare pyqtgraph floor':<56}{figures['curves'][0] / figures['bare'][0]:>8.2f}"
+          f"{'':>16}{'<= 1.5':>10}")
 
 
 def main() -> None:
