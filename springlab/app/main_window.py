@@ -10,16 +10,20 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 
-from PySide6.QtCore import Qt, Signal
-from PySide6.QtGui import QAction, QActionGroup, QFont, QKeySequence
+import pyqtgraph as pg
+from PySide6.QtCore import QEvent, QSize, Qt, QTimer, Signal
+from PySide6.QtGui import QAction, QActionGroup, QFont, QKeySequence, QPen
 from PySide6.QtWidgets import (
     QApplication,
     QDockWidget,
+    QFrame,
     QLabel,
     QMainWindow,
     QMessageBox,
     QScrollArea,
+    QSizePolicy,
     QSplitter,
+    QToolBar,
     QVBoxLayout,
     QWidget,
 )
@@ -45,12 +49,27 @@ from .seeds import SeedList
 from .state import SimulationState
 from .theme import LIGHT, THEMES, Theme
 from .time_panel import TimePlot
+from .workspaces import (
+    DEFAULT_WORKSPACE,
+    WORKSPACES,
+    Workspace,
+    apply_workspace,
+    available_geometry,
+    by_key,
+    fit_to_screen,
+    initial_geometry,
+    phase_plane_side,
+)
 
 __all__ = ["MainWindow"]
 
 ZOOM_STEP = 1.15
 ZOOM_LIMITS = (0.6, 3.0)
 BASE_POINT_SIZE = 11.0
+#: Smallest width and height of a plot [px]: small enough that every workspace fits 1024 × 768.
+MIN_PLOT_SIDE = 160
+#: Smallest window the user may make; the layout never raises it, so the window never resizes itself.
+MIN_WINDOW = QSize(480, 360)
 
 
 class MainWindow(QMainWindow):
@@ -70,12 +89,18 @@ class MainWindow(QMainWindow):
     panel_built = Signal(object)
     #: Emitted once by a ``paint_first`` window when its first draw is painted: the curves are on screen.
     first_drawn = Signal()
+    #: Emitted with the new factor after the presentation zoom changed (fonts, pens and markers).
+    zoomed = Signal(float)
+    #: Emitted with the key of the workspace just applied.
+    workspace_changed = Signal(str)
 
     def __init__(self, state: SimulationState | None = None, parent: QWidget | None = None, *,
-                 paint_first: bool = False) -> None:
+                 paint_first: bool = False, workspace: str | None = None) -> None:
         """``paint_first``: the window paints once before the first simulation, which the event loop runs
-        on its next turn (the app's start: the window appears sooner). Otherwise the plots are drawn
-        before the constructor returns, as code that reads them at once expects."""
+        on its next turn (the app's start: the window appears sooner), and opens in the default workspace.
+        Otherwise the plots are drawn before the constructor returns, as code that reads them at once
+        expects. ``workspace``: the key of the workspace to open in; without one (and without
+        ``paint_first``) the docks stay where the features put them."""
         super().__init__(parent)
         self._lazy_attributes: dict[str, Callable[[], object]] = {}
         self.setWindowTitle("SpringLab")
@@ -84,6 +109,9 @@ class MainWindow(QMainWindow):
         self.state.setParent(self)
         self.theme: Theme = LIGHT
         self.zoom = 1.0
+        self.workspace: str | None = None
+        self._size_before_zoom: QSize | None = None
+        self._placed_on_screen = False
         self.solution: Solution | None = None
         self.seed_runs: dict[int, SeedRun] = {}
         self.last_redraw_ms = 0.0
@@ -99,6 +127,8 @@ class MainWindow(QMainWindow):
 
         self.phase_controls = PhaseControls(self.phase_plot, self)
         phase_area = QWidget(self)
+        phase_area.setObjectName("phase_area")
+        self.phase_area = phase_area
         phase_layout = QVBoxLayout(phase_area)
         phase_layout.setContentsMargins(0, 0, 0, 0)
         phase_layout.addWidget(self.phase_controls)
@@ -109,13 +139,13 @@ class MainWindow(QMainWindow):
         splitter.setStretchFactor(0, 1)
         splitter.setStretchFactor(1, 1)
         splitter.setChildrenCollapsible(False)
-        self.time_plot.setMinimumWidth(320)
-        phase_area.setMinimumWidth(320)
+        for view in (self.time_plot, self.phase_plot):
+            view.setMinimumSize(MIN_PLOT_SIDE, MIN_PLOT_SIDE)
         self.splitter = splitter
         central = QWidget(self)
         layout = QVBoxLayout(central)
         layout.setContentsMargins(4, 4, 4, 4)
-        layout.addWidget(self.readout)
+        self._build_readout_dock()
         layout.addWidget(self.banner)
         layout.addWidget(splitter, 1)
         self.setCentralWidget(central)
@@ -126,18 +156,18 @@ class MainWindow(QMainWindow):
         scroll = QScrollArea(self)
         scroll.setWidget(self.parameter_panel)
         scroll.setWidgetResizable(True)
-        scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAsNeeded)
+        scroll.setFrameShape(QFrame.Shape.NoFrame)
         self.parameter_dock = QDockWidget("Parameters", self)
         self.parameter_dock.setObjectName("parameter_dock")
         self.parameter_dock.setWidget(scroll)
-        scroll.setMinimumWidth(400)
         self.parameter_dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
                                         | QDockWidget.DockWidgetFeature.DockWidgetFloatable)
         self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, self.parameter_dock)
         self.seed_panel = SeedPanel(self.seeds, self.theme, self)
         self.seed_dock = QDockWidget("Seeds", self)
         self.seed_dock.setObjectName("seed_dock")
-        self.seed_dock.setWidget(self.seed_panel)
+        self.seed_dock.setWidget(_scrolling(self.seed_panel, self))
         self.seed_dock.setFeatures(self.parameter_dock.features())
         self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, self.seed_dock)
         self.splitDockWidget(self.parameter_dock, self.seed_dock, Qt.Orientation.Vertical)
@@ -155,15 +185,115 @@ class MainWindow(QMainWindow):
         self.seeds.selected.connect(self._seed_selected)
         self.phase_plot.clicked.connect(self._phase_clicked)
         self.phase_controls.time_slider.valueChanged.connect(self._field_time_moved)
+        self.setGeometry(initial_geometry(available_geometry(self)))
         self.apply_zoom(1.0)
         self.set_theme(LIGHT.name)
-        self.resize(1400, 860)
         splitter.setSizes([1000, 1000])
         install_features(self)
+        self._build_workspace_actions()
+        self.setMinimumSize(MIN_WINDOW)
+        self._raise_docks_when_opened()
+        for signal in (self.redrawn, self.theme_changed, self.panel_built):
+            signal.connect(lambda *_: self.scale_plot_items())
+        if workspace is None and paint_first:
+            workspace = DEFAULT_WORKSPACE
+        if workspace is not None:
+            self.apply_workspace(workspace)
         if paint_first:
             self._draw_after_first_paint()
         else:
             self.redraw()
+
+    def _build_readout_dock(self) -> None:
+        """The readout in a title-less dock across the top of the window, scrolling sideways if it must.
+
+        Across the whole width it fits a 1024-px screen; in its scroll area a
+        readout wider than the window never makes the window wider.
+        """
+        scroll = _scrolling(self.readout, self, vertical=False)
+        scroll.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
+        self.readout_scroll = scroll
+        dock = QDockWidget("Readout", self)
+        dock.setObjectName("readout_dock")
+        dock.setTitleBarWidget(QWidget(dock))
+        dock.setFeatures(QDockWidget.DockWidgetFeature.NoDockWidgetFeatures)
+        dock.setAllowedAreas(Qt.DockWidgetArea.TopDockWidgetArea)
+        dock.setWidget(scroll)
+        self.readout_dock = dock
+        self.addDockWidget(Qt.DockWidgetArea.TopDockWidgetArea, dock)
+
+    def _fit_readout(self, font: QFont, least: float) -> None:
+        """The readout in ``font``, made smaller (down to ``least`` points) where that is wider than the window."""
+        self.readout.setFont(font)
+        room = self.width() - 24
+        wide = self.readout.sizeHint().width()
+        if wide > room:
+            smaller = QFont(font)
+            smaller.setPointSizeF(max(least, font.pointSizeF() * room / wide))
+            self.readout.setFont(smaller)
+        bar = self.readout_scroll.horizontalScrollBar()
+        extra = bar.sizeHint().height() if self.readout.sizeHint().width() > room else 0
+        self.readout_scroll.setFixedHeight(self.readout.sizeHint().height() + extra)
+
+    def _zoom_minimums(self) -> None:
+        """Minimum sizes that grow with the zoom, so that the largest zoom is one that still reads well.
+
+        The parameter panel keeps its own width (up to 22 % of the window: past
+        that it scrolls), and the plots keep ``MIN_PLOT_SIDE`` times the zoom.
+        """
+        scroll = self.parameter_dock.widget()
+        bar = scroll.verticalScrollBar().sizeHint().width()
+        scroll.setMinimumWidth(min(self.parameter_panel.minimumSizeHint().width() + bar, int(0.22 * self.width())))
+        side = round(MIN_PLOT_SIDE * self.zoom)
+        for view in (self.time_plot, self.phase_plot):
+            view.setMinimumSize(side, side)
+
+    # -- workspaces -----------------------------------------------------------
+    def _build_workspace_actions(self) -> None:
+        """A toolbar and View ▸ Workspace entries (F5-F8, Alt+1-4), one checkable action per workspace."""
+        toolbar = QToolBar("Workspaces", self)
+        toolbar.setObjectName("workspace_toolbar")
+        toolbar.setMovable(False)
+        toolbar.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
+        self.addToolBar(Qt.ToolBarArea.TopToolBarArea, toolbar)
+        self.workspace_toolbar = toolbar
+        menu = self.menus["view"].addMenu("&Workspace")
+        self.menus["view"].insertMenu(self.menus["view"].actions()[0], menu)
+        group = QActionGroup(self)
+        self.workspace_actions: dict[str, QAction] = {}
+        for workspace in WORKSPACES:
+            action = self.make_action(workspace.title, lambda _=False, k=workspace.key: self.apply_workspace(k),
+                                      list(workspace.shortcuts), workspace.tip, f"workspace_{workspace.key}")
+            action.setCheckable(True)
+            group.addAction(action)
+            menu.addAction(action)
+            toolbar.addAction(action)
+            self.workspace_actions[workspace.key] = action
+
+    def apply_workspace(self, key: str | Workspace) -> None:
+        """Arrange the window as a workspace (see ``springlab.app.workspaces``), fitted to its screen."""
+        workspace = key if isinstance(key, Workspace) else by_key(key)
+        apply_workspace(self, workspace)
+        action = getattr(self, "workspace_actions", {}).get(workspace.key)
+        if action is not None:
+            action.setChecked(True)
+        self.workspace_changed.emit(workspace.key)
+
+    def _raise_docks_when_opened(self) -> None:
+        """A dock opened from a menu comes to the front, also when it is tabbed behind another."""
+        for dock in self.findChildren(QDockWidget):
+            dock.toggleViewAction().triggered.connect(lambda shown, d=dock: d.raise_() if shown else None)
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        if not self._placed_on_screen:
+            self._placed_on_screen = True
+            # The window manager adds its frame after the first show: then the frame can be fitted too.
+            QTimer.singleShot(0, self._fit_after_first_show)
+
+    def _fit_after_first_show(self) -> None:
+        if fit_to_screen(self) and self.workspace is not None:
+            self.apply_workspace(self.workspace)
 
     # -- parts built on demand ----------------------------------------------
     def add_lazy_attribute(self, name: str, build: Callable[[], object]) -> None:
@@ -244,10 +374,10 @@ class MainWindow(QMainWindow):
         view.addAction(self.make_action("&Reset view", self.reset_view, "Ctrl+R",
                                     "Return both plots to automatic ranges", "action_reset_view"))
         view.addSeparator()
-        view.addAction(self.make_action("Zoom &in", lambda: self.apply_zoom(self.zoom * ZOOM_STEP),
+        view.addAction(self.make_action("Zoom &in", lambda: self.step_zoom(+1),
                                     [QKeySequence.StandardKey.ZoomIn, "Ctrl+="], "Larger text for the projector",
                                     "action_zoom_in"))
-        view.addAction(self.make_action("Zoom &out", lambda: self.apply_zoom(self.zoom / ZOOM_STEP),
+        view.addAction(self.make_action("Zoom &out", lambda: self.step_zoom(-1),
                                     QKeySequence.StandardKey.ZoomOut, "Smaller text", "action_zoom_out"))
         view.addAction(self.make_action("&Actual size", lambda: self.apply_zoom(1.0), "Ctrl+0",
                                     "Text at its normal size", "action_zoom_reset"))
@@ -333,6 +463,7 @@ class MainWindow(QMainWindow):
     def _seed_selected(self, seed_id) -> None:
         for layer in (self.phase_plot.seed_layer, self.time_plot.seed_layer):
             layer.restyle(selected_id=seed_id)
+        self.scale_plot_items()
 
     def _field_time_moved(self, _position: int) -> None:
         osc = self.state.oscillator
@@ -372,9 +503,43 @@ class MainWindow(QMainWindow):
         self.phase_plot.ranges.reset()
         self.scheduler.request()
 
+    def step_zoom(self, steps: int) -> None:
+        """Zoom ``steps`` presentation steps in (> 0) or out; a step in that the window cannot hold is undone.
+
+        The window's size never changes with the zoom: the largest zoom is the
+        one at which every view still gets its minimum size in the window.
+        """
+        before = self.zoom
+        factor = before * ZOOM_STEP ** steps
+        self.apply_zoom(1.0 if abs(factor - 1.0) < 1e-6 else factor)
+        if steps > 0 and self.zoom > before and not self.zoom_fits():
+            self.apply_zoom(before)
+            self.statusBar().showMessage("This is the largest zoom that fits the window", 4000)
+
+    def zoom_fits(self) -> bool:
+        """True if the window's layout, at the current zoom, fits the window's size."""
+        for _ in range(3):  # nested layouts settle level by level
+            QApplication.sendPostedEvents(None, QEvent.Type.LayoutRequest)
+        need = self.layout().totalMinimumSize()
+        slack = 12  # minimums that follow the zoom on a later layout pass (status lines, spin boxes)
+        if need.width() > self.width() - slack or need.height() > self.height() - slack:
+            return False
+        if self.workspace == "phase_plane":
+            least = phase_plane_side(available_geometry(self).size())
+            return min(self.phase_plot.width(), self.phase_plot.height()) >= 1.05 * least  # margin: layouts settle
+        return True
+
     def apply_zoom(self, factor: float) -> None:
-        """Scale the fonts of controls and plot axes together."""
-        self.zoom = min(max(factor, ZOOM_LIMITS[0]), ZOOM_LIMITS[1])
+        """Scale the fonts of controls and plot axes, and the pens, markers and legends, together.
+
+        The window keeps its size; back at 1.0 it has exactly the size it had
+        before zooming, whatever the layout asked for meanwhile.
+        """
+        zoom = min(max(factor, ZOOM_LIMITS[0]), ZOOM_LIMITS[1])
+        full = Qt.WindowState.WindowMaximized | Qt.WindowState.WindowFullScreen
+        if self.zoom == 1.0 and zoom != 1.0 and not self.windowState() & full:
+            self._size_before_zoom = self.size()
+        self.zoom = zoom
         size = BASE_POINT_SIZE * self.zoom
         font = QFont(self.font())
         font.setPointSizeF(size)
@@ -382,10 +547,39 @@ class MainWindow(QMainWindow):
         self.parameter_panel.setFont(font)
         readout_font = QFont(font)
         readout_font.setPointSizeF(size * 1.25)
-        self.readout.setFont(readout_font)
         self.banner.setFont(readout_font)
+        self._fit_readout(readout_font, size)
         for plot in (self.time_plot, self.phase_plot):
             apply_font_size(plot, size)
+        self._zoom_minimums()
+        self.scale_plot_items()
+        self.zoomed.emit(self.zoom)
+        if self.zoom == 1.0 and self._size_before_zoom is not None:
+            if not self.windowState() & full:
+                self.resize(self._size_before_zoom)
+            self._size_before_zoom = None
+
+    def scale_plot_items(self) -> None:
+        """Pens, symbols and legends of every plot in the window at the presentation zoom.
+
+        Each item keeps the size its owner last gave it as its base, so a
+        theme change or a restyle that sets a new pen is scaled from there.
+        The direction field stays hair-thin: wide pens there cost far more
+        to stroke than they add.
+        """
+        zoom = self.zoom
+        if zoom == 1.0 and not getattr(self, "_items_scaled", False):
+            return
+        self._items_scaled = zoom != 1.0
+        skip = {id(getattr(self.phase_plot, "field", None))}
+        for plot in self.findChildren(pg.PlotWidget):
+            item = plot.getPlotItem()
+            for child in item.items:
+                if id(child) not in skip:
+                    _scale_item(child, zoom)
+            legend = item.legend
+            if legend is not None:
+                legend.setScale(zoom)
 
     def set_theme(self, name: str) -> None:
         self.theme = THEMES[name]
@@ -409,6 +603,58 @@ class MainWindow(QMainWindow):
             "<p>Explore the spring-mass-damper: damping, driving, resonance and the phase plane.</p>"
             "<p>After Engineering Computations, module 3, lesson 4.</p>",
         )
+
+
+def _scrolling(widget: QWidget, parent: QWidget, *, vertical: bool = True) -> QScrollArea:
+    """``widget`` in a frameless scroll area: narrower than its minimum, it scrolls instead of widening the window."""
+    scroll = QScrollArea(parent)
+    scroll.setWidget(widget)
+    scroll.setWidgetResizable(True)
+    scroll.setFrameShape(QFrame.Shape.NoFrame)
+    scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAsNeeded)
+    scroll.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAsNeeded if vertical
+                                      else Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+    return scroll
+
+
+def _scale_item(item, zoom: float) -> None:
+    """One plot item's pen width and symbol size at ``zoom`` times the base its owner set."""
+    if isinstance(item, pg.PlotDataItem):
+        pen = item.opts.get("pen")
+        if pen is not None:
+            pen = pg.mkPen(pen)
+            width = _based(item, "_zoom_pen", pen.widthF(), zoom)
+            if width is not None:
+                pen.setWidthF(width)
+                item.setPen(pen)
+        if item.opts.get("symbol") is not None:
+            size = _based(item, "_zoom_symbol", float(item.opts.get("symbolSize", 10)), zoom)
+            if size is not None:
+                item.setSymbolSize(size)
+    elif isinstance(item, pg.ScatterPlotItem):
+        size = _based(item, "_zoom_symbol", float(item.opts.get("size", 7)), zoom)
+        if size is not None:
+            item.setSize(size)
+    elif isinstance(item, pg.InfiniteLine):
+        pen = QPen(item.pen)
+        width = _based(item, "_zoom_pen", pen.widthF(), zoom)
+        if width is not None:
+            pen.setWidthF(width)
+            item.setPen(pen)
+
+
+def _based(item, name: str, current: float, zoom: float) -> float | None:
+    """The value to set for ``zoom``, or None if ``current`` already is it.
+
+    ``item.<name>`` holds (base, value set last); a current value other than
+    the one set last was set by the item's owner and becomes the new base.
+    """
+    base, applied = getattr(item, name, (current, current))
+    if current != applied:
+        base = current
+    value = base * zoom
+    setattr(item, name, (base, value))
+    return None if value == current else value
 
 
 def ensure_application() -> QApplication:

@@ -109,10 +109,6 @@ class ClassroomDemo(QObject):
         window.panel_built.connect(lambda _panel: self._watch_spin_boxes())  # and of panels built later
         self._wrap_window_methods()
 
-        # Tabbed docks make QMainWindow raise its minimum for a moment before the first show,
-        # which leaves the window wider than it was made; put the width back once it is shown.
-        self._intended_size = window.size()
-        window.installEventFilter(self)
         window.redrawn.connect(self.refresh)
         window.redrawn.connect(self._build_tabs_when_idle)
         self.clock.timeChanged.connect(self.show_time)
@@ -159,18 +155,6 @@ class ClassroomDemo(QObject):
 
     def _built_panels(self) -> list:
         return [lazy.get() for lazy in (self._energy, self._comparison) if lazy.is_built]
-
-    def eventFilter(self, obj: QObject, event: QEvent) -> bool:
-        if obj is self.window and event.type() == QEvent.Type.Show:
-            obj.removeEventFilter(self)
-            QTimer.singleShot(0, self._restore_size)
-        return False
-
-    def _restore_size(self) -> None:
-        w = self.window
-        full = Qt.WindowState.WindowMaximized | Qt.WindowState.WindowFullScreen
-        if not (w.windowState() & full) and w.width() > self._intended_size.width():
-            w.resize(self._intended_size.expandedTo(w.minimumSizeHint()))
 
     # -- window hooks ---------------------------------------------------------
     def _build_actions(self) -> None:

@@ -5,11 +5,23 @@ from __future__ import annotations
 from ..side_dock import add_side_dock
 
 
+def _legend_top_left(panel) -> None:
+    """The legend in the top-left corner: the jump of a hardening spring, past the peak on the right, stays clear.
+
+    Left of resonance the amplitude stays near its static value A/k, far below the peak.
+    """
+    legend = panel.plot.getPlotItem().legend
+    if legend is not None:
+        legend.anchor(itemPos=(0, 0), parentPos=(0, 0), offset=(10, 10))
+
+
 def install(window) -> None:
     def build():
         from ..resonance_panel import ResonancePanel
 
-        return ResonancePanel(window.state, window.theme, window)
+        panel = ResonancePanel(window.state, window.theme, window)
+        _legend_top_left(panel)
+        return panel
 
     window.resonance_dock = add_side_dock(
         window, build, title="Resonance", name="resonance", action_text="&Resonance explorer",

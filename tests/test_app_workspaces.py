@@ -1,0 +1,160 @@
+"""Workspaces, offscreen: each one fits each screen size, the zoom never resizes the window, panels open in front.
+
+The screen is faked: ``available_geometry`` returns the size under test, so
+one offscreen run checks 1024 × 768 up to 4K (a 4K screen at a device pixel
+ratio of 2 is 1920 × 1080 logical pixels, the size Qt lays out in).
+``test_app_screens_xvfb.py`` checks the same on real X screens.
+"""
+
+from __future__ import annotations
+
+import pytest
+from gui import settle
+from PySide6.QtCore import QPoint, QRect
+from PySide6.QtWidgets import QDockWidget, QGraphicsView
+
+import springlab.app.main_window as main_window_module
+import springlab.app.workspaces as workspaces
+from springlab.app import MainWindow
+from springlab.app.workspaces import WORKSPACES, initial_geometry, phase_plane_side
+
+SCREENS = [(1024, 768), (1280, 720), (1920, 1080), (3840, 2160)]
+
+
+@pytest.fixture
+def screen(monkeypatch, request):
+    """A fake available geometry of the given size, for the window and the workspaces."""
+    width, height = request.param
+    area = QRect(0, 0, width, height)
+    for module in (main_window_module, workspaces):
+        monkeypatch.setattr(module, "available_geometry", lambda _window, area=area: QRect(area))
+    return area
+
+
+def open_window(qtbot) -> MainWindow:
+    win = MainWindow(workspace="phase_plane")
+    qtbot.addWidget(win)
+    win.show()
+    qtbot.waitExposed(win)
+    settle(qtbot, win)
+    qtbot.wait(20)  # the workspace's second sizing pass, on the next event-loop turn
+    return win
+
+
+def plots_on_screen(win: MainWindow) -> dict[str, QRect]:
+    """Every plot or animation that is on screen, in the window's coordinates."""
+    found = {}
+    for view in win.findChildren(QGraphicsView):
+        if view.isVisible():
+            found[view.objectName()] = QRect(view.mapTo(win, QPoint(0, 0)), view.size())
+    return found
+
+
+def test_the_phase_plane_rule():
+    assert phase_plane_side(QRect(0, 0, 1024, 768).size()) == 345
+    assert phase_plane_side(QRect(0, 0, 1920, 1080).size()) == 486
+    assert phase_plane_side(QRect(0, 0, 3840, 2160).size()) == 972
+
+
+@pytest.mark.parametrize("size", [*SCREENS, (800, 600), (1366, 768), (2560, 1440)])
+def test_the_first_window_lies_on_the_screen(size):
+    area = QRect(0, 0, *size)
+    inner = initial_geometry(area)
+    frame = inner.marginsAdded(workspaces.FRAME_GUESS)
+    assert area.contains(frame)
+    assert inner.width() >= 0.85 * size[0] and inner.height() >= 0.85 * size[1]
+
+
+@pytest.mark.parametrize("screen", SCREENS, indirect=True, ids=[f"{w}x{h}" for w, h in SCREENS])
+def test_every_workspace_fits_the_screen(qtbot, screen):
+    win = open_window(qtbot)
+    assert screen.contains(win.frameGeometry())
+    inside = win.rect()
+    for workspace in WORKSPACES:
+        win.workspace_actions[workspace.key].trigger()
+        qtbot.wait(20)
+        plots = plots_on_screen(win)
+        assert plots, workspace.key
+        for name, rect in plots.items():
+            assert inside.contains(rect), (workspace.key, name, rect, inside)
+        need = win.layout().totalMinimumSize()
+        assert need.width() <= win.width() and need.height() <= win.height(), (workspace.key, need, win.size())
+        if workspace.key == "phase_plane":
+            phase = plots.pop("phase_plot")
+            least = phase_plane_side(screen.size())
+            assert min(phase.width(), phase.height()) >= least, (phase, least)
+            area = phase.width() * phase.height()
+            assert all(area > r.width() * r.height() for r in plots.values()), plots
+        elif workspace.key == "resonance":
+            assert win.resonance_dock.isVisible() and win.resonance_panel.plot.isVisible()
+            resonance = plots["resonance_plot"]
+            assert resonance.width() >= plots["time_plot"].width(), plots
+        elif workspace.key == "chaos":
+            poincare = plots["poincare_plot"]
+            assert all(poincare.width() * poincare.height() >= r.width() * r.height() for r in plots.values())
+        elif workspace.key == "classroom":
+            animation = plots["animation_view"]
+            assert win.demo.energy_dock.widget().isVisible()
+            assert animation.width() >= max(r.width() for n, r in plots.items() if n != "time_plot"), plots
+
+
+@pytest.mark.parametrize("screen", [(1024, 768)], indirect=True)
+def test_zoom_in_three_times_then_ctrl_0_restores_exactly(qtbot, screen):
+    win = open_window(qtbot)
+    actions = {a.objectName(): a for a in win.actions()}
+    size, font = win.size(), win.font().pointSizeF()
+    for _ in range(3):
+        actions["action_zoom_in"].trigger()
+        qtbot.wait(10)
+        assert win.size() == size  # the zoom never resizes the window
+    assert win.zoom > 1.0
+    actions["action_zoom_reset"].trigger()
+    qtbot.wait(10)
+    assert win.size() == size and win.font().pointSizeF() == font and win.zoom == 1.0
+
+
+@pytest.mark.parametrize("screen", [(1024, 768)], indirect=True)
+def test_the_largest_zoom_still_fits(qtbot, screen):
+    win = open_window(qtbot)
+    size = win.size()
+    for _ in range(15):
+        win.step_zoom(+1)
+        qtbot.wait(10)
+    assert 1.0 < win.zoom < 3.0  # a 1024 × 768 screen stops before the absolute limit
+    need = win.layout().totalMinimumSize()
+    assert need.width() <= win.width() and need.height() <= win.height() and win.size() == size
+
+
+@pytest.mark.parametrize("screen", [(1024, 768)], indirect=True)
+def test_a_panel_that_opens_comes_to_the_front_and_leaves_the_window_alone(qtbot, screen):
+    win = open_window(qtbot)
+    size = win.size()
+    names = ["action_resonance", "action_poincare", "action_show_animation_dock", "action_show_energy_dock",
+             "action_show_comparison_dock"]
+    actions = {a.objectName(): a for a in win.findChildren(type(win.quit_action))}
+    for name in names:
+        action = actions[name]
+        if action.isChecked():
+            action.trigger()  # close it first, to open it
+        action.trigger()
+        qtbot.wait(20)
+        dock = next(d for d in win.findChildren(QDockWidget) if d.toggleViewAction() is action)
+        assert dock.widget().isVisible(), f"{name}: opened behind another tab"
+        assert win.size() == size, name
+    status = win.poincare_panel.status
+    assert status.width() >= 16 * status.fontMetrics().averageCharWidth()  # never one word per line
+
+
+def test_workspace_shortcuts_are_free_and_in_the_guide(window):
+    from springlab.app.help_dialogs import shortcut_table
+
+    keys = {}
+    for action in window.findChildren(type(window.quit_action)):
+        for sequence in action.shortcuts():
+            text = sequence.toString()
+            assert text not in keys, f"{text}: {keys.get(text)} and {action.objectName()}"
+            keys[text] = action.objectName()
+    table = " ".join(keys for _menu, _command, keys in shortcut_table(window))
+    for workspace in WORKSPACES:
+        for shortcut in workspace.shortcuts:
+            assert shortcut in table
