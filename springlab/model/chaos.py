@@ -32,7 +32,7 @@ from numba import njit
 from . import kernels
 from .kernels import DIVERGENCE_BOUND, driving_table, own_law, step
 from .oscillator import Oscillator, check_finite
-from .program import INV_M, OMEGA, M
+from .registers import INV_M, OMEGA, M
 from .schemes import get_scheme
 from .simulate import MAX_SAMPLES
 from .work import SLICE_STEPS, check_work, checkpoint

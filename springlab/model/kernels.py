@@ -27,6 +27,13 @@ from llvmlite import ir
 from numba import njit, types
 from numba.extending import intrinsic, overload
 
+from .registers import INV_M as _INV_M
+from .registers import OMEGA as _OMEGA
+from .registers import A as _A
+from .registers import B as _B
+from .registers import K as _K
+from .registers import M as _M
+
 #: |x| or |v| beyond this, or a non-finite value, ends a run as diverged.
 DIVERGENCE_BOUND = 1e100
 #: Steps between exact re-evaluations of the driving phasor.
@@ -37,8 +44,6 @@ STATUS_DIVERGED = 1
 STATUS_ESCAPED = 2
 STATUS_RUNNING = 3
 
-# Registers (see program.py).
-_M, _K, _B, _A, _OMEGA, _INV_M = range(5, 11)
 
 
 @intrinsic

@@ -28,6 +28,8 @@ import threading
 import llvmlite.binding as llvm
 import numpy as np
 
+from .registers import INV_M, OPCODE_NAMES, C, S, T, V, X
+
 __all__ = ["NativeLaw", "compile_native", "describe", "CACHED_LAWS"]
 
 #: Compiled laws kept after their last user is gone (each engine holds about 0.75 MB).
@@ -108,8 +110,6 @@ def emit_ir(restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray, num
     values, which become constants in the code; every other register below
     the first instruction's is loaded from ``reg``.
     """
-    from .program import INV_M, OPCODE_NAMES, C, S, T, V, X
-
     declarations = [f"declare double @{name}(double)" for name in _INTRINSIC.values()]
     declarations.append("declare double @llvm.pow.f64(double, double)")
     declarations += [f"declare double @{name}(double)" for name in _LIBM]

@@ -31,28 +31,25 @@ import numpy as np
 
 from .formula import CONSTANTS, Formula
 from .native import NativeLaw, compile_native
+from .registers import (
+    FIRST_FREE,
+    INV_M,
+    LINEAR_RESTORING,
+    OPCODES,
+    PI,
+    REGISTERS,
+    SINE_DRIVING,
+    C,
+    E,
+    S,
+)
 
-__all__ = ["LawProgram", "compile_laws", "OPCODES", "REGISTERS"]
+__all__ = ["LawProgram", "compile_laws"]
 
-# Fixed registers.
-X, V, T, S, C, M, K, B, A, OMEGA, INV_M, PI, E = range(13)
-REGISTERS = {"x": X, "v": V, "t": T, "m": M, "k": K, "b": B, "A": A, "omega": OMEGA, "pi": PI, "e": E}
-FIRST_FREE = 13
-
-#: Operation codes of the instructions; the kernels' interpreter branches on them.
-OPCODES = {
-    "mul": 0, "add": 1, "sub": 2, "div": 3, "neg": 4, "pow": 5, "square": 6, "cube": 7, "fourth": 8,
-    "sqrt": 9, "sin": 10, "cos": 11, "tan": 12, "exp": 13, "log": 14, "abs": 15, "sign": 16,
-    "tanh": 17, "sinh": 18, "cosh": 19, "min": 20, "max": 21,
-}
-OPCODE_NAMES = {code: name for name, code in OPCODES.items()}
 _BINARY = {ast.Add: "add", ast.Sub: "sub", ast.Mult: "mul", ast.Div: "div", ast.Pow: "pow"}
 _POWERS = {2.0: "square", 3.0: "cube", 4.0: "fourth", 0.5: "sqrt"}
 _PHASOR = {"sin(omega * t)": S, "cos(omega * t)": C, "sin(t * omega)": S, "cos(t * omega)": C}
 
-#: Mode bits: the lesson's linear spring and damper, and its A·sin(ω·t) driving, skip the interpreter.
-LINEAR_RESTORING = 1
-SINE_DRIVING = 2
 
 
 @dataclass(frozen=True, eq=False)
