@@ -221,6 +221,7 @@ class MainWindow(QMainWindow):
         dock.setWidget(scroll)
         self.readout_dock = dock
         self.addDockWidget(Qt.DockWidgetArea.TopDockWidgetArea, dock)
+        self.readout.installEventFilter(self)
 
     def _fit_readout(self, font: QFont, least: float) -> None:
         """The readout in ``font``, made smaller (down to ``least`` points) where that is wider than the window."""
@@ -231,19 +232,31 @@ class MainWindow(QMainWindow):
             smaller = QFont(font)
             smaller.setPointSizeF(max(least, font.pointSizeF() * room / wide))
             self.readout.setFont(smaller)
+        self._fit_readout_height()
+
+    def _fit_readout_height(self) -> None:
+        """The readout's scroll area as tall as the readout (and its scroll bar, when it needs one)."""
         bar = self.readout_scroll.horizontalScrollBar()
-        extra = bar.sizeHint().height() if self.readout.sizeHint().width() > room else 0
-        self.readout_scroll.setFixedHeight(self.readout.sizeHint().height() + extra)
+        wide = self.readout.sizeHint().width() > self.readout_scroll.width()
+        height = self.readout.sizeHint().height() + (bar.sizeHint().height() if wide else 0)
+        if self.readout_scroll.height() != height:
+            self.readout_scroll.setFixedHeight(height)
+
+    def eventFilter(self, watched, event) -> bool:
+        if watched is self.readout and event.type() == QEvent.Type.LayoutRequest:
+            self._fit_readout_height()  # a longer text (the nonlinear note) may add a line
+        return super().eventFilter(watched, event)
 
     def _zoom_minimums(self) -> None:
         """Minimum sizes that grow with the zoom, so that the largest zoom is one that still reads well.
 
-        The parameter panel keeps its own width (up to 22 % of the window: past
-        that it scrolls), and the plots keep ``MIN_PLOT_SIDE`` times the zoom.
+        The parameter panel keeps the width it needs (up to 45 % of the window:
+        past that it scrolls sideways), and the plots keep ``MIN_PLOT_SIDE``
+        times the zoom.
         """
         scroll = self.parameter_dock.widget()
         bar = scroll.verticalScrollBar().sizeHint().width()
-        scroll.setMinimumWidth(min(self.parameter_panel.minimumSizeHint().width() + bar, int(0.22 * self.width())))
+        scroll.setMinimumWidth(min(self.parameter_panel.minimumSizeHint().width() + bar, int(0.45 * self.width())))
         side = round(MIN_PLOT_SIDE * self.zoom)
         for view in (self.time_plot, self.phase_plot):
             view.setMinimumSize(side, side)
@@ -548,7 +561,7 @@ class MainWindow(QMainWindow):
         readout_font = QFont(font)
         readout_font.setPointSizeF(size * 1.25)
         self.banner.setFont(readout_font)
-        self._fit_readout(readout_font, size)
+        self._fit_readout(readout_font, BASE_POINT_SIZE)
         for plot in (self.time_plot, self.phase_plot):
             apply_font_size(plot, size)
         self._zoom_minimums()

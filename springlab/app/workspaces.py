@@ -72,14 +72,14 @@ WORKSPACES: tuple[Workspace, ...] = (
               central=("time",), central_orientation=H, central_shares=(1.0,),
               left=("parameters",), left_width=0.25, right=("resonance",), right_width=0.45),
     Workspace("chaos", "Chaos", ("F7", "Alt+3"),
-              "The Poincaré section large, the phase plane and x(t) beside it",
-              central=("phase", "time"), central_orientation=V, central_shares=(3.0, 2.0),
-              left=("parameters",), left_width=0.25, right=("poincare",), right_width=0.45),
+              "The Poincaré section large, the phase plane beside it (View ▸ Parameters adds the sliders)",
+              central=("phase",), central_orientation=H, central_shares=(1.0,),
+              left=(), left_shares=(), left_width=0.0, right=("poincare",), right_width=0.55),
     Workspace("classroom", "Classroom", ("F8", "Alt+4"),
               "The animated spring large with the energy, x(t) above them",
               central=("time",), central_orientation=H, central_shares=(1.0,),
               left=("parameters",), left_width=0.22,
-              bottom=("animation", "energy"), bottom_shares=(2.0, 1.0), bottom_height=0.5,
+              bottom=("animation", "energy"), bottom_shares=(3.0, 2.0), bottom_height=0.45,
               bottom_full_width=True),
 )
 DEFAULT_WORKSPACE = "phase_plane"
