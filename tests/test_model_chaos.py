@@ -384,3 +384,10 @@ def test_cancel_stops_basins_in_a_worker_thread_and_progress_is_reported():
     assert not thread.is_alive() and time.monotonic() - cancelled < 0.5
     assert len(outcome) == 1 and isinstance(outcome[0], CancelledError)
     assert fractions and fractions == sorted(fractions) and 0 < fractions[-1] < 0.5
+
+
+def test_the_public_names_are_exported():
+    import springlab.model as model
+
+    for name in ("orbit_diagram", "OrbitDiagram", "basins", "Basins", "lyapunov_exponent", "LyapunovExponent"):
+        assert name in model.__all__ and getattr(model, name) is getattr(chaos, name)

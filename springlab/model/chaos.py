@@ -30,9 +30,9 @@ import numpy as np
 from numba import njit
 
 from . import kernels
+from .kernels import _INV_M as INV_M  # the register of 1/m, which the kernels' acceleration reads
 from .kernels import DIVERGENCE_BOUND, driving_table, own_law, step
 from .oscillator import Oscillator, check_finite
-from .registers import INV_M, OMEGA, M
 from .schemes import get_scheme
 from .simulate import MAX_SAMPLES
 from .work import SLICE_STEPS, check_work, checkpoint
@@ -345,6 +345,7 @@ def orbit_diagram(
     if swept.size * periods > MAX_SAMPLES:
         raise ValueError(f"values × periods must be at most {MAX_SAMPLES:,} points; got {swept.size} × {periods}")
     program = osc.program  # its native code stays valid while this reference lives
+    mass, omega = program.slots["m"], program.slots["omega"]
     points = np.full((swept.size, periods, 2), np.nan)
 
     def run(first: int, last: int, tick: Callable[[float], None]) -> None:
@@ -356,14 +357,14 @@ def orbit_diagram(
         out_v = np.empty((1, periods))
         for j in range(first, last):
             registers[slot] = swept[j]
-            if slot == M:
+            if slot == mass:
                 registers[INV_M] = 1.0 / swept[j]
             status = np.full(1, kernels.STATUS_RUNNING, dtype=np.int64)
             if restart or not (np.isfinite(x[0]) and np.isfinite(v[0])):
                 x[0], v[0] = x0, v0
             out_x.fill(np.nan)
             out_v.fill(np.nan)
-            dt = 2.0 * math.pi / registers[OMEGA] / steps_per_period  # as poincare_section's
+            dt = 2.0 * math.pi / registers[omega] / steps_per_period  # as poincare_section's
             _strobe_slices(law, index, x, v, status, dt, steps_per_period, 0, transient + periods, transient, out_x,
                            out_v, tick)
             points[j, :, 0] = _wrapped(out_x[0], wrap)
