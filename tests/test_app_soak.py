@@ -117,13 +117,10 @@ TRACEMALLOC = os.environ.get("SPRINGLAB_SOAK_TRACEMALLOC")
 
 # -- helpers ---------------------------------------------------------------
 def laws_compiled() -> int:
-    """How many formula-law kernel modules this process has compiled (0 before formulas existed)."""
-    try:
-        from springlab.model import compiled_laws
-    except ImportError:
-        return 0
-    generated = getattr(compiled_laws, "_generated", None)
-    return generated.cache_info().misses if hasattr(generated, "cache_info") else 0
+    """How many force laws this process has compiled to native code."""
+    from springlab.model import native
+
+    return native.compiled_count()
 
 
 def rss_mb() -> float:
@@ -302,7 +299,7 @@ class SoakReport:
             f"(from {self.rss_start_mb:.0f} MB, peak {self.rss_peak_mb:.0f} MB"
             + (f"; not counting tracemalloc's own {self.tracer_mb:.1f} MB" if self.tracer_mb else "") + ")\n"
             f"  force laws compiled after warm-up: {self.laws_compiled} "
-            f"(in the compile helper; this process loads each from the disk cache, about 0.3 MB)\n"
+            f"(native code, freed when no longer used)\n"
             f"  most seeds {self.max_seeds}, most steps {self.max_steps:,}; "
             f"known bugs hit: {dict(self.known_bugs) or 'none'}; "
             f"dialogs closed: {dict(self.dialogs_closed) or 'none'}\n"

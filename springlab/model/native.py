@@ -30,7 +30,7 @@ import numpy as np
 
 from .registers import INV_M, OPCODE_NAMES, C, S, T, V, X
 
-__all__ = ["NativeLaw", "compile_native", "describe", "CACHED_LAWS"]
+__all__ = ["NativeLaw", "compile_native", "compiled_count", "describe", "CACHED_LAWS"]
 
 #: Compiled laws kept after their last user is gone (each engine holds about 0.75 MB).
 CACHED_LAWS = 8
@@ -70,6 +70,12 @@ def _compiler_lock():
 
 
 _RECENT: collections.OrderedDict[tuple, NativeLaw] = collections.OrderedDict()
+_COMPILED = [0]
+
+
+def compiled_count() -> int:
+    """How many laws this process has compiled to native code (a law evicted and used again counts twice)."""
+    return _COMPILED[0]
 
 
 def compile_native(key: tuple, restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray,
@@ -82,6 +88,7 @@ def compile_native(key: tuple, restoring: np.ndarray, driving: np.ndarray, outpu
             return law
     law = NativeLaw(emit_ir(restoring, driving, outputs, numbers))
     with _LOCK:
+        _COMPILED[0] += 1
         _RECENT[key] = law
         while len(_RECENT) > CACHED_LAWS:
             _RECENT.popitem(last=False)
