@@ -16,7 +16,10 @@ start: a fixed mmap threshold gives every array of ``MMAP_THRESHOLD`` or more
 pages of its own, unmapped the moment it is freed, and ``ARENA_MAX`` heaps
 serve all threads. In the 5,000-action soak with no new law typed, that
 halved the growth after warm-up (+60 MB to +29 MB) and cut the peak (571 MB
-to 408 MB); with 40 new laws, 128 KiB and 1 MiB gave the same growth. Variables
+to 408 MB); with 40 new laws, 128 KiB and 1 MiB gave the same growth. With force
+laws compiled to small native functions (no per-law numba modules), a 3,000-action
+soak still grew +34.2 MB untuned against +3.5 MB tuned (peaks 425 and 363 MB), so the
+tuning stays. Variables
 ``MALLOC_MMAP_THRESHOLD_`` or ``MALLOC_ARENA_MAX`` set by the user win.
 Elsewhere than glibc all of this does nothing.
 """
