@@ -36,6 +36,9 @@ SCREENS = [
 ]
 TOOLS = {"Xvfb": "xvfb", "openbox": "openbox", "xprop": "x11-utils", "import": "imagemagick"}
 WORKSPACE_KEYS = ("phase_plane", "resonance", "chaos", "classroom")
+#: The preset each workspace is shown with, so the screenshots show what the workspace is for.
+PRESET_OF = {"phase_plane": "Phase plane, damped", "resonance": "Duffing, hardening", "chaos": "Ueda, chaotic",
+             "classroom": "Driven"}
 PROBE_TIMEOUT_S = 100
 #: Where the screenshots go; SPRINGLAB_SCREENSHOTS chooses another folder.
 SHOTS_ENV = "SPRINGLAB_SCREENSHOTS"
@@ -198,6 +201,7 @@ def _probe(out: Path) -> None:
     from PySide6.QtWidgets import QGraphicsView
 
     from springlab.app.main_window import MainWindow, ensure_application
+    from springlab.app.presets import PRESETS
     from springlab.pg_setup import configure_pyqtgraph
 
     app = ensure_application()
@@ -265,8 +269,13 @@ def _probe(out: Path) -> None:
     actions = {a.objectName(): a for a in window.actions()}
     for key in WORKSPACE_KEYS:
         steps = {}
+        preset = next((p for p in PRESETS if p.name == PRESET_OF[key]), None)
+        if preset is not None:
+            window.apply_preset(preset)
         actions[f"workspace_{key}"].trigger()
         settle(window)
+        if key in ("resonance", "chaos"):
+            wait(2500 if key == "resonance" else 1500)  # the sweeps and the section run in the background
         steps["zoom1"] = record(window, f"{key}-zoom1")
         for _ in range(12):
             before = window.zoom

@@ -70,6 +70,7 @@ BASE_POINT_SIZE = 11.0
 MIN_PLOT_SIDE = 160
 #: Smallest window the user may make; the layout never raises it, so the window never resizes itself.
 MIN_WINDOW = QSize(480, 360)
+QWIDGETSIZE_MAX = (1 << 24) - 1
 
 
 class MainWindow(QMainWindow):
@@ -225,13 +226,19 @@ class MainWindow(QMainWindow):
 
     def _fit_readout(self, font: QFont, least: float) -> None:
         """The readout in ``font``, made smaller (down to ``least`` points) where that is wider than the window."""
-        self.readout.setFont(font)
         room = self.width() - 24
-        wide = self.readout.sizeHint().width()
+        current = self.readout.font().pointSizeF()
+        # The readout's width grows with its font size: one font, chosen from the present width, set once.
+        wide = self.readout.sizeHint().width() * font.pointSizeF() / current if current > 0 else 0
         if wide > room:
-            smaller = QFont(font)
-            smaller.setPointSizeF(max(least, font.pointSizeF() * room / wide))
-            self.readout.setFont(smaller)
+            font = QFont(font)
+            font.setPointSizeF(max(least, font.pointSizeF() * room / wide))
+        for label in self.readout.labels.values():
+            # A label's size hint never drops below its fixed size: free it, so the readout's own
+            # FontChange handler fits each label to its text at the new size (smaller ones too).
+            label.setMinimumSize(0, 0)
+            label.setMaximumSize(QWIDGETSIZE_MAX, QWIDGETSIZE_MAX)
+        self.readout.setFont(font)
         self._fit_readout_height()
 
     def _fit_readout_height(self) -> None:
