@@ -117,6 +117,20 @@ def bench_new_law(app: QApplication, window, count: int = 60) -> tuple[float, fl
     return _median_ms(laws), _median_ms(changes)
 
 
+def bench_constant_slider(app: QApplication, window, count: int = 60) -> tuple[float, float]:
+    """The slider of a law's own constant (eps in k*x + eps*x**3) beside the slider of b: median ms of each."""
+    from PySide6.QtWidgets import QSlider
+
+    window.apply_laws(spring="k*x + eps*x**3")
+    counter = PaintCounter([window.time_plot, window.phase_plot])
+    eps, b = window.findChild(QSlider, "slider_eps"), window.findChild(QSlider, "slider_b")
+    constants, changes = [], []
+    for i in range(count):
+        constants.append(_frame(app, lambda i=i: eps.setValue(520 + 3 * (i % 2) + (i % 7)), counter, 2))
+        changes.append(_frame(app, lambda i=i: b.setValue(200 + 3 * (i % 2) + (i % 7)), counter, 2))
+    return _median_ms(constants), _median_ms(changes)
+
+
 def bench_floor(app: QApplication, window, thinned: bool) -> float:
     """The same pictures from precomputed data, in bare PlotWidgets of the same size.
 
@@ -402,6 +416,9 @@ def main() -> None:
     print(f"{'a new formula law (Enter) -> repaint':<44}{new_law:>12.2f}{'<= 5x b':>12}")
     print(f"{'  beside: a change of b -> repaint':<44}{change_b:>12.2f}{'':>12}")
     print(f"{'  ratio new law / change of b':<44}{new_law / change_b:>12.2f}{'<= 5':>12}")
+    constant, slider_b = bench_constant_slider(app, window)
+    print(f"{'slider of a constant eps -> repaint':<44}{constant:>12.2f}{'~ b':>12}")
+    print(f"{'  beside: slider of b -> repaint':<44}{slider_b:>12.2f}{'':>12}")
     window.close()
     if not args.no_startup:
         print()
