@@ -81,6 +81,6 @@ def constant_spec(name: str, value: float, slider_range: tuple[float, float] | N
         slider_range = (-reach, reach)
     low, high = slider_range
     step = (high - low) / CONSTANT_SLIDER_STEPS
-    decimals = max(3, min(6, 3 - math.floor(math.log10(step)) if step > 0 else 3))
+    decimals = max(3, min(6, 1 - math.floor(math.log10(step)) if step > 0 else 3))
     return ParameterSpec(name, name, "", (low, high), CONSTANT_LIMITS, step, decimals,
                          f"{name}: a constant of your force law. Right-click the slider to change its range.")
