@@ -58,6 +58,7 @@ from .workspaces import (
     by_key,
     fit_to_screen,
     initial_geometry,
+    main_view_is_largest,
     phase_plane_side,
 )
 
@@ -544,10 +545,14 @@ class MainWindow(QMainWindow):
         slack = 12  # minimums that follow the zoom on a later layout pass (status lines, spin boxes)
         if need.width() > self.width() - slack or need.height() > self.height() - slack:
             return False
-        if self.workspace == "phase_plane":
+        if self.workspace is None:
+            return True
+        workspace = by_key(self.workspace)
+        if workspace.key == "phase_plane":
             least = phase_plane_side(available_geometry(self).size())
-            return min(self.phase_plot.width(), self.phase_plot.height()) >= 1.05 * least  # margin: layouts settle
-        return True
+            if min(self.phase_plot.width(), self.phase_plot.height()) < 1.05 * least:  # margin: layouts settle
+                return False
+        return main_view_is_largest(self, workspace)
 
     def apply_zoom(self, factor: float) -> None:
         """Scale the fonts of controls and plot axes, and the pens, markers and legends, together.

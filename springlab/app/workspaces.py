@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from PySide6.QtCore import QMargins, QRect, QSize, Qt, QTimer
 from PySide6.QtGui import QGuiApplication
-from PySide6.QtWidgets import QDockWidget, QMainWindow, QScrollArea
+from PySide6.QtWidgets import QDockWidget, QGraphicsView, QMainWindow, QScrollArea
 
 __all__ = [
     "Workspace",
@@ -25,6 +25,7 @@ __all__ = [
     "apply_workspace",
     "dock_widgets",
     "initial_geometry",
+    "main_view_is_largest",
     "available_geometry",
     "fit_to_screen",
     "phase_plane_side",
@@ -43,6 +44,8 @@ class Workspace:
     title: str
     shortcuts: tuple[str, ...]
     tip: str
+    #: objectName of the view that matters most: it stays the largest, also at the largest zoom.
+    main: str
     #: Plots in the central splitter, in order; a plot not listed is hidden.
     central: tuple[str, ...]
     central_orientation: Qt.Orientation
@@ -64,22 +67,23 @@ class Workspace:
 
 WORKSPACES: tuple[Workspace, ...] = (
     Workspace("phase_plane", "Phase plane", ("F5", "Alt+1"),
-              "The phase plane large, x(t) beside it, the parameters and seeds on the left",
+              "The phase plane large, x(t) beside it, the parameters and seeds on the left", "phase_plot",
               central=("phase", "time"), central_orientation=H, central_shares=(3.0, 2.0),
               left=("parameters", "seeds"), left_shares=(3.0, 2.0), left_width=0.25),
     Workspace("resonance", "Resonance", ("F6", "Alt+2"),
-              "The resonance explorer large, with x(t) and the parameters (the ω slider)",
+              "The resonance explorer large, with x(t) and the parameters (the ω slider)", "resonance_plot",
               central=("time",), central_orientation=H, central_shares=(1.0,),
               left=("parameters",), left_width=0.25, right=("resonance",), right_width=0.45),
     Workspace("chaos", "Chaos", ("F7", "Alt+3"),
               "The Poincaré section large, the phase plane beside it (View ▸ Parameters adds the sliders)",
+              "poincare_plot",
               central=("phase",), central_orientation=H, central_shares=(1.0,),
               left=(), left_shares=(), left_width=0.0, right=("poincare",), right_width=0.55),
     Workspace("classroom", "Classroom", ("F8", "Alt+4"),
-              "The animated spring large with the energy, x(t) above them",
+              "The animated spring large with the energy, x(t) above them", "animation_view",
               central=("time",), central_orientation=H, central_shares=(1.0,),
               left=("parameters",), left_width=0.22,
-              bottom=("animation", "energy"), bottom_shares=(3.0, 2.0), bottom_height=0.45,
+              bottom=("animation", "energy"), bottom_shares=(5.0, 3.0), bottom_height=0.6,
               bottom_full_width=True),
 )
 DEFAULT_WORKSPACE = "phase_plane"
@@ -110,6 +114,14 @@ def dock_widgets(window) -> dict[str, QDockWidget]:
         "schemes": getattr(demo, "comparison_dock", None),
     }
     return {key: dock for key, dock in found.items() if dock is not None}
+
+
+def main_view_is_largest(window, workspace: Workspace) -> bool:
+    """True if the workspace's main view is on screen and larger than every other plot in the window."""
+    views = {view.objectName(): view.width() * view.height()
+             for view in window.findChildren(QGraphicsView) if view.isVisible()}
+    main = views.pop(workspace.main, None)
+    return main is not None and all(main >= other for other in views.values())
 
 
 def phase_plane_side(available: QSize) -> int:
