@@ -607,7 +607,10 @@ class MainWindow(QMainWindow):
                 legend.setScale(zoom)
 
     def set_theme(self, name: str) -> None:
+        from .palette import apply_window_theme
+
         self.theme = THEMES[name]
+        apply_window_theme(self.theme)  # the whole window: Fusion style and the theme's QPalette
         for plot in (self.time_plot, self.phase_plot):
             plot.set_theme(self.theme)
         self.seed_panel.set_theme(self.theme)

@@ -5,6 +5,8 @@ region whenever the view or the parameters change, and drawn as one item of
 segment pairs, centred on grid points and of equal length on screen whatever
 the axis aspect (or scaled by speed). Clicks become plain floats and leave
 through the ``clicked`` signal; this panel never changes the seeds itself.
+A legend above the plot names the nullclines, manifolds and equilibrium kinds
+drawn at the moment, and only those.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from springlab.model import (
 )
 
 from .manifold_layer import ManifoldLayer
+from .phase_legend import LegendEntry, PhaseLegend
 from .plot_style import RangeKeeper, apply_theme, configure_plot
 from .screen_curve import ScreenCurve
 from .seed_layer import SeedLayer
@@ -41,9 +44,15 @@ FIELD_DENSITY_RANGE = (10, 60)
 MAX_EQUILIBRIA_SHOWN = 40
 
 EQUILIBRIUM_SYMBOLS = {
-    "stable node": ("o", True), "stable spiral": ("o", True), "centre": ("o", False),
+    "stable node": ("o", True), "stable spiral": ("o", True), "centre": ("d", False),
     "unstable node": ("o", False), "unstable spiral": ("o", False), "saddle": ("x", True),
     "degenerate": ("s", False),
+}
+#: The legend's name for each kind of equilibrium: one name per marker symbol.
+EQUILIBRIUM_NAMES = {
+    "stable node": "stable equilibrium", "stable spiral": "stable equilibrium",
+    "unstable node": "unstable equilibrium", "unstable spiral": "unstable equilibrium", "centre": "centre",
+    "saddle": "saddle", "degenerate": "degenerate equilibrium",
 }
 
 
@@ -123,6 +132,7 @@ class PhasePlot(pg.PlotWidget):
         self.manifolds = ManifoldLayer(self)
         self.seed_layer = SeedLayer(self, "phase", theme)
 
+        self.overlay_legend = PhaseLegend(self.getPlotItem())
         self.field_note = pg.TextItem(anchor=(0, 0))
         self.field_note.setZValue(20)
         self.field_note.setParentItem(view)
@@ -140,10 +150,12 @@ class PhasePlot(pg.PlotWidget):
         colour = QColor(theme.field)
         colour.setAlpha(theme.field_alpha)
         self.field.setPen(pg.mkPen(colour, width=1))  # width 1 strokes ~8x faster than 1.5
-        # In the foreground colour, told apart by dash pattern: curve colours belong to trajectories.
+        # In the foreground colour, told apart by dash pattern and width (nullclines 2 px, manifolds 1 px)
+        # and named in the legend: curve colours belong to trajectories.
         self.nullcline_x.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DashLine))
         self.nullcline_v.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DotLine))
         self.manifolds.set_theme(theme)
+        self.overlay_legend.set_theme(theme)
         self.trajectory.setPen(pg.mkPen(theme.main_curve, width=1))
         self.start_marker.setBrush(pg.mkBrush(theme.main_curve))
         self.start_marker.setPen(pg.mkPen(theme.foreground, width=1.5))
@@ -155,6 +167,7 @@ class PhasePlot(pg.PlotWidget):
         self.field_note.fill = pg.mkBrush(backdrop)
         self.seed_layer.restyle(theme)
         self._draw_equilibria()
+        self._update_legend()
 
     # -- data in ------------------------------------------------------------
     def show_solution(self, oscillator: Oscillator, solution: Solution, run_settings=None,
@@ -231,6 +244,7 @@ class PhasePlot(pg.PlotWidget):
         self._refresh_equilibria()
         self._draw_time_dots()
         self._update_note()
+        self._update_legend()
 
     def _update_note(self) -> None:
         osc = self._oscillator
@@ -244,6 +258,30 @@ class PhasePlot(pg.PlotWidget):
         if self.show_manifolds and self.manifolds.note:
             lines.append(self.manifolds.note)
         self.field_note.setText("\n".join(lines))
+
+    def legend_entries(self) -> list[LegendEntry]:
+        """What the legend lists: the nullclines, manifolds and equilibrium kinds drawn now, in that order."""
+        entries = []
+        for curve, name in ((self.nullcline_x, "x-nullcline"), (self.nullcline_v, "v-nullcline")):
+            if self.show_nullclines and curve.xData is not None and len(curve.xData):
+                entries.append(LegendEntry(name, curve.opts["pen"]))
+        if self.show_manifolds:
+            for curve, name in ((self.manifolds.stable, "stable manifold"),
+                                (self.manifolds.unstable, "unstable manifold")):
+                if len(curve.samples[0]):
+                    entries.append(LegendEntry(name, curve.opts["pen"]))
+        if self.show_equilibria:
+            kinds = {EQUILIBRIUM_NAMES.get(eq.kind, "degenerate equilibrium"): eq.kind for eq in self.equilibria}
+            for name in dict.fromkeys(EQUILIBRIUM_NAMES.values()):  # a fixed order, whatever the view holds
+                if name in kinds:
+                    symbol, filled = EQUILIBRIUM_SYMBOLS.get(kinds[name], ("s", False))
+                    entries.append(LegendEntry(
+                        name, pg.mkPen(self.theme.foreground, width=2.5), symbol,
+                        pg.mkBrush(self.theme.foreground if filled else self.theme.background)))
+        return entries
+
+    def _update_legend(self) -> None:
+        self.overlay_legend.set_entries(self.legend_entries())
 
     def _pixel(self) -> tuple[float, float] | None:
         """Data size of one screen pixel along x and v, or None when the view has none to speak of.

@@ -27,6 +27,7 @@ def configure_plot(plot: pg.PlotWidget, name: str, bottom: str, left: str) -> No
 
 
 def apply_theme(plot: pg.PlotWidget, theme: Theme) -> None:
+    """The theme's background and axis colours (curves are each panel's own)."""
     plot.setBackground(theme.background)
     item = plot.getPlotItem()
     for name in ("bottom", "left"):
@@ -52,6 +53,9 @@ def apply_font_size(plot: pg.PlotWidget, point_size: float) -> None:
             axis.setWidth(int(point_size * 6.0))
         else:
             axis.setHeight(int(point_size * 4.0))
+    legend = getattr(plot, "overlay_legend", None)  # the phase plane's, read as far away as the axes
+    if legend is not None:
+        legend.set_point_size(point_size)
 
 
 def _clip(bounds: tuple[float, float], cap: float) -> tuple[float, float]:

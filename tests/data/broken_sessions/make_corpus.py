@@ -71,7 +71,7 @@ EXPECTED = {
     "range_one_number.springlab.json": "view.time.y: must be [low, high]",
     "density_too_high.springlab.json": "phase_plane.density: must be a whole number from 10 to 60, got 1000",
     "field_time_after_end.springlab.json": "phase_plane.field_time: must be a finite number from 0 to",
-    "unknown_theme.springlab.json": "display.theme: must be one of \"light\", \"dark\", got \"neon\"",
+    "unknown_theme.springlab.json": "display.theme: must be one of \"light\", \"dark\", \"projector\", got \"neon\"",
     "zoom_too_big.springlab.json": "display.zoom: must be a finite number from 0.6 to 3, got 50.0",
     "long_preset.springlab.json": "preset: must be at most 500 characters, got 10,000",
     "long_scheme.springlab.json": "run.scheme: must be one of",
