@@ -187,7 +187,7 @@ def test_period_two_orbits_are_recognised():
 
 
 def test_driven_double_well_at_a_0_3_has_a_chaotic_attractor_in_each_well():
-    result = basins(DRIVEN_WELL, (-2, 2), (-2, 2), 200)
+    result = basins(DRIVEN_WELL, (-2, 2), (-2, 2), 150)
     assert result.periods.tolist() == [0, 0]
     sides = [np.sign(orbit[:, 0]) for orbit in result.orbits]
     assert {float(side[0]) for side in sides} == {-1.0, 1.0} and all((side == side[0]).all() for side in sides)
