@@ -10,8 +10,11 @@ from gui import settle
 from PySide6.QtGui import QColor, QPalette
 from PySide6.QtWidgets import QApplication, QLineEdit
 
+from springlab.app.phase_legend import MAX_HEIGHT_SHARE
+from springlab.app.phase_panel import PhasePlot
 from springlab.app.plot_style import apply_font_size
 from springlab.app.seed_layer import seed_colour, seed_dash
+from springlab.app.session_file import APP_LIMITS
 from springlab.app.theme import SEED_FAMILIES, THEMES
 
 MIN_DELTA_E = 20.0
@@ -181,18 +184,44 @@ def test_the_legend_lists_exactly_what_is_drawn(qtbot, themed_window):
 def test_the_legend_sits_above_the_data_and_follows_theme_and_zoom(qtbot, themed_window):
     window = themed_window
     plot = window.phase_plot
-    window.phase_controls.nullcline_box.setChecked(True)
-    window.phase_controls.equilibria_box.setChecked(True)
+    window.state.update(k=-1.0, b=0.0)  # a saddle: all five kinds of entry at once
+    for box in (window.phase_controls.nullcline_box, window.phase_controls.equilibria_box,
+                window.phase_controls.manifold_box):
+        box.setChecked(True)
     settle(qtbot, window)
-    view = plot.getPlotItem().getViewBox()
-    legend_box = plot.overlay_legend.sceneBoundingRect()
-    assert legend_box.height() > 0
-    assert legend_box.bottom() <= view.sceneBoundingRect().top() + 1  # outside the data area
-    assert legend_box.right() <= plot.getPlotItem().sceneBoundingRect().right() + 1
-    before = legend_box.height()
+    assert len(plot.overlay_legend.names()) == 5
+    view, item = plot.getPlotItem().getViewBox(), plot.getPlotItem()
+
+    def assert_outside_the_data() -> None:
+        legend_box = plot.overlay_legend.sceneBoundingRect()
+        assert legend_box.height() > 0
+        assert legend_box.bottom() <= view.sceneBoundingRect().top() + 1  # above the data area
+        assert legend_box.right() <= item.sceneBoundingRect().right() + 1  # wrapped, not cut off
+        assert item.sceneBoundingRect().right() <= plot.width() + 1
+
+    assert_outside_the_data()
     apply_font_size(plot, 22.0)  # what the presentation zoom asks of every plot at 2×
-    assert plot.overlay_legend.sceneBoundingRect().height() > 1.5 * before
+    assert_outside_the_data()
+    share = plot.overlay_legend.sceneBoundingRect().height() / item.sceneBoundingRect().height()
+    assert share <= MAX_HEIGHT_SHARE + 0.01  # in a small plot the text gives way to the data
     apply_font_size(plot, 11.0)
+
+    roomy = PhasePlot(THEMES["light"])  # a plot with room: the legend follows the zoom in full
+    qtbot.addWidget(roomy)
+    roomy.resize(760, 700)
+    roomy.show()
+    qtbot.waitExposed(roomy)
+    apply_font_size(roomy, 11.0)
+    roomy.overlay_legend.set_entries(plot.legend_entries())
+    before = roomy.overlay_legend.point_size, roomy.overlay_legend.sceneBoundingRect().height()
+    apply_font_size(roomy, 22.0)
+    assert roomy.overlay_legend.point_size == pytest.approx(2 * before[0], rel=0.05)
+    assert roomy.overlay_legend.sceneBoundingRect().height() > 1.5 * before[1]
     for name in THEMES:
         window.set_theme(name)
         assert plot.overlay_legend.text_colour == QColor(THEMES[name].foreground)
+
+
+def test_sessions_accept_every_theme():
+    assert APP_LIMITS.themes == tuple(THEMES)
+    assert "projector" in APP_LIMITS.themes

@@ -2,8 +2,9 @@
 
 pyqtgraph's ``LegendItem`` sits inside the view (over the curves), samples at
 a fixed 20 px and hides a curve when its sample is clicked; this one is laid
-out in the plot's title row, right-aligned, wraps to the width of the view,
-and scales its text and samples with the presentation zoom.
+out in the plot's title row across the whole plot, right-aligned, wraps to
+its width (eliding a name wider than the plot), and scales its text and
+samples with the presentation zoom.
 """
 
 from __future__ import annotations
@@ -18,6 +19,12 @@ from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen
 from .theme import Theme
 
 __all__ = ["LegendEntry", "PhaseLegend"]
+
+#: Legend text size relative to the axes' text: readable at the presentation zoom, yet a small share of the plot.
+TEXT_SCALE = 0.9
+#: Most of the plot's height the legend takes; past it the text is made smaller (down to ``MIN_POINT_SIZE``).
+MAX_HEIGHT_SHARE = 0.25
+MIN_POINT_SIZE = 8.0
 
 
 @dataclass(frozen=True)
@@ -37,21 +44,28 @@ class PhaseLegend(pg.GraphicsWidget):
         super().__init__()
         self._plot_item = plot_item
         self.entries: tuple[LegendEntry, ...] = ()
+        self._point_size = QFont().pointSizeF()
         self._font = QFont()
         self.text_colour = QColor("#000000")
         self._fill = QColor(255, 255, 255, 200)
         self._border = QColor(0, 0, 0, 80)
         self._max_width = 400.0
-        self._places: list[tuple[QPointF, LegendEntry]] = []
+        self._max_height = 0.0  # 0: the plot has no height yet, so no limit
+        self._places: list[tuple[QPointF, LegendEntry, str]] = []
         self._size = QSizeF(0, 0)
         layout = plot_item.layout
-        # The title row (empty in SpringLab) holds the legend instead.
+        # The title row (empty in SpringLab) holds the legend instead, over the axis columns too.
         layout.removeItem(plot_item.titleLabel)
         plot_item.titleLabel.setVisible(False)
-        layout.addItem(self, 0, 1)
+        layout.addItem(self, 0, 0, 1, 3)
         layout.setAlignment(self, Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
-        plot_item.getViewBox().sigResized.connect(self._view_resized)
+        plot_item.geometryChanged.connect(self._plot_resized)
         self._relayout()
+
+    @property
+    def point_size(self) -> float:
+        """The size of the text drawn (smaller than asked for when the plot has too little height)."""
+        return self._font.pointSizeF()
 
     def names(self) -> list[str]:
         """The labels shown, in order."""
@@ -73,40 +87,58 @@ class PhaseLegend(pg.GraphicsWidget):
         self.update()
 
     def set_point_size(self, point_size: float) -> None:
-        """Text at ``point_size`` (the axes' size), samples scaled with it."""
-        self._font = QFont()
-        self._font.setPointSizeF(point_size)
+        """Text a little smaller than the axes' ``point_size``, samples scaled with it."""
+        self._point_size = max(MIN_POINT_SIZE, TEXT_SCALE * point_size)
         self._relayout()
 
     # -- layout ---------------------------------------------------------------
-    def _view_resized(self, *_args) -> None:
-        width = max(120.0, self._plot_item.getViewBox().width())
-        if abs(width - self._max_width) >= 1:
-            self._max_width = width
+    def _plot_resized(self) -> None:
+        width = max(120.0, self._plot_item.width())
+        height = MAX_HEIGHT_SHARE * self._plot_item.height()
+        if abs(width - self._max_width) >= 1 or abs(height - self._max_height) >= 1:
+            self._max_width, self._max_height = width, height
             self._relayout()
 
-    def _metrics(self) -> tuple[QFontMetricsF, float, float, float]:
-        metrics = QFontMetricsF(self._font)
+    def _metrics(self, font: QFont | None = None) -> tuple[QFontMetricsF, float, float, float]:
+        metrics = QFontMetricsF(font if font is not None else self._font)
         line = metrics.height() * 1.25
         sample = metrics.height() * 2.2
         gap = metrics.height() * 0.9
         return metrics, line, sample, gap
 
-    def _relayout(self) -> None:
-        metrics, line, sample, gap = self._metrics()
+    def _flow(self, font: QFont) -> tuple[list[tuple[QPointF, LegendEntry, str]], QSizeF]:
+        """Where each entry goes with ``font``, left to right in rows of the plot's width, and the size taken."""
+        metrics, line, sample, gap = self._metrics(font)
         pad = metrics.height() * 0.3
         x, y, widest = pad, pad, 0.0
-        self._places = []
+        places = []
+        room = max(metrics.height(), self._max_width - sample - 3 * pad)
         for entry in self.entries:
-            width = sample + pad + metrics.horizontalAdvance(entry.label)
+            label = metrics.elidedText(entry.label, Qt.TextElideMode.ElideRight, room)
+            width = sample + pad + metrics.horizontalAdvance(label)
             if x > pad and x + width + pad > self._max_width:
                 x, y = pad, y + line
-            self._places.append((QPointF(x, y), entry))
+            places.append((QPointF(x, y), entry, label))
             x += width + gap
             widest = max(widest, x - gap + pad)
-        height = (y + line + pad) if self.entries else 0.0
-        self._size = QSizeF(widest if self.entries else 0.0, height)
-        self.setMinimumSize(self._size)
+        if not self.entries:
+            return places, QSizeF(0.0, 0.0)
+        return places, QSizeF(widest, y + line + pad)
+
+    def _relayout(self) -> None:
+        size = self._point_size
+        while True:
+            font = QFont()
+            font.setPointSizeF(size)
+            places, extent = self._flow(font)
+            if size <= MIN_POINT_SIZE or not self._max_height or extent.height() <= self._max_height:
+                break
+            size = max(MIN_POINT_SIZE, 0.85 * size)
+        self._font, self._places, self._size = font, places, extent
+        height = extent.height()
+        # No minimum width: a wide legend would widen the plot's column past the window instead of wrapping.
+        self.setMinimumSize(QSizeF(0.0, height))
+        self.setPreferredSize(self._size)
         self.setMaximumSize(self._size)
         self.setVisible(bool(self.entries))
         self._plot_item.layout.setRowFixedHeight(0, height)
@@ -131,7 +163,7 @@ class PhaseLegend(pg.GraphicsWidget):
         metrics, line, sample, _gap = self._metrics()
         pad = metrics.height() * 0.3
         painter.setFont(self._font)
-        for place, entry in self._places:
+        for place, entry, label in self._places:
             middle = place.y() + line / 2
             if entry.symbol is None:
                 pen = QPen(entry.pen)
@@ -146,5 +178,4 @@ class PhaseLegend(pg.GraphicsWidget):
                 painter.restore()
             painter.setPen(self.text_colour)
             text_rect = QRectF(place.x() + sample + pad, place.y(), self._max_width, line)
-            painter.drawText(text_rect, int(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter),
-                             entry.label)
+            painter.drawText(text_rect, int(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter), label)
