@@ -671,6 +671,19 @@ def _scale_item(item, zoom: float) -> None:
             item.setPen(pen)
 
 
+def _scale_legend(legend: pg.LegendItem, zoom: float) -> None:
+    """A legend's text at ``zoom`` times the size its plot gave it (its samples follow their curves' pens)."""
+    text = str(legend.opts.get("labelTextSize") or "9pt")
+    points = float(text[:-2]) if text.endswith("pt") else 9.0
+    size = _based(legend, "_zoom_text", points, zoom)
+    if size is None:
+        return
+    legend.setLabelTextSize(f"{size:.2f}pt")
+    for _sample, label in legend.items:
+        label.setText(label.text)  # lays the label out again at the new size
+    legend.updateSize()
+
+
 def _based(item, name: str, current: float, zoom: float) -> float | None:
     """The value to set for ``zoom``, or None if ``current`` already is it.
 

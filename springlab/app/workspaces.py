@@ -83,7 +83,7 @@ WORKSPACES: tuple[Workspace, ...] = (
               "The animated spring large with the energy, x(t) above them", "animation_view",
               central=("time",), central_orientation=H, central_shares=(1.0,),
               left=("parameters",), left_width=0.22,
-              bottom=("animation", "energy"), bottom_shares=(5.0, 3.0), bottom_height=0.6,
+              bottom=("animation", "energy"), bottom_shares=(7.0, 5.0), bottom_height=0.62,
               bottom_full_width=True),
 )
 DEFAULT_WORKSPACE = "phase_plane"
