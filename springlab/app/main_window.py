@@ -604,7 +604,7 @@ class MainWindow(QMainWindow):
                     _scale_item(child, zoom)
             legend = item.legend
             if legend is not None:
-                legend.setScale(zoom)
+                _scale_legend(legend, zoom)
 
     def set_theme(self, name: str) -> None:
         from .palette import apply_window_theme
