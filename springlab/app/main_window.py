@@ -60,6 +60,7 @@ from .workspaces import (
     initial_geometry,
     main_view_is_largest,
     phase_plane_side,
+    size_docks,
 )
 
 __all__ = ["MainWindow"]
@@ -579,6 +580,8 @@ class MainWindow(QMainWindow):
         self._zoom_minimums()
         self.scale_plot_items()
         self.zoomed.emit(self.zoom)
+        if self.workspace is not None:
+            size_docks(self, by_key(self.workspace))  # the workspace's proportions at the new minimums
         if self.zoom == 1.0 and self._size_before_zoom is not None:
             if not self.windowState() & full:
                 self.resize(self._size_before_zoom)
