@@ -259,13 +259,13 @@ class MainWindow(QMainWindow):
     def _zoom_minimums(self) -> None:
         """Minimum sizes that grow with the zoom, so that the largest zoom is one that still reads well.
 
-        The parameter panel keeps the width it needs (up to 45 % of the window:
+        The parameter panel keeps the width it needs (up to 35 % of the window:
         past that it scrolls sideways), and the plots keep ``MIN_PLOT_SIDE``
         times the zoom.
         """
         scroll = self.parameter_dock.widget()
         bar = scroll.verticalScrollBar().sizeHint().width()
-        scroll.setMinimumWidth(min(self.parameter_panel.minimumSizeHint().width() + bar, int(0.45 * self.width())))
+        scroll.setMinimumWidth(min(self.parameter_panel.minimumSizeHint().width() + bar, int(0.35 * self.width())))
         side = round(MIN_PLOT_SIDE * self.zoom)
         for view in (self.time_plot, self.phase_plot):
             view.setMinimumSize(side, side)

@@ -244,7 +244,7 @@ def size_docks(window, workspace: Workspace) -> None:
     low, high = LEFT_WIDTH_RANGE
     if left:
         width = min(max(workspace.left_width * size.width(), low * min(zoom, 1.5)), high * zoom)
-        width = min(max(width, _natural_width(left[0])), 0.45 * size.width())
+        width = min(max(width, _natural_width(left[0])), 0.35 * size.width())
         window.resizeDocks([left[0]], [round(width)], H)
         window.resizeDocks(left, _sizes(size.height(), workspace.left_shares[:len(left)]), V)
     if right:
