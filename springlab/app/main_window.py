@@ -606,8 +606,9 @@ class MainWindow(QMainWindow):
                 if id(child) not in skip:
                     _scale_item(child, zoom)
             legend = item.legend
-            if legend is not None:
-                _scale_legend(legend, zoom)
+            owner = plot.parentWidget()
+            if legend is not None and not hasattr(owner, "set_font_size"):  # such panels size their own legends
+                legend.setScale(zoom ** 0.5)  # a legend grows more slowly than the text: it must not cover curves
 
     def set_theme(self, name: str) -> None:
         from .palette import apply_window_theme
@@ -672,19 +673,6 @@ def _scale_item(item, zoom: float) -> None:
         if width is not None:
             pen.setWidthF(width)
             item.setPen(pen)
-
-
-def _scale_legend(legend: pg.LegendItem, zoom: float) -> None:
-    """A legend's text at ``zoom`` times the size its plot gave it (its samples follow their curves' pens)."""
-    text = str(legend.opts.get("labelTextSize") or "9pt")
-    points = float(text[:-2]) if text.endswith("pt") else 9.0
-    size = _based(legend, "_zoom_text", points, zoom)
-    if size is None:
-        return
-    legend.setLabelTextSize(f"{size:.2f}pt")
-    for _sample, label in legend.items:
-        label.setText(label.text)  # lays the label out again at the new size
-    legend.updateSize()
 
 
 def _based(item, name: str, current: float, zoom: float) -> float | None:
