@@ -332,3 +332,36 @@ def test_with_every_panel_open_a_change_at_the_step_cap_leaves_the_long_work_pen
     np.testing.assert_array_equal(demo.comparison.solutions["euler"].x, expected.x)
     assert window.poincare_panel.shown_key[0] == osc
     window.close()
+
+
+def test_a_superseded_background_job_stops_inside_the_model(qtbot):
+    """The newest job wins, and the one it replaces stops at the model's next slice, not at its end."""
+    import threading
+    import time
+
+    import numpy as np
+
+    from springlab.app.background import BackgroundRunner
+    from springlab.model import Oscillator, frequency_response
+
+    runner = BackgroundRunner("test")
+    duffing = Oscillator(k=1, b=0.1, A=0.3, omega=1.2, spring="k*x + 0.5*x**3")
+    started, ended = threading.Event(), []
+
+    def long_sweep(context):
+        started.set()
+        began = time.perf_counter()
+        try:
+            frequency_response(duffing, np.linspace(0.5, 2.5, 4000), "up", steps_per_period=256,
+                               transient_periods=1000)
+        finally:
+            ended.append(time.perf_counter() - began)
+
+    runner.submit(long_sweep)
+    assert started.wait(10)
+    time.sleep(0.3)
+    with qtbot.waitSignal(runner.finished, timeout=10000) as blocker:
+        runner.submit(lambda context: "newest")
+    assert blocker.args[1] == "newest"
+    assert ended and ended[0] < 2.0  # the full sweep would take minutes
+    runner.shutdown()

@@ -1,10 +1,13 @@
-"""Run slow work (compiling a law, sweeping frequencies) off the GUI thread.
+"""Run slow work (sweeping frequencies, long sections) off the GUI thread.
 
 A ``BackgroundRunner`` runs one job at a time in a worker thread. Each job
 gets a generation number; submitting a new job cancels the previous one, and
 results of any job but the newest are dropped, so stale parameters never
-reach the screen. Results, progress and errors come back as Qt signals,
-delivered in the GUI thread.
+reach the screen. A cancelled job also stops inside the model: the job runs
+under the model's ``cancellable`` scope, so a long sweep or section ends at
+its next slice (a fraction of a second) instead of running to the end.
+Results, progress and errors
+come back as Qt signals, delivered in the GUI thread.
 """
 
 from __future__ import annotations
@@ -16,6 +19,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 from PySide6.QtCore import QObject, Signal
 
+from springlab.model.work import CancelledError, CancelToken, cancellable
+
 __all__ = ["BackgroundRunner", "Cancelled", "JobContext"]
 
 log = logging.getLogger(__name__)
@@ -23,6 +28,18 @@ log = logging.getLogger(__name__)
 
 class Cancelled(Exception):  # noqa: N818 - a signal to stop, not an error
     """Raised inside a job by ``JobContext.check`` once a newer job was submitted."""
+
+
+class _JobToken(CancelToken):
+    """The model's cancel token of one job: cancelled once a newer job is submitted or ``cancel()`` runs."""
+
+    def __init__(self, context: JobContext) -> None:
+        super().__init__()
+        self._context = context
+
+    @property
+    def cancelled(self) -> bool:
+        return super().cancelled or self._context.cancelled
 
 
 class JobContext:
@@ -43,6 +60,7 @@ class JobContext:
     def progress(self, fraction: float) -> None:
         self.check()
         self._runner.progressed.emit(self.generation, float(fraction))
+
 
 
 class BackgroundRunner(QObject):
@@ -83,8 +101,9 @@ class BackgroundRunner(QObject):
             if context.cancelled:
                 return
             try:
-                result = job(context)
-            except Cancelled:
+                with cancellable(_JobToken(context)):
+                    result = job(context)
+            except (Cancelled, CancelledError):
                 return
             except Exception as error:  # reported to the GUI, never raised in the worker
                 log.exception("background job failed")
