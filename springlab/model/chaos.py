@@ -30,9 +30,10 @@ import numpy as np
 from numba import njit
 
 from . import kernels
-from .kernels import _INV_M as INV_M  # the register of 1/m, which the kernels' acceleration reads
+from .checks import check_finite
 from .kernels import DIVERGENCE_BOUND, driving_table, own_law, step
-from .oscillator import Oscillator, check_finite
+from .oscillator import Oscillator
+from .registers import INV_M
 from .schemes import get_scheme
 from .simulate import MAX_SAMPLES
 from .work import SLICE_STEPS, check_work, checkpoint
