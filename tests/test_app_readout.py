@@ -61,7 +61,7 @@ def test_the_nearest_stable_equilibrium_of_the_pendulum_is_a_well_not_the_top():
 
 def test_no_stable_equilibrium_is_said_in_words():
     text = describe(Oscillator(m=1.0, k=1.0, b=0.1, spring="-k*x - x**3"), (1.0, 0.0))
-    assert text["note"].startswith("nonlinear laws: no stable equilibrium; linearised at the saddle at x = 0 m")
+    assert text["note"] == "no stable equilibrium; linearised at the saddle at x = 0 m"
     assert text["zeta"] == "ζ = —  (inverted spring)"
     van_der_pol = Oscillator(m=1.0, k=1.0, b=0.1, damping="b*(x**2 - 1)*v")
     text = describe(van_der_pol, (0.5, 0.0))
@@ -71,14 +71,14 @@ def test_no_stable_equilibrium_is_said_in_words():
 
 def test_no_equilibrium_nearby_gives_dashes():
     text = describe(Oscillator(m=1.0, k=1.0, b=0.1, spring="k*(x - 100) + (x - 100)**3"), (0.0, 0.0))
-    assert text["note"].startswith("nonlinear laws: no equilibrium within")
+    assert text["note"] == "no equilibrium within 10 m of x₀"
     assert text["omega0"] == "ω₀ = —" and text["zeta"] == "ζ = —  (no equilibrium)"
 
 
 def test_a_driven_system_is_described_without_its_driving_and_a_load_moves_the_rest_state():
     duffing = find_preset("Duffing, hardening").oscillator
     text = describe(duffing, (0.0, 0.0))
-    assert text["note"] == "nonlinear laws: linearised at x = 0 m (undriven)"
+    assert text["note"] == "nonlinear laws: linearised at x = 0 m"  # of the spring without its driving
     assert text["omega0"] == "ω₀ = 1.000 rad/s"
     loaded = Oscillator(m=1.0, k=1.0, b=0.1, A=2.0, spring="k*x + x**3", forcing="A")  # constant: a load
     found = linearised(loaded, (0.0, 0.0))

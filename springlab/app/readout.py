@@ -127,12 +127,10 @@ def linearised(osc: Oscillator, state: tuple[float, float] = (0.0, 0.0)) -> Line
     x0, _v0 = state
     driven = osc.is_driven
     free = dataclasses.replace(osc, forcing="0") if driven else osc
-    undriven = " (undriven)" if driven else ""
     reach = max(SEARCH_HALF_WIDTH, SEARCH_HALF_WIDTH * abs(x0))
     found = find_equilibria(free, (x0 - reach, x0 + reach), max_count=SEARCH_COUNT)
     if not found:
-        return Linearisation(None, None, False,
-                             f"nonlinear laws: no equilibrium within {reach:.3g} m of x₀{undriven}")
+        return Linearisation(None, None, False, f"no equilibrium within {reach:.3g} m of x₀")
     judged = []
     for eq in found:
         k_eff, b_eff, vanishes = _stiffness(free, eq.x, 0.0)
@@ -142,19 +140,18 @@ def linearised(osc: Oscillator, state: tuple[float, float] = (0.0, 0.0)) -> Line
         stable = holds or (not vanishes and eq.kind in STABLE_KINDS)
         judged.append((abs(eq.x - x0), not stable, eq, k_eff, b_eff, vanishes))
     if not judged:
-        return Linearisation(None, None, False, f"nonlinear laws: no equilibrium to linearise at{undriven}")
+        return Linearisation(None, None, False, "no equilibrium to linearise at")
     stable_ones = [item for item in judged if not item[1]]
     _distance, _unstable, eq, k_eff, b_eff, vanishes = min(stable_ones or judged, key=lambda item: item[0])
     stable = bool(stable_ones)
     where = _place(eq.x)
     if vanishes:
-        prefix = "nonlinear laws: " if stable else "nonlinear laws: no stable equilibrium; "
-        return Linearisation(eq.x, None, stable, f"{prefix}no linear restoring force at {where}{undriven}")
+        prefix = "" if stable else "no stable equilibrium; "
+        return Linearisation(eq.x, None, stable, f"{prefix}no linear restoring force at {where}")
     linear = Oscillator(m=osc.m, k=k_eff, b=b_eff)
     if stable:
-        return Linearisation(eq.x, linear, True, f"nonlinear laws: linearised at {where}{undriven}")
-    return Linearisation(eq.x, linear, False,
-                         f"nonlinear laws: no stable equilibrium; linearised at the {eq.kind} at {where}{undriven}")
+        return Linearisation(eq.x, linear, True, f"nonlinear laws: linearised at {where}")
+    return Linearisation(eq.x, linear, False, f"no stable equilibrium; linearised at the {eq.kind} at {where}")
 
 
 def describe(osc: Oscillator, state: tuple[float, float] | None = None) -> dict[str, str]:
@@ -174,9 +171,11 @@ def describe(osc: Oscillator, state: tuple[float, float] | None = None) -> dict[
     if osc.has_default_laws:
         amplitude = steady_state_amplitude(osc) if osc.is_driven else None
     linear: Oscillator | None = osc
+    why = ""
     if not osc.is_linear:
         found = linearised(osc, state if state is not None else (0.0, 0.0))
         linear, note = found.oscillator, found.note
+        why = "no equilibrium" if found.x is None else "no linear restoring force"
     if constants:
         note = f"{note} · {constants}" if note else constants
     if amplitude is None:
@@ -184,7 +183,6 @@ def describe(osc: Oscillator, state: tuple[float, float] | None = None) -> dict[
     else:
         amplitude_text = f"X(ω) = {_number(amplitude, 'm')}"
     if linear is None:
-        why = "no equilibrium" if "no equilibrium" in note else "no linear restoring force"
         numbers = {"omega0": "ω₀ = —", "period": "T₀ = —", "zeta": f"ζ = —  ({why})", "quality": "Q = —",
                    "resonance": "ω_r = —"}
     else:
