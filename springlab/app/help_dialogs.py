@@ -151,7 +151,7 @@ class GuideDialog(QDialog):
         self.browser.setObjectName("guide_text")
         self.browser.setOpenExternalLinks(False)
         buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Close, self)
-        buttons.rejected.connect(self.close)
+        buttons.rejected.connect(self.reject)  # Close and Escape both reject: the dialog hides, kept for next time
         layout = QVBoxLayout(self)
         layout.addWidget(self.browser)
         layout.addWidget(buttons)
@@ -162,6 +162,7 @@ class GuideDialog(QDialog):
 
 
 def show_guide(window) -> GuideDialog:
+    """Show the guide (one per window, rebuilt so its shortcut table is current) without blocking the window."""
     dialog = getattr(window, "guide_dialog", None)
     if dialog is None:
         dialog = GuideDialog(window)
@@ -174,8 +175,11 @@ def show_guide(window) -> GuideDialog:
 
 
 def show_about(window) -> None:
+    """The About box with the library versions, for bug reports."""
     box = QMessageBox(window)
     box.setWindowTitle("About SpringLab")
     box.setText(about_html())
     box.setIconPixmap(app_icon().pixmap(96, 96))
+    box.setStandardButtons(QMessageBox.StandardButton.Ok)
+    box.setEscapeButton(QMessageBox.StandardButton.Ok)  # Escape closes it like OK
     box.exec()

@@ -1,18 +1,62 @@
-"""A row of phase-plane options: field density and style, overlays, and field time."""
+"""Rows of phase-plane options: field density and style, overlays, and field time.
+
+Also the keyboard order of editors: ``set_tab_order`` chains widgets in the
+order given, ``parameter_tab_order`` lists the parameter panel's editors as
+they read, left to right and top to bottom.
+"""
 
 from __future__ import annotations
 
+import itertools
 import math
+from collections.abc import Iterable
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QSize, Qt
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QSlider, QSpinBox, QVBoxLayout, QWidget
 
 from .phase_panel import FIELD_DENSITY_RANGE, PhasePlot
 
-__all__ = ["PhaseControls"]
+__all__ = ["PhaseControls", "set_tab_order", "parameter_tab_order"]
 
 #: Positions of the field-time slider over the run's duration.
 TIME_STEPS = 1000
+
+
+def set_tab_order(widgets: Iterable[QWidget | None]) -> None:
+    """Make Tab visit ``widgets`` in the order given (``None`` and widgets Tab cannot focus are skipped).
+
+    Qt's default order is the order of construction, so a row added later
+    (a law's constant) is reached last, after every other panel.
+    """
+    chain = [widget for widget in widgets if widget is not None and widget.focusPolicy() & Qt.FocusPolicy.TabFocus]
+    for first, second in itertools.pairwise(chain):
+        QWidget.setTabOrder(first, second)
+
+
+def parameter_tab_order(panel) -> list[QWidget]:
+    """The parameter panel's editors as they read: each row's slider then spin box, the run settings, the scheme.
+
+    ``panel`` is a ``ParameterPanel``: its ``sliders`` and ``spin_boxes`` hold the oscillator rows (m, k, b,
+    A, ω, then the laws' constants) in row order, and the run settings after them.
+    """
+    order: list[QWidget] = []
+    for name, slider in panel.sliders.items():
+        order += [slider, panel.spin_boxes[name]]
+    order += [box for name, box in panel.spin_boxes.items() if name not in panel.sliders]
+    order.append(panel.scheme_box)
+    return order
+
+
+class _NoteLabel(QLabel):
+    """A word-wrapping label that asks for its text on one line and wraps only when it gets less room.
+
+    A plain wrapping QLabel asks for a few short lines even where one long one fits.
+    """
+
+    def sizeHint(self) -> QSize:
+        margins = self.contentsMargins()
+        width = self.fontMetrics().horizontalAdvance(self.text()) + margins.left() + margins.right() + 2
+        return QSize(width, self.heightForWidth(width))
 
 
 class PhaseControls(QWidget):
@@ -58,8 +102,12 @@ class PhaseControls(QWidget):
         self.time_slider.setRange(0, TIME_STEPS)
         self.time_slider.setToolTip("Time t at which the driven field is drawn; dots mark every trajectory at t")
         self.time_slider.valueChanged.connect(self._time_moved)
-        self.time_label = QLabel(self)
+        self.time_label = _NoteLabel(self)
         self.time_label.setObjectName("field_time_label")
+        # Wrapping: beside the slider on one line when there is room, on two when the phase area is
+        # narrow (or zoomed in), so its text never widens the phase area past the window's edge.
+        self.time_label.setWordWrap(True)
+        self.time_label.setToolTip("The time t the field is drawn at, and the driving's phase ωt there")
 
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
@@ -79,6 +127,8 @@ class PhaseControls(QWidget):
         layout.addLayout(options)
         layout.addLayout(overlays)
         layout.addLayout(timing)
+        set_tab_order([self.field_box, self.density_box, self.style_box, self.nullcline_box, self.equilibria_box,
+                       self.manifold_box, self.time_slider])
         self.set_driving(0.0, 1.0)
 
     def _toggle(self, text: str, attribute: str, tip: str, slot) -> QCheckBox:
@@ -109,5 +159,5 @@ class PhaseControls(QWidget):
     def _label(self) -> None:
         t = self.field_time
         phase = math.fmod(self._omega * t, 2 * math.pi)
-        self.time_label.setText(f"t = {t:.2f} s · ωt mod 2π = {phase:.2f}" if self.time_slider.isEnabled()
-                                else "t = 0 (undriven)")
+        self.time_label.setText(f"t = {t:.2f} s · ωt mod 2π = {phase:.2f} rad" if self.time_slider.isEnabled()
+                                else "t = 0 (undriven: the field does not change)")

@@ -4,7 +4,8 @@ Linear laws get the closed-form curve at once. Nonlinear laws get an up- and
 a down-sweep simulated in the background (in chunks, so progress shows and a
 newer parameter set cancels the old sweep); the previous sweeps are faded
 meanwhile, and results for stale parameters are dropped. The current ω is a
-draggable line that moves the ω slider, and back.
+draggable line that moves the ω slider, and back. The legend lists only the
+curves drawn, and without driving the plot says so instead of drawing zeros.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import dataclasses
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QSignalBlocker, Qt, QTimer
+from PySide6.QtGui import QFont, QTextOption
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QProgressBar, QPushButton, QVBoxLayout, QWidget
 
 from springlab.model import Oscillator, frequency_response
@@ -25,7 +27,7 @@ from .specs import SPECS
 from .state import SimulationState
 from .theme import Theme
 
-__all__ = ["ResonancePanel", "sweep_both_ways", "SWEEP_POINTS"]
+__all__ = ["ResonancePanel", "sweep_both_ways", "has_driving", "SWEEP_POINTS", "NO_DRIVING"]
 
 #: Driving frequencies per sweep.
 SWEEP_POINTS = 200
@@ -33,6 +35,26 @@ SWEEP_POINTS = 200
 CHUNK = 20
 #: Quiet time after the last parameter change before a sweep starts.
 SWEEP_DELAY_MS = 250
+#: Least width of the panel [px]: a narrower plot of amplitude against ω is hard to read and its ω line hard to drag.
+MIN_WIDTH = 320
+#: What the plot says when there is nothing to respond to.
+NO_DRIVING = "No driving: set A > 0 to see the response"
+#: Times at which a driving law is tried, over a few periods of the frequencies swept.
+_PROBE_TIMES = np.linspace(0.0, 20.0, 201)
+
+
+def has_driving(osc: Oscillator) -> bool:
+    """True when the driving force is not zero at every time tried, at two frequencies (a sweep changes ω).
+
+    ``Oscillator.is_driven`` is False for ω = 0, yet a sweep drives at other
+    frequencies; what leaves nothing to sweep is a force that is always 0 (A = 0).
+    """
+    for omega in (1.0, 2.3):
+        with np.errstate(all="ignore"):
+            force = np.asarray(dataclasses.replace(osc, omega=omega).driving_force(_PROBE_TIMES), dtype=float)
+        if np.any(force != 0.0):
+            return True
+    return False
 
 
 def sweep_omegas(osc: Oscillator) -> np.ndarray:
@@ -81,10 +103,23 @@ class ResonancePanel(QWidget):
         self.plot = pg.PlotWidget(self)
         configure_plot(self.plot, "resonance_plot", "Driving frequency ω [rad/s]", "Amplitude X [m]")
         self.plot.setToolTip("Steady-state amplitude against driving frequency. Drag the line to change ω.")
-        self.plot.getPlotItem().addLegend(offset=(-10, 10))
-        self.analytic = self.plot.plot(name="closed form (linear)")
-        self.up = self.plot.plot(name="sweep up", symbol="t1", symbolSize=6)
-        self.down = self.plot.plot(name="sweep down", symbol="t", symbolSize=6)
+        self.legend = self.plot.getPlotItem().addLegend(offset=(-10, 10))
+        self.analytic = self.plot.plot()
+        self.up = self.plot.plot(symbol="t1", symbolSize=6)
+        self.down = self.plot.plot(symbol="t", symbolSize=6)
+        self._names = {self.analytic: "closed form (linear)", self.up: "sweep up", self.down: "sweep down"}
+        self._listed: tuple = ()  # the curves the legend lists now
+        # No-break spaces: "A > 0" never splits across lines.
+        self.hint = pg.TextItem(NO_DRIVING.replace("A > 0", "A\u00a0>\u00a00"), anchor=(0.5, 0.5))
+        self.hint.setObjectName("resonance_hint")
+        font = QFont(self.font())
+        font.setPointSizeF(1.3 * font.pointSizeF())
+        font.setBold(True)
+        self.hint.setFont(font)
+        self.hint.textItem.document().setDefaultTextOption(QTextOption(Qt.AlignmentFlag.AlignCenter))
+        self.hint.setParentItem(self.plot.getPlotItem().getViewBox())
+        self.hint.setVisible(False)
+        self.plot.getPlotItem().getViewBox().sigResized.connect(self._place_hint)
         self.marker = pg.InfiniteLine(angle=90, movable=True, label="ω", labelOpts={"position": 0.92})
         self.marker.setObjectName("resonance_marker")
         self.marker.setZValue(20)
@@ -102,21 +137,23 @@ class ResonancePanel(QWidget):
         self.cancel_button.clicked.connect(self.cancel)
         self.status = QLabel(self)
         self.status.setObjectName("resonance_status")
-        # Nothing in the row may resize the plot while a sweep starts or ends: a resize re-lays out
-        # and repaints every dock beside it.
+        # The status has a line of its own, the full width, so it wraps into a few lines rather than a
+        # column of single words. Nothing below may resize the plot while a sweep starts or ends (a
+        # resize re-lays out and repaints every dock beside it): the progress row keeps its room.
         self.status.setWordWrap(True)
         for widget in (self.progress, self.cancel_button):
             policy = widget.sizePolicy()
             policy.setRetainSizeWhenHidden(True)
             widget.setSizePolicy(policy)
         row = QHBoxLayout()
-        row.addWidget(self.status, 1)
-        row.addWidget(self.progress)
+        row.addWidget(self.progress, 1)
         row.addWidget(self.cancel_button)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.plot, 1)
+        layout.addWidget(self.status)
         layout.addLayout(row)
+        self.setMinimumWidth(MIN_WIDTH)
 
         self.runner = BackgroundRunner("sweeps", self)
         self.runner.finished.connect(self._sweep_done)
@@ -140,6 +177,8 @@ class ResonancePanel(QWidget):
             curve.setSymbolPen(pg.mkPen(colour))
         self.marker.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DashLine))
         self.marker.setHoverPen(pg.mkPen(theme.banner, width=3))
+        self.hint.setColor(theme.foreground)
+        self.legend.setLabelTextColor(theme.foreground)
 
     # -- following the state ---------------------------------------------------
     def showEvent(self, event) -> None:
@@ -156,6 +195,21 @@ class ResonancePanel(QWidget):
         if key == self._key:
             return
         self._key = key
+        if not has_driving(osc):
+            self.runner.cancel()
+            self._timer.stop()
+            self._busy(False)
+            for curve in (self.analytic, self.up, self.down):
+                curve.setData([], [])
+            self._fade(False)
+            self._sync_legend()
+            self.status.setText(f"{NO_DRIVING}.")
+            self.hint.setVisible(True)
+            self._place_hint()
+            self.plot.setRange(xRange=tuple(float(w) for w in sweep_omegas(osc)[[0, -1]]), yRange=(0.0, 1.0),
+                               padding=0)
+            return
+        self.hint.setVisible(False)
         if osc.has_default_laws:
             self.runner.cancel()
             self._timer.stop()
@@ -167,10 +221,12 @@ class ResonancePanel(QWidget):
             self.up.setData([], [])
             self.down.setData([], [])
             self._fade(False)
+            self._sync_legend()
             self.status.setText("Linear laws: the closed-form amplitude A/√((k − mω²)² + (bω)²).")
             self._fit(omegas, amplitude)
         else:
             self.analytic.setData([], [])
+            self._sync_legend()
             self._fade(True)
             shown = points(self.up) or points(self.down)
             self.status.setText("Nonlinear laws: sweeping up and down…" + (" (faded: the previous parameters)"
@@ -194,11 +250,13 @@ class ResonancePanel(QWidget):
         if not (np.isfinite(up).any() or np.isfinite(down).any()):
             self.up.setData([], [])
             self.down.setData([], [])
+            self._sync_legend()
             self.status.setText("Nonlinear laws: simulated sweeps diverged at every frequency; nothing to draw.")
             return
         for curve, amplitude in ((self.up, up), (self.down, down)):
             finite = np.isfinite(amplitude)  # diverged frequencies are left out, not drawn as NaN
             curve.setData(omegas[finite], amplitude[finite])
+        self._sync_legend()
         both = np.isfinite(up) & np.isfinite(down)
         gap = float(np.max(np.abs(up[both] - down[both]))) if both.any() else 0.0
         self.status.setText(f"Nonlinear laws: simulated sweeps ({len(omegas)} frequencies each way)"
@@ -212,6 +270,23 @@ class ResonancePanel(QWidget):
     def _sweep_progress(self, generation: int, fraction: float) -> None:
         if self.runner.is_current(generation):
             self.progress.setValue(round(100 * fraction))
+
+    def _sync_legend(self) -> None:
+        """List in the legend exactly the curves that draw something, in a fixed order."""
+        drawn = tuple(curve for curve in (self.analytic, self.up, self.down) if points(curve))
+        if drawn == self._listed:
+            return
+        self._listed = drawn
+        self.legend.clear()
+        for curve in drawn:
+            self.legend.addItem(curve, self._names[curve])
+        self.legend.setVisible(bool(drawn))
+
+    def _place_hint(self, *_args) -> None:
+        """Keep the no-driving hint in the middle of the plot area, wrapped to its width."""
+        rect = self.plot.getPlotItem().getViewBox().boundingRect()
+        self.hint.setTextWidth(max(80.0, 0.9 * rect.width()))
+        self.hint.setPos(rect.center())
 
     def _fade(self, faded: bool) -> None:
         for curve in (self.up, self.down):

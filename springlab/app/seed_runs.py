@@ -1,9 +1,14 @@
-"""Integrate every seed in batches and say in words why each one stopped."""
+"""Integrate every seed in batches and say in words why each one stopped.
+
+A seed stops where it leaves a region around the view (``escape_box``); when
+the view later grows or moves past that point, ``outgrown`` says so and
+``rerun_when_view_grows`` asks for the seeds to be run again.
+"""
 
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -12,7 +17,8 @@ from springlab.model import Oscillator, RunSettings, Solution, simulate_many
 
 from .seeds import Seed
 
-__all__ = ["SeedRun", "run_seeds", "escape_box", "seed_duration", "ESCAPE_FACTOR", "SEED_SAMPLE_BUDGET"]
+__all__ = ["SeedRun", "run_seeds", "escape_box", "seed_duration", "outgrown", "rerun_when_view_grows",
+           "ESCAPE_FACTOR", "SEED_SAMPLE_BUDGET"]
 
 #: A trajectory stops once it leaves a box this many times the view's size.
 ESCAPE_FACTOR = 10.0
@@ -24,7 +30,9 @@ SEED_SAMPLE_BUDGET = 1_000_000
 class SeedRun:
     """A seed's trajectory, backward part (if any) reversed in front of the forward part.
 
-    ``start`` is the index of the seed's own sample (t = 0).
+    ``start`` is the index of the seed's own sample (t = 0). ``escaped_at`` holds
+    the (x, v) where each part that left the escape box stopped: the first
+    sample outside it.
     """
 
     seed_id: int
@@ -33,6 +41,7 @@ class SeedRun:
     v: np.ndarray
     start: int
     stop_reason: str
+    escaped_at: tuple[tuple[float, float], ...] = ()
 
 
 def escape_box(xlim: tuple[float, float], ylim: tuple[float, float], factor: float = ESCAPE_FACTOR):
@@ -41,6 +50,40 @@ def escape_box(xlim: tuple[float, float], ylim: tuple[float, float], factor: flo
     cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
     hx, hy = 0.5 * factor * (x1 - x0), 0.5 * factor * (y1 - y0)
     return (cx - hx, cx + hx, cy - hy, cy + hy)
+
+
+def _inside(point: tuple[float, float], box) -> bool:
+    x, v = point
+    return box[0] < x < box[1] and box[2] < v < box[3]
+
+
+def outgrown(runs: dict[int, SeedRun], box) -> bool:
+    """True when some run stopped at the escape box and ``box`` now holds the point where it stopped.
+
+    Such a run would go on in ``box``: the view has grown (or moved) past
+    where it was cut, so the seeds should be run again.
+    """
+    return any(_inside(point, box) for run in runs.values() for point in run.escaped_at)
+
+
+def rerun_when_view_grows(plot, runs: Callable[[], dict[int, SeedRun]], rerun: Callable[[], None]) -> None:
+    """Call ``rerun()`` whenever ``plot``'s view changes so that a seed cut at its edge could go on.
+
+    ``plot`` is the ``PhasePlot`` (its ``escape_box()`` follows the view);
+    ``runs()`` gives the seed runs on screen. The check is a few comparisons
+    per escaped seed, cheap enough for every step of a wheel zoom.
+    """
+    def check(*_args) -> None:
+        if outgrown(runs(), plot.escape_box()):
+            rerun()
+
+    plot.getPlotItem().getViewBox().sigRangeChanged.connect(check)
+
+
+def _escape_point(solution: Solution | None) -> tuple[tuple[float, float], ...]:
+    if solution is None or solution.status != "escaped" or not len(solution.t):
+        return ()
+    return ((float(solution.x[-1]), float(solution.v[-1])),)
 
 
 def _reason(solution: Solution, run: RunSettings, label: str) -> str:
@@ -82,15 +125,16 @@ def run_seeds(osc: Oscillator, seeds: Iterable[Seed], run: RunSettings, box) -> 
     for seed in visible:
         parts = results[seed.id]
         fwd, back = parts.get("forward"), parts.get("backward")
+        escaped = _escape_point(fwd) + _escape_point(back)
         if fwd is not None and back is not None:
             t = np.concatenate([back.t[::-1], fwd.t[1:]])
             x = np.concatenate([back.x[::-1], fwd.x[1:]])
             v = np.concatenate([back.v[::-1], fwd.v[1:]])
             reason = f"{_reason(fwd, run, 'forward: ')}; {_reason(back, run, 'backward: ')}"
-            runs[seed.id] = SeedRun(seed.id, t, x, v, len(back.t) - 1, reason)
+            runs[seed.id] = SeedRun(seed.id, t, x, v, len(back.t) - 1, reason, escaped)
         elif back is not None:
             runs[seed.id] = SeedRun(seed.id, back.t[::-1], back.x[::-1], back.v[::-1], len(back.t) - 1,
-                                    _reason(back, run, "backward: "))
+                                    _reason(back, run, "backward: "), escaped)
         else:
-            runs[seed.id] = SeedRun(seed.id, fwd.t, fwd.x, fwd.v, 0, _reason(fwd, run, ""))
+            runs[seed.id] = SeedRun(seed.id, fwd.t, fwd.x, fwd.v, 0, _reason(fwd, run, ""), escaped)
     return runs
