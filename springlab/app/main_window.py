@@ -528,13 +528,15 @@ class MainWindow(QMainWindow):
     def step_zoom(self, steps: int) -> None:
         """Zoom ``steps`` presentation steps in (> 0) or out; a step in that the window cannot hold is undone.
 
-        The window's size never changes with the zoom: the largest zoom is the
-        one at which every view still gets its minimum size in the window.
+        The window's size never changes with the zoom. In a workspace, the
+        largest zoom is the one at which every view still gets its minimum
+        size in the window and the workspace's main view stays the largest;
+        without one, only ``ZOOM_LIMITS`` bound it.
         """
         before = self.zoom
         factor = before * ZOOM_STEP ** steps
         self.apply_zoom(1.0 if abs(factor - 1.0) < 1e-6 else factor)
-        if steps > 0 and self.zoom > before and not self.zoom_fits():
+        if steps > 0 and self.zoom > before and self.workspace is not None and not self.zoom_fits():
             self.apply_zoom(before)
             self.statusBar().showMessage("This is the largest zoom that fits the window", 4000)
 
