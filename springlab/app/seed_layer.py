@@ -1,8 +1,9 @@
 """Draw seeded trajectories in a plot: one curve per seed, styled by its palette slot.
 
-Colours come from the theme's colour-blind-safe palette; once every colour is
-taken, styles repeat the colours with another dash pattern. The selected seed
-is drawn on top and wider.
+Colours come from the theme's colour-blind-safe palette, where a style slot is
+the same colour family in every theme (so a seed keeps its family when the
+theme changes); once every colour is taken, styles repeat the colours with
+another dash pattern. The selected seed is drawn on top and wider.
 """
 
 from __future__ import annotations
@@ -27,10 +28,12 @@ DASHES = (Qt.PenStyle.SolidLine, Qt.PenStyle.DashLine, Qt.PenStyle.DotLine, Qt.P
 
 
 def seed_colour(theme: Theme, style: int) -> QColor:
+    """The colour of palette slot ``style`` in ``theme``: its family's variant for that theme."""
     return QColor(theme.seed_colours[style % len(theme.seed_colours)])
 
 
 def seed_dash(theme: Theme, style: int) -> Qt.PenStyle:
+    """Solid for the first round of colours, then another dash pattern for each round after."""
     return DASHES[(style // len(theme.seed_colours)) % len(DASHES)]
 
 
