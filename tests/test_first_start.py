@@ -1,8 +1,9 @@
 """A cold first start says in the window that the numerical kernels are being prepared, and only then.
 
 Each start is a fresh process with its own numba cache folder: empty for the first
-(the kernels compile, the note shows until the curves are drawn), filled by then for
-the second (no note).
+(the curves are drawn at once in plain Python while the kernels compile in the
+background, and the note shows until they are ready), filled by then for the second
+(no note).
 """
 
 from __future__ import annotations
@@ -25,12 +26,21 @@ window.show()
 note = window.first_start_note
 report = {"shown": note is not None and note.isVisible(), "text": note.text() if note is not None else "",
           "over_plots": note is not None and note.parentWidget() is window.splitter}
+import time
+from springlab.model import warm_start
 drawn = []
-window.first_drawn.connect(lambda: drawn.append(window.first_start_note is None and window.solution is not None))
-deadline = __import__("time").monotonic() + 120
-while not drawn and __import__("time").monotonic() < deadline:
+window.first_drawn.connect(lambda: drawn.append(window.solution is not None))
+deadline = time.monotonic() + 120
+while not drawn and time.monotonic() < deadline:
     app.processEvents()
-report["gone_when_drawn"] = drawn == [True]
+report["drawn"] = drawn == [True]
+report["shown_after_drawing"] = window.first_start_note is not None and window.first_start_note.isVisible()
+while not warm_start.kernels_loaded() and time.monotonic() < deadline:
+    app.processEvents()
+for _ in range(20):
+    app.processEvents()
+    time.sleep(0.05)
+report["gone_when_ready"] = warm_start.kernels_loaded() and window.first_start_note is None
 print(json.dumps(report))
 """
 
@@ -47,9 +57,9 @@ def test_the_note_shows_on_a_cold_start_only(tmp_path):
     cold = start(tmp_path / "numba")
     assert cold["shown"] and cold["over_plots"], cold
     assert cold["text"].startswith("Preparing the numerical kernels (first start only")
-    assert cold["gone_when_drawn"]
+    assert cold["drawn"] and cold["shown_after_drawing"] and cold["gone_when_ready"], cold
     warm = start(tmp_path / "numba")
-    assert not warm["shown"] and warm["gone_when_drawn"], warm
+    assert not warm["shown"] and warm["drawn"] and warm["gone_when_ready"], warm
 
 
 def test_the_check_reads_the_cache_index(tmp_path):
@@ -58,7 +68,7 @@ def test_the_check_reads_the_cache_index(tmp_path):
     probe = ("from springlab.app.features.first_start import kernels_will_compile\n"
              "from springlab.model import Oscillator, simulate\n"
              "before = kernels_will_compile()\n"
-             "simulate(Oscillator(), 1.0, 0.0, 1.0, 0.01, 'rk4')\n"
+             "simulate(Oscillator(), 1.0, 0.0, 1000.0, 0.01, 'rk4')\n"  # past the plain-Python first runs
              "print(before, kernels_will_compile())\n")
     first = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True, timeout=240)
     second = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True, timeout=240)

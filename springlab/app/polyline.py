@@ -15,6 +15,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from springlab.model.warm_start import also_load, compiled_or_python
+
 __all__ = ["thin_indices", "column_extrema_indices"]
 
 
@@ -101,7 +103,8 @@ def column_extrema_indices(t: np.ndarray, y: np.ndarray, pixel_width: float) -> 
     """
     if not (pixel_width > 0 and np.isfinite(pixel_width)) or len(t) < 5:
         return np.arange(len(t))
-    return _m4(np.ascontiguousarray(t, dtype=float), np.ascontiguousarray(y, dtype=float), 1.0 / pixel_width)
+    m4 = compiled_or_python(_m4, len(t))
+    return m4(np.ascontiguousarray(t, dtype=float), np.ascontiguousarray(y, dtype=float), 1.0 / pixel_width)
 
 
 def thin_indices(x: np.ndarray, y: np.ndarray, pixel_size: tuple[float, float], min_px: float = 1.5) -> np.ndarray:
@@ -111,5 +114,16 @@ def thin_indices(x: np.ndarray, y: np.ndarray, pixel_size: tuple[float, float], 
         # Up to two samples are all kept anyway; an empty curve (a plot before its first draw)
         # then never calls into numba, whose first call in a process costs a few tenths of a second.
         return np.arange(len(x))
-    return _greedy(np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(y, dtype=float),
-                   1.0 / px, 1.0 / py, float(min_px))
+    greedy = compiled_or_python(_greedy, len(x))
+    return greedy(np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(y, dtype=float),
+                  1.0 / px, 1.0 / py, float(min_px))
+
+
+def _load_compiled() -> None:
+    """Load both compiled thinners (with the model's kernels, in the background)."""
+    tiny = np.linspace(0.0, 1.0, 8)
+    _m4(tiny, tiny, 1.0)
+    _greedy(tiny, tiny, 1.0, 1.0, 1.5)
+
+
+also_load(_load_compiled)

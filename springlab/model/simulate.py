@@ -17,6 +17,7 @@ from . import kernels
 from .oscillator import Oscillator, check_finite
 from .run import step_count
 from .schemes import Scheme, get_scheme
+from .warm_start import LOAD_DELAY_S, PURE_PYTHON_STEPS, kernels_loaded, python_integrate, start_loading
 from .work import SLICE_STEPS, checkpoint
 
 __all__ = ["Solution", "simulate", "simulate_many", "MAX_STEPS", "MAX_SAMPLES"]
@@ -182,12 +183,15 @@ def simulate_many(
     codes = np.full(count, kernels.STATUS_RUNNING, dtype=np.int64)
     t = np.empty(n + 1)
     law = osc.kernel_parameters
+    integrate = kernels.integrate
+    if law[1] is None and law[2] is None and count * n <= PURE_PYTHON_STEPS and not kernels_loaded():
+        integrate = python_integrate()  # the same result, without waiting for numba to load the kernels
+        start_loading(LOAD_DELAY_S)
     per_slice = max(kernels.ANCHOR, SLICE_STEPS // count // kernels.ANCHOR * kernels.ANCHOR)
     start = 0
     while True:  # slices on multiples of ANCHOR: the same arithmetic as one call, and Ctrl-C in between
         stop = min(n, start + per_slice)
-        kernels.integrate(scheme.index, law, x0s, v0s, t0, signed_dt, n, box_values, start, stop, t, xs, vs,
-                          counts, codes)
+        integrate(scheme.index, law, x0s, v0s, t0, signed_dt, n, box_values, start, stop, t, xs, vs, counts, codes)
         if stop == n:
             break
         if not (codes == kernels.STATUS_RUNNING).any():

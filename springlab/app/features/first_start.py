@@ -5,22 +5,28 @@ The first simulation is the first call into numba; with its disk cache empty
 for a few seconds, and the freshly painted window would show empty plots with
 no word about why. ``install`` checks the cache index of the kernel the first
 draw runs (``springlab.jit_cache.will_compile``: one small file read) and, only
-when it is empty, shows a note centred over both plots that goes the moment
-the first curves are drawn.
+when it is empty, shows a note centred over both plots. The first curves are
+drawn at once in plain Python (``springlab.model.warm_start``); the note stays
+until the compiled kernels are ready, which the window starts preparing in
+the background as soon as those curves are painted (on every start: with a
+filled cache that is a load of a few tenths of a second).
 """
 
 from __future__ import annotations
 
-from PySide6.QtCore import QEvent, QObject, Qt
+from PySide6.QtCore import QEvent, QObject, Qt, QTimer
 from PySide6.QtWidgets import QLabel
 
 from springlab import jit_cache
+from springlab.model import warm_start
 
 __all__ = ["install", "COLD_START_S", "NOTE_TEXT", "kernels_will_compile"]
 
 #: Roughly how long the first draw takes with an empty cache on a 2-core machine [s].
 COLD_START_S = 5
 NOTE_TEXT = f"Preparing the numerical kernels (first start only, about {COLD_START_S} s)…"
+#: How often the note checks whether the kernels are ready [ms].
+POLL_MS = 250
 
 
 def kernels_will_compile() -> bool:
@@ -32,7 +38,7 @@ def kernels_will_compile() -> bool:
 
 
 class FirstStartNote(QLabel):
-    """A label centred over ``area`` (the plots), hidden after the window's first redraw."""
+    """A label centred over ``area`` (the plots), hidden once the compiled kernels are ready."""
 
     def __init__(self, window, text: str) -> None:
         area = window.splitter
@@ -45,7 +51,10 @@ class FirstStartNote(QLabel):
         self._window = window
         self._area = area
         area.installEventFilter(self)
-        window.redrawn.connect(self.done)
+        self._poll = QTimer(self)
+        self._poll.setInterval(POLL_MS)
+        self._poll.timeout.connect(self._check)
+        self._poll.start()
         self._place()
         self.show()
         self.raise_()
@@ -62,9 +71,13 @@ class FirstStartNote(QLabel):
             self._place()
         return False
 
+    def _check(self) -> None:
+        if warm_start.kernels_loaded():
+            self.done()
+
     def done(self) -> None:
-        """The first curves are drawn: the note goes for good."""
-        self._window.redrawn.disconnect(self.done)
+        """The compiled kernels are ready: the note goes for good."""
+        self._poll.stop()
         self._area.removeEventFilter(self)
         self.hide()
         self.deleteLater()
@@ -72,7 +85,8 @@ class FirstStartNote(QLabel):
 
 
 def install(window) -> None:
-    """Show the note if the window's first draw is still to come and will compile the kernels."""
+    """Prepare the compiled kernels once the first curves are painted; show the note if that means compiling."""
     window.first_start_note = None
+    window.first_drawn.connect(lambda: warm_start.start_loading())
     if window.solution is None and kernels_will_compile():
         window.first_start_note = FirstStartNote(window, NOTE_TEXT)
