@@ -295,3 +295,13 @@ def test_a_constant_row_that_the_laws_drop_edits_nothing_while_it_goes(qtbot, wi
     window.parameter_panel._slider_moved("abc", 7)
     window.parameter_panel._box_changed("abc", 1.5)
     assert window.state.oscillator.constants == {} and window.state.oscillator.spring == "k*x"
+
+
+def test_a_preset_replaces_a_rejected_formula_even_with_the_same_law(qtbot, window):
+    field = window.findChild(QLineEdit, "law_spring")
+    field.selectAll()
+    qtbot.keyClicks(field, "k*x + ")  # half typed: refused, the law in use stays k*x
+    assert field.property("invalid")
+    window.apply_preset(find_preset("Damped"))  # its spring is the same k*x
+    assert field.text() == "k*x" and not field.property("invalid")
+    assert not window.law_panel.errors["spring"].isVisible()

@@ -88,6 +88,7 @@ class LawPanel(QGroupBox):
             self._timers[law] = timer
         self._shown_laws: tuple[str, str, str] | None = None
         state.changed.connect(self.sync_from_state)
+        state.replaced.connect(self.reset_from_state)
         self.sync_from_state()
 
     # -- user input --------------------------------------------------------
@@ -138,6 +139,17 @@ class LawPanel(QGroupBox):
         return {law: bool(field.property("invalid")) for law, field in self.fields.items()}
 
     # -- state to widgets ----------------------------------------------------
+    def reset_from_state(self) -> None:
+        """Every field shows the law in use, with no error: a preset or a session replaces drafts too."""
+        self._shown_laws = None
+        for law, field in self.fields.items():
+            self._timers[law].stop()
+            with QSignalBlocker(field):
+                field.setText(getattr(self._state.oscillator, law))
+        self.sync_from_state()
+        for law in self.fields:
+            self._show_error(law, "")
+
     def sync_from_state(self) -> None:
         osc = self._state.oscillator
         laws = (osc.spring, osc.damping, osc.forcing)

@@ -44,7 +44,7 @@ from .presets import PRESETS, Preset
 from .readout import Readout
 from .redraw import RedrawScheduler
 from .seed_panel import SeedPanel
-from .seed_runs import SeedRun, run_seeds, seed_duration
+from .seed_runs import SeedRun, rerun_when_view_grows, run_seeds, seed_duration
 from .seeds import SeedList
 from .state import SimulationState
 from .theme import LIGHT, THEMES, Theme
@@ -178,6 +178,7 @@ class MainWindow(QMainWindow):
 
         self._build_menus()
         self.scheduler = RedrawScheduler(self.redraw, self)
+        rerun_when_view_grows(self.phase_plot, lambda: self.seed_runs, self.scheduler.request)
         tune_allocator()  # large arrays get pages of their own, so freeing them never leaves holes
         self.memory = IdleTrimmer(self)  # freed arrays go back to the system between bursts
         self.redrawn.connect(self.memory.poke)
@@ -366,7 +367,7 @@ class MainWindow(QMainWindow):
     def _build_menus(self) -> None:
         bar = self.menuBar()
         file_menu = bar.addMenu("&File")
-        self.quit_action = self.make_action("&Quit", self.close, QKeySequence.StandardKey.Quit, "Close SpringLab",
+        self.quit_action = self.make_action("&Quit", self.close, "Ctrl+Q", "Close SpringLab",
                                             "action_quit")
         file_menu.addAction(self.quit_action)
 
@@ -430,7 +431,7 @@ class MainWindow(QMainWindow):
         second; painting first shows the window without waiting for it. The readout needs no
         simulation, so it is filled in now.
         """
-        self.readout.show_oscillator(self.state.oscillator)
+        self.readout.show_oscillator(self.state.oscillator, (self.state.run.x0, self.state.run.v0))
         self.scheduler.hold()
         self.scheduler.request()
         after_next_paint(self, self._first_draw)
@@ -465,7 +466,7 @@ class MainWindow(QMainWindow):
         self.time_plot.show_solution(solution, self.seeds.seeds, self.seed_runs, cap)
         self.time_plot.show_time_cursor(self.phase_plot.field_time if osc.is_driven else None)
         self.seed_panel.set_runs(self.seed_runs)
-        self.readout.show_oscillator(osc)
+        self.readout.show_oscillator(osc, (run.x0, run.v0))
         messages = [] if solution.ok else [f"{solution.scheme}: {solution.message}"]
         seed_time = seed_duration(self.seeds.seeds, run)
         if seed_time < run.t_end:

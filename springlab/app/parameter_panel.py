@@ -28,6 +28,7 @@ from PySide6.QtWidgets import (
 
 from springlab.model import SCHEMES
 
+from .phase_controls import parameter_tab_order, set_tab_order
 from .specs import OSCILLATOR_SPECS, RUN_SPECS, ParameterSpec, constant_spec
 from .state import SimulationState
 
@@ -70,6 +71,7 @@ class ParameterPanel(QWidget):
 
         state.changed.connect(self.sync_from_state)
         self.sync_from_state()
+        set_tab_order(parameter_tab_order(self))
 
     # -- construction -----------------------------------------------------
     def _build_oscillator_group(self) -> QGroupBox:
@@ -124,6 +126,7 @@ class ParameterPanel(QWidget):
             slider.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
             slider.customContextMenuRequested.connect(lambda _pos, name=name: self._ask_range(name))
             self._constant_rows[name] = (label, slider, box)
+        set_tab_order(parameter_tab_order(self))
 
     def set_constant_range(self, name: str, low: float, high: float) -> None:
         """Let constant ``name``'s slider cover low … high (its spin box takes any value in its limits)."""

@@ -368,8 +368,10 @@ class PhasePlot(pg.PlotWidget):
             })
         self.equilibrium_markers.setData(spots)
 
-    @staticmethod
-    def _equilibrium_tip(x, y, data) -> str:
+    def _equilibrium_tip(self, x, y, data) -> str:
+        if self._oscillator is not None and self._oscillator.is_driven:
+            return (f"{data.description}, of the field frozen at t = {self.field_time:.2f} s: "
+                    "it moves with the driving, not a fixed point of the motion")
         return data.description
 
     def _draw_manifolds(self) -> None:

@@ -104,6 +104,7 @@ def _apply_state(window, session: Session) -> None:
         window.state.rejected.disconnect(refused.append)
     if not accepted:
         raise SessionError("", f"the window refused the parameters: {'; '.join(refused) or 'invalid values'}")
+    window.state.replaced.emit()
 
 
 def _apply_seeds(window, seeds: tuple[SeedRecord, ...]) -> None:

@@ -33,6 +33,7 @@ class SimulationState(QObject):
 
     changed = Signal()
     rejected = Signal(str)
+    replaced = Signal()  # everything replaced at once (a preset, an opened session): editors drop their drafts
 
     def __init__(self, preset: Preset = DEFAULT_PRESET, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -116,6 +117,7 @@ class SimulationState(QObject):
         self._oscillator, self._run = preset.oscillator, preset.run
         self._preset_name = preset.name
         self.changed.emit()
+        self.replaced.emit()
 
     @staticmethod
     def _validated_run(run: RunSettings) -> RunSettings:
