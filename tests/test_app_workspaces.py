@@ -158,3 +158,23 @@ def test_workspace_shortcuts_are_free_and_in_the_guide(window):
     for workspace in WORKSPACES:
         for shortcut in workspace.shortcuts:
             assert shortcut in table
+
+
+@pytest.mark.parametrize("screen", [(1280, 720)], indirect=True)
+def test_the_app_reopens_in_the_workspace_it_closed_in(qtbot, screen, tmp_path):
+    from PySide6.QtCore import QSettings
+
+    from springlab.app.main_window import WORKSPACE_KEY
+
+    settings = QSettings(str(tmp_path / "SpringLab.ini"), QSettings.Format.IniFormat)
+    first = open_window(qtbot)
+    first.sessions.settings, first.sessions.started = settings, True  # as the running app's sessions
+    first.workspace_actions["chaos"].trigger()
+    assert settings.value(WORKSPACE_KEY) == "chaos"
+
+    second = MainWindow(paint_first=True)
+    qtbot.addWidget(second)
+    second.sessions.settings, second.sessions.started = settings, True
+    second.show()
+    qtbot.waitUntil(lambda: second.workspace == "chaos", timeout=3000)
+    assert second.workspace_actions["chaos"].isChecked() and second.poincare_dock.isVisible()

@@ -73,6 +73,8 @@ MIN_PLOT_SIDE = 160
 #: Smallest window the user may make; the layout never raises it, so the window never resizes itself.
 MIN_WINDOW = QSize(480, 360)
 QWIDGETSIZE_MAX = (1 << 24) - 1
+#: The settings key of the workspace the window shows, so that the app reopens in it.
+WORKSPACE_KEY = "window/workspace"
 
 
 class MainWindow(QMainWindow):
@@ -300,7 +302,15 @@ class MainWindow(QMainWindow):
         action = getattr(self, "workspace_actions", {}).get(workspace.key)
         if action is not None:
             action.setChecked(True)
+        settings = self._started_settings()
+        if settings is not None:
+            settings.setValue(WORKSPACE_KEY, workspace.key)
         self.workspace_changed.emit(workspace.key)
+
+    def _started_settings(self):
+        """The user's settings once the running app has started the sessions (never in a bare window)."""
+        sessions = self.__dict__.get("sessions")
+        return sessions.settings if sessions is not None and getattr(sessions, "started", False) else None
 
     def _raise_docks_when_opened(self) -> None:
         """A dock opened from a menu comes to the front, also when it is tabbed behind another."""
@@ -315,7 +325,14 @@ class MainWindow(QMainWindow):
             QTimer.singleShot(0, self._fit_after_first_show)
 
     def _fit_after_first_show(self) -> None:
-        if fit_to_screen(self) and self.workspace is not None:
+        """On screen, frame included; in the workspace the settings name, if the app saved one."""
+        settings = self._started_settings()
+        saved = settings.value(WORKSPACE_KEY) if settings is not None else None
+        known = {workspace.key for workspace in WORKSPACES}
+        if self.workspace is not None and isinstance(saved, str) and saved in known:
+            fit_to_screen(self)
+            self.apply_workspace(saved)  # the splitter is no part of the saved dock state: arrange it all
+        elif fit_to_screen(self) and self.workspace is not None:
             self.apply_workspace(self.workspace)
 
     # -- parts built on demand ----------------------------------------------
