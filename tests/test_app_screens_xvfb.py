@@ -259,6 +259,9 @@ def _probe(out: Path) -> None:
     deadline = time.monotonic() + 5
     while time.monotonic() < deadline and window.frameGeometry() == window.geometry():
         wait(50)  # until openbox has framed it
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and getattr(window, "first_start_note", None) is not None:
+        wait(100)  # a cold start's note over the plots stays until the kernels are compiled
     settle(window)
     screen = window.screen()
     available = screen.availableGeometry()

@@ -37,6 +37,8 @@ def open_window(qtbot) -> MainWindow:
     win.show()
     qtbot.waitExposed(win)
     settle(qtbot, win)
+    # A cold first start shows a note over the plots until the kernels are compiled; its size is not the layout's.
+    qtbot.waitUntil(lambda: getattr(win, "first_start_note", None) is None, timeout=60_000)
     qtbot.wait(20)  # the workspace's second sizing pass, on the next event-loop turn
     return win
 
