@@ -24,8 +24,11 @@ from springlab.app import MainWindow
 window = MainWindow(paint_first=True)
 window.show()
 note = window.first_start_note
+splitter = window.splitter
+over = note is not None and splitter.geometry().contains(note.geometry().center())
 report = {"shown": note is not None and note.isVisible(), "text": note.text() if note is not None else "",
-          "over_plots": note is not None and note.parentWidget() is window.splitter}
+          "over_plots": over and note.parentWidget() is window.centralWidget(),
+          "not_a_pane": note is None or splitter.indexOf(note) == -1}
 import time
 from springlab.model import warm_start
 drawn = []
@@ -55,7 +58,7 @@ def start(cache: Path) -> dict:
 
 def test_the_note_shows_on_a_cold_start_only(tmp_path):
     cold = start(tmp_path / "numba")
-    assert cold["shown"] and cold["over_plots"], cold
+    assert cold["shown"] and cold["over_plots"] and cold["not_a_pane"], cold
     assert cold["text"].startswith("Preparing the numerical kernels (first start only")
     assert cold["drawn"] and cold["shown_after_drawing"] and cold["gone_when_ready"], cold
     warm = start(tmp_path / "numba")

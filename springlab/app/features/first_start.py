@@ -42,7 +42,8 @@ class FirstStartNote(QLabel):
 
     def __init__(self, window, text: str) -> None:
         area = window.splitter
-        super().__init__(text, area)
+        # A child of the splitter would become one of its panes: the label floats on the central widget.
+        super().__init__(text, window.centralWidget())
         self.setObjectName("first_start_note")
         self.setAlignment(Qt.AlignmentFlag.AlignCenter)
         self.setWordWrap(True)
@@ -64,10 +65,12 @@ class FirstStartNote(QLabel):
         width = min(max(area.width() - 40, 200), 640)
         self.setFixedWidth(width)
         self.adjustSize()
-        self.move((area.width() - self.width()) // 2, max((area.height() - self.height()) // 2, 0))
+        corner = area.mapTo(self.parentWidget(), area.rect().topLeft())
+        self.move(corner.x() + (area.width() - self.width()) // 2,
+                  corner.y() + max((area.height() - self.height()) // 2, 0))
 
     def eventFilter(self, watched: QObject, event: QEvent) -> bool:
-        if watched is self._area and event.type() == QEvent.Type.Resize:
+        if watched is self._area and event.type() in (QEvent.Type.Resize, QEvent.Type.Move):
             self._place()
         return False
 
