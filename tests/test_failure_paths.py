@@ -86,7 +86,8 @@ SIMULATE = """
     import sys
     import springlab.model as model
     from springlab import jit_cache
-    solution = model.simulate(model.Oscillator(m=1.0, k=1.0, b=0.3), 1.0, 0.0, 10.0, 0.01, "rk4")
+    # 100,000 steps: past the plain-Python first runs (warm_start), so the compiled kernels run and are cached
+    solution = model.simulate(model.Oscillator(m=1.0, k=1.0, b=0.3), 1.0, 0.0, 10.0, 0.0001, "rk4")
     print(solution.status, len(solution))
     print("choice", jit_cache.choice().kind, jit_cache.choice().path)
     print("qt loaded", any(name.startswith("PySide6") for name in sys.modules))
@@ -113,7 +114,7 @@ def test_a_read_only_install_caches_in_a_private_temporary_folder(tmp_path, bloc
     result = run_python(SIMULATE, read_only_install, env)
     assert result.returncode == 0, result.stderr
     lines = result.stdout.splitlines()
-    assert lines[0] == "complete 1001"
+    assert lines[0] == "complete 100001"
     folder = tmp_path / "tmp" / f"springlab-numba-{os.getuid()}"
     assert lines[1] == f"choice temporary {folder}"
     assert lines[2] == "qt loaded False"
@@ -143,7 +144,7 @@ def test_with_nothing_writable_caching_is_off_and_the_app_still_computes(tmp_pat
     code = f"import tempfile\ntempfile.tempdir = {str(blocker / 'tmp')!r}\n" + textwrap.dedent(SIMULATE)
     result = run_python(code, read_only_install, env)
     assert result.returncode == 0, result.stderr
-    assert result.stdout.splitlines()[:2] == ["complete 1001", "choice off None"]
+    assert result.stdout.splitlines()[:2] == ["complete 100001", "choice off None"]
     messages = result.stderr.strip().splitlines()
     assert len(messages) == 1, result.stderr
     assert "cannot be cached on disk" in messages[0] and "Set NUMBA_CACHE_DIR" in messages[0]
