@@ -20,6 +20,8 @@ __all__ = ["Seed", "SeedList", "DIRECTIONS", "MAX_SEEDS"]
 
 #: Most seeds at once; more would make every slider move slow.
 MAX_SEEDS = 200
+#: Seed edits that can be undone; older ones are forgotten, so a lesson-long session does not grow.
+UNDO_LIMIT = 500
 #: Which way from its start a seed is integrated.
 DIRECTIONS = ("forward", "backward", "both")
 
@@ -62,6 +64,7 @@ class SeedList(QObject):
         self._seeds: tuple[Seed, ...] = ()
         self._ids = itertools.count(1)
         self.undo_stack = QUndoStack(self)
+        self.undo_stack.setUndoLimit(UNDO_LIMIT)  # each step keeps two tuples of up to MAX_SEEDS seeds
         self.selected_id: int | None = None
 
     # -- reading ----------------------------------------------------------
