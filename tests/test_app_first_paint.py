@@ -107,16 +107,25 @@ FIRST_PAINT = textwrap.dedent("""
                       for attr, value in vars(module).items() if isinstance(value, Dispatcher) and value.signatures)
     before = used()
     window.flush_redraw()
-    print(before, bool(used()))
+    drawn = window.solution is not None
+    after_draw = bool(used())
+    import time
+    from springlab.model import warm_start
+    warm_start.start_loading()
+    deadline = time.monotonic() + 120
+    while not warm_start.kernels_loaded() and time.monotonic() < deadline:
+        time.sleep(0.02)
+    print(before, drawn, after_draw, bool(used()))
 """)
 
 
 def test_nothing_calls_numba_before_the_first_paint():
-    """numba's first call in a process costs a few tenths of a second: the first frame must not wait for it."""
+    """numba's first call in a process costs a few tenths of a second: neither the first frame nor the first
+    curves wait for it (they run in plain Python); the compiled kernels load afterwards."""
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
     result = subprocess.run([sys.executable, "-c", FIRST_PAINT], cwd=ROOT, env=env, capture_output=True, text=True,
                             timeout=300, check=True)
-    assert result.stdout.strip().splitlines()[-1] == "[] True"
+    assert result.stdout.strip().splitlines()[-1] == "[] True False True"
 
 
 IMPORT_ORDER = textwrap.dedent("""
