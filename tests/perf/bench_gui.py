@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -310,32 +311,51 @@ print(clock.at, clock.at)
 """
 
 
-def _bare_startup_run() -> float:
-    out = subprocess.run([sys.executable, "-c", BARE_STARTUP_SCRIPT], check=True, capture_output=True, text=True,
+#: ``pip install .`` brings no scipy, and numba imports it at its first call when it is there: the startup runs
+#: hide it (as an installed app has it), unless --with-scipy.
+HIDE_SCIPY = "import sys\nsys.modules['scipy'] = None\n"
+
+
+def _run(script: str, env: dict | None = None) -> tuple[str, float]:
+    """The last line a fresh process prints, and the CPU seconds it used (its threads included)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    out = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True, text=True, env=env,
                          cwd=ROOT)
-    return float(out.stdout.strip().splitlines()[-1].split()[0])
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return out.stdout.strip().splitlines()[-1], cpu
 
 
-def _startup_run(paint_first: bool) -> tuple[float, float]:
-    script = STARTUP_SCRIPT.replace("PAINT_FIRST", str(paint_first))
+def _bare_startup_run(prefix: str) -> tuple[float, float]:
+    line, cpu = _run(prefix + BARE_STARTUP_SCRIPT)
+    return float(line.split()[0]), cpu
+
+
+def _startup_run(paint_first: bool, prefix: str = "") -> tuple[float, float, float]:
+    script = prefix + STARTUP_SCRIPT.replace("PAINT_FIRST", str(paint_first))
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH"))))}
     env.pop("PYTHONDONTWRITEBYTECODE", None)  # an installed package has its .pyc; compiling each run is ~0.15 s
-    out = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True, text=True, env=env, cwd=ROOT)
-    painted, curves = out.stdout.strip().splitlines()[-1].split()
-    return float(painted), float(curves)
+    line, cpu = _run(script, env)
+    painted, curves = line.split()
+    return float(painted), float(curves), cpu
 
 
-def bench_startup(runs: int = 7) -> dict[str, tuple[float, float, float]]:
+def bench_startup(runs: int = 7, with_scipy: bool = False) -> dict[str, tuple[float, float, float]]:
     """Median, min and max seconds of each startup figure over ``runs`` fresh processes (runs alternate)."""
-    _startup_run(True)  # warm the JIT cache and the file cache
-    _bare_startup_run()
-    samples: dict[str, list[float]] = {"first": [], "curves": [], "sync": [], "bare": []}
+    prefix = "" if with_scipy else HIDE_SCIPY
+    _startup_run(True, prefix)  # warm the JIT cache and the file cache
+    _bare_startup_run(prefix)
+    samples: dict[str, list[float]] = {"first": [], "curves": [], "sync": [], "bare": [], "curves_cpu": [],
+                                       "bare_cpu": []}
     for _ in range(runs):
-        painted, curves = _startup_run(True)
+        painted, curves, cpu = _startup_run(True, prefix)
         samples["first"].append(painted)
         samples["curves"].append(curves)
-        samples["sync"].append(_startup_run(False)[0])
-        samples["bare"].append(_bare_startup_run())
+        samples["curves_cpu"].append(cpu)
+        samples["sync"].append(_startup_run(False, prefix)[0])
+        bare, bare_cpu = _bare_startup_run(prefix)
+        samples["bare"].append(bare)
+        samples["bare_cpu"].append(bare_cpu)
     return {key: (statistics.median(v), min(v), max(v)) for key, v in samples.items()}
 
 
@@ -367,21 +387,25 @@ def describe_interpreter() -> list[str]:
     ]
 
 
-def print_startup(runs: int) -> None:
+def print_startup(runs: int, with_scipy: bool = False) -> None:
     for line in describe_interpreter():
         print(line)
-    figures = bench_startup(runs)
-    print(f"startup with a warm JIT cache, {runs} fresh processes each, seconds:")
+    figures = bench_startup(runs, with_scipy)
+    print(f"startup with a warm JIT cache, {runs} fresh processes each, seconds "
+          f"({'scipy importable' if with_scipy else 'scipy hidden, as pip install . has it'}):")
     print(f"{'case':<56}{'median':>8}{'min':>8}{'max':>8}{'target':>10}")
     rows = (("bare", "bare pyqtgraph window painting two plots (the floor)", ""),
             ("first", "first painted window (the app: curves follow)", ""),
             ("curves", "first painted window with the curves drawn", "<= 1.5x"),
-            ("sync", "MainWindow() that draws first, its first turn painted", ""))
+            ("sync", "MainWindow() that draws first, its first turn painted", ""),
+            ("bare_cpu", "  CPU of the bare pyqtgraph process", ""),
+            ("curves_cpu", "  CPU of the app process to its curves", ""))
     for key, label, target in rows:
         median, low, high = figures[key]
         print(f"{label:<56}{median:>8.3f}{low:>8.3f}{high:>8.3f}{target:>10}")
-    print(f"{'ratio: curves drawn / bare pyqtgraph floor':<56}{figures['curves'][0] / figures['bare'][0]:>8.2f}"
-          f"{'':>16}{'<= 1.5':>10}")
+    print(f"{'ratio: curves drawn / bare pyqtgraph floor, wall':<56}"
+          f"{figures['curves'][0] / figures['bare'][0]:>8.2f}{'':>16}{'<= 1.5':>10}")
+    print(f"{'ratio: the same, CPU':<56}{figures['curves_cpu'][0] / figures['bare_cpu'][0]:>8.2f}")
 
 
 def main() -> None:
@@ -389,10 +413,11 @@ def main() -> None:
     parser.add_argument("--startup-only", action="store_true", help="only the startup figures (no redraw bench)")
     parser.add_argument("--no-startup", action="store_true", help="only the redraw bench (no startup figures)")
     parser.add_argument("--runs", type=int, default=7, help="fresh processes per startup figure (default 7)")
+    parser.add_argument("--with-scipy", action="store_true", help="let numba import scipy, as a dev environment does")
     args = parser.parse_args()
     sys.path.insert(0, str(ROOT))
     if args.startup_only:
-        print_startup(args.runs)
+        print_startup(args.runs, args.with_scipy)
         return
     app = QApplication.instance() or QApplication([])
     from springlab.pg_setup import configure_pyqtgraph
@@ -422,7 +447,7 @@ def main() -> None:
     window.close()
     if not args.no_startup:
         print()
-        print_startup(args.runs)
+        print_startup(args.runs, args.with_scipy)
 
 
 if __name__ == "__main__":
