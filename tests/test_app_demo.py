@@ -402,3 +402,20 @@ def test_the_playback_label_shows_the_duration_before_playing(qtbot, window):
     assert label == f"t = 0.00 s of {window.state.run.t_end:.2f} s"
     window.state.set_value("t_end", 20.0)
     qtbot.waitUntil(lambda: window.demo.controls.time_label.text().endswith("of 20.00 s"), timeout=3000)
+
+
+def test_a_zoom_far_in_while_playing_stops_caching_what_no_longer_fits_a_pixmap(qtbot, window):
+    """Found by the soak: zooming far in while playing left curves cached, and Qt painted them into a null pixmap."""
+    from PySide6.QtWidgets import QGraphicsItem
+
+    settle(qtbot, window)
+    curve = window.phase_plot.trajectory
+    window.demo.clock.play()
+    assert curve.cacheMode() == QGraphicsItem.CacheMode.DeviceCoordinateCache
+    view = window.phase_plot.getPlotItem().getViewBox()
+    (x0, x1), (y0, y1) = view.viewRange()
+    cx, cy, wx, wy = (x0 + x1) / 2, (y0 + y1) / 2, (x1 - x0) * 1e-6, (y1 - y0) * 1e-6
+    view.setRange(xRange=(cx - wx, cx + wx), yRange=(cy - wy, cy + wy), padding=0)  # before any paint
+    assert curve.cacheMode() == QGraphicsItem.CacheMode.NoCache
+    window.repaint()
+    window.demo.clock.pause()

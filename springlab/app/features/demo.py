@@ -113,6 +113,10 @@ class ClassroomDemo(QObject):
         window.redrawn.connect(self._build_tabs_when_idle)
         self.clock.timeChanged.connect(self.show_time)
         self.clock.playingChanged.connect(self._cache_plots)
+        for plot in (window.time_plot, window.phase_plot):
+            # A zoom or resize while playing changes each cached item's size in pixels: decide again, before
+            # Qt paints, which items still fit a pixmap (one zoomed far in would get a null one).
+            plot.getPlotItem().getViewBox().sigTransformChanged.connect(self._view_changed)
         for key, dock in (("animation", self.animation_dock), ("energy", self.energy_dock),
                           ("comparison", self.comparison_dock)):
             dock.visibilityChanged.connect(lambda shown, key=key: self._shown(key, shown))
@@ -279,6 +283,10 @@ class ClassroomDemo(QObject):
             self.comparison.set_case(w.state.oscillator, w.state.run)
         self._cache_plots(self.clock.playing)  # items made by this redraw too
         self.show_time(self.clock.t)
+
+    def _view_changed(self, *_args) -> None:
+        if self.clock.playing:
+            self._cache_plots(True)
 
     def _cache_plots(self, playing: bool) -> None:
         cache_plot_items((self.window.time_plot, self.window.phase_plot), playing, self.cursors.items)
