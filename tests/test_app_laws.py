@@ -305,3 +305,16 @@ def test_a_preset_replaces_a_rejected_formula_even_with_the_same_law(qtbot, wind
     window.apply_preset(find_preset("Damped"))  # its spring is the same k*x
     assert field.text() == "k*x" and not field.property("invalid")
     assert not window.law_panel.errors["spring"].isVisible()
+
+
+def test_a_law_error_takes_the_warning_colour_of_the_theme(qtbot, window):
+    from springlab.app.theme import DARK, LIGHT
+
+    field = window.findChild(QLineEdit, "law_spring")
+    field.selectAll()
+    qtbot.keyClicks(field, "k*x^3")
+    assert LIGHT.banner in window.law_panel.errors["spring"].styleSheet()
+    window.set_theme("dark")
+    assert DARK.banner in window.law_panel.errors["spring"].styleSheet() and DARK.banner in field.styleSheet()
+    window.set_theme("light")
+    assert LIGHT.banner in window.law_panel.errors["spring"].styleSheet()

@@ -9,7 +9,8 @@ shown in math form.
 
 from __future__ import annotations
 
-from PySide6.QtCore import QSignalBlocker, QTimer, Signal
+from PySide6.QtCore import QEvent, QSignalBlocker, QTimer, Signal
+from PySide6.QtGui import QPalette
 from PySide6.QtWidgets import QComboBox, QGridLayout, QGroupBox, QLabel, QLineEdit, QWidget
 
 from springlab.model import parse_formula, pretty
@@ -17,6 +18,7 @@ from springlab.model.formula import LAW_VARIABLES
 
 from .law_catalog import NAMED_LAWS, name_of
 from .state import SimulationState
+from .theme import DARK, LIGHT
 
 __all__ = ["LawPanel", "APPLY_DELAY_MS"]
 
@@ -73,7 +75,7 @@ class LawPanel(QGroupBox):
             error = QLabel(self)
             error.setObjectName(f"law_{law}_error")
             error.setWordWrap(True)
-            error.setStyleSheet("QLabel { color: #B00020; }")
+            error.setStyleSheet(f"QLabel {{ color: {self._error_colour()}; }}")
             error.setVisible(False)
             timer = QTimer(self)
             timer.setSingleShot(True)
@@ -128,11 +130,25 @@ class LawPanel(QGroupBox):
     def _show_error(self, law: str, message: str) -> None:
         field = self.fields[law]
         field.setProperty("invalid", bool(message))
-        field.setStyleSheet("QLineEdit { border: 2px solid #B00020; }" if message else "")
+        field.setStyleSheet(f"QLineEdit {{ border: 2px solid {self._error_colour()}; }}" if message else "")
         field.setToolTip(message or self._tips[law])
         self.errors[law].setText(f"Not applied: {message}. The last valid law stays in use." if message else "")
         self.errors[law].setVisible(bool(message))
         self.shown[law].setVisible(not message)
+
+    def _error_colour(self) -> str:
+        """The theme's warning colour: a dark red on a light window, a light one on a dark window."""
+        dark = self.palette().color(QPalette.ColorRole.Window).lightnessF() < 0.5
+        return (DARK if dark else LIGHT).banner
+
+    def changeEvent(self, event) -> None:
+        super().changeEvent(event)
+        if event.type() == QEvent.Type.PaletteChange:  # a theme switch: errors take its warning colour
+            colour = self._error_colour()
+            for law, label in self.errors.items():
+                label.setStyleSheet(f"QLabel {{ color: {colour}; }}")
+                if self.fields[law].property("invalid"):
+                    self.fields[law].setStyleSheet(f"QLineEdit {{ border: 2px solid {colour}; }}")
 
     @property
     def invalid(self) -> dict[str, bool]:
