@@ -112,11 +112,12 @@ def _load_session(path: str):
 
 
 def _import_the_model_before_qt() -> None:
-    """numpy, numba and the model, before PySide6 is imported.
+    """numpy and the model, before PySide6 is imported.
 
     From its import on, PySide6 reads the source of every module imported after it (with
-    inspect.getsource, looking for its opt-in ``__feature__`` switches); numpy and numba are
-    some 300 modules of the start, about 70 ms of that reading when they come after Qt.
+    inspect.getsource, looking for its opt-in ``__feature__`` switches); numpy is a good part
+    of the start's modules. numba is not imported here at all: the model compiles its kernels
+    on first use (``springlab.model.jit``), after the first curves are painted.
     """
     import springlab.model  # noqa: F401
 

@@ -146,10 +146,11 @@ IMPORT_ORDER = textwrap.dedent("""
 """)
 
 
-def test_the_app_imports_numpy_and_numba_before_qt():
-    """PySide6 reads the source of each module imported after it; the ~300 of numpy and numba need not be."""
+def test_the_app_imports_numpy_before_qt_and_numba_not_at_all():
+    """PySide6 reads the source of each module imported after it; numpy's need not be, and numba waits for the
+    first curves (it loads in the background once they are painted)."""
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
     result = subprocess.run([sys.executable, "-c", IMPORT_ORDER], cwd=ROOT, env=env, capture_output=True, text=True,
                             timeout=300, check=True)
     order = result.stdout.split()
-    assert order.index("numpy") < order.index("PySide6") and order.index("numba") < order.index("PySide6"), order
+    assert order.index("numpy") < order.index("PySide6") and "numba" not in order, order

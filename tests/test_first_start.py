@@ -23,12 +23,6 @@ app = QApplication([])
 from springlab.app import MainWindow
 window = MainWindow(paint_first=True)
 window.show()
-note = window.first_start_note
-splitter = window.splitter
-over = note is not None and splitter.geometry().contains(note.geometry().center())
-report = {"shown": note is not None and note.isVisible(), "text": note.text() if note is not None else "",
-          "over_plots": over and note.parentWidget() is window.centralWidget(),
-          "not_a_pane": note is None or splitter.indexOf(note) == -1}
 import time
 from springlab.model import warm_start
 drawn = []
@@ -36,8 +30,15 @@ window.first_drawn.connect(lambda: drawn.append(window.solution is not None))
 deadline = time.monotonic() + 120
 while not drawn and time.monotonic() < deadline:
     app.processEvents()
+app.processEvents()
+note = window.first_start_note
+splitter = window.splitter
+over = note is not None and splitter.geometry().contains(note.geometry().center())
+report = {"shown": note is not None and note.isVisible(), "text": note.text() if note is not None else "",
+          "over_plots": over and note.parentWidget() is window.centralWidget(),
+          "not_a_pane": note is None or splitter.indexOf(note) == -1}
 report["drawn"] = drawn == [True]
-report["shown_after_drawing"] = window.first_start_note is not None and window.first_start_note.isVisible()
+report["shown_after_drawing"] = report["shown"]
 while not warm_start.kernels_loaded() and time.monotonic() < deadline:
     app.processEvents()
 for _ in range(20):

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from springlab.model import Oscillator, kernels
+from springlab.model.jit import compiled
 from springlab.model.warm_start import compiled_or_python, python_integrate
 
 T = 12 * math.pi
@@ -19,7 +20,7 @@ DT = T / 5000
 
 def _integrate(integrate, osc, scheme, x0s, v0s, n, dt, box):
     count = len(x0s)
-    xs, vs, ts = np.empty((count, n + 1)), np.empty((count, n + 1)), np.empty(n + 1)
+    xs, vs, ts = np.full((count, n + 1), np.nan), np.full((count, n + 1), np.nan), np.full(n + 1, np.nan)
     counts, status = np.zeros(count, dtype=np.int64), np.full(count, kernels.STATUS_RUNNING, dtype=np.int64)
     integrate(scheme, osc.kernel_parameters, np.array(x0s), np.array(v0s), 0.0, dt, n, np.array(box, dtype=float), 0,
               n, ts, xs, vs, counts, status)
@@ -34,17 +35,20 @@ def _integrate(integrate, osc, scheme, x0s, v0s, n, dt, box):
 ])
 def test_the_plain_python_kernels_give_the_compiled_result_bit_for_bit(scheme, osc, dt, box):
     args = (osc, scheme, [3.0, -1.0], [3.0, 0.5], 3000, dt, box)
-    for got, expected in zip(_integrate(python_integrate(), *args), _integrate(kernels.integrate, *args), strict=True):
+    compiled_kernels = compiled(kernels)
+    for got, expected in zip(_integrate(python_integrate(), *args), _integrate(compiled_kernels.integrate, *args),
+                             strict=True):
         np.testing.assert_array_equal(got, expected)
 
 
 def test_a_fresh_process_draws_its_first_run_without_waiting_and_loads_the_kernels_after():
     script = textwrap.dedent("""
         import time
+        import sys
         from springlab.model import Oscillator, simulate, kernels, warm_start
         osc = Oscillator(m=1.0, k=1.0, b=0.3, A=0.5, omega=3.0)
         first = simulate(osc, 3.0, 3.0, 37.7, 0.00754, "euler-cromer")
-        print(bool(kernels.integrate.overloads))
+        print("numba" in sys.modules)
         deadline = time.monotonic() + 60
         while not warm_start.kernels_loaded() and time.monotonic() < deadline:
             time.sleep(0.05)
@@ -59,5 +63,4 @@ def test_a_fresh_process_draws_its_first_run_without_waiting_and_loads_the_kerne
 def test_large_runs_and_formula_laws_use_the_compiled_kernels():
     duffing = Oscillator(spring="k*x + 0.5*x**3")
     assert duffing.kernel_parameters[1] is not None  # never the plain-Python path
-    tiny = kernels.integrate
-    assert compiled_or_python(tiny, 10**6) is tiny
+    assert compiled_or_python(kernels, "integrate", 10**6) is compiled(kernels).integrate

@@ -8,7 +8,6 @@
 
 from .. import jit_cache  # noqa: F401  first: picks a writable numba cache before anything compiles
 from .analysis import steady_state_amplitude, steady_state_phase
-from .chaos import Basins, LyapunovExponent, OrbitDiagram, basins, lyapunov_exponent, orbit_diagram
 from .energy import EnergyBudget, energy, energy_balance_error, energy_budget
 from .equilibria import Equilibrium, classify, find_equilibria, jacobian, saddle_manifolds
 from .exact import exact_solution, has_linear_laws
@@ -84,3 +83,18 @@ __all__ = [
     "transient_and_steady",
     "MAX_MEASURE_SAMPLES",
 ]
+
+#: Names of modules that compile numba code of their own at import: loaded on first use.
+_ON_FIRST_USE = {name: "chaos" for name in ("Basins", "LyapunovExponent", "OrbitDiagram", "basins",
+                                             "lyapunov_exponent", "orbit_diagram")}
+
+
+def __getattr__(name: str) -> object:
+    if name not in _ON_FIRST_USE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{_ON_FIRST_USE[name]}"), name)
+    globals()[name] = value
+    return value
+

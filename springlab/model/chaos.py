@@ -31,12 +31,17 @@ from numba import njit
 
 from . import kernels
 from .checks import check_finite
-from .kernels import DIVERGENCE_BOUND, driving_table, own_law, step
+from .jit import compiled
 from .oscillator import Oscillator
 from .registers import INV_M
 from .schemes import get_scheme
 from .simulate import MAX_SAMPLES
 from .work import SLICE_STEPS, check_work, checkpoint
+
+# The chaos kernels below call the compiled steps: this module loads them (it is imported on first use).
+compiled(kernels)
+DIVERGENCE_BOUND, driving_table, own_law, step = kernels.DIVERGENCE_BOUND, kernels.driving_table, kernels.own_law, \
+    kernels.step
 
 __all__ = ["OrbitDiagram", "orbit_diagram", "Basins", "basins", "LyapunovExponent", "lyapunov_exponent",
            "MAX_ORBIT_VALUES", "MAX_BASIN_SIDE", "WORKERS"]
@@ -247,7 +252,7 @@ def _strobe_slices(law: tuple, index: int, x: np.ndarray, v: np.ndarray, status:
     per_slice = max(1, SLICE_STEPS // max(1, x.size * every))
     for start in range(r_from, r_to, per_slice):
         end = min(r_to, start + per_slice)
-        kernels.strobe(index, law, x, v, status, 0.0, dt, every, start, end, skip, out_x, out_v)
+        compiled(kernels).strobe(index, law, x, v, status, 0.0, dt, every, start, end, skip, out_x, out_v)
         tick(float(end - start) * x.size * every)
 
 

@@ -20,6 +20,7 @@ import numpy as np
 from . import kernels
 from .checks import check_finite
 from .formula import Formula, check_constant_name, parse_formula
+from .jit import compiled
 from .program import LawProgram, compile_laws
 
 __all__ = ["Oscillator", "Constants", "check_finite", "MAX_CONSTANTS"]
@@ -153,11 +154,11 @@ class Oscillator:
     @property
     def kernels(self) -> ModuleType:
         """The compiled kernel module: one for every law, since laws reach it as data."""
-        return kernels
+        return compiled(kernels)
 
     def kernel(self, name: str) -> Callable[..., None]:
         """Compiled kernel ``name`` ("integrate", "sweep" or "strobe"), ready to call with ``kernel_parameters``."""
-        return getattr(kernels, name)
+        return getattr(compiled(kernels), name)
 
     @property
     def program(self) -> LawProgram:

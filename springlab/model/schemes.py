@@ -34,8 +34,9 @@ class Scheme:
     @property
     def step(self) -> Callable:
         from . import kernels
+        from .jit import compiled
 
-        return getattr(kernels, self.step_name)
+        return getattr(compiled(kernels), self.step_name)
 
 
 _ALL = (

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import kernels
+from .jit import compiled
 from .oscillator import Oscillator, check_finite
 from .run import step_count
 from .schemes import Scheme, get_scheme
@@ -183,10 +184,11 @@ def simulate_many(
     codes = np.full(count, kernels.STATUS_RUNNING, dtype=np.int64)
     t = np.empty(n + 1)
     law = osc.kernel_parameters
-    integrate = kernels.integrate
     if law[1] is None and law[2] is None and count * n <= PURE_PYTHON_STEPS and not kernels_loaded():
         integrate = python_integrate()  # the same result, without waiting for numba to load the kernels
         start_loading(LOAD_DELAY_S)
+    else:
+        integrate = compiled(kernels).integrate
     per_slice = max(kernels.ANCHOR, SLICE_STEPS // count // kernels.ANCHOR * kernels.ANCHOR)
     start = 0
     while True:  # slices on multiples of ANCHOR: the same arithmetic as one call, and Ctrl-C in between

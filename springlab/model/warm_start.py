@@ -5,8 +5,8 @@ second of a fresh process (numba initialises its whole compiler first), and
 a window's first curves would wait for it. ``simulate`` avoids that wait:
 while the compiled kernels are not loaded yet, a small run of the lesson's
 linear laws runs the very same functions of :mod:`springlab.model.kernels`
-as plain Python (each njit function's ``py_func``, with the calls between
-them pointed at each other), which gives bit-for-bit the compiled result
+as plain Python (they stay plain until ``springlab.model.jit`` compiles
+them; numba is not even imported), which gives bit-for-bit the compiled result
 in tens of milliseconds. The compiled kernels then load in a background
 thread: ``start_loading()`` (a window calls it once its first curves are
 painted), or a second after the first plain-Python run. Every call after
@@ -18,10 +18,12 @@ from __future__ import annotations
 import threading
 import types
 from collections.abc import Callable
+from types import ModuleType
 
 import numpy as np
 
 from . import kernels
+from .jit import compiled, is_compiled, originals
 from .registers import INV_M, A, B, K
 
 __all__ = ["kernels_loaded", "python_integrate", "start_loading", "also_load", "compiled_or_python",
@@ -41,7 +43,7 @@ _python: dict[str, Callable] = {}
 
 def kernels_loaded() -> bool:
     """True once the compiled kernels for the lesson's laws are loaded (then plain Python is never used)."""
-    if not _LOADED.is_set() and kernels.integrate.overloads:
+    if not _LOADED.is_set() and is_compiled(kernels) and kernels.integrate.overloads:
         _LOADED.set()
     return _LOADED.is_set()
 
@@ -62,11 +64,9 @@ def python_integrate() -> Callable:
     with _LOCK:
         if not _python:
             namespace = dict(vars(kernels))
-            for name, value in vars(kernels).items():
-                function = getattr(value, "py_func", None)
-                if function is not None and getattr(function, "__module__", None) == kernels.__name__:
-                    namespace[name] = types.FunctionType(function.__code__, namespace, name, function.__defaults__,
-                                                         function.__closure__)
+            for name, function in originals(kernels.__name__).items():
+                namespace[name] = types.FunctionType(function.__code__, namespace, name, function.__defaults__,
+                                                     function.__closure__)
             namespace["acceleration"] = _acceleration
             namespace["forcing"] = _forcing
             _python.update(namespace)
@@ -81,16 +81,17 @@ def also_load(warm: Callable[[], object]) -> None:
     _WARMERS.append(warm)
 
 
-def compiled_or_python(function: Callable, size: int) -> Callable:
-    """A numba function, or its ``py_func`` for a small input while numba has not loaded it yet.
+def compiled_or_python(module: ModuleType, name: str, size: int) -> Callable:
+    """Function ``name`` of ``module`` (marked ``@jit``) compiled, or as plain Python for a small input while
+    numba has not loaded it yet.
 
-    For self-contained njit loops (no calls to other njit functions); the
-    background load should warm them (``also_load``).
+    The background load should warm it (``also_load``).
     """
-    if size <= PURE_PYTHON_STEPS and not function.overloads:
+    function = getattr(module, name)
+    if size <= PURE_PYTHON_STEPS and not (is_compiled(module) and function.overloads):
         start_loading(LOAD_DELAY_S)
-        return function.py_func
-    return function
+        return originals(module.__name__)[name]
+    return getattr(compiled(module), name)
 
 
 def _load() -> None:
@@ -102,7 +103,8 @@ def _load() -> None:
         xs, vs, ts = np.empty((1, 3)), np.empty((1, 3)), np.empty(3)
         counts, status = np.zeros(1, dtype=np.int64), np.full(1, kernels.STATUS_RUNNING, dtype=np.int64)
         box = np.array([-np.inf, np.inf, -np.inf, np.inf])
-        kernels.integrate(1, law, np.zeros(1), np.zeros(1), 0.0, 0.01, 2, box, 0, 2, ts, xs, vs, counts, status)
+        compiled(kernels).integrate(1, law, np.zeros(1), np.zeros(1), 0.0, 0.01, 2, box, 0, 2, ts, xs, vs, counts,
+                                    status)
         for warm in list(_WARMERS):
             warm()
     finally:

@@ -6,10 +6,11 @@ for a few seconds, and the freshly painted window would show empty plots with
 no word about why. ``install`` checks the cache index of the kernel the first
 draw runs (``springlab.jit_cache.will_compile``: one small file read) and, only
 when it is empty, shows a note centred over both plots. The first curves are
-drawn at once in plain Python (``springlab.model.warm_start``); the note stays
-until the compiled kernels are ready, which the window starts preparing in
-the background as soon as those curves are painted (on every start: with a
-filled cache that is a load of a few tenths of a second).
+drawn at once in plain Python (``springlab.model.warm_start``) without numba;
+once they are painted the window checks the cache, shows the note if the
+kernels must compile, and starts preparing them in the background (on every
+start: with a filled cache that is a load of a few tenths of a second). The
+note stays until the compiled kernels are ready.
 """
 
 from __future__ import annotations
@@ -30,11 +31,11 @@ POLL_MS = 250
 
 
 def kernels_will_compile() -> bool:
-    """True when the first simulation will compile the model's kernels (their disk cache is empty)."""
+    """True when loading the model's kernels will compile them (their disk cache is empty); imports numba."""
     from springlab.model import kernels
+    from springlab.model.jit import compiled
 
-    integrate = getattr(kernels, "integrate", None)
-    return integrate is not None and jit_cache.will_compile(integrate)
+    return jit_cache.will_compile(compiled(kernels).integrate)
 
 
 class FirstStartNote(QLabel):
@@ -88,8 +89,13 @@ class FirstStartNote(QLabel):
 
 
 def install(window) -> None:
-    """Prepare the compiled kernels once the first curves are painted; show the note if that means compiling."""
+    """Once the first curves are painted: prepare the compiled kernels, with the note if that means compiling."""
     window.first_start_note = None
-    window.first_drawn.connect(lambda: warm_start.start_loading())
-    if window.solution is None and kernels_will_compile():
-        window.first_start_note = FirstStartNote(window, NOTE_TEXT)
+
+    def after_first_curves() -> None:
+        if kernels_will_compile():
+            window.first_start_note = FirstStartNote(window, NOTE_TEXT)
+        warm_start.start_loading()
+
+    # On the next turn of the event loop: the slot that says the curves are painted returns at once.
+    window.first_drawn.connect(lambda: QTimer.singleShot(0, after_first_curves))
