@@ -419,3 +419,16 @@ def test_a_zoom_far_in_while_playing_stops_caching_what_no_longer_fits_a_pixmap(
     assert curve.cacheMode() == QGraphicsItem.CacheMode.NoCache
     window.repaint()
     window.demo.clock.pause()
+
+
+def test_the_error_plot_survives_a_zoom_out_past_any_run(qtbot, window):
+    """Found by the soak: pyqtgraph's downsampling of the error plot raised for a view ~1e16 s wide."""
+    window.demo.comparison_dock.show()
+    comparison = window.demo.comparison
+    settle(qtbot, window)
+    view = comparison.error_plot.getPlotItem().getViewBox()
+    view.setXRange(-1e16, 1e16, padding=0)  # as wide as the soak made it
+    settle(qtbot, window)
+    (x0, x1), _ = view.viewRange()
+    assert -1e6 <= x0 < x1 <= 1e6
+    comparison.error_plot.repaint()

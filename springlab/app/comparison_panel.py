@@ -33,6 +33,9 @@ from .theme import Theme
 
 __all__ = ["ComparisonPanel", "DT_RANGE", "ERROR_FLOOR", "DEFAULT_DT", "DEFAULT_SCHEMES"]
 
+#: How far the error plot's time axis may be panned or zoomed out, either way [s] (runs last at most 10,000 s).
+ERROR_PLOT_SPAN_S = 1e6
+
 #: Time steps the panel offers [s].
 DT_RANGE = (0.001, 0.5)
 #: The panel's own starting time step [s]: big enough for the schemes to differ visibly.
@@ -124,6 +127,9 @@ class ComparisonPanel(QWidget):
         self.error_plot.setLogMode(x=False, y=True)
         self.error_plot.getPlotItem().setDownsampling(auto=True, mode="peak")
         self.error_plot.getPlotItem().setClipToView(True)
+        # pyqtgraph's automatic downsampling fails ("Maximum allowed dimension exceeded") for a view so wide
+        # that its factor outgrows an array dimension: the time axis stays within what a run can span.
+        self.error_plot.getPlotItem().getViewBox().setLimits(xMin=-ERROR_PLOT_SPAN_S, xMax=ERROR_PLOT_SPAN_S)
         self.pending_note = OverlayNote(self.plot, "compare_pending")
         self.ranges = RangeKeeper(self.plot)
         view = self.plot.getPlotItem().getViewBox()
