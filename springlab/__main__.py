@@ -40,7 +40,13 @@ def main(argv: list[str] | None = None) -> int:
     previous_hook = sys.excepthook
     sys.excepthook = _guard_once_qt_runs
     try:
-        return cli_main(arguments, display_available=_display_available)
+        status = cli_main(arguments, display_available=_display_available)
+        sys.stdout.flush()  # here, where a closed pipe is caught below, not at exit
+        return status
+    except BrokenPipeError:  # the reader went away (springlab --list-presets | head -1): nothing left to say
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so that flushing stdout at exit does not raise again
+        return 0
     finally:
         sys.excepthook = previous_hook
 

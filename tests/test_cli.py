@@ -148,3 +148,16 @@ def test_parse_size():
     for bad in ("1920", "x", "0x100", "100000x10", "-5x5", "1e3x2"):
         with pytest.raises(argparse.ArgumentTypeError):
             parse_size(bad)
+
+
+def test_a_listing_read_only_in_part_ends_quietly():
+    """`springlab --list-presets | head -1`: the closed pipe is not an error with a traceback."""
+    import subprocess
+    import sys
+
+    process = subprocess.Popen([sys.executable, "-m", "springlab", "--list-presets"], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE)
+    process.stdout.read(10)
+    process.stdout.close()  # the reader goes away before the listing is written out
+    _, error = process.communicate(timeout=60)
+    assert process.returncode == 0 and b"Traceback" not in error, error
