@@ -208,20 +208,9 @@ def bench_seeds(app: QApplication, window, count: int = 20) -> float | None:
     return _median_ms(samples)
 
 
-STARTUP_SCRIPT = """
-import time
-start = time.perf_counter()
-import os
-os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
-from springlab.cli import _application
-app = _application()  # the app's own QApplication set-up: names, icon, pyqtgraph options
-from PySide6.QtCore import QEvent, QObject, Qt, Signal
-from springlab.app import MainWindow
-
-
-class PaintClock(QObject):
-    # When the window's first paint is done: a paint starts with the window's Paint event, and a
-    # queued call posted then is delivered after that paint and its flush to the screen.
+#: When a window's first paint is done: a paint starts with the window's Paint event, and a queued call
+#: posted then is delivered after that paint and its flush to the screen. Shared by both startup scripts.
+PAINT_CLOCK = """class PaintClock(QObject):
     painted = Signal()
 
     def __init__(self, window):
@@ -240,7 +229,20 @@ class PaintClock(QObject):
 
     def _stamp(self):
         self.at = time.perf_counter() - start
+"""
 
+STARTUP_SCRIPT = """
+import time
+start = time.perf_counter()
+import os
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+from springlab.cli import _application
+app = _application()  # the app's own QApplication set-up: names, icon, pyqtgraph options
+from PySide6.QtCore import QEvent, QObject, Qt, Signal
+from springlab.app import MainWindow
+
+
+PAINT_CLOCK
 
 window = MainWindow(paint_first=PAINT_FIRST)
 clock = PaintClock(window)
@@ -251,6 +253,7 @@ while clock.at is None or (PAINT_FIRST and not drawn):
     app.processEvents()
 print(clock.at, drawn[0] if PAINT_FIRST else clock.at)
 """
+STARTUP_SCRIPT = STARTUP_SCRIPT.replace("PAINT_CLOCK", PAINT_CLOCK)
 
 
 BARE_STARTUP_SCRIPT = """
@@ -279,29 +282,11 @@ for xs, ys, bottom, left in ((t, x, "t [s]", "x [m]"), (x, v, "x [m]", "v [m/s]"
     plot.plot(xs, ys, pen=pg.mkPen("#0072B2", width=2))
     row.addWidget(plot)
 window.setCentralWidget(central)
-window.resize(1400, 860)
+screen = app.primaryScreen().availableGeometry()  # the size SpringLab's window takes on this screen
+window.resize(min(screen.width(), 1600), min(screen.height(), 1000))
 
 
-class PaintClock(QObject):
-    painted = Signal()
-
-    def __init__(self, window):
-        super().__init__()
-        self.window = window
-        self.at = None
-        self.armed = False
-        self.painted.connect(self._stamp, Qt.ConnectionType.QueuedConnection)
-        window.installEventFilter(self)
-
-    def eventFilter(self, obj, event):
-        if obj is self.window and event.type() == QEvent.Type.Paint and not self.armed:
-            self.armed = True
-            self.painted.emit()
-        return False
-
-    def _stamp(self):
-        self.at = time.perf_counter() - start
-
+PAINT_CLOCK
 
 clock = PaintClock(window)
 window.show()
@@ -309,6 +294,7 @@ while clock.at is None:
     app.processEvents()
 print(clock.at, clock.at)
 """
+BARE_STARTUP_SCRIPT = BARE_STARTUP_SCRIPT.replace("PAINT_CLOCK", PAINT_CLOCK)
 
 
 #: ``pip install .`` brings no scipy, and numba imports it at its first call when it is there: the startup runs
