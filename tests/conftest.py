@@ -21,3 +21,14 @@ def window(qtbot):
     demo = getattr(win, "demo", None)
     if demo is not None:
         demo.clock.pause()  # a playing animation would keep ticking into the next test
+
+
+@pytest.fixture
+def settings_dir(tmp_path):
+    """An empty settings folder for this test only (recent files, last session, geometry, recovery)."""
+    from PySide6.QtCore import QSettings
+
+    folder = tmp_path / "settings"
+    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(folder))
+    yield folder
+    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(tmp_path / "after"))

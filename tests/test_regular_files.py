@@ -17,7 +17,6 @@ import threading
 from pathlib import Path
 
 import pytest
-from PySide6.QtCore import QSettings
 
 from springlab.app import session_io
 from springlab.app.session_file import APP_LIMITS
@@ -171,14 +170,6 @@ def test_export_refuses_a_pipe_a_folder_and_a_socket_as_targets(tmp_path, option
 
 
 # -- the window ----------------------------------------------------------------------
-@pytest.fixture
-def settings_dir(tmp_path):
-    folder = tmp_path / "settings"
-    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(folder))
-    yield folder
-    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(tmp_path / "after"))
-
-
 @pytest.fixture
 def controller(qtbot, settings_dir):
     from springlab.app import MainWindow

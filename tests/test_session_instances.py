@@ -16,7 +16,6 @@ import time
 from pathlib import Path
 
 import pytest
-from PySide6.QtCore import QSettings
 
 from springlab.app import MainWindow, session_io
 from springlab.app.recovery import find_orphans
@@ -36,14 +35,6 @@ recovery.source_file.write_text("")
 print(recovery.instance, flush=True)
 time.sleep(300)
 """
-
-
-@pytest.fixture
-def settings_dir(tmp_path):
-    folder = tmp_path / "settings"
-    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(folder))
-    yield folder
-    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(tmp_path / "after"))
 
 
 def make_window(qtbot, restore=None):

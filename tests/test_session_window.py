@@ -26,15 +26,6 @@ EXPECTED: dict[str, str] = json.loads((CORPUS / "expected.json").read_text("utf-
 configure_pyqtgraph()
 
 
-@pytest.fixture
-def settings_dir(tmp_path):
-    """An empty settings folder for this test only (recent files, last session, geometry, recovery)."""
-    folder = tmp_path / "settings"
-    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(folder))
-    yield folder
-    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(tmp_path / "after"))
-
-
 def settle(qtbot, win) -> None:
     qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=3000)
 

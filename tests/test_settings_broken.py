@@ -13,7 +13,6 @@ import shutil
 from pathlib import Path
 
 import pytest
-from PySide6.QtCore import QSettings
 
 from springlab.app import MainWindow, session_io
 
@@ -23,14 +22,6 @@ EXPECTED: dict[str, str] = json.loads((CORPUS / "expected.json").read_text("utf-
 
 def test_the_corpus_is_covered():
     assert sorted(p.name for p in CORPUS.glob("*.ini")) == sorted(EXPECTED)
-
-
-@pytest.fixture
-def settings_dir(tmp_path):
-    folder = tmp_path / "settings"
-    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(folder))
-    yield folder
-    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(tmp_path / "after"))
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
