@@ -121,6 +121,23 @@ def _register_laws() -> None:
 on_compile(__name__, _register_laws)
 
 
+@jit(cache=True, inline="always", error_model="numpy")
+def table_row(index, law, table, row, t, t1, dt, s, c, s1, c1, sin_half, cos_half):
+    """F at the start (t), middle and end (t1) of one step into ``table[row]``, as scheme ``index`` uses them.
+
+    (s, c) and (s1, c1) are sin and cos of ω·t at the start and the end; the
+    samples a scheme does not use repeat F at the start.
+    """
+    f0 = forcing(t, s, c, law)
+    table[row, 0] = f0
+    if index < 2:
+        table[row, 1] = f0
+        table[row, 2] = f0
+    else:
+        table[row, 1] = forcing(t + 0.5 * dt, s * cos_half + c * sin_half, c * cos_half - s * sin_half, law)
+        table[row, 2] = forcing(t1, s1, c1, law) if index == 3 else f0
+
+
 @jit(cache=True, error_model="numpy")
 def driving_table(index, law, t0, dt, i_from, i_to, table):
     """F at the start, middle and end of steps ``i_from`` to ``i_to``, into rows of ``table``.
@@ -143,16 +160,8 @@ def driving_table(index, law, t0, dt, i_from, i_to, table):
             c = cos(phase)
         s_next = s * cos_full + c * sin_full
         c_next = c * cos_full - s * sin_full
-        row = i - i_from
         t = t0 + i * dt
-        f0 = forcing(t, s, c, law)
-        table[row, 0] = f0
-        if index < 2:
-            table[row, 1] = f0
-            table[row, 2] = f0
-        else:
-            table[row, 1] = forcing(t + 0.5 * dt, s * cos_half + c * sin_half, c * cos_half - s * sin_half, law)
-            table[row, 2] = forcing(t + dt, s_next, c_next, law) if index == 3 else f0
+        table_row(index, law, table, i - i_from, t, t + dt, dt, s, c, s_next, c_next, sin_half, cos_half)
         s = s_next
         c = c_next
 
@@ -282,16 +291,8 @@ def period_table(index, law, dt, steps_per_period, table):
     for i in range(steps_per_period):
         t = i * dt
         t1 = t + dt
-        s = sin(w * t)
-        c = cos(w * t)
-        f0 = forcing(t, s, c, law)
-        table[i, 0] = f0
-        if index < 2:
-            table[i, 1] = f0
-            table[i, 2] = f0
-        else:
-            table[i, 1] = forcing(t + 0.5 * dt, s * cos_half + c * sin_half, c * cos_half - s * sin_half, law)
-            table[i, 2] = forcing(t1, sin(w * t1), cos(w * t1), law) if index == 3 else f0
+        table_row(index, law, table, i, t, t1, dt, sin(w * t), cos(w * t), sin(w * t1), cos(w * t1), sin_half,
+                  cos_half)
 
 
 @jit(cache=True, nogil=True, error_model="numpy")
