@@ -27,11 +27,10 @@ from concurrent.futures import ThreadPoolExecutor, wait
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from . import kernels
 from .checks import check_finite
-from .jit import compiled
+from .jit import compiled, import_numba
 from .oscillator import Oscillator
 from .registers import INV_M
 from .schemes import get_scheme
@@ -40,6 +39,7 @@ from .work import SLICE_STEPS, check_work, checkpoint
 
 # The chaos kernels below call the compiled steps: this module loads them (it is imported on first use).
 compiled(kernels)
+njit = import_numba().njit
 DIVERGENCE_BOUND, driving_table, own_law, step = kernels.DIVERGENCE_BOUND, kernels.driving_table, kernels.own_law, \
     kernels.step
 

@@ -18,7 +18,7 @@ import threading
 from collections.abc import Callable
 from types import ModuleType
 
-__all__ = ["jit", "on_compile", "compiled", "is_compiled", "originals"]
+__all__ = ["jit", "on_compile", "compiled", "is_compiled", "originals", "import_numba"]
 
 _LOCK = threading.RLock()
 _RECORDED: dict[str, dict[str, tuple[Callable, dict]]] = {}
@@ -49,6 +49,14 @@ def originals(module_name: str) -> dict[str, Callable]:
     return {name: function for name, (function, _) in _RECORDED.get(module_name, {}).items()}
 
 
+def import_numba() -> ModuleType:
+    """numba, imported under this module's lock: two threads importing it at once deadlock in its imports."""
+    with _LOCK:
+        import numba
+
+        return numba
+
+
 def compiled(module: ModuleType | str) -> ModuleType:
     """The module with its recorded functions bound to numba dispatchers (imports numba the first time)."""
     module = sys.modules[module] if isinstance(module, str) else module
@@ -57,7 +65,7 @@ def compiled(module: ModuleType | str) -> ModuleType:
         return module
     with _LOCK:
         if name not in _COMPILED:
-            from numba import njit
+            njit = import_numba().njit
 
             for hook in _HOOKS.get(name, []):
                 hook()

@@ -64,6 +64,9 @@ class NativeLaw:
 
 def _compiler_lock():
     """numba's compiler lock: LLVM is not to be used from two threads at once."""
+    from .jit import import_numba
+
+    import_numba()  # under the jit lock, never beside a background import of numba
     from numba.core.compiler_lock import global_compiler_lock
 
     return global_compiler_lock
