@@ -3,7 +3,7 @@
 #     bash packaging/build.sh          (or: pyinstaller --noconfirm packaging/springlab.spec)
 #
 # Notes on what the analysis cannot see by itself:
-# - springlab.app.features is discovered at run time with pkgutil.iter_modules,
+# - springlab.app.shell.features is discovered at run time with pkgutil.iter_modules,
 #   so every feature module is listed as a hidden import, and the package's own
 #   .py files are shipped beside the bytecode ("pyz+py"): pkgutil can then list
 #   them, and numba's cache=True needs the source file to find its cache.
@@ -19,7 +19,7 @@ from PyInstaller.utils.hooks import collect_data_files, collect_dynamic_libs, co
 ROOT = os.path.abspath(os.path.join(SPECPATH, ".."))
 
 hiddenimports = (
-    collect_submodules("springlab.app.features")
+    collect_submodules("springlab.app.shell.features")
     + collect_submodules("springlab")
     + collect_submodules("numba.core.typing")
     + collect_submodules("numba.np")

@@ -14,7 +14,7 @@ def _display_available() -> bool:
 
 def _guard_once_qt_runs(exc_type, exc, tb) -> None:
     """sys.excepthook for real users: once a QApplication exists, an error in a slot is logged and
-    shown once (``springlab.app.error_guard``) and the session goes on; before that, the usual printout.
+    shown once (``springlab.app.shell.error_guard``) and the session goes on; before that, the usual printout.
 
     Imports the guard (and Qt) only when an error happens, so ``--help`` and friends stay Qt-free.
     """
@@ -22,7 +22,7 @@ def _guard_once_qt_runs(exc_type, exc, tb) -> None:
     if widgets is None or widgets.QApplication.instance() is None:
         sys.__excepthook__(exc_type, exc, tb)
         return
-    from springlab.app.error_guard import install_error_guard
+    from springlab.app.shell.error_guard import install_error_guard
 
     install_error_guard().handle(exc_type, exc, tb)  # the guard is sys.excepthook from now on
 

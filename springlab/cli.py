@@ -76,7 +76,7 @@ def build_export_parser() -> argparse.ArgumentParser:
 
 
 def _print_presets() -> int:
-    from springlab.app.presets import PRESETS
+    from springlab.app.state.presets import PRESETS
 
     width = max(len(p.name) for p in PRESETS)
     for preset in PRESETS:
@@ -85,7 +85,7 @@ def _print_presets() -> int:
 
 
 def _find_preset(parser: argparse.ArgumentParser, name: str):
-    from springlab.app.presets import find_preset
+    from springlab.app.state.presets import find_preset
 
     try:
         return find_preset(name)
@@ -96,7 +96,7 @@ def _find_preset(parser: argparse.ArgumentParser, name: str):
 
 def _load_session(path: str):
     """The validated session at ``path``, or ``None`` after printing one line about why not."""
-    from springlab.app.session_file import load
+    from springlab.app.files.session_file import load
     from springlab.regular_files import NotRegularFileError
     from springlab.session import SessionError
 
@@ -144,7 +144,7 @@ def _application():
     app.setOrganizationName("SpringLab")
     app.setApplicationVersion(springlab.__version__)
     QGuiApplication.setDesktopFileName("springlab")
-    from springlab.app.icon import app_icon
+    from springlab.app.drawing.icon import app_icon
 
     app.setWindowIcon(app_icon())
     return app
@@ -193,7 +193,8 @@ def _run_export(parser: argparse.ArgumentParser, args: argparse.Namespace) -> in
     app = _application()
     from PySide6.QtCore import Qt
 
-    from springlab.app import MainWindow, export, session_file
+    from springlab.app import MainWindow
+    from springlab.app.files import export, session_file
 
     window = MainWindow()
     window.setAttribute(Qt.WidgetAttribute.WA_DontShowOnScreen, True)

@@ -5,7 +5,7 @@ and a command line can check a file before any window exists. Loading never
 trusts the file: every field is checked for type, range and finiteness, sizes
 are capped, and the first problem raises one ``SessionError`` naming the field
 path (``seeds[3].x0``) and what is allowed. Nothing is ever unpickled or
-evaluated. The window side (``springlab.app.session_file``) turns a window into
+evaluated. The window side (``springlab.app.files.session_file``) turns a window into
 a ``Session`` and back, and supplies the app's limits as ``SessionLimits``.
 """
 

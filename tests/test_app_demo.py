@@ -8,9 +8,9 @@ from gui import shown_window
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication, QDoubleSpinBox, QPushButton
 
-from springlab.app.animation_view import BLOCK_SIDE_LIMITS, COILS, WALL_X
-from springlab.app.comparison_panel import ERROR_FLOOR
-from springlab.app.theme import DARK
+from springlab.app.drawing.theme import DARK
+from springlab.app.views.animation_view import BLOCK_SIDE_LIMITS, COILS, WALL_X
+from springlab.app.views.comparison_panel import ERROR_FLOOR
 from springlab.model import Oscillator, energy_budget, exact_solution, simulate
 from springlab.pg_setup import configure_pyqtgraph
 
@@ -358,8 +358,8 @@ def test_presentation_zoom_reaches_the_demo(window):
 
 
 def test_frames_move_items_and_never_simulate(qtbot, window, monkeypatch):
-    import springlab.app.comparison_runs as comparison_module
-    import springlab.app.main_window as main_window_module
+    import springlab.app.compute.comparison_runs as comparison_module
+    import springlab.app.shell.main_window as main_window_module
 
     calls = []
     for module in (main_window_module, comparison_module):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from springlab.app.playback import FRAME_MS, SPEED_RANGE, PlaybackClock, sample_index
+from springlab.app.views.playback import FRAME_MS, SPEED_RANGE, PlaybackClock, sample_index
 
 
 class FakeTime:

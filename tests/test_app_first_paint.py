@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from springlab.app import MainWindow
-from springlab.app.polyline import _greedy, thin_indices
-from springlab.app.readout import describe
-from springlab.app.redraw import RedrawScheduler
+from springlab.app.compute.redraw import RedrawScheduler
+from springlab.app.drawing.polyline import _greedy, thin_indices
+from springlab.app.views.readout import describe
 from springlab.model import simulate
 from springlab.pg_setup import configure_pyqtgraph
 

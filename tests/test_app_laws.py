@@ -11,8 +11,8 @@ from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QMouseEvent
 from PySide6.QtWidgets import QApplication, QComboBox, QDoubleSpinBox, QLineEdit, QSlider
 
-from springlab.app.presets import find_preset
-from springlab.app.specs import SPECS
+from springlab.app.state.presets import find_preset
+from springlab.app.state.specs import SPECS
 from springlab.model import Oscillator, simulate, steady_state_amplitude
 from springlab.pg_setup import configure_pyqtgraph
 
@@ -236,7 +236,7 @@ def test_stale_sweeps_are_dropped(qtbot, window):
     window.state.set_value("b", 0.3)  # supersedes the sweep for b = 0.2
     qtbot.waitUntil(lambda: points(panel.up) > 0 and not panel.progress.isVisible(),
                     timeout=60000)
-    from springlab.app.resonance_panel import sweep_both_ways, sweep_omegas
+    from springlab.app.views.resonance_panel import sweep_both_ways, sweep_omegas
 
     osc = window.state.oscillator
     up, _ = sweep_both_ways(osc, sweep_omegas(osc))
@@ -308,7 +308,7 @@ def test_a_preset_replaces_a_rejected_formula_even_with_the_same_law(qtbot, wind
 
 
 def test_a_law_error_takes_the_warning_colour_of_the_theme(qtbot, window):
-    from springlab.app.theme import DARK, LIGHT
+    from springlab.app.drawing.theme import DARK, LIGHT
 
     field = window.findChild(QLineEdit, "law_spring")
     field.selectAll()

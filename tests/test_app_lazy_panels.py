@@ -10,13 +10,13 @@ from gui import settle
 from PySide6.QtWidgets import QDockWidget, QLabel, QWidget
 
 from springlab.app import MainWindow
-from springlab.app.comparison_panel import ComparisonPanel
-from springlab.app.energy_panel import EnergyPanel
-from springlab.app.lazy_panel import LazyPanel
-from springlab.app.poincare_panel import PoincarePanel
-from springlab.app.presets import find_preset
-from springlab.app.resonance_panel import ResonancePanel
-from springlab.app.theme import DARK
+from springlab.app.drawing.theme import DARK
+from springlab.app.shell.lazy_panel import LazyPanel
+from springlab.app.state.presets import find_preset
+from springlab.app.views.comparison_panel import ComparisonPanel
+from springlab.app.views.energy_panel import EnergyPanel
+from springlab.app.views.poincare_panel import PoincarePanel
+from springlab.app.views.resonance_panel import ResonancePanel
 from springlab.model import energy_budget, steady_state_amplitude
 from springlab.pg_setup import configure_pyqtgraph
 

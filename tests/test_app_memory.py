@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from springlab.app import MainWindow
-from springlab.app.memory import IdleTrimmer, release_free_memory
+from springlab.app.compute.memory import IdleTrimmer, release_free_memory
 
 
 def rss_mb() -> float:
@@ -28,7 +28,7 @@ def test_release_returns_freed_heap_to_the_system():
 def test_the_window_releases_memory_only_after_a_quiet_spell_and_off_the_gui_thread(qtbot, monkeypatch):
     import threading
 
-    from springlab.app import memory
+    from springlab.app.compute import memory
 
     threads: list[str] = []
     real = memory.release_free_memory
@@ -58,7 +58,7 @@ def test_the_window_releases_memory_only_after_a_quiet_spell_and_off_the_gui_thr
 TUNED_FREE = """
 import ctypes, os, sys
 import numpy as np
-from springlab.app.memory import tune_allocator
+from springlab.app.compute.memory import tune_allocator
 
 class MallInfo2(ctypes.Structure):
     _fields_ = [(name, ctypes.c_size_t) for name in
@@ -103,7 +103,7 @@ def test_after_tuning_a_large_free_does_not_send_later_arrays_to_the_heap(mode):
 
 
 def test_the_users_malloc_variables_win(monkeypatch):
-    from springlab.app.memory import tune_allocator
+    from springlab.app.compute.memory import tune_allocator
 
     monkeypatch.setenv("MALLOC_MMAP_THRESHOLD_", "65536")
     monkeypatch.setenv("MALLOC_ARENA_MAX", "4")

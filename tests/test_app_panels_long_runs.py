@@ -18,17 +18,19 @@ import numpy as np
 import pytest
 from gui import show_every_dock
 
-from springlab.app import MainWindow, comparison_runs, energy_panel, poincare_panel, resonance_panel
-from springlab.app.background import Cancelled
-from springlab.app.comparison_panel import ERROR_FLOOR, ComparisonPanel
-from springlab.app.comparison_runs import Case, comparison_cost
-from springlab.app.energy_panel import EnergyPanel, energy_cost
-from springlab.app.panel_jobs import INLINE_COST, PENDING_OPACITY, PanelJobs
-from springlab.app.poincare_panel import TRANSIENT_PERIODS, PoincarePanel, sections_of
-from springlab.app.presets import find_preset
-from springlab.app.resonance_panel import ResonancePanel, sweep_both_ways, sweep_omegas
-from springlab.app.state import MAX_INTERACTIVE_STEPS, SimulationState
-from springlab.app.theme import LIGHT
+from springlab.app import MainWindow
+from springlab.app.compute import comparison_runs
+from springlab.app.compute.background import Cancelled
+from springlab.app.compute.comparison_runs import Case, comparison_cost
+from springlab.app.compute.panel_jobs import INLINE_COST, PENDING_OPACITY, PanelJobs
+from springlab.app.drawing.theme import LIGHT
+from springlab.app.state.presets import find_preset
+from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS, SimulationState
+from springlab.app.views import energy_panel, poincare_panel, resonance_panel
+from springlab.app.views.comparison_panel import ERROR_FLOOR, ComparisonPanel
+from springlab.app.views.energy_panel import EnergyPanel, energy_cost
+from springlab.app.views.poincare_panel import TRANSIENT_PERIODS, PoincarePanel, sections_of
+from springlab.app.views.resonance_panel import ResonancePanel, sweep_both_ways, sweep_omegas
 from springlab.model import Oscillator, RunSettings, energy_budget, exact_solution, poincare_section, simulate
 from springlab.pg_setup import configure_pyqtgraph
 
@@ -341,7 +343,7 @@ def test_a_superseded_background_job_stops_inside_the_model(qtbot):
 
     import numpy as np
 
-    from springlab.app.background import BackgroundRunner
+    from springlab.app.compute.background import BackgroundRunner
     from springlab.model import Oscillator, frequency_response
 
     runner = BackgroundRunner("test")

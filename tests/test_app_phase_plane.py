@@ -9,8 +9,8 @@ from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QAction, QMouseEvent
 from PySide6.QtWidgets import QApplication, QPushButton
 
-from springlab.app.presets import find_preset
-from springlab.app.seeds import MAX_SEEDS
+from springlab.app.state.presets import find_preset
+from springlab.app.state.seeds import MAX_SEEDS
 from springlab.model import Oscillator, simulate
 from springlab.pg_setup import configure_pyqtgraph
 
@@ -171,7 +171,7 @@ def test_hide_and_select(qtbot, window):
 
 
 def test_palette_runs_out_into_dash_styles(qtbot, window):
-    from springlab.app.theme import LIGHT
+    from springlab.app.drawing.theme import LIGHT
 
     for i in range(len(LIGHT.seed_colours) + 1):
         window.seeds.add(0.1 * i, 0.2)
@@ -323,7 +323,7 @@ def test_driven_field_time_control(qtbot, window):
 
 
 def test_a_periodic_law_in_a_wide_view_marks_the_equilibria_nearest_the_centre(qtbot, window):
-    from springlab.app.phase_panel import MAX_EQUILIBRIA_SHOWN
+    from springlab.app.views.phase_panel import MAX_EQUILIBRIA_SHOWN
 
     window.state.update(spring="k*sin(x)", k=1.0, b=0.2)
     settle(qtbot, window)

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from springlab.app.polyline import column_extrema_indices, thin_indices
+from springlab.app.drawing.polyline import column_extrema_indices, thin_indices
 
 
 def columns(x: np.ndarray, px: float) -> np.ndarray:
@@ -102,7 +102,7 @@ def _plot(qtbot, curve):
 
 
 def test_a_long_time_curve_draws_a_bounded_number_of_its_own_samples_with_its_envelope(qtbot):
-    from springlab.app.screen_curve import ScreenCurve
+    from springlab.app.drawing.screen_curve import ScreenCurve
 
     t = np.linspace(0.0, 1400.0, 185_001)
     x = np.exp(-t / 700.0) * np.cos(t)
@@ -117,7 +117,7 @@ def test_a_long_time_curve_draws_a_bounded_number_of_its_own_samples_with_its_en
 
 
 def test_an_orbit_going_round_many_times_is_capped(qtbot):
-    from springlab.app.screen_curve import ScreenCurve
+    from springlab.app.drawing.screen_curve import ScreenCurve
 
     theta = np.linspace(0.0, 400 * np.pi, 200_001)
     curve = ScreenCurve(max_points=5_000)

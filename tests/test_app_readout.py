@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from springlab.app.presets import find_preset
-from springlab.app.readout import NOTE_TIP, Readout, describe, linearised
+from springlab.app.state.presets import find_preset
+from springlab.app.views.readout import NOTE_TIP, Readout, describe, linearised
 from springlab.model import Oscillator
 
 DOUBLE_WELL = Oscillator(m=1.0, k=-1.0, b=0.1, spring="k*x + x**3")  # wells at x = ±1, a saddle at 0

@@ -6,7 +6,7 @@ import pytest
 from gui import settle
 from PySide6.QtCore import QEvent, QObject
 
-from springlab.app.presets import find_preset
+from springlab.app.state.presets import find_preset
 from springlab.pg_setup import configure_pyqtgraph
 
 configure_pyqtgraph()
@@ -104,7 +104,7 @@ def test_the_start_marker_follows_the_start_and_only_it(qtbot, window, monkeypat
 
 
 def test_a_redraw_that_moves_the_view_draws_the_field_and_equilibria_once(qtbot, window, monkeypatch):
-    import springlab.app.phase_panel as phase_panel
+    import springlab.app.views.phase_panel as phase_panel
 
     fields, scans = [], []
     field, scan = phase_panel.direction_field, phase_panel.find_equilibria

@@ -9,13 +9,13 @@ from gui import settle
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication, QDialog, QLineEdit, QMessageBox, QPushButton
+from springlab.app.shell.features.exports import ExportDialog
 
-from springlab.app.features.exports import ExportDialog
-from springlab.app.help_dialogs import show_about, show_guide
-from springlab.app.phase_controls import parameter_tab_order, set_tab_order
-from springlab.app.presets import find_preset
-from springlab.app.resonance_panel import NO_DRIVING
-from springlab.app.seed_runs import SeedRun, escape_box, outgrown, rerun_when_view_grows
+from springlab.app.compute.seed_runs import SeedRun, escape_box, outgrown, rerun_when_view_grows
+from springlab.app.state.presets import find_preset
+from springlab.app.views.help_dialogs import show_about, show_guide
+from springlab.app.views.phase_controls import parameter_tab_order, set_tab_order
+from springlab.app.views.resonance_panel import NO_DRIVING
 
 
 def view_of(window):
@@ -184,9 +184,9 @@ def test_the_parameter_editors_tab_in_reading_order_with_a_laws_constant(qtbot, 
 def test_the_phase_controls_tab_left_to_right():
     names = ["field_visible", "field_density", "field_style", "show_nullclines", "show_equilibria", "show_manifolds",
              "field_time"]
-    from springlab.app.phase_controls import PhaseControls
-    from springlab.app.phase_panel import PhasePlot
-    from springlab.app.theme import LIGHT
+    from springlab.app.drawing.theme import LIGHT
+    from springlab.app.views.phase_controls import PhaseControls
+    from springlab.app.views.phase_panel import PhasePlot
 
     plot = PhasePlot(LIGHT)
     controls = PhaseControls(plot)

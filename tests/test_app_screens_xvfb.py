@@ -200,8 +200,8 @@ def _probe(out: Path) -> None:
     from PySide6.QtCore import QEventLoop, QPoint, QTimer
     from PySide6.QtWidgets import QGraphicsView
 
-    from springlab.app.main_window import MainWindow, ensure_application
-    from springlab.app.presets import PRESETS
+    from springlab.app.shell.main_window import MainWindow, ensure_application
+    from springlab.app.state.presets import PRESETS
     from springlab.pg_setup import configure_pyqtgraph
 
     app = ensure_application()

@@ -61,10 +61,10 @@ from PySide6.QtWidgets import (
 )
 
 from springlab.app import MainWindow
-from springlab.app.memory import IDLE_MS
-from springlab.app.presets import PRESETS
-from springlab.app.seeds import MAX_SEEDS
-from springlab.app.state import MAX_INTERACTIVE_STEPS
+from springlab.app.compute.memory import IDLE_MS
+from springlab.app.state.presets import PRESETS
+from springlab.app.state.seeds import MAX_SEEDS
+from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
 from springlab.model import MAX_SAMPLES, simulate
 from springlab.pg_setup import configure_pyqtgraph
 
@@ -1092,7 +1092,7 @@ def test_demo_loop_action_toggles_the_loop_box(qtbot, window):
 
 def test_scheme_comparison_survives_a_reference_that_diverges_first(qtbot, window):
     """Stiff damping written as a formula (no exact solution) at dt = 0.5: RK4 at dt/10 blows up before Euler."""
-    from springlab.app.comparison_panel import ComparisonPanel
+    from springlab.app.views.comparison_panel import ComparisonPanel
     from springlab.model import Oscillator
 
     panel = ComparisonPanel(window.theme)
@@ -1111,9 +1111,9 @@ def test_scheme_comparison_survives_a_reference_that_diverges_first(qtbot, windo
 
 
 def test_resonance_sweeps_that_all_diverge_draw_quietly(qtbot):
-    from springlab.app.resonance_panel import ResonancePanel
-    from springlab.app.state import SimulationState
-    from springlab.app.theme import LIGHT
+    from springlab.app.drawing.theme import LIGHT
+    from springlab.app.state.simulation import SimulationState
+    from springlab.app.views.resonance_panel import ResonancePanel
 
     state = SimulationState()
     panel = ResonancePanel(state, LIGHT)
@@ -1137,8 +1137,8 @@ def test_manifolds_of_many_saddles_stay_within_their_budget(qtbot, window):
     """The soak's freeze: a pendulum law in a wide view at the step cap traced 16 saddles x 4 branches x
     200,000 steps on every pan (193 s for one edit, 2.2 GB). Now the nearest saddles are traced, within a
     sample budget, and the plot says so."""
-    from springlab.app.manifold_layer import MANIFOLD_SAMPLE_BUDGET, MAX_MANIFOLD_SADDLES
-    from springlab.app.state import MAX_INTERACTIVE_STEPS
+    from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
+    from springlab.app.views.manifold_layer import MANIFOLD_SAMPLE_BUDGET, MAX_MANIFOLD_SADDLES
 
     run = window.state.run
     window.state.update(spring="k*sin(x)", k=1.0, b=0.0, t_end=run.dt * MAX_INTERACTIVE_STEPS)

@@ -10,12 +10,12 @@ from gui import settle
 from PySide6.QtGui import QColor, QPalette
 from PySide6.QtWidgets import QApplication, QLineEdit
 
-from springlab.app.phase_legend import MAX_HEIGHT_SHARE
-from springlab.app.phase_panel import PhasePlot
-from springlab.app.plot_style import apply_font_size
-from springlab.app.seed_layer import seed_colour, seed_dash
-from springlab.app.session_file import APP_LIMITS
-from springlab.app.theme import SEED_FAMILIES, THEMES
+from springlab.app.drawing.plot_style import apply_font_size
+from springlab.app.drawing.theme import SEED_FAMILIES, THEMES
+from springlab.app.files.session_file import APP_LIMITS
+from springlab.app.views.phase_legend import MAX_HEIGHT_SHARE
+from springlab.app.views.phase_panel import PhasePlot
+from springlab.app.views.seed_layer import seed_colour, seed_dash
 
 MIN_DELTA_E = 20.0
 MAX_HUE_SPREAD = 40.0

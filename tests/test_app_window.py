@@ -10,8 +10,8 @@ from gui import settle
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QComboBox, QDoubleSpinBox, QSlider
 
-from springlab.app.presets import PRESETS, find_preset
-from springlab.app.specs import SPECS
+from springlab.app.state.presets import PRESETS, find_preset
+from springlab.app.state.specs import SPECS
 from springlab.model import simulate
 from springlab.model.oscillator import Oscillator
 from springlab.pg_setup import configure_pyqtgraph
@@ -255,7 +255,7 @@ def test_presentation_zoom_scales_controls_and_axes(qtbot, window):
 
 
 def test_themes_change_the_background_and_keep_curves_distinct(window):
-    from springlab.app.theme import THEMES
+    from springlab.app.drawing.theme import THEMES
 
     for name, theme in THEMES.items():
         window.set_theme(name)

@@ -13,10 +13,10 @@ from gui import settle
 from PySide6.QtCore import QPoint, QRect
 from PySide6.QtWidgets import QDockWidget, QGraphicsView
 
-import springlab.app.main_window as main_window_module
-import springlab.app.workspaces as workspaces
+import springlab.app.shell.main_window as main_window_module
+import springlab.app.shell.workspaces as workspaces
 from springlab.app import MainWindow
-from springlab.app.workspaces import WORKSPACES, initial_geometry, phase_plane_side
+from springlab.app.shell.workspaces import WORKSPACES, initial_geometry, phase_plane_side
 
 SCREENS = [(1024, 768), (1280, 720), (1920, 1080), (3840, 2160)]
 
@@ -148,7 +148,7 @@ def test_a_panel_that_opens_comes_to_the_front_and_leaves_the_window_alone(qtbot
 
 
 def test_workspace_shortcuts_are_free_and_in_the_guide(window):
-    from springlab.app.help_dialogs import shortcut_table
+    from springlab.app.views.help_dialogs import shortcut_table
 
     keys = {}
     for action in window.findChildren(type(window.quit_action)):
@@ -166,7 +166,7 @@ def test_workspace_shortcuts_are_free_and_in_the_guide(window):
 def test_the_app_reopens_in_the_workspace_it_closed_in(qtbot, screen, tmp_path):
     from PySide6.QtCore import QSettings
 
-    from springlab.app.main_window import WORKSPACE_KEY
+    from springlab.app.shell.main_window import WORKSPACE_KEY
 
     settings = QSettings(str(tmp_path / "SpringLab.ini"), QSettings.Format.IniFormat)
     first = open_window(qtbot)

@@ -14,7 +14,7 @@ import pytest
 from PySide6.QtGui import QImage
 
 import springlab
-from springlab.app.presets import PRESETS, find_preset
+from springlab.app.state.presets import PRESETS, find_preset
 from springlab.cli import parse_size
 from springlab.model import simulate
 

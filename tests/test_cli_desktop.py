@@ -12,8 +12,8 @@ from PySide6.QtWidgets import QMessageBox
 
 import springlab
 from springlab.app import MainWindow
-from springlab.app.help_dialogs import about_html, guide_html, shortcut_table, show_about, show_guide
-from springlab.app.specs import OSCILLATOR_SPECS
+from springlab.app.state.specs import OSCILLATOR_SPECS
+from springlab.app.views.help_dialogs import about_html, guide_html, shortcut_table, show_about, show_guide
 from springlab.resources import ICON_SIZES, icon_png, icon_svg
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -113,5 +113,5 @@ def test_appstream_metainfo():
 
 def test_pyinstaller_spec_collects_what_pkgutil_and_numba_need():
     spec = (PACKAGING / "springlab.spec").read_text("utf-8")
-    assert 'collect_submodules("springlab.app.features")' in spec
+    assert 'collect_submodules("springlab.app.shell.features")' in spec
     assert "numba" in spec and "llvmlite" in spec and 'collect_data_files("springlab"' in spec

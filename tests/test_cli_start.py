@@ -41,7 +41,7 @@ def test_commands_that_draw_nothing_import_no_model_and_no_qt(args):
 
 
 def test_a_preset_builds_its_oscillator_once_when_asked():
-    from springlab.app.presets import PRESETS, find_preset
+    from springlab.app.state.presets import PRESETS, find_preset
     from springlab.model import Oscillator
 
     duffing = find_preset("duffing, hardening")

@@ -16,7 +16,7 @@ from PySide6.QtWidgets import QApplication, QPushButton
 
 import springlab
 from springlab import jit_cache
-from springlab.app.diagnostics import DiagnosticsDialog, collect, report_text
+from springlab.app.shell.diagnostics import DiagnosticsDialog, collect, report_text
 from springlab.model import native
 from springlab.pg_setup import configure_pyqtgraph
 

@@ -11,10 +11,10 @@ import pytest
 from gui import settle, shown_window
 from PySide6.QtGui import QGuiApplication, QImage
 
-from springlab.app import export
-from springlab.app.features.exports import ExportDialog, ImageRequest
-from springlab.app.presets import find_preset
-from springlab.app.seed_runs import run_seeds
+from springlab.app.compute.seed_runs import run_seeds
+from springlab.app.files import export
+from springlab.app.shell.features.exports import ExportDialog, ImageRequest
+from springlab.app.state.presets import find_preset
 from springlab.model import Oscillator, simulate
 from springlab.pg_setup import configure_pyqtgraph
 

@@ -9,7 +9,7 @@
 * No display: ``python -m springlab`` prints one line about QT_QPA_PLATFORM
   and exits with 2 instead of Qt's abort.
 * An exception inside a slot is logged, shown once per distinct error in a
-  non-modal box, and the session goes on (``springlab.app.error_guard``).
+  non-modal box, and the session goes on (``springlab.app.shell.error_guard``).
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from PySide6.QtWidgets import QApplication, QMessageBox
 
 import springlab
 import springlab.__main__ as springlab_main
-from springlab.app.error_guard import MAX_OPEN_BOXES, ErrorGuard, error_key
+from springlab.app.shell.error_guard import MAX_OPEN_BOXES, ErrorGuard, error_key
 from springlab.model import simulate
 from springlab.pg_setup import configure_pyqtgraph
 

@@ -69,7 +69,7 @@ def test_the_note_shows_on_a_cold_start_only(tmp_path):
 def test_the_check_reads_the_cache_index(tmp_path):
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"))
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
-    probe = ("from springlab.app.features.first_start import kernels_will_compile\n"
+    probe = ("from springlab.app.shell.features.first_start import kernels_will_compile\n"
              "from springlab.model import Oscillator, simulate\n"
              "before = kernels_will_compile()\n"
              "simulate(Oscillator(), 1.0, 0.0, 1000.0, 0.01, 'rk4')\n"  # past the plain-Python first runs

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import pytest
 
-from springlab.app import session_io
-from springlab.app.session_file import APP_LIMITS
+from springlab.app.files import session_io
+from springlab.app.files.session_file import APP_LIMITS
 from springlab.regular_files import NotRegularFileError, check_regular, check_target, open_regular
 from springlab.session import read_session
 
@@ -241,8 +241,8 @@ def test_the_whole_app_starts_with_a_named_pipe_as_its_last_session(tmp_path):
 import sys
 from PySide6.QtCore import QSettings, QTimer
 QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, {str(tmp_path / 'settings')!r})
-from springlab.app import session_io
-from springlab.app.session_io import open_settings
+from springlab.app.files import session_io
+from springlab.app.files.session_io import open_settings
 settings = open_settings()
 settings.setValue(session_io.LAST_KEY, {str(fifo)!r})
 settings.sync()

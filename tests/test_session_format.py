@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from springlab.app.session_file import APP_LIMITS
+from springlab.app.files.session_file import APP_LIMITS
 from springlab.model import Oscillator
 from springlab.session import (
     FORMAT,

@@ -17,9 +17,10 @@ from pathlib import Path
 
 import pytest
 
-from springlab.app import MainWindow, session_io
-from springlab.app.recovery import find_orphans
-from springlab.app.session_file import capture
+from springlab.app import MainWindow
+from springlab.app.files import session_io
+from springlab.app.files.recovery import find_orphans
+from springlab.app.files.session_file import capture
 
 ROOT = Path(__file__).resolve().parent.parent
 VALID = Path(__file__).parent / "data" / "broken_sessions" / "valid.springlab.json"
@@ -27,7 +28,7 @@ VALID = Path(__file__).parent / "data" / "broken_sessions" / "valid.springlab.js
 HOLDER = """
 import shutil, sys, time
 from pathlib import Path
-from springlab.app.recovery import InstanceRecovery
+from springlab.app.files.recovery import InstanceRecovery
 recovery = InstanceRecovery(Path(sys.argv[1]))
 recovery.claim()
 shutil.copyfile(sys.argv[2], recovery.file)

@@ -15,9 +15,10 @@ import pytest
 from PySide6.QtCore import QSettings
 from PySide6.QtWidgets import QFileDialog
 
-from springlab.app import MainWindow, session_io
-from springlab.app.presets import DEFAULT_PRESET, find_preset
-from springlab.app.session_file import capture
+from springlab.app import MainWindow
+from springlab.app.files import session_io
+from springlab.app.files.session_file import capture
+from springlab.app.state.presets import DEFAULT_PRESET, find_preset
 from springlab.pg_setup import configure_pyqtgraph
 
 CORPUS = Path(__file__).parent / "data" / "broken_sessions"

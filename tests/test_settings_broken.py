@@ -14,7 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from springlab.app import MainWindow, session_io
+from springlab.app import MainWindow
+from springlab.app.files import session_io
 
 CORPUS = Path(__file__).parent / "data" / "broken_settings"
 EXPECTED: dict[str, str] = json.loads((CORPUS / "expected.json").read_text("utf-8"))

@@ -1,7 +1,10 @@
-"""springlab.app: the Qt views over ``springlab.model``.
+"""springlab.app: the Qt views over ``springlab.model``, in layers.
 
+``drawing`` (themes, pens, curves) < ``state`` (the session value, specs,
+presets) < ``compute`` (state into results) < ``views`` and ``files`` <
+``shell`` (the window that assembles them); import-linter checks the order.
 ``MainWindow`` and ``SimulationState`` load Qt when first used, so plain-data
-modules here (``presets``, ``specs``) import without a display.
+modules (``state.presets``, ``state.specs``) import without a display.
 """
 
 from __future__ import annotations
@@ -11,11 +14,11 @@ __all__ = ["MainWindow", "SimulationState"]
 
 def __getattr__(name: str):
     if name == "MainWindow":
-        from .main_window import MainWindow
+        from .shell.main_window import MainWindow
 
         return MainWindow
     if name == "SimulationState":
-        from .state import SimulationState
+        from .state.simulation import SimulationState
 
         return SimulationState
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

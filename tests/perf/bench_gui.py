@@ -159,7 +159,7 @@ def bench_floor(app: QApplication, window, thinned: bool) -> float:
         plots.append(plot)
     if thinned:
         # The same drawing as SpringLab's (bold = three 1-px passes), no computing.
-        from springlab.app.screen_curve import ScreenCurve
+        from springlab.app.drawing.screen_curve import ScreenCurve
 
         curve = ScreenCurve(pen=pg.mkPen("#0072B2", width=1), min_px=0.0)
         trajectory = ScreenCurve(pen=pg.mkPen("#0072B2", width=1), min_px=0.0)

@@ -55,7 +55,7 @@ def _settle(app: QApplication, seconds: float = 1.5) -> None:
 def main() -> None:
     app = QApplication.instance() or QApplication([])
     from springlab.app import MainWindow
-    from springlab.app.state import MAX_INTERACTIVE_STEPS
+    from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
     from springlab.model import saddle_manifolds
     from springlab.pg_setup import configure_pyqtgraph
 

@@ -131,7 +131,7 @@ def main() -> None:
 
     configure_pyqtgraph()
     from springlab.app import MainWindow
-    from springlab.app.presets import LESSON_DT
+    from springlab.app.state.presets import LESSON_DT
 
     window = MainWindow()
     window.show()

@@ -1,0 +1,1 @@
+"""Turning state into results: the redraw scheduler, seed runs and background jobs."""

@@ -1,0 +1,1 @@
+"""Drawing helpers below every view: themes, palettes, pens, fonts and fast curves."""

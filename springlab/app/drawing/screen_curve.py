@@ -1,0 +1,97 @@
+"""A curve item that keeps its full samples and draws them fast at screen resolution.
+
+Two costs dominate painting curves with Qt's raster engine: every sample
+becomes a segment, and pens wider than one pixel go through the path stroker,
+which is 20 to 100 times slower than the one-pixel cosmetic line. So a
+``ScreenCurve`` draws only the samples at least ``min_px`` apart on screen,
+and gets a bold line by drawing its one-pixel path again shifted by one pixel
+right and one pixel up ("passes"), which thickens it in every direction.
+
+A long run squeezed into a plot is a third cost: 1,400 s of oscillation is a
+few hundred thousand segments even a pixel apart. Curves over an increasing
+axis (x(t)) keep, per pixel column, only the samples that set what the column
+shows (``column_extrema_indices``), so they cost a fixed number of segments.
+Other curves (a phase-plane orbit going round the same loop a hundred times)
+are capped at ``max_points``: past it they are thinned with a step that many
+times coarser, which only shows where the curve retraces itself.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pyqtgraph as pg
+
+from springlab.app.drawing.polyline import column_extrema_indices, thin_indices
+
+__all__ = ["ScreenCurve", "MAX_POINTS"]
+
+#: Most samples one curve draws, unless told otherwise (about 3 ms a pass with Qt's raster engine).
+MAX_POINTS = 30_000
+
+#: Pixel offsets of the passes that make a bold line out of a one-pixel pen.
+BOLD_OFFSETS = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0))
+
+
+class ScreenCurve(pg.PlotCurveItem):
+    """``PlotCurveItem`` fed with all samples; paints those >= ``min_px`` apart on screen.
+
+    ``samples`` keeps the full arrays and ``drawn`` the indices on screen,
+    recomputed when the view pans, zooms or resizes. ``bold`` draws three
+    shifted passes of a one-pixel pen instead of one. ``finite=False`` allows
+    NaN samples as breaks between pieces (with ``connect="finite"``).
+    ``increasing=True`` says the x samples never decrease (a time axis).
+    """
+
+    def __init__(self, *args, min_px: float = 1.5, bold: bool = True, finite: bool = True,
+                 increasing: bool = False, max_points: int = MAX_POINTS, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.min_px = min_px
+        self.bold = bold
+        self.finite = finite
+        self.increasing = increasing
+        self.max_points = max_points
+        self.samples: tuple[np.ndarray, np.ndarray] = (np.empty(0), np.empty(0))
+        self.drawn = np.empty(0, dtype=np.int64)
+        self._view: pg.ViewBox | None = None
+        self._pixel = (0.0, 0.0)
+
+    def attach(self, view: pg.ViewBox) -> None:
+        """Re-thin whenever ``view`` changes range or size."""
+        self._view = view
+        view.sigRangeChanged.connect(self.refresh)
+        view.sigResized.connect(self.refresh)
+
+    def set_samples(self, x: np.ndarray, y: np.ndarray) -> None:
+        """Replace the samples (finite by the model's contract, unless ``finite`` is off) and draw them."""
+        self.samples = (x, y)
+        self.refresh()
+
+    def refresh(self, *_args) -> None:
+        x, y = self.samples
+        self._pixel = self._view.viewPixelSize() if self._view is not None else (0.0, 0.0)
+        self.drawn = self._thinned(x, y)
+        self.setData(x[self.drawn], y[self.drawn], skipFiniteCheck=self.finite)
+
+    def _thinned(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        if self.increasing:
+            columns = column_extrema_indices(x, y, self._pixel[0])
+            return columns[thin_indices(x[columns], y[columns], self._pixel, self.min_px)]
+        step = self.min_px
+        drawn = thin_indices(x, y, self._pixel, step)
+        for _ in range(4):  # the count falls about as fast as the step grows
+            if len(drawn) <= self.max_points:
+                return drawn
+            step *= 1.1 * len(drawn) / self.max_points
+            drawn = thin_indices(x, y, self._pixel, step)
+        keep = np.linspace(0, len(drawn) - 1, self.max_points).round().astype(np.int64)
+        return drawn[np.unique(keep)]
+
+    def paint(self, painter, option, widget) -> None:
+        if not self.bold:
+            super().paint(painter, option, widget)
+            return
+        px, py = self._pixel
+        for dx, dy in BOLD_OFFSETS:
+            painter.translate(dx * px, dy * py)
+            super().paint(painter, option, widget)
+            painter.translate(-dx * px, -dy * py)

@@ -1,0 +1,229 @@
+"""Figures and data out of the window: PNG at a chosen size, SVG, the clipboard, and CSV.
+
+A PNG of W × H pixels is drawn, not upscaled: the plot (or a window that is
+not on a real screen) is laid out at W/s × H/s and painted with scale s, so
+axes, ticks and the direction field are placed for that shape and text stays
+readable on a slide (s grows with the size: 1920 × 1080 is laid out as
+1280 × 720). A window on screen is not resized; it is drawn at its own
+layout, scaled to fit, centred. Files are written atomically.
+
+The CSV holds t, x, v of the main trajectory and of every seed (hidden ones
+too), computed afresh with ``simulate`` and the seeds' runner, under comment
+lines (``#``) that record every ``Oscillator`` field and the run settings.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+from pathlib import Path
+
+import pyqtgraph as pg
+from PySide6.QtCore import QBuffer, QByteArray, QIODevice, QPoint, QRect, QSize, Qt
+from PySide6.QtGui import QColor, QGuiApplication, QImage, QPainter, QRegion
+from PySide6.QtWidgets import QApplication, QWidget
+
+import springlab
+from springlab.app.compute.seed_runs import SeedRun, run_seeds
+from springlab.app.files.session_io import atomic_write
+from springlab.app.state.seeds import Seed
+from springlab.model import SCHEMES, Oscillator, RunSettings, Solution, simulate
+
+__all__ = [
+    "SLIDE_SIZE",
+    "render_scale",
+    "render_image",
+    "png_bytes",
+    "svg_bytes",
+    "save_image",
+    "copy_image",
+    "csv_text",
+    "window_csv",
+    "save_csv",
+]
+
+#: Full-HD slides.
+SLIDE_SIZE = (1920, 1080)
+#: Logical width beyond which exports are painted at a larger scale rather than laid out wider.
+LAYOUT_WIDTH = 1280
+#: Largest image side accepted (a 16k image is already 1 GB of pixels).
+MAX_SIDE = 16384
+
+
+def render_scale(width: int, height: int) -> float:
+    """The paint scale for a W × H export: 1 up to 1280 px wide, then growing so text keeps its share."""
+    return max(1.0, width / LAYOUT_WIDTH, height / (LAYOUT_WIDTH * 9 / 16))
+
+
+def _on_real_screen(widget: QWidget) -> bool:
+    return (widget.isVisible() and not widget.testAttribute(Qt.WidgetAttribute.WA_DontShowOnScreen)
+            and QGuiApplication.platformName() not in ("offscreen", "minimal"))
+
+
+def _check_size(width: int, height: int) -> None:
+    if not (1 <= width <= MAX_SIDE and 1 <= height <= MAX_SIDE):
+        raise ValueError(f"image size must be 1 to {MAX_SIDE} pixels per side; got {width}×{height}")
+
+
+def _background(widget: QWidget) -> QColor:
+    if isinstance(widget, pg.PlotWidget):
+        return widget.backgroundBrush().color()
+    return widget.palette().window().color()
+
+
+def render_image(widget: QWidget, width: int, height: int, scale: float | None = None) -> QImage:
+    """``widget`` (a plot or the whole window) painted into a ``width`` × ``height`` image."""
+    _check_size(width, height)
+    scale = render_scale(width, height) if scale is None else scale
+    old_size = widget.size()
+    resize = widget.parentWidget() is not None or not _on_real_screen(widget)
+    if resize:  # no smaller than the layout allows, else the image would be letterboxed
+        least = widget.minimumSizeHint().expandedTo(widget.minimumSize())
+        if least.width() > 0 and least.height() > 0:
+            scale = min(scale, width / least.width(), height / least.height())
+    if resize:
+        widget.resize(QSize(max(1, round(width / scale)), max(1, round(height / scale))))
+        if not widget.isVisible():
+            QApplication.sendPostedEvents(widget)
+        QApplication.sendPostedEvents(None, 0)  # let layouts settle before painting
+    try:
+        image = QImage(width, height, QImage.Format.Format_ARGB32_Premultiplied)
+        image.fill(_background(widget))
+        painter = QPainter(image)
+        try:
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+            painter.setRenderHint(QPainter.RenderHint.TextAntialiasing, True)
+            painter.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform, True)
+            w, h = max(widget.width(), 1), max(widget.height(), 1)
+            fit = min(width / w, height / h)
+            painter.translate((width - w * fit) / 2, (height - h * fit) / 2)
+            painter.scale(fit, fit)
+            # QWidget.render, not QGraphicsView.render (which draws the scene alone); the view's
+            # paintEvent prepares the pyqtgraph scene as for the screen.
+            QWidget.render(widget, painter, QPoint(), QRegion(QRect(0, 0, w, h)),
+                           QWidget.RenderFlag.DrawWindowBackground | QWidget.RenderFlag.DrawChildren)
+        finally:
+            painter.end()
+    finally:
+        if resize and widget.size() != old_size:
+            widget.resize(old_size)
+    return image
+
+
+def png_bytes(image: QImage) -> bytes:
+    data = QByteArray()
+    buffer = QBuffer(data)
+    buffer.open(QIODevice.OpenModeFlag.WriteOnly)
+    if not image.save(buffer, "PNG"):
+        raise OSError("could not encode the PNG image")
+    buffer.close()
+    return bytes(data.data())
+
+
+def svg_bytes(widget: QWidget) -> bytes:
+    """Vector SVG of a plot or the window, painted through ``QSvgGenerator`` as on screen.
+
+    (pyqtgraph's own SVGExporter fails on some of our items, so it is not used.)
+    """
+    from PySide6.QtSvg import QSvgGenerator
+
+    data = QByteArray()
+    buffer = QBuffer(data)
+    buffer.open(QIODevice.OpenModeFlag.WriteOnly)
+    generator = QSvgGenerator()
+    generator.setOutputDevice(buffer)
+    generator.setSize(widget.size())
+    generator.setViewBox(QRect(0, 0, widget.width(), widget.height()))
+    generator.setTitle("SpringLab")
+    generator.setDescription(f"SpringLab {springlab.__version__} window")
+    painter = QPainter(generator)
+    try:
+        QWidget.render(widget, painter, QPoint())
+    finally:
+        painter.end()
+    buffer.close()
+    return bytes(data.data())
+
+
+def save_image(widget: QWidget, path: str | os.PathLike, size: tuple[int, int] | None = None) -> None:
+    """Save ``widget`` as PNG (at ``size``, default its own) or SVG, chosen by the file's suffix."""
+    suffix = Path(path).suffix.lower()
+    if suffix == ".svg":
+        atomic_write(path, svg_bytes(widget))
+    elif suffix == ".png":
+        width, height = size if size is not None else (widget.width(), widget.height())
+        atomic_write(path, png_bytes(render_image(widget, width, height)))
+    else:
+        raise ValueError(f"image file must end in .png or .svg; got {Path(path).name!r}")
+
+
+def copy_image(widget: QWidget, factor: float = 2.0) -> QImage:
+    """Put ``widget`` on the clipboard as an image at ``factor`` times its size (crisp when pasted)."""
+    image = render_image(widget, round(widget.width() * factor), round(widget.height() * factor), factor)
+    QGuiApplication.clipboard().setImage(image)
+    return image
+
+
+# -- CSV ------------------------------------------------------------------------
+def _value(value: object) -> str:
+    return json.dumps(value, ensure_ascii=False) if isinstance(value, str) else repr(value)
+
+
+def csv_text(oscillator: Oscillator, run: RunSettings, solution: Solution, seeds: tuple[Seed, ...] = (),
+             runs: dict[int, SeedRun] | None = None) -> str:
+    """CSV of every trajectory (long format: one row per sample) under a commented header.
+
+    Numbers are written with Python's shortest round-trip ``repr``, so reading the
+    file back gives exactly the arrays ``simulate`` returned.
+    """
+    runs = runs or {}
+    scheme = SCHEMES[run.scheme]
+    lines = [
+        f"# SpringLab {springlab.__version__}: trajectories of m·x″ = F(t) − b(v) − k(x)",
+        "# parameters and laws (every Oscillator field):",
+    ]
+    lines += [f"#   oscillator.{f.name} = {_value(getattr(oscillator, f.name))}"
+              for f in dataclasses.fields(oscillator) if f.name != "constants"]
+    lines += [f"#   oscillator.constants.{name} = {value!r}" for name, value in oscillator.constants.items()]
+    lines += [
+        "# run:",
+        f"#   run.scheme = {_value(run.scheme)} ({scheme.label}, order {scheme.order})",
+        f"#   run.dt = {run.dt!r} s",
+        f"#   run.t_end = {run.t_end!r} s ({round(run.t_end / run.dt):,} steps)",
+        f"#   run.x0 = {run.x0!r} m",
+        f"#   run.v0 = {run.v0!r} m/s",
+        "# trajectories:",
+        f"#   main: from (x0, v0) = ({run.x0!r}, {run.v0!r}), {solution.status}"
+        + (f": {solution.message}" if solution.message else ""),
+    ]
+    for number, seed in enumerate(seeds, start=1):
+        seed_run = runs.get(seed.id)
+        reason = seed_run.stop_reason if seed_run is not None else "not computed"
+        shown = "shown" if seed.visible else "hidden in the window"
+        lines.append(f"#   seed{number}: from ({seed.x0!r}, {seed.v0!r}), {seed.direction}, style {seed.style}, "
+                     f"{shown}: {reason}")
+    lines += ["# columns: trajectory, t [s], x [m], v [m/s]", "trajectory,t,x,v"]
+    rows = [f"main,{t!r},{x!r},{v!r}" for t, x, v in zip(solution.t.tolist(), solution.x.tolist(),
+                                                           solution.v.tolist(), strict=True)]
+    for number, seed in enumerate(seeds, start=1):
+        seed_run = runs.get(seed.id)
+        if seed_run is None:
+            continue
+        rows += [f"seed{number},{t!r},{x!r},{v!r}" for t, x, v in zip(seed_run.t.tolist(), seed_run.x.tolist(),
+                                                                      seed_run.v.tolist(), strict=True)]
+    return "\n".join(lines + rows) + "\n"
+
+
+def window_csv(window) -> str:
+    """The window's trajectories, recomputed from its state so the file matches the state exactly."""
+    osc, run = window.state.oscillator, window.state.run
+    solution = simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme)
+    seeds = window.seeds.seeds
+    runs = run_seeds(osc, [dataclasses.replace(s, visible=True) for s in seeds], run,
+                     window.phase_plot.escape_box()) if seeds else {}
+    return csv_text(osc, run, solution, seeds, runs)
+
+
+def save_csv(window, path: str | os.PathLike) -> None:
+    atomic_write(path, window_csv(window).encode("utf-8"))

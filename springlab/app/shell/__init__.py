@@ -1,0 +1,1 @@
+"""The window that assembles the declared panels, actions and workspaces."""

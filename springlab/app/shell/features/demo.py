@@ -1,0 +1,335 @@
+"""The classroom demo: the animated system, one shared time cursor, energy, and scheme comparison.
+
+``install(window)`` adds three tabbed docks at the bottom ("Animation" with
+the playback controls, "Energy", "Schemes"), a Demo menu with Space for
+play/pause, and the playback cursors in the x(t) and phase plots. Everything
+follows ``window.redrawn``: a redraw only re-reads the new solution (the
+clock keeps its time, so a parameter changed while playing goes on
+smoothly), and a hidden dock does no work until it is shown. The Energy
+and Schemes panels start tabbed behind the animation, so the first frame
+does not wait for them: they are built on the event-loop turn after the
+window first paints its plots, or sooner when their tab is raised or
+``demo.energy`` / ``demo.comparison`` is read. Frames move items; they never
+simulate.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from PySide6.QtCore import QEvent, QObject, Qt, QTimer
+from PySide6.QtWidgets import QAbstractSpinBox, QDockWidget, QHBoxLayout, QWidget
+
+from springlab.app.drawing.theme import Theme
+from springlab.app.shell.lazy_panel import after_next_paint
+from springlab.app.views.animation_view import AnimationView
+from springlab.app.views.playback import (
+    PlaybackClock,
+    PlaybackControls,
+    PlaybackCursors,
+    cache_plot_items,
+    sample_index,
+)
+from springlab.model.energy import driving_force
+
+if TYPE_CHECKING:
+    from springlab.app.views.comparison_panel import ComparisonPanel
+    from springlab.app.views.energy_panel import EnergyPanel
+
+__all__ = ["install", "ClassroomDemo", "SPEED_STEPS"]
+
+#: What "Faster" and "Slower" step through.
+SPEED_STEPS = (0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0)
+#: Height of the bottom dock area when the window opens [px].
+DOCK_HEIGHT = 280
+
+
+class _SpaceToShortcut(QObject):
+    """Lets Space reach the window's play/pause shortcut from a focused spin box.
+
+    A spin box claims every printable key (a ShortcutOverride), though a space
+    can never be part of a number; refusing that claim for a plain Space makes
+    Space play and pause wherever the focus is, except in text fields.
+    """
+
+    def eventFilter(self, obj: QObject, event: QEvent) -> bool:
+        if (event.type() == QEvent.Type.ShortcutOverride and event.key() == Qt.Key.Key_Space
+                and event.modifiers() == Qt.KeyboardModifier.NoModifier):
+            event.ignore()
+            return True
+        return False
+
+
+def _dock(window, title: str, name: str, widget: QWidget | None = None) -> QDockWidget:
+    dock = QDockWidget(title, window)
+    dock.setObjectName(name)
+    if widget is not None:
+        dock.setWidget(widget)
+    dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
+                     | QDockWidget.DockWidgetFeature.DockWidgetFloatable
+                     | QDockWidget.DockWidgetFeature.DockWidgetClosable)
+    return dock
+
+
+class ClassroomDemo(QObject):
+    """Owns the clock, the cursors and the three docks, and keeps them on the window's solution."""
+
+    def __init__(self, window) -> None:
+        super().__init__(window)
+        self.window = window
+        self.theme: Theme = window.theme
+        self.clock = PlaybackClock(self)
+        self.cursors = PlaybackCursors(window.time_plot, window.phase_plot, self.theme)
+
+        self.animation = AnimationView(self.theme)
+        self.controls = PlaybackControls(self.clock)
+        animation_area = QWidget()
+        animation_area.setObjectName("animation_area")
+        layout = QHBoxLayout(animation_area)
+        layout.setContentsMargins(2, 2, 2, 2)
+        layout.setSpacing(2)
+        layout.addWidget(self.animation, 1)
+        layout.addWidget(self.controls)
+
+        self.animation_dock = _dock(window, "Animation", "animation_dock", animation_area)
+        self.energy_dock = _dock(window, "Energy", "energy_dock")
+        self.comparison_dock = _dock(window, "Schemes", "comparison_dock")
+        self._energy = window.build_on_show(self.energy_dock, self._build_energy)
+        self._comparison = window.build_on_show(self.comparison_dock, self._build_comparison)
+        window.setCorner(Qt.Corner.BottomLeftCorner, Qt.DockWidgetArea.LeftDockWidgetArea)
+        window.addDockWidget(Qt.DockWidgetArea.BottomDockWidgetArea, self.animation_dock)
+        window.tabifyDockWidget(self.animation_dock, self.energy_dock)
+        window.tabifyDockWidget(self.energy_dock, self.comparison_dock)
+        self.animation_dock.raise_()
+        window.resizeDocks([self.animation_dock], [DOCK_HEIGHT], Qt.Orientation.Vertical)
+
+        self._stale = {"animation": True, "energy": True}
+        # Which docks are on screen, from visibilityChanged: isVisible() stays True for a dock
+        # tabbed behind another.
+        self.showing = {"animation": False, "energy": False, "comparison": False}
+        self._build_actions()
+        self._space_filter = _SpaceToShortcut(self)
+        self._watch_spin_boxes()
+        QTimer.singleShot(0, self._watch_spin_boxes)  # also those of features installed after this one
+        window.panel_built.connect(lambda _panel: self._watch_spin_boxes())  # and of panels built later
+        self._wrap_window_methods()
+
+        window.redrawn.connect(self.refresh)
+        window.redrawn.connect(self._build_tabs_when_idle)
+        self.clock.timeChanged.connect(self.show_time)
+        self.clock.playingChanged.connect(self._cache_plots)
+        for plot in (window.time_plot, window.phase_plot):
+            # A zoom or resize while playing changes each cached item's size in pixels: decide again, before
+            # Qt paints, which items still fit a pixmap (one zoomed far in would get a null one).
+            plot.getPlotItem().getViewBox().sigTransformChanged.connect(self._view_changed)
+        for key, dock in (("animation", self.animation_dock), ("energy", self.energy_dock),
+                          ("comparison", self.comparison_dock)):
+            dock.visibilityChanged.connect(lambda shown, key=key: self._shown(key, shown))
+        self.apply_zoom()
+
+    # -- the panels built on demand ---------------------------------------------
+    @property
+    def energy(self) -> EnergyPanel:
+        return self._energy.get()
+
+    @property
+    def comparison(self) -> ComparisonPanel:
+        return self._comparison.get()
+
+    def _build_energy(self) -> EnergyPanel:
+        from springlab.app.views.energy_panel import EnergyPanel
+
+        panel = EnergyPanel(self.theme)
+        panel.set_font_size(self.window.font().pointSizeF())
+        return panel
+
+    def _build_comparison(self) -> ComparisonPanel:
+        from springlab.app.views.comparison_panel import ComparisonPanel
+
+        panel = ComparisonPanel(self.theme)
+        panel.set_font_size(self.window.font().pointSizeF())
+        panel.set_active(self.showing["comparison"])
+        w = self.window
+        if w.solution is not None:
+            panel.set_case(w.state.oscillator, w.state.run)
+        return panel
+
+    def _build_tabs_when_idle(self) -> None:
+        """Once, after the first redraw: build the tabbed panels when that redraw has been painted.
+
+        Behind their tab they cost the first frame nothing, and raising the tab later is instant.
+        """
+        self.window.redrawn.disconnect(self._build_tabs_when_idle)
+        after_next_paint(self.window, lambda: (self._energy.get(), self._comparison.get()))
+
+    def _built_panels(self) -> list:
+        return [lazy.get() for lazy in (self._energy, self._comparison) if lazy.is_built]
+
+    # -- window hooks ---------------------------------------------------------
+    def _build_actions(self) -> None:
+        w = self.window
+        menu = w.add_menu("&Demo")
+        self.menu = menu
+        self.play_action = w.make_action("&Play / pause", self.clock.toggle, "Space",
+                                         "Play or pause the animation and the time cursors", "action_play_pause")
+        self.play_action.setShortcutContext(Qt.ShortcutContext.WindowShortcut)
+        restart = w.make_action("&Restart", self.clock.restart, "Home", "Back to t = 0", "action_restart")
+        faster = w.make_action("&Faster", lambda: self.step_speed(+1), "]", "Play faster (up to 4×)",
+                               "action_faster")
+        slower = w.make_action("&Slower", lambda: self.step_speed(-1), "[", "Play slower (down to 0.1×)",
+                               "action_slower")
+        # Checkable actions follow ``toggled`` (set in code or by the user), not ``triggered``.
+        self.loop_action = w.make_action("&Loop", lambda: None, None,
+                                         "Start again at the end instead of stopping", "action_loop")
+        self.loop_action.setCheckable(True)
+        self.loop_action.toggled.connect(self.controls.loop.setChecked)
+        self.controls.loop.toggled.connect(self.loop_action.setChecked)
+        self.cursor_action = w.make_action("Time &cursor in the plots", lambda: None, None,
+                                           "Show the playback time as a line on x(t) and dots on the phase plane",
+                                           "action_time_cursor")
+        self.cursor_action.setCheckable(True)
+        self.cursor_action.setChecked(True)
+        self.cursor_action.toggled.connect(self.cursors.set_visible)
+        self.cursor_action.toggled.connect(lambda _on: self.show_time(self.clock.t))
+        for action in (self.play_action, restart, faster, slower):
+            menu.addAction(action)
+        menu.addSeparator()
+        menu.addAction(self.loop_action)
+        menu.addAction(self.cursor_action)
+        menu.addSeparator()
+        view = w.menus["view"]
+        view.addSeparator()
+        for dock in (self.animation_dock, self.energy_dock, self.comparison_dock):
+            toggle = dock.toggleViewAction()
+            toggle.setObjectName(f"action_show_{dock.objectName()}")
+            menu.addAction(toggle)
+            view.addAction(toggle)
+
+    def _watch_spin_boxes(self) -> None:
+        for box in self.window.findChildren(QAbstractSpinBox):
+            if not box.property("space_plays"):
+                box.installEventFilter(self._space_filter)
+                box.setProperty("space_plays", True)
+
+    def _wrap_window_methods(self) -> None:
+        """Follow the window's theme and presentation zoom without editing the window's class.
+
+        The theme comes from ``window.theme_changed`` where the window has that
+        signal, otherwise from a wrapper around this window's ``set_theme``;
+        the zoom from a wrapper around its ``apply_zoom``. ``refresh`` also
+        compares ``window.theme`` on every redraw, as a last guard.
+        """
+        w = self.window
+        theme_changed = getattr(w, "theme_changed", None)
+        if theme_changed is not None:
+            theme_changed.connect(lambda _theme: self.apply_theme(w.theme))
+        else:
+            set_theme = w.set_theme
+
+            def themed(name: str) -> None:
+                set_theme(name)
+                self.apply_theme(w.theme)
+
+            w.set_theme = themed
+        apply_zoom = w.apply_zoom
+
+        def zoomed(factor: float) -> None:
+            apply_zoom(factor)
+            self.apply_zoom()
+
+        w.apply_zoom = zoomed
+        closing = getattr(w, "closing", None)
+        if closing is not None:
+            closing.connect(self.clock.pause)
+            closing.connect(self._shut_down_panels)
+
+    def _shut_down_panels(self) -> None:
+        """Stop the workers of the panels that were built (reading a property would build one)."""
+        for panel in self._built_panels():
+            panel.shutdown()
+
+    def apply_theme(self, theme: Theme) -> None:
+        self.theme = theme
+        self.cursors.set_theme(theme)
+        self.animation.set_theme(theme)
+        for panel in self._built_panels():
+            panel.set_theme(theme)
+        self.show_time(self.clock.t)
+
+    def apply_zoom(self) -> None:
+        font = self.window.font()
+        self.animation.setFont(font)
+        for panel in self._built_panels():
+            panel.set_font_size(font.pointSizeF())
+
+    def step_speed(self, direction: int) -> None:
+        speed = self.clock.speed
+        if direction > 0:
+            candidates = [s for s in SPEED_STEPS if s > speed + 1e-9]
+            self.clock.set_speed(candidates[0] if candidates else SPEED_STEPS[-1])
+        else:
+            candidates = [s for s in SPEED_STEPS if s < speed - 1e-9]
+            self.clock.set_speed(candidates[-1] if candidates else SPEED_STEPS[0])
+
+    # -- following the window -------------------------------------------------
+    def refresh(self) -> None:
+        """After a redraw: re-read the solution; the clock keeps its time."""
+        w = self.window
+        solution = w.solution
+        if solution is None:
+            return
+        if w.theme is not self.theme:
+            self.apply_theme(w.theme)
+        self.clock.set_end(float(solution.t[-1]))
+        self.controls.show_time(self.clock.t)  # the label and slider read the new duration
+        self._stale = {"animation": True, "energy": True}
+        self._update_panels()
+        if self._comparison.is_built:  # else it reads the case when it is built
+            self.comparison.set_case(w.state.oscillator, w.state.run)
+        self._cache_plots(self.clock.playing)  # items made by this redraw too
+        self.show_time(self.clock.t)
+
+    def _view_changed(self, *_args) -> None:
+        if self.clock.playing:
+            self._cache_plots(True)
+
+    def _cache_plots(self, playing: bool) -> None:
+        cache_plot_items((self.window.time_plot, self.window.phase_plot), playing, self.cursors.items)
+
+    def _update_panels(self) -> None:
+        w = self.window
+        if self._stale["animation"] and self.showing["animation"]:
+            self.animation.set_system(w.state.oscillator, w.solution)
+            self._stale["animation"] = False
+        if self._stale["energy"] and self.showing["energy"]:
+            self.energy.show_solution(w.state.oscillator, w.solution)
+            self._stale["energy"] = False
+
+    def _shown(self, which: str, shown: bool) -> None:
+        self.showing[which] = shown
+        if which == "comparison":
+            if shown or self._comparison.is_built:
+                self.comparison.set_active(shown)
+        elif shown and self.window.solution is not None:
+            self._update_panels()
+            self.show_time(self.clock.t)
+
+    def show_time(self, t: float) -> None:
+        """One frame: move the cursors, the block and the bars to sample round(t/dt)."""
+        w = self.window
+        solution = w.solution
+        if solution is None:
+            return
+        dt = w.state.run.dt
+        self.cursors.show(t, solution, w.seed_runs, w.seeds.seeds, dt)
+        i = sample_index(t, dt, len(solution.t))
+        if not self._stale["animation"] and self.showing["animation"]:
+            t_i = float(solution.t[i])
+            self.animation.show_sample(t_i, float(solution.x[i]), float(driving_force(w.state.oscillator, t_i)))
+        if not self._stale["energy"] and self.showing["energy"]:
+            self.energy.show_index(i)
+
+
+def install(window) -> None:
+    """Add the classroom demo to ``window``; it is reachable as ``window.demo``."""
+    window.demo = ClassroomDemo(window)

@@ -1,0 +1,202 @@
+"""File ▸ Export image / Export data, and Edit ▸ Copy plot images to the clipboard.
+
+The commands live on ``window.exports``; their questions (``ask_image_options``,
+``ask_path``) and ``show_error`` are plain callables that tests replace.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from PySide6.QtCore import QObject, Qt
+from PySide6.QtWidgets import (
+    QApplication,
+    QComboBox,
+    QDialog,
+    QDialogButtonBox,
+    QFileDialog,
+    QFormLayout,
+    QHBoxLayout,
+    QLabel,
+    QMessageBox,
+    QSpinBox,
+    QWidget,
+)
+
+__all__ = ["ImageRequest", "ExportCommands", "ExportDialog", "install", "SIZE_CHOICES"]
+
+
+def _export():
+    """``springlab.app.files.export``, imported when a command first needs it, not at start-up."""
+    from springlab.app.files import export
+
+    return export
+
+SIZE_CHOICES = (
+    ("Slides, 1920 × 1080", (1920, 1080)),
+    ("HD, 1280 × 720", (1280, 720)),
+    ("4K, 3840 × 2160", (3840, 2160)),
+    ("Handout, 2400 × 1600", (2400, 1600)),
+    ("Custom", None),
+)
+TARGETS = (("Whole window", "window"), ("x(t) plot", "time"), ("Phase plane", "phase"))
+
+
+@dataclass(frozen=True)
+class ImageRequest:
+    """What to export: ``target`` is "window", "time" or "phase"; ``size`` in pixels; ``kind`` "png" or "svg"."""
+
+    target: str
+    size: tuple[int, int]
+    kind: str = "png"
+
+
+class ExportDialog(QDialog):
+    """Choose what to export, its size and format."""
+
+    def __init__(self, parent: QWidget | None = None, target: str = "window") -> None:
+        super().__init__(parent)
+        self.setWindowTitle("Export image")
+        self.setObjectName("export_dialog")
+        self.target_box = QComboBox(self)
+        self.target_box.setObjectName("export_target")
+        for text, key in TARGETS:
+            self.target_box.addItem(text, key)
+        self.target_box.setCurrentIndex(max(0, self.target_box.findData(target)))
+        self.size_box = QComboBox(self)
+        self.size_box.setObjectName("export_size")
+        for text, size in SIZE_CHOICES:
+            self.size_box.addItem(text, size)
+        self.width_box, self.height_box = QSpinBox(self), QSpinBox(self)
+        for box, name in ((self.width_box, "export_width"), (self.height_box, "export_height")):
+            box.setObjectName(name)
+            box.setRange(16, _export().MAX_SIDE)
+            box.setSuffix(" px")
+        self.width_box.setValue(1920)
+        self.height_box.setValue(1080)
+        self.format_box = QComboBox(self)
+        self.format_box.setObjectName("export_format")
+        self.format_box.addItem("PNG image", "png")
+        self.format_box.addItem("SVG drawing (vector; size ignored)", "svg")
+        self.size_box.currentIndexChanged.connect(self._size_chosen)
+        sizes = QHBoxLayout()
+        sizes.addWidget(self.width_box)
+        sizes.addWidget(QLabel("×", self))
+        sizes.addWidget(self.height_box)
+        form = QFormLayout(self)
+        form.addRow("Export", self.target_box)
+        form.addRow("Size", self.size_box)
+        form.addRow("", sizes)
+        form.addRow("Format", self.format_box)
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel, self)
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        form.addRow(buttons)
+
+    def _size_chosen(self, index: int) -> None:
+        size = self.size_box.itemData(index)
+        if size:
+            self.width_box.setValue(size[0])
+            self.height_box.setValue(size[1])
+
+    def request(self) -> ImageRequest:
+        return ImageRequest(self.target_box.currentData(), (self.width_box.value(), self.height_box.value()),
+                            self.format_box.currentData())
+
+
+class ExportCommands(QObject):
+    """The export commands of one window."""
+
+    def __init__(self, window) -> None:
+        super().__init__(window)
+        self.window = window
+        self.last_directory = str(Path.home())
+        self.ask_image_options: Callable[[], ImageRequest | None] = self._dialog_options
+        self.ask_path: Callable[[str, str], str | None] = self._dialog_path
+        self.show_error: Callable[[str, str], None] = lambda title, text: QMessageBox.warning(window, title, text)
+
+    def target(self, name: str) -> QWidget:
+        return {"window": self.window, "time": self.window.time_plot, "phase": self.window.phase_plot}[name]
+
+    def export_image(self, request: ImageRequest, path: str | os.PathLike) -> bool:
+        """Write the requested image to ``path`` (PNG or SVG by ``request.kind``)."""
+        path = Path(path)
+        if path.suffix.lower() != f".{request.kind}":
+            path = path.with_name(path.name + f".{request.kind}")
+        try:
+            QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
+            try:
+                _export().save_image(self.target(request.target), path, request.size)
+            finally:
+                QApplication.restoreOverrideCursor()
+        except (OSError, ValueError) as error:
+            self.show_error("Cannot export image", f"{path}: {getattr(error, 'strerror', None) or error}")
+            return False
+        self.window.statusBar().showMessage(f"Exported {path.name}", 6000)
+        self.last_directory = str(path.parent)
+        return True
+
+    def export_data(self, path: str | os.PathLike) -> bool:
+        """Write t, x, v of every trajectory as CSV to ``path``."""
+        path = Path(path)
+        try:
+            _export().save_csv(self.window, path)
+        except OSError as error:
+            self.show_error("Cannot export data", f"{path}: {error.strerror or error}")
+            return False
+        self.window.statusBar().showMessage(f"Exported {path.name}", 6000)
+        self.last_directory = str(path.parent)
+        return True
+
+    def copy(self, target: str) -> None:
+        _export().copy_image(self.target(target))
+        self.window.statusBar().showMessage("Copied the plot image to the clipboard", 4000)
+
+    # -- menu entry points ---------------------------------------------------
+    def image_dialog(self) -> bool:
+        request = self.ask_image_options()
+        if request is None:
+            return False
+        suggested = Path(self.last_directory) / f"springlab-{request.target}.{request.kind}"
+        path = self.ask_path(request.kind, str(suggested))
+        return self.export_image(request, path) if path else False
+
+    def data_dialog(self) -> bool:
+        path = self.ask_path("csv", str(Path(self.last_directory) / "springlab-trajectories.csv"))
+        return self.export_data(path) if path else False
+
+    def _dialog_options(self) -> ImageRequest | None:
+        dialog = ExportDialog(self.window)
+        return dialog.request() if dialog.exec() == QDialog.DialogCode.Accepted else None
+
+    def _dialog_path(self, kind: str, suggested: str) -> str | None:
+        filters = {"png": "PNG images (*.png)", "svg": "SVG drawings (*.svg)", "csv": "CSV files (*.csv)"}
+        path, _ = QFileDialog.getSaveFileName(self.window, "Export", suggested, filters[kind])
+        return path or None
+
+
+def install(window) -> None:
+    """Export entries in File (before Quit) and copy entries in Edit."""
+    commands = ExportCommands(window)
+    window.exports = commands
+    file_menu = window.menus["file"]
+    quit_action = window.quit_action
+    for action in (
+        window.make_action("Export &image…", commands.image_dialog, "Ctrl+E",
+                           "Save the window or a plot as PNG (e.g. 1920×1080 for slides) or SVG",
+                           "action_export_image"),
+        window.make_action("Export &data (CSV)…", commands.data_dialog, "Ctrl+Shift+E",
+                           "Save t, x, v of the main and every seeded trajectory, with the parameters",
+                           "action_export_csv"),
+    ):
+        file_menu.insertAction(quit_action, action)
+    file_menu.insertSeparator(quit_action)
+    edit = window.menus["edit"]
+    edit.addSeparator()
+    edit.addAction(window.make_action("Copy &phase-plane image", lambda: commands.copy("phase"), "Ctrl+Shift+C",
+                                      "Put the phase plane on the clipboard as an image", "action_copy_phase"))
+    edit.addAction(window.make_action("Copy &x(t) image", lambda: commands.copy("time"), None,
+                                      "Put the x(t) plot on the clipboard as an image", "action_copy_time"))

@@ -1,0 +1,33 @@
+"""Feature: the Poincaré section dock (its panel is built when the dock is first shown)."""
+
+from __future__ import annotations
+
+from PySide6.QtWidgets import QBoxLayout
+
+from springlab.app.shell.side_dock import add_side_dock
+
+
+def _status_on_its_own_line(panel) -> None:
+    """The status under the controls, across the panel: beside them it wrapped a word or two per line."""
+    layout, status = panel.layout(), getattr(panel, "status", None)
+    if not isinstance(layout, QBoxLayout) or status is None:
+        return
+    for index in range(layout.count()):
+        row = layout.itemAt(index).layout()
+        if row is not None and row.indexOf(status) >= 0:
+            row.removeWidget(status)
+            layout.addWidget(status)
+            return
+
+
+def install(window) -> None:
+    def build():
+        from springlab.app.views.poincare_panel import PoincarePanel
+
+        panel = PoincarePanel(window.state, window.theme, window)
+        _status_on_its_own_line(panel)
+        return panel
+
+    window.poincare_dock = add_side_dock(
+        window, build, title="Poincaré section", name="poincare", action_text="&Poincaré section",
+        shortcut="Ctrl+Shift+P", tip="Stroboscopic section of a driven system; click to seed orbits")

@@ -1,0 +1,714 @@
+"""The SpringLab main window: parameter panel, readout and the two live plots.
+
+The model computes, the views only draw: every accepted edit of the
+``SimulationState`` schedules one redraw, which runs ``simulate`` once and
+hands the ``Solution`` to the x(t) and phase-plane panels.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import pyqtgraph as pg
+from PySide6.QtCore import QEvent, QSize, Qt, QTimer, Signal
+from PySide6.QtGui import QAction, QActionGroup, QFont, QKeySequence, QPen
+from PySide6.QtWidgets import (
+    QApplication,
+    QDockWidget,
+    QFrame,
+    QLabel,
+    QMainWindow,
+    QMessageBox,
+    QScrollArea,
+    QSizePolicy,
+    QSplitter,
+    QToolBar,
+    QVBoxLayout,
+    QWidget,
+)
+
+import springlab
+from springlab.app.compute.memory import IdleTrimmer, tune_allocator
+from springlab.app.compute.redraw import RedrawScheduler
+from springlab.app.compute.seed_runs import SeedRun, rerun_when_view_grows, run_seeds, seed_duration
+from springlab.app.drawing.auto_range import growth_cap
+from springlab.app.drawing.plot_style import apply_font_size
+from springlab.app.drawing.theme import LIGHT, THEMES, Theme
+from springlab.app.shell.features import install_features
+from springlab.app.shell.lazy_panel import LazyPanel, after_next_paint
+from springlab.app.shell.workspaces import (
+    DEFAULT_WORKSPACE,
+    WORKSPACES,
+    Workspace,
+    apply_workspace,
+    available_geometry,
+    by_key,
+    fit_to_screen,
+    initial_geometry,
+    main_view_is_largest,
+    phase_plane_side,
+    size_docks,
+)
+from springlab.app.state.limits import ZOOM_LIMITS
+from springlab.app.state.presets import PRESETS, Preset
+from springlab.app.state.seeds import SeedList
+from springlab.app.state.simulation import SimulationState
+from springlab.app.views.law_panel import LawPanel
+from springlab.app.views.parameter_panel import ParameterPanel
+from springlab.app.views.phase_controls import PhaseControls
+from springlab.app.views.phase_panel import PhasePlot
+from springlab.app.views.readout import Readout
+from springlab.app.views.seed_panel import SeedPanel
+from springlab.app.views.time_panel import TimePlot
+from springlab.model import SCHEMES, Solution, simulate, steady_state_amplitude
+
+__all__ = ["MainWindow"]
+
+ZOOM_STEP = 1.15
+BASE_POINT_SIZE = 11.0
+#: Smallest width and height of a plot [px]: small enough that every workspace fits 1024 × 768.
+MIN_PLOT_SIDE = 160
+#: Smallest window the user may make; the layout never raises it, so the window never resizes itself.
+MIN_WINDOW = QSize(480, 360)
+QWIDGETSIZE_MAX = (1 << 24) - 1
+#: The settings key of the workspace the window shows, so that the app reopens in it.
+WORKSPACE_KEY = "window/workspace"
+
+
+class MainWindow(QMainWindow):
+    """Sliders for m, k, b, A, ω beside live x(t) and phase-plane plots.
+
+    Optional features (in ``springlab.app.shell.features``) add their docks and menu
+    entries through ``menus``, ``make_action`` and the ``redrawn`` signal.
+    """
+
+    #: Emitted after every redraw; ``solution`` and ``seed_runs`` are then current.
+    redrawn = Signal()
+    #: Emitted with the new ``Theme`` when the plot theme changes.
+    theme_changed = Signal(object)
+    #: Emitted when the window closes, so features can stop background work.
+    closing = Signal()
+    #: Emitted with each panel built on demand (``build_on_show``), so features can reach its widgets.
+    panel_built = Signal(object)
+    #: Emitted once by a ``paint_first`` window when its first draw is painted: the curves are on screen.
+    first_drawn = Signal()
+    #: Emitted with the new factor after the presentation zoom changed (fonts, pens and markers).
+    zoomed = Signal(float)
+    #: Emitted with the key of the workspace just applied.
+    workspace_changed = Signal(str)
+
+    def __init__(self, state: SimulationState | None = None, parent: QWidget | None = None, *,
+                 paint_first: bool = False, workspace: str | None = None) -> None:
+        """``paint_first``: the window paints once before the first simulation, which the event loop runs
+        on its next turn (the app's start: the window appears sooner), and opens in the default workspace.
+        Otherwise the plots are drawn before the constructor returns, as code that reads them at once
+        expects. ``workspace``: the key of the workspace to open in; without one (and without
+        ``paint_first``) the docks stay where the features put them."""
+        super().__init__(parent)
+        self._lazy_attributes: dict[str, Callable[[], object]] = {}
+        self.setWindowTitle("SpringLab")
+        self.setObjectName("main_window")
+        self.state = state if state is not None else SimulationState()
+        self.state.setParent(self)
+        self.theme: Theme = LIGHT
+        self.zoom = 1.0
+        self.workspace: str | None = None
+        self._size_before_zoom: QSize | None = None
+        self._placed_on_screen = False
+        self.solution: Solution | None = None
+        self.seed_runs: dict[int, SeedRun] = {}
+        self.last_redraw_ms = 0.0
+        self.seeds = SeedList(self)
+
+        self.readout = Readout(self)
+        self.banner = QLabel(self)
+        self.banner.setObjectName("message_banner")
+        self.banner.setWordWrap(True)
+        self.banner.setVisible(False)
+        self.time_plot = TimePlot(self.theme, parent=self)
+        self.phase_plot = PhasePlot(self.theme, parent=self)
+
+        self.phase_controls = PhaseControls(self.phase_plot, self)
+        phase_area = QWidget(self)
+        phase_area.setObjectName("phase_area")
+        self.phase_area = phase_area
+        phase_layout = QVBoxLayout(phase_area)
+        phase_layout.setContentsMargins(0, 0, 0, 0)
+        phase_layout.addWidget(self.phase_controls)
+        phase_layout.addWidget(self.phase_plot, 1)
+        splitter = QSplitter(Qt.Orientation.Horizontal, self)
+        splitter.addWidget(self.time_plot)
+        splitter.addWidget(phase_area)
+        splitter.setStretchFactor(0, 1)
+        splitter.setStretchFactor(1, 1)
+        splitter.setChildrenCollapsible(False)
+        for view in (self.time_plot, self.phase_plot):
+            view.setMinimumSize(MIN_PLOT_SIDE, MIN_PLOT_SIDE)
+        self.splitter = splitter
+        central = QWidget(self)
+        layout = QVBoxLayout(central)
+        layout.setContentsMargins(4, 4, 4, 4)
+        self._build_readout_dock()
+        layout.addWidget(self.banner)
+        layout.addWidget(splitter, 1)
+        self.setCentralWidget(central)
+
+        self.parameter_panel = ParameterPanel(self.state, self)
+        self.law_panel = LawPanel(self.state, self.apply_laws, self.parameter_panel)
+        self.parameter_panel.layout().insertWidget(2, self.law_panel)  # after the run settings
+        scroll = QScrollArea(self)
+        scroll.setWidget(self.parameter_panel)
+        scroll.setWidgetResizable(True)
+        scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAsNeeded)
+        scroll.setFrameShape(QFrame.Shape.NoFrame)
+        self.parameter_dock = QDockWidget("Parameters", self)
+        self.parameter_dock.setObjectName("parameter_dock")
+        self.parameter_dock.setWidget(scroll)
+        self.parameter_dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
+                                        | QDockWidget.DockWidgetFeature.DockWidgetFloatable)
+        self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, self.parameter_dock)
+        self.seed_panel = SeedPanel(self.seeds, self.theme, self)
+        self.seed_dock = QDockWidget("Seeds", self)
+        self.seed_dock.setObjectName("seed_dock")
+        self.seed_dock.setWidget(_scrolling(self.seed_panel, self))
+        self.seed_dock.setFeatures(self.parameter_dock.features())
+        self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, self.seed_dock)
+        self.splitDockWidget(self.parameter_dock, self.seed_dock, Qt.Orientation.Vertical)
+        self.resizeDocks([self.parameter_dock, self.seed_dock], [600, 220], Qt.Orientation.Vertical)
+
+        self._build_menus()
+        self.scheduler = RedrawScheduler(self.redraw, self)
+        rerun_when_view_grows(self.phase_plot, lambda: self.seed_runs, self.scheduler.request)
+        tune_allocator()  # large arrays get pages of their own, so freeing them never leaves holes
+        self.memory = IdleTrimmer(self)  # freed arrays go back to the system between bursts
+        self.redrawn.connect(self.memory.poke)
+        self.state.changed.connect(self.scheduler.request)
+        self.state.rejected.connect(self._show_rejection)
+        self.seeds.changed.connect(self.scheduler.request)
+        self.seeds.rejected.connect(self._show_rejection)
+        self.seeds.selected.connect(self._seed_selected)
+        self.phase_plot.clicked.connect(self._phase_clicked)
+        self.phase_controls.time_slider.valueChanged.connect(self._field_time_moved)
+        self.setGeometry(initial_geometry(available_geometry(self)))
+        self.apply_zoom(1.0)
+        self.set_theme(LIGHT.name)
+        splitter.setSizes([1000, 1000])
+        install_features(self)
+        self._build_workspace_actions()
+        self.setMinimumSize(MIN_WINDOW)
+        self._raise_docks_when_opened()
+        for signal in (self.redrawn, self.theme_changed, self.panel_built):
+            signal.connect(lambda *_: self.scale_plot_items())
+        if workspace is None and paint_first:
+            workspace = DEFAULT_WORKSPACE
+        if workspace is not None:
+            self.apply_workspace(workspace)
+        if paint_first:
+            self._draw_after_first_paint()
+        else:
+            self.redraw()
+
+    def _build_readout_dock(self) -> None:
+        """The readout in a title-less dock across the top of the window, scrolling sideways if it must.
+
+        Across the whole width it fits a 1024-px screen; in its scroll area a
+        readout wider than the window never makes the window wider.
+        """
+        scroll = _scrolling(self.readout, self, vertical=False)
+        scroll.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
+        self.readout_scroll = scroll
+        dock = QDockWidget("Readout", self)
+        dock.setObjectName("readout_dock")
+        dock.setTitleBarWidget(QWidget(dock))
+        dock.setFeatures(QDockWidget.DockWidgetFeature.NoDockWidgetFeatures)
+        dock.setAllowedAreas(Qt.DockWidgetArea.TopDockWidgetArea)
+        dock.setWidget(scroll)
+        self.readout_dock = dock
+        self.addDockWidget(Qt.DockWidgetArea.TopDockWidgetArea, dock)
+        self.readout.installEventFilter(self)
+
+    def _fit_readout(self, font: QFont, least: float) -> None:
+        """The readout in ``font``, made smaller (down to ``least`` points) where that is wider than the window."""
+        room = self.width() - 24
+        current = self.readout.font().pointSizeF()
+        # The readout's width grows with its font size: one font, chosen from the present width, set once.
+        wide = self.readout.sizeHint().width() * font.pointSizeF() / current if current > 0 else 0
+        if wide > room:
+            font = QFont(font)
+            font.setPointSizeF(max(least, font.pointSizeF() * room / wide))
+        for label in self.readout.labels.values():
+            # A label's size hint never drops below its fixed size: free it, so the readout's own
+            # FontChange handler fits each label to its text at the new size (smaller ones too).
+            label.setMinimumSize(0, 0)
+            label.setMaximumSize(QWIDGETSIZE_MAX, QWIDGETSIZE_MAX)
+        self.readout.setFont(font)
+        self._fit_readout_height()
+
+    def _fit_readout_height(self) -> None:
+        """The readout's scroll area as tall as the readout (and its scroll bar, when it needs one)."""
+        bar = self.readout_scroll.horizontalScrollBar()
+        wide = self.readout.sizeHint().width() > self.readout_scroll.width()
+        height = self.readout.sizeHint().height() + (bar.sizeHint().height() if wide else 0)
+        if self.readout_scroll.height() != height:
+            self.readout_scroll.setFixedHeight(height)
+
+    def eventFilter(self, watched, event) -> bool:
+        if watched is self.readout and event.type() == QEvent.Type.LayoutRequest:
+            self._fit_readout_height()  # a longer text (the nonlinear note) may add a line
+        return super().eventFilter(watched, event)
+
+    def _zoom_minimums(self) -> None:
+        """Minimum sizes that grow with the zoom, so that the largest zoom is one that still reads well.
+
+        The parameter panel keeps the width it needs (up to 35 % of the window:
+        past that it scrolls sideways), and the plots keep ``MIN_PLOT_SIDE``
+        times the zoom.
+        """
+        scroll = self.parameter_dock.widget()
+        bar = scroll.verticalScrollBar().sizeHint().width()
+        scroll.setMinimumWidth(min(self.parameter_panel.minimumSizeHint().width() + bar, int(0.35 * self.width())))
+        side = round(MIN_PLOT_SIDE * self.zoom)
+        for view in (self.time_plot, self.phase_plot):
+            view.setMinimumSize(side, side)
+
+    # -- workspaces -----------------------------------------------------------
+    def _build_workspace_actions(self) -> None:
+        """A toolbar and View ▸ Workspace entries (F5-F8, Alt+1-4), one checkable action per workspace."""
+        toolbar = QToolBar("Workspaces", self)
+        toolbar.setObjectName("workspace_toolbar")
+        toolbar.setMovable(False)
+        toolbar.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
+        self.addToolBar(Qt.ToolBarArea.TopToolBarArea, toolbar)
+        self.workspace_toolbar = toolbar
+        menu = self.menus["view"].addMenu("&Workspace")
+        self.menus["view"].insertMenu(self.menus["view"].actions()[0], menu)
+        group = QActionGroup(self)
+        self.workspace_actions: dict[str, QAction] = {}
+        for workspace in WORKSPACES:
+            action = self.make_action(workspace.title, lambda _=False, k=workspace.key: self.apply_workspace(k),
+                                      list(workspace.shortcuts), workspace.tip, f"workspace_{workspace.key}")
+            action.setCheckable(True)
+            group.addAction(action)
+            menu.addAction(action)
+            toolbar.addAction(action)
+            self.workspace_actions[workspace.key] = action
+
+    def apply_workspace(self, key: str | Workspace) -> None:
+        """Arrange the window as a workspace (see ``springlab.app.shell.workspaces``), fitted to its screen."""
+        workspace = key if isinstance(key, Workspace) else by_key(key)
+        apply_workspace(self, workspace)
+        action = getattr(self, "workspace_actions", {}).get(workspace.key)
+        if action is not None:
+            action.setChecked(True)
+        settings = self._started_settings()
+        if settings is not None:
+            settings.setValue(WORKSPACE_KEY, workspace.key)
+        self.workspace_changed.emit(workspace.key)
+
+    def _started_settings(self):
+        """The user's settings once the running app has started the sessions (never in a bare window)."""
+        sessions = self.__dict__.get("sessions")
+        return sessions.settings if sessions is not None and getattr(sessions, "started", False) else None
+
+    def _raise_docks_when_opened(self) -> None:
+        """A dock opened from a menu comes to the front, also when it is tabbed behind another."""
+        for dock in self.findChildren(QDockWidget):
+            dock.toggleViewAction().triggered.connect(lambda shown, d=dock: d.raise_() if shown else None)
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        if not self._placed_on_screen:
+            self._placed_on_screen = True
+            # The window manager adds its frame after the first show: then the frame can be fitted too.
+            QTimer.singleShot(0, self._fit_after_first_show)
+
+    def _fit_after_first_show(self) -> None:
+        """On screen, frame included; in the workspace the settings name, if the app saved one."""
+        settings = self._started_settings()
+        saved = settings.value(WORKSPACE_KEY) if settings is not None else None
+        known = {workspace.key for workspace in WORKSPACES}
+        if self.workspace is not None and isinstance(saved, str) and saved in known:
+            fit_to_screen(self)
+            self.apply_workspace(saved)  # the splitter is no part of the saved dock state: arrange it all
+        elif fit_to_screen(self) and self.workspace is not None:
+            self.apply_workspace(self.workspace)
+
+    # -- parts built on demand ----------------------------------------------
+    def add_lazy_attribute(self, name: str, build: Callable[[], object]) -> None:
+        """Make ``self.<name>`` the result of ``build()``, called the first time it is read.
+
+        Features use it for the panels of docks that start hidden: they are
+        built when first shown, or when code reads the attribute, whichever
+        comes first, so start-up does not pay for them.
+        """
+        self._lazy_attributes[name] = build
+
+    def build_on_show(self, dock: QDockWidget, build: Callable[[], QWidget], attribute: str = "") -> LazyPanel:
+        """Put the panel ``build()`` makes into ``dock`` when the dock is first shown or the panel first needed.
+
+        With ``attribute``, reading ``self.<attribute>`` is one way of needing it.
+        """
+        lazy = LazyPanel(dock, build)
+        lazy.built.connect(self.panel_built)
+        if attribute:
+            self.add_lazy_attribute(attribute, lazy.get)
+        return lazy
+
+    def __getattr__(self, name: str):
+        # Reached only when ordinary lookup fails.
+        build = self.__dict__.get("_lazy_attributes", {}).get(name)
+        if build is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        value = build()
+        self._lazy_attributes.pop(name, None)
+        setattr(self, name, value)
+        return value
+
+    # -- menus ------------------------------------------------------------
+    def make_action(self, text: str, slot, shortcut=None, tip: str = "", name: str = "") -> QAction:
+        """A window-wide action with shortcut(s), tooltip, status tip and objectName."""
+        action = QAction(text, self)
+        if shortcut is not None:
+            shortcuts = shortcut if isinstance(shortcut, list) else [shortcut]
+            action.setShortcuts([QKeySequence(s) for s in shortcuts])
+        action.setStatusTip(tip)
+        action.setToolTip(tip or text)
+        if name:
+            action.setObjectName(name)
+        action.triggered.connect(slot)
+        self.addAction(action)
+        return action
+
+    def _build_menus(self) -> None:
+        bar = self.menuBar()
+        file_menu = bar.addMenu("&File")
+        self.quit_action = self.make_action("&Quit", self.close, "Ctrl+Q", "Close SpringLab",
+                                            "action_quit")
+        file_menu.addAction(self.quit_action)
+
+        edit = bar.addMenu("&Edit")
+        undo = self.seeds.undo_stack.createUndoAction(self, "&Undo")
+        undo.setShortcuts(QKeySequence.StandardKey.Undo)
+        undo.setObjectName("action_undo")
+        redo = self.seeds.undo_stack.createRedoAction(self, "&Redo")
+        redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
+        redo.setObjectName("action_redo")
+        for action in (undo, redo):
+            self.addAction(action)
+            edit.addAction(action)
+        edit.addSeparator()
+        edit.addAction(self.make_action("&Clear seeds", self.seeds.clear, "Ctrl+Shift+Delete",
+                                    "Remove every seeded trajectory (undoable)", "action_clear_seeds"))
+        edit.addAction(self.make_action("&Delete seed", self.seed_panel.delete_selected, None,
+                                    "Delete the selected seed", "action_delete_seed"))
+
+        presets = bar.addMenu("&Presets")
+        for number, preset in enumerate(PRESETS, start=1):
+            presets.addAction(self.make_action(
+                preset.name, lambda _=False, p=preset: self.apply_preset(p), f"Ctrl+{number}",
+                preset.description, f"preset_{number}"))
+
+        view = bar.addMenu("&View")
+        view.addAction(self.make_action("&Reset view", self.reset_view, "Ctrl+R",
+                                    "Return both plots to automatic ranges", "action_reset_view"))
+        view.addSeparator()
+        view.addAction(self.make_action("Zoom &in", lambda: self.step_zoom(+1),
+                                    [QKeySequence.StandardKey.ZoomIn, "Ctrl+="], "Larger text for the projector",
+                                    "action_zoom_in"))
+        view.addAction(self.make_action("Zoom &out", lambda: self.step_zoom(-1),
+                                    QKeySequence.StandardKey.ZoomOut, "Smaller text", "action_zoom_out"))
+        view.addAction(self.make_action("&Actual size", lambda: self.apply_zoom(1.0), "Ctrl+0",
+                                    "Text at its normal size", "action_zoom_reset"))
+        view.addSeparator()
+        view.addAction(self.make_action("&Full screen", self.toggle_full_screen, "F11",
+                                    "Toggle full screen", "action_full_screen"))
+        themes = view.addMenu("&Theme")
+        group = QActionGroup(self)
+        for name in THEMES:
+            action = self.make_action(name.capitalize(), lambda _=False, n=name: self.set_theme(n),
+                                  tip=f"{name.capitalize()} plot background", name=f"theme_{name}")
+            action.setCheckable(True)
+            action.setChecked(name == self.theme.name)
+            group.addAction(action)
+            themes.addAction(action)
+        view.addAction(self.parameter_dock.toggleViewAction())
+        view.addAction(self.seed_dock.toggleViewAction())
+
+        help_menu = bar.addMenu("&Help")
+        self.menus = {"file": file_menu, "edit": edit, "presets": presets, "view": view, "help": help_menu}
+        help_menu.addAction(self.make_action("&About SpringLab", self.show_about, tip="Version and credits"))
+
+    # -- drawing ----------------------------------------------------------
+    def _draw_after_first_paint(self) -> None:
+        """Hold the first draw (and any request before it) until the window has painted once.
+
+        The first simulation is the first call into numba in the process, a few tenths of a
+        second; painting first shows the window without waiting for it. The readout needs no
+        simulation, so it is filled in now.
+        """
+        self.readout.show_oscillator(self.state.oscillator, (self.state.run.x0, self.state.run.v0))
+        self.scheduler.hold()
+        self.scheduler.request()
+        after_next_paint(self, self._first_draw)
+
+    def _first_draw(self) -> None:
+        self.flush_redraw()
+        if self.isVisible():
+            self.repaint()  # the curves reach the screen before anything queued meanwhile runs
+        self.first_drawn.emit()
+
+    def flush_redraw(self) -> None:
+        """Draw now if a draw is owed (also one held for the first paint): for code that needs the data."""
+        self.scheduler.release()
+
+    def redraw(self) -> None:
+        """Simulate the current state once and hand the result to both plots."""
+        started = time.perf_counter()
+        osc, run = self.state.oscillator, self.state.run
+        try:
+            solution = simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme)
+        except ValueError as error:  # the state validates, so this is a last guard
+            self._set_banner(str(error))
+            return
+        self.solution = solution
+        self.phase_controls.set_driving(osc.omega if osc.is_driven else 0.0, run.t_end)
+        self.phase_plot.field_time = self.phase_controls.field_time
+        steady = steady_state_amplitude(osc) if osc.is_driven and osc.has_default_laws else None
+        cap = growth_cap(run.x0, run.v0, steady)
+        self.phase_plot.show_solution(osc, solution, run, cap)
+        self.seed_runs = run_seeds(osc, self.seeds.seeds, run, self.phase_plot.escape_box())
+        self.phase_plot.show_seeds(self.seeds.seeds, self.seed_runs)
+        self.time_plot.show_solution(solution, self.seeds.seeds, self.seed_runs, cap)
+        self.time_plot.show_time_cursor(self.phase_plot.field_time if osc.is_driven else None)
+        self.seed_panel.set_runs(self.seed_runs)
+        self.readout.show_oscillator(osc, (run.x0, run.v0))
+        messages = [] if solution.ok else [f"{solution.scheme}: {solution.message}"]
+        seed_time = seed_duration(self.seeds.seeds, run)
+        if seed_time < run.t_end:
+            messages.append(f"Seeds are drawn to t = {seed_time:.3g} s only: {len(self.seeds)} seeds × "
+                            f"{self.state.steps:,} steps is more than a live redraw can take; "
+                            "increase dt, shorten T or delete seeds")
+        self._set_banner("\n".join(messages))
+        self.last_redraw_ms = (time.perf_counter() - started) * 1e3
+        self.redrawn.emit()
+        preset = self.state.preset_name
+        steps = f"{len(solution) - 1:,} steps of {SCHEMES[solution.scheme].label}"
+        self.statusBar().showMessage(f"Preset: {preset} · {steps}" if preset else steps)
+
+    def _phase_clicked(self, x: float, v: float, shift: bool) -> None:
+        self.seeds.add(x, v, "both" if shift else self.seed_panel.default_direction)
+
+    def _seed_selected(self, seed_id) -> None:
+        for layer in (self.phase_plot.seed_layer, self.time_plot.seed_layer):
+            layer.restyle(selected_id=seed_id)
+        self.scale_plot_items()
+
+    def _field_time_moved(self, _position: int) -> None:
+        osc = self.state.oscillator
+        self.time_plot.show_time_cursor(self.phase_controls.field_time if osc.is_driven else None)
+
+    def _set_banner(self, text: str) -> None:
+        self.banner.setText(text)
+        self.banner.setVisible(bool(text))
+
+    def _show_rejection(self, message: str) -> None:
+        self.statusBar().showMessage(f"Not applied: {message}", 8000)
+        self._set_banner(f"Not applied: {message}")
+
+    # -- commands ---------------------------------------------------------
+    def apply_preset(self, preset: Preset) -> None:
+        """Switch to a preset: its parameters, laws and run settings, and a view fitted to it."""
+        self.state.apply_preset(preset)
+        self.reset_view()
+
+    def apply_laws(self, **laws: str) -> bool:
+        """Use new force laws at once, declaring the constants they name; False if refused."""
+        return self.state.set_laws(**laws)
+
+    def closeEvent(self, event) -> None:
+        super().closeEvent(event)
+        if event.isAccepted():
+            self.closing.emit()
+
+    def add_menu(self, title: str):
+        """A new top-level menu, placed before Help."""
+        menu = self.menuBar().addMenu(title)
+        self.menuBar().insertMenu(self.menus["help"].menuAction(), menu)
+        return menu
+
+    def reset_view(self) -> None:
+        self.time_plot.ranges.reset()
+        self.phase_plot.ranges.reset()
+        self.scheduler.request()
+
+    def step_zoom(self, steps: int) -> None:
+        """Zoom ``steps`` presentation steps in (> 0) or out; a step in that the window cannot hold is undone.
+
+        The window's size never changes with the zoom. In a workspace, the
+        largest zoom is the one at which every view still gets its minimum
+        size in the window and the workspace's main view stays the largest;
+        without one, only ``ZOOM_LIMITS`` bound it.
+        """
+        before = self.zoom
+        factor = before * ZOOM_STEP ** steps
+        self.apply_zoom(1.0 if abs(factor - 1.0) < 1e-6 else factor)
+        if steps > 0 and self.zoom > before and self.workspace is not None and not self.zoom_fits():
+            self.apply_zoom(before)
+            self.statusBar().showMessage("This is the largest zoom that fits the window", 4000)
+
+    def zoom_fits(self) -> bool:
+        """True if the window's layout, at the current zoom, fits the window's size."""
+        for _ in range(3):  # nested layouts settle level by level
+            QApplication.sendPostedEvents(None, QEvent.Type.LayoutRequest)
+        need = self.layout().totalMinimumSize()
+        slack = 12  # minimums that follow the zoom on a later layout pass (status lines, spin boxes)
+        if need.width() > self.width() - slack or need.height() > self.height() - slack:
+            return False
+        if self.workspace is None:
+            return True
+        workspace = by_key(self.workspace)
+        if workspace.key == "phase_plane":
+            least = phase_plane_side(available_geometry(self).size())
+            if min(self.phase_plot.width(), self.phase_plot.height()) < 1.05 * least:  # margin: layouts settle
+                return False
+        return main_view_is_largest(self, workspace)
+
+    def apply_zoom(self, factor: float) -> None:
+        """Scale the fonts of controls and plot axes, and the pens, markers and legends, together.
+
+        The window keeps its size; back at 1.0 it has exactly the size it had
+        before zooming, whatever the layout asked for meanwhile.
+        """
+        zoom = min(max(factor, ZOOM_LIMITS[0]), ZOOM_LIMITS[1])
+        full = Qt.WindowState.WindowMaximized | Qt.WindowState.WindowFullScreen
+        if self.zoom == 1.0 and zoom != 1.0 and not self.windowState() & full:
+            self._size_before_zoom = self.size()
+        self.zoom = zoom
+        size = BASE_POINT_SIZE * self.zoom
+        font = QFont(self.font())
+        font.setPointSizeF(size)
+        self.setFont(font)
+        self.parameter_panel.setFont(font)
+        readout_font = QFont(font)
+        readout_font.setPointSizeF(size * 1.25)
+        self.banner.setFont(readout_font)
+        self._fit_readout(readout_font, BASE_POINT_SIZE)
+        for plot in (self.time_plot, self.phase_plot):
+            apply_font_size(plot, size)
+        self._zoom_minimums()
+        self.scale_plot_items()
+        self.zoomed.emit(self.zoom)
+        if self.workspace is not None:
+            size_docks(self, by_key(self.workspace))  # the workspace's proportions at the new minimums
+        if self.zoom == 1.0 and self._size_before_zoom is not None:
+            if not self.windowState() & full:
+                self.resize(self._size_before_zoom)
+            self._size_before_zoom = None
+
+    def scale_plot_items(self) -> None:
+        """Pens, symbols and legends of every plot in the window at the presentation zoom.
+
+        Each item keeps the size its owner last gave it as its base, so a
+        theme change or a restyle that sets a new pen is scaled from there.
+        The direction field stays hair-thin: wide pens there cost far more
+        to stroke than they add.
+        """
+        zoom = self.zoom
+        if zoom == 1.0 and not getattr(self, "_items_scaled", False):
+            return
+        self._items_scaled = zoom != 1.0
+        skip = {id(getattr(self.phase_plot, "field", None))}
+        for plot in self.findChildren(pg.PlotWidget):
+            item = plot.getPlotItem()
+            for child in item.items:
+                if id(child) not in skip:
+                    _scale_item(child, zoom)
+            legend = item.legend
+            owner = plot.parentWidget()
+            if legend is not None and not hasattr(owner, "set_font_size"):  # such panels size their own legends
+                legend.setScale(zoom ** 0.5)  # a legend grows more slowly than the text: it must not cover curves
+
+    def set_theme(self, name: str) -> None:
+        from springlab.app.drawing.palette import apply_window_theme
+
+        self.theme = THEMES[name]
+        apply_window_theme(self.theme)  # the whole window: Fusion style and the theme's QPalette
+        for plot in (self.time_plot, self.phase_plot):
+            plot.set_theme(self.theme)
+        self.seed_panel.set_theme(self.theme)
+        self.banner.setStyleSheet(f"QLabel {{ color: {self.theme.banner}; font-weight: bold; }}")
+        for action in self.actions():
+            if action.objectName() == f"theme_{name}":
+                action.setChecked(True)
+        self.theme_changed.emit(self.theme)
+
+    def toggle_full_screen(self) -> None:
+        self.setWindowState(self.windowState() ^ Qt.WindowState.WindowFullScreen)
+
+    def show_about(self) -> None:
+        QMessageBox.about(
+            self,
+            "About SpringLab",
+            f"<h3>SpringLab {springlab.__version__}</h3>"
+            "<p>Explore the spring-mass-damper: damping, driving, resonance and the phase plane.</p>"
+            "<p>After Engineering Computations, module 3, lesson 4.</p>",
+        )
+
+
+def _scrolling(widget: QWidget, parent: QWidget, *, vertical: bool = True) -> QScrollArea:
+    """``widget`` in a frameless scroll area: narrower than its minimum, it scrolls instead of widening the window."""
+    scroll = QScrollArea(parent)
+    scroll.setWidget(widget)
+    scroll.setWidgetResizable(True)
+    scroll.setFrameShape(QFrame.Shape.NoFrame)
+    scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAsNeeded)
+    scroll.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAsNeeded if vertical
+                                      else Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+    return scroll
+
+
+def _scale_item(item, zoom: float) -> None:
+    """One plot item's pen width and symbol size at ``zoom`` times the base its owner set."""
+    if isinstance(item, pg.PlotDataItem):
+        pen = item.opts.get("pen")
+        if pen is not None:
+            pen = pg.mkPen(pen)
+            width = _based(item, "_zoom_pen", pen.widthF(), zoom)
+            if width is not None:
+                pen.setWidthF(width)
+                item.setPen(pen)
+        if item.opts.get("symbol") is not None:
+            size = _based(item, "_zoom_symbol", float(item.opts.get("symbolSize", 10)), zoom)
+            if size is not None:
+                item.setSymbolSize(size)
+    elif isinstance(item, pg.ScatterPlotItem):
+        size = _based(item, "_zoom_symbol", float(item.opts.get("size", 7)), zoom)
+        if size is not None:
+            item.setSize(size)
+    elif isinstance(item, pg.InfiniteLine):
+        pen = QPen(item.pen)
+        width = _based(item, "_zoom_pen", pen.widthF(), zoom)
+        if width is not None:
+            pen.setWidthF(width)
+            item.setPen(pen)
+
+
+def _based(item, name: str, current: float, zoom: float) -> float | None:
+    """The value to set for ``zoom``, or None if ``current`` already is it.
+
+    ``item.<name>`` holds (base, value set last); a current value other than
+    the one set last was set by the item's owner and becomes the new base.
+    """
+    base, applied = getattr(item, name, (current, current))
+    if current != applied:
+        base = current
+    value = base * zoom
+    setattr(item, name, (base, value))
+    return None if value == current else value
+
+
+def ensure_application() -> QApplication:
+    """The running ``QApplication``, created if there is none."""
+    app = QApplication.instance()
+    return app if app is not None else QApplication([])

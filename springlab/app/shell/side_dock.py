@@ -1,0 +1,88 @@
+"""A right-hand dock for an analysis panel, hidden until asked for from View.
+
+Opening one never resizes the window: the dock takes its width from the
+plots beside it, and comes to the front of the docks it is tabbed with.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QDockWidget, QLabel, QWidget
+
+from springlab.app.drawing.plot_style import apply_font_size
+
+__all__ = ["add_side_dock", "DOCK_WIDTH"]
+
+#: Width a right-hand dock gets when it opens, so its plot is readable [px at zoom 1] ...
+DOCK_WIDTH = 460
+#: ... or this fraction of the window, when that is more.
+DOCK_SHARE = 0.4
+#: Smallest side of a side panel's plot [px at zoom 1]; it grows with the presentation zoom.
+MIN_PLOT_SIDE = 160
+#: A status line is at least this many average characters wide, so it never wraps word by word.
+STATUS_CHARS = 16
+
+
+def add_side_dock(window, build: Callable[[], QWidget], *, title: str, name: str, action_text: str, shortcut: str,
+                  tip: str) -> QDockWidget:
+    """Dock the panel ``build()`` makes on the right (tabbed with other side docks), hidden, with a View toggle.
+
+    The dock starts hidden, so the panel is built only when the dock is first
+    shown or ``window.<name>_panel`` is first read. From then on it follows
+    the window's theme and stops its background work when the window closes.
+    """
+    dock = QDockWidget(title, window)
+    dock.setObjectName(f"{name}_dock")
+    lazy = window.build_on_show(dock, build, f"{name}_panel")
+    lazy.built.connect(lambda panel: _follow_window(window, panel))
+    window.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock)
+    others = [d for d in getattr(window, "side_docks", []) if d is not dock]
+    if others:
+        window.tabifyDockWidget(others[-1], dock)
+    window.side_docks = [*others, dock]
+    dock.hide()  # the default window stays uncluttered
+    action = dock.toggleViewAction()
+    action.setText(action_text)
+    action.setShortcut(shortcut)
+    action.setObjectName(f"action_{name}")
+    action.setToolTip(tip)
+    window.menus["view"].addAction(action)
+    action.triggered.connect(lambda shown: _opened(window, dock) if shown else None)
+    return dock
+
+
+def _follow_window(window, panel) -> None:
+    """From its build on (with the theme and zoom of that moment), the panel follows the window."""
+    window.theme_changed.connect(panel.set_theme)
+    window.closing.connect(panel.shutdown)
+    zoomed = getattr(window, "zoomed", None)
+    if zoomed is not None:
+        zoomed.connect(lambda zoom: follow_zoom(panel, window.font().pointSizeF(), zoom))
+    follow_zoom(panel, window.font().pointSizeF(), getattr(window, "zoom", 1.0))
+
+
+def follow_zoom(panel: QWidget, point_size: float, zoom: float) -> None:
+    """The panel's plot axes in the window's font size, its plot and status line no smaller than they read."""
+    plot = getattr(panel, "plot", None)
+    if plot is not None:
+        apply_font_size(plot, point_size)
+        plot.setMinimumSize(round(MIN_PLOT_SIDE * zoom), round(MIN_PLOT_SIDE * zoom))
+    status = getattr(panel, "status", None)
+    if isinstance(status, QLabel):
+        status.setMinimumWidth(status.fontMetrics().averageCharWidth() * STATUS_CHARS)
+
+
+def _opened(window, dock: QDockWidget) -> None:
+    """A dock opened from View: in front of the docks it is tabbed with, and wide enough to read.
+
+    Its width comes from the plots beside it (``resizeDocks``); the window keeps its size.
+    """
+    dock.raise_()
+    if dock.isFloating():
+        return
+    width = max(round(DOCK_WIDTH * getattr(window, "zoom", 1.0)), round(DOCK_SHARE * window.width()))
+    width = min(width, round(0.5 * window.width()))
+    if dock.width() < width:
+        window.resizeDocks([dock], [width], Qt.Orientation.Horizontal)

@@ -1,0 +1,1 @@
+"""The window's state: the session value, its editable quantities, presets and seeds."""

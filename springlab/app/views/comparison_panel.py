@@ -1,0 +1,325 @@
+"""The same case with several schemes, over each other and over the exact solution.
+
+The panel runs the current oscillator from the current (x0, v0) over the
+current duration T with each chosen scheme at its own time step dt, and
+draws x(t) of each beside its error |x − x_exact| on a log scale, so
+students see Euler's amplitude (its energy) grow where Euler-Cromer's stays
+bounded, and how each error shrinks with dt. The numbers come from
+``comparison_runs.compare`` (model calls only); a long comparison (up to
+four schemes and the exact solution at 200,000 steps) runs off the GUI
+thread, with the previous curves faded under a "computing…" note until the
+result for the current case arrives.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QCheckBox, QDoubleSpinBox, QHBoxLayout, QLabel, QSlider, QVBoxLayout, QWidget
+
+from springlab.app.compute.comparison_runs import ERROR_FLOOR, Case, Comparison, compare, comparison_cost
+from springlab.app.compute.panel_jobs import PENDING_OPACITY, PanelJobs
+from springlab.app.compute.redraw import RedrawScheduler
+from springlab.app.drawing.overlay_note import OverlayNote
+from springlab.app.drawing.plot_style import RangeKeeper, apply_font_size, apply_theme, configure_plot
+from springlab.app.drawing.screen_curve import ScreenCurve
+from springlab.app.drawing.theme import Theme
+from springlab.app.views.energy_panel import style_legend
+from springlab.model import SCHEMES, Oscillator, RunSettings, Solution
+
+__all__ = ["ComparisonPanel", "DT_RANGE", "ERROR_FLOOR", "DEFAULT_DT", "DEFAULT_SCHEMES"]
+
+#: How far the error plot's time axis may be panned or zoomed out, either way [s] (runs last at most 10,000 s).
+ERROR_PLOT_SPAN_S = 1e6
+
+#: Time steps the panel offers [s].
+DT_RANGE = (0.001, 0.5)
+#: The panel's own starting time step [s]: big enough for the schemes to differ visibly.
+DEFAULT_DT = 0.1
+DEFAULT_SCHEMES = ("euler", "euler-cromer")
+SLIDER_STEPS = 400
+
+
+def _dt_from_slider(position: int) -> float:
+    low, high = DT_RANGE
+    return low * (high / low) ** (position / SLIDER_STEPS)
+
+
+def _slider_from_dt(dt: float) -> int:
+    low, high = DT_RANGE
+    return round(SLIDER_STEPS * math.log(dt / low) / math.log(high / low))
+
+
+def _colours(theme: Theme) -> dict[str, str]:
+    palette = theme.seed_colours
+    return {"euler": palette[0], "euler-cromer": palette[1], "rk2": palette[2], "rk4": theme.main_curve}
+
+
+class ComparisonPanel(QWidget):
+    """Checkboxes for the schemes, a dt control, x(t) of each over the exact one, and the errors."""
+
+    def __init__(self, theme: Theme, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setObjectName("comparison_panel")
+        self.oscillator: Oscillator | None = None
+        self.run: RunSettings | None = None
+        self.dirty = False
+        self.active = True  # drawn while on screen; the demo turns this off when its dock is hidden
+        self.solutions: dict[str, Solution] = {}
+        self.errors: dict[str, np.ndarray] = {}
+        self.exact: tuple[np.ndarray, np.ndarray] | None = None
+        self.reference_kind = "exact"
+        self.case: Case | None = None  # what the panel should show
+        self.shown: Case | None = None  # what it shows
+
+        self.checks: dict[str, QCheckBox] = {}
+        # A narrow column beside the plots: the bottom dock is short and must not widen the window.
+        controls = QVBoxLayout()
+        controls.setContentsMargins(4, 2, 4, 2)
+        controls.setSpacing(2)
+        controls.addWidget(QLabel("Compare", self))
+        for name, scheme in SCHEMES.items():
+            box = QCheckBox(scheme.label, self)
+            box.setObjectName(f"compare_{name}")
+            box.setToolTip(scheme.description)
+            box.setChecked(name in DEFAULT_SCHEMES)
+            box.toggled.connect(self.request)
+            controls.addWidget(box)
+            self.checks[name] = box
+        dt_label = QLabel("Time step dt", self)
+        controls.addWidget(dt_label)
+        self.dt_slider = QSlider(Qt.Orientation.Horizontal, self)
+        self.dt_slider.setObjectName("compare_dt_slider")
+        self.dt_slider.setRange(0, SLIDER_STEPS)
+        self.dt_slider.setMinimumWidth(120)
+        self.dt_slider.setToolTip("Time step of the compared runs (log scale, 0.001 s to 0.5 s)")
+        self.dt_spin = QDoubleSpinBox(self)
+        self.dt_spin.setObjectName("compare_dt")
+        self.dt_spin.setRange(*DT_RANGE)
+        self.dt_spin.setDecimals(4)
+        self.dt_spin.setStepType(QDoubleSpinBox.StepType.AdaptiveDecimalStepType)
+        self.dt_spin.setSuffix(" s")
+        self.dt_spin.setToolTip("Time step of the compared runs [s]; the main window's dt is not changed")
+        dt_label.setBuddy(self.dt_spin)
+        controls.addWidget(self.dt_slider)
+        controls.addWidget(self.dt_spin)
+        controls.addStretch(1)
+        self.dt_spin.setValue(DEFAULT_DT)
+        self.dt_slider.setValue(_slider_from_dt(DEFAULT_DT))
+        self.dt_slider.valueChanged.connect(self._slider_moved)
+        self.dt_spin.valueChanged.connect(self._spin_changed)
+
+        self.note = QLabel(self)
+        self.note.setObjectName("compare_note")
+        self.note.setWordWrap(True)
+
+        self.plot = pg.PlotWidget(self)
+        configure_plot(self.plot, "comparison_plot", "Time t [s]", "Position x [m]")
+        self.plot.setToolTip("x(t) of each chosen scheme over the exact solution (dashed)")
+        self.legend = self.plot.getPlotItem().addLegend(offset=(60, 4), labelTextSize="9pt", colCount=5)
+        self.error_plot = pg.PlotWidget(self)
+        configure_plot(self.error_plot, "comparison_error", "Time t [s]", "Error |Δx| [m]")
+        self.error_plot.setToolTip("The error |Δx| = |x − x_exact| of each scheme against time, on a log scale")
+        self.error_plot.setLogMode(x=False, y=True)
+        self.error_plot.getPlotItem().setDownsampling(auto=True, mode="peak")
+        self.error_plot.getPlotItem().setClipToView(True)
+        # pyqtgraph's automatic downsampling fails ("Maximum allowed dimension exceeded") for a view so wide
+        # that its factor outgrows an array dimension: the time axis stays within what a run can span.
+        self.error_plot.getPlotItem().getViewBox().setLimits(xMin=-ERROR_PLOT_SPAN_S, xMax=ERROR_PLOT_SPAN_S)
+        self.pending_note = OverlayNote(self.plot, "compare_pending")
+        self.ranges = RangeKeeper(self.plot)
+        view = self.plot.getPlotItem().getViewBox()
+        # One-pixel pens throughout (the exact curve made bold by ScreenCurve's passes): a wider or dashed
+        # wide pen goes through Qt's path stroker, 50-70 ms per curve for a dense 200,000-step run.
+        self.exact_curve = ScreenCurve(name="exact", bold=True, increasing=True)
+        self.exact_curve.attach(view)
+        self.exact_curve.setZValue(20)
+        self.plot.addItem(self.exact_curve)
+        self.curves: dict[str, ScreenCurve] = {}
+        self.error_curves: dict[str, pg.PlotDataItem] = {}
+        for name, scheme in SCHEMES.items():
+            curve = ScreenCurve(name=scheme.label, bold=True, increasing=True)
+            curve.attach(view)
+            self.plot.addItem(curve)
+            self.curves[name] = curve
+            error = pg.PlotDataItem(name=scheme.label)
+            self.error_plot.addItem(error)
+            self.error_curves[name] = error
+
+        plots = QHBoxLayout()
+        plots.setContentsMargins(0, 0, 0, 0)
+        plots.addWidget(self.plot, 1)
+        plots.addWidget(self.error_plot, 1)
+        right = QVBoxLayout()
+        right.setContentsMargins(0, 0, 0, 0)
+        right.setSpacing(2)
+        right.addWidget(self.note)
+        right.addLayout(plots, 1)
+        layout = QHBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(2)
+        layout.addLayout(controls)
+        layout.addLayout(right, 1)
+        self.scheduler = RedrawScheduler(self.recompute, self)
+        self.jobs = PanelJobs("schemes", self)
+        self.jobs.done.connect(self._show)
+        self.jobs.failed.connect(self._failed)
+        self.set_theme(theme)
+
+    # -- options ------------------------------------------------------------
+    @property
+    def dt(self) -> float:
+        return float(self.dt_spin.value())
+
+    @property
+    def chosen(self) -> list[str]:
+        return [name for name, box in self.checks.items() if box.isChecked()]
+
+    def set_dt(self, dt: float) -> None:
+        self.dt_spin.setValue(dt)
+
+    def _slider_moved(self, position: int) -> None:
+        self.dt_spin.blockSignals(True)
+        self.dt_spin.setValue(_dt_from_slider(position))
+        self.dt_spin.blockSignals(False)
+        self.request()
+
+    def _spin_changed(self, value: float) -> None:
+        self.dt_slider.blockSignals(True)
+        self.dt_slider.setValue(_slider_from_dt(value))
+        self.dt_slider.blockSignals(False)
+        self.request()
+
+    def set_theme(self, theme: Theme) -> None:
+        self.theme = theme
+        for plot in (self.plot, self.error_plot):
+            apply_theme(plot, theme)
+        colours = _colours(theme)
+        for name, curve in self.curves.items():
+            curve.setPen(pg.mkPen(colours[name], width=1))
+            self.error_curves[name].setPen(pg.mkPen(colours[name], width=1))
+        self.exact_curve.setPen(pg.mkPen(theme.foreground, width=1, style=Qt.PenStyle.DashLine))
+        style_legend(self.legend, theme)
+        self.note.setStyleSheet(f"QLabel {{ color: {theme.banner}; }}")
+        self.pending_note.set_theme(theme)
+
+    def set_font_size(self, point_size: float) -> None:
+        for plot in (self.plot, self.error_plot):
+            apply_font_size(plot, point_size)
+
+    # -- data in --------------------------------------------------------------
+    def set_case(self, osc: Oscillator, run: RunSettings) -> None:
+        """The main window's case; recomputed now if the panel is active, else when it is activated."""
+        self.oscillator, self.run = osc, run
+        self.request()
+
+    def request(self, *_args) -> None:
+        self.dirty = True
+        if self.active:
+            self.scheduler.request()
+
+    def set_active(self, active: bool) -> None:
+        """Compute only while shown: a hidden panel just remembers that it is out of date."""
+        self.active = active
+        if active and self.dirty:
+            self.scheduler.request()
+
+    # -- computing ------------------------------------------------------------
+    @property
+    def pending(self) -> bool:
+        """True while a recompute is scheduled or running: the curves on screen are not yet the case's."""
+        return self.scheduler.pending or self.jobs.pending
+
+    def recompute(self) -> None:
+        """Run each chosen scheme and the reference (in the worker for a long run); draw x(t) and the errors."""
+        osc, run = self.oscillator, self.run
+        if osc is None or run is None:
+            return
+        self.dirty = False
+        case = Case(osc, run.x0, run.v0, run.t_end, self.dt, tuple(self.chosen))
+        if case == (self.case if self.jobs.pending else self.shown):
+            return  # already computing it, or already on screen
+        self.case = case
+        if self.jobs.submit(lambda context: compare(case, context), comparison_cost(case)):
+            self._show_pending(case)
+
+    def _show_pending(self, case: Case) -> None:
+        for item in (self.exact_curve, *self.curves.values(), *self.error_curves.values()):
+            item.setOpacity(PENDING_OPACITY)
+        faded = " (faded: the previous case)" if self.shown is not None else ""
+        self.pending_note.show_text(f"Computing {len(case.schemes)} scheme(s) and the reference over "
+                                    f"{case.steps:,.0f} steps…{faded}")
+
+    def _failed(self, message: str) -> None:
+        self.pending_note.show_text(f"Comparison failed: {message}")
+
+    def _set_note(self, text: str) -> None:
+        self.note.setText(text)
+        self.note.setVisible(bool(text))
+
+    def _show(self, result: Comparison) -> None:
+        if result.case != self.case:
+            return  # computed for an older case
+        self.shown = result.case
+        self.solutions, self.errors = result.solutions, result.errors
+        self.exact, self.reference_kind = result.reference, result.reference_kind
+        self._set_note(" ".join(result.notes))
+        self.pending_note.show_text("")
+        for item in (self.exact_curve, *self.curves.values(), *self.error_curves.values()):
+            item.setOpacity(1.0)
+        self._draw()
+        self._fit(result)
+
+    def _draw(self) -> None:
+        reference = self.exact
+        label = "exact" if self.reference_kind == "exact" else f"reference ({self.reference_kind})"
+        if reference is not None:
+            self.exact_curve.set_samples(*reference)
+        else:
+            self.exact_curve.set_samples(np.empty(0), np.empty(0))
+        self._rename(self.exact_curve, label)
+        for name, curve in self.curves.items():
+            solution = self.solutions.get(name)
+            shown = solution is not None
+            curve.setVisible(shown)
+            self.error_curves[name].setVisible(shown and name in self.errors)
+            if shown:
+                curve.set_samples(solution.t, solution.x)
+                if name in self.errors:
+                    self.error_curves[name].setData(solution.t[: len(self.errors[name])], self.errors[name])
+            self._legend_entry(curve, shown)
+
+    def _rename(self, curve, label: str) -> None:
+        if curve.opts.get("name") != label:
+            curve.opts["name"] = label
+            self.legend.removeItem(curve)
+            self.legend.addItem(curve, label)
+            style_legend(self.legend, self.theme)
+
+    def _legend_entry(self, curve, shown: bool) -> None:
+        present = any(sample.item is curve for sample, _ in self.legend.items)
+        if shown and not present:
+            self.legend.addItem(curve, curve.name())
+            style_legend(self.legend, self.theme)
+        elif present and not shown:
+            self.legend.removeItem(curve)
+
+    def _fit(self, result: Comparison) -> None:
+        t_end = result.case.t_end
+        if result.x_range is not None:
+            low, high = result.x_range
+            cap = 3.0 * max(abs(low), abs(high), 1e-12)
+            high += 0.3 * (high - low)  # room for the legend
+        else:
+            low, high, cap = -1.0, 1.0, None
+        self.ranges.fit((0.0, t_end), (low, high), exact_x=True, cap=cap)
+        self.error_plot.setXRange(0.0, t_end, padding=0)
+        if result.error_range is not None:
+            bottom, top = result.error_range
+            self.error_plot.setYRange(bottom, top + 0.3, padding=0)
+
+    def shutdown(self) -> None:
+        self.jobs.shutdown()

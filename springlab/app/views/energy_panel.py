@@ -1,0 +1,224 @@
+"""Where the energy goes: K, U and E against time, the works of damping and driving, live bars.
+
+The numbers come from ``springlab.model.energy_budget``; this panel only
+draws them. The bars show the split at the playback cursor, as PhET's
+energy charts do: kinetic + potential = total, and what the damping has
+turned into heat and the driving has put in since t = 0.
+
+A long run's budget (formula laws: 24 law evaluations per sample for the
+potential, half a second at 200,000 samples) is computed off the GUI thread
+by ``PanelJobs``; meanwhile the previous curves stay faded under a
+"computing…" note, and the budget is drawn when it arrives, if it is still
+the current trajectory's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QHBoxLayout, QWidget
+
+from springlab.app.compute.background import JobContext
+from springlab.app.compute.panel_jobs import PENDING_OPACITY, PanelJobs
+from springlab.app.drawing.overlay_note import OverlayNote
+from springlab.app.drawing.plot_style import apply_font_size, apply_theme, configure_plot
+from springlab.app.drawing.screen_curve import ScreenCurve
+from springlab.app.drawing.theme import Theme
+from springlab.model import EnergyBudget, Oscillator, Solution, energy_budget
+
+__all__ = ["EnergyPanel", "TERMS", "style_legend", "energy_cost", "EnergyView", "energy_view"]
+
+#: Room above the data for the legend, as a fraction of the data's span.
+LEGEND_HEADROOM = 0.32
+#: Cost per sample of a budget with formula laws, relative to the lesson's laws
+#: (the potential alone evaluates the spring law at 24 quadrature nodes).
+FORMULA_LAW_WEIGHT = 30
+
+#: (key, legend name, bar label) of each term, in drawing order.
+TERMS = (
+    ("kinetic", "Kinetic K = ½mv²", "K"),
+    ("potential", "Potential U", "U"),
+    ("total", "Total E = K + U", "E"),
+    ("dissipated", "Lost to damping −W_b", "heat"),
+    ("driving_work", "Work by driving W_F", "W_F"),
+)
+
+
+def _colours(theme: Theme) -> dict[str, str]:
+    palette = theme.seed_colours
+    return {"kinetic": palette[0], "potential": palette[1], "total": theme.main_curve,
+            "dissipated": palette[2], "driving_work": palette[3]}
+
+
+def style_legend(legend: pg.LegendItem, theme: Theme) -> None:
+    """Legend text in the theme's foreground on a translucent backdrop (existing entries too)."""
+    legend.setLabelTextColor(theme.foreground)
+    for _sample, label in legend.items:
+        label.setText(label.text, color=theme.foreground)
+    backdrop = pg.mkColor(theme.background)
+    backdrop.setAlpha(210)
+    legend.setBrush(pg.mkBrush(backdrop))
+    legend.setPen(pg.mkPen(theme.foreground, width=0.5))
+
+
+def _term(budget: EnergyBudget, key: str) -> np.ndarray:
+    return getattr(budget, key)
+
+
+def energy_cost(osc: Oscillator, samples: int) -> int:
+    """Work of a budget over ``samples`` samples, in the units of ``PanelJobs`` (samples touched)."""
+    return samples * (1 if osc.has_default_laws else FORMULA_LAW_WEIGHT)
+
+
+@dataclass(frozen=True, eq=False)
+class EnergyView:
+    """What the panel draws for one trajectory: the budget, each term's array and the y range."""
+
+    solution: Solution
+    budget: EnergyBudget
+    terms: dict[str, np.ndarray]
+    low: float
+    high: float
+
+
+def energy_view(osc: Oscillator, solution: Solution, context: JobContext | None = None) -> EnergyView:
+    """The budget of ``solution`` and everything drawing it needs (runs in the worker for long runs)."""
+    budget = energy_budget(osc, solution)
+    if context is not None:
+        context.check()
+    terms = {key: _term(budget, key) for key, _, _ in TERMS}  # ``dissipated`` is made once, here
+    low, high = 0.0, 0.0
+    for values in terms.values():
+        finite = values[np.isfinite(values)]
+        low = min(low, float(np.min(finite, initial=0.0)))
+        high = max(high, float(np.max(finite, initial=0.0)))
+    return EnergyView(solution, budget, terms, low, high)
+
+
+class EnergyPanel(QWidget):
+    """Energy [J] against time for the main trajectory, and a bar chart of the split at the cursor."""
+
+    def __init__(self, theme: Theme, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setObjectName("energy_panel")
+        self.budget: EnergyBudget | None = None
+        self.terms: dict[str, np.ndarray] = {}
+        self.index = 0
+        self.wanted: Solution | None = None  # the trajectory the panel should show
+        self.plot = pg.PlotWidget(self)
+        configure_plot(self.plot, "energy_plot", "Time t [s]", "Energy E [J]")
+        self.plot.setToolTip("Kinetic, potential and total energy of the main trajectory, and the work done by "
+                             "damping and driving. Drag to pan, wheel to zoom.")
+        self.legend = self.plot.getPlotItem().addLegend(offset=(60, 4), labelTextSize="9pt", colCount=3)
+        view = self.plot.getPlotItem().getViewBox()
+        self.curves: dict[str, ScreenCurve] = {}
+        for key, name, _ in TERMS:
+            curve = ScreenCurve(name=name, bold=key == "total", increasing=True)
+            curve.attach(view)
+            self.plot.addItem(curve)
+            self.curves[key] = curve
+        self.cursor = pg.InfiniteLine(angle=90, movable=False)
+        self.cursor.setZValue(30)
+        self.plot.addItem(self.cursor)
+
+        self.bars_plot = pg.PlotWidget(self)
+        configure_plot(self.bars_plot, "energy_bars", "", "Energy E [J]")
+        self.bars_plot.setToolTip("The energy at the playback time: K + U = E; heat is what the damping took out "
+                                  "since t = 0, W_F what the driving put in")
+        self.bars_plot.setMouseEnabled(x=False, y=False)
+        self.bars_plot.getPlotItem().showGrid(x=False, y=True, alpha=0.25)
+        self.bars = pg.BarGraphItem(x=np.arange(len(TERMS)), height=np.zeros(len(TERMS)), width=0.7)
+        self.bars_plot.addItem(self.bars)
+        self.zero_line = pg.InfiniteLine(pos=0, angle=0, movable=False)
+        self.bars_plot.addItem(self.zero_line)
+        axis = self.bars_plot.getPlotItem().getAxis("bottom")
+        axis.setTicks([[(i, label) for i, (_, _, label) in enumerate(TERMS)]])
+        self.bars_plot.setXRange(-0.6, len(TERMS) - 0.4, padding=0)
+        self.bars_plot.setFixedWidth(260)
+
+        layout = QHBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self.plot, 1)
+        layout.addWidget(self.bars_plot)
+        self.note = OverlayNote(self.plot, "energy_note")
+        self.jobs = PanelJobs("energy", self)
+        self.jobs.done.connect(self._draw)
+        self.jobs.failed.connect(self._failed)
+        self.set_theme(theme)
+
+    def set_theme(self, theme: Theme) -> None:
+        self.theme = theme
+        colours = _colours(theme)
+        for plot in (self.plot, self.bars_plot):
+            apply_theme(plot, theme)
+        for key, curve in self.curves.items():
+            style = Qt.PenStyle.DashLine if key in ("dissipated", "driving_work") else Qt.PenStyle.SolidLine
+            curve.setPen(pg.mkPen(colours[key], width=1, style=style))
+        style_legend(self.legend, theme)
+        self.cursor.setPen(pg.mkPen(theme.foreground, width=2))
+        self.zero_line.setPen(pg.mkPen(theme.foreground, width=1))
+        self.bars.setOpts(brushes=[pg.mkBrush(colours[key]) for key, _, _ in TERMS],
+                          pens=[pg.mkPen(theme.foreground, width=1) for _ in TERMS])
+        self.note.set_theme(theme)
+
+    def set_font_size(self, point_size: float) -> None:
+        for plot in (self.plot, self.bars_plot):
+            apply_font_size(plot, point_size)
+
+    @property
+    def pending(self) -> bool:
+        """True while the budget of the current trajectory is being computed (the drawn one is older)."""
+        return self.jobs.pending
+
+    def show_solution(self, osc: Oscillator, solution: Solution) -> None:
+        """Draw the budget of ``solution`` (the model computes it): now for a short run, else when ready."""
+        self.wanted = solution
+        if self.jobs.submit(lambda context: energy_view(osc, solution, context), energy_cost(osc, len(solution))):
+            self._show_pending(len(solution))
+
+    def _show_pending(self, samples: int) -> None:
+        for item in (*self.curves.values(), self.bars, self.cursor):
+            item.setOpacity(PENDING_OPACITY)
+        shown = " (faded: the previous run)" if self.budget is not None else ""
+        self.note.show_text(f"Computing the energy of {samples:,} samples…{shown}")
+
+    def _failed(self, message: str) -> None:
+        self.note.show_text(f"Energy failed: {message}")
+
+    def _draw(self, view: EnergyView) -> None:
+        if view.solution is not self.wanted:
+            return  # computed for an older trajectory
+        budget = view.budget
+        self.budget, self.terms = budget, view.terms
+        for key, curve in self.curves.items():
+            curve.set_samples(budget.t, view.terms[key])
+            curve.setOpacity(1.0)
+        self.bars.setOpacity(1.0)
+        self.cursor.setOpacity(1.0)
+        self.note.show_text("")
+        low, high = view.low, view.high
+        span = (high - low) or 1.0
+        self.plot.setXRange(float(budget.t[0]), float(budget.t[-1]), padding=0)
+        self.plot.setYRange(low - 0.05 * span, high + LEGEND_HEADROOM * span, padding=0)
+        self.bars_plot.setYRange(low - 0.05 * span, high + 0.05 * span, padding=0)
+        self.show_index(min(self.index, len(budget.t) - 1))
+
+    def show_index(self, index: int) -> None:
+        """Bars and cursor at sample ``index`` of the budget."""
+        self.index = index
+        budget = self.budget
+        if budget is None:
+            return
+        index = min(max(index, 0), len(budget.t) - 1)
+        self.cursor.setValue(float(budget.t[index]))
+        self.bars.setOpts(height=self.split(index))
+
+    def split(self, index: int) -> np.ndarray:
+        """The bar heights at sample ``index``: K, U, E, heat and W_F [J]."""
+        return np.array([float(self.terms[key][index]) for key, _, _ in TERMS])
+
+    def shutdown(self) -> None:
+        self.jobs.shutdown()

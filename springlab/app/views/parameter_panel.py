@@ -1,0 +1,225 @@
+"""The side panel: a slider and spin box per oscillator parameter, and run settings.
+
+Widgets are named after the state field they edit (``param_<name>``,
+``slider_<name>``), also for the constants a formula names (``eps`` in
+``k*x + eps*x**3``): their rows come and go with the laws. User edits go to the state; the state's ``changed`` comes
+back and is written into the widgets with their signals blocked, so a slider
+and its spin box never feed back into each other.
+"""
+
+from __future__ import annotations
+
+import math
+
+from PySide6.QtCore import QSignalBlocker, Qt
+from PySide6.QtWidgets import (
+    QComboBox,
+    QDoubleSpinBox,
+    QFormLayout,
+    QGridLayout,
+    QGroupBox,
+    QInputDialog,
+    QLabel,
+    QMessageBox,
+    QSlider,
+    QVBoxLayout,
+    QWidget,
+)
+
+from springlab.app.state.simulation import SimulationState
+from springlab.app.state.specs import OSCILLATOR_SPECS, RUN_SPECS, ParameterSpec, constant_spec
+from springlab.app.views.phase_controls import parameter_tab_order, set_tab_order
+from springlab.model import SCHEMES
+
+__all__ = ["ParameterPanel"]
+
+
+def _spin_box(spec: ParameterSpec, parent: QWidget) -> QDoubleSpinBox:
+    box = QDoubleSpinBox(parent)
+    box.setObjectName(f"param_{spec.name}")
+    box.setRange(*spec.limits)
+    box.setDecimals(spec.decimals)
+    box.setSingleStep(spec.step * (10 if spec.decimals >= 3 else 1))
+    box.setSuffix(f" {spec.unit}" if spec.unit else "")
+    box.setToolTip(spec.tooltip)
+    box.setAccelerated(True)
+    box.setKeyboardTracking(True)
+    box.setStepType(QDoubleSpinBox.StepType.AdaptiveDecimalStepType if spec.name == "dt"
+                    else QDoubleSpinBox.StepType.DefaultStepType)
+    box.setAccessibleName(spec.tooltip.split(":")[0])
+    return box
+
+
+class ParameterPanel(QWidget):
+    """Editors for m, k, b, A, ω (slider + spin box) and x₀, v₀, T, dt, scheme."""
+
+    def __init__(self, state: SimulationState, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setObjectName("parameter_panel")
+        self._state = state
+        self.spin_boxes: dict[str, QDoubleSpinBox] = {}
+        self.sliders: dict[str, QSlider] = {}
+        self.specs: dict[str, ParameterSpec] = {}
+        self._constant_rows: dict[str, tuple[QLabel, QSlider, QDoubleSpinBox]] = {}
+        self._ranges: dict[str, tuple[float, float]] = {}
+
+        layout = QVBoxLayout(self)
+        layout.addWidget(self._build_oscillator_group())
+        layout.addWidget(self._build_run_group())
+        layout.addStretch(1)
+
+        state.changed.connect(self.sync_from_state)
+        self.sync_from_state()
+        set_tab_order(parameter_tab_order(self))
+
+    # -- construction -----------------------------------------------------
+    def _build_oscillator_group(self) -> QGroupBox:
+        group = QGroupBox("Parameters", self)
+        grid = QGridLayout(group)
+        grid.setColumnStretch(1, 1)
+        for row, spec in enumerate(OSCILLATOR_SPECS):
+            self._add_row(grid, row, spec)
+        self._grid = grid
+        self._first_constant_row = len(OSCILLATOR_SPECS)
+        return group
+
+    def _add_row(self, grid: QGridLayout, row: int, spec: ParameterSpec) -> tuple[QLabel, QSlider, QDoubleSpinBox]:
+        parent = grid.parentWidget()
+        label = QLabel(spec.label, parent)
+        label.setToolTip(spec.tooltip)
+        slider = QSlider(Qt.Orientation.Horizontal, parent)
+        slider.setObjectName(f"slider_{spec.name}")
+        slider.setRange(0, spec.slider_steps)
+        slider.setSingleStep(1)
+        slider.setPageStep(max(1, spec.slider_steps // 20))
+        slider.setToolTip(spec.tooltip)
+        slider.setAccessibleName(f"{spec.symbol} slider")
+        slider.valueChanged.connect(lambda pos, name=spec.name: self._slider_moved(name, pos))
+        box = _spin_box(spec, parent)
+        box.valueChanged.connect(lambda value, name=spec.name: self._box_changed(name, value))
+        label.setBuddy(box)
+        grid.addWidget(label, row, 0)
+        grid.addWidget(slider, row, 1)
+        grid.addWidget(box, row, 2)
+        self.sliders[spec.name] = slider
+        self.spin_boxes[spec.name] = box
+        self.specs[spec.name] = spec
+        return label, slider, box
+
+    # -- the laws' own constants ---------------------------------------------
+    def _sync_constants(self) -> None:
+        """One row per constant the laws name, in name order: rows come and go with the formulas."""
+        constants = self._state.oscillator.constants
+        if tuple(constants) == tuple(self._constant_rows):
+            return
+        for name in list(self._constant_rows):
+            for widget in self._constant_rows.pop(name):
+                widget.blockSignals(True)  # a row on its way out edits nothing (a drag may still be under way)
+                self._grid.removeWidget(widget)
+                widget.hide()
+                widget.deleteLater()
+            del self.sliders[name], self.spin_boxes[name], self.specs[name]
+        for row, (name, value) in enumerate(constants.items(), start=self._first_constant_row):
+            spec = constant_spec(name, value, self._ranges.get(name))
+            label, slider, box = self._add_row(self._grid, row, spec)
+            slider.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
+            slider.customContextMenuRequested.connect(lambda _pos, name=name: self._ask_range(name))
+            self._constant_rows[name] = (label, slider, box)
+        set_tab_order(parameter_tab_order(self))
+
+    def set_constant_range(self, name: str, low: float, high: float) -> None:
+        """Let constant ``name``'s slider cover low … high (its spin box takes any value in its limits)."""
+        if not (math.isfinite(low) and math.isfinite(high) and low < high):
+            raise ValueError(f"the slider range of {name} must be two numbers with low < high; got {low}, {high}")
+        self._ranges[name] = (low, high)
+        spec = constant_spec(name, float(self._state.value(name)), (low, high))
+        self.specs[name] = spec
+        slider = self.sliders[name]
+        with QSignalBlocker(slider):
+            slider.setRange(0, spec.slider_steps)
+            slider.setPageStep(max(1, spec.slider_steps // 20))
+            slider.setValue(spec.to_slider(float(self._state.value(name))))
+
+    def _ask_range(self, name: str) -> None:
+        low, high = self.specs[name].slider_range
+        text, ok = QInputDialog.getText(self, f"Slider range of {name}", f"The slider of {name} covers (low, high):",
+                                        text=f"{low:g}, {high:g}")
+        if not ok:
+            return
+        try:
+            low, high = (float(part) for part in text.replace(" to ", ",").split(","))
+            self.set_constant_range(name, low, high)
+        except ValueError:
+            QMessageBox.warning(self, "SpringLab", f"Not applied: type two numbers, low then high, e.g. -2, 2 "
+                                                   f"(got {text[:40]!r}).")
+
+    def _build_run_group(self) -> QGroupBox:
+        group = QGroupBox("Run", self)
+        form = QFormLayout(group)
+        for spec in RUN_SPECS:
+            box = _spin_box(spec, group)
+            box.valueChanged.connect(lambda value, s=spec: self._state.set_value(s.name, value))
+            label = QLabel(spec.label, group)
+            label.setToolTip(spec.tooltip)
+            label.setBuddy(box)
+            form.addRow(label, box)
+            self.spin_boxes[spec.name] = box
+        self.steps_label = QLabel(group)
+        self.steps_label.setObjectName("steps_label")
+        form.addRow("", self.steps_label)
+        self.scheme_box = QComboBox(group)
+        self.scheme_box.setObjectName("param_scheme")
+        self.scheme_box.setToolTip("Time-stepping scheme used to integrate the motion.")
+        for scheme in SCHEMES.values():
+            self.scheme_box.addItem(scheme.label, scheme.name)
+            self.scheme_box.setItemData(self.scheme_box.count() - 1,
+                                        f"{scheme.description} Order {scheme.order}.", Qt.ItemDataRole.ToolTipRole)
+        self.scheme_box.currentIndexChanged.connect(
+            lambda index: self._state.set_value("scheme", self.scheme_box.itemData(index))
+        )
+        scheme_label = QLabel("Scheme", group)
+        scheme_label.setBuddy(self.scheme_box)
+        form.addRow(scheme_label, self.scheme_box)
+        return group
+
+    # -- two-way binding --------------------------------------------------
+    def _box_changed(self, name: str, value: float) -> None:
+        if name in self.specs:  # not a constant whose row the laws just dropped
+            self._state.set_value(name, value)
+
+    def _slider_moved(self, name: str, position: int) -> None:
+        spec = self.specs.get(name)
+        if spec is None:  # a constant whose row the laws just dropped
+            return
+        value = spec.from_slider(position)
+        # A slider can only reach its grid: leave a finer typed value alone
+        # when the slider merely re-reports the position it already shows.
+        if spec.to_slider(float(self._state.value(spec.name))) == position:
+            return
+        self._state.set_value(spec.name, value)
+
+    def sync_from_state(self) -> None:
+        """Write the state's values into every editor without re-emitting."""
+        state = self._state
+        self._sync_constants()
+        for name, box in self.spin_boxes.items():
+            value = float(state.value(name))
+            if box.value() != round(value, box.decimals()):
+                with QSignalBlocker(box):
+                    box.setValue(value)
+        for name, slider in self.sliders.items():
+            value = float(state.value(name))
+            spec = self.specs[name]
+            if name in self._constant_rows and not spec.slider_range[0] <= value <= spec.slider_range[1]:
+                reach = 2.0 * abs(value)  # a typed value past the slider's ends widens it
+                self.set_constant_range(name, min(spec.slider_range[0], -reach), max(spec.slider_range[1], reach))
+                spec = self.specs[name]
+            position = spec.to_slider(value)
+            if slider.value() != position:
+                with QSignalBlocker(slider):
+                    slider.setValue(position)
+        index = self.scheme_box.findData(state.run.scheme)
+        if index != self.scheme_box.currentIndex():
+            with QSignalBlocker(self.scheme_box):
+                self.scheme_box.setCurrentIndex(index)
+        self.steps_label.setText(f"n = {state.steps:,} steps")

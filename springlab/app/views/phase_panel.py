@@ -1,0 +1,419 @@
+"""The phase plane: direction field, nullclines, equilibria and trajectories.
+
+The field is computed by ``springlab.model.direction_field`` over the visible
+region whenever the view or the parameters change, and drawn as one item of
+segment pairs, centred on grid points and of equal length on screen whatever
+the axis aspect (or scaled by speed). Clicks become plain floats and leave
+through the ``clicked`` signal; this panel never changes the seeds itself.
+A legend above the plot names the nullclines, manifolds and equilibrium kinds
+drawn at the moment, and only those.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtGui import QColor
+
+from springlab.app.compute.seed_runs import SeedRun, escape_box
+from springlab.app.drawing.plot_style import RangeKeeper, apply_theme, configure_plot
+from springlab.app.drawing.screen_curve import ScreenCurve
+from springlab.app.drawing.theme import Theme
+from springlab.app.state.limits import FIELD_DENSITY_RANGE
+from springlab.app.views.manifold_layer import ManifoldLayer
+from springlab.app.views.phase_legend import LegendEntry, PhaseLegend
+from springlab.app.views.seed_layer import SeedLayer
+from springlab.model import (
+    Oscillator,
+    Solution,
+    direction_field,
+    find_equilibria,
+    nullcline_segments,
+)
+
+__all__ = ["PhasePlot", "field_segments", "FIELD_DENSITY_RANGE"]
+
+#: Segment length as a fraction of the smaller grid cell side on screen.
+SEGMENT_FRACTION = 0.7
+#: Most equilibria marked (those nearest the centre): a periodic law in a wide view has hundreds.
+MAX_EQUILIBRIA_SHOWN = 40
+
+EQUILIBRIUM_SYMBOLS = {
+    "stable node": ("o", True), "stable spiral": ("o", True), "centre": ("d", False),
+    "unstable node": ("o", False), "unstable spiral": ("o", False), "saddle": ("x", True),
+    "degenerate": ("s", False),
+}
+#: The legend's name for each kind of equilibrium: one name per marker symbol.
+EQUILIBRIUM_NAMES = {
+    "stable node": "stable equilibrium", "stable spiral": "stable equilibrium",
+    "unstable node": "unstable equilibrium", "unstable spiral": "unstable equilibrium", "centre": "centre",
+    "saddle": "saddle", "degenerate": "degenerate equilibrium",
+}
+
+
+def field_segments(
+    X: np.ndarray, Y: np.ndarray, U: np.ndarray, V: np.ndarray,
+    pixel_size: tuple[float, float], length_px: float | np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Endpoints of segments centred on (X, Y), ``length_px`` long on screen.
+
+    ``pixel_size`` is the data size of one pixel along x and y; the field
+    vectors are normalised in screen space, so every segment looks the same
+    length (or the given per-point lengths). Zero vectors give zero-length
+    segments. Returns x and y arrays of endpoint pairs for ``connect="pairs"``.
+    """
+    px, py = pixel_size
+    # The screen direction (U/px, V/py) is parallel to (U·py, V·px). Products of unit components and
+    # pixel sizes cannot overflow; at a pixel of 1e-300 the quotients were inf and the segments NaN.
+    su, sv = U * py, V * px
+    norm = np.hypot(su, sv)
+    norm[norm == 0] = 1.0
+    half_x = 0.5 * length_px * (su / norm) * px
+    half_y = 0.5 * length_px * (sv / norm) * py
+    xs = np.empty(2 * X.size)
+    ys = np.empty(2 * X.size)
+    xs[0::2] = (X - half_x).ravel()
+    xs[1::2] = (X + half_x).ravel()
+    ys[0::2] = (Y - half_y).ravel()
+    ys[1::2] = (Y + half_y).ravel()
+    return xs, ys
+
+
+class PhasePlot(pg.PlotWidget):
+    """Velocity against position: field, nullclines, equilibria, main and seeded trajectories."""
+
+    #: A left click (not a drag) at data point (x, v); the bool is True with Shift held.
+    clicked = Signal(float, float, bool)
+
+    def __init__(self, theme: Theme, density: int = 25, parent=None) -> None:
+        super().__init__(parent=parent, enableMenu=False)  # configure_plot turns the menus off: build none
+        configure_plot(self, "phase_plot", "Position x [m]", "Velocity v [m/s]")
+        self.setToolTip("Phase plane: click to seed a trajectory (Shift+click: both directions). "
+                        "Drag to pan, wheel to zoom.")
+        self.theme = theme
+        self.density = density
+        self.field_visible = True
+        self.field_scaled = False
+        self.show_nullclines = False
+        self.show_equilibria = True
+        self.show_manifolds = False
+        self.field_time = 0.0
+        self.equilibria: list = []
+        self.equilibria_capped = False
+        self._drawn_for: tuple | None = None
+        self._oscillator: Oscillator | None = None
+        self._solution: Solution | None = None
+        self._runs: dict[int, SeedRun] = {}
+        self._run_settings = None
+        self._start: tuple[float, float] | None = None  # what start_marker shows
+        self._equilibria_key: tuple | None = None  # what equilibrium_markers show, and how
+        view = self.getPlotItem().getViewBox()
+
+        self.field = pg.PlotCurveItem(connect="pairs")
+        self.field.setZValue(-10)
+        self.nullcline_x = pg.PlotCurveItem(connect="pairs")
+        self.nullcline_v = pg.PlotCurveItem(connect="pairs")
+        self.trajectory = ScreenCurve(name="trajectory")
+        self.start_marker = pg.ScatterPlotItem(size=14, symbol="o")
+        self.equilibrium_markers = pg.ScatterPlotItem(size=16, hoverable=True, tip=self._equilibrium_tip)
+        self.time_dots = pg.ScatterPlotItem(size=10, symbol="o")
+        for item, z in ((self.nullcline_x, -5), (self.nullcline_v, -5),
+                        (self.equilibrium_markers, 18), (self.time_dots, 19), (self.start_marker, 16)):
+            item.setZValue(z)
+        for item in (self.field, self.nullcline_x, self.nullcline_v, self.trajectory,
+                     self.start_marker, self.equilibrium_markers, self.time_dots):
+            self.addItem(item)
+        self.trajectory.attach(view)
+        self.manifolds = ManifoldLayer(self)
+        self.seed_layer = SeedLayer(self, "phase", theme)
+
+        self.overlay_legend = PhaseLegend(self.getPlotItem())
+        self.field_note = pg.TextItem(anchor=(0, 0))
+        self.field_note.setZValue(20)
+        self.field_note.setParentItem(view)
+        self.field_note.setPos(6, 4)
+        self.ranges = RangeKeeper(self)
+        view.sigRangeChanged.connect(self._refresh_view_dependent)
+        view.sigResized.connect(self._refresh_view_dependent)
+        self.scene().sigMouseClicked.connect(self._scene_clicked)
+        self.set_theme(theme)
+
+    # -- look -------------------------------------------------------------
+    def set_theme(self, theme: Theme) -> None:
+        self.theme = theme
+        apply_theme(self, theme)
+        colour = QColor(theme.field)
+        colour.setAlpha(theme.field_alpha)
+        self.field.setPen(pg.mkPen(colour, width=1))  # width 1 strokes ~8x faster than 1.5
+        # In the foreground colour, told apart by dash pattern and width (nullclines 2 px, manifolds 1 px)
+        # and named in the legend: curve colours belong to trajectories.
+        self.nullcline_x.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DashLine))
+        self.nullcline_v.setPen(pg.mkPen(theme.foreground, width=2, style=Qt.PenStyle.DotLine))
+        self.manifolds.set_theme(theme)
+        self.overlay_legend.set_theme(theme)
+        self.trajectory.setPen(pg.mkPen(theme.main_curve, width=1))
+        self.start_marker.setBrush(pg.mkBrush(theme.main_curve))
+        self.start_marker.setPen(pg.mkPen(theme.foreground, width=1.5))
+        self.time_dots.setPen(pg.mkPen(theme.foreground, width=1.5))
+        self.time_dots.setBrush(pg.mkBrush(theme.background))
+        self.field_note.setColor(theme.foreground)
+        backdrop = QColor(theme.background)
+        backdrop.setAlpha(210)
+        self.field_note.fill = pg.mkBrush(backdrop)
+        self.seed_layer.restyle(theme)
+        self._draw_equilibria()
+        self._update_legend()
+
+    # -- data in ------------------------------------------------------------
+    def show_solution(self, oscillator: Oscillator, solution: Solution, run_settings=None,
+                      cap: float | None = None) -> None:
+        """Draw the main trajectory and its start, and the field of ``oscillator``.
+
+        ``cap`` limits how far the automatic range follows a growing run.
+        """
+        self._oscillator = oscillator
+        self._solution = solution
+        self._run_settings = run_settings
+        start = (float(solution.x[0]), float(solution.v[0]))
+        if start != self._start:  # a parameter change keeps the start; setData would rebuild the item
+            self._start = start
+            self.start_marker.setData([start[0]], [start[1]])
+        x_bounds = (min(float(np.min(solution.x)), 0.0), max(float(np.max(solution.x)), 0.0))
+        v_bounds = (min(float(np.min(solution.v)), 0.0), max(float(np.max(solution.v)), 0.0))
+        self.ranges.fit(x_bounds, v_bounds, cap=cap)
+        self.trajectory.set_samples(solution.x, solution.v)
+        self._refresh_view_dependent()
+
+    def show_seeds(self, seeds, runs: dict[int, SeedRun]) -> None:
+        self._runs = runs
+        self.seed_layer.show(seeds, runs)
+        self._draw_time_dots()
+
+    def escape_box(self) -> tuple[float, float, float, float]:
+        """The region beyond which seeded trajectories stop (10× the view)."""
+        return escape_box(*self.view_limits())
+
+    def view_limits(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        (x0, x1), (y0, y1) = self.getPlotItem().getViewBox().viewRange()
+        return (x0, x1), (y0, y1)
+
+    # -- options ------------------------------------------------------------
+    def set_field_options(self, *, visible: bool | None = None, density: int | None = None,
+                          scaled: bool | None = None) -> None:
+        if visible is not None:
+            self.field_visible = visible
+        if density is not None:
+            self.density = int(min(max(density, FIELD_DENSITY_RANGE[0]), FIELD_DENSITY_RANGE[1]))
+        if scaled is not None:
+            self.field_scaled = scaled
+        self._refresh_field()
+
+    def set_overlays(self, *, nullclines: bool | None = None, equilibria: bool | None = None,
+                     manifolds: bool | None = None) -> None:
+        if nullclines is not None:
+            self.show_nullclines = nullclines
+        if equilibria is not None:
+            self.show_equilibria = equilibria
+        if manifolds is not None:
+            self.show_manifolds = manifolds
+        self._refresh_view_dependent()
+
+    def set_field_time(self, t: float) -> None:
+        """Show the field (and the trajectories' dots) at time ``t`` of a driven system."""
+        self.field_time = float(t)
+        self._refresh_view_dependent()
+
+    # -- drawing --------------------------------------------------------------
+    def _refresh_view_dependent(self, *_args) -> None:
+        if self._oscillator is None:
+            return
+        view = self.getPlotItem().getViewBox()
+        key = (self._oscillator, self._run_settings, self._solution, self.field_time, self.density,
+               self.field_visible, self.field_scaled, self.show_nullclines, self.show_equilibria,
+               self.show_manifolds, tuple(map(tuple, view.viewRange())), tuple(view.viewPixelSize()))
+        if key == self._drawn_for:  # a range change and the new solution both ask: draw once
+            return
+        self._drawn_for = key
+        self._refresh_field()
+        self._refresh_nullclines()
+        self._refresh_equilibria()
+        self._draw_time_dots()
+        self._update_note()
+        self._update_legend()
+
+    def _update_note(self) -> None:
+        osc = self._oscillator
+        lines = []
+        if osc.is_driven:
+            phase = math.fmod(osc.omega * self.field_time, 2 * math.pi)
+            lines.append(f"Field at t = {self.field_time:.2f} s, ωt mod 2π = {phase:.2f} rad "
+                         "(the driving makes it change with time)")
+        if self.equilibria_capped and (self.show_equilibria or self.show_manifolds):
+            lines.append(f"Equilibria: the {MAX_EQUILIBRIA_SHOWN} nearest the centre are marked")
+        if self.show_manifolds and self.manifolds.note:
+            lines.append(self.manifolds.note)
+        self.field_note.setText("\n".join(lines))
+
+    def legend_entries(self) -> list[LegendEntry]:
+        """What the legend lists: the nullclines, manifolds and equilibrium kinds drawn now, in that order."""
+        entries = []
+        for curve, name in ((self.nullcline_x, "x-nullcline"), (self.nullcline_v, "v-nullcline")):
+            if self.show_nullclines and curve.xData is not None and len(curve.xData):
+                entries.append(LegendEntry(name, curve.opts["pen"]))
+        if self.show_manifolds:
+            for curve, name in ((self.manifolds.stable, "stable manifold"),
+                                (self.manifolds.unstable, "unstable manifold")):
+                if len(curve.samples[0]):
+                    entries.append(LegendEntry(name, curve.opts["pen"]))
+        if self.show_equilibria:
+            kinds = {EQUILIBRIUM_NAMES.get(eq.kind, "degenerate equilibrium"): eq.kind for eq in self.equilibria}
+            for name in dict.fromkeys(EQUILIBRIUM_NAMES.values()):  # a fixed order, whatever the view holds
+                if name in kinds:
+                    symbol, filled = EQUILIBRIUM_SYMBOLS.get(kinds[name], ("s", False))
+                    entries.append(LegendEntry(
+                        name, pg.mkPen(self.theme.foreground, width=2.5), symbol,
+                        pg.mkBrush(self.theme.foreground if filled else self.theme.background)))
+        return entries
+
+    def _update_legend(self) -> None:
+        self.overlay_legend.set_entries(self.legend_entries())
+
+    def _pixel(self) -> tuple[float, float] | None:
+        """Data size of one screen pixel along x and v, or None when the view has none to speak of.
+
+        Computed from the range and the view's size: pyqtgraph's ``viewPixelSize`` goes through
+        the scene transform, which at a range of ±1e300 gives 1e-317 for x and 1e-297 for v.
+        """
+        view = self.getPlotItem().getViewBox()
+        (x0, x1), (y0, y1) = view.viewRange()
+        width, height = view.width(), view.height()
+        if width < 1 or height < 1:
+            return None
+        with np.errstate(over="ignore"):
+            pixel = ((x1 - x0) / width, (y1 - y0) / height)
+        return pixel if all(0 < size < np.inf for size in pixel) else None
+
+    def _refresh_field(self) -> None:
+        pixel = self._pixel()
+        if self._oscillator is None or pixel is None or not self.field_visible:
+            self.field.setData([], [])
+            return
+        xlim, ylim = self.view_limits()
+        n = self.density
+        # Grid points sit at cell centres, so no segment is cut at the border.
+        dx = (xlim[1] - xlim[0]) / n
+        dy = (ylim[1] - ylim[0]) / n
+        X, Y, U, V = direction_field(
+            self._oscillator, (xlim[0] + dx / 2, xlim[1] - dx / 2), (ylim[0] + dy / 2, ylim[1] - dy / 2),
+            n, self.field_time,
+        )
+        length = SEGMENT_FRACTION * min(dx / pixel[0], dy / pixel[1])
+        if self.field_scaled:
+            with np.errstate(all="ignore"):
+                raw_u, raw_v = self._oscillator.rhs([X, Y], self.field_time)
+                speed = np.hypot(raw_u / pixel[0], raw_v / pixel[1])
+                top = np.max(speed[np.isfinite(speed)], initial=0.0)
+                scale = np.where(np.isfinite(speed) & (top > 0), speed / (top if top > 0 else 1.0), 0.0)
+            length = length * scale
+        xs, ys = field_segments(X, Y, U, V, pixel, length)
+        self.field.setData(xs, ys, connect="pairs", skipFiniteCheck=True)
+
+    def _refresh_nullclines(self) -> None:
+        if not self.show_nullclines or self._oscillator is None:
+            self.nullcline_x.setData([], [])
+            self.nullcline_v.setData([], [])
+            return
+        xlim, ylim = self.view_limits()
+        segments = nullcline_segments(self._oscillator, xlim, ylim, 120, self.field_time)
+        self.nullcline_x.setData(*segments["x"], connect="pairs")
+        self.nullcline_v.setData(*segments["v"], connect="pairs")
+        self.nullcline_x.setToolTip("x-nullcline: x′ = v = 0")
+        self.nullcline_v.setToolTip("v-nullcline: v′ = 0 (the acceleration vanishes)")
+
+    def _refresh_equilibria(self) -> None:
+        if self._oscillator is None:
+            return
+        xlim, ylim = self.view_limits()
+        found = find_equilibria(self._oscillator, xlim, self.field_time, max_count=MAX_EQUILIBRIA_SHOWN)
+        self.equilibria_capped = len(found) == MAX_EQUILIBRIA_SHOWN
+        self.equilibria = [eq for eq in found if ylim[0] <= eq.v <= ylim[1]]
+        self._draw_equilibria()
+        self._draw_manifolds()
+
+    def _draw_equilibria(self) -> None:
+        shown = self.equilibria if self.show_equilibria else []
+        key = (self.theme, tuple((eq.x, eq.v, eq.kind) for eq in shown))
+        if key == self._equilibria_key:
+            # The same markers (most parameter changes move no equilibrium and change no kind):
+            # only the tooltips' equilibria are new, which is far cheaper than rebuilding the spots.
+            if shown:
+                self.equilibrium_markers.setPointData(shown)
+            return
+        self._equilibria_key = key
+        if not shown:
+            self.equilibrium_markers.setData([], [])
+            return
+        spots = []
+        for eq in self.equilibria:
+            symbol, filled = EQUILIBRIUM_SYMBOLS.get(eq.kind, ("s", False))
+            spots.append({
+                "pos": (eq.x, eq.v), "symbol": symbol, "data": eq,
+                "brush": pg.mkBrush(self.theme.foreground if filled else self.theme.background),
+                "pen": pg.mkPen(self.theme.foreground, width=2.5),
+            })
+        self.equilibrium_markers.setData(spots)
+
+    def _equilibrium_tip(self, x, y, data) -> str:
+        if self._oscillator is not None and self._oscillator.is_driven:
+            return (f"{data.description}, of the field frozen at t = {self.field_time:.2f} s: "
+                    "it moves with the driving, not a fixed point of the motion")
+        return data.description
+
+    def _draw_manifolds(self) -> None:
+        saddles = [eq for eq in self.equilibria if eq.kind == "saddle"]
+        if not self.show_manifolds or not saddles or self._run_settings is None:
+            self.manifolds.clear()
+            return
+        run = self._run_settings
+        xlim, ylim = self.view_limits()
+        self.manifolds.draw(self._oscillator, saddles, xlim=xlim, ylim=ylim, t_end=run.t_end, dt=run.dt,
+                            box=self.escape_box(), t=self.field_time)
+
+    def _draw_time_dots(self) -> None:
+        """A dot on every trajectory at ``field_time`` (driven systems only)."""
+        osc, solution = self._oscillator, self._solution
+        if osc is None or solution is None or not osc.is_driven:
+            if len(self.time_dots.data):
+                self.time_dots.setData([], [])
+            self.time_dots.setVisible(False)  # even empty, a scatter item costs a paint (~0.15 ms)
+            return
+        points = []
+        dt = float(solution.t[1] - solution.t[0]) if len(solution.t) > 1 else 0.0
+        if dt > 0:
+            index = round(self.field_time / dt)
+            if 0 <= index < len(solution.t):
+                points.append((solution.x[index], solution.v[index]))
+            for run in self._runs.values():
+                index = run.start + round(self.field_time / dt)
+                if 0 <= index < len(run.t) and run.t[index] >= 0:
+                    points.append((run.x[index], run.v[index]))
+        if points or len(self.time_dots.data):
+            self.time_dots.setData([p[0] for p in points], [p[1] for p in points])
+        self.time_dots.setVisible(bool(points))
+
+    # -- input ----------------------------------------------------------------
+    def _scene_clicked(self, event) -> None:
+        """A click (pyqtgraph reports drags separately) inside the plot area seeds a trajectory."""
+        if event.button() != Qt.MouseButton.LeftButton or event.double():
+            return
+        view = self.getPlotItem().getViewBox()
+        position = event.scenePos()
+        if not view.sceneBoundingRect().contains(position):
+            return
+        point = view.mapSceneToView(position)
+        shift = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+        event.accept()
+        self.clicked.emit(float(point.x()), float(point.y()), shift)

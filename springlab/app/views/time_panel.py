@@ -1,0 +1,72 @@
+"""The x(t) panel: position against time for the main and every seeded trajectory."""
+
+from __future__ import annotations
+
+import numpy as np
+import pyqtgraph as pg
+
+from springlab.app.compute.seed_runs import SeedRun
+from springlab.app.drawing.plot_style import RangeKeeper, apply_theme, configure_plot
+from springlab.app.drawing.screen_curve import ScreenCurve
+from springlab.app.drawing.theme import Theme
+from springlab.app.views.seed_layer import SeedLayer
+from springlab.model import Solution
+
+__all__ = ["TimePlot"]
+
+
+class TimePlot(pg.PlotWidget):
+    """x(t) of the main trajectory in the main colour, and of each seed in its own."""
+
+    def __init__(self, theme: Theme, parent=None) -> None:
+        super().__init__(parent=parent, enableMenu=False)  # configure_plot turns the menus off: build none
+        configure_plot(self, "time_plot", "Time t [s]", "Position x [m]")
+        self.setToolTip("Position x(t). Drag to pan, wheel to zoom; View ▸ Reset view restores.")
+        view = self.getPlotItem().getViewBox()
+        self.curve = ScreenCurve(name="x(t)", increasing=True)
+        self.curve.setZValue(10)
+        self.addItem(self.curve)
+        self.curve.attach(view)
+        self.seed_layer = SeedLayer(self, "time", theme)
+        self.cursor = pg.InfiniteLine(angle=90, movable=False)
+        self.cursor.setVisible(False)
+        self.addItem(self.cursor)
+        self.ranges = RangeKeeper(self)
+        self._solution: Solution | None = None
+        self.set_theme(theme)
+
+    def set_theme(self, theme: Theme) -> None:
+        apply_theme(self, theme)
+        self.curve.setPen(pg.mkPen(theme.main_curve, width=1))
+        self.cursor.setPen(pg.mkPen(theme.foreground, width=1, style=pg.QtCore.Qt.PenStyle.DashLine))
+        self.seed_layer.restyle(theme)
+
+    def show_solution(self, solution: Solution, seeds=(), runs: dict[int, SeedRun] | None = None,
+                      cap: float | None = None) -> None:
+        """Draw x(t) of the main trajectory and of the seeds' ``runs``, fitting the view once.
+
+        ``cap`` limits how far the automatic range follows a growing run.
+        """
+        self._solution = solution
+        runs = runs or {}
+        self._fit(runs, cap)
+        self.curve.set_samples(solution.t, solution.x)
+        self.seed_layer.show(seeds, runs)
+
+    def show_time_cursor(self, t: float | None) -> None:
+        """A vertical line at ``t`` (the phase plane's field time), or none."""
+        self.cursor.setVisible(t is not None)
+        if t is not None:
+            self.cursor.setValue(t)
+
+    def _fit(self, runs: dict[int, SeedRun], cap: float | None) -> None:
+        solution = self._solution
+        if solution is None:
+            return
+        t_low, t_high = float(solution.t[0]), float(solution.t[-1])
+        x_low, x_high = float(np.min(solution.x)), float(np.max(solution.x))
+        for run in runs.values():
+            t_low = min(t_low, float(run.t[0]))
+            x_low = min(x_low, float(np.min(run.x)))
+            x_high = max(x_high, float(np.max(run.x)))
+        self.ranges.fit((t_low, t_high), (x_low, x_high), exact_x=True, cap=cap)
