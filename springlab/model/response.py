@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -13,10 +14,10 @@ from .analysis import steady_state_amplitude
 from .jit import compiled
 from .oscillator import Oscillator, check_finite
 from .schemes import get_scheme
-from .simulate import MAX_SAMPLES
+from .simulate import MAX_SAMPLES, simulate
 from .work import SLICE_STEPS, check_work, checkpoint
 
-__all__ = ["FrequencyResponse", "frequency_response", "poincare_section", "MAX_SWEEP_POINTS"]
+__all__ = ["FrequencyResponse", "frequency_response", "measured_phases", "poincare_section", "MAX_SWEEP_POINTS"]
 
 #: Most driving frequencies one sweep may visit.
 MAX_SWEEP_POINTS = 5000
@@ -30,6 +31,14 @@ class FrequencyResponse:
     so check ``valid`` before using it. ``method`` says how it was found.
     ``final`` is the state (x, v) after the last frequency swept, to continue
     a sweep in chunks; ``None`` for the closed form.
+
+    ``phase`` [rad] is how far x lags behind the driving force at each
+    frequency: the angle by which the fundamental (the component at ω) of
+    x(t) trails that of F(t), from 0 (in step) through π/2 (a linear
+    oscillator at resonance) to π (in opposition), wrapped into [−π/2, 3π/2).
+    The closed form always fills it (``steady_state_phase`` for A ≥ 0); a
+    simulated sweep fills it when asked (``with_phase=True``), NaN where the
+    motion diverged or the force has no component at ω; otherwise ``None``.
     """
 
     omegas: np.ndarray
@@ -38,6 +47,7 @@ class FrequencyResponse:
     sweep: str
     method: str
     final: tuple[float, float] | None = None
+    phase: np.ndarray | None = None
 
 
 def _check_omegas(omegas: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -64,6 +74,7 @@ def frequency_response(
     measure_periods: int = 10,
     scheme: str = "rk4",
     return_final: bool = False,
+    with_phase: bool = False,
 ) -> FrequencyResponse:
     """Steady-state amplitude of x at each driving frequency in ``omegas``.
 
@@ -76,6 +87,14 @@ def frequency_response(
     nonlinear spring show its jump and hysteresis, starting from (x0, v0).
     Results are returned in the order of ``omegas``. (``return_final`` is
     accepted for clarity; ``final`` is always filled when simulating.)
+
+    ``with_phase=True`` also measures the phase lag of a simulated sweep:
+    from each frequency's final state, ``measure_periods`` more periods are
+    run with the same steps and scheme, and the lag is read off the
+    fundamental Fourier components of x(t) and F(t) over them (the sweep
+    itself, its amplitudes and ``final``, are the same with or without it).
+    It costs about ``measure_periods``/(``transient_periods`` +
+    ``measure_periods``) more work plus a short run per frequency.
     """
     if not isinstance(osc, Oscillator):
         raise ValueError(f"osc must be an Oscillator; got {type(osc).__name__}")
@@ -87,9 +106,13 @@ def frequency_response(
     analytic_ok = osc.has_default_laws
     if method == "analytic" and not analytic_ok:
         raise ValueError("method='analytic' needs the linear laws k*x, b*v and A*sin(omega*t)")
+    if not isinstance(with_phase, bool):
+        raise ValueError(f"with_phase must be True or False; got {with_phase!r}")
     if method == "analytic" or (method == "auto" and analytic_ok):
         amplitude = steady_state_amplitude(osc, values)
-        return FrequencyResponse(values, amplitude, np.isfinite(amplitude), sweep, "analytic")
+        # steady_state_phase's atan2, at every frequency at once; the lag behind F(t) whatever the sign of A.
+        phase = np.arctan2(osc.b * values, osc.k - osc.m * values * values)
+        return FrequencyResponse(values, amplitude, np.isfinite(amplitude), sweep, "analytic", phase=phase)
     for name, value, low in (("steps_per_period", steps_per_period, 8), ("transient_periods", transient_periods, 0),
                              ("measure_periods", measure_periods, 1)):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not low <= value <= 100_000:
@@ -107,15 +130,56 @@ def frequency_response(
     stiffness = math.sqrt(abs(osc.k) / osc.m) if osc.k else 0.0
     steps = np.maximum(steps_per_period, np.ceil(steps_per_period * stiffness / swept)).astype(np.int64)
     steps = np.minimum(steps, 100_000)
+    periods = transient_periods + measure_periods + (measure_periods if with_phase else 0)
     check_work("frequencies × (transient_periods + measure_periods) × steps per period",
-               float(np.sum(steps, dtype=float)) * (transient_periods + measure_periods),
-               "use fewer frequencies, periods or steps_per_period")
+               float(np.sum(steps, dtype=float)) * periods, "use fewer frequencies, periods or steps_per_period")
     run_sweep(osc, get_scheme(scheme).index, "omega", swept, steps, int(transient_periods), int(measure_periods),
               (x0, v0), amplitude, finals)
     result = np.empty_like(amplitude)
     result[order] = amplitude
     final = (float(finals[-1, 0]), float(finals[-1, 1]))
-    return FrequencyResponse(values, result, np.isfinite(result), sweep, "simulate", final)
+    phase = None
+    if with_phase:
+        phase = np.empty_like(amplitude)
+        starts = np.where(np.isfinite(amplitude)[:, None], finals, np.nan)  # a diverged ω restarts from rest
+        phase[order] = measured_phases(osc, swept, steps, starts, int(measure_periods), scheme)
+    return FrequencyResponse(values, result, np.isfinite(result), sweep, "simulate", final, phase)
+
+
+def measured_phases(osc: Oscillator, omegas: np.ndarray, steps: np.ndarray, starts: np.ndarray, periods: int,
+                    scheme: str) -> np.ndarray:
+    """The lag [rad] of x behind F at each of ``omegas``, over ``periods`` periods from ``starts[j]`` at t = 0.
+
+    Each start is a state at a whole number of driving periods (as the sweep
+    kernel leaves it), so the run from t = 0 continues the steady state.
+    Over whole periods of ``steps[j]`` equal steps, the sums Σ x·e^(−iωt)
+    and Σ F·e^(−iωt) are the fundamentals exactly (for any harmonic content
+    below the Nyquist frequency); the lag is the angle between them, wrapped
+    into [−π/2, 3π/2). NaN for a non-finite start, a run that diverges, or a
+    force without a component at ω.
+    """
+    lags = np.full(len(omegas), np.nan)
+    for j, omega in enumerate(omegas):
+        x0, v0 = float(starts[j, 0]), float(starts[j, 1])
+        if not (math.isfinite(x0) and math.isfinite(v0)):
+            continue
+        checkpoint()
+        driven = dataclasses.replace(osc, omega=float(omega))
+        dt = 2.0 * math.pi / float(omega) / int(steps[j])
+        run = simulate(driven, x0, v0, dt * int(steps[j]) * periods, dt, scheme)
+        if not run.ok:
+            continue
+        t = run.t[:-1]  # whole periods: the last sample is the first one's phase again
+        basis = np.exp(-1j * float(omega) * t)
+        with np.errstate(all="ignore"):
+            force = np.asarray(driven.driving_force(t), dtype=float) * np.ones_like(t)
+        x1, f1 = complex(run.x[:-1] @ basis), complex(force @ basis)
+        scale = float(np.max(np.abs(force))) * len(t) if len(t) else 0.0
+        if not (math.isfinite(f1.real) and math.isfinite(f1.imag)) or abs(f1) <= 1e-9 * scale or x1 == 0:
+            continue
+        lag = math.atan2(f1.imag, f1.real) - math.atan2(x1.imag, x1.real)
+        lags[j] = (lag + 0.5 * math.pi) % (2.0 * math.pi) - 0.5 * math.pi
+    return lags
 
 
 def run_sweep(osc: Oscillator, scheme_index: int, parameter: str, values: np.ndarray, steps: np.ndarray,
