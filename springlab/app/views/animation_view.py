@@ -6,6 +6,13 @@ mass as a block whose side grows as m^(1/3) (its volume as m), the driving
 force F(t) as an arrow, and the equilibrium x = 0 with a metre scale. Painted
 by Qt's own QGraphicsScene with cosmetic pens and labels that ignore the view
 transform, so it stays crisp at any size; frames only move items.
+
+When the spring law is a pendulum's (``k*sin(x)``, see ``is_pendulum``) the
+same view draws a pendulum instead, x being its angle in radians
+(``pendulum_drawing``). Given the window's ``SimulationState``, the mass can
+be dragged: the drag sets x₀ (Shift+drag: v₀) through the state, and
+``grabbed`` asks the owner to stop playback and go to t = 0 so the drawing
+shows the initial state being set.
 """
 
 from __future__ import annotations
@@ -13,25 +20,35 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QBrush, QColor, QFont, QPainter, QPainterPath, QPen, QTransform
+from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPainterPath, QPen
 from PySide6.QtWidgets import (
-    QGraphicsItem,
     QGraphicsItemGroup,
     QGraphicsPathItem,
     QGraphicsRectItem,
     QGraphicsScene,
-    QGraphicsSimpleTextItem,
     QGraphicsView,
     QWidget,
 )
 
 from springlab.app.drawing.auto_range import nice_ceiling
 from springlab.app.drawing.theme import Theme
+from springlab.app.state.simulation import SimulationState
+from springlab.app.state.specs import SPECS
+from springlab.app.views.pendulum_drawing import (
+    PENDULUM_RECT,
+    ROD,
+    PendulumDrawing,
+    arrow_path,
+    format_angle,
+    is_pendulum,
+)
+from springlab.app.views.scene_items import Label as _Label
+from springlab.app.views.scene_items import cosmetic_pen as _pen
 from springlab.model import Oscillator
 from springlab.model.energy import driving_force
 
-__all__ = ["AnimationView", "block_side", "COILS"]
+__all__ = ["AnimationView", "block_side", "COILS", "is_pendulum"]
 
 # Scene geometry, in scene units; y grows downward and the floor is y = 0.
 WALL_X = 0.0
@@ -49,19 +66,18 @@ ARROW_MAX = 100.0  # arrow length at the largest |F|
 SCENE_RECT = QRectF(-40.0, -200.0, 660.0, 238.0)
 BLOCK_SIDE_AT_1KG = 60.0
 BLOCK_SIDE_LIMITS = (24.0, 130.0)
+TOOLTIPS = {
+    "spring": "The spring-mass-damper moving with the main trajectory: Space plays and pauses",
+    "pendulum": "The pendulum (the spring law is k·sin(x): x is the angle in radians): Space plays and pauses",
+}
+DRAG_TIP = ". Drag the mass to set x₀; Shift+drag sets v₀"
+#: Space around text in the view's corner [px].
+LABEL_MARGIN = 6.0
 
 
 def block_side(m: float) -> float:
     """Side of the drawn block for mass ``m`` [kg]: ∝ m^(1/3), so its area reads as mass."""
     return float(min(max(BLOCK_SIDE_AT_1KG * m ** (1.0 / 3.0), BLOCK_SIDE_LIMITS[0]), BLOCK_SIDE_LIMITS[1]))
-
-
-def _pen(colour: QColor | str, width: float = 2.0, style: Qt.PenStyle = Qt.PenStyle.SolidLine) -> QPen:
-    pen = QPen(QColor(colour), width, style)
-    pen.setCosmetic(True)  # width in pixels at any zoom: crisp lines
-    pen.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
-    pen.setCapStyle(Qt.PenCapStyle.RoundCap)
-    return pen
 
 
 def _format_metres(value: float) -> str:
@@ -71,36 +87,19 @@ def _format_metres(value: float) -> str:
     return f"{text} m"
 
 
-class _Label(QGraphicsSimpleTextItem):
-    """Text at a fixed pixel size, anchored at a scene point (0: left, 0.5: centre, 1: right)."""
-
-    def __init__(self, text: str = "", parent: QGraphicsItem | None = None, anchor: tuple[float, float] = (0.5, 0.0)):
-        super().__init__(text, parent)
-        self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
-        self.anchor = anchor
-        self._realign()
-
-    def setText(self, text: str) -> None:
-        if text != self.text():
-            super().setText(text)
-            self._realign()
-
-    def setFont(self, font: QFont) -> None:
-        super().setFont(font)
-        self._realign()
-
-    def _realign(self) -> None:
-        rect = super().boundingRect()
-        self.setTransform(QTransform.fromTranslate(-self.anchor[0] * rect.width(), -self.anchor[1] * rect.height()))
-
-
 class AnimationView(QGraphicsView):
-    """The moving system. ``set_system`` on a new trajectory, ``show_sample`` on every frame."""
+    """The moving system. ``set_system`` on a new trajectory, ``show_sample`` on every frame.
 
-    def __init__(self, theme: Theme, parent: QWidget | None = None) -> None:
+    ``state``: where a drag of the mass writes x₀ or v₀; without it the mass cannot be dragged.
+    """
+
+    grabbed = Signal()
+
+    def __init__(self, theme: Theme, state: SimulationState | None = None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.setObjectName("animation_view")
-        self.setToolTip("The spring-mass-damper moving with the main trajectory: Space plays and pauses")
+        self.state = state
+        self.setToolTip(TOOLTIPS["spring"] + (DRAG_TIP if state is not None else ""))
         self.setRenderHints(QPainter.RenderHint.Antialiasing | QPainter.RenderHint.TextAntialiasing)
         self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
@@ -117,8 +116,14 @@ class AnimationView(QGraphicsView):
         self.side = block_side(1.0)
         self.metres_per_reach = 1.0
         self.force_scale = 0.0
+        self.velocity_per_reach = 1.0
+        self.t = 0.0
         self.x = 0.0
         self.force = 0.0
+        self.mode = "spring"
+        self._ranges = (0.0, 0.0)  # the last trajectory's largest |x| and |v|, for the scales after a drag
+        self._drag: _Drag | None = None
+        self.setMouseTracking(state is not None)
 
         self.wall = QGraphicsPathItem()
         self.floor = QGraphicsPathItem()
@@ -146,6 +151,18 @@ class AnimationView(QGraphicsView):
         self.block.setZValue(5)
         self.arrow.setZValue(6)
         self.time_label.setPos(SCENE_RECT.left() + 8, SCENE_RECT.top() + 6)
+        self.pendulum = PendulumDrawing(scene)
+        self.spring_items = [self.wall, self.floor, self.equilibrium, self.ruler, self.fluid, self.cylinder,
+                             self.spring, self.block, self.arrow, self.force_label, self.zero_label,
+                             *self.tick_labels]
+        self.drag_arrow = QGraphicsPathItem()
+        self.drag_arrow.setZValue(40)
+        self.drag_arrow.setVisible(False)
+        self.drag_label = _Label("", anchor=(0.5, 1.0))
+        self.drag_label.setZValue(41)
+        self.drag_label.setVisible(False)
+        scene.addItem(self.drag_arrow)
+        scene.addItem(self.drag_label)
         self.spring.setToolTip("The spring: it pulls the mass back toward x = 0")
         self.cylinder.setToolTip("The dashpot: its damping force opposes the velocity; larger for larger b")
         self.body.setToolTip("The mass m")
@@ -211,11 +228,19 @@ class AnimationView(QGraphicsView):
             label.setBrush(QBrush(fg))
         self._style_damper()
         self._place_mass_label()
+        self.pendulum.set_theme(theme)
+        drag = QColor(theme.seed_colours[2])
+        self.drag_arrow.setPen(_pen(drag, 3))
+        self.drag_arrow.setBrush(QBrush(drag))
+        self.drag_label.setBrush(QBrush(fg))
 
     def setFont(self, font: QFont) -> None:
         super().setFont(font)
-        for label in (self.mass_label, self.force_label, self.zero_label, self.time_label, *self.tick_labels):
+        for label in (self.mass_label, self.force_label, self.zero_label, self.time_label, self.drag_label,
+                      *self.tick_labels):
             label.setFont(font)
+        self.pendulum.setFont(font)
+        self.fit()
 
     def _style_damper(self) -> None:
         osc = self.oscillator
@@ -230,17 +255,27 @@ class AnimationView(QGraphicsView):
 
     # -- data in ----------------------------------------------------------
     def set_system(self, osc: Oscillator, solution) -> None:
-        """Size the drawing for ``osc`` and the range of ``solution`` (a new trajectory)."""
+        """Size the drawing for ``osc`` and the range of ``solution`` (a new trajectory).
+
+        While the mass is being dragged the scales stay as they were, so the mass stays under the pointer;
+        they follow the new trajectory when the drag ends.
+        """
         self.oscillator = osc
+        self._set_mode("pendulum" if is_pendulum(osc) else "spring")
         self.side = side = block_side(osc.m)
-        x = np.asarray(solution.x)
-        self.metres_per_reach = nice_ceiling(float(np.max(np.abs(x), initial=0.0)))
-        for label, k in zip(self.tick_labels, (-1, 1), strict=True):
-            label.setText(_format_metres(k * self.metres_per_reach))
         with np.errstate(all="ignore"):
+            x, v = np.abs(np.asarray(solution.x)), np.abs(np.asarray(solution.v))
+            self._ranges = (float(np.max(x[np.isfinite(x)], initial=0.0)),
+                            float(np.max(v[np.isfinite(v)], initial=0.0)))
             forces = np.abs(driving_force(osc, np.asarray(solution.t)))
+        if self._drag is None:
+            self._set_scales()
         top = float(np.max(forces[np.isfinite(forces)], initial=0.0)) if osc.is_driven else 0.0
         self.force_scale = ARROW_MAX / top if top > 0 else 0.0
+        self.pendulum.set_system(osc, top if osc.is_driven else 0.0)
+        if self.mode == "pendulum":
+            self.pendulum.set_visible(True)
+            self.fit()  # the readouts may have changed
 
         body = QRectF(-side / 2, -side, side, side)
         self.body.setRect(body)
@@ -250,8 +285,35 @@ class AnimationView(QGraphicsView):
         self.yoke.setToolTip("A rigid plate on the mass that the spring and the dashpot hold")
         self._place_mass_label()
         self._draw_damper(osc.b, side)
-        self.arrow.setVisible(self.force_scale > 0)
-        self.force_label.setVisible(self.force_scale > 0)
+        self.arrow.setVisible(self.force_scale > 0 and self.mode == "spring")
+        self.force_label.setVisible(self.force_scale > 0 and self.mode == "spring")
+
+    def _set_scales(self) -> None:
+        """The metre (or radian) scale and the velocity scale of a drag, from the last trajectory."""
+        largest_x, largest_v = self._ranges
+        self.metres_per_reach = nice_ceiling(largest_x)
+        self.velocity_per_reach = nice_ceiling(largest_v)
+        for label, k in zip(self.tick_labels, (-1, 1), strict=True):
+            label.setText(_format_metres(k * self.metres_per_reach))
+
+    def _set_mode(self, mode: str) -> None:
+        """Show the spring drawing or the pendulum, and fit the view to the one shown."""
+        if mode == self.mode:
+            return
+        self.mode = mode
+        for item in self.spring_items:
+            item.setVisible(mode == "spring")
+        self.pendulum.set_visible(mode == "pendulum")
+        self.scene().setSceneRect(self.drawing_rect)
+        self.time_label.setPos(SCENE_RECT.left() + 8, SCENE_RECT.top() + 6)
+        tip = TOOLTIPS[mode] + (DRAG_TIP if self.state is not None else "")
+        self.setToolTip(tip)
+        self.fit()
+
+    @property
+    def drawing_rect(self) -> QRectF:
+        """The part of the scene the current drawing takes."""
+        return PENDULUM_RECT if self.mode == "pendulum" else SCENE_RECT
 
     def _place_mass_label(self) -> None:
         if self.oscillator is None:
@@ -266,7 +328,7 @@ class AnimationView(QGraphicsView):
 
     def _draw_damper(self, b: float, side: float) -> None:
         """Cylinder fixed to the wall, piston on the block; a thicker dashpot for a larger |b|."""
-        visible = b != 0
+        visible = b != 0 and self.mode == "spring"
         for item in (self.cylinder, self.fluid, self.piston):
             item.setVisible(visible)
         if not visible:
@@ -309,12 +371,19 @@ class AnimationView(QGraphicsView):
 
     @property
     def displayed_x(self) -> float:
-        """The position [m] the block is drawn at, read back from the scene."""
+        """The position [m] the block is drawn at (the pendulum's angle [rad]), read back from the scene."""
+        if self.mode == "pendulum":
+            centre = self.pendulum.bob.pos()
+            return math.atan2(centre.x(), centre.y())
         return (self.block.pos().x() - X_EQUILIBRIUM) / REACH * self.metres_per_reach
 
     def show_sample(self, t: float, x: float, force: float) -> None:
         """Draw the system at time ``t`` with the mass at ``x`` [m] and driving force ``force`` [N]."""
-        self.x, self.force = x, force
+        self.t, self.x, self.force = t, x, force
+        self.time_label.setText(f"t = {t:.2f} s")
+        if self.mode == "pendulum":
+            self.pendulum.show(x, force)
+            return
         centre = self.scene_x(x)
         self.block.setPos(centre, 0.0)
         self.spring.setPath(self._spring_path(WALL_X, centre - self.side / 2))
@@ -323,7 +392,6 @@ class AnimationView(QGraphicsView):
             self.arrow.setPath(self._arrow_path(centre, top - 14.0, force * self.force_scale))
             self.force_label.setText(f"F = {force:.2f} N".replace("-", "−"))
             self.force_label.setPos(centre, top - 22.0)
-        self.time_label.setText(f"t = {t:.2f} s")
 
     @staticmethod
     def _spring_path(start: float, end: float) -> QPainterPath:
@@ -355,11 +423,172 @@ class AnimationView(QGraphicsView):
         path.closeSubpath()
         return path
 
+    # -- dragging the mass --------------------------------------------------
+    def mass_at(self, point: QPointF, slack: float = 6.0) -> bool:
+        """Whether scene ``point`` is on the mass (the block or the bob)."""
+        if self.mode == "pendulum":
+            return self.pendulum.hits_bob(point, slack)
+        return self.block.sceneBoundingRect().adjusted(-slack, -slack, slack, slack).contains(point)
+
+    def position_at(self, point: QPointF) -> float:
+        """The x₀ a drop at scene ``point`` means: metres on the drawn scale, or the pendulum's angle."""
+        if self.mode == "pendulum":
+            value = PendulumDrawing.angle_at(point)
+        else:
+            offset = min(max(point.x() - X_EQUILIBRIUM, -1.05 * REACH), 1.05 * REACH)
+            value = offset / REACH * self.metres_per_reach
+        return _on_grid("x0", value)
+
+    def velocity_at(self, point: QPointF) -> float:
+        """The v₀ a Shift+drag to scene ``point`` means: the drag along the path, on the velocity scale.
+
+        A drag of the drawing's reach (the metre scale's length, or the pendulum's rod) is the
+        trajectory's largest speed, rounded up to a round number.
+        """
+        if self.mode == "pendulum":
+            along, reach = self.pendulum.tangential_offset(point), ROD
+        else:
+            along, reach = point.x() - self.block.pos().x(), REACH
+        along = min(max(along, -1.5 * reach), 1.5 * reach)
+        return _on_grid("v0", along / reach * self.velocity_per_reach)
+
+    def mousePressEvent(self, event) -> None:
+        point = self.mapToScene(event.position().toPoint())
+        if (self.state is None or event.button() != Qt.MouseButton.LeftButton or self.oscillator is None
+                or not self.mass_at(point)):
+            super().mousePressEvent(event)
+            return
+        shift = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+        self._drag = _Drag("v0" if shift else "x0", self.x)
+        self.grabbed.emit()
+        self.viewport().setCursor(Qt.CursorShape.ClosedHandCursor)
+        self._drag_to(point)
+        event.accept()
+
+    def mouseMoveEvent(self, event) -> None:
+        point = self.mapToScene(event.position().toPoint())
+        if self._drag is not None:
+            self._drag_to(point)
+            event.accept()
+            return
+        if self.state is not None:
+            hover = self.oscillator is not None and self.mass_at(point)
+            self.viewport().setCursor(Qt.CursorShape.OpenHandCursor if hover else Qt.CursorShape.ArrowCursor)
+        super().mouseMoveEvent(event)
+
+    def mouseReleaseEvent(self, event) -> None:
+        if self._drag is None:
+            super().mouseReleaseEvent(event)
+            return
+        self._drag_to(self.mapToScene(event.position().toPoint()))
+        self.end_drag()
+        event.accept()
+
+    def end_drag(self) -> None:
+        """Finish a drag: hide its arrow and let the scales follow the trajectory again."""
+        if self._drag is None:
+            return
+        self._drag = None
+        self.drag_arrow.setVisible(False)
+        self.drag_label.setVisible(False)
+        self.viewport().setCursor(Qt.CursorShape.OpenHandCursor)
+        self._set_scales()
+        self.show_sample(self.t, self.x, self.force)
+
+    def _drag_to(self, point: QPointF) -> None:
+        drag = self._drag
+        if drag is None or self.state is None:
+            return
+        if drag.field == "x0":
+            x0 = self.position_at(point)
+            drag.position = x0
+            start_force = float(driving_force(self.oscillator, 0.0)) if self.oscillator is not None else 0.0
+            self.show_sample(0.0, x0, start_force)
+            self._show_drag_label(f"x₀ = {x0:.2f} rad" if self.mode == "pendulum" else f"x₀ = {x0:.2f} m")
+            self.state.update(x0=x0)
+            return
+        v0 = self.velocity_at(point)
+        unit = "rad/s" if self.mode == "pendulum" else "m/s"
+        reach = ROD if self.mode == "pendulum" else REACH
+        length = v0 / self.velocity_per_reach * reach if self.velocity_per_reach > 0 else 0.0
+        if self.mode == "pendulum":
+            start, direction = self.pendulum.bob_centre, self.pendulum.tangent()
+        else:
+            start, direction = QPointF(self.block.pos().x(), -self.side / 2), QPointF(1.0, 0.0)
+        self.drag_arrow.setPath(arrow_path(start, direction, length))
+        self.drag_arrow.setVisible(True)
+        self._show_drag_label(f"v₀ = {v0:.2f} {unit}")
+        self.state.update(v0=v0)
+
+    def _show_drag_label(self, text: str) -> None:
+        if self.mode == "pendulum":
+            anchor = self.pendulum.bob_centre + QPointF(0.0, -self.pendulum.radius - 10.0)
+        else:
+            anchor = QPointF(self.block.pos().x(), self._top() - 40.0)
+        self.drag_label.setText(text.replace("-", "−"))
+        self.drag_label.setPos(anchor)
+        self.drag_label.setVisible(True)
+
     # -- fit ----------------------------------------------------------------
+    def fit(self) -> None:
+        """Fit the drawing to the view, keeping its proportions.
+
+        The pendulum's readouts (time, angle, law) are text of a fixed pixel size: they get a band
+        of their own beside the circle in a wide view, or above it in a tall one, whichever leaves
+        the circle larger, and stand in the view's top left corner.
+        """
+        if self.mode == "spring":
+            self.fitInView(SCENE_RECT, Qt.AspectRatioMode.KeepAspectRatio)
+            return
+        labels = [self.time_label, *self.pendulum.readouts]
+        metrics = QFontMetricsF(self.time_label.font())
+        line = metrics.height()
+        widest = max([metrics.horizontalAdvance(format_angle(-12.34))]
+                     + [label.boundingRect().width() for label in labels])
+        band_width = widest + 2 * LABEL_MARGIN
+        band_height = line * len(labels) + 2 * LABEL_MARGIN
+        viewport = self.viewport()
+        width, height = max(viewport.width(), 1), max(viewport.height(), 1)
+        wide, high = PENDULUM_RECT.width(), PENDULUM_RECT.height()
+        beside = min((width - band_width) / wide, height / high)
+        above = min(width / wide, (height - band_height) / high)
+        scale = max(beside, above, 1e-3)
+        rect = QRectF(PENDULUM_RECT)
+        if beside >= above:
+            rect.setLeft(rect.left() - band_width / scale)
+        else:
+            rect.setTop(rect.top() - band_height / scale)
+        self.scene().setSceneRect(rect)
+        self.fitInView(rect, Qt.AspectRatioMode.KeepAspectRatio)
+        corner = self.mapToScene(0, 0)
+        pixel = 1.0 / max(self.transform().m11(), 1e-9)
+        y = corner.y() + LABEL_MARGIN * pixel
+        for label in labels:
+            label.setPos(corner.x() + LABEL_MARGIN * pixel, y)
+            y += line * pixel
+
     def resizeEvent(self, event) -> None:
         super().resizeEvent(event)
-        self.fitInView(SCENE_RECT, Qt.AspectRatioMode.KeepAspectRatio)
+        self.fit()
 
     def showEvent(self, event) -> None:
         super().showEvent(event)
-        self.fitInView(SCENE_RECT, Qt.AspectRatioMode.KeepAspectRatio)
+        self.fit()
+
+
+class _Drag:
+    """A drag of the mass in progress: which initial value it sets (``x0`` or ``v0``), and the x₀ shown."""
+
+    __slots__ = ("field", "position")
+
+    def __init__(self, field: str, position: float) -> None:
+        self.field, self.position = field, position
+
+
+def _on_grid(name: str, value: float) -> float:
+    """``value`` rounded to the spin box's step of ``name`` and kept within its limits."""
+    spec = SPECS[name]
+    low, high = spec.limits
+    if not math.isfinite(value):
+        return 0.0
+    return round(round(min(max(value, low), high) / spec.step) * spec.step, spec.decimals)

@@ -81,7 +81,8 @@ class ClassroomDemo(QObject):
         self.clock = PlaybackClock(self)
         self.cursors = PlaybackCursors(window.time_plot, window.phase_plot, self.theme)
 
-        self.animation = AnimationView(self.theme)
+        self.animation = AnimationView(self.theme, window.state)
+        self.animation.grabbed.connect(self._mass_grabbed)
         self.controls = PlaybackControls(self.clock)
         animation_area = QWidget()
         animation_area.setObjectName("animation_area")
@@ -261,6 +262,11 @@ class ClassroomDemo(QObject):
         self.animation.setFont(font)
         for panel in self._built_panels():
             panel.set_font_size(font.pointSizeF())
+
+    def _mass_grabbed(self) -> None:
+        """A drag of the mass sets the initial state: stop at t = 0, where the drawing shows it."""
+        self.clock.pause()
+        self.clock.seek(0.0)
 
     def step_speed(self, direction: int) -> None:
         speed = self.clock.speed
