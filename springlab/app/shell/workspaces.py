@@ -57,6 +57,8 @@ class Workspace:
     #: Docks stacked in the right column (full height), with the column's width.
     right: tuple[str, ...] = ()
     right_width: float = 0.0
+    #: Docks tabbed behind the first dock of the right column, which stays in front.
+    right_tabs: tuple[str, ...] = ()
     #: Docks side by side at the bottom, their relative widths and the area's height.
     bottom: tuple[str, ...] = ()
     bottom_shares: tuple[float, ...] = ()
@@ -78,7 +80,8 @@ WORKSPACES: tuple[Workspace, ...] = (
               "The Poincaré section large, the phase plane beside it (View ▸ Parameters adds the sliders)",
               "poincare_plot",
               central=("phase",), central_orientation=H, central_shares=(1.0,),
-              left=(), left_shares=(), left_width=0.0, right=("poincare",), right_width=0.55),
+              left=(), left_shares=(), left_width=0.0, right=("poincare",), right_width=0.55,
+              right_tabs=("orbit_diagram", "basins", "spectrum")),
     Workspace("classroom", "Classroom", ("F8", "Alt+4"),
               "The animated spring large with the energy, x(t) above them", "animation_view",
               central=("time",), central_orientation=H, central_shares=(1.0,),
@@ -109,6 +112,9 @@ def dock_widgets(window) -> dict[str, QDockWidget]:
         "seeds": getattr(window, "seed_dock", None),
         "resonance": window.__dict__.get("resonance_dock"),
         "poincare": window.__dict__.get("poincare_dock"),
+        "orbit_diagram": window.__dict__.get("orbit_diagram_dock"),
+        "basins": window.__dict__.get("basins_dock"),
+        "spectrum": window.__dict__.get("spectrum_dock"),
         "animation": getattr(demo, "animation_dock", None),
         "energy": getattr(demo, "energy_dock", None),
         "schemes": getattr(demo, "comparison_dock", None),
@@ -193,6 +199,16 @@ def _place(window: QMainWindow, docks: list[QDockWidget], area: Qt.DockWidgetAre
         dock.show()
 
 
+def _tab_behind(window: QMainWindow, front: QDockWidget, docks: list[QDockWidget]) -> None:
+    """Tab ``docks`` with ``front`` and show them; ``front`` is raised after (see ``apply_workspace``)."""
+    for dock in docks:
+        dock.setFloating(False)
+        window.removeDockWidget(dock)  # out of any tab group it was in: tabifying it there would split the groups
+        window.addDockWidget(window.dockWidgetArea(front), dock)
+        window.tabifyDockWidget(front, dock)
+        dock.show()
+
+
 def _sizes(total: int, shares: tuple[float, ...]) -> list[int]:
     scale = total / sum(shares)
     return [max(1, round(share * scale)) for share in shares]
@@ -205,7 +221,8 @@ def apply_workspace(window, workspace: Workspace) -> None:
     size otherwise stays as it is.
     """
     docks = dock_widgets(window)
-    named = {key: docks[key] for key in (*workspace.left, *workspace.right, *workspace.bottom) if key in docks}
+    named = {key: docks[key] for key in (*workspace.left, *workspace.right, *workspace.right_tabs, *workspace.bottom)
+             if key in docks}
     fit_to_screen(window)
     window.setUpdatesEnabled(False)
     try:
@@ -220,6 +237,8 @@ def apply_workspace(window, workspace: Workspace) -> None:
         bottom = [named[k] for k in workspace.bottom if k in named]
         _place(window, left, Qt.DockWidgetArea.LeftDockWidgetArea, V)
         _place(window, right, Qt.DockWidgetArea.RightDockWidgetArea, V)
+        if right:
+            _tab_behind(window, right[0], [named[k] for k in workspace.right_tabs if k in named])
         _place(window, bottom, Qt.DockWidgetArea.BottomDockWidgetArea, H)
         _arrange_central(window, workspace)
 

@@ -1,0 +1,382 @@
+"""The orbit (bifurcation) diagram: the Poincaré points x at each value of one parameter.
+
+The student picks the parameter (A, ω, b, k, m or a constant of the laws),
+its range and the resolution, and presses Compute: the diagram runs in the
+background with progress and Cancel, and a newer Compute replaces a running
+one. A click on the diagram sets the parameter to the value clicked, so the
+phase plane and the Poincaré section show that orbit; a vertical line marks
+the parameter's current value. When another parameter changes, the diagram
+on screen is faded: it belongs to the previous ones until computed again.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QGridLayout,
+    QLabel,
+    QLineEdit,
+    QSpinBox,
+    QVBoxLayout,
+    QWidget,
+)
+
+from springlab.app.compute.background import BackgroundRunner, JobContext
+from springlab.app.compute.model_progress import with_model_progress
+from springlab.app.compute.panel_jobs import PENDING_OPACITY
+from springlab.app.drawing.plot_style import apply_theme, configure_plot
+from springlab.app.drawing.theme import Theme
+from springlab.app.state.simulation import SimulationState
+from springlab.app.state.specs import SPECS
+from springlab.app.views.compute_row import ComputeRow, angle_wrap, error_text, read_range, short_number
+from springlab.model import Oscillator
+
+__all__ = ["OrbitDiagramPanel", "BUILT_IN_PARAMETERS", "default_range", "with_parameter"]
+
+#: The oscillator's own parameters an orbit diagram may sweep, in the order offered.
+BUILT_IN_PARAMETERS = ("A", "omega", "b", "k", "m")
+#: Parameters that must stay above zero over the whole range.
+POSITIVE = ("m", "omega")
+
+
+def with_parameter(osc: Oscillator, name: str, value: float) -> Oscillator:
+    """``osc`` with the parameter (or law constant) ``name`` set to ``value``."""
+    if name in BUILT_IN_PARAMETERS:
+        return dataclasses.replace(osc, **{name: value})
+    return dataclasses.replace(osc, constants={**osc.constants, name: value})
+
+
+def parameter_value(osc: Oscillator, name: str) -> float:
+    return float(getattr(osc, name)) if name in BUILT_IN_PARAMETERS else float(osc.constants[name])
+
+
+def default_range(name: str, value: float) -> tuple[float, float]:
+    """A range around the current value (±25 %), or from 0 to 1 when it is 0; positive where it must be."""
+    if value == 0.0:
+        return (0.01, 1.0) if name in POSITIVE else (0.0, 1.0)
+    half = 0.25 * abs(value)
+    return float(f"{value - half:.3g}"), float(f"{value + half:.3g}")
+
+
+def label_of(name: str) -> str:
+    """The axis and menu name of a parameter: its symbol and unit."""
+    spec = SPECS.get(name)
+    return f"{spec.symbol} [{spec.unit}]" if spec is not None else f"{name} (a constant of the laws)"
+
+
+class DiagramPoints(pg.ScatterPlotItem):
+    """The diagram's points. A click on them goes to the panel (it sets the parameter); pyqtgraph's own
+    point picking would first build an object for each of tens of thousands of points."""
+
+    def mouseClickEvent(self, ev) -> None:
+        ev.ignore()
+
+
+class OrbitDiagramPanel(QWidget):
+    """Poincaré points against one parameter, computed on request; a click sets that parameter."""
+
+    def __init__(self, state: SimulationState, theme: Theme, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setObjectName("orbit_panel")
+        self._state = state
+        self.theme = theme
+        self.diagram = None  # the OrbitDiagram on screen
+        self.shown_key: tuple | None = None  # what the diagram on screen depends on (see ``key``)
+
+        self.plot = pg.PlotWidget(self)
+        configure_plot(self.plot, "orbit_plot", label_of("A"), "Position x at t = n·2π/ω [m]")
+        self.plot.setToolTip("Orbit diagram: the Poincaré points x after the transient at each value of the "
+                             "parameter. One point: period 1; two: period 2; a smear: chaos. "
+                             "Click to set the parameter to that value.")
+        self.points = DiagramPoints(size=2, pen=None)
+        self.points.setObjectName("orbit_points")
+        self.plot.addItem(self.points)
+        self.marker = pg.InfiniteLine(angle=90, movable=False, label="", labelOpts={"position": 0.95})
+        self.marker.setObjectName("orbit_marker")
+        self.marker.setZValue(20)
+        self.marker.setVisible(False)
+        self.plot.addItem(self.marker)
+        self.plot.scene().sigMouseClicked.connect(self._clicked)
+
+        self.parameter = QComboBox(self)
+        self.parameter.setObjectName("orbit_parameter")
+        self.parameter.setToolTip("The parameter that changes along the diagram")
+        self.low = QLineEdit(self)
+        self.low.setObjectName("orbit_from")
+        self.low.setToolTip("From: the first value of the parameter")
+        self.high = QLineEdit(self)
+        self.high.setObjectName("orbit_to")
+        self.high.setToolTip("To: the last value of the parameter")
+        self.values = QSpinBox(self)
+        self.values.setObjectName("orbit_values")
+        self.values.setRange(2, 2000)
+        self.values.setValue(200)
+        self.values.setToolTip("How many values of the parameter, evenly spaced from 'from' to 'to'")
+        self.periods = QSpinBox(self)
+        self.periods.setObjectName("orbit_periods")
+        self.periods.setRange(1, 2000)
+        self.periods.setValue(100)
+        self.periods.setToolTip("Poincaré points drawn at each value (one per driving period)")
+        self.transient = QSpinBox(self)
+        self.transient.setObjectName("orbit_transient")
+        self.transient.setRange(0, 10_000)
+        self.transient.setValue(200)
+        self.transient.setSuffix(" T")
+        self.transient.setToolTip("Driving periods T = 2π/ω left out at each value before points are drawn "
+                                  "(the transient)")
+        self.restart = QCheckBox("Restart each", self)
+        self.restart.setObjectName("orbit_restart")
+        self.restart.setToolTip("Unticked, each value starts where the previous one ended, following one attractor "
+                                "(hysteresis shows). Ticked, every value starts from (x₀, v₀).")
+        self.row = ComputeRow("orbit", "Compute", "Compute the orbit diagram (it runs in the background)", self)
+        self.row.compute.clicked.connect(self.compute)
+        self.row.cancel.clicked.connect(self.cancel)
+        self.status = QLabel("Choose a parameter and its range, then press Compute.", self)
+        self.status.setObjectName("orbit_status")
+        self.status.setWordWrap(True)
+
+        self.parameter.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon)
+        self.parameter.setMinimumContentsLength(5)
+        grid = QGridLayout()
+        for row, column, text in ((0, 0, "Parameter"), (1, 0, "From"), (1, 2, "to"), (2, 0, "Values"),
+                                  (2, 2, "Points"), (3, 0, "Skip")):
+            grid.addWidget(QLabel(text, self), row, column)
+        grid.addWidget(self.parameter, 0, 1, 1, 3)
+        grid.addWidget(self.low, 1, 1)
+        grid.addWidget(self.high, 1, 3)
+        grid.addWidget(self.values, 2, 1)
+        grid.addWidget(self.periods, 2, 3)
+        grid.addWidget(self.transient, 3, 1)
+        grid.addWidget(self.restart, 3, 2, 1, 2)
+        grid.setColumnStretch(1, 1)
+        grid.setColumnStretch(3, 1)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self.plot, 1)
+        layout.addLayout(grid)
+        layout.addWidget(self.row)
+        layout.addWidget(self.status)
+
+        self.runner = BackgroundRunner("orbit-diagram", self)
+        self.runner.finished.connect(self._done)
+        self.runner.failed.connect(self._failed)
+        self.runner.progressed.connect(self._progressed)
+        self.parameter.currentIndexChanged.connect(self._parameter_chosen)
+        state.changed.connect(self._state_changed)
+        state.replaced.connect(self._replaced)
+        self._fill_parameters()
+        self._parameter_chosen()
+        self.set_theme(theme)
+
+    # -- look ---------------------------------------------------------------
+    def set_theme(self, theme: Theme) -> None:
+        self.theme = theme
+        apply_theme(self.plot, theme)
+        self.points.setBrush(pg.mkBrush(theme.main_curve))
+        self.marker.setPen(pg.mkPen(theme.banner, width=2))
+        self.marker.label.setColor(theme.foreground)
+
+    # -- the parameter ----------------------------------------------------------
+    @property
+    def name(self) -> str:
+        """The parameter chosen."""
+        return self.parameter.currentData() or "A"
+
+    def _fill_parameters(self) -> None:
+        names = [*BUILT_IN_PARAMETERS, *sorted(self._state.oscillator.constants)]
+        if [self.parameter.itemData(i) for i in range(self.parameter.count())] == names:
+            return
+        current = self.parameter.currentData()
+        self.parameter.blockSignals(True)
+        self.parameter.clear()
+        for name in names:
+            self.parameter.addItem(label_of(name) if name in SPECS else f"{name} (constant)", name)
+        index = self.parameter.findData(current)
+        self.parameter.setCurrentIndex(max(index, 0))
+        self.parameter.blockSignals(False)
+        if index < 0:
+            self._parameter_chosen()
+
+    def _parameter_chosen(self, *_args) -> None:
+        """A new parameter: a range around its value, its name on the axis, its value marked."""
+        name = self.name
+        value = parameter_value(self._state.oscillator, name)
+        low, high = default_range(name, value)
+        self.low.setText(short_number(low))
+        self.high.setText(short_number(high))
+        self.plot.getPlotItem().setLabel("bottom", label_of(name), color=self.theme.foreground)
+        self._show_marker()
+
+    def _replaced(self) -> None:
+        """A preset or a session: the range follows the new value of the parameter."""
+        self._fill_parameters()
+        self._parameter_chosen()
+
+    def _state_changed(self) -> None:
+        self._fill_parameters()
+        self._show_marker()
+        if self.diagram is not None:
+            current = self.shown_key == self.key(self.diagram.parameter)
+            self.points.setOpacity(1.0 if current else PENDING_OPACITY)
+            if not current and not self.row.busy:
+                self.status.setText("Faded: other parameters or the start changed since this diagram was "
+                                    "computed. Press Compute to redo it.")
+
+    def key(self, name: str | None = None) -> tuple:
+        """What a diagram of ``name`` depends on: every other parameter and the start (x₀, v₀)."""
+        name = name or self.name
+        osc = self._state.oscillator
+        run = self._state.run
+        return name, with_parameter(osc, name, 1.0), run.x0, run.v0
+
+    def _show_marker(self) -> None:
+        shown = self.diagram is not None and self.diagram.parameter == self.name
+        self.marker.setVisible(shown)
+        if shown:
+            value = parameter_value(self._state.oscillator, self.name)
+            self.marker.setValue(value)
+            self.marker.label.setFormat(f"{SPECS[self.name].symbol if self.name in SPECS else self.name} = "
+                                        f"{short_number(value)}")
+
+    # -- computing ------------------------------------------------------------
+    def compute(self) -> bool:
+        """Start the diagram for the inputs shown; False (with the reason in the status) if they are not valid."""
+        name = self.name
+        try:
+            low, high = read_range(self.low, self.high, f"Range of {name}")
+        except ValueError as error:
+            self.status.setText(f"{error}.")
+            return False
+        if name in POSITIVE and low <= 0:
+            self.status.setText(f"Range of {name}: {name} must be greater than 0 over the whole range "
+                                f"(got from {low:g}).")
+            return False
+        osc = self._state.oscillator
+        if not with_parameter(osc, name, high).is_driven and not with_parameter(osc, name, low).is_driven:
+            self.status.setText("The orbit diagram samples once per driving period: it needs a driving force "
+                                "(A ≠ 0 and ω > 0) somewhere in the range.")
+            return False
+        if name != "omega" and not osc.omega > 0:
+            self.status.setText("The orbit diagram samples once per driving period 2π/ω: set ω > 0 first.")
+            return False
+        run = self._state.run
+        values = np.linspace(low, high, self.values.value())
+        periods, transient, restart = self.periods.value(), self.transient.value(), self.restart.isChecked()
+        wrap = angle_wrap(osc)
+        key = self.key(name)
+
+        def job(context: JobContext):
+            from springlab.model import orbit_diagram
+
+            return key, with_model_progress(context, lambda: orbit_diagram(
+                osc, name, values, x0=run.x0, v0=run.v0, transient=transient, periods=periods, restart=restart,
+                wrap=wrap))
+
+        self.row.set_busy(True)
+        if self.diagram is not None:
+            self.points.setOpacity(PENDING_OPACITY)
+        self.status.setText(f"Computing {len(values)} values × ({transient} + {periods}) periods…"
+                            + (" (faded: the previous diagram)" if self.diagram is not None else ""))
+        self.runner.submit(job)
+        return True
+
+    def cancel(self) -> None:
+        self.runner.cancel()
+        self.row.set_busy(False)
+        if self.diagram is not None:
+            self.points.setOpacity(1.0 if self.shown_key == self.key(self.diagram.parameter) else PENDING_OPACITY)
+        self.status.setText("Cancelled: the diagram on screen (if any) is the previous one.")
+
+    def _progressed(self, generation: int, fraction: float) -> None:
+        if self.runner.is_current(generation):
+            self.row.set_progress(fraction)
+
+    def _done(self, generation: int, result) -> None:
+        if not self.runner.is_current(generation):
+            return
+        key, diagram = result
+        self.row.set_busy(False)
+        self.diagram, self.shown_key = diagram, key
+        self._draw()
+        positions = diagram.points[:, :, 0]
+        scale = float(np.abs(positions[np.isfinite(positions)]).max(initial=0.0))
+        periods = diagram.period(tol=1e-4 * max(1.0, scale), max_period=min(32, max(1, diagram.periods - 1)))
+        chaotic = int(np.count_nonzero(periods == 0))
+        diverged = int(np.count_nonzero(~np.isfinite(diagram.points[:, -1, 0])))
+        text = (f"{len(diagram.values)} values of {diagram.parameter}, {diagram.periods} points each after "
+                f"{diagram.transient} periods. Period 1 at {int(np.count_nonzero(periods == 1))}, "
+                f"no short period (chaos or period > 32) at {chaotic}")
+        text += f", ran away at {diverged}." if diverged else "."
+        self.status.setText(text + " Click the diagram to see that orbit.")
+        self._state_changed()  # faded, with a note, if the parameters changed while it ran
+
+    def _failed(self, generation: int, message: str) -> None:
+        if self.runner.is_current(generation):
+            self.row.set_busy(False)
+            self.status.setText(f"Could not compute the orbit diagram: {error_text(message)}")
+
+    def _draw(self) -> None:
+        diagram = self.diagram
+        xs = np.repeat(diagram.values, diagram.periods)
+        ys = diagram.points[:, :, 0].ravel()
+        finite = np.isfinite(ys)
+        self.points.setData(xs[finite], ys[finite])
+        self.points.setOpacity(1.0)
+        wrapped = diagram.wrap is not None
+        self.plot.getPlotItem().setLabel("left", "Angle x at t = n·2π/ω, folded to ±π [rad]" if wrapped
+                                         else "Position x at t = n·2π/ω [m]", color=self.theme.foreground)
+        self.plot.getPlotItem().setLabel("bottom", label_of(diagram.parameter), color=self.theme.foreground)
+        low, high = float(diagram.values[0]), float(diagram.values[-1])
+        if finite.any():
+            bottom, top = float(ys[finite].min()), float(ys[finite].max())
+            pad = 0.05 * max(top - bottom, 1e-6)
+            self.plot.setRange(xRange=(low, high), yRange=(bottom - pad, top + pad), padding=0.02)
+        else:
+            self.plot.setRange(xRange=(low, high), padding=0.02)
+
+    # -- a click sets the parameter -------------------------------------------
+    def value_at(self, x: float) -> float | None:
+        """The computed value nearest to ``x`` on the diagram's axis, or None outside its range."""
+        diagram = self.diagram
+        if diagram is None:
+            return None
+        values = diagram.values
+        step = (values[-1] - values[0]) / max(len(values) - 1, 1)
+        if not values[0] - step <= x <= values[-1] + step:
+            return None
+        return float(values[int(np.argmin(np.abs(values - x)))])
+
+    def select(self, x: float) -> bool:
+        """Set the diagram's parameter to the computed value nearest ``x``; False if outside the diagram."""
+        value = self.value_at(x)
+        if value is None:
+            return False
+        name = self.diagram.parameter
+        value = float(short_number(value))
+        if not self._state.set_value(name, value):
+            self.status.setText(f"{name} = {value:g} was refused: see the message above the plots.")
+            return False
+        if self.name != name:
+            self.parameter.setCurrentIndex(self.parameter.findData(name))
+        self._show_marker()
+        self.status.setText(f"{name} = {value:g}: the phase plane and the Poincaré section show this orbit.")
+        return True
+
+    def _clicked(self, event) -> None:
+        if event.button() != Qt.MouseButton.LeftButton:
+            return
+        view = self.plot.getPlotItem().getViewBox()
+        if not view.sceneBoundingRect().contains(event.scenePos()):
+            return
+        event.accept()
+        self.select(view.mapSceneToView(event.scenePos()).x())
+
+    def shutdown(self) -> None:
+        self.runner.shutdown()
+        self.row.set_busy(False)
