@@ -54,7 +54,8 @@ def test_measuring_the_phase_leaves_the_sweep_as_it_was():
     assert plain.phase is None and measured.phase is not None
     np.testing.assert_array_equal(plain.amplitude, measured.amplitude)
     assert plain.final == measured.final
-    assert np.isfinite(measured.phase).all() and (measured.phase > -0.1).all() and (measured.phase < math.pi + 0.1).all()
+    assert np.isfinite(measured.phase).all()
+    assert (measured.phase > -0.1).all() and (measured.phase < math.pi + 0.1).all()
 
 
 def test_with_phase_must_be_a_bool():
@@ -97,7 +98,7 @@ def test_the_phase_curve_is_the_closed_form_for_a_linear_law(panel):
     for w in (0.3, 0.9, 1.0, 1.1, 3.0):  # several ω, read off the curve drawn
         i = int(np.argmin(np.abs(omegas - w)))
         assert lag[i] == pytest.approx(math.degrees(closed_form_lag(osc, omegas[i])), abs=1e-9)
-    assert 0.0 <= np.min(lag) and np.max(lag) <= 180.0
+    assert np.min(lag) >= 0.0 and np.max(lag) <= 180.0
 
 
 def test_the_phase_plot_shares_the_omega_axis_and_the_omega_line(panel):

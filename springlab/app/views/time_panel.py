@@ -1,4 +1,8 @@
-"""The x(t) panel: position against time for the main and every seeded trajectory."""
+"""The x(t) panel: position against time for the main and every seeded trajectory.
+
+Its measure tool (``measure_tool``) reads period, amplitude and damping off
+the peaks clicked, and splits a linear motion into transient and steady state.
+"""
 
 from __future__ import annotations
 
@@ -9,8 +13,9 @@ from springlab.app.compute.seed_runs import SeedRun
 from springlab.app.drawing.plot_style import RangeKeeper, apply_theme, configure_plot
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
+from springlab.app.views.measure_tool import MeasureTool
 from springlab.app.views.seed_layer import SeedLayer
-from springlab.model import Solution
+from springlab.model import Oscillator, Solution
 
 __all__ = ["TimePlot"]
 
@@ -33,6 +38,7 @@ class TimePlot(pg.PlotWidget):
         self.addItem(self.cursor)
         self.ranges = RangeKeeper(self)
         self._solution: Solution | None = None
+        self.measure = MeasureTool(self, self.curve, theme)
         self.set_theme(theme)
 
     def set_theme(self, theme: Theme) -> None:
@@ -40,18 +46,31 @@ class TimePlot(pg.PlotWidget):
         self.curve.setPen(pg.mkPen(theme.main_curve, width=1))
         self.cursor.setPen(pg.mkPen(theme.foreground, width=1, style=pg.QtCore.Qt.PenStyle.DashLine))
         self.seed_layer.restyle(theme)
+        self.measure.set_theme(theme)
 
     def show_solution(self, solution: Solution, seeds=(), runs: dict[int, SeedRun] | None = None,
-                      cap: float | None = None) -> None:
+                      cap: float | None = None, *, oscillator: Oscillator | None = None) -> None:
         """Draw x(t) of the main trajectory and of the seeds' ``runs``, fitting the view once.
 
         ``cap`` limits how far the automatic range follows a growing run.
+        ``oscillator`` (the solution's) lets the measure tool split a linear
+        motion into transient and steady state; without it the last one set
+        (``set_oscillator``) stays.
         """
         self._solution = solution
         runs = runs or {}
         self._fit(runs, cap)
         self.curve.set_samples(solution.t, solution.x)
         self.seed_layer.show(seeds, runs)
+        self.measure.show_solution(solution, oscillator)
+
+    def set_oscillator(self, oscillator: Oscillator | None) -> None:
+        """The oscillator of the solution shown, for the transient/steady split of linear laws."""
+        self.measure.set_oscillator(oscillator)
+
+    def keyPressEvent(self, event) -> None:
+        if not self.measure.key_pressed(event.key()):
+            super().keyPressEvent(event)
 
     def show_time_cursor(self, t: float | None) -> None:
         """A vertical line at ``t`` (the phase plane's field time), or none."""
