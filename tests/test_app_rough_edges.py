@@ -9,9 +9,9 @@ from gui import settle
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication, QDialog, QLineEdit, QMessageBox, QPushButton
-from springlab.app.shell.features.exports import ExportDialog
 
 from springlab.app.compute.seed_runs import SeedRun, escape_box, outgrown, rerun_when_view_grows
+from springlab.app.shell.features.exports import ExportDialog
 from springlab.app.state.presets import find_preset
 from springlab.app.views.help_dialogs import show_about, show_guide
 from springlab.app.views.phase_controls import parameter_tab_order, set_tab_order
@@ -181,15 +181,14 @@ def test_the_parameter_editors_tab_in_reading_order_with_a_laws_constant(qtbot, 
         assert (abs(a.y() - b.y()) <= 4 and a.x() < b.x()) or a.y() + 4 < b.y()
 
 
-def test_the_phase_controls_tab_left_to_right():
+def test_the_phase_controls_tab_left_to_right(qtbot):
     names = ["field_visible", "field_density", "field_style", "show_nullclines", "show_equilibria", "show_manifolds",
              "field_time"]
-    from springlab.app.drawing.theme import LIGHT
+    from springlab.app.state.simulation import SimulationState
     from springlab.app.views.phase_controls import PhaseControls
-    from springlab.app.views.phase_panel import PhasePlot
 
-    plot = PhasePlot(LIGHT)
-    controls = PhaseControls(plot)
+    controls = PhaseControls(SimulationState())
+    qtbot.addWidget(controls)
     chain, widget = [], controls.field_box
     for _ in range(len(names)):
         chain.append(widget.objectName())
@@ -197,8 +196,6 @@ def test_the_phase_controls_tab_left_to_right():
         while widget.focusPolicy() & Qt.FocusPolicy.TabFocus == Qt.FocusPolicy.NoFocus or widget.focusProxy():
             widget = widget.nextInFocusChain()
     assert chain == names
-    controls.deleteLater()
-    plot.deleteLater()
 
 
 # -- Escape closes every dialog ----------------------------------------------------------

@@ -62,6 +62,7 @@ from springlab.app.views.readout import Readout
 from springlab.app.views.seed_panel import SeedPanel
 from springlab.app.views.time_panel import TimePlot
 from springlab.model import SCHEMES, Solution, simulate, steady_state_amplitude
+from springlab.session import ViewRecord
 
 __all__ = ["MainWindow"]
 
@@ -119,7 +120,7 @@ class MainWindow(QMainWindow):
         self.solution: Solution | None = None
         self.seed_runs: dict[int, SeedRun] = {}
         self.last_redraw_ms = 0.0
-        self.seeds = SeedList(self)
+        self.seeds = SeedList(self.state, self)
 
         self.readout = Readout(self)
         self.banner = QLabel(self)
@@ -129,7 +130,7 @@ class MainWindow(QMainWindow):
         self.time_plot = TimePlot(self.theme, parent=self)
         self.phase_plot = PhasePlot(self.theme, parent=self)
 
-        self.phase_controls = PhaseControls(self.phase_plot, self)
+        self.phase_controls = PhaseControls(self.state, self)
         phase_area = QWidget(self)
         phase_area.setObjectName("phase_area")
         self.phase_area = phase_area
@@ -184,12 +185,16 @@ class MainWindow(QMainWindow):
         self.memory = IdleTrimmer(self)  # freed arrays go back to the system between bursts
         self.redrawn.connect(self.memory.poke)
         self.state.changed.connect(self.scheduler.request)
+        self.state.edited.connect(self._state_edited)
+        self.state.restored.connect(self._show_restored)
         self.state.rejected.connect(self._show_rejection)
         self.seeds.changed.connect(self.scheduler.request)
         self.seeds.rejected.connect(self._show_rejection)
         self.seeds.selected.connect(self._seed_selected)
         self.phase_plot.clicked.connect(self._phase_clicked)
-        self.phase_controls.time_slider.valueChanged.connect(self._field_time_moved)
+        for which, plot in (("time", self.time_plot), ("phase", self.phase_plot)):
+            plot.getPlotItem().getViewBox().sigRangeChanged.connect(
+                lambda *_, w=which, p=plot: self.state.set_view(w, _view_of(p)))
         self.setGeometry(initial_geometry(available_geometry(self)))
         self.apply_zoom(1.0)
         self.set_theme(LIGHT.name)
@@ -473,7 +478,7 @@ class MainWindow(QMainWindow):
             return
         self.solution = solution
         self.phase_controls.set_driving(osc.omega if osc.is_driven else 0.0, run.t_end)
-        self.phase_plot.field_time = self.phase_controls.field_time
+        self.phase_plot.set_options(self.state.phase, self.phase_controls.field_time)
         steady = steady_state_amplitude(osc) if osc.is_driven and osc.has_default_laws else None
         cap = growth_cap(run.x0, run.v0, steady)
         self.phase_plot.show_solution(osc, solution, run, cap)
@@ -504,9 +509,22 @@ class MainWindow(QMainWindow):
             layer.restyle(selected_id=seed_id)
         self.scale_plot_items()
 
-    def _field_time_moved(self, _position: int) -> None:
-        osc = self.state.oscillator
-        self.time_plot.show_time_cursor(self.phase_controls.field_time if osc.is_driven else None)
+    def _state_edited(self, fields: frozenset[str]) -> None:
+        """What the window shows of the state besides the motion: the phase-plane options."""
+        if "phase" in fields:
+            self.phase_controls.sync()
+            field_time = self.phase_controls.field_time
+            self.phase_plot.set_options(self.state.phase, field_time)
+            self.time_plot.show_time_cursor(field_time if self.state.oscillator.is_driven else None)
+
+    def _show_restored(self, session) -> None:
+        """An opened session: its look (theme, zoom, the plots' ranges) and phase-plane options."""
+        self.set_theme(session.display.theme)
+        self.apply_zoom(session.display.zoom)
+        _apply_view(self.time_plot, session.time_view)
+        _apply_view(self.phase_plot, session.phase_view)
+        self.seeds.select(None)
+        self._state_edited(frozenset({"phase"}))
 
     def _set_banner(self, text: str) -> None:
         self.banner.setText(text)
@@ -585,6 +603,7 @@ class MainWindow(QMainWindow):
         if self.zoom == 1.0 and zoom != 1.0 and not self.windowState() & full:
             self._size_before_zoom = self.size()
         self.zoom = zoom
+        self.state.set_display(zoom=zoom)
         size = BASE_POINT_SIZE * self.zoom
         font = QFont(self.font())
         font.setPointSizeF(size)
@@ -633,6 +652,7 @@ class MainWindow(QMainWindow):
         from springlab.app.drawing.palette import apply_window_theme
 
         self.theme = THEMES[name]
+        self.state.set_display(theme=name)
         apply_window_theme(self.theme)  # the whole window: Fusion style and the theme's QPalette
         for plot in (self.time_plot, self.phase_plot):
             plot.set_theme(self.theme)
@@ -654,6 +674,20 @@ class MainWindow(QMainWindow):
             "<p>Explore the spring-mass-damper: damping, driving, resonance and the phase plane.</p>"
             "<p>After Engineering Computations, module 3, lesson 4.</p>",
         )
+
+
+def _view_of(plot) -> ViewRecord:
+    """A plot's visible ranges, and whether they follow the data."""
+    (x0, x1), (y0, y1) = plot.getPlotItem().getViewBox().viewRange()
+    return ViewRecord((float(x0), float(x1)), (float(y0), float(y1)), bool(plot.ranges.automatic))
+
+
+def _apply_view(plot, view: ViewRecord | None) -> None:
+    if view is None or view.automatic:
+        plot.ranges.reset()
+        return
+    plot.ranges.automatic = False
+    plot.getPlotItem().getViewBox().setRange(xRange=view.x, yRange=view.y, padding=0)
 
 
 def _scrolling(widget: QWidget, parent: QWidget, *, vertical: bool = True) -> QScrollArea:

@@ -1,76 +1,56 @@
-"""Seeded trajectories: initial conditions the user placed, with undo and redo.
+"""Seeded trajectories: initial conditions the user placed, edited as part of the one state.
 
-A ``SeedList`` holds plain ``Seed`` values and changes them only through
-``QUndoCommand``s, so every addition, removal, edit and clear can be undone.
-It knows nothing about plots: views listen to ``changed`` and ``selected``.
+A ``SeedList`` validates seed edits and hands each one to the
+``SimulationState`` as one undo step, on the same history as the
+parameters. It knows nothing about plots: views listen to ``changed`` and
+``selected``. The selection is the list's own: it is no part of the session.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import itertools
-from dataclasses import dataclass
 
 from PySide6.QtCore import QObject, Signal
-from PySide6.QtGui import QUndoCommand, QUndoStack
 
+from springlab.app.state.simulation import SimulationState
+from springlab.app.state.value import Seed
 from springlab.model.oscillator import check_finite
 
 __all__ = ["Seed", "SeedList", "DIRECTIONS", "MAX_SEEDS"]
 
 #: Most seeds at once; more would make every slider move slow.
 MAX_SEEDS = 200
-#: Seed edits that can be undone; older ones are forgotten, so a lesson-long session does not grow.
-UNDO_LIMIT = 500
 #: Which way from its start a seed is integrated.
 DIRECTIONS = ("forward", "backward", "both")
 
 
-@dataclass(frozen=True)
-class Seed:
-    """One initial condition (x0, v0) and how to draw it."""
-
-    id: int
-    x0: float
-    v0: float
-    direction: str = "forward"
-    style: int = 0
-    visible: bool = True
-
-
-class _Replace(QUndoCommand):
-    """Swap the whole list of seeds for another; undo swaps back."""
-
-    def __init__(self, owner: SeedList, text: str, before: tuple[Seed, ...], after: tuple[Seed, ...]) -> None:
-        super().__init__(text)
-        self._owner, self._before, self._after = owner, before, after
-
-    def redo(self) -> None:
-        self._owner._set(self._after)
-
-    def undo(self) -> None:
-        self._owner._set(self._before)
-
-
 class SeedList(QObject):
-    """The ordered seeds of the phase plane, edited through an undo stack."""
+    """The ordered seeds of the phase plane: the state's ``seeds``, edited with undo."""
 
     changed = Signal()
     selected = Signal(object)  # a seed id, or None
     rejected = Signal(str)
 
-    def __init__(self, parent: QObject | None = None) -> None:
+    def __init__(self, state: SimulationState, parent: QObject | None = None) -> None:
         super().__init__(parent)
-        self._seeds: tuple[Seed, ...] = ()
-        self._ids = itertools.count(1)
-        self.undo_stack = QUndoStack(self)
-        self.undo_stack.setUndoLimit(UNDO_LIMIT)  # each step keeps two tuples of up to MAX_SEEDS seeds
+        self._state = state
         self.selected_id: int | None = None
+        state.edited.connect(self._state_edited)
 
     # -- reading ----------------------------------------------------------
     @property
+    def undo_stack(self):
+        """The window's one history (parameters and seeds)."""
+        return self._state.undo_stack
+
+    @property
     def seeds(self) -> tuple[Seed, ...]:
-        return self._seeds
+        return self._state.seeds
+
+    @property
+    def _seeds(self) -> tuple[Seed, ...]:
+        return self._state.seeds
 
     def __len__(self) -> int:
         return len(self._seeds)
@@ -99,7 +79,7 @@ class SeedList(QObject):
             return None
         used = {seed.style for seed in self._seeds}
         style = next(i for i in itertools.count() if i not in used)
-        seed = Seed(next(self._ids), x0, v0, direction, style)
+        seed = Seed(self._state.new_seed_id(), x0, v0, direction, style)
         self._push(f"Add seed at ({x0:.3g}, {v0:.3g})", (*self._seeds, seed))
         return seed
 
@@ -140,7 +120,7 @@ class SeedList(QObject):
         for order, entry in enumerate(seeds):
             x0, v0, direction, *rest = entry
             style, visible = (rest + [order, True][len(rest):])[:2] if rest else (order, True)
-            new.append(Seed(next(self._ids), check_finite("x0", x0), check_finite("v0", v0),
+            new.append(Seed(self._state.new_seed_id(), check_finite("x0", x0), check_finite("v0", v0),
                             self._check_direction(direction), int(style), bool(visible)))
         self._push("Replace seeds", tuple(new))
 
@@ -159,10 +139,12 @@ class SeedList(QObject):
         return direction
 
     def _push(self, text: str, after: tuple[Seed, ...]) -> None:
-        self.undo_stack.push(_Replace(self, text, self._seeds, after))
+        self._state.set_seeds(after, text)
 
-    def _set(self, seeds: tuple[Seed, ...]) -> None:
-        self._seeds = seeds
+    def _state_edited(self, fields: frozenset[str]) -> None:
+        if "seeds" not in fields:
+            return
+        seeds = self._state.seeds
         if self.selected_id is not None and all(s.id != self.selected_id for s in seeds):
             self.selected_id = None
             self.selected.emit(None)

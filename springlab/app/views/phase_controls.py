@@ -11,11 +11,11 @@ import itertools
 import math
 from collections.abc import Iterable
 
-from PySide6.QtCore import QSize, Qt
+from PySide6.QtCore import QSignalBlocker, QSize, Qt
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QSlider, QSpinBox, QVBoxLayout, QWidget
 
-from springlab.app.state.limits import TIME_STEPS
-from springlab.app.views.phase_panel import FIELD_DENSITY_RANGE, PhasePlot
+from springlab.app.state.limits import FIELD_DENSITY_RANGE, TIME_STEPS
+from springlab.app.state.simulation import SimulationState
 
 __all__ = ["PhaseControls", "set_tab_order", "parameter_tab_order"]
 
@@ -59,43 +59,45 @@ class _NoteLabel(QLabel):
 
 
 class PhaseControls(QWidget):
-    """Edits the phase plot's view options; the plot owns their values."""
+    """Edits the state's phase-plane options; shows them again whenever the state changes them."""
 
-    def __init__(self, plot: PhasePlot, parent: QWidget | None = None) -> None:
+    def __init__(self, state: SimulationState, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.setObjectName("phase_controls")
-        self._plot = plot
+        self._state = state
         self._t_end = 1.0
         self._omega = 0.0
+        phase = state.phase
 
         self.field_box = QCheckBox("Field", self)
         self.field_box.setObjectName("field_visible")
-        self.field_box.setChecked(plot.field_visible)
+        self.field_box.setChecked(phase.field)
         self.field_box.setToolTip("Show the direction field")
-        self.field_box.toggled.connect(lambda on: plot.set_field_options(visible=on))
+        self.field_box.toggled.connect(lambda on: state.set_phase(field=on))
         self.density_box = QSpinBox(self)
         self.density_box.setObjectName("field_density")
         self.density_box.setRange(*FIELD_DENSITY_RANGE)
-        self.density_box.setValue(plot.density)
+        self.density_box.setValue(phase.density)
         self.density_box.setPrefix("grid ")
         self.density_box.setToolTip("Grid points of the direction field along each axis")
-        self.density_box.valueChanged.connect(lambda n: plot.set_field_options(density=n))
+        self.density_box.valueChanged.connect(lambda n: state.set_phase(density=n))
         self.style_box = QComboBox(self)
         self.style_box.setObjectName("field_style")
         self.style_box.addItem("Equal length", False)
         self.style_box.addItem("By speed", True)
+        self.style_box.setCurrentIndex(self.style_box.findData(phase.scaled))
         self.style_box.setToolTip("Equal-length segments (the lesson's) or lengths proportional to the speed")
         self.style_box.currentIndexChanged.connect(
-            lambda i: plot.set_field_options(scaled=bool(self.style_box.itemData(i))))
-        self.nullcline_box = self._toggle("Nullclines", "show_nullclines",
+            lambda i: state.set_phase(scaled=bool(self.style_box.itemData(i))))
+        self.nullcline_box = self._toggle("Nullclines", "show_nullclines", phase.nullclines,
                                           "Curves where x′ = 0 and where v′ = 0",
-                                          lambda on: plot.set_overlays(nullclines=on))
-        self.equilibria_box = self._toggle("Equilibria", "show_equilibria",
+                                          lambda on: state.set_phase(nullclines=on))
+        self.equilibria_box = self._toggle("Equilibria", "show_equilibria", phase.equilibria,
                                            "Mark and classify the equilibria (hover a marker for its eigenvalues)",
-                                           lambda on: plot.set_overlays(equilibria=on))
-        self.manifold_box = self._toggle("Manifolds", "show_manifolds",
+                                           lambda on: state.set_phase(equilibria=on))
+        self.manifold_box = self._toggle("Manifolds", "show_manifolds", phase.manifolds,
                                          "Stable and unstable manifolds of saddle points",
-                                         lambda on: plot.set_overlays(manifolds=on))
+                                         lambda on: state.set_phase(manifolds=on))
         self.time_slider = QSlider(Qt.Orientation.Horizontal, self)
         self.time_slider.setObjectName("field_time")
         self.time_slider.setRange(0, TIME_STEPS)
@@ -130,10 +132,10 @@ class PhaseControls(QWidget):
                        self.manifold_box, self.time_slider])
         self.set_driving(0.0, 1.0)
 
-    def _toggle(self, text: str, attribute: str, tip: str, slot) -> QCheckBox:
+    def _toggle(self, text: str, name: str, checked: bool, tip: str, slot) -> QCheckBox:
         box = QCheckBox(text, self)
-        box.setObjectName(attribute)
-        box.setChecked(getattr(self._plot, attribute))
+        box.setObjectName(name)
+        box.setChecked(checked)
         box.setToolTip(tip)
         box.toggled.connect(slot)
         return box
@@ -141,19 +143,40 @@ class PhaseControls(QWidget):
     def set_driving(self, omega: float, t_end: float) -> None:
         """Enable the time control for a driven system over [0, t_end]."""
         self._omega, self._t_end = omega, t_end
-        driven = omega != 0.0
-        self.time_slider.setEnabled(driven)
-        if not driven and self.time_slider.value() != 0:
-            self.time_slider.setValue(0)
+        self.time_slider.setEnabled(omega != 0.0)
+        self.sync()
+
+    def sync(self) -> None:
+        """Show the state's options in the editors, without editing the state back."""
+        phase = self._state.phase
+        for box, on in ((self.field_box, phase.field), (self.nullcline_box, phase.nullclines),
+                        (self.equilibria_box, phase.equilibria), (self.manifold_box, phase.manifolds)):
+            if box.isChecked() != on:
+                with QSignalBlocker(box):
+                    box.setChecked(on)
+        if self.density_box.value() != phase.density:
+            with QSignalBlocker(self.density_box):
+                self.density_box.setValue(phase.density)
+        style = self.style_box.findData(phase.scaled)
+        if self.style_box.currentIndex() != style:
+            with QSignalBlocker(self.style_box):
+                self.style_box.setCurrentIndex(style)
+        position = round(self.field_time / self._t_end * TIME_STEPS) if self._t_end > 0 else 0
+        if self.time_slider.value() != position:
+            with QSignalBlocker(self.time_slider):
+                self.time_slider.setValue(min(max(position, 0), TIME_STEPS))
         self._label()
 
     def _time_moved(self, position: int) -> None:
-        self._plot.set_field_time(self.field_time)
+        self._state.set_phase(field_time=self._t_end * position / TIME_STEPS)
         self._label()
 
     @property
     def field_time(self) -> float:
-        return self._t_end * self.time_slider.value() / TIME_STEPS
+        """The time the field is drawn at: the state's, within the run; 0 for an undriven system."""
+        if not self.time_slider.isEnabled():
+            return 0.0
+        return min(max(self._state.phase.field_time, 0.0), self._t_end)
 
     def _label(self) -> None:
         t = self.field_time

@@ -221,6 +221,15 @@ class PhasePlot(pg.PlotWidget):
             self.show_manifolds = manifolds
         self._refresh_view_dependent()
 
+    def set_options(self, phase, field_time: float) -> None:
+        """Show the phase-plane options of a ``PhaseOptions`` value, the field drawn at ``field_time``; draw once."""
+        self.field_visible, self.field_scaled = bool(phase.field), bool(phase.scaled)
+        self.density = int(min(max(phase.density, FIELD_DENSITY_RANGE[0]), FIELD_DENSITY_RANGE[1]))
+        self.show_nullclines, self.show_equilibria = bool(phase.nullclines), bool(phase.equilibria)
+        self.show_manifolds = bool(phase.manifolds)
+        self.field_time = float(field_time)
+        self._refresh_view_dependent()
+
     def set_field_time(self, t: float) -> None:
         """Show the field (and the trajectories' dots) at time ``t`` of a driven system."""
         self.field_time = float(t)

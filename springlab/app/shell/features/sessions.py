@@ -34,6 +34,9 @@ from springlab.app.files.recovery import InstanceRecovery, find_orphans, legacy_
 from springlab.regular_files import NotRegularFileError, check_regular
 from springlab.session import SUFFIX, Session, SessionError, dumps
 
+#: The state's fields whose change is unsaved work.
+UNSAVED_FIELDS = frozenset({"oscillator", "run", "seeds", "phase"})
+
 __all__ = ["SessionController", "install", "AUTOSAVE_MS"]
 
 #: How often unsaved work is written to the recovery file.
@@ -78,14 +81,7 @@ class SessionController(QObject):
         self.autosave_timer.setInterval(AUTOSAVE_MS)
         self.autosave_timer.timeout.connect(self.autosave_now)
 
-        window.state.changed.connect(self.mark_dirty)
-        window.seeds.changed.connect(self.mark_dirty)
-        controls = window.phase_controls
-        for box in (controls.field_box, controls.nullcline_box, controls.equilibria_box, controls.manifold_box):
-            box.toggled.connect(self.mark_dirty)
-        controls.density_box.valueChanged.connect(self.mark_dirty)
-        controls.style_box.currentIndexChanged.connect(self.mark_dirty)
-        controls.time_slider.valueChanged.connect(self.mark_dirty)
+        window.state.edited.connect(self._state_edited)
 
     # -- settings -----------------------------------------------------------
     @property
@@ -110,6 +106,11 @@ class SessionController(QObject):
         return self.recovery.file
 
     # -- the dirty flag and title ---------------------------------------------
+    def _state_edited(self, fields: frozenset[str]) -> None:
+        """Unsaved work is what the user made and chose to show, not where the plots look or how large."""
+        if fields & UNSAVED_FIELDS:
+            self.mark_dirty()
+
     def mark_dirty(self, *_args) -> None:
         if self._applying:
             return

@@ -1,0 +1,203 @@
+"""The window's one state: a single ``SessionState`` value, one history for parameters and seeds.
+
+Edits go through ``SimulationState``; saving is that value as a document and
+opening replaces it; undo and redo cover parameter edits, laws, presets and
+seeds on one stack, a slider drag being one step.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+from PySide6.QtCore import Qt
+
+from springlab.app import MainWindow
+from springlab.app.files.session_file import capture
+from springlab.app.state import simulation
+from springlab.app.state.presets import find_preset
+from springlab.app.state.simulation import SimulationState
+from springlab.app.state.value import SessionState, changed_fields, from_session, to_session
+
+
+@pytest.fixture
+def window(qtbot):
+    win = MainWindow()
+    qtbot.addWidget(win)
+    return win
+
+
+def test_every_edit_makes_a_new_value_and_names_the_fields_it_changed(qtbot):
+    state = SimulationState()
+    seen: list[frozenset] = []
+    state.edited.connect(seen.append)
+    first = state.session
+    assert state.set_value("k", 3.0)
+    state.set_phase(nullclines=True)
+    state.set_display(theme="dark")
+    assert isinstance(state.session, SessionState) and state.session is not first
+    assert first.oscillator.k != 3.0  # the old value is untouched: values are immutable
+    assert seen == [frozenset({"oscillator", "preset"}), frozenset({"phase"}), frozenset({"display"})]
+
+
+def test_a_refused_edit_changes_nothing_and_adds_no_undo_step(qtbot):
+    state = SimulationState()
+    before, steps = state.session, state.undo_stack.count()
+    messages: list[str] = []
+    state.rejected.connect(messages.append)
+    assert not state.set_value("m", -1.0)
+    assert state.session is before and state.undo_stack.count() == steps
+    assert messages and "m" in messages[0]
+
+
+def test_undo_and_redo_cover_parameter_edits(window, qtbot):
+    k = window.state.oscillator.k
+    assert window.state.set_value("k", k + 1.0)
+    assert window.state.undo_stack.canUndo()
+    window.state.undo_stack.undo()
+    assert window.state.oscillator.k == k
+    assert window.parameter_panel.spin_boxes["k"].value() == pytest.approx(k)  # the editors show it
+    window.state.undo_stack.redo()
+    assert window.state.oscillator.k == k + 1.0
+    assert window.parameter_panel.spin_boxes["k"].value() == pytest.approx(k + 1.0)
+
+
+def test_a_slider_drag_is_one_undo_step(window, qtbot):
+    slider = window.findChild(type(window.parameter_panel.sliders["b"]), "slider_b")
+    start, steps = window.state.oscillator.b, window.state.undo_stack.count()
+    for position in range(slider.value() + 1, slider.value() + 40):
+        slider.setValue(position)
+    assert window.state.oscillator.b != start
+    assert window.state.undo_stack.count() == steps + 1
+    window.state.undo_stack.undo()
+    assert window.state.oscillator.b == start
+
+
+def test_edits_of_different_fields_are_separate_steps(window, qtbot):
+    steps = window.state.undo_stack.count()
+    window.state.set_value("k", 2.0)
+    window.state.set_value("b", 0.5)
+    assert window.state.undo_stack.count() == steps + 2
+
+
+def test_edits_far_apart_in_time_are_separate_steps(qtbot, monkeypatch):
+    clock = [100.0]
+    monkeypatch.setattr(simulation.time, "monotonic", lambda: clock[0])
+    state = SimulationState()
+    state.set_value("k", 2.0)
+    clock[0] += 10 * simulation.MERGE_WINDOW
+    state.set_value("k", 3.0)
+    assert state.undo_stack.count() == 2
+    state.undo_stack.undo()
+    assert state.oscillator.k == 2.0
+
+
+def test_seeds_and_parameters_share_one_history(window, qtbot):
+    k = window.state.oscillator.k
+    window.seeds.add(1.0, 0.5)
+    window.state.set_value("k", k + 2.0)
+    window.seeds.add(-1.0, 0.25)
+    stack = window.state.undo_stack
+    assert window.seeds.undo_stack is stack
+    stack.undo()
+    assert len(window.seeds) == 1 and window.state.oscillator.k == k + 2.0
+    stack.undo()
+    assert window.state.oscillator.k == k and len(window.seeds) == 1
+    stack.undo()
+    assert len(window.seeds) == 0
+
+
+def test_undo_restores_what_the_user_made_not_how_the_window_looks(window, qtbot):
+    window.state.set_value("k", 4.0)
+    window.phase_controls.nullcline_box.setChecked(True)
+    window.set_theme("dark")
+    window.state.undo_stack.undo()
+    assert window.state.oscillator.k != 4.0
+    assert window.state.phase.nullclines and window.state.display.theme == "dark"
+
+
+def test_a_preset_is_one_undo_step_and_undo_brings_the_laws_back(window, qtbot):
+    assert window.apply_laws(spring="k*x + eps*x**3")
+    window.state.set_value("eps", 0.4)
+    window.apply_preset(find_preset("Phase plane, undamped"))
+    assert window.state.preset_name == "Phase plane, undamped"
+    window.state.undo_stack.undo()
+    assert window.state.oscillator.spring == "k*x + eps*x**3"
+    assert window.state.oscillator.constants["eps"] == 0.4
+    assert window.law_panel.fields["spring"].text() == "k*x + eps*x**3"
+    assert window.parameter_panel.spin_boxes["eps"].value() == pytest.approx(0.4)
+
+
+def test_the_phase_plane_options_live_in_the_state(window, qtbot):
+    controls = window.phase_controls
+    controls.density_box.setValue(40)
+    controls.manifold_box.setChecked(True)
+    assert window.state.phase.density == 40 and window.state.phase.manifolds
+    assert window.phase_plot.density == 40 and window.phase_plot.show_manifolds
+    window.state.set_phase(density=15, manifolds=False)  # and a change of the state shows in both
+    assert controls.density_box.value() == 15 and not controls.manifold_box.isChecked()
+    assert window.phase_plot.density == 15 and not window.phase_plot.show_manifolds
+
+
+def test_the_field_time_is_the_states_and_never_past_the_run(window, qtbot):
+    window.apply_preset(find_preset("Resonance"))
+    controls = window.phase_controls
+    controls.time_slider.setValue(controls.time_slider.maximum() // 2)
+    half = window.state.run.t_end / 2
+    assert window.state.phase.field_time == pytest.approx(half)
+    assert window.phase_plot.field_time == pytest.approx(half)
+    assert window.state.set_value("t_end", half / 2)
+    window.flush_redraw()
+    assert capture(window).phase.field_time == pytest.approx(half / 2)  # saved within the run
+
+
+def test_the_plots_ranges_and_the_look_are_in_the_state(window, qtbot):
+    view = window.phase_plot.getPlotItem().getViewBox()
+    window.phase_plot.ranges.automatic = False
+    view.setRange(xRange=(-3.0, 4.0), yRange=(-2.0, 2.5), padding=0)
+    window.apply_zoom(1.3)
+    window.set_theme("projector")
+    session = window.state.session
+    assert session.phase_view.x == pytest.approx((-3.0, 4.0)) and not session.phase_view.automatic
+    assert session.display.zoom == pytest.approx(1.3) and session.display.theme == "projector"
+
+
+def test_save_is_the_state_as_a_document(window, qtbot):
+    window.seeds.add(0.5, -0.5, "both")
+    window.state.set_phase(equilibria=False)
+    assert capture(window) == to_session(window.state.session) == window.state.to_session()
+
+
+def test_opening_replaces_the_whole_value_and_starts_a_fresh_history(window, qtbot):
+    window.seeds.add(0.5, 0.5)
+    other_state = SimulationState(find_preset("Phase plane, undamped"))
+    other_state.set_phase(density=33, nullclines=True)
+    other_state.set_display(theme="dark")
+    document = dataclasses.replace(other_state.to_session(), seeds=window.state.to_session().seeds * 2)
+    from springlab.app.files import session_file
+
+    session_file.apply(window, document)
+    shown = window.state.to_session()
+    assert session_file.content_of(shown) == session_file.content_of(document)
+    assert shown.display == document.display and shown.preset == document.preset
+    assert window.state.undo_stack.count() == 0
+    assert window.phase_controls.density_box.value() == 33 and window.phase_controls.nullcline_box.isChecked()
+    assert window.theme.name == "dark"
+    assert len({seed.id for seed in window.seeds}) == 2  # each seed a fresh id
+
+
+def test_a_session_round_trips_through_the_value(qtbot):
+    state = SimulationState()
+    state.set_value("k", 2.5)
+    ids = iter(range(1, 100))
+    again = from_session(state.to_session(), lambda: next(ids))
+    assert changed_fields(state.session, again) == frozenset()
+
+
+def test_undo_and_redo_are_in_the_edit_menu_with_their_shortcuts(window, qtbot):
+    undo = next(a for a in window.actions() if a.objectName() == "action_undo")
+    window.state.set_value("k", 6.0)
+    assert undo.isEnabled() and "k" in undo.text()
+    undo.trigger()
+    assert window.state.oscillator.k != 6.0
+    assert undo.shortcut().matches(Qt.Key.Key_Z | Qt.KeyboardModifier.ControlModifier) is not None
