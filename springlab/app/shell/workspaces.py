@@ -205,8 +205,8 @@ def _tab_behind(window: QMainWindow, front: QDockWidget, docks: list[QDockWidget
         dock.setFloating(False)
         window.removeDockWidget(dock)  # out of any tab group it was in: tabifying it there would split the groups
         window.addDockWidget(window.dockWidgetArea(front), dock)
+        dock.show()  # before tabifying: a hidden dock shown later would come back beside the group, not in it
         window.tabifyDockWidget(front, dock)
-        dock.show()
 
 
 def _sizes(total: int, shares: tuple[float, ...]) -> list[int]:

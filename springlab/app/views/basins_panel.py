@@ -43,7 +43,7 @@ def attractor_colours(theme: Theme) -> tuple[str, ...]:
 
 def undecided_colour(theme: Theme) -> str:
     """Grey, lighter than the background on dark themes and darker on light ones, but far from the foreground."""
-    return "#5C6166" if theme.name == "dark" else "#C4C4C4"
+    return "#5F5F5F" if theme.name == "dark" else "#C4C4C4"
 
 
 def colour_table(theme: Theme, count: int) -> np.ndarray:
@@ -108,6 +108,7 @@ class BasinsPanel(QWidget):
         self.grid.setObjectName("basins_grid")
         self.grid.setRange(10, MAX_GRID)
         self.grid.setValue(DEFAULT_GRID)
+        self.grid.setSuffix(" per side")
         self.grid.setToolTip("Starts along each side of the grid: 200 means 200 × 200 starts")
         self.edits = {}
         for key, tip in (("x_from", "Smallest x₀ of the grid"), ("x_to", "Largest x₀ of the grid"),
@@ -172,7 +173,7 @@ class BasinsPanel(QWidget):
         if self._view_range is not None:
             try:
                 (x0, x1), (v0, v1) = self._view_range()
-                if x0 < x1 and v0 < v1:
+                if x1 - x0 > 1e-6 * max(1.0, abs(x0)) and v1 - v0 > 1e-6 * max(1.0, abs(v0)):
                     return (float(x0), float(x1)), (float(v0), float(v1))
             except (TypeError, ValueError):
                 pass

@@ -149,10 +149,14 @@ class SpectrumPanel(QWidget):
 
     # -- the spectrum -------------------------------------------------------------
     def set_solution(self, solution) -> None:
-        """The run just drawn; its spectrum is computed now if the panel is on screen, else when shown."""
+        """The run just drawn; its spectrum is computed now if the panel is on screen, else by ``refresh``."""
         self.solution = solution
-        if self.isVisible():
+        if self.isVisible() and not self.visibleRegion().isEmpty():  # not a tab behind another
             self._draw()
+
+    def refresh(self) -> None:
+        """Draw the spectrum of the last run handed over (when the panel comes to the front)."""
+        self._draw()
 
     def showEvent(self, event) -> None:
         super().showEvent(event)

@@ -1,6 +1,7 @@
 """Feature: the spectrum and Lyapunov exponent dock (its panel is built when the dock is first shown).
 
-The panel gets the window's run after every redraw.
+The panel gets the window's run after every redraw, and draws it when on
+screen: a tab behind another catches up when it comes to the front.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ def install(window) -> None:
         panel = SpectrumPanel(window.state, window.theme, window)
         window.redrawn.connect(lambda: panel.set_solution(window.solution))
         panel.set_solution(window.solution)
+        window.spectrum_dock.visibilityChanged.connect(lambda shown: panel.refresh() if shown else None)
         return panel
 
     window.spectrum_dock = add_side_dock(
