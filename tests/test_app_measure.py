@@ -92,7 +92,7 @@ def test_two_peaks_give_the_period_and_damping_ratio(qtbot, plot):
     assert measured.damping_ratio == pytest.approx(ZETA, rel=0.01)
     text = plot.measure.readout.text()
     assert f"T = {measured.period:.4g} s" in text and f"ζ = {measured.damping_ratio:.4g}" in text
-    assert "δ = " in text and "over 3 periods" in text
+    assert "δ = " in text and "over 3 periods" in text and "driven" not in text
 
 
 def test_escape_and_toggling_off_clear_the_marks(qtbot, plot):
@@ -153,8 +153,11 @@ def test_the_split_is_offered_for_linear_laws_only(qtbot, plot):
     plot.show_solution(simulate(duffing, 1.0, 0.5, 10.0, 0.01, "rk4"), oscillator=duffing)
     assert not plot.measure.split_button.isVisible() and not plot.measure.split_button.isChecked()
     assert not plot.measure.steady.isVisible() and plot.measure.legend_labels() == []
+    plot.show_solution(simulate(FREE, 1.0, 0.0, 10.0, 0.01, "rk4"), oscillator=FREE)
+    assert not plot.measure.split_button.isVisible()  # undriven: the whole motion is the transient
     undamped = dataclasses.replace(DRIVEN, b=0.0, omega=2.0)  # at resonance: no steady state to split off
     plot.show_solution(simulate(undamped, 1.0, 0.5, 10.0, 0.01, "rk4"), oscillator=undamped)
+    assert plot.measure.split_button.isVisible()
     plot.measure.split_button.click()
     assert plot.measure.split() is None and not plot.measure.steady.isVisible()
 

@@ -42,14 +42,17 @@ __all__ = ["MeasureTool", "SNAP_PIXELS", "readout_text"]
 SNAP_PIXELS = 40.0
 #: Room between the overlay widgets and the plot area's edges [px].
 MARGIN = 6
+#: The split button's text, and the shorter one for a narrow plot.
+SPLIT_TEXT = ("Transient + steady", "Split")
 #: Opacity of the readout's background: the curve under it stays visible.
 READOUT_ALPHA = 215
 
 
-def readout_text(picked: Peaks, measurement: Measurement | None) -> str:
+def readout_text(picked: Peaks, measurement: Measurement | None, *, driven: bool = False) -> str:
     """What the readout says about the ``picked`` peaks and what they measure, one figure per line.
 
-    One figure a line, since the plot may be narrow.
+    One figure a line, since the plot may be narrow. ``driven``: the motion
+    is driven, so the decrement is how the peaks change, not the damping.
     """
     if len(picked) == 0:
         return "Click near a peak of x(t)"
@@ -57,12 +60,18 @@ def readout_text(picked: Peaks, measurement: Measurement | None) -> str:
         return f"Peak at t = {float(picked.t[0]):.4g} s,\nx = {float(picked.x[0]):.4g} m\nClick another peak"
     lines = []
     if measurement.period is not None:
-        lines.append(f"T = {measurement.period:.4g} s, ω = {measurement.frequency:.4g} rad/s")
-        lines.append(f"over {measurement.cycles} period{'s' if measurement.cycles != 1 else ''}")
+        lines.append(f"T = {measurement.period:.4g} s")
+        lines.append(f"ω = {measurement.frequency:.4g} rad/s")
     if measurement.amplitude is not None:
         lines.append(f"X = {measurement.amplitude:.4g} m")
     if measurement.decrement is not None:
-        lines.append(f"δ = {measurement.decrement:.4g}, ζ = {measurement.damping_ratio:.4g}")
+        lines.append(f"δ = {measurement.decrement:.4g}")
+        lines.append(f"ζ = {measurement.damping_ratio:.4g}")
+    if measurement.period is not None:
+        lines.append(f"over {measurement.cycles} period{'s' if measurement.cycles != 1 else ''}")
+    if measurement.decrement is not None and (driven or measurement.decrement < 0.0):
+        lines.append("the peaks grow: ζ needs free motion" if measurement.decrement < 0.0
+                     else "driven: ζ is the damping only\nonce the driving is off")
     if measurement.message:
         lines.append(measurement.message)
     return "\n".join(lines)
@@ -86,7 +95,7 @@ class MeasureTool(QObject):
                                         "Measure mode: click peaks of x(t) to read the period, amplitude, "
                                         "logarithmic decrement δ and damping ratio ζ. Escape clears the marks.")
         self.button.toggled.connect(self._measure_toggled)
-        self.split_button = self._tool_button("Transient + steady", "measure_split",
+        self.split_button = self._tool_button(SPLIT_TEXT[0], "measure_split",
                                               "Draw the transient and the steady state of the linear motion "
                                               "(closed form) beside x(t)")
         self.split_button.toggled.connect(lambda _on: self._draw_split())
@@ -142,25 +151,38 @@ class MeasureTool(QObject):
         self.readout.setStyleSheet(f"QLabel#measure_readout {{ background: {rgba}; color: {ink};"
                                    f" border: 1px solid {ink}; padding: 3px; }}")
         self.legend.setLabelTextColor(theme.foreground)
+        for _sample, label in self.legend.items:  # labels made before take the colour when set again
+            label.setText(label.text, color=theme.foreground)
         self.legend.setBrush(pg.mkBrush(background))
 
     def place(self, *_args) -> None:
-        """The buttons in the plot area's top-right corner, the readout in its top-left, inside the plot."""
+        """The buttons in the plot area's top-right corner and the readout under them, inside the plot.
+
+        Top right: where a decaying motion, the one whose decrement is read, has died down.
+        """
         area = self.plot.mapFromScene(self.view.sceneBoundingRect()).boundingRect()
-        right = area.right() - MARGIN
-        top = area.top() + MARGIN
-        for button in (self.button, self.split_button):
-            if button.isHidden():
-                continue
+        buttons = [b for b in (self.button, self.split_button) if not b.isHidden()]
+        self.split_button.setText(SPLIT_TEXT[0])
+        for button in buttons:
             button.adjustSize()
+        if self.split_button.width() > area.width() - 2 * MARGIN:
+            self.split_button.setText(SPLIT_TEXT[1])
+            self.split_button.adjustSize()
+        row = sum(b.width() for b in buttons) + MARGIN * (len(buttons) + 1) <= area.width()
+        right, top = area.right() - MARGIN, area.top() + MARGIN
+        for button in buttons:  # side by side, or one under the other in a narrow plot
             button.move(right - button.width(), top)
-            right -= button.width() + MARGIN
+            if row:
+                right -= button.width() + MARGIN
+            else:
+                top += button.height() + MARGIN
+        if row:
+            top += self.button.height() + MARGIN
         if not self.readout.isHidden():
             self.readout.setMaximumWidth(max(80, area.width() - 2 * MARGIN))
             self.readout.setWordWrap(True)
             self.readout.adjustSize()
-            top = area.top() + MARGIN + self.button.height() + MARGIN
-            self.readout.move(area.left() + MARGIN, top)
+            self.readout.move(max(area.left() + MARGIN, area.right() - MARGIN - self.readout.width()), top)
 
     # -- the solution ---------------------------------------------------------------
     def show_solution(self, solution: Solution, osc: Oscillator | None = None) -> None:
@@ -184,7 +206,8 @@ class MeasureTool(QObject):
         self._draw_split()
 
     def _update_split_button(self) -> None:
-        linear = self.oscillator is not None and has_linear_laws(self.oscillator)
+        osc = self.oscillator
+        linear = osc is not None and has_linear_laws(osc) and osc.is_driven  # undriven, all is transient
         self.split_button.setVisible(linear)
         if not linear and self.split_button.isChecked():
             self.split_button.setChecked(False)
@@ -275,7 +298,8 @@ class MeasureTool(QObject):
             return
         found = self.all_peaks()
         picked = Peaks(found.t[self.picked], found.x[self.picked])
-        self.readout.setText(readout_text(picked, self.measurement()) + (f"\n{note}" if note else ""))
+        driven = self.oscillator is not None and self.oscillator.is_driven
+        self.readout.setText(readout_text(picked, self.measurement(), driven=driven) + (f"\n{note}" if note else ""))
         self.place()
 
     def _picked_times(self) -> list[float]:

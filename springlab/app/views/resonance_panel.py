@@ -18,7 +18,7 @@ import dataclasses
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QSignalBlocker, Qt, QTimer
-from PySide6.QtGui import QFont, QTextOption
+from PySide6.QtGui import QFont, QFontMetrics, QTextOption
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QProgressBar, QPushButton, QVBoxLayout, QWidget
 
 from springlab.app.compute.background import BackgroundRunner, JobContext
@@ -43,9 +43,12 @@ MIN_WIDTH = 320
 NO_DRIVING = "No driving: set A > 0 to see the response"
 #: Heights of the amplitude and the phase plot in the panel's view: the amplitude is the main curve.
 PLOT_STRETCH = (2, 1)
-#: Ticks of the phase axis [°]: in step, at resonance, in opposition, and halfway between.
+#: Ticks of the phase axis [°]: in step, at resonance, in opposition, and halfway between (a short plot: not).
 PHASE_TICKS = (0, 45, 90, 135, 180)
-#: Room above 180° and below 0° on the phase axis, as a fraction of its span: room for the end ticks' labels.
+SHORT_PHASE_TICKS = (0, 90, 180)
+#: Least height of the phase plot [lines of tick text] that shows every tick of PHASE_TICKS apart.
+PHASE_TICK_LINES = 7
+#: Least room above 180° and below 0° on the phase axis, as a fraction of its span.
 PHASE_PADDING = 0.1
 #: Pen widths of the closed-form curve and of the sweeps at zoom 1 [px].
 ANALYTIC_WIDTH = 3
@@ -222,18 +225,19 @@ class ResonancePanel(QWidget):
         self.phase_plot = pg.PlotItem(enableMenu=False)
         self.phase_plot.setObjectName("resonance_phase_plot")
         self.phase_plot.setLabel("bottom", "Driving frequency ω [rad/s]")
-        self.phase_plot.setLabel("left", "Phase lag φ [°]")
+        self.phase_plot.setLabel("left", "Lag φ [°]")  # short: the plot is a third of the height
         self.phase_plot.showGrid(x=True, y=True, alpha=0.25)
         self.phase_plot.hideButtons()
         self.phase_plot.setMouseEnabled(x=True, y=False)
         view = self.phase_plot.getViewBox()
         view.disableAutoRange()
-        view.setYRange(0.0, 180.0, padding=PHASE_PADDING)
+        self._lags = (0.0, 180.0)  # the phase axis's span before padding [°]
         view.setXLink(amplitude.getViewBox())
         amplitude.getAxis("left").geometryChanged.connect(self._align_axes)
         for axis in ("bottom", "left"):
             self.phase_plot.getAxis(axis).enableAutoSIPrefix(False)
-        self.phase_plot.getAxis("left").setTicks([[(t, f"{t}") for t in PHASE_TICKS], []])
+        view.sigResized.connect(self._phase_ticks)
+        self._phase_ticks()
         layout = pg.GraphicsLayout()
         layout.setContentsMargins(0, 0, 0, 0)
         self.plot.setCentralItem(layout)  # takes the amplitude plot out of the scene, to come back in the layout
@@ -283,6 +287,20 @@ class ResonancePanel(QWidget):
         if event.type() == QEvent.Type.FontChange:
             QTimer.singleShot(0, self._match_amplitude_plot)  # after the window has set the amplitude plot's
 
+    def _phase_ticks(self, *_args) -> None:
+        """Ticks every 45° when the phase plot is tall enough to keep their labels apart, else every 90°.
+
+        The span gets room for half a line of text beyond 0° and 180°, so their labels show.
+        """
+        axis = self.phase_plot.getAxis("left")
+        font = axis.style["tickFont"] or self.font()
+        view = self.phase_plot.getViewBox()
+        lines = view.height() / max(1, QFontMetrics(font).height())
+        ticks = PHASE_TICKS if lines >= PHASE_TICK_LINES else SHORT_PHASE_TICKS
+        axis.setTicks([[(t, f"{t}") for t in ticks], []])
+        padding = max(PHASE_PADDING, 0.6 / max(lines, 1.0))
+        view.setYRange(*self._lags, padding=min(padding, 0.45))
+
     def _align_axes(self) -> None:
         """The phase plot's left axis as wide as the amplitude plot's, so the linked ω axes line up on screen.
 
@@ -308,6 +326,7 @@ class ResonancePanel(QWidget):
             target.setStyle(tickFont=source.style["tickFont"], tickTextOffset=int(offset))
             target.label.setFont(source.label.font())
             target.setLabel(target.labelText)
+        self._phase_ticks()
         self._align_axes()
         ticks = amplitude.getAxis("bottom")
         ticks.showLabel(False)
@@ -472,7 +491,8 @@ class ResonancePanel(QWidget):
         top = float(np.max(finite)) if finite.size else 1.0
         self.plot.setRange(xRange=(float(omegas[0]), float(omegas[-1])), yRange=(0.0, 1.1 * max(top, 1e-9)),
                            padding=0)
-        self.phase_plot.getViewBox().setYRange(*lags, padding=PHASE_PADDING)
+        self._lags = lags
+        self._phase_ticks()
 
     # -- the marker moves ω ------------------------------------------------------
     def _marker_moved(self) -> None:
