@@ -32,8 +32,8 @@ from PySide6.QtWidgets import (
 from springlab.app.drawing.theme import Theme
 from springlab.app.views.seed_layer import seed_colour
 
-__all__ = ["PlaybackClock", "PlaybackControls", "PlaybackCursors", "sample_index", "cache_plot_items", "SPEED_RANGE",
-           "FRAME_MS"]
+__all__ = ["PlaybackClock", "PlaybackControls", "PlaybackCursors", "sample_index", "cursor_points",
+           "cache_plot_items", "SPEED_RANGE", "FRAME_MS", "DOT_SIZE"]
 
 #: Slowest and fastest playback, in simulated seconds per real second.
 SPEED_RANGE = (0.1, 4.0)
@@ -50,6 +50,22 @@ def sample_index(t: float, dt: float, count: int) -> int:
     if not (dt > 0 and math.isfinite(t)):
         return 0
     return int(min(max(round(t / dt), 0), count - 1))
+
+
+def cursor_points(t: float, solution, seed_runs: dict, dt: float) -> list[tuple[int | None, float, float]]:
+    """Where each trajectory is at time ``t``: (seed id or None for the main one, x, v).
+
+    Sample round(t/dt) of the main trajectory, and of each seed's run from its own start;
+    a seed whose run does not reach ``t`` is left out.
+    """
+    i = sample_index(t, dt, len(solution.t))
+    points: list[tuple[int | None, float, float]] = [(None, float(solution.x[i]), float(solution.v[i]))]
+    offset = round(t / dt) if dt > 0 else 0
+    for seed_id, run in seed_runs.items():
+        j = run.start + offset
+        if 0 <= j < len(run.t):
+            points.append((seed_id, float(run.x[j]), float(run.v[j])))
+    return points
 
 
 #: Most memory the plots' pixmap caches may take while playing [KiB].
@@ -425,14 +441,8 @@ class PlaybackCursors:
         if solution is None or not self.visible:
             return
         self.line.setValue(t)
-        i = sample_index(t, dt, len(solution.t))
-        points: list[tuple[int | None, float, float]] = [(None, float(solution.x[i]), float(solution.v[i]))]
+        points = cursor_points(t, solution, seed_runs, dt)
         styles = {seed.id: seed.style for seed in seeds}
-        offset = round(t / dt) if dt > 0 else 0
-        for seed_id, run in seed_runs.items():
-            j = run.start + offset
-            if 0 <= j < len(run.t):
-                points.append((seed_id, float(run.x[j]), float(run.v[j])))
         self.points = points
         for k, (seed_id, x, v) in enumerate(points):
             dot = self._dot(k)
