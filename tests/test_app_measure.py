@@ -173,3 +173,11 @@ def test_the_readout_follows_the_theme(plot):
 def test_the_window_has_the_measure_tool_on_x_of_t(window):
     button = window.findChild(QToolButton, "measure_toggle")
     assert button is not None and button.parent() is window.time_plot and button.isVisible()
+
+
+def test_the_readout_has_the_plots_font_also_when_zoomed(plot):
+    plot.measure.button.click()
+    font = plot.font()
+    font.setPointSizeF(17.0)
+    plot.setFont(font)
+    assert plot.measure.readout.font().pointSizeF() == 17.0

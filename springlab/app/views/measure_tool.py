@@ -150,10 +150,16 @@ class MeasureTool(QObject):
         ink = QColor(theme.foreground).name()
         self.readout.setStyleSheet(f"QLabel#measure_readout {{ background: {rgba}; color: {ink};"
                                    f" border: 1px solid {ink}; padding: 3px; }}")
+        self.follow_font()
         self.legend.setLabelTextColor(theme.foreground)
         for _sample, label in self.legend.items:  # labels made before take the colour when set again
             label.setText(label.text, color=theme.foreground)
         self.legend.setBrush(pg.mkBrush(background))
+
+    def follow_font(self) -> None:
+        """The readout in the plot's font (a style sheet would otherwise give it the application's)."""
+        self.readout.setFont(self.plot.font())
+        self.place()
 
     def place(self, *_args) -> None:
         """The buttons in the plot area's top-right corner and the readout under them, inside the plot.

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import pyqtgraph as pg
+from PySide6.QtCore import QEvent
 
 from springlab.app.compute.seed_runs import SeedRun
 from springlab.app.drawing.plot_style import RangeKeeper, apply_theme, configure_plot
@@ -67,6 +68,11 @@ class TimePlot(pg.PlotWidget):
     def set_oscillator(self, oscillator: Oscillator | None) -> None:
         """The oscillator of the solution shown, for the transient/steady split of linear laws."""
         self.measure.set_oscillator(oscillator)
+
+    def changeEvent(self, event) -> None:
+        super().changeEvent(event)
+        if event.type() == QEvent.Type.FontChange:
+            self.measure.follow_font()  # the presentation zoom
 
     def keyPressEvent(self, event) -> None:
         if not self.measure.key_pressed(event.key()):
