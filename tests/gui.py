@@ -36,7 +36,7 @@ def show_every_dock(window: MainWindow) -> None:
     bottom, right = Qt.DockWidgetArea.BottomDockWidgetArea, Qt.DockWidgetArea.RightDockWidgetArea
     for dock, area, orientation in ((demo.energy_dock, bottom, Qt.Orientation.Horizontal),
                                     (demo.comparison_dock, bottom, Qt.Orientation.Horizontal),
-                                    (window.poincare_dock, right, Qt.Orientation.Vertical)):
+                                    (window.docks["poincare"], right, Qt.Orientation.Vertical)):
         window.removeDockWidget(dock)
         window.addDockWidget(area, dock, orientation)
         dock.show()

@@ -181,8 +181,8 @@ def test_basins_of_the_double_well_are_drawn_with_their_equilibria(qtbot, double
 
 def test_a_click_on_the_basins_seeds_the_window_phase_plane(qtbot, window):
     window.state.set_laws(spring="-k*x + x**3")
-    window.basins_dock.show()
-    panel = window.basins_panel
+    window.docks["basins"].show()
+    panel = window.panel("basins")
     qtbot.waitExposed(panel)
     panel.set_region(((-2.0, 2.0), (-1.0, 1.0)))
     panel.grid.setValue(12)
@@ -281,25 +281,25 @@ def test_the_docks_open_from_view_follow_the_theme_and_stop_on_close(qtbot, wind
     actions = {a.objectName(): a for a in window.findChildren(type(window.quit_action))}
     for name, prefix in (("orbit_diagram", "orbit"), ("basins", "basins"), ("spectrum", "spectrum")):
         actions[f"action_{name}"].trigger()
-        dock = getattr(window, f"{name}_dock")
+        dock = window.docks[name]
         assert dock.widget().isVisible(), name
-        panel = getattr(window, f"{name}_panel")
+        panel = window.panel(name)
         assert panel.plot.objectName() == f"{prefix}_plot" and panel.status.objectName() == f"{prefix}_status"
     window.set_theme("dark")
-    assert window.orbit_diagram_panel.plot.backgroundBrush().color().name().upper() == DARK.background
-    assert window.spectrum_panel.result is not None  # it took the window's run
-    window.basins_panel.grid.setValue(1000)
-    window.basins_panel.compute()
+    assert window.panel("orbit_diagram").plot.backgroundBrush().color().name().upper() == DARK.background
+    assert window.panel("spectrum").result is not None  # it took the window's run
+    window.panel("basins").grid.setValue(1000)
+    window.panel("basins").compute()
     window.close()
-    assert not window.basins_panel.row.busy and window.basins_panel.runner._closed
+    assert not window.panel("basins").row.busy and window.panel("basins").runner._closed
 
 
 def test_the_chaos_workspace_keeps_the_poincare_section_in_front(qtbot, window):
     window.workspace_actions["chaos"].trigger()
     qtbot.wait(20)
-    tabs = {dock.objectName() for dock in window.tabifiedDockWidgets(window.poincare_dock)}
+    tabs = {dock.objectName() for dock in window.tabifiedDockWidgets(window.docks["poincare"])}
     assert {"orbit_diagram_dock", "basins_dock", "spectrum_dock"} <= tabs
     bar = next(bar for bar in window.findChildren(QTabBar) if bar.isVisible() and bar.count() == 4)
     assert bar.tabText(bar.currentIndex()) == "Poincaré section"
     assert main_view_is_largest(window, by_key("chaos"))
-    assert not window.rect().intersects(window.orbit_diagram_dock.geometry())  # behind its tab
+    assert not window.rect().intersects(window.docks["orbit_diagram"].geometry())  # behind its tab

@@ -179,9 +179,9 @@ def test_readout_says_when_it_linearises(qtbot, window):
 
 def test_resonance_panel_linear_curve_and_marker(qtbot, window):
     window.apply_preset(find_preset("Resonance"))
-    window.resonance_dock.show()
+    window.docks["resonance"].show()
     settle(qtbot, window)
-    panel = window.resonance_panel
+    panel = window.panel("resonance")
     assert panel.plot.objectName() == "resonance_plot"
     omegas, amplitude = panel.analytic.getData()
     osc = window.state.oscillator
@@ -194,8 +194,8 @@ def test_resonance_panel_linear_curve_and_marker(qtbot, window):
 
 def test_dragging_the_marker_moves_the_omega_slider(qtbot, window):
     window.apply_preset(find_preset("Resonance"))
-    window.resonance_dock.show()
-    panel = window.resonance_panel
+    window.docks["resonance"].show()
+    panel = window.panel("resonance")
     qtbot.waitExposed(panel.plot)
     view = panel.plot.getPlotItem().getViewBox()
     qtbot.waitUntil(lambda: view.viewRange()[0][1] >= 4.9, timeout=3000)  # the sweep range is shown
@@ -215,9 +215,9 @@ def test_dragging_the_marker_moves_the_omega_slider(qtbot, window):
 
 
 def test_nonlinear_sweeps_run_in_the_background_and_show_hysteresis(qtbot, window):
-    window.resonance_dock.show()
+    window.docks["resonance"].show()
     window.apply_preset(find_preset("Duffing, hardening"))
-    panel = window.resonance_panel
+    panel = window.panel("resonance")
     qtbot.waitUntil(lambda: points(panel.up) > 0, timeout=60000)
     omegas, up = panel.up.getData()
     _, down = panel.down.getData()
@@ -228,10 +228,10 @@ def test_nonlinear_sweeps_run_in_the_background_and_show_hysteresis(qtbot, windo
 
 
 def test_stale_sweeps_are_dropped(qtbot, window):
-    window.resonance_dock.show()
+    window.docks["resonance"].show()
     window.apply_preset(find_preset("Duffing, hardening"))
     qtbot.waitUntil(lambda: window.state.preset_name == "Duffing, hardening", timeout=30000)
-    panel = window.resonance_panel
+    panel = window.panel("resonance")
     window.state.set_value("b", 0.2)
     window.state.set_value("b", 0.3)  # supersedes the sweep for b = 0.2
     qtbot.waitUntil(lambda: points(panel.up) > 0 and not panel.progress.isVisible(),
@@ -244,10 +244,10 @@ def test_stale_sweeps_are_dropped(qtbot, window):
 
 
 def test_poincare_section_and_click_to_seed(qtbot, window):
-    window.poincare_dock.show()
-    window.poincare_dock.raise_()
+    window.docks["poincare"].show()
+    window.docks["poincare"].raise_()
     window.apply_preset(find_preset("Ueda, chaotic"))
-    panel = window.poincare_panel
+    panel = window.panel("poincare")
     qtbot.waitUntil(lambda: len(panel.sections) == 1, timeout=60000)
     xs, vs = panel.sections[0]
     assert panel.plot.objectName() == "poincare_plot"
@@ -265,10 +265,10 @@ def test_poincare_section_and_click_to_seed(qtbot, window):
 def test_a_click_on_the_section_points_seeds_an_orbit_without_picking_points(qtbot, window):
     """pyqtgraph's point picking built a SpotItem for every point on each click (the soak saw 78,000
     of them and clicks of 3 s); the section's points leave the click to the panel."""
-    window.poincare_dock.show()
-    window.poincare_dock.raise_()
+    window.docks["poincare"].show()
+    window.docks["poincare"].raise_()
     window.apply_preset(find_preset("Ueda, chaotic"))
-    panel = window.poincare_panel
+    panel = window.panel("poincare")
     qtbot.waitUntil(lambda: len(panel.sections) == 1 and not panel.pending, timeout=60000)
     qtbot.wait(300)  # let the automatic range settle on the new points before aiming
     xs, vs = panel.sections[0]
@@ -280,8 +280,8 @@ def test_a_click_on_the_section_points_seeds_an_orbit_without_picking_points(qtb
 
 
 def test_poincare_says_when_undriven(qtbot, window):
-    window.poincare_dock.show()
-    qtbot.waitUntil(lambda: "needs a periodic driving" in window.poincare_panel.status.text(), timeout=5000)
+    window.docks["poincare"].show()
+    qtbot.waitUntil(lambda: "needs a periodic driving" in window.panel("poincare").status.text(), timeout=5000)
 
 
 def test_a_constant_row_that_the_laws_drop_edits_nothing_while_it_goes(qtbot, window):

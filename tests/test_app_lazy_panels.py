@@ -40,7 +40,7 @@ def test_construction_builds_no_hidden_or_tabbed_panel(qtbot):
     qtbot.addWidget(win)
     for kind in LAZY:
         assert not built(win, kind), kind.__name__
-    for dock in (win.demo.energy_dock, win.demo.comparison_dock, win.resonance_dock, win.poincare_dock):
+    for dock in (win.demo.energy_dock, win.demo.comparison_dock, win.docks["resonance"], win.docks["poincare"]):
         assert dock.widget().objectName() == f"{dock.objectName()}_placeholder"
     assert win.solution is not None  # the window itself is complete
 
@@ -106,9 +106,9 @@ def test_a_side_panel_is_built_on_show_with_the_current_theme_and_case(qtbot, wi
     window.apply_preset(find_preset("Resonance"))
     settle(qtbot, window)
     assert not built(window, ResonancePanel)
-    window.resonance_dock.show()
-    panel = window.resonance_dock.widget()
-    assert isinstance(panel, ResonancePanel) and panel is window.resonance_panel
+    window.docks["resonance"].show()
+    panel = window.docks["resonance"].widget()
+    assert isinstance(panel, ResonancePanel) and panel is window.panel("resonance")
     osc = window.state.oscillator
     omegas, amplitude = panel.analytic.getData()
     np.testing.assert_allclose(amplitude, [steady_state_amplitude(dataclasses.replace(osc, omega=w)) for w in omegas])
@@ -118,10 +118,10 @@ def test_a_side_panel_is_built_on_show_with_the_current_theme_and_case(qtbot, wi
 
 
 def test_the_poincare_panel_read_before_its_dock_opens_is_the_one_shown(qtbot, window):
-    panel = window.poincare_panel
+    panel = window.panel("poincare")
     assert isinstance(panel, PoincarePanel) and not panel.isVisible()
-    window.poincare_dock.show()
-    assert window.poincare_dock.widget() is panel and window.poincare_panel is panel
+    window.docks["poincare"].show()
+    assert window.docks["poincare"].widget() is panel and window.panel("poincare") is panel
     qtbot.waitUntil(lambda: "needs a periodic driving" in panel.status.text(), timeout=5000)
 
 

@@ -326,13 +326,13 @@ def test_with_every_panel_open_a_change_at_the_step_cap_leaves_the_long_work_pen
     window.state.set_value("b", 0.25)
     assert window.state.steps == MAX_INTERACTIVE_STEPS and len(window.solution) == MAX_INTERACTIVE_STEPS + 1
     assert demo.energy.pending and demo.comparison.pending  # the change returned; the work goes on
-    qtbot.waitUntil(lambda: not (demo.energy.pending or demo.comparison.pending or window.poincare_panel.pending),
+    qtbot.waitUntil(lambda: not (demo.energy.pending or demo.comparison.pending or window.panel("poincare").pending),
                     timeout=60000)
     osc, run = window.state.oscillator, window.state.run
     np.testing.assert_array_equal(demo.energy.curves["total"].samples[1], energy_budget(osc, window.solution).total)
     expected = simulate(osc, run.x0, run.v0, run.t_end, 0.001, "euler")
     np.testing.assert_array_equal(demo.comparison.solutions["euler"].x, expected.x)
-    assert window.poincare_panel.shown_key[0] == osc
+    assert window.panel("poincare").shown_key[0] == osc
     window.close()
 
 

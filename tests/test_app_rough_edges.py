@@ -107,9 +107,9 @@ def legend_labels(panel) -> list[str]:
 
 def test_the_resonance_legend_lists_only_the_curves_drawn(qtbot, window):
     window.apply_preset(find_preset("Resonance"))
-    window.resonance_dock.show()
+    window.docks["resonance"].show()
     settle(qtbot, window)
-    panel = window.resonance_panel
+    panel = window.panel("resonance")
     assert legend_labels(panel) == ["closed form (linear)"]
     window.apply_preset(find_preset("Duffing, hardening"))
     settle(qtbot, window)
@@ -120,9 +120,9 @@ def test_the_resonance_legend_lists_only_the_curves_drawn(qtbot, window):
 
 def test_without_driving_the_resonance_explorer_says_so(qtbot, window):
     window.apply_preset(find_preset("Resonance"))
-    window.resonance_dock.show()
+    window.docks["resonance"].show()
     settle(qtbot, window)
-    panel = window.resonance_panel
+    panel = window.panel("resonance")
     window.state.set_value("A", 0.0)
     settle(qtbot, window)
     assert panel.hint.isVisible() and panel.hint.toPlainText().replace("\u00a0", " ") == NO_DRIVING
@@ -136,18 +136,18 @@ def test_without_driving_the_resonance_explorer_says_so(qtbot, window):
 
 
 def test_a_nonlinear_law_without_driving_starts_no_sweep(qtbot, window):
-    window.resonance_dock.show()
+    window.docks["resonance"].show()
     window.apply_preset(find_preset("Pendulum"))  # A = 0
     settle(qtbot, window)
-    panel = window.resonance_panel
+    panel = window.panel("resonance")
     assert panel.hint.isVisible() and not panel.pending
 
 
 def test_the_resonance_status_has_the_full_width(qtbot, window):
     window.apply_preset(find_preset("Resonance"))
-    window.resonance_dock.show()
+    window.docks["resonance"].show()
     settle(qtbot, window)
-    panel = window.resonance_panel
+    panel = window.panel("resonance")
     assert panel.status.width() >= panel.plot.width() - 2
 
 

@@ -260,7 +260,7 @@ def _probe(out: Path) -> None:
     while time.monotonic() < deadline and window.frameGeometry() == window.geometry():
         wait(50)  # until openbox has framed it
     deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and getattr(window, "first_start_note", None) is not None:
+    while time.monotonic() < deadline and window.features["first_start"].note is not None:
         wait(100)  # a cold start's note over the plots stays until the kernels are compiled
     settle(window)
     screen = window.screen()

@@ -502,7 +502,7 @@ class Student:
         action = self.rng.choice(actions)
         action.trigger()
         if action.objectName() == "action_diagnostics" and self.rng.random() < 0.7:
-            dialog = getattr(self.window, "diagnostics_dialog", None)
+            dialog = self.window.features["diagnostics"].dialog
             if dialog is not None:
                 dialog.close()
         return f"trigger {action.objectName()}"

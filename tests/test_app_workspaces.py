@@ -38,18 +38,32 @@ def open_window(qtbot) -> MainWindow:
     qtbot.waitExposed(win)
     settle(qtbot, win)
     # A cold first start shows a note over the plots until the kernels are compiled; its size is not the layout's.
-    qtbot.waitUntil(lambda: getattr(win, "first_start_note", None) is None, timeout=60_000)
+    qtbot.waitUntil(lambda: win.features["first_start"].note is None, timeout=60_000)
     qtbot.wait(20)  # the workspace's second sizing pass, on the next event-loop turn
     return win
 
 
 def plots_on_screen(win: MainWindow) -> dict[str, QRect]:
-    """Every plot or animation that is on screen, in the window's coordinates."""
+    """Every plot or animation that is on screen, in the window's coordinates.
+
+    A dock in a tab behind another stays "visible" to Qt, which moves it above and left of the window:
+    such a plot is not on screen, but only when its dock really is tabbed with others.
+    """
     found = {}
     for view in win.findChildren(QGraphicsView):
         if view.isVisible():
-            found[view.objectName()] = QRect(view.mapTo(win, QPoint(0, 0)), view.size())
+            rect = QRect(view.mapTo(win, QPoint(0, 0)), view.size())
+            if rect.right() < 0 and rect.bottom() < 0 and _tabbed(win, view):
+                continue
+            found[view.objectName()] = rect
     return found
+
+
+def _tabbed(win: MainWindow, view: QGraphicsView) -> bool:
+    widget = view.parentWidget()
+    while widget is not None and not isinstance(widget, QDockWidget):
+        widget = widget.parentWidget()
+    return widget is not None and bool(win.tabifiedDockWidgets(widget))
 
 
 def test_the_phase_plane_rule():
@@ -88,7 +102,7 @@ def test_every_workspace_fits_the_screen(qtbot, screen):
             area = phase.width() * phase.height()
             assert all(area > r.width() * r.height() for r in plots.values()), plots
         elif workspace.key == "resonance":
-            assert win.resonance_dock.isVisible() and win.resonance_panel.plot.isVisible()
+            assert win.docks["resonance"].isVisible() and win.panel("resonance").plot.isVisible()
             resonance = plots["resonance_plot"]
             assert resonance.width() >= plots["time_plot"].width(), plots
         elif workspace.key == "chaos":
@@ -143,7 +157,7 @@ def test_a_panel_that_opens_comes_to_the_front_and_leaves_the_window_alone(qtbot
         dock = next(d for d in win.findChildren(QDockWidget) if d.toggleViewAction() is action)
         assert dock.widget().isVisible(), f"{name}: opened behind another tab"
         assert win.size() == size, name
-    status = win.poincare_panel.status
+    status = win.panel("poincare").status
     assert status.width() >= 16 * status.fontMetrics().averageCharWidth()  # never one word per line
 
 
@@ -179,4 +193,4 @@ def test_the_app_reopens_in_the_workspace_it_closed_in(qtbot, screen, tmp_path):
     second.sessions.settings, second.sessions.started = settings, True
     second.show()
     qtbot.waitUntil(lambda: second.workspace == "chaos", timeout=3000)
-    assert second.workspace_actions["chaos"].isChecked() and second.poincare_dock.isVisible()
+    assert second.workspace_actions["chaos"].isChecked() and second.docks["poincare"].isVisible()

@@ -57,14 +57,14 @@ def test_help_diagnostics_opens_a_non_modal_dialog_with_the_report(qtbot, window
     action = window.findChild(QAction, "action_diagnostics")
     assert action is not None and action in window.menus["help"].actions()
     action.trigger()  # returns at once: the dialog does not block the window
-    dialog = window.diagnostics_dialog
+    dialog = window.features["diagnostics"].dialog
     assert isinstance(dialog, DiagnosticsDialog) and dialog.isVisible()
     assert not dialog.isModal()
     assert dialog.report() == report_text()
     for name in ("Python", "Qt", "PySide6", "pyqtgraph", "numpy", "numba", "Platform"):
         assert f"\n{name}:" in "\n" + dialog.report()
     action.trigger()
-    assert window.diagnostics_dialog is dialog, "one dialog per window, raised again"
+    assert window.features["diagnostics"].dialog is dialog, "one dialog per window, raised again"
     window.state.set_value("b", 0.2)  # the window still answers while it is open
     qtbot.waitUntil(lambda: not window.scheduler.pending, timeout=3000)
     assert window.state.oscillator.b == 0.2
@@ -72,7 +72,7 @@ def test_help_diagnostics_opens_a_non_modal_dialog_with_the_report(qtbot, window
 
 def test_copy_puts_the_report_on_the_clipboard(qtbot, window):
     window.findChild(QAction, "action_diagnostics").trigger()
-    dialog = window.diagnostics_dialog
+    dialog = window.features["diagnostics"].dialog
     QApplication.clipboard().setText("")
     button = dialog.findChild(QPushButton, "diagnostics_copy")
     qtbot.mouseClick(button, Qt.MouseButton.LeftButton)

@@ -31,7 +31,7 @@ deadline = time.monotonic() + 120
 while not drawn and time.monotonic() < deadline:
     app.processEvents()
 app.processEvents()
-note = window.first_start_note
+note = window.features["first_start"].note
 splitter = window.splitter
 over = note is not None and splitter.geometry().contains(note.geometry().center())
 report = {"shown": note is not None and note.isVisible(), "text": note.text() if note is not None else "",
@@ -44,7 +44,7 @@ while not warm_start.kernels_loaded() and time.monotonic() < deadline:
 for _ in range(20):
     app.processEvents()
     time.sleep(0.05)
-report["gone_when_ready"] = warm_start.kernels_loaded() and window.first_start_note is None
+report["gone_when_ready"] = warm_start.kernels_loaded() and window.features["first_start"].note is None
 print(json.dumps(report))
 """
 

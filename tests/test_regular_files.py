@@ -195,8 +195,8 @@ def test_file_open_of_a_named_pipe_shows_one_message_and_changes_nothing(control
 
 def test_a_named_pipe_in_the_recent_list_is_refused(controller, fifo):
     session_io.add_recent(controller.settings, fifo)
-    controller.window.recent_menu.aboutToShow.emit()
-    entry = next(a for a in controller.window.recent_menu.actions() if a.text().endswith("s.springlab.json"))
+    controller.window.sessions.recent_menu.aboutToShow.emit()
+    entry = next(a for a in controller.window.sessions.recent_menu.actions() if a.text().endswith("s.springlab.json"))
     with unblock_after(fifo) as needed:
         entry.trigger()
     assert not needed and "named pipe" in controller.errors[-1]

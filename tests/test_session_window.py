@@ -314,11 +314,11 @@ def test_recent_files(qtbot, window, tmp_path):
     assert session_io.recent_files(ctl.settings) == [str(second.resolve()), str(first.resolve())]
     assert ctl.save_to(first)
     assert session_io.recent_files(ctl.settings)[0] == str(first.resolve())
-    window.recent_menu.aboutToShow.emit()
-    entries = [a.text() for a in window.recent_menu.actions() if not a.isSeparator()]
+    window.sessions.recent_menu.aboutToShow.emit()
+    entries = [a.text() for a in window.sessions.recent_menu.actions() if not a.isSeparator()]
     assert entries[:2] == ["&1 one.springlab.json", "&2 two.springlab.json"]
     second.unlink()
-    recent = next(a for a in window.recent_menu.actions() if a.text().endswith("two.springlab.json"))
+    recent = next(a for a in window.sessions.recent_menu.actions() if a.text().endswith("two.springlab.json"))
     recent.trigger()
     assert "cannot read it" in ctl.errors[-1]
     assert session_io.recent_files(ctl.settings) == [str(first.resolve())]

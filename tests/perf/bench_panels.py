@@ -82,7 +82,7 @@ class StallProbe:
 def panels_pending(window) -> bool | None:
     """Whether any panel is still catching up; None where the panels cannot tell (older checkouts)."""
     demo = window.demo
-    panels = (window, demo.energy, demo.comparison, window.poincare_panel, window.resonance_panel)
+    panels = (window, demo.energy, demo.comparison, window.panel("poincare"), window.panel("resonance"))
     states = []
     for panel in panels:
         source = panel.scheduler if panel is window else panel

@@ -19,7 +19,6 @@ from PySide6.QtWidgets import (
     QFrame,
     QLabel,
     QMainWindow,
-    QMessageBox,
     QScrollArea,
     QSizePolicy,
     QSplitter,
@@ -28,15 +27,16 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-import springlab
 from springlab.app.compute.memory import IdleTrimmer, tune_allocator
 from springlab.app.compute.redraw import RedrawScheduler
 from springlab.app.compute.seed_runs import SeedRun, rerun_when_view_grows, run_seeds, seed_duration
 from springlab.app.drawing.auto_range import growth_cap
 from springlab.app.drawing.plot_style import apply_font_size
 from springlab.app.drawing.theme import LIGHT, THEMES, Theme
+from springlab.app.shell.declared import Action, Panel
 from springlab.app.shell.features import install_features
 from springlab.app.shell.lazy_panel import LazyPanel, after_next_paint
+from springlab.app.shell.side_dock import add_side_dock
 from springlab.app.shell.workspaces import (
     DEFAULT_WORKSPACE,
     WORKSPACES,
@@ -80,8 +80,9 @@ WORKSPACE_KEY = "window/workspace"
 class MainWindow(QMainWindow):
     """Sliders for m, k, b, A, ω beside live x(t) and phase-plane plots.
 
-    Optional features (in ``springlab.app.shell.features``) add their docks and menu
-    entries through ``menus``, ``make_action`` and the ``redrawn`` signal.
+    Optional features (in ``springlab.app.shell.features``) declare their
+    panels and actions (``springlab.app.shell.declared``); the window
+    assembles them, and their controllers follow its signals.
     """
 
     #: Emitted after every redraw; ``solution`` and ``seed_runs`` are then current.
@@ -107,7 +108,11 @@ class MainWindow(QMainWindow):
         expects. ``workspace``: the key of the workspace to open in; without one (and without
         ``paint_first``) the docks stay where the features put them."""
         super().__init__(parent)
-        self._lazy_attributes: dict[str, Callable[[], object]] = {}
+        #: Controllers of the installed features, by module name (``sessions``, ``demo``, ``exports``, …).
+        self.features: dict[str, object] = {}
+        #: Docks of the declared panels, by name.
+        self.docks: dict[str, QDockWidget] = {}
+        self._lazy_panels: dict[str, LazyPanel] = {}
         self.setWindowTitle("SpringLab")
         self.setObjectName("main_window")
         self.state = state if state is not None else SimulationState()
@@ -313,7 +318,7 @@ class MainWindow(QMainWindow):
 
     def _started_settings(self):
         """The user's settings once the running app has started the sessions (never in a bare window)."""
-        sessions = self.__dict__.get("sessions")
+        sessions = self.features.get("sessions")
         return sessions.settings if sessions is not None and getattr(sessions, "started", False) else None
 
     def _raise_docks_when_opened(self) -> None:
@@ -339,36 +344,52 @@ class MainWindow(QMainWindow):
         elif fit_to_screen(self) and self.workspace is not None:
             self.apply_workspace(self.workspace)
 
-    # -- parts built on demand ----------------------------------------------
-    def add_lazy_attribute(self, name: str, build: Callable[[], object]) -> None:
-        """Make ``self.<name>`` the result of ``build()``, called the first time it is read.
+    # -- declared panels and actions -------------------------------------------
+    def add_panel(self, panel: Panel) -> QDockWidget:
+        """Dock a declared panel on the right, hidden, built when first shown (see ``side_dock``)."""
+        dock = add_side_dock(self, panel, self.build_on_show)
+        self.docks[panel.name] = dock
+        return dock
 
-        Features use it for the panels of docks that start hidden: they are
-        built when first shown, or when code reads the attribute, whichever
-        comes first, so start-up does not pay for them.
-        """
-        self._lazy_attributes[name] = build
+    def add_declared_action(self, declared: Action) -> QAction:
+        """Put a declared action in its menu, before the entry it names, with its shortcut(s)."""
+        shortcuts = list(declared.shortcut) if isinstance(declared.shortcut, tuple) else [declared.shortcut]
+        action = self.make_action(declared.text, lambda _=False, d=declared: d.trigger(self),
+                                  [s for s in shortcuts if s] or None, declared.tip, f"action_{declared.name}")
+        menu = self.menus[declared.menu]
+        anchor = next((a for a in menu.actions() if a.objectName() == f"action_{declared.before}"), None) \
+            if declared.before else None
+        menu.insertAction(anchor, action)
+        if declared.separator_after:
+            menu.insertSeparator(anchor)
+        return action
 
-    def build_on_show(self, dock: QDockWidget, build: Callable[[], QWidget], attribute: str = "") -> LazyPanel:
-        """Put the panel ``build()`` makes into ``dock`` when the dock is first shown or the panel first needed.
+    def panel(self, name: str) -> QWidget:
+        """The panel of the declared dock ``name``, built now if it has not been shown yet."""
+        return self._lazy_panels[name].get()
 
-        With ``attribute``, reading ``self.<attribute>`` is one way of needing it.
-        """
+    def build_on_show(self, dock: QDockWidget, build: Callable[[], QWidget]) -> LazyPanel:
+        """Put the panel ``build()`` makes into ``dock`` when the dock is first shown or the panel first needed."""
         lazy = LazyPanel(dock, build)
         lazy.built.connect(self.panel_built)
-        if attribute:
-            self.add_lazy_attribute(attribute, lazy.get)
+        name = dock.objectName().removesuffix("_dock")
+        self._lazy_panels[name] = lazy
         return lazy
 
-    def __getattr__(self, name: str):
-        # Reached only when ordinary lookup fails.
-        build = self.__dict__.get("_lazy_attributes", {}).get(name)
-        if build is None:
-            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-        value = build()
-        self._lazy_attributes.pop(name, None)
-        setattr(self, name, value)
-        return value
+    @property
+    def sessions(self):
+        """The sessions controller (File ▸ Open, Save, recovery), from ``features.sessions``."""
+        return self.features["sessions"]
+
+    @property
+    def demo(self):
+        """The classroom animation and playback, from ``features.demo``."""
+        return self.features["demo"]
+
+    @property
+    def exports(self):
+        """Image and data exports, from ``features.exports``."""
+        return self.features["exports"]
 
     # -- menus ------------------------------------------------------------
     def make_action(self, text: str, slot, shortcut=None, tip: str = "", name: str = "") -> QAction:
@@ -442,7 +463,8 @@ class MainWindow(QMainWindow):
 
         help_menu = bar.addMenu("&Help")
         self.menus = {"file": file_menu, "edit": edit, "presets": presets, "view": view, "help": help_menu}
-        help_menu.addAction(self.make_action("&About SpringLab", self.show_about, tip="Version and credits"))
+        help_menu.addAction(self.make_action("&About SpringLab", self.show_about, tip="Version and credits",
+                                             name="action_about"))
 
     # -- drawing ----------------------------------------------------------
     def _draw_after_first_paint(self) -> None:
@@ -667,13 +689,10 @@ class MainWindow(QMainWindow):
         self.setWindowState(self.windowState() ^ Qt.WindowState.WindowFullScreen)
 
     def show_about(self) -> None:
-        QMessageBox.about(
-            self,
-            "About SpringLab",
-            f"<h3>SpringLab {springlab.__version__}</h3>"
-            "<p>Explore the spring-mass-damper: damping, driving, resonance and the phase plane.</p>"
-            "<p>After Engineering Computations, module 3, lesson 4.</p>",
-        )
+        """The About box: the version, the libraries' versions (for bug reports) and the icon."""
+        from springlab.app.views.help_dialogs import show_about  # built when first asked for
+
+        show_about(self)
 
 
 def _view_of(plot) -> ViewRecord:

@@ -12,6 +12,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QDockWidget, QLabel, QWidget
 
 from springlab.app.drawing.plot_style import apply_font_size
+from springlab.app.shell.declared import Panel
 
 __all__ = ["add_side_dock", "DOCK_WIDTH"]
 
@@ -25,29 +26,30 @@ MIN_PLOT_SIDE = 160
 STATUS_CHARS = 16
 
 
-def add_side_dock(window, build: Callable[[], QWidget], *, title: str, name: str, action_text: str, shortcut: str,
-                  tip: str) -> QDockWidget:
-    """Dock the panel ``build()`` makes on the right (tabbed with other side docks), hidden, with a View toggle.
+def add_side_dock(window, panel: Panel, build_on_show: Callable[[QDockWidget, Callable[[], QWidget]], object]
+                  ) -> QDockWidget:
+    """Dock the declared ``panel`` on the right (tabbed with other side docks), hidden, with a View toggle.
 
     The dock starts hidden, so the panel is built only when the dock is first
-    shown or ``window.<name>_panel`` is first read. From then on it follows
-    the window's theme and stops its background work when the window closes.
+    shown or first asked for (``build_on_show`` makes that link). From then on
+    it follows the window's theme and zoom and stops its background work when
+    the window closes.
     """
-    dock = QDockWidget(title, window)
-    dock.setObjectName(f"{name}_dock")
-    lazy = window.build_on_show(dock, build, f"{name}_panel")
-    lazy.built.connect(lambda panel: _follow_window(window, panel))
+    dock = QDockWidget(panel.title, window)
+    dock.setObjectName(f"{panel.name}_dock")
+    lazy = build_on_show(dock, lambda: panel.build(window))
+    lazy.built.connect(lambda built: _follow_window(window, built))
     window.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock)
-    others = [d for d in getattr(window, "side_docks", []) if d is not dock]
+    others = [d for d in window.findChildren(QDockWidget) if d is not dock and d.property("side_dock")]
     if others:
         window.tabifyDockWidget(others[-1], dock)
-    window.side_docks = [*others, dock]
+    dock.setProperty("side_dock", True)
     dock.hide()  # the default window stays uncluttered
     action = dock.toggleViewAction()
-    action.setText(action_text)
-    action.setShortcut(shortcut)
-    action.setObjectName(f"action_{name}")
-    action.setToolTip(tip)
+    action.setText(panel.action_text)
+    action.setShortcut(panel.shortcut)
+    action.setObjectName(f"action_{panel.name}")
+    action.setToolTip(panel.tip)
     window.menus["view"].addAction(action)
     action.triggered.connect(lambda shown: _opened(window, dock) if shown else None)
     return dock

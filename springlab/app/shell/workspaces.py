@@ -106,15 +106,11 @@ def by_key(key: str) -> Workspace:
 
 def dock_widgets(window) -> dict[str, QDockWidget]:
     """The window's docks that workspaces arrange, by key (docks of features that are absent are left out)."""
-    demo = getattr(window, "demo", None)
+    demo = window.features.get("demo")
     found = {
-        "parameters": getattr(window, "parameter_dock", None),
-        "seeds": getattr(window, "seed_dock", None),
-        "resonance": window.__dict__.get("resonance_dock"),
-        "poincare": window.__dict__.get("poincare_dock"),
-        "orbit_diagram": window.__dict__.get("orbit_diagram_dock"),
-        "basins": window.__dict__.get("basins_dock"),
-        "spectrum": window.__dict__.get("spectrum_dock"),
+        "parameters": window.parameter_dock,
+        "seeds": window.seed_dock,
+        **window.docks,
         "animation": getattr(demo, "animation_dock", None),
         "energy": getattr(demo, "energy_dock", None),
         "schemes": getattr(demo, "comparison_dock", None),

@@ -162,10 +162,9 @@ class GuideDialog(QDialog):
 
 def show_guide(window) -> GuideDialog:
     """Show the guide (one per window, rebuilt so its shortcut table is current) without blocking the window."""
-    dialog = getattr(window, "guide_dialog", None)
+    dialog = window.findChild(GuideDialog, "guide_dialog")
     if dialog is None:
         dialog = GuideDialog(window)
-        window.guide_dialog = dialog
     dialog.refresh()
     dialog.show()
     if QGuiApplication.platformName() not in ("offscreen", "minimal"):  # no window stack: raise_() only warns

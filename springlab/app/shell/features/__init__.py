@@ -1,10 +1,11 @@
-"""Optional window features: each module here has ``install(window)``.
+"""Optional window features: each module here declares what it adds.
 
-Every module in this package is installed into each ``MainWindow``, in name
-order, after the core panels and menus exist. A feature adds its own docks,
-actions (``window.make_action``) and menu entries (``window.menus[...]``,
-``window.add_menu``) and may follow ``window.redrawn``; the core window
-needs no edit to gain one.
+Every module in this package is assembled into each ``MainWindow``, in name
+order, after the core panels and menus exist: its ``PANELS`` become docks
+built on first show, its ``ACTIONS`` menu entries with shortcuts (see
+``springlab.app.shell.declared``), and its ``install(window)``, if any,
+returns the feature's controller, kept in ``window.features[<module name>]``.
+The core window needs no edit to gain a feature.
 """
 
 from __future__ import annotations
@@ -18,4 +19,11 @@ __all__ = ["install_features"]
 def install_features(window) -> None:
     for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
         module = importlib.import_module(f"{__name__}.{info.name}")
-        module.install(window)
+        for panel in getattr(module, "PANELS", ()):
+            window.add_panel(panel)
+        for action in getattr(module, "ACTIONS", ()):
+            window.add_declared_action(action)
+        install = getattr(module, "install", None)
+        controller = install(window) if install is not None else None
+        if controller is not None:
+            window.features[info.name] = controller

@@ -113,7 +113,7 @@ class ClassroomDemo(QObject):
         self._watch_spin_boxes()
         QTimer.singleShot(0, self._watch_spin_boxes)  # also those of features installed after this one
         window.panel_built.connect(lambda _panel: self._watch_spin_boxes())  # and of panels built later
-        self._wrap_window_methods()
+        self._follow_window()
 
         window.redrawn.connect(self.refresh)
         window.redrawn.connect(self._build_tabs_when_idle)
@@ -212,37 +212,13 @@ class ClassroomDemo(QObject):
                 box.installEventFilter(self._space_filter)
                 box.setProperty("space_plays", True)
 
-    def _wrap_window_methods(self) -> None:
-        """Follow the window's theme and presentation zoom without editing the window's class.
-
-        The theme comes from ``window.theme_changed`` where the window has that
-        signal, otherwise from a wrapper around this window's ``set_theme``;
-        the zoom from a wrapper around its ``apply_zoom``. ``refresh`` also
-        compares ``window.theme`` on every redraw, as a last guard.
-        """
+    def _follow_window(self) -> None:
+        """The window's theme, presentation zoom and closing, from its signals."""
         w = self.window
-        theme_changed = getattr(w, "theme_changed", None)
-        if theme_changed is not None:
-            theme_changed.connect(lambda _theme: self.apply_theme(w.theme))
-        else:
-            set_theme = w.set_theme
-
-            def themed(name: str) -> None:
-                set_theme(name)
-                self.apply_theme(w.theme)
-
-            w.set_theme = themed
-        apply_zoom = w.apply_zoom
-
-        def zoomed(factor: float) -> None:
-            apply_zoom(factor)
-            self.apply_zoom()
-
-        w.apply_zoom = zoomed
-        closing = getattr(w, "closing", None)
-        if closing is not None:
-            closing.connect(self.clock.pause)
-            closing.connect(self._shut_down_panels)
+        w.theme_changed.connect(lambda _theme: self.apply_theme(w.theme))
+        w.zoomed.connect(lambda _zoom: self.apply_zoom())
+        w.closing.connect(self.clock.pause)
+        w.closing.connect(self._shut_down_panels)
 
     def _shut_down_panels(self) -> None:
         """Stop the workers of the panels that were built (reading a property would build one)."""
@@ -336,6 +312,6 @@ class ClassroomDemo(QObject):
             self.energy.show_index(i)
 
 
-def install(window) -> None:
-    """Add the classroom demo to ``window``; it is reachable as ``window.demo``."""
-    window.demo = ClassroomDemo(window)
+def install(window) -> ClassroomDemo:
+    """The classroom demo of ``window``; the window keeps it as ``window.demo``."""
+    return ClassroomDemo(window)

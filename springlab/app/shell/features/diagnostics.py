@@ -6,36 +6,47 @@ from typing import TYPE_CHECKING
 
 from PySide6.QtGui import QGuiApplication
 
+from springlab.app.shell.declared import Action
+
 if TYPE_CHECKING:
     from springlab.app.shell.diagnostics import DiagnosticsDialog
 
-__all__ = ["install", "show_diagnostics"]
+__all__ = ["ACTIONS", "Diagnostics", "install", "show_diagnostics"]
 
 #: Platform plugins without a window stack: raise_() there only prints a Qt warning.
 _NO_WINDOW_STACK = ("offscreen", "minimal")
 
 
+class Diagnostics:
+    """The window's one diagnostics dialog, made when first asked for."""
+
+    def __init__(self, window) -> None:
+        self.window = window
+        self.dialog: DiagnosticsDialog | None = None
+
+    def show(self) -> DiagnosticsDialog:
+        """Show the dialog, refreshed, without blocking the window."""
+        if self.dialog is None:
+            from springlab.app.shell.diagnostics import DiagnosticsDialog  # imported when first asked for
+
+            self.dialog = DiagnosticsDialog(self.window)
+        else:
+            self.dialog.refresh()
+        self.dialog.show()
+        if QGuiApplication.platformName() not in _NO_WINDOW_STACK:
+            self.dialog.raise_()
+        self.dialog.activateWindow()
+        return self.dialog
+
+
 def show_diagnostics(window) -> DiagnosticsDialog:
-    """Show the window's one diagnostics dialog, refreshed, without blocking the window."""
-    dialog = getattr(window, "diagnostics_dialog", None)
-    if dialog is None:
-        from springlab.app.shell.diagnostics import DiagnosticsDialog  # imported when first asked for, not at start-up
-
-        dialog = DiagnosticsDialog(window)
-        window.diagnostics_dialog = dialog
-    else:
-        dialog.refresh()
-    dialog.show()
-    if QGuiApplication.platformName() not in _NO_WINDOW_STACK:
-        dialog.raise_()
-    dialog.activateWindow()
-    return dialog
+    """Show the window's one diagnostics dialog (Help ▸ Diagnostics…)."""
+    return window.features["diagnostics"].show()
 
 
-def install(window) -> None:
-    """Add Help ▸ Diagnostics… to ``window``."""
-    window.diagnostics_dialog = None
-    action = window.make_action("&Diagnostics…", lambda: show_diagnostics(window), None,
-                                "Versions of Python, Qt and the libraries, to copy into a bug report",
-                                "action_diagnostics")
-    window.menus["help"].addAction(action)
+ACTIONS = (Action("diagnostics", "&Diagnostics…", show_diagnostics, "help",
+                  tip="Versions of Python, Qt and the libraries, to copy into a bug report"),)
+
+
+def install(window) -> Diagnostics:
+    return Diagnostics(window)

@@ -50,7 +50,6 @@ class FirstStartNote(QLabel):
         self.setWordWrap(True)
         self.setStyleSheet("QLabel { background: rgba(30, 30, 30, 215); color: white; font-weight: bold;"
                            " padding: 14px 20px; border-radius: 6px; }")
-        self._window = window
         self._area = area
         area.installEventFilter(self)
         self._poll = QTimer(self)
@@ -85,17 +84,27 @@ class FirstStartNote(QLabel):
         self._area.removeEventFilter(self)
         self.hide()
         self.deleteLater()
-        self._window.first_start_note = None
 
 
-def install(window) -> None:
+class FirstStart(QObject):
     """Once the first curves are painted: prepare the compiled kernels, with the note if that means compiling."""
-    window.first_start_note = None
 
-    def after_first_curves() -> None:
+    def __init__(self, window) -> None:
+        super().__init__(window)
+        self._window = window
+        self.note: FirstStartNote | None = None
+        # On the next turn of the event loop: the slot that says the curves are painted returns at once.
+        window.first_drawn.connect(lambda: QTimer.singleShot(0, self._after_first_curves))
+
+    def _after_first_curves(self) -> None:
         if kernels_will_compile():
-            window.first_start_note = FirstStartNote(window, NOTE_TEXT)
+            self.note = FirstStartNote(self._window, NOTE_TEXT)
+            self.note.destroyed.connect(self._note_gone)
         warm_start.start_loading()
 
-    # On the next turn of the event loop: the slot that says the curves are painted returns at once.
-    window.first_drawn.connect(lambda: QTimer.singleShot(0, after_first_curves))
+    def _note_gone(self, *_args) -> None:
+        self.note = None
+
+
+def install(window) -> FirstStart:
+    return FirstStart(window)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from PySide6.QtWidgets import QBoxLayout
 
-from springlab.app.shell.side_dock import add_side_dock
+from springlab.app.shell.declared import Panel
 
 
 def _status_on_its_own_line(panel) -> None:
@@ -20,14 +20,13 @@ def _status_on_its_own_line(panel) -> None:
             return
 
 
-def install(window) -> None:
-    def build():
-        from springlab.app.views.poincare_panel import PoincarePanel
+def _build(window):
+    from springlab.app.views.poincare_panel import PoincarePanel
 
-        panel = PoincarePanel(window.state, window.theme, window)
-        _status_on_its_own_line(panel)
-        return panel
+    panel = PoincarePanel(window.state, window.theme, window)
+    _status_on_its_own_line(panel)
+    return panel
 
-    window.poincare_dock = add_side_dock(
-        window, build, title="Poincaré section", name="poincare", action_text="&Poincaré section",
-        shortcut="Ctrl+Shift+P", tip="Stroboscopic section of a driven system; click to seed orbits")
+
+PANELS = (Panel("poincare", "Poincaré section", _build, "&Poincaré section", "Ctrl+Shift+P",
+                "Stroboscopic section of a driven system; click to seed orbits"),)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from springlab.app.shell.side_dock import add_side_dock
+from springlab.app.shell.declared import Panel
 
 
 def _legend_top_left(panel) -> None:
@@ -15,14 +15,13 @@ def _legend_top_left(panel) -> None:
         legend.anchor(itemPos=(0, 0), parentPos=(0, 0), offset=(10, 10))
 
 
-def install(window) -> None:
-    def build():
-        from springlab.app.views.resonance_panel import ResonancePanel
+def _build(window):
+    from springlab.app.views.resonance_panel import ResonancePanel
 
-        panel = ResonancePanel(window.state, window.theme, window)
-        _legend_top_left(panel)
-        return panel
+    panel = ResonancePanel(window.state, window.theme, window)
+    _legend_top_left(panel)
+    return panel
 
-    window.resonance_dock = add_side_dock(
-        window, build, title="Resonance", name="resonance", action_text="&Resonance explorer",
-        shortcut="Ctrl+Shift+R", tip="Amplitude against driving frequency; sweeps for nonlinear laws")
+
+PANELS = (Panel("resonance", "Resonance", _build, "&Resonance explorer", "Ctrl+Shift+R",
+                "Amplitude against driving frequency; sweeps for nonlinear laws"),)

@@ -57,6 +57,8 @@ class SessionController(QObject):
         self.started = False
         self._settings: QSettings | None = None
         self._applying = False
+        #: File ▸ Open Recent, filled each time it opens.
+        self.recent_menu: QMenu | None = None
         self._generation = 0
         self._autosaved = 0
         self._fresh: Session = session_file.capture(window)
@@ -461,10 +463,9 @@ def _fill_recent(menu: QMenu, controller: SessionController) -> None:
     clear.triggered.connect(lambda: controller.settings.remove(session_io.RECENT_KEY))
 
 
-def install(window) -> None:
-    """Add the session commands at the top of the File menu and ``window.sessions``."""
+def install(window) -> SessionController:
+    """Add the session commands at the top of the File menu; the controller is ``window.sessions``."""
     controller = SessionController(window)
-    window.sessions = controller
     file_menu = window.menus["file"]
     actions = [
         window.make_action("&New session", controller.new_session, QKeySequence.StandardKey.New,
@@ -488,4 +489,5 @@ def install(window) -> None:
         else:
             file_menu.insertAction(anchor, action)
     file_menu.insertSeparator(anchor)
-    window.recent_menu = recent
+    controller.recent_menu = recent
+    return controller
