@@ -4,6 +4,7 @@
     springlab --preset resonance        open the app on a preset (names are case-insensitive)
     springlab --list-presets            print the presets and exit
     springlab export --preset resonance --png fig.png --size 1600x900 --csv data.csv
+    springlab export --preset pendulum --animation film.mp4 --size 1280x720 --fps 30 --with-plots
 
 Parsing, ``--help``, ``--version`` and ``--list-presets`` import no Qt and need
 no display. Bad arguments print the usage and exit with status 2; a session
@@ -20,11 +21,14 @@ from collections.abc import Callable, Sequence
 
 import springlab
 
-__all__ = ["main", "build_parser", "build_export_parser", "parse_size", "NO_DISPLAY_MESSAGE"]
+__all__ = ["main", "build_parser", "build_export_parser", "parse_size", "parse_fps", "parse_duration",
+           "NO_DISPLAY_MESSAGE"]
 
 NO_DISPLAY_MESSAGE = ("springlab: no display found (DISPLAY and WAYLAND_DISPLAY are unset). "
                       "Run it on a desktop, or set QT_QPA_PLATFORM=offscreen for headless use.")
 DEFAULT_SIZE = (1600, 900)
+DEFAULT_VIDEO_SIZE = (1280, 720)
+DEFAULT_FPS = 30
 MAX_SIDE = 16384
 USAGE_ERROR = 2
 
@@ -40,12 +44,34 @@ def parse_size(text: str) -> tuple[int, int]:
     return width, height
 
 
+def parse_fps(text: str) -> int:
+    """A frame rate: a whole number of frames per second, 1 to 60."""
+    try:
+        fps = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"the frame rate must be a whole number, e.g. 30; got {text!r}") from None
+    if not 1 <= fps <= 60:
+        raise argparse.ArgumentTypeError(f"the frame rate must be 1 to 60 frames per second; got {fps}")
+    return fps
+
+
+def parse_duration(text: str) -> float:
+    """A recording's length in seconds: a finite number above 0."""
+    try:
+        seconds = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"the duration must be a number of seconds, e.g. 10; got {text!r}") from None
+    if not (seconds > 0 and seconds != float("inf")):
+        raise argparse.ArgumentTypeError(f"the duration must be more than 0 seconds; got {text}")
+    return seconds
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="springlab",
         description="SpringLab: explore spring-mass vibrations, resonance and the phase plane.",
         epilog="Headless figures: springlab export (--preset NAME | --session FILE) --png OUT.png "
-               "[--size 1600x900] [--csv OUT.csv]; see 'springlab export --help'.",
+               "[--size 1600x900] [--csv OUT.csv] [--animation OUT.mp4]; see 'springlab export --help'.",
     )
     parser.add_argument("session", nargs="?", metavar="SESSION",
                         help="a session file (*.springlab.json) to open")
@@ -59,19 +85,28 @@ def build_parser() -> argparse.ArgumentParser:
 def build_export_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="springlab export",
-        description="Render a preset or session headless (no window is shown) to a PNG or SVG image "
-                    "and/or a CSV of the trajectories.",
+        description="Render a preset or session headless (no window is shown) to a PNG or SVG image, "
+                    "a CSV of the trajectories and/or a recording of the animation (MP4 or GIF).",
     )
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("--preset", metavar="NAME", help="a preset, e.g. resonance (case-insensitive)")
     source.add_argument("--session", metavar="FILE", help="a session file (*.springlab.json)")
     parser.add_argument("--png", metavar="OUT.png", help="write a PNG image here")
     parser.add_argument("--svg", metavar="OUT.svg", help="write an SVG image here")
-    parser.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
-                        help=f"PNG size in pixels (default {DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}; 1920x1080 for slides)")
+    parser.add_argument("--size", type=parse_size, default=None, metavar="WxH",
+                        help=f"PNG and video size in pixels (default {DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]} for a PNG, "
+                             f"{DEFAULT_VIDEO_SIZE[0]}x{DEFAULT_VIDEO_SIZE[1]} for a video; 1920x1080 for slides)")
     parser.add_argument("--plot", choices=("window", "time", "phase"), default="window",
                         help="what to draw: the whole window (default), the x(t) plot or the phase plane")
     parser.add_argument("--csv", metavar="OUT.csv", help="write t, x, v of every trajectory here")
+    parser.add_argument("--animation", metavar="OUT.mp4",
+                        help="record the animation here: an MP4 video (.mp4) or an animated GIF (.gif)")
+    parser.add_argument("--fps", type=parse_fps, default=DEFAULT_FPS, metavar="N",
+                        help=f"frames per second of the recording, 1 to 60 (default {DEFAULT_FPS})")
+    parser.add_argument("--duration", type=parse_duration, default=None, metavar="SECONDS",
+                        help="seconds of motion to record from t = 0, in real time (default: the whole run, T)")
+    parser.add_argument("--with-plots", action="store_true",
+                        help="record x(t) and the phase plane with the time cursor beside the animation")
     return parser
 
 
@@ -166,7 +201,7 @@ def _targets_writable(args: argparse.Namespace) -> bool:
     from springlab.regular_files import NotRegularFileError, check_target
 
     fine = True
-    for path in (args.png, args.svg, args.csv):
+    for path in (args.png, args.svg, args.csv, args.animation):
         if not path:
             continue
         try:
@@ -179,9 +214,39 @@ def _targets_writable(args: argparse.Namespace) -> bool:
     return fine
 
 
+def _check_recording(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """The recording's file name, size and rate, checked before any window is made (its length needs the run)."""
+    if not args.animation:
+        for option, given in (("--fps", args.fps != DEFAULT_FPS), ("--duration", args.duration is not None),
+                              ("--with-plots", args.with_plots)):
+            if given:
+                parser.error(f"{option} is for a recording: give --animation OUT.mp4 or OUT.gif")
+        return
+    from springlab.app.files.video_file import video_settings
+
+    try:
+        video_settings(args.animation, args.size or DEFAULT_VIDEO_SIZE, args.fps, 1.0)
+    except ValueError as error:
+        parser.error(str(error))
+
+
+def _record(window, args: argparse.Namespace) -> str:
+    """Record the window's animation as asked; returns the path, or raises ``ValueError``/``OSError``."""
+    from springlab.app.views.record_dialog import RecordRequest
+
+    duration = args.duration if args.duration is not None else window.state.run.t_end
+    kind = args.animation.rsplit(".", 1)[-1].lower()
+    request = RecordRequest(kind, args.size or DEFAULT_VIDEO_SIZE, args.fps, duration, args.with_plots)
+    job = window.exports.start_recording(request, args.animation)
+    if job.wait() != "finished":
+        raise OSError(0, job.reason or "the recording stopped", args.animation)
+    return args.animation
+
+
 def _run_export(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
-    if not (args.png or args.svg or args.csv):
-        parser.error("nothing to write: give --png OUT.png, --svg OUT.svg or --csv OUT.csv")
+    if not (args.png or args.svg or args.csv or args.animation):
+        parser.error("nothing to write: give --png OUT.png, --svg OUT.svg, --csv OUT.csv or --animation OUT.mp4")
+    _check_recording(parser, args)
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
     if not _targets_writable(args):
         return USAGE_ERROR
@@ -212,13 +277,19 @@ def _run_export(parser: argparse.ArgumentParser, args: argparse.Namespace) -> in
     target = {"window": window, "time": window.time_plot, "phase": window.phase_plot}[args.plot]
     written = []
     try:
-        for path, size in ((args.png, args.size), (args.svg, None)):
+        for path, size in ((args.png, args.size or DEFAULT_SIZE), (args.svg, None)):
             if path:
                 export.save_image(target, path, size)
                 written.append(path)
         if args.csv:
             export.save_csv(window, args.csv)
             written.append(args.csv)
+        if args.animation:
+            try:
+                written.append(_record(window, args))
+            except ValueError as error:  # what was asked cannot be recorded (e.g. longer than the run)
+                print(f"springlab: cannot record {args.animation}: {error}", file=sys.stderr)
+                return USAGE_ERROR
     except (OSError, ValueError) as error:
         reason = error.strerror if isinstance(error, OSError) and error.strerror else str(error)
         print(f"springlab: cannot write {getattr(error, 'filename', None) or 'the output'}: {reason}",

@@ -1,7 +1,9 @@
-"""File ▸ Export image / Export data, and Edit ▸ Copy plot images to the clipboard.
+"""File ▸ Export image / Export data / Record animation, and Edit ▸ Copy plot images to the clipboard.
 
 The commands live on ``window.exports``; their questions (``ask_image_options``,
-``ask_path``) and ``show_error`` are plain callables that tests replace.
+``ask_record_options``, ``ask_path``) and ``show_error`` are plain callables
+that tests replace. A recording runs while the window stays live behind a
+window-modal progress dialog with Cancel (``files.recording``).
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QObject, Qt
 from PySide6.QtWidgets import (
@@ -22,11 +25,17 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QLabel,
     QMessageBox,
+    QProgressDialog,
     QSpinBox,
     QWidget,
 )
 
-__all__ = ["ImageRequest", "ExportCommands", "ExportDialog", "install", "SIZE_CHOICES"]
+from springlab.app.views.record_dialog import RecordDialog, RecordRequest
+
+if TYPE_CHECKING:
+    from springlab.app.files.recording import RecordingJob
+
+__all__ = ["ImageRequest", "ExportCommands", "ExportDialog", "RecordRequest", "install", "SIZE_CHOICES"]
 
 
 def _export():
@@ -115,6 +124,9 @@ class ExportCommands(QObject):
         self.window = window
         self.last_directory = str(Path.home())
         self.ask_image_options: Callable[[], ImageRequest | None] = self._dialog_options
+        self.ask_record_options: Callable[[float], RecordRequest | None] = self._record_options
+        self.recording: RecordingJob | None = None
+        self.progress: QProgressDialog | None = None
         self.ask_path: Callable[[str, str], str | None] = self._dialog_path
         self.show_error: Callable[[str, str], None] = lambda title, text: QMessageBox.warning(window, title, text)
 
@@ -151,6 +163,97 @@ class ExportCommands(QObject):
         self.last_directory = str(path.parent)
         return True
 
+    # -- recording ------------------------------------------------------------
+    def start_recording(self, request: RecordRequest, path: str | os.PathLike) -> RecordingJob:
+        """Begin recording the window's run to ``path``; ``ValueError`` or ``OSError`` if it cannot start.
+
+        The film shows the main trajectory from t = 0 in real time; with ``request.with_plots``
+        also x(t) and the phase plane (with every seed's dot) as the window draws them now.
+        """
+        from springlab.app.files.recording import RecordingJob
+        from springlab.app.files.video_file import video_settings
+        from springlab.app.views.recording_frames import FrameComposer
+
+        w = self.window
+        w.flush_redraw()
+        run = w.state.run
+        settings = video_settings(path, request.size, request.fps, request.duration, longest=run.t_end)
+        if w.solution is None:
+            raise ValueError("there is no trajectory to record")
+        demo = getattr(w, "demo", None)
+        hidden = demo.cursors.items if demo is not None else ()
+        plots = (w.time_plot, w.phase_plot) if request.with_plots else None
+        composer = FrameComposer(settings.size, w.theme, w.font(), w.state.oscillator, w.solution, run.dt,
+                                 plots=plots, hidden=hidden, seed_runs=w.seed_runs, seeds=w.seeds.seeds)
+        job = RecordingJob(settings, composer.frame, self)
+        for signal in (job.finished, job.failed, job.cancelled):
+            signal.connect(lambda *_: composer.close())
+        try:
+            job.start()
+        except BaseException:
+            composer.close()
+            raise
+        return job
+
+    def record_animation(self, request: RecordRequest, path: str | os.PathLike) -> RecordingJob | None:
+        """Record to ``path`` (its suffix made to match ``request.kind``) behind a progress dialog with Cancel."""
+        path = Path(path)
+        if path.suffix.lower() != f".{request.kind}":
+            path = path.with_name(path.name + f".{request.kind}")
+        try:
+            job = self.start_recording(request, path)
+        except (OSError, ValueError) as error:
+            self.show_error("Cannot record the animation", f"{path}: {getattr(error, 'strerror', None) or error}")
+            return None
+        self.recording = job
+        self.last_directory = str(path.parent)
+        progress = QProgressDialog(f"Recording {path.name}…", "Cancel", 0, job.total, self.window)
+        progress.setObjectName("record_progress")
+        progress.setWindowTitle("Record animation")
+        progress.setWindowModality(Qt.WindowModality.WindowModal)
+        progress.setAutoClose(False)
+        progress.setAutoReset(False)
+        progress.setMinimumDuration(0)
+        progress.canceled.connect(job.cancel)
+        job.progress.connect(lambda done, total: self._show_progress(progress, done, total))
+        for signal in (job.finished, job.failed, job.cancelled):
+            signal.connect(lambda *_: self._recording_ended(job, progress))
+        self.progress = progress
+        progress.show()
+        return job
+
+    def _show_progress(self, progress: QProgressDialog, done: int, total: int) -> None:
+        progress.setValue(done)
+        progress.setLabelText(f"Recording {self.recording.settings.path.name if self.recording else ''}: "
+                              f"frame {done:,} of {total:,}")
+
+    def _recording_ended(self, job: RecordingJob, progress: QProgressDialog) -> None:
+        progress.canceled.disconnect(job.cancel)  # closing the dialog would report a cancel
+        progress.close()
+        progress.deleteLater()
+        self.progress = None
+        self.recording = None
+        bar = self.window.statusBar()
+        if job.outcome == "finished":
+            bar.showMessage(f"Recorded {job.settings.path.name} ({job.total:,} frames)", 6000)
+        elif job.outcome == "cancelled":
+            bar.showMessage("Recording cancelled", 4000)
+        else:
+            self.show_error("Cannot record the animation", job.message)
+
+    def record_dialog(self) -> bool:
+        """File ▸ Record animation…: ask what and where, then record."""
+        request = self.ask_record_options(self.window.state.run.t_end)
+        if request is None:
+            return False
+        suggested = Path(self.last_directory) / f"springlab-animation.{request.kind}"
+        path = self.ask_path(request.kind, str(suggested))
+        return self.record_animation(request, path) is not None if path else False
+
+    def _record_options(self, run_duration: float) -> RecordRequest | None:
+        dialog = RecordDialog(run_duration, self.window)
+        return dialog.request() if dialog.exec() == QDialog.DialogCode.Accepted else None
+
     def copy(self, target: str) -> None:
         _export().copy_image(self.target(target))
         self.window.statusBar().showMessage("Copied the plot image to the clipboard", 4000)
@@ -173,15 +276,15 @@ class ExportCommands(QObject):
         return dialog.request() if dialog.exec() == QDialog.DialogCode.Accepted else None
 
     def _dialog_path(self, kind: str, suggested: str) -> str | None:
-        filters = {"png": "PNG images (*.png)", "svg": "SVG drawings (*.svg)", "csv": "CSV files (*.csv)"}
+        filters = {"png": "PNG images (*.png)", "svg": "SVG drawings (*.svg)", "csv": "CSV files (*.csv)",
+                   "mp4": "MP4 videos (*.mp4)", "gif": "Animated GIFs (*.gif)"}
         path, _ = QFileDialog.getSaveFileName(self.window, "Export", suggested, filters[kind])
         return path or None
 
 
-def install(window) -> None:
-    """Export entries in File (before Quit) and copy entries in Edit."""
+def install(window) -> ExportCommands:
+    """Export entries in File (before Quit) and copy entries in Edit; the commands are ``window.exports``."""
     commands = ExportCommands(window)
-    window.exports = commands
     file_menu = window.menus["file"]
     quit_action = window.quit_action
     for action in (
@@ -191,6 +294,9 @@ def install(window) -> None:
         window.make_action("Export &data (CSV)…", commands.data_dialog, "Ctrl+Shift+E",
                            "Save t, x, v of the main and every seeded trajectory, with the parameters",
                            "action_export_csv"),
+        window.make_action("&Record animation…", commands.record_dialog, None,
+                           "Save the animation (and the plots, if chosen) as an MP4 video or an animated GIF",
+                           "action_record_animation"),
     ):
         file_menu.insertAction(quit_action, action)
     file_menu.insertSeparator(quit_action)
@@ -200,3 +306,4 @@ def install(window) -> None:
                                       "Put the phase plane on the clipboard as an image", "action_copy_phase"))
     edit.addAction(window.make_action("Copy &x(t) image", lambda: commands.copy("time"), None,
                                       "Put the x(t) plot on the clipboard as an image", "action_copy_time"))
+    return commands
