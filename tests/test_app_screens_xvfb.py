@@ -198,7 +198,7 @@ def test_the_window_manager_sees_the_window_on_screen(probes) -> None:
 def _probe(out: Path) -> None:
     import pyqtgraph as pg
     from PySide6.QtCore import QEventLoop, QPoint, QTimer
-    from PySide6.QtWidgets import QGraphicsView
+    from PySide6.QtWidgets import QDockWidget, QGraphicsView
 
     from springlab.app.shell.main_window import MainWindow, ensure_application
     from springlab.app.state.presets import PRESETS
@@ -225,10 +225,18 @@ def _probe(out: Path) -> None:
                 return
             last = now
 
+    def behind_a_tab(window, view) -> bool:
+        # Qt keeps a dock tabbed behind another "visible", moved above and left of the window.
+        dock = view.parentWidget()
+        while dock is not None and not isinstance(dock, QDockWidget):
+            dock = dock.parentWidget()
+        inside = view.mapTo(window, QPoint(view.width(), view.height()))
+        return dock is not None and bool(window.tabifiedDockWidgets(dock)) and inside.x() < 0 and inside.y() < 0
+
     def plots(window) -> dict[str, list[int]]:
         found = {}
         for view in window.findChildren(QGraphicsView):
-            if view.isVisible() and view.width() > 0:
+            if view.isVisible() and view.width() > 0 and not behind_a_tab(window, view):
                 corner = view.mapToGlobal(QPoint(0, 0))
                 found[view.objectName() or type(view).__name__] = [corner.x(), corner.y(), view.width(),
                                                                    view.height()]

@@ -506,7 +506,7 @@ class MainWindow(QMainWindow):
         self.phase_plot.show_solution(osc, solution, run, cap)
         self.seed_runs = run_seeds(osc, self.seeds.seeds, run, self.phase_plot.escape_box())
         self.phase_plot.show_seeds(self.seeds.seeds, self.seed_runs)
-        self.time_plot.show_solution(solution, self.seeds.seeds, self.seed_runs, cap)
+        self.time_plot.show_solution(solution, self.seeds.seeds, self.seed_runs, cap, oscillator=osc)
         self.time_plot.show_time_cursor(self.phase_plot.field_time if osc.is_driven else None)
         self.seed_panel.set_runs(self.seed_runs)
         self.readout.show_oscillator(osc, (run.x0, run.v0))
