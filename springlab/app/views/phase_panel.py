@@ -265,6 +265,11 @@ class PhasePlot(pg.PlotWidget):
         if self.show_manifolds and self.manifolds.note:
             lines.append(self.manifolds.note)
         self.field_note.setText("\n".join(lines))
+        # Wrapped to the plot's width, so a narrow plane never cuts the note off at its right edge.
+        width = self.getPlotItem().getViewBox().width() - 12
+        self.field_note.setTextWidth(-1)
+        if self.field_note.textItem.boundingRect().width() > width:
+            self.field_note.setTextWidth(max(width, 80.0))
 
     def legend_entries(self) -> list[LegendEntry]:
         """What the legend lists: the nullclines, manifolds and equilibrium kinds drawn now, in that order."""
