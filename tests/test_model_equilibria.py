@@ -263,3 +263,17 @@ def test_find_equilibria_can_keep_only_the_nearest_to_the_middle():
     for bad in (0, -1, 2.5, True, "3"):
         with pytest.raises(ValueError, match="max_count"):
             find_equilibria(pendulum, (-1.0, 1.0), max_count=bad)
+
+
+@pytest.mark.parametrize("k, b, A, omega, t", [(1.0, 0.1, 0.0, 0.0, 0.0), (4.0, 0.5, 1.5, 2.0, 0.7),
+                                                 (-2.0, 0.2, 0.3, 1.0, 2.5), (0.5, 3.0, -1.0, 0.4, 10.0)])
+def test_the_linear_laws_exact_equilibrium_is_the_one_the_root_finder_finds(k, b, A, omega, t):
+    lesson = Oscillator(m=2.0, k=k, b=b, A=A, omega=omega)
+    written = Oscillator(m=2.0, k=k, b=b, A=A, omega=omega, spring="1*k*x")  # the same law, by the general search
+    assert lesson.has_default_laws and not written.has_default_laws
+    exact, searched = find_equilibria(lesson, (-5, 5), t), find_equilibria(written, (-5, 5), t)
+    assert len(exact) == len(searched) == 1
+    assert exact[0].x == pytest.approx(searched[0].x, abs=1e-10)
+    assert exact[0].x == pytest.approx(A * math.sin(omega * t) / k, rel=1e-15, abs=1e-300)
+    assert exact[0].kind == searched[0].kind
+    np.testing.assert_allclose(exact[0].eigenvalues, searched[0].eigenvalues, rtol=1e-9)

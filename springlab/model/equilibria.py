@@ -269,6 +269,10 @@ def find_equilibria(
     if max_count is not None and (isinstance(max_count, bool) or not isinstance(max_count, (int, np.integer))
                                   or max_count < 1):
         raise ValueError(f"max_count must be a positive integer or None; got {max_count!r}")
+    linear = _linear_root(osc, t)
+    if linear is not None:  # the lesson's laws: g(x) = (F(t) - k·x)/m has one root, found exactly
+        found = [(linear, None)] if low <= linear <= high else []
+        return _classified(osc, found, low, high, t, max_count)
     xs = np.linspace(low, high, samples)
     g = _acceleration(osc, xs, t)
     finite = np.isfinite(g)
@@ -291,9 +295,23 @@ def find_equilibria(
     if len(change):
         roots = _refine(osc, xs[change], xs[change + 1], g[change], g[change + 1], t, _ROOT_TOLERANCE * width)
         found.extend((float(root), None) for root in roots if math.isfinite(root))
+    return _classified(osc, found, low, high, t, max_count)
+
+
+def _linear_root(osc: Any, t: float) -> float | None:
+    """The one equilibrium x = F(t)/k of the built-in linear laws (k ≠ 0), or None for any other law."""
+    if not getattr(osc, "has_default_laws", False) or osc.k == 0.0:
+        return None
+    root = osc.A * math.sin(osc.omega * t) / osc.k
+    return root if math.isfinite(root) else None
+
+
+def _classified(osc: Any, found: list[tuple[float, str | None]], low: float, high: float, t: float,
+                max_count: int | None) -> list[Equilibrium]:
+    """The roots ``found`` (x, kind or None) sorted, merged, capped to ``max_count`` and classified."""
     if not found:
         return []
-
+    width = max(abs(low), abs(high), high - low)
     found.sort(key=lambda item: item[0])
     merged: list[tuple[float, str | None]] = []
     for x, kind in found:

@@ -125,13 +125,9 @@ class Oscillator:
                              f"got {type(self.constants).__name__}")
         object.__setattr__(self, "constants", Constants(self.constants))
         for name in LAW_FIELDS:
-            formula = parse_formula(name, getattr(self, name))
-            object.__setattr__(self, name, formula.text)
-            for constant in formula.constant_names():
-                if constant not in self.constants:
-                    raise ValueError(f"{name}: the name {constant!r} is not defined; declare it as a constant of "
-                                     f"the law, e.g. Oscillator(..., constants={{{constant!r}: 1.0}})")
-            _check_somewhere_finite(name, formula, self.constants)
+            text = getattr(self, name)
+            check = _checked_law if isinstance(text, str) else _checked_law.__wrapped__  # refused below, by name
+            object.__setattr__(self, name, check(name, text, self.constants))
 
     # -- the laws ---------------------------------------------------------
     def law(self, name: str) -> Formula:
@@ -312,6 +308,21 @@ def _program(osc: Oscillator) -> LawProgram:
 #: Where a law is tried at construction: a law that is not a number at any of these points is refused.
 _PROBES = {"spring": ("x", np.linspace(-10.0, 10.0, 41)), "damping": ("v", np.linspace(-10.0, 10.0, 41)),
            "forcing": ("t", np.linspace(0.0, 20.0, 41))}
+
+
+@functools.lru_cache(maxsize=256)
+def _checked_law(law: str, text: object, constants: Constants) -> str:
+    """The law's formula text, once its names are declared and it is a number somewhere; else ``ValueError``.
+
+    Cached: a slider moving m, k, b, A or ω builds a new oscillator each step with the same laws.
+    """
+    formula = parse_formula(law, text)
+    for constant in formula.constant_names():
+        if constant not in constants:
+            raise ValueError(f"{law}: the name {constant!r} is not defined; declare it as a constant of "
+                             f"the law, e.g. Oscillator(..., constants={{{constant!r}: 1.0}})")
+    _check_somewhere_finite(law, formula, constants)
+    return formula.text
 
 
 def _check_somewhere_finite(law: str, formula: Formula, constants: Constants) -> None:
