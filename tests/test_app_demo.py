@@ -359,10 +359,10 @@ def test_presentation_zoom_reaches_the_demo(window):
 
 def test_frames_move_items_and_never_simulate(qtbot, window, monkeypatch):
     import springlab.app.compute.comparison_runs as comparison_module
-    import springlab.app.shell.main_window as main_window_module
+    import springlab.app.compute.frame as frame_module
 
     calls = []
-    for module in (main_window_module, comparison_module):
+    for module in (frame_module, comparison_module):
         original = module.simulate
         monkeypatch.setattr(module, "simulate", lambda *a, _f=original, **k: calls.append(1) or _f(*a, **k))
     show_dock(qtbot, window, window.demo.animation_dock)

@@ -201,3 +201,42 @@ def test_undo_and_redo_are_in_the_edit_menu_with_their_shortcuts(window, qtbot):
     undo.trigger()
     assert window.state.oscillator.k != 6.0
     assert undo.shortcut().matches(Qt.Key.Key_Z | Qt.KeyboardModifier.ControlModifier) is not None
+
+
+# -- one compute path: a frame computed from the state alone, published to the views --------------------
+def test_a_frame_is_computed_from_the_state_value_alone(qtbot):
+    from springlab.app.compute.frame import compute_frame
+    from springlab.model import simulate
+
+    state = SimulationState(find_preset("Resonance"))
+    state.set_phase(field_time=3.0)
+    frame = compute_frame(state.session)
+    run = state.run
+    direct = simulate(state.oscillator, run.x0, run.v0, run.t_end, run.dt, run.scheme)
+    assert frame.state is state.session
+    assert (frame.solution.x == direct.x).all() and frame.field_time == 3.0
+    assert frame.seed_runs == {} and frame.messages == ()
+
+
+def test_every_view_draws_the_same_published_frame(window, qtbot):
+    frames = []
+    window.results.ready.connect(frames.append)
+    window.seeds.add(0.5, 0.5)
+    window.flush_redraw()
+    frame = window.results.frame
+    assert frames and frames[-1] is frame
+    assert window.solution is frame.solution
+    assert set(frame.seed_runs) == {seed.id for seed in window.seeds}
+    assert window.seed_panel._runs == frame.seed_runs
+    assert (window.time_plot._solution.x == frame.solution.x).all()
+
+
+def test_seeds_stop_ten_views_away_also_before_the_plane_has_a_view(qtbot):
+    from springlab.app.compute.frame import compute_frame
+    from springlab.app.state.value import Seed
+
+    state = SimulationState(find_preset("Phase plane, undamped"))
+    assert state.session.phase_view is None
+    state.set_seeds((Seed(1, 0.5, 0.0),), "Add seed")
+    frame = compute_frame(state.session)
+    assert frame.seed_runs[1].stop_reason  # run, not refused: the box comes from the run's extent

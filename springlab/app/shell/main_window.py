@@ -27,10 +27,10 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from springlab.app.compute.frame import Results, compute_frame
 from springlab.app.compute.memory import IdleTrimmer, tune_allocator
 from springlab.app.compute.redraw import RedrawScheduler
-from springlab.app.compute.seed_runs import SeedRun, rerun_when_view_grows, run_seeds, seed_duration
-from springlab.app.drawing.auto_range import growth_cap
+from springlab.app.compute.seed_runs import SeedRun, rerun_when_view_grows
 from springlab.app.drawing.plot_style import apply_font_size
 from springlab.app.drawing.theme import LIGHT, THEMES, Theme
 from springlab.app.shell.declared import Action, Panel
@@ -61,7 +61,7 @@ from springlab.app.views.phase_panel import PhasePlot
 from springlab.app.views.readout import Readout
 from springlab.app.views.seed_panel import SeedPanel
 from springlab.app.views.time_panel import TimePlot
-from springlab.model import SCHEMES, Solution, simulate, steady_state_amplitude
+from springlab.model import SCHEMES, Solution
 from springlab.session import ViewRecord
 
 __all__ = ["MainWindow"]
@@ -185,6 +185,10 @@ class MainWindow(QMainWindow):
 
         self._build_menus()
         self.scheduler = RedrawScheduler(self.redraw, self)
+        #: The newest computed frame; every view that draws results subscribes to ``results.ready``.
+        self.results = Results(self)
+        for view in (self.phase_plot, self.time_plot, self.seed_panel, self.readout):
+            self.results.ready.connect(view.show_frame)
         rerun_when_view_grows(self.phase_plot, lambda: self.seed_runs, self.scheduler.request)
         tune_allocator()  # large arrays get pages of their own, so freeing them never leaves holes
         self.memory = IdleTrimmer(self)  # freed arrays go back to the system between bursts
@@ -490,37 +494,22 @@ class MainWindow(QMainWindow):
         self.scheduler.release()
 
     def redraw(self) -> None:
-        """Simulate the current state once and hand the result to both plots."""
+        """Compute the current state once (``compute_frame``) and publish the frame to every view."""
         started = time.perf_counter()
-        osc, run = self.state.oscillator, self.state.run
         try:
-            solution = simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme)
+            frame = compute_frame(self.state.session)
         except ValueError as error:  # the state validates, so this is a last guard
             self._set_banner(str(error))
             return
-        self.solution = solution
+        self.solution, self.seed_runs = frame.solution, dict(frame.seed_runs)
+        osc, run = frame.state.oscillator, frame.state.run
         self.phase_controls.set_driving(osc.omega if osc.is_driven else 0.0, run.t_end)
-        self.phase_plot.set_options(self.state.phase, self.phase_controls.field_time)
-        steady = steady_state_amplitude(osc) if osc.is_driven and osc.has_default_laws else None
-        cap = growth_cap(run.x0, run.v0, steady)
-        self.phase_plot.show_solution(osc, solution, run, cap)
-        self.seed_runs = run_seeds(osc, self.seeds.seeds, run, self.phase_plot.escape_box())
-        self.phase_plot.show_seeds(self.seeds.seeds, self.seed_runs)
-        self.time_plot.show_solution(solution, self.seeds.seeds, self.seed_runs, cap, oscillator=osc)
-        self.time_plot.show_time_cursor(self.phase_plot.field_time if osc.is_driven else None)
-        self.seed_panel.set_runs(self.seed_runs)
-        self.readout.show_oscillator(osc, (run.x0, run.v0))
-        messages = [] if solution.ok else [f"{solution.scheme}: {solution.message}"]
-        seed_time = seed_duration(self.seeds.seeds, run)
-        if seed_time < run.t_end:
-            messages.append(f"Seeds are drawn to t = {seed_time:.3g} s only: {len(self.seeds)} seeds × "
-                            f"{self.state.steps:,} steps is more than a live redraw can take; "
-                            "increase dt, shorten T or delete seeds")
-        self._set_banner("\n".join(messages))
+        self.results.publish(frame)  # the plots, the seed table and the readout draw it
+        self._set_banner("\n".join(frame.messages))
         self.last_redraw_ms = (time.perf_counter() - started) * 1e3
         self.redrawn.emit()
-        preset = self.state.preset_name
-        steps = f"{len(solution) - 1:,} steps of {SCHEMES[solution.scheme].label}"
+        preset = frame.state.preset
+        steps = f"{len(frame.solution) - 1:,} steps of {SCHEMES[frame.solution.scheme].label}"
         self.statusBar().showMessage(f"Preset: {preset} · {steps}" if preset else steps)
 
     def _phase_clicked(self, x: float, v: float, shift: bool) -> None:

@@ -18,6 +18,7 @@ import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor
 
+from springlab.app.compute.frame import Frame
 from springlab.app.compute.seed_runs import SeedRun, escape_box
 from springlab.app.drawing.plot_style import RangeKeeper, apply_theme, configure_plot
 from springlab.app.drawing.screen_curve import ScreenCurve
@@ -186,6 +187,13 @@ class PhasePlot(pg.PlotWidget):
         self.ranges.fit(x_bounds, v_bounds, cap=cap)
         self.trajectory.set_samples(solution.x, solution.v)
         self._refresh_view_dependent()
+
+    def show_frame(self, frame: Frame) -> None:
+        """Draw a computed frame: its options, the main trajectory, the field and the seeds."""
+        state = frame.state
+        self.set_options(state.phase, frame.field_time)
+        self.show_solution(state.oscillator, frame.solution, state.run, frame.cap)
+        self.show_seeds(state.seeds, frame.seed_runs)
 
     def show_seeds(self, seeds, runs: dict[int, SeedRun]) -> None:
         self._runs = runs

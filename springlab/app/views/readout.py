@@ -248,6 +248,11 @@ class Readout(QWidget):
         grid.setColumnStretch(4, 1)
         self.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
 
+    def show_frame(self, frame) -> None:
+        """The figures of a computed frame's oscillator, linearised near its start."""
+        run = frame.state.run
+        self.show_oscillator(frame.state.oscillator, (run.x0, run.v0))
+
     def show_oscillator(self, osc: Oscillator, state: tuple[float, float] | None = None) -> None:
         """Show what ``osc`` means; ``state`` = (x₀, v₀) picks the equilibrium nonlinear laws are linearised at."""
         for key, text in describe(osc, state).items():

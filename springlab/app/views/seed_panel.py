@@ -117,6 +117,10 @@ class SeedPanel(QWidget):
         self._theme = theme
         self.refresh()
 
+    def show_frame(self, frame) -> None:
+        """Why each seed of a computed frame stopped."""
+        self.set_runs(frame.seed_runs)
+
     def set_runs(self, runs: dict[int, SeedRun]) -> None:
         """Show why each trajectory stopped."""
         self._runs = runs

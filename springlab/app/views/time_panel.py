@@ -10,6 +10,7 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent
 
+from springlab.app.compute.frame import Frame
 from springlab.app.compute.seed_runs import SeedRun
 from springlab.app.drawing.plot_style import RangeKeeper, apply_theme, configure_plot
 from springlab.app.drawing.screen_curve import ScreenCurve
@@ -64,6 +65,12 @@ class TimePlot(pg.PlotWidget):
         self.curve.set_samples(solution.t, solution.x)
         self.seed_layer.show(seeds, runs)
         self.measure.show_solution(solution, oscillator)
+
+    def show_frame(self, frame: Frame) -> None:
+        """Draw a computed frame: x(t) of the run and the seeds, and the field time of a driven system."""
+        state = frame.state
+        self.show_solution(frame.solution, state.seeds, frame.seed_runs, frame.cap, oscillator=state.oscillator)
+        self.show_time_cursor(frame.field_time if state.oscillator.is_driven else None)
 
     def set_oscillator(self, oscillator: Oscillator | None) -> None:
         """The oscillator of the solution shown, for the transient/steady split of linear laws."""

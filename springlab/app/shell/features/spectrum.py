@@ -1,6 +1,6 @@
 """Feature: the spectrum and Lyapunov exponent dock (its panel is built when the dock is first shown).
 
-The panel gets the window's run after every redraw, and draws it when on
+The panel gets the run of every frame the window computes, and draws it when on
 screen: a tab behind another catches up when it comes to the front.
 """
 
@@ -13,7 +13,7 @@ def _build(window):
     from springlab.app.views.spectrum_panel import SpectrumPanel
 
     panel = SpectrumPanel(window.state, window.theme, window)
-    window.redrawn.connect(lambda: panel.set_solution(window.solution))
+    window.results.ready.connect(lambda frame: panel.set_solution(frame.solution))
     panel.set_solution(window.solution)
     window.docks["spectrum"].visibilityChanged.connect(lambda shown: panel.refresh() if shown else None)
     return panel
