@@ -80,7 +80,7 @@ def record(settings: VideoSettings, render) -> RecordingJob:
     ("film.gif", (3840, 3840), 30, 5.0, "at most 3840×2160 in all; got 3840×3840"),
     ("film.gif", (32, 720), 30, 5.0, "64 to 3840"),
     ("film.mp4", (1281, 720), 30, 5.0, "an MP4 needs an even width and height"),
-    ("film.mp4", (1280, 720), 30, 0.0, "more than 0 s and at most the run's T = 12 s; got 0.0 s"),
+    ("film.mp4", (1280, 720), 30, 0.0, "more than 0 s and at most the run's T = 12 s; got 0 s"),
     ("film.mp4", (1280, 720), 30, 12.5, "at most the run's T = 12 s; got 12.5 s"),
     ("film.mp4", (1280, 720), 30, math.nan, "more than 0 s"),
 ])
@@ -284,6 +284,16 @@ def test_the_dialog_defaults_and_choices(qtbot):
     assert dialog.duration_box.maximum() == pytest.approx(37.7)
 
 
+def test_the_dialog_never_asks_for_more_than_the_run(qtbot):
+    run = 37.69911184307752  # the lesson's 12π: the spin box shows it as 37.7
+    dialog = RecordDialog(run)
+    qtbot.addWidget(dialog)
+    dialog.whole_run.setChecked(False)
+    dialog.duration_box.setValue(dialog.duration_box.maximum())
+    assert dialog.request().duration == run
+    video_settings("film.mp4", (1280, 720), 30, dialog.request().duration, longest=run)  # accepted
+
+
 # -- the command line ------------------------------------------------------------------------------
 def run(*args: str) -> subprocess.CompletedProcess:
     env = dict(os.environ)
@@ -321,5 +331,5 @@ def test_a_film_longer_than_the_run_is_one_line(tmp_path):
     assert result.returncode == 2
     assert result.stderr.strip().splitlines() == [
         f"springlab: cannot record {tmp_path / 'film.mp4'}: the duration must be more than 0 s and at most "
-        "the run's T = 60 s; got 100.0 s"]
+        "the run's T = 60 s; got 100 s"]
     assert list(tmp_path.iterdir()) == []

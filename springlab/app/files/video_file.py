@@ -94,8 +94,9 @@ def video_settings(path: str | os.PathLike, size: tuple[int, int], fps: int, dur
                          f"got {width}×{height}")
     limit = MAX_DURATION if longest is None else min(MAX_DURATION, longest)
     if not (isinstance(duration, (int, float)) and math.isfinite(duration) and 0 < duration <= limit * (1 + 1e-9)):
-        what = f"the run's T = {limit:.4g} s" if longest is not None and longest < MAX_DURATION else f"{limit:g} s"
-        raise ValueError(f"the duration must be more than 0 s and at most {what}; got {duration} s")
+        what = f"the run's T = {limit:.6g} s" if longest is not None and longest < MAX_DURATION else f"{limit:g} s"
+        got = f"{duration:.6g}" if isinstance(duration, (int, float)) else repr(duration)
+        raise ValueError(f"the duration must be more than 0 s and at most {what}; got {got} s")
     return VideoSettings(path, (width, height), int(fps), float(duration))
 
 

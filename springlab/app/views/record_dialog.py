@@ -101,7 +101,8 @@ class RecordDialog(QDialog):
 
     @property
     def duration(self) -> float:
-        return self.run_duration if self.whole_run.isChecked() else self.duration_box.value()
+        """The chosen length [s]; the spin box rounds to 0.1 s, so it is held to the run's T."""
+        return self.run_duration if self.whole_run.isChecked() else min(self.duration_box.value(), self.run_duration)
 
     def _update(self) -> None:
         self.duration_box.setEnabled(not self.whole_run.isChecked())
