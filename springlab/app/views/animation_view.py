@@ -158,7 +158,7 @@ class AnimationView(QGraphicsView):
         self.drag_arrow = QGraphicsPathItem()
         self.drag_arrow.setZValue(40)
         self.drag_arrow.setVisible(False)
-        self.drag_label = _Label("", anchor=(0.5, 1.0))
+        self.drag_label = _Label("", anchor=(0.0, 0.0))
         self.drag_label.setZValue(41)
         self.drag_label.setVisible(False)
         scene.addItem(self.drag_arrow)
@@ -514,19 +514,23 @@ class AnimationView(QGraphicsView):
         if self.mode == "pendulum":
             start, direction = self.pendulum.bob_centre, self.pendulum.tangent()
         else:
-            start, direction = QPointF(self.block.pos().x(), -self.side / 2), QPointF(1.0, 0.0)
+            face = self.block.pos().x() + math.copysign(self.side / 2, v0)  # from the face it pushes
+            start, direction = QPointF(face, -self.side / 2), QPointF(1.0, 0.0)
         self.drag_arrow.setPath(arrow_path(start, direction, length))
         self.drag_arrow.setVisible(True)
         self._show_drag_label(f"v₀ = {v0:.2f} {unit}")
         self.state.update(v0=v0)
 
     def _show_drag_label(self, text: str) -> None:
+        """The value being set, in the corner: under the pendulum's readouts, or beside the time above the spring."""
+        metrics = QFontMetricsF(self.time_label.font())
+        pixel = 1.0 / max(self.transform().m11(), 1e-9)
         if self.mode == "pendulum":
-            anchor = self.pendulum.bob_centre + QPointF(0.0, -self.pendulum.radius - 10.0)
+            offset = QPointF(0.0, (1 + len(self.pendulum.readouts)) * metrics.height() * pixel)
         else:
-            anchor = QPointF(self.block.pos().x(), self._top() - 40.0)
+            offset = QPointF((self.time_label.boundingRect().width() + 2 * metrics.height()) * pixel, 0.0)
         self.drag_label.setText(text.replace("-", "−"))
-        self.drag_label.setPos(anchor)
+        self.drag_label.setPos(self.time_label.pos() + offset)
         self.drag_label.setVisible(True)
 
     # -- fit ----------------------------------------------------------------
@@ -546,7 +550,7 @@ class AnimationView(QGraphicsView):
         widest = max([metrics.horizontalAdvance(format_angle(-12.34))]
                      + [label.boundingRect().width() for label in labels])
         band_width = widest + 2 * LABEL_MARGIN
-        band_height = line * len(labels) + 2 * LABEL_MARGIN
+        band_height = line * (len(labels) + 1) + 2 * LABEL_MARGIN  # and a line for a drag's value
         viewport = self.viewport()
         width, height = max(viewport.width(), 1), max(viewport.height(), 1)
         wide, high = PENDULUM_RECT.width(), PENDULUM_RECT.height()
