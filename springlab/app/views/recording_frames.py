@@ -164,9 +164,16 @@ class FrameComposer:
             i = sample_index(t, self.dt, len(solution.t))
             t_i = float(solution.t[i])
             self.animation.show_sample(t_i, float(solution.x[i]), float(driving_force(self.oscillator, t_i)))
-            viewport = self.animation.viewport().rect()
-            self.animation.render(painter, QRectF(self.layout["animation"]), viewport,
-                                  Qt.AspectRatioMode.KeepAspectRatio)
+            # QWidget.render under the painter's scale, as for the plots: QGraphicsView.render would
+            # scale the drawing but not its labels of a fixed pixel size.
+            area = self.layout["animation"]
+            painter.save()
+            painter.translate(area.topLeft())
+            painter.scale(self.scale, self.scale)
+            view = self.animation
+            QWidget.render(view, painter, QPoint(), QRegion(QRect(0, 0, view.width(), view.height())),
+                           QWidget.RenderFlag.DrawChildren)
+            painter.restore()
             if self.backdrops:
                 self._draw_plots(painter, t)
         finally:
