@@ -67,6 +67,15 @@ def test_a_formula_law_matches_the_built_in_kernels_bit_for_bit():
                                       simulate(built_in, 3, 3, T, DT, scheme).x)
 
 
+def test_two_laws_that_are_the_same_parameter_compile():
+    """Found by the soak: spring "k" and damping "k" loaded register k twice in one function (LLVM refused)."""
+    osc = Oscillator(m=2.0, k=3.0, spring="k", damping="k")
+    assert osc.program.native is not None
+    run = simulate(osc, 1.0, 0.0, 1.0, 0.001, "rk4")
+    assert run.ok
+    assert run.x[-1] == pytest.approx(1.0 - 0.5 * (2 * 3.0 / 2.0) * 1.0**2)  # a = -(k + k)/m, constant
+
+
 def test_an_undeclared_name_says_how_to_declare_it():
     with pytest.raises(ValueError, match=r"^spring: the name 'eps' is not defined; declare it as a constant of the "
                                          r"law, e.g. Oscillator\(\.\.\., constants=\{'eps': 1\.0\}\)"):

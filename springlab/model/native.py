@@ -190,7 +190,8 @@ def emit_ir(restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray, num
             return _number(numbers[slot])
         extra.append(f"  %p{slot} = getelementptr double, double* %reg, i64 {slot}")
         extra.append(f"  %o{slot} = load double, double* %p{slot}")
-        return f"%o{slot}"
+        known[slot] = f"%o{slot}"  # loaded once: two laws may be the same register (spring k, damping k)
+        return known[slot]
 
     spring = output(int(outputs[0]), values, restoring_lines)
     damping = output(int(outputs[1]), values, restoring_lines)
