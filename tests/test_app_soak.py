@@ -1110,6 +1110,32 @@ def test_scheme_comparison_survives_a_reference_that_diverges_first(qtbot, windo
     assert set(panel.errors) == {"euler", "euler-cromer"}
 
 
+def test_scheme_comparison_survives_an_exact_solution_that_overflows(qtbot, window):
+    """Found by the soak: negative damping made the exact solution overflow to NaN, and the error plot's
+    range NaN ("Cannot set range [nan, nan]"): the reference ends where it stops being a number."""
+    from springlab.app.views.comparison_panel import ComparisonPanel
+    from springlab.model import Oscillator
+
+    panel = ComparisonPanel(window.theme)
+    qtbot.addWidget(panel)
+    panel.set_active(True)
+    with qtbot.capture_exceptions() as exceptions:
+        panel.set_case(Oscillator(m=0.1, k=1.0, b=-5.0), dataclasses.replace(window.state.run, x0=1.0, v0=0.0,
+                                                                            t_end=1400.0))
+        qtbot.waitUntil(lambda: not panel.pending, timeout=10_000)
+    if exceptions:
+        raise exceptions[0][1]
+    assert "exact solution overflows after t = " in panel.note.text()
+    assert np.isfinite(panel.exact[1]).all() and len(panel.exact[1]) < 1400.0 / panel.dt
+    low, high = panel.error_plot.getPlotItem().getViewBox().viewRange()[1]
+    assert np.isfinite(low) and np.isfinite(high)
+    # And an error that is not a number where the run ended is left out of the plot's range.
+    from springlab.app.compute.comparison_runs import _error_range
+
+    bottom, top = _error_range({"euler": np.array([1e-3, 1.0, np.inf]), "rk4": np.array([np.nan, 1e-6])})
+    assert top == 0.0 and np.isfinite(bottom)
+
+
 def test_resonance_sweeps_that_all_diverge_draw_quietly(qtbot):
     from springlab.app.drawing.theme import LIGHT
     from springlab.app.state.simulation import SimulationState

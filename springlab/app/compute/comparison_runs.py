@@ -78,6 +78,11 @@ def _reference(case: Case, notes: list[str]) -> tuple[tuple[np.ndarray, np.ndarr
     t = np.arange(round(case.t_end / case.dt) + 1) * case.dt
     try:
         x, _ = exact_solution(case.oscillator, case.x0, case.v0, t)
+        finite = np.isfinite(x)
+        if not finite.all():  # an exponential growth that overflows: compare where it is a number
+            end = int(np.argmin(finite))
+            notes.append(f"The exact solution overflows after t = {t[end - 1]:g} s; errors are shown up to there.")
+            t, x = t[:end], x[:end]
         return (t, x), "exact"
     except ValueError as error:
         refine = _refinement(case)
@@ -88,7 +93,8 @@ def _reference(case: Case, notes: list[str]) -> tuple[tuple[np.ndarray, np.ndarr
 
 
 def _error_range(errors: dict[str, np.ndarray]) -> tuple[float, float] | None:
-    chosen = [e for e in errors.values() if len(e)]
+    chosen = [e[np.isfinite(e)] for e in errors.values()]
+    chosen = [e for e in chosen if len(e)]
     if not chosen:
         return None
     everything = np.concatenate(chosen)
