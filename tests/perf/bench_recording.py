@@ -6,9 +6,11 @@ without. Prints the median over a few runs of the wall time and of the
 process's CPU time (``time.process_time``: the GUI thread and the encoder's
 threads together), beside two baselines: the film's own length (10 s: a
 recording faster than that keeps up with real time) and drawing the 300
-frames alone without encoding them. Also the longest the event loop went
-without turning while recording (a 5-ms timer's largest gap), which is what
-the window's responsiveness depends on, and the file's size.
+frames alone without encoding them. Also how long starting takes (the plots
+are painted for the film then, holding the event loop), the longest the event
+loop went without turning after that (a 5-ms timer's largest gap; idle, the
+same timer's largest gap is printed as its baseline), which is what the
+window's responsiveness depends on, and the file's size.
 Not collected by pytest (the name does not start with ``test_``).
 """
 
@@ -77,6 +79,15 @@ class Gaps:
         return self.largest
 
 
+def idle_gap(gaps: Gaps, seconds: float = 2.0) -> float:
+    gaps.start()
+    end = time.perf_counter() + seconds
+    while time.perf_counter() < end:
+        QApplication.processEvents()
+        time.sleep(0.001)
+    return gaps.stop()
+
+
 def timed(call) -> tuple[float, float]:
     wall, cpu = time.perf_counter(), time.process_time()
     call()
@@ -106,8 +117,10 @@ def main() -> None:
     frames = round(DURATION * FPS)
     print(f"{DURATION:g}-s recording, {SIZE[0]}×{SIZE[1]} at {FPS} fps ({frames} frames); "
           f"median of {REPEATS} runs; {os.cpu_count()} CPUs")
-    print(f"{'what':44} {'wall':>9} {'CPU':>9} {'per frame':>10} {'loop held':>10} {'file':>9}")
+    print(f"{'what':44} {'wall':>9} {'CPU':>9} {'per frame':>10} {'start':>8} {'loop held':>10} {'file':>9}")
     print(f"{'baseline: the film plays for':44} {DURATION:8.2f}s")
+    print(f"{'baseline: the event loop idle':44} {'':>9} {'':>9} {'':>10} {'':>8} "
+          f"{idle_gap(gaps) * 1e3:8.0f}ms")
     for with_plots in (True, False):
         walls, cpus = zip(*(timed(lambda wp=with_plots: frames_only(win, wp)) for _ in range(REPEATS)), strict=True)
         label = f"baseline: draw the frames only{' (+ plots)' if with_plots else ''}"
@@ -117,17 +130,21 @@ def main() -> None:
         for kind, with_plots in (("mp4", True), ("gif", True), ("mp4", False), ("gif", False)):
             path = Path(folder) / f"film.{kind}"
             request = RecordRequest(kind, SIZE, FPS, DURATION, with_plots)
-            walls, cpus, held = [], [], []
+            walls, cpus, starts, held = [], [], [], []
             for _ in range(REPEATS):
+                wall, cpu = time.perf_counter(), time.process_time()
+                job = win.exports.start_recording(request, path)
+                starts.append(time.perf_counter() - wall)
                 gaps.start()
-                wall, cpu = timed(lambda r=request, p=path: win.exports.start_recording(r, p).wait())
+                job.wait()
                 held.append(gaps.stop())
-                walls.append(wall)
-                cpus.append(cpu)
+                walls.append(time.perf_counter() - wall)
+                cpus.append(time.process_time() - cpu)
             label = f"record {kind.upper()}{' with the plots' if with_plots else ', animation alone'}"
             wall = statistics.median(walls)
             print(f"{label:44} {wall:8.2f}s {statistics.median(cpus):8.2f}s {wall / frames * 1e3:8.1f}ms "
-                  f"{statistics.median(held) * 1e3:8.0f}ms {path.stat().st_size / 2**20:7.1f}MB")
+                  f"{statistics.median(starts) * 1e3:6.0f}ms {statistics.median(held) * 1e3:8.0f}ms "
+                  f"{path.stat().st_size / 2**20:7.1f}MB")
     win.close()
     app.processEvents()
 
