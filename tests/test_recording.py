@@ -125,6 +125,15 @@ def test_frames_keep_their_colours(qapp, tmp_path):
         assert np.max(np.abs(middle - [200, 30, 90])) <= tolerance, (suffix, middle)
 
 
+def test_a_gif_keeps_a_colour_that_appears_only_later(qapp, tmp_path):
+    """The palette comes from frames spread over the film, not the first alone."""
+    settings = video_settings(tmp_path / "late.gif", (160, 120), 10, 2.0)
+    record(settings, lambda t: _filled((160, 120), QColor("white") if t < 1.0 else QColor(200, 30, 90)))
+    frames, *_ = read_film(settings.path)
+    assert tuple(frames[0][60, 80]) == (255, 255, 255)
+    assert tuple(frames[-1][60, 80]) == (200, 30, 90)
+
+
 def _filled(size, colour) -> QImage:
     image = QImage(*size, QImage.Format.Format_RGB32)
     image.fill(colour)

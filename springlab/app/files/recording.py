@@ -81,7 +81,12 @@ class RecordingJob(QObject):
 
     def start(self) -> None:
         """Open the file and begin; ``OSError`` or ``ValueError`` at once if it cannot be opened."""
-        self._encoder = VideoEncoder(self.settings)
+        samples = None
+        if self.settings.kind == "gif":  # its one palette: from frames spread over the film
+            count = self.total
+            samples = [image_pixels(self.render(self.settings.frame_time(n)))
+                       for n in sorted({0, count // 3, 2 * count // 3, count - 1})]
+        self._encoder = VideoEncoder(self.settings, samples)
         self._worker = threading.Thread(target=self._encode, name="springlab-recording", daemon=True)
         self._worker.start()
         self._timer.start()

@@ -3,8 +3,8 @@
 An MP4 holds H.264 (libx264, yuv420p, BT.709, ``+faststart`` so it plays
 while it downloads) and plays in browsers, presentation programs and every
 player; an animated GIF holds 8-bit palette frames, one palette for the
-whole film taken from the first frame's most frequent colours (the theme's
-flat colours, exact), every other colour mapped to its nearest through a
+whole film taken from the most frequent colours of a few frames spread over
+it (the theme's flat colours, exact), every other colour mapped to its nearest through a
 table of 32³ entries. GIF delays are in hundredths of a second, so a frame
 rate that does not divide 100 alternates delays (30 fps: 3, 3, 4 cs) and
 keeps the film's length exact.
@@ -101,7 +101,7 @@ def video_settings(path: str | os.PathLike, size: tuple[int, int], fps: int, dur
 
 
 def gif_palette(pixels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The film's palette from a first frame (H × W × 4, BGRA) and the table mapping 15-bit colour to it.
+    """The film's palette from sample frames (… × 4 BGRA pixels) and the table mapping 15-bit colour to it.
 
     Returns (palette of 256 ARGB rows, table of 32768 palette indices). The 256 most frequent
     colours are kept exactly; the table sends each 5-bit-per-channel cell to the nearest of them.
@@ -136,7 +136,8 @@ class VideoEncoder:
     Safe to use from one worker thread: PyAV releases the GIL while FFmpeg encodes.
     """
 
-    def __init__(self, settings: VideoSettings) -> None:
+    def __init__(self, settings: VideoSettings, samples: list[np.ndarray] | None = None) -> None:
+        """``samples``: frames a GIF's palette is taken from (default: its first frame)."""
         import av
 
         self.settings = settings
@@ -149,6 +150,8 @@ class VideoEncoder:
         self.frames = 0
         self._table: np.ndarray | None = None
         self._palette: np.ndarray | None = None
+        if samples and settings.kind == "gif":
+            self._palette, self._table = gif_palette(np.concatenate([a.reshape(-1, 4) for a in samples]))
         self._time_base = fractions.Fraction(1, settings.fps)
         width, height = settings.size
         try:
