@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 import pytest
@@ -14,6 +15,8 @@ from springlab.app.shell.workspaces import by_key, main_view_is_largest
 from springlab.app.state.presets import find_preset
 from springlab.app.state.simulation import SimulationState
 from springlab.app.views.basins_panel import BasinsPanel, colour_table
+from springlab.app.views.compute_job import ComputeJob
+from springlab.app.views.compute_row import ComputeRow
 from springlab.app.views.orbit_diagram_panel import OrbitDiagramPanel
 from springlab.app.views.spectrum_panel import SpectrumPanel, verdict
 from springlab.model import simulate
@@ -276,6 +279,52 @@ def test_verdict_words():
     assert "diverged" in verdict(math.nan, math.nan, 1000.0)
 
 
+# -- the compute row's job ---------------------------------------------------------------------------------------
+def job_recording(qtbot):
+    """A ComputeJob on a row, with every start and outcome it reports kept in ``events``."""
+    row = ComputeRow("test", "Compute", "Compute")
+    qtbot.addWidget(row)
+    events = []
+    job = ComputeJob("test", row, row, start=lambda: events.append("start"),
+                     done=lambda key, result: events.append(("done", key, result)),
+                     failed=lambda message: events.append(("failed", message)),
+                     cancelled=lambda: events.append("cancelled"))
+    return job, row, events
+
+
+def test_only_the_newest_job_reports_and_a_failure_names_its_error(qtbot):
+    job, row, events = job_recording(qtbot)
+    release = threading.Event()
+    job.submit(lambda: release.wait(BUSY_TIMEOUT / 1000) and "stale", "first")
+    job.submit(lambda: "fresh", "second")
+    release.set()
+    assert row.busy
+    wait_idle(qtbot, row)  # one worker: the first job's result, were it sent, would have come before
+    assert events == [("done", "second", "fresh")]
+
+    def refuse():
+        raise ValueError("no such orbit")
+
+    job.submit(refuse)
+    wait_idle(qtbot, row)
+    assert events[-1] == ("failed", "ValueError: no such orbit")
+
+
+def test_the_rows_buttons_start_and_cancel_through_the_job(qtbot):
+    job, row, events = job_recording(qtbot)
+    row.compute.click()
+    assert events == ["start"]
+    release = threading.Event()
+    job.submit(lambda: release.wait(BUSY_TIMEOUT / 1000) and "late", "cancelled one")
+    assert row.busy
+    row.cancel.click()
+    release.set()
+    assert not row.busy and events == ["start", "cancelled"]
+    job.submit(lambda: "next", "next one")
+    wait_idle(qtbot, row)  # the cancelled job's result, were it sent, would have come before
+    assert events == ["start", "cancelled", ("done", "next one", "next")]
+
+
 # -- in the window -----------------------------------------------------------------------------------------------
 def test_the_docks_open_from_view_follow_the_theme_and_stop_on_close(qtbot, window):
     actions = {a.objectName(): a for a in window.findChildren(type(window.quit_action))}
@@ -291,7 +340,7 @@ def test_the_docks_open_from_view_follow_the_theme_and_stop_on_close(qtbot, wind
     window.panel("basins").grid.setValue(1000)
     window.panel("basins").compute()
     window.close()
-    assert not window.panel("basins").row.busy and window.panel("basins").runner._closed
+    assert not window.panel("basins").row.busy and window.panel("basins").job.runner._closed
 
 
 def test_the_chaos_workspace_keeps_the_poincare_section_in_front(qtbot, window):

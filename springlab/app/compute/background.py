@@ -48,6 +48,8 @@ class JobContext:
     def __init__(self, runner: BackgroundRunner, generation: int) -> None:
         self._runner = runner
         self.generation = generation
+        #: The model's cancel token of this job, for a ``cancellable`` scope opened inside the job.
+        self.token: CancelToken = _JobToken(self)
 
     @property
     def cancelled(self) -> bool:
@@ -60,7 +62,6 @@ class JobContext:
     def progress(self, fraction: float) -> None:
         self.check()
         self._runner.progressed.emit(self.generation, float(fraction))
-
 
 
 class BackgroundRunner(QObject):
@@ -101,7 +102,7 @@ class BackgroundRunner(QObject):
             if context.cancelled:
                 return
             try:
-                with cancellable(_JobToken(context)):
+                with cancellable(context.token):
                     result = job(context)
             except (Cancelled, CancelledError):
                 return

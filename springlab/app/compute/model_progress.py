@@ -13,26 +13,14 @@ from collections.abc import Callable
 from typing import TypeVar
 
 from springlab.app.compute.background import JobContext
-from springlab.model.work import CancelToken, cancellable
+from springlab.model.work import cancellable
 
 __all__ = ["with_model_progress"]
 
 T = TypeVar("T")
 
 
-class _ContextToken(CancelToken):
-    """Cancelled when the job is (a newer job submitted, or the panel's Cancel)."""
-
-    def __init__(self, context: JobContext) -> None:
-        super().__init__()
-        self._context = context
-
-    @property
-    def cancelled(self) -> bool:
-        return super().cancelled or self._context.cancelled
-
-
 def with_model_progress(context: JobContext, call: Callable[[], T]) -> T:
     """``call()`` with the model's checkpoints reporting to ``context.progress`` and cancelled with the job."""
-    with cancellable(_ContextToken(context), progress=context.progress):
+    with cancellable(context.token, progress=context.progress):
         return call()

@@ -19,13 +19,13 @@ import pyqtgraph as pg
 from PySide6.QtCore import QRectF, Qt
 from PySide6.QtWidgets import QGridLayout, QLabel, QLineEdit, QPushButton, QSpinBox, QVBoxLayout, QWidget
 
-from springlab.app.compute.background import BackgroundRunner, JobContext
-from springlab.app.compute.model_progress import with_model_progress
 from springlab.app.compute.panel_jobs import PENDING_OPACITY
 from springlab.app.drawing.plot_style import apply_theme, configure_plot
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.simulation import SimulationState
+from springlab.app.views.compute_job import ComputeJob
 from springlab.app.views.compute_row import ComputeRow, angle_wrap, error_text, read_range, short_number
+from springlab.app.views.plot_clicks import ClickThrough, plot_clicks
 
 __all__ = ["BasinsPanel", "attractor_colours", "undecided_colour", "attractor_name", "colour_table"]
 
@@ -64,16 +64,12 @@ def attractor_name(period: int, driven: bool) -> str:
     return "chaotic or quasi-periodic attractor"
 
 
-class BasinPicture(pg.ImageItem):
+class BasinPicture(ClickThrough, pg.ImageItem):
     """The picture; a click on it goes to the panel (it seeds an orbit)."""
 
-    def mouseClickEvent(self, ev) -> None:
-        ev.ignore()
 
-
-class AttractorPoints(pg.ScatterPlotItem):
-    def mouseClickEvent(self, ev) -> None:
-        ev.ignore()
+class AttractorPoints(ClickThrough, pg.ScatterPlotItem):
+    """The attractors' marks; a click on them seeds an orbit, as on the picture."""
 
 
 class BasinsPanel(QWidget):
@@ -102,7 +98,7 @@ class BasinsPanel(QWidget):
         self.markers.setObjectName("basins_attractors")
         self.markers.setZValue(10)
         self.plot.addItem(self.markers)
-        self.plot.scene().sigMouseClicked.connect(self._clicked)
+        plot_clicks(self.plot, lambda x, v: self.seed_at(float(f"{x:.4g}"), float(f"{v:.4g}")))
 
         self.grid = QSpinBox(self)
         self.grid.setObjectName("basins_grid")
@@ -123,8 +119,8 @@ class BasinsPanel(QWidget):
         self.use_view.setVisible(view_range is not None)
         self.use_view.clicked.connect(self.take_view)
         self.row = ComputeRow("basins", "Compute", "Compute the basins (it runs in the background)", self)
-        self.row.compute.clicked.connect(self.compute)
-        self.row.cancel.clicked.connect(self.cancel)
+        self.job = ComputeJob("basins", self.row, self, start=self.compute, done=self._done, failed=self._failed,
+                              cancelled=self._cancelled)
         self.legend = QLabel(self)
         self.legend.setObjectName("basins_legend")
         self.legend.setWordWrap(True)
@@ -153,10 +149,6 @@ class BasinsPanel(QWidget):
         layout.addWidget(self.row)
         layout.addWidget(self.status)
 
-        self.runner = BackgroundRunner("basins", self)
-        self.runner.finished.connect(self._done)
-        self.runner.failed.connect(self._failed)
-        self.runner.progressed.connect(self._progressed)
         state.changed.connect(self._state_changed)
         self.set_region(self.default_region())
         self.set_theme(theme)
@@ -210,33 +202,23 @@ class BasinsPanel(QWidget):
         n = self.grid.value()
         wrap = angle_wrap(osc)
 
-        def job(context: JobContext):
+        def call():
             from springlab.model import basins
 
-            return osc, with_model_progress(context, lambda: basins(osc, xlim, ylim, n, wrap=wrap))
+            return basins(osc, xlim, ylim, n, wrap=wrap)
 
-        self.row.set_busy(True)
+        self.job.submit(call, osc)
         self.image.setOpacity(PENDING_OPACITY if self.result is not None else 1.0)
         self.status.setText(f"Computing {n} × {n} starts…"
                             + (" (faded: the previous picture)" if self.result is not None else ""))
-        self.runner.submit(job)
         return True
 
-    def cancel(self) -> None:
-        self.runner.cancel()
-        self.row.set_busy(False)
+    def _cancelled(self) -> None:
         self._fade()
         self.status.setText("Cancelled: the picture on screen (if any) is the previous one.")
 
-    def _progressed(self, generation: int, fraction: float) -> None:
-        if self.runner.is_current(generation):
-            self.row.set_progress(fraction)
-
-    def _done(self, generation: int, result) -> None:
-        if not self.runner.is_current(generation):
-            return
-        self.row.set_busy(False)
-        self.shown_key, self.result = result
+    def _done(self, key, result) -> None:
+        self.shown_key, self.result = key, result
         self._draw()
         labels = self.result.labels
         found = len(self.result.attractors)
@@ -245,11 +227,9 @@ class BasinsPanel(QWidget):
                             f"{undecided:.0f} % undecided. Click the picture to seed that start in the phase plane.")
         self._state_changed()
 
-    def _failed(self, generation: int, message: str) -> None:
-        if self.runner.is_current(generation):
-            self.row.set_busy(False)
-            self._fade()
-            self.status.setText(f"Could not compute the basins: {error_text(message)}")
+    def _failed(self, message: str) -> None:
+        self._fade()
+        self.status.setText(f"Could not compute the basins: {error_text(message)}")
 
     def _state_changed(self) -> None:
         self._fade()
@@ -330,16 +310,5 @@ class BasinsPanel(QWidget):
         self.status.setText(f"Seed at (x₀, v₀) = ({short_number(x)}, {short_number(v)}) added to the phase plane.")
         return True
 
-    def _clicked(self, event) -> None:
-        if event.button() != Qt.MouseButton.LeftButton:
-            return
-        view = self.plot.getPlotItem().getViewBox()
-        if not view.sceneBoundingRect().contains(event.scenePos()):
-            return
-        event.accept()
-        point = view.mapSceneToView(event.scenePos())
-        self.seed_at(float(f"{point.x():.4g}"), float(f"{point.y():.4g}"))
-
     def shutdown(self) -> None:
-        self.runner.shutdown()
-        self.row.set_busy(False)
+        self.job.shutdown()

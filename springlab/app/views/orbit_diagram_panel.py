@@ -15,7 +15,6 @@ import dataclasses
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -27,14 +26,14 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from springlab.app.compute.background import BackgroundRunner, JobContext
-from springlab.app.compute.model_progress import with_model_progress
 from springlab.app.compute.panel_jobs import PENDING_OPACITY
 from springlab.app.drawing.plot_style import apply_theme, configure_plot
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.simulation import SimulationState
 from springlab.app.state.specs import SPECS
+from springlab.app.views.compute_job import ComputeJob
 from springlab.app.views.compute_row import ComputeRow, angle_wrap, error_text, read_range, short_number
+from springlab.app.views.plot_clicks import ClickThrough, plot_clicks
 from springlab.model import Oscillator
 
 __all__ = ["OrbitDiagramPanel", "BUILT_IN_PARAMETERS", "default_range", "with_parameter"]
@@ -70,12 +69,8 @@ def label_of(name: str) -> str:
     return f"{spec.symbol} [{spec.unit}]" if spec is not None else f"{name} (a constant of the laws)"
 
 
-class DiagramPoints(pg.ScatterPlotItem):
-    """The diagram's points. A click on them goes to the panel (it sets the parameter); pyqtgraph's own
-    point picking would first build an object for each of tens of thousands of points."""
-
-    def mouseClickEvent(self, ev) -> None:
-        ev.ignore()
+class DiagramPoints(ClickThrough, pg.ScatterPlotItem):
+    """The diagram's points; a click on them goes to the panel (it sets the parameter)."""
 
 
 class OrbitDiagramPanel(QWidget):
@@ -102,7 +97,7 @@ class OrbitDiagramPanel(QWidget):
         self.marker.setZValue(20)
         self.marker.setVisible(False)
         self.plot.addItem(self.marker)
-        self.plot.scene().sigMouseClicked.connect(self._clicked)
+        plot_clicks(self.plot, lambda x, _y: self.select(x))
 
         self.parameter = QComboBox(self)
         self.parameter.setObjectName("orbit_parameter")
@@ -135,8 +130,8 @@ class OrbitDiagramPanel(QWidget):
         self.restart.setToolTip("Unticked, each value starts where the previous one ended, following one attractor "
                                 "(hysteresis shows). Ticked, every value starts from (x₀, v₀).")
         self.row = ComputeRow("orbit", "Compute", "Compute the orbit diagram (it runs in the background)", self)
-        self.row.compute.clicked.connect(self.compute)
-        self.row.cancel.clicked.connect(self.cancel)
+        self.job = ComputeJob("orbit-diagram", self.row, self, start=self.compute, done=self._done,
+                              failed=self._failed, cancelled=self._cancelled)
         self.status = QLabel("Choose a parameter and its range, then press Compute.", self)
         self.status.setObjectName("orbit_status")
         self.status.setWordWrap(True)
@@ -163,10 +158,6 @@ class OrbitDiagramPanel(QWidget):
         layout.addWidget(self.row)
         layout.addWidget(self.status)
 
-        self.runner = BackgroundRunner("orbit-diagram", self)
-        self.runner.finished.connect(self._done)
-        self.runner.failed.connect(self._failed)
-        self.runner.progressed.connect(self._progressed)
         self.parameter.currentIndexChanged.connect(self._parameter_chosen)
         state.changed.connect(self._state_changed)
         state.replaced.connect(self._replaced)
@@ -271,37 +262,25 @@ class OrbitDiagramPanel(QWidget):
         wrap = angle_wrap(osc)
         key = self.key(name)
 
-        def job(context: JobContext):
+        def call():
             from springlab.model import orbit_diagram
 
-            return key, with_model_progress(context, lambda: orbit_diagram(
-                osc, name, values, x0=run.x0, v0=run.v0, transient=transient, periods=periods, restart=restart,
-                wrap=wrap))
+            return orbit_diagram(osc, name, values, x0=run.x0, v0=run.v0, transient=transient, periods=periods,
+                                 restart=restart, wrap=wrap)
 
-        self.row.set_busy(True)
+        self.job.submit(call, key)
         if self.diagram is not None:
             self.points.setOpacity(PENDING_OPACITY)
         self.status.setText(f"Computing {len(values)} values × ({transient} + {periods}) periods…"
                             + (" (faded: the previous diagram)" if self.diagram is not None else ""))
-        self.runner.submit(job)
         return True
 
-    def cancel(self) -> None:
-        self.runner.cancel()
-        self.row.set_busy(False)
+    def _cancelled(self) -> None:
         if self.diagram is not None:
             self.points.setOpacity(1.0 if self.shown_key == self.key(self.diagram.parameter) else PENDING_OPACITY)
         self.status.setText("Cancelled: the diagram on screen (if any) is the previous one.")
 
-    def _progressed(self, generation: int, fraction: float) -> None:
-        if self.runner.is_current(generation):
-            self.row.set_progress(fraction)
-
-    def _done(self, generation: int, result) -> None:
-        if not self.runner.is_current(generation):
-            return
-        key, diagram = result
-        self.row.set_busy(False)
+    def _done(self, key: tuple, diagram) -> None:
         self.diagram, self.shown_key = diagram, key
         self._draw()
         positions = diagram.points[:, :, 0]
@@ -316,10 +295,8 @@ class OrbitDiagramPanel(QWidget):
         self.status.setText(text + " Click the diagram to see that orbit.")
         self._state_changed()  # faded, with a note, if the parameters changed while it ran
 
-    def _failed(self, generation: int, message: str) -> None:
-        if self.runner.is_current(generation):
-            self.row.set_busy(False)
-            self.status.setText(f"Could not compute the orbit diagram: {error_text(message)}")
+    def _failed(self, message: str) -> None:
+        self.status.setText(f"Could not compute the orbit diagram: {error_text(message)}")
 
     def _draw(self) -> None:
         diagram = self.diagram
@@ -368,15 +345,5 @@ class OrbitDiagramPanel(QWidget):
         self.status.setText(f"{name} = {value:g}: the phase plane and the Poincaré section show this orbit.")
         return True
 
-    def _clicked(self, event) -> None:
-        if event.button() != Qt.MouseButton.LeftButton:
-            return
-        view = self.plot.getPlotItem().getViewBox()
-        if not view.sceneBoundingRect().contains(event.scenePos()):
-            return
-        event.accept()
-        self.select(view.mapSceneToView(event.scenePos()).x())
-
     def shutdown(self) -> None:
-        self.runner.shutdown()
-        self.row.set_busy(False)
+        self.job.shutdown()

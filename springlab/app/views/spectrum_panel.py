@@ -17,11 +17,10 @@ import pyqtgraph as pg
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QGridLayout, QLabel, QSpinBox, QVBoxLayout, QWidget
 
-from springlab.app.compute.background import BackgroundRunner, JobContext
-from springlab.app.compute.model_progress import with_model_progress
 from springlab.app.drawing.plot_style import apply_theme, configure_plot
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.simulation import SimulationState
+from springlab.app.views.compute_job import ComputeJob
 from springlab.app.views.compute_row import ComputeRow, error_text
 from springlab.model import spectrum
 
@@ -107,8 +106,8 @@ class SpectrumPanel(QWidget):
                                 "longer is more accurate")
         self.row = ComputeRow("spectrum_lyapunov", "Compute λ",
                               "Compute the largest Lyapunov exponent of this motion (in the background)", self)
-        self.row.compute.clicked.connect(self.compute_lyapunov)
-        self.row.cancel.clicked.connect(self.cancel)
+        self.job = ComputeJob("lyapunov", self.row, self, start=self.compute_lyapunov, done=self._done,
+                              failed=self._failed, cancelled=self._cancelled)
         self.lyapunov_label = QLabel("Lyapunov exponent λ: press Compute λ.", self)
         self.lyapunov_label.setObjectName("spectrum_lyapunov")
         self.lyapunov_label.setWordWrap(True)
@@ -128,10 +127,6 @@ class SpectrumPanel(QWidget):
         layout.addWidget(self.row)
         layout.addWidget(self.lyapunov_label)
 
-        self.runner = BackgroundRunner("lyapunov", self)
-        self.runner.finished.connect(self._done)
-        self.runner.failed.connect(self._failed)
-        self.runner.progressed.connect(self._progressed)
         state.changed.connect(self._state_changed)
         self.set_theme(theme)
 
@@ -230,31 +225,20 @@ class SpectrumPanel(QWidget):
         periods = self.periods.value()
         key = self.key()
 
-        def job(context: JobContext):
+        def call():
             from springlab.model import lyapunov_exponent
 
-            return key, with_model_progress(context, lambda: lyapunov_exponent(osc, run.x0, run.v0,
-                                                                                periods=periods))
+            return lyapunov_exponent(osc, run.x0, run.v0, periods=periods)
 
-        self.row.set_busy(True)
+        self.job.submit(call, key)
         self.lyapunov_label.setText(f"Computing λ over {periods} periods…")
-        self.runner.submit(job)
         return True
 
-    def cancel(self) -> None:
-        self.runner.cancel()
-        self.row.set_busy(False)
+    def _cancelled(self) -> None:
         self.lyapunov_label.setText("λ cancelled: press Compute λ to start again.")
 
-    def _progressed(self, generation: int, fraction: float) -> None:
-        if self.runner.is_current(generation):
-            self.row.set_progress(fraction)
-
-    def _done(self, generation: int, result) -> None:
-        if not self.runner.is_current(generation):
-            return
-        self.row.set_busy(False)
-        self.lyapunov_key, self.lyapunov = result
+    def _done(self, key: tuple, result) -> None:
+        self.lyapunov_key, self.lyapunov = key, result
         self._show_lyapunov()
 
     def _show_lyapunov(self) -> None:
@@ -269,15 +253,12 @@ class SpectrumPanel(QWidget):
             text = f"For the previous parameters: {text} Press Compute λ for the current ones."
         self.lyapunov_label.setText(text)
 
-    def _failed(self, generation: int, message: str) -> None:
-        if self.runner.is_current(generation):
-            self.row.set_busy(False)
-            self.lyapunov_label.setText(f"Could not compute λ: {error_text(message)}")
+    def _failed(self, message: str) -> None:
+        self.lyapunov_label.setText(f"Could not compute λ: {error_text(message)}")
 
     def _state_changed(self) -> None:
         if self.lyapunov is not None and not self.row.busy:
             self._show_lyapunov()
 
     def shutdown(self) -> None:
-        self.runner.shutdown()
-        self.row.set_busy(False)
+        self.job.shutdown()
