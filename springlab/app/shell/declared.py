@@ -1,7 +1,7 @@
 """Panels and actions declared as data; the window assembles them.
 
 A feature module (``springlab.app.shell.features``) says what it adds with
-``PANELS`` and ``ACTIONS`` and, for behaviour that needs the window, an
+``MENUS``, ``PANELS`` and ``ACTIONS`` and, for behaviour that needs the window, an
 ``install(window)`` that returns the feature's controller (or ``None``). The
 window builds each declared panel in a dock when the dock is first shown,
 puts each action in its menu with its shortcut, and keeps the controllers in
@@ -18,10 +18,18 @@ from typing import Any
 from PySide6.QtGui import QKeySequence
 from PySide6.QtWidgets import QWidget
 
-__all__ = ["Panel", "Action", "MENUS"]
+__all__ = ["Menu", "Panel", "Action", "MENUS"]
 
 #: The window's top-level menus, by key, in the order of the menu bar.
 MENUS = ("file", "edit", "presets", "view", "help")
+
+
+@dataclass(frozen=True)
+class Menu:
+    """A top-level menu a feature adds, placed before Help; its actions name it by ``key``."""
+
+    key: str
+    title: str
 
 
 @dataclass(frozen=True)
@@ -43,18 +51,22 @@ class Panel:
 
 @dataclass(frozen=True)
 class Action:
-    """A menu entry with a shortcut: ``trigger(window)`` runs when chosen; objectName ``action_<name>``.
+    """A menu entry with a shortcut; objectName ``action_<name>``.
 
-    ``before`` names an action (by its ``name``) that this one goes in front of
-    in the same menu; without it the entry goes at the menu's end.
+    ``trigger(window)`` runs when it is chosen; a ``checkable`` action calls
+    ``trigger(window, checked)`` whenever it is toggled, in code or by the user.
+    ``before`` names actions (by ``name``) to put this one in front of, the
+    first that exists in the menu; without one the entry goes at the end.
     """
 
     name: str
     text: str
-    trigger: Callable[[Any], object]
+    trigger: Callable[..., object]
     menu: str
     #: A key sequence ("Ctrl+E"), a platform's standard key, or several.
     shortcut: str | QKeySequence.StandardKey | tuple[str | QKeySequence.StandardKey, ...] = ()
     tip: str = ""
-    before: str = ""
+    before: tuple[str, ...] = ()
     separator_after: bool = False
+    checkable: bool = False
+    checked: bool = False

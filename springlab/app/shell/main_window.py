@@ -19,6 +19,7 @@ from PySide6.QtWidgets import (
     QFrame,
     QLabel,
     QMainWindow,
+    QMenu,
     QScrollArea,
     QSizePolicy,
     QSplitter,
@@ -33,7 +34,7 @@ from springlab.app.compute.redraw import RedrawScheduler
 from springlab.app.compute.seed_runs import SeedRun, rerun_when_view_grows
 from springlab.app.drawing.plot_style import apply_font_size
 from springlab.app.drawing.theme import LIGHT, THEMES, Theme
-from springlab.app.shell.declared import Action, Panel
+from springlab.app.shell.declared import Action, Menu, Panel
 from springlab.app.shell.features import install_features
 from springlab.app.shell.lazy_panel import LazyPanel, after_next_paint
 from springlab.app.shell.side_dock import add_side_dock
@@ -355,17 +356,38 @@ class MainWindow(QMainWindow):
         self.docks[panel.name] = dock
         return dock
 
+    def add_declared_menu(self, declared: Menu) -> QMenu:
+        """A declared top-level menu, before Help."""
+        menu = self.add_menu(declared.title)
+        menu.setObjectName(f"menu_{declared.key}")
+        self.menus[declared.key] = menu
+        return menu
+
     def add_declared_action(self, declared: Action) -> QAction:
-        """Put a declared action in its menu, before the entry it names, with its shortcut(s)."""
+        """Put a declared action in its menu, before the first entry it names that exists, with its shortcut(s)."""
         shortcuts = list(declared.shortcut) if isinstance(declared.shortcut, tuple) else [declared.shortcut]
-        action = self.make_action(declared.text, lambda _=False, d=declared: d.trigger(self),
-                                  [s for s in shortcuts if s] or None, declared.tip, f"action_{declared.name}")
+        if declared.checkable:
+            action = self.make_action(declared.text, lambda _=False: None, [s for s in shortcuts if s] or None,
+                                      declared.tip, f"action_{declared.name}")
+            action.setCheckable(True)
+            action.setChecked(declared.checked)
+            action.toggled.connect(lambda on, d=declared: d.trigger(self, on))
+        else:
+            action = self.make_action(declared.text, lambda _=False, d=declared: d.trigger(self),
+                                      [s for s in shortcuts if s] or None, declared.tip, f"action_{declared.name}")
         menu = self.menus[declared.menu]
-        anchor = next((a for a in menu.actions() if a.objectName() == f"action_{declared.before}"), None) \
-            if declared.before else None
+        names = {a.objectName(): a for a in menu.actions()}
+        anchor = next((names[f"action_{name}"] for name in declared.before if f"action_{name}" in names), None)
         menu.insertAction(anchor, action)
         if declared.separator_after:
             menu.insertSeparator(anchor)
+        return action
+
+    def action(self, name: str) -> QAction:
+        """The window's action ``action_<name>`` (``KeyError`` if there is none)."""
+        action = self.findChild(QAction, f"action_{name}")  # a dock's View toggle is the dock's child
+        if action is None:
+            raise KeyError(f"no action {name!r}")
         return action
 
     def panel(self, name: str) -> QWidget:
@@ -464,6 +486,8 @@ class MainWindow(QMainWindow):
             themes.addAction(action)
         view.addAction(self.parameter_dock.toggleViewAction())
         view.addAction(self.seed_dock.toggleViewAction())
+        #: The side panels' toggles follow this separator; features put their own docks' toggles before it.
+        self.panels_separator = view.addSeparator()
 
         help_menu = bar.addMenu("&Help")
         self.menus = {"file": file_menu, "edit": edit, "presets": presets, "view": view, "help": help_menu}

@@ -1,7 +1,8 @@
 """Optional window features: each module here declares what it adds.
 
 Every module in this package is assembled into each ``MainWindow``, in name
-order, after the core panels and menus exist: its ``PANELS`` become docks
+order, after the core panels and menus exist: its ``MENUS`` go before Help,
+its ``PANELS`` become docks
 built on first show, its ``ACTIONS`` menu entries with shortcuts (see
 ``springlab.app.shell.declared``), and its ``install(window)``, if any,
 returns the feature's controller, kept in ``window.features[<module name>]``.
@@ -19,6 +20,8 @@ __all__ = ["install_features"]
 def install_features(window) -> None:
     for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
         module = importlib.import_module(f"{__name__}.{info.name}")
+        for menu in getattr(module, "MENUS", ()):
+            window.add_declared_menu(menu)
         for panel in getattr(module, "PANELS", ()):
             window.add_panel(panel)
         for action in getattr(module, "ACTIONS", ()):

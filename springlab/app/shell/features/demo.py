@@ -21,6 +21,7 @@ from PySide6.QtCore import QEvent, QObject, Qt, QTimer
 from PySide6.QtWidgets import QAbstractSpinBox, QDockWidget, QHBoxLayout, QWidget
 
 from springlab.app.drawing.theme import Theme
+from springlab.app.shell.declared import Action, Menu
 from springlab.app.shell.lazy_panel import after_next_paint
 from springlab.app.views.animation_view import AnimationView
 from springlab.app.views.playback import (
@@ -168,43 +169,26 @@ class ClassroomDemo(QObject):
 
     # -- window hooks ---------------------------------------------------------
     def _build_actions(self) -> None:
+        """Bind the declared Demo actions to the controls, and list the demo's docks in Demo and View."""
         w = self.window
-        menu = w.add_menu("&Demo")
-        self.menu = menu
-        self.play_action = w.make_action("&Play / pause", self.clock.toggle, "Space",
-                                         "Play or pause the animation and the time cursors", "action_play_pause")
-        self.play_action.setShortcutContext(Qt.ShortcutContext.WindowShortcut)
-        restart = w.make_action("&Restart", self.clock.restart, "Home", "Back to t = 0", "action_restart")
-        faster = w.make_action("&Faster", lambda: self.step_speed(+1), "]", "Play faster (up to 4×)",
-                               "action_faster")
-        slower = w.make_action("&Slower", lambda: self.step_speed(-1), "[", "Play slower (down to 0.1×)",
-                               "action_slower")
-        # Checkable actions follow ``toggled`` (set in code or by the user), not ``triggered``.
-        self.loop_action = w.make_action("&Loop", lambda: None, None,
-                                         "Start again at the end instead of stopping", "action_loop")
-        self.loop_action.setCheckable(True)
+        self.menu = w.menus["demo"]
+        self.play_action = w.action("play_pause")
+        self.loop_action = w.action("loop")
         self.loop_action.toggled.connect(self.controls.loop.setChecked)
         self.controls.loop.toggled.connect(self.loop_action.setChecked)
-        self.cursor_action = w.make_action("Time &cursor in the plots", lambda: None, None,
-                                           "Show the playback time as a line on x(t) and dots on the phase plane",
-                                           "action_time_cursor")
-        self.cursor_action.setCheckable(True)
-        self.cursor_action.setChecked(True)
-        self.cursor_action.toggled.connect(self.cursors.set_visible)
-        self.cursor_action.toggled.connect(lambda _on: self.show_time(self.clock.t))
-        for action in (self.play_action, restart, faster, slower):
-            menu.addAction(action)
-        menu.addSeparator()
-        menu.addAction(self.loop_action)
-        menu.addAction(self.cursor_action)
-        menu.addSeparator()
+        self.cursor_action = w.action("time_cursor")
         view = w.menus["view"]
-        view.addSeparator()
+        view.insertSeparator(w.panels_separator)
         for dock in (self.animation_dock, self.energy_dock, self.comparison_dock):
             toggle = dock.toggleViewAction()
             toggle.setObjectName(f"action_show_{dock.objectName()}")
-            menu.addAction(toggle)
-            view.addAction(toggle)
+            self.menu.addAction(toggle)
+            view.insertAction(w.panels_separator, toggle)
+
+    def show_cursors(self, on: bool) -> None:
+        """The playback time as a line on x(t) and dots on the phase plane, or not."""
+        self.cursors.set_visible(on)
+        self.show_time(self.clock.t)
 
     def _watch_spin_boxes(self) -> None:
         for box in self.window.findChildren(QAbstractSpinBox):
@@ -310,6 +294,24 @@ class ClassroomDemo(QObject):
             self.animation.show_sample(t_i, float(solution.x[i]), float(driving_force(w.state.oscillator, t_i)))
         if not self._stale["energy"] and self.showing["energy"]:
             self.energy.show_index(i)
+
+
+MENUS = (Menu("demo", "&Demo"),)
+
+ACTIONS = (
+    Action("play_pause", "&Play / pause", lambda w: w.demo.clock.toggle(), "demo", "Space",
+           "Play or pause the animation and the time cursors"),
+    Action("restart", "&Restart", lambda w: w.demo.clock.restart(), "demo", "Home", "Back to t = 0"),
+    Action("faster", "&Faster", lambda w: w.demo.step_speed(+1), "demo", "]", "Play faster (up to 4×)"),
+    Action("slower", "&Slower", lambda w: w.demo.step_speed(-1), "demo", "[", "Play slower (down to 0.1×)",
+           separator_after=True),
+    # Checkable: called on ``toggled``, set in code or by the user (the controls' Loop box too).
+    Action("loop", "&Loop", lambda w, on: None, "demo", (), "Start again at the end instead of stopping",
+           checkable=True),
+    Action("time_cursor", "Time &cursor in the plots", lambda w, on: w.demo.show_cursors(on), "demo", (),
+           "Show the playback time as a line on x(t) and dots on the phase plane", checkable=True, checked=True,
+           separator_after=True),
+)
 
 
 def install(window) -> ClassroomDemo:

@@ -30,6 +30,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from springlab.app.shell.declared import Action
 from springlab.app.views.record_dialog import RecordDialog, RecordRequest
 
 if TYPE_CHECKING:
@@ -282,28 +283,22 @@ class ExportCommands(QObject):
         return path or None
 
 
+ACTIONS = (
+    Action("export_image", "Export &image…", lambda w: w.exports.image_dialog(), "file", "Ctrl+E",
+           "Save the window or a plot as PNG (e.g. 1920×1080 for slides) or SVG", before=("quit",)),
+    Action("export_csv", "Export &data (CSV)…", lambda w: w.exports.data_dialog(), "file", "Ctrl+Shift+E",
+           "Save t, x, v of the main and every seeded trajectory, with the parameters", before=("quit",)),
+    Action("record_animation", "&Record animation…", lambda w: w.exports.record_dialog(), "file", (),
+           "Save the animation (and the plots, if chosen) as an MP4 video or an animated GIF", before=("quit",),
+           separator_after=True),
+    Action("copy_phase", "Copy &phase-plane image", lambda w: w.exports.copy("phase"), "edit", "Ctrl+Shift+C",
+           "Put the phase plane on the clipboard as an image"),
+    Action("copy_time", "Copy &x(t) image", lambda w: w.exports.copy("time"), "edit", (),
+           "Put the x(t) plot on the clipboard as an image"),
+)
+
+
 def install(window) -> ExportCommands:
-    """Export entries in File (before Quit) and copy entries in Edit; the commands are ``window.exports``."""
-    commands = ExportCommands(window)
-    file_menu = window.menus["file"]
-    quit_action = window.quit_action
-    for action in (
-        window.make_action("Export &image…", commands.image_dialog, "Ctrl+E",
-                           "Save the window or a plot as PNG (e.g. 1920×1080 for slides) or SVG",
-                           "action_export_image"),
-        window.make_action("Export &data (CSV)…", commands.data_dialog, "Ctrl+Shift+E",
-                           "Save t, x, v of the main and every seeded trajectory, with the parameters",
-                           "action_export_csv"),
-        window.make_action("&Record animation…", commands.record_dialog, None,
-                           "Save the animation (and the plots, if chosen) as an MP4 video or an animated GIF",
-                           "action_record_animation"),
-    ):
-        file_menu.insertAction(quit_action, action)
-    file_menu.insertSeparator(quit_action)
-    edit = window.menus["edit"]
-    edit.addSeparator()
-    edit.addAction(window.make_action("Copy &phase-plane image", lambda: commands.copy("phase"), "Ctrl+Shift+C",
-                                      "Put the phase plane on the clipboard as an image", "action_copy_phase"))
-    edit.addAction(window.make_action("Copy &x(t) image", lambda: commands.copy("time"), None,
-                                      "Put the x(t) plot on the clipboard as an image", "action_copy_time"))
-    return commands
+    """The export and copy commands behind ``ACTIONS``; the window keeps them as ``window.exports``."""
+    window.menus["edit"].insertSeparator(window.action("copy_phase"))
+    return ExportCommands(window)

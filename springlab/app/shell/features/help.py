@@ -18,7 +18,7 @@ def _show_guide(window) -> None:
 
 ACTIONS = (Action("guide", "SpringLab &guide", _show_guide, "help",
                   QKeySequence.StandardKey.HelpContents,
-                  "What each control does, how to seed trajectories, and the shortcuts", before="about"),)
+                  "What each control does, how to seed trajectories, and the shortcuts", before=("about",)),)
 
 
 def install(window) -> None:

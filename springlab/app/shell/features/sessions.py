@@ -31,6 +31,7 @@ from PySide6.QtWidgets import QFileDialog, QLabel, QMenu, QMessageBox
 
 from springlab.app.files import session_file, session_io
 from springlab.app.files.recovery import InstanceRecovery, find_orphans, legacy_orphan
+from springlab.app.shell.declared import Action
 from springlab.regular_files import NotRegularFileError, check_regular
 from springlab.session import SUFFIX, Session, SessionError, dumps
 
@@ -463,31 +464,26 @@ def _fill_recent(menu: QMenu, controller: SessionController) -> None:
     clear.triggered.connect(lambda: controller.settings.remove(session_io.RECENT_KEY))
 
 
+_FIRST = ("export_image", "quit")  # the session commands come first in File, above the exports and Quit
+
+ACTIONS = (
+    Action("new", "&New session", lambda w: w.sessions.new_session(), "file", QKeySequence.StandardKey.New,
+           "Start again from the default example, with no seeds", before=_FIRST),
+    Action("open", "&Open…", lambda w: w.sessions.open_dialog(), "file", QKeySequence.StandardKey.Open,
+           "Open a saved session (*.springlab.json)", before=_FIRST),
+    Action("save", "&Save", lambda w: w.sessions.save(), "file", QKeySequence.StandardKey.Save,
+           "Save the session: parameters, laws, seeds, views and options", before=_FIRST),
+    Action("save_as", "Save &As…", lambda w: w.sessions.save_as(), "file", "Ctrl+Shift+S",
+           "Save the session to a new file", before=_FIRST, separator_after=True),
+)
+
+
 def install(window) -> SessionController:
-    """Add the session commands at the top of the File menu; the controller is ``window.sessions``."""
+    """The sessions controller behind ``ACTIONS`` and File ▸ Open Recent; the window keeps it as ``window.sessions``."""
     controller = SessionController(window)
-    file_menu = window.menus["file"]
-    actions = [
-        window.make_action("&New session", controller.new_session, QKeySequence.StandardKey.New,
-                           "Start again from the default example, with no seeds", "action_new"),
-        window.make_action("&Open…", controller.open_dialog, QKeySequence.StandardKey.Open,
-                           "Open a saved session (*.springlab.json)", "action_open"),
-        None,
-        window.make_action("&Save", controller.save, QKeySequence.StandardKey.Save,
-                           "Save the session: parameters, laws, seeds, views and options", "action_save"),
-        window.make_action("Save &As…", controller.save_as, "Ctrl+Shift+S",
-                           "Save the session to a new file", "action_save_as"),
-    ]
-    recent = QMenu("Open &Recent", file_menu)
+    recent = QMenu("Open &Recent", window.menus["file"])
     recent.setObjectName("menu_recent")
     recent.aboutToShow.connect(lambda: _fill_recent(recent, controller))
-    existing = file_menu.actions()
-    anchor = existing[0] if existing else None  # sessions come first, above exports and Quit
-    for action in actions:
-        if action is None:
-            file_menu.insertMenu(anchor, recent)
-        else:
-            file_menu.insertAction(anchor, action)
-    file_menu.insertSeparator(anchor)
+    window.menus["file"].insertMenu(window.action("save"), recent)
     controller.recent_menu = recent
     return controller
