@@ -176,3 +176,23 @@ def test_without_a_state_the_mass_cannot_be_dragged(qtbot):
     start = view.block.sceneBoundingRect().center()
     drag(view, start, start + QPointF(30.0, 0.0))
     assert grabs == [] and view.displayed_x == pytest.approx(1.0)
+
+
+def test_the_plots_axes_are_in_radians_for_a_pendulum_and_in_metres_for_a_spring(qtbot):
+    from springlab.app import MainWindow
+    from springlab.app.state.presets import find_preset
+
+    window = MainWindow()
+    qtbot.addWidget(window)
+
+    def labels():
+        phase, time = window.phase_plot.getPlotItem(), window.time_plot.getPlotItem()
+        return (phase.getAxis("bottom").labelText, phase.getAxis("left").labelText, time.getAxis("left").labelText)
+
+    assert labels() == ("Position x [m]", "Velocity v [m/s]", "Position x [m]")
+    window.apply_preset(find_preset("Pendulum"))
+    window.flush_redraw()
+    assert labels() == ("Angle θ = x [rad]", "Angular velocity θ′ = v [rad/s]", "Angle θ = x [rad]")
+    window.apply_preset(find_preset("Damped"))
+    window.flush_redraw()
+    assert labels()[0] == "Position x [m]"

@@ -9,7 +9,7 @@ from PySide6.QtGui import QFont
 from springlab.app.drawing.auto_range import stable_range
 from springlab.app.drawing.theme import Theme
 
-__all__ = ["configure_plot", "apply_theme", "apply_font_size", "RangeKeeper"]
+__all__ = ["configure_plot", "label_axes", "apply_theme", "apply_font_size", "RangeKeeper", "PHASE_AXES", "ANGLE_AXES"]
 
 
 def configure_plot(plot: pg.PlotWidget, name: str, bottom: str, left: str) -> None:
@@ -24,6 +24,20 @@ def configure_plot(plot: pg.PlotWidget, name: str, bottom: str, left: str) -> No
     item.getViewBox().disableAutoRange()
     for axis in ("bottom", "left"):
         item.getAxis(axis).enableAutoSIPrefix(False)
+
+
+#: The phase plane's axes for a spring (metres) and for a pendulum (the angle in radians).
+PHASE_AXES = ("Position x [m]", "Velocity v [m/s]")
+ANGLE_AXES = ("Angle θ = x [rad]", "Angular velocity θ′ = v [rad/s]")
+
+
+def label_axes(plot: pg.PlotWidget, bottom: str, left: str) -> None:
+    """Set the axis labels if they differ (a label set again re-lays the plot out)."""
+    item = plot.getPlotItem()
+    for name, text in (("bottom", bottom), ("left", left)):
+        axis = item.getAxis(name)
+        if axis.labelText != text:
+            axis.setLabel(text)
 
 
 def apply_theme(plot: pg.PlotWidget, theme: Theme) -> None:

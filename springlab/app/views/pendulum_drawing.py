@@ -11,6 +11,7 @@ the other.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -46,11 +47,13 @@ PENDULUM_TEXTS = frozenset({"k * sin(x)", "sin(x) * k"})
 _TICKS = ((0.0, "0"), (math.pi / 2, "π/2"), (-math.pi / 2, "−π/2"), (math.pi, "±π"))
 
 
+@functools.lru_cache(maxsize=32)
 def is_pendulum(osc: Oscillator) -> bool:
     """Whether the spring law of ``osc`` is a pendulum's: ``k*sin(x)``, or K·sin(x) for a K > 0.
 
     The text is compared as parsed (spacing and order of the factors do not
-    matter); any other formula is tried on a grid of angles, so ``2*sin(x)``,
+    matter); any other formula is tried on a grid of angles (once per
+    oscillator: the animation and both plots ask each frame), so ``2*sin(x)``,
     ``g/L*sin(x)`` with constants of its own, or ``m*k*sin(x)`` count too.
     """
     try:

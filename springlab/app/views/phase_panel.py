@@ -20,11 +20,19 @@ from PySide6.QtGui import QColor
 
 from springlab.app.compute.frame import Frame
 from springlab.app.compute.seed_runs import SeedRun, escape_box
-from springlab.app.drawing.plot_style import RangeKeeper, apply_theme, configure_plot
+from springlab.app.drawing.plot_style import (
+    ANGLE_AXES,
+    PHASE_AXES,
+    RangeKeeper,
+    apply_theme,
+    configure_plot,
+    label_axes,
+)
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.limits import FIELD_DENSITY_RANGE
 from springlab.app.views.manifold_layer import ManifoldLayer
+from springlab.app.views.pendulum_drawing import is_pendulum
 from springlab.app.views.phase_legend import LegendEntry, PhaseLegend
 from springlab.app.views.seed_layer import SeedLayer
 from springlab.model import (
@@ -91,7 +99,7 @@ class PhasePlot(pg.PlotWidget):
 
     def __init__(self, theme: Theme, density: int = 25, parent=None) -> None:
         super().__init__(parent=parent, enableMenu=False)  # configure_plot turns the menus off: build none
-        configure_plot(self, "phase_plot", "Position x [m]", "Velocity v [m/s]")
+        configure_plot(self, "phase_plot", *PHASE_AXES)
         self.setToolTip("Phase plane: click to seed a trajectory (Shift+click: both directions). "
                         "Drag to pan, wheel to zoom.")
         self.theme = theme
@@ -191,6 +199,7 @@ class PhasePlot(pg.PlotWidget):
     def show_frame(self, frame: Frame) -> None:
         """Draw a computed frame: its options, the main trajectory, the field and the seeds."""
         state = frame.state
+        label_axes(self, *(ANGLE_AXES if is_pendulum(state.oscillator) else PHASE_AXES))
         self.set_options(state.phase, frame.field_time)
         self.show_solution(state.oscillator, frame.solution, state.run, frame.cap)
         self.show_seeds(state.seeds, frame.seed_runs)

@@ -12,10 +12,18 @@ from PySide6.QtCore import QEvent
 
 from springlab.app.compute.frame import Frame
 from springlab.app.compute.seed_runs import SeedRun
-from springlab.app.drawing.plot_style import RangeKeeper, apply_theme, configure_plot
+from springlab.app.drawing.plot_style import (
+    ANGLE_AXES,
+    PHASE_AXES,
+    RangeKeeper,
+    apply_theme,
+    configure_plot,
+    label_axes,
+)
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
 from springlab.app.views.measure_tool import MeasureTool
+from springlab.app.views.pendulum_drawing import is_pendulum
 from springlab.app.views.seed_layer import SeedLayer
 from springlab.model import Oscillator, Solution
 
@@ -27,7 +35,7 @@ class TimePlot(pg.PlotWidget):
 
     def __init__(self, theme: Theme, parent=None) -> None:
         super().__init__(parent=parent, enableMenu=False)  # configure_plot turns the menus off: build none
-        configure_plot(self, "time_plot", "Time t [s]", "Position x [m]")
+        configure_plot(self, "time_plot", "Time t [s]", PHASE_AXES[0])
         self.setToolTip("Position x(t). Drag to pan, wheel to zoom; View ▸ Reset view restores.")
         view = self.getPlotItem().getViewBox()
         self.curve = ScreenCurve(name="x(t)", increasing=True)
@@ -69,6 +77,7 @@ class TimePlot(pg.PlotWidget):
     def show_frame(self, frame: Frame) -> None:
         """Draw a computed frame: x(t) of the run and the seeds, and the field time of a driven system."""
         state = frame.state
+        label_axes(self, "Time t [s]", ANGLE_AXES[0] if is_pendulum(state.oscillator) else PHASE_AXES[0])
         self.show_solution(frame.solution, state.seeds, frame.seed_runs, frame.cap, oscillator=state.oscillator)
         self.show_time_cursor(frame.field_time if state.oscillator.is_driven else None)
 
