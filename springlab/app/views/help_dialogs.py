@@ -101,6 +101,18 @@ def guide_html(window) -> str:
         "Undo and redo cover additions, edits and removals.</li>",
         "<li>Seeds follow the sliders: change a parameter and every trajectory is recomputed.</li>",
         "</ul>",
+        "<h3>Undo, workspaces and instruments</h3><ul>",
+        "<li><b>Edit ▸ Undo</b> (Ctrl+Z) and <b>Redo</b> cover every parameter, law, run setting, preset and "
+        "seed, in one history; a slider drag is one step. The look (theme, zoom, ranges) is not undone.</li>",
+        "<li>The <b>workspace</b> buttons (F5–F8) arrange the window for the phase plane, resonance, chaos or "
+        "the classroom; each fits a 1024 × 768 projector.</li>",
+        "<li>In the <b>animation</b>, drag the mass (or the pendulum's bob) to set x₀; Shift+drag sets v₀. "
+        "<b>File ▸ Record animation</b> saves it (with the plots, if chosen) as MP4 or GIF.</li>",
+        "<li><b>Measure</b> on x(t): click peaks to read the period, amplitude, logarithmic decrement and "
+        "damping ratio. The resonance explorer shows the phase lag under the amplitude.</li>",
+        "<li>View ▸ <b>Orbit diagram</b>, <b>Basins of attraction</b> and <b>Spectrum and Lyapunov exponent</b>: "
+        "the route to chaos, which start ends where (click to seed it), and the frequencies in x(t).</li>",
+        "</ul>",
         "<h3>Sessions and figures</h3><ul>",
         "<li><b>File ▸ Save</b> writes a <code>.springlab.json</code> session: parameters, laws, run settings, "
         "seeds with their colours, view ranges and panel choices. <b>Open</b> checks every field and refuses "
