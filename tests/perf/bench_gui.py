@@ -63,13 +63,23 @@ class PaintCounter(QObject):
         return False
 
 
+#: CPU seconds (``time.process_time``) of every frame measured, in order, beside the wall times returned.
+FRAME_CPU: list[float] = []
+#: Of every frame: the wall seconds of ``change()`` alone (the state, the model, the items' new data).
+FRAME_CHANGE: list[float] = []
+
+
 def _frame(app: QApplication, change, counter: PaintCounter, plots: int) -> float:
     """Seconds from ``change()`` until every plot has painted the result."""
     before = counter.count
+    cpu = time.process_time()
     start = time.perf_counter()
     change()
+    changed = time.perf_counter()
     app.processEvents()  # scene updates, then the paints they request
     elapsed = time.perf_counter() - start
+    FRAME_CPU.append(time.process_time() - cpu)
+    FRAME_CHANGE.append(changed - start)
     if counter.count - before < plots:
         raise RuntimeError("a frame was not painted; the measurement would be wrong")
     return elapsed
@@ -91,6 +101,11 @@ def bench_springlab(app: QApplication) -> tuple[float, object]:
         b = 0.2 + 0.1 * (i % 2) + 1e-4 * i  # alternate so every change is real
         samples.append(_frame(app, lambda b=b: window.state.set_value("b", b), counter, 2))
     return _median_ms(samples), window
+
+
+def _recent_ms(values: list[float], count: int = REPEATS) -> float:
+    """Median of the last ``count`` entries of ``FRAME_CPU`` or ``FRAME_CHANGE``, in ms."""
+    return _median_ms(values[-count:])
 
 
 def bench_new_law(app: QApplication, window, count: int = 60) -> tuple[float, float]:
@@ -410,16 +425,21 @@ def main() -> None:
 
     configure_pyqtgraph()  # the app's own drawing options (antialiasing)
     ours, window = bench_springlab(app)
+    ours_cpu, ours_change = _recent_ms(FRAME_CPU), _recent_ms(FRAME_CHANGE)
     floor = bench_floor(app, window, thinned=True)
+    floor_cpu = _recent_ms(FRAME_CPU)
     naive = bench_floor(app, window, thinned=False)
+    naive_cpu = _recent_ms(FRAME_CPU)
     size = window.size()
     print(f"window {size.width()}x{size.height()}, 25x25 field, {len(window.solution) - 1} steps, "
           f"median of {REPEATS}")
-    print(f"{'case':<44}{'median ms':>12}{'target':>12}")
-    print(f"{'naive: bare pyqtgraph, all samples, 3px pens':<44}{naive:>12.2f}{'':>12}")
-    print(f"{'floor: bare pyqtgraph, same drawing, no model':<44}{floor:>12.2f}{'':>12}")
-    print(f"{'springlab: parameter change -> repaint':<44}{ours:>12.2f}{'<= 16':>12}")
-    print(f"{'ratio springlab / floor':<44}{ours / floor:>12.2f}{'<= 1.3 aim':>12}")
+    print(f"{'case':<44}{'median ms':>12}{'CPU ms':>8}{'target':>12}")
+    print(f"{'naive: bare pyqtgraph, all samples, 3px pens':<44}{naive:>12.2f}{naive_cpu:>8.2f}{'':>12}")
+    print(f"{'floor: bare pyqtgraph, same drawing, no model':<44}{floor:>12.2f}{floor_cpu:>8.2f}{'':>12}")
+    print(f"{'springlab: parameter change -> repaint':<44}{ours:>12.2f}{ours_cpu:>8.2f}{'<= 16':>12}")
+    print(f"{'  of it: the change (state, model, new data)':<44}{ours_change:>12.2f}{'':>8}{'':>12}")
+    print(f"{'  of it: painting what changed':<44}{ours - ours_change:>12.2f}{'':>8}{'':>12}")
+    print(f"{'ratio springlab / floor':<44}{ours / floor:>12.2f}{ours_cpu / floor_cpu:>8.2f}{'<= 1.3 aim':>12}")
     seeds = bench_seeds(app, window)
     if seeds is not None:
         print(f"{'springlab with 20 seeds: change -> repaint':<44}{seeds:>12.2f}{'<= 33':>12}")
