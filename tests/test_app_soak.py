@@ -647,6 +647,29 @@ def reset(window) -> None:
     settle(window)
 
 
+#: One law of each kind the kernels are compiled for: the lesson's (evaluated inline), a native spring,
+#: a native driving, and both native.
+LAW_KINDS = ({}, {"spring": "k*x + 0.2*x**3"}, {"forcing": "A*cos(omega*t)"},
+             {"spring": "k*sin(x)", "damping": "b*v*abs(v)", "forcing": "A*cos(omega*t)"})
+
+
+def load_every_kernel() -> None:
+    """Run each kernel (integration, sections, sweeps) once for each kind of law, before the warm-up measure.
+
+    numba loads a kernel's compiled code for a kind of law the first time it
+    runs (0.4 to 1 MB each, once per process); which of them a random warm-up
+    happened to reach would otherwise count as growth in the memory figure.
+    """
+    from springlab.model import Oscillator, frequency_response, poincare_section, simulate_many
+
+    for laws in LAW_KINDS:
+        osc = Oscillator(A=1.0, omega=1.0, **laws)
+        for scheme in ("euler", "rk4"):
+            simulate_many(osc, [1.0, 0.5], [0.0, 0.1], 2.0, 0.01, scheme)
+        poincare_section(osc, [1.0], [0.0], periods=20, transient=5)
+        frequency_response(osc, np.linspace(0.5, 2.0, 3), "up")
+
+
 def measure(window) -> tuple[float, float]:
     """(tracemalloc current, RSS) [MB] in the base state after a full collection.
 
@@ -791,6 +814,7 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
             seen_exceptions, seen_log = 0, len(qtlog.records)
             for index in range(actions):
                 if index == warm_up:
+                    load_every_kernel()
                     traced_start, rss_start = measure(window)
                     if trace:
                         tracemalloc.start(TRACE_FRAMES)

@@ -32,8 +32,9 @@ from .registers import INV_M, OPCODE_NAMES, C, S, T, V, X
 
 __all__ = ["NativeLaw", "compile_native", "compiled_count", "describe", "CACHED_LAWS"]
 
-#: Compiled laws kept after their last user is gone (each engine holds about 0.75 MB).
-CACHED_LAWS = 8
+#: Compiled laws kept after their last user is gone: the last two, so undo and redo between two laws never
+#: recompile. Each engine holds about 0.72 MB (its own target machine), and a law compiles in about 2 ms.
+CACHED_LAWS = 2
 
 _LOCK = threading.Lock()
 _INTRINSIC = {"sqrt": "llvm.sqrt.f64", "sin": "llvm.sin.f64", "cos": "llvm.cos.f64", "exp": "llvm.exp.f64",

@@ -1,0 +1,27 @@
+"""The pyqtgraph options SpringLab draws with: the scatter items' symbol atlas stays bounded."""
+
+import numpy as np
+import pyqtgraph as pg
+
+from springlab.pg_setup import configure_pyqtgraph
+
+configure_pyqtgraph()
+
+
+def test_fresh_brushes_of_the_same_colour_reuse_one_symbol(qtbot):
+    """Found by the soak: each setData with a new mkBrush added symbols to the atlas (keyed by object id)."""
+    plot = pg.PlotWidget()
+    qtbot.addWidget(plot)
+    item = pg.ScatterPlotItem(size=5)
+    plot.addItem(item)
+    plot.show()
+    qtbot.waitExposed(plot)
+    rng = np.random.default_rng(1)
+    for i in range(200):
+        item.setData(rng.random(3000), rng.random(3000), brush=pg.mkBrush("#d55e00" if i % 2 else "#0072b2"),
+                     pen=pg.mkPen("k", width=1.5))
+        plot.grab()
+    assert len(item.fragmentAtlas) == 2
+    item.setData([0.5], [0.5], brush=pg.mkBrush("#009e73"), size=9)
+    plot.grab()
+    assert len(item.fragmentAtlas) == 3  # a new look is a new symbol
