@@ -80,7 +80,7 @@ TRACE_FRAMES = 4
 #: Actions slower than this are listed in the report with a profile of the GUI thread.
 SLOW_ACTION_MS = 1000.0
 #: Most memory a long session may gain after its warm-up.
-MEMORY_BUDGET_MB = 50.0
+MEMORY_BUDGET_MB = 15.0
 
 #: What students type. Valid numbers, the ends of every range, and garbage.
 TYPED = ["abc", "1e400", "", "-0", "nan", "1,5", "inf", "-inf", "1e-400", "0", "-1", "99999999", "0.0001",
@@ -986,7 +986,7 @@ def test_short_soak(qtbot, qtlog, window, capsys):
 
 @pytest.mark.soak
 def test_long_soak(qtbot, qtlog, window, capsys):
-    """Thousands of actions (SPRINGLAB_SOAK_ACTIONS, default 5000): memory growth under 50 MB after warm-up."""
+    """Thousands of actions (SPRINGLAB_SOAK_ACTIONS, default 5000): memory growth under 15 MB after warm-up."""
     report = _run_soak(qtbot, qtlog, window, LONG_ACTIONS, warm_up=min(500, LONG_ACTIONS // 5), capsys=capsys,
                        trace=True)
     assert report.actions == LONG_ACTIONS
