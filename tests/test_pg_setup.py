@@ -25,3 +25,17 @@ def test_fresh_brushes_of_the_same_colour_reuse_one_symbol(qtbot):
     item.setData([0.5], [0.5], brush=pg.mkBrush("#009e73"), size=9)
     plot.grab()
     assert len(item.fragmentAtlas) == 3  # a new look is a new symbol
+
+
+def test_a_window_made_in_a_script_gets_springlab_s_pyqtgraph_options(qtbot, monkeypatch):
+    import pyqtgraph as pg
+    from pyqtgraph.graphicsItems.ScatterPlotItem import SymbolAtlas
+
+    from springlab.app import MainWindow
+
+    monkeypatch.setattr(SymbolAtlas, "_keys", lambda self, styles: [])  # as if never configured; restored after
+    monkeypatch.setitem(pg.CONFIG_OPTIONS, "antialias", False)
+    window = MainWindow()
+    qtbot.addWidget(window)
+    assert pg.getConfigOption("antialias") is True
+    assert SymbolAtlas._keys.__name__ == "_value_keys"

@@ -63,6 +63,7 @@ from springlab.app.views.readout import Readout
 from springlab.app.views.seed_panel import SeedPanel
 from springlab.app.views.time_panel import TimePlot
 from springlab.model import SCHEMES, Solution
+from springlab.pg_setup import configure_pyqtgraph
 from springlab.session import ViewRecord
 
 __all__ = ["MainWindow"]
@@ -108,6 +109,7 @@ class MainWindow(QMainWindow):
         Otherwise the plots are drawn before the constructor returns, as code that reads them at once
         expects. ``workspace``: the key of the workspace to open in; without one (and without
         ``paint_first``) the docks stay where the features put them."""
+        configure_pyqtgraph()  # also for a window made in a notebook or script, not only by the command line
         super().__init__(parent)
         #: Controllers of the installed features, by module name (``sessions``, ``demo``, ``exports``, …).
         self.features: dict[str, object] = {}
