@@ -108,3 +108,27 @@ def test_the_users_malloc_variables_win(monkeypatch):
     monkeypatch.setenv("MALLOC_MMAP_THRESHOLD_", "65536")
     monkeypatch.setenv("MALLOC_ARENA_MAX", "4")
     assert tune_allocator() == {}
+
+
+def test_an_idle_release_empties_qts_pixmap_cache_except_while_playback_uses_it(qtbot):
+    from PySide6.QtGui import QPixmap, QPixmapCache
+
+    from springlab.app.compute.memory import PIXMAP_CACHE_DEFAULT_KB
+
+    trimmer = IdleTrimmer(idle_ms=10)
+    pixmap = QPixmap(64, 64)
+    pixmap.fill()
+    assert QPixmapCache.cacheLimit() == PIXMAP_CACHE_DEFAULT_KB
+    QPixmapCache.insert("springlab-test", pixmap)
+    trimmer.poke()
+    qtbot.waitUntil(lambda: trimmer.releases == 1, timeout=3000)
+    assert QPixmapCache.find("springlab-test") is None
+    QPixmapCache.setCacheLimit(4 * PIXMAP_CACHE_DEFAULT_KB)  # as playback raises it for the plots' items
+    try:
+        QPixmapCache.insert("springlab-test", pixmap)
+        trimmer.poke()
+        qtbot.waitUntil(lambda: trimmer.releases == 2, timeout=3000)
+        assert QPixmapCache.find("springlab-test") is not None
+    finally:
+        QPixmapCache.setCacheLimit(PIXMAP_CACHE_DEFAULT_KB)
+        QPixmapCache.clear()

@@ -10,6 +10,12 @@ calls it a few seconds after the last redraw, never during a burst, in a
 thread of its own: on a heap of a few hundred MB the call takes up to a
 couple of hundred ms, and ctypes lets the GUI thread run meanwhile.
 
+Before trimming it empties Qt's pixmap cache (the style's pre-drawn
+controls at every size the presentation zoom asked for, up to 10 MiB):
+those pixmaps are redrawn when next needed, in microseconds. While the
+animation plays, the plots' items live in that cache (its limit raised):
+then it is left alone.
+
 Trimming cannot return a page that still holds one small live object, so
 ``tune_allocator`` also stops the fragmentation at its source, once at
 start: a fixed mmap threshold gives every array of ``MMAP_THRESHOLD`` or more
@@ -34,11 +40,14 @@ import sys
 import threading
 
 from PySide6.QtCore import QObject, QTimer
+from PySide6.QtGui import QPixmapCache
 
 __all__ = ["IdleTrimmer", "release_free_memory", "tune_allocator", "IDLE_MS", "MMAP_THRESHOLD", "ARENA_MAX"]
 
 #: Quiet time after the last redraw before freed memory is returned.
 IDLE_MS = 3000
+#: Qt's own limit of its pixmap cache [KiB]; a larger one means the animation's playback holds items there.
+PIXMAP_CACHE_DEFAULT_KB = 10240
 
 
 #: Allocations of at least this many bytes get pages of their own. glibc starts at 128 KiB; that
@@ -122,6 +131,8 @@ class IdleTrimmer(QObject):
     def _release(self) -> None:
         if self._worker is not None and self._worker.is_alive():
             return  # the last release is still running
+        if QPixmapCache.cacheLimit() <= PIXMAP_CACHE_DEFAULT_KB:  # not while playback caches the plots there
+            QPixmapCache.clear()
         self._worker = threading.Thread(target=self._run, name="springlab-memory", daemon=True)
         self._worker.start()
 
