@@ -8,7 +8,7 @@ hands the ``Solution`` to the x(t) and phase-plane panels.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QSize, Qt, QTimer, Signal
@@ -125,11 +125,11 @@ class MainWindow(QMainWindow):
         self.workspace: str | None = None
         self._size_before_zoom: QSize | None = None
         self._placed_on_screen = False
-        self.solution: Solution | None = None
-        self.seed_runs: dict[int, SeedRun] = {}
         self.last_redraw_ms = 0.0
         self.seeds = SeedList(self.state, self)
 
+        #: The newest computed frame; every view that draws results subscribes to ``results.ready``.
+        self.results = Results(self)
         self.readout = Readout(self)
         self.banner = QLabel(self)
         self.banner.setObjectName("message_banner")
@@ -188,8 +188,6 @@ class MainWindow(QMainWindow):
 
         self._build_menus()
         self.scheduler = RedrawScheduler(self.redraw, self)
-        #: The newest computed frame; every view that draws results subscribes to ``results.ready``.
-        self.results = Results(self)
         for view in (self.phase_plot, self.time_plot, self.seed_panel, self.readout):
             self.results.ready.connect(view.show_frame)
         rerun_when_view_grows(self.phase_plot, lambda: self.seed_runs, self.scheduler.request)
@@ -405,6 +403,18 @@ class MainWindow(QMainWindow):
         return lazy
 
     @property
+    def solution(self) -> Solution | None:
+        """The main run of the newest frame (None before the first)."""
+        frame = self.results.frame
+        return frame.solution if frame is not None else None
+
+    @property
+    def seed_runs(self) -> Mapping[int, SeedRun]:
+        """The seeds' runs of the newest frame, by seed id."""
+        frame = self.results.frame
+        return frame.seed_runs if frame is not None else {}
+
+    @property
     def sessions(self):
         """The sessions controller (File ▸ Open, Save, recovery), from ``features.sessions``."""
         return self.features["sessions"]
@@ -527,7 +537,6 @@ class MainWindow(QMainWindow):
         except ValueError as error:  # the state validates, so this is a last guard
             self._set_banner(str(error))
             return
-        self.solution, self.seed_runs = frame.solution, dict(frame.seed_runs)
         osc, run = frame.state.oscillator, frame.state.run
         self.phase_controls.set_driving(osc.omega if osc.is_driven else 0.0, run.t_end)
         self.results.publish(frame)  # the plots, the seed table and the readout draw it
