@@ -24,7 +24,7 @@ from springlab.app.drawing.auto_range import growth_cap
 from springlab.app.state.value import SessionState
 from springlab.model import Solution, simulate, steady_state_amplitude
 
-__all__ = ["Frame", "compute_frame", "Results"]
+__all__ = ["Frame", "compute_frame", "field_time_of", "Results"]
 
 
 @dataclass(frozen=True, eq=False)

@@ -14,6 +14,7 @@ from collections.abc import Iterable
 from PySide6.QtCore import QSignalBlocker, QSize, Qt
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QSlider, QSpinBox, QVBoxLayout, QWidget
 
+from springlab.app.compute.frame import field_time_of
 from springlab.app.state.limits import FIELD_DENSITY_RANGE, TIME_STEPS
 from springlab.app.state.simulation import SimulationState
 
@@ -173,10 +174,8 @@ class PhaseControls(QWidget):
 
     @property
     def field_time(self) -> float:
-        """The time the field is drawn at: the state's, within the run; 0 for an undriven system."""
-        if not self.time_slider.isEnabled():
-            return 0.0
-        return min(max(self._state.phase.field_time, 0.0), self._t_end)
+        """The time the field is drawn at (the rule of every frame: ``field_time_of``)."""
+        return field_time_of(self._state.session)
 
     def _label(self) -> None:
         t = self.field_time
