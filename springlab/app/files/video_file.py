@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from springlab.app.state.limits import LONGEST_RECORDING
 from springlab.regular_files import check_target
 
 __all__ = ["VideoSettings", "VideoEncoder", "video_settings", "VIDEO_KINDS", "FPS_RANGE", "MAX_SIDE", "MAX_PIXELS",
@@ -42,7 +43,7 @@ MIN_SIDE = 64
 MAX_SIDE = 3840
 MAX_PIXELS = 3840 * 2160
 #: Longest recording [s].
-MAX_DURATION = 600.0
+MAX_DURATION = LONGEST_RECORDING
 #: H.264 quality (constant rate factor: lower is better; 18 keeps thin plot lines clean).
 MP4_CRF = "18"
 MP4_PRESET = "veryfast"

@@ -16,6 +16,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from springlab.app.state.limits import LONGEST_RECORDING
+
 __all__ = ["RecordRequest", "RecordDialog", "RECORD_SIZES", "RECORD_RATES", "LONGEST_RECORDING"]
 
 RECORD_SIZES = (
@@ -26,8 +28,6 @@ RECORD_SIZES = (
 )
 RECORD_RATES = (30, 24, 15)
 FORMATS = (("MP4 video (H.264)", "mp4"), ("Animated GIF", "gif"))
-#: Longest film the dialog offers [s].
-LONGEST_RECORDING = 600.0
 
 
 @dataclass(frozen=True)
