@@ -338,10 +338,7 @@ def test_comparison_dt_is_live_and_follows_the_window(qtbot, window):
 
 def test_comparison_explains_when_there_is_no_exact_solution(qtbot, window):
     panel = window.demo.comparison
-    try:
-        nonlinear = Oscillator(k=1.0, b=0.1, spring="k*x + 0.5*x**3")
-    except TypeError:
-        pytest.skip("this Oscillator has no law formulas")
+    nonlinear = Oscillator(k=1.0, b=0.1, spring="k*x + 0.5*x**3")
     panel.set_active(True)
     panel.set_case(nonlinear, window.state.run)
     qtbot.waitUntil(lambda: not panel.pending, timeout=5000)

@@ -151,10 +151,7 @@ def test_rejects_a_non_oscillator():
 
 def test_linear_laws_are_recognised():
     assert has_linear_laws(Oscillator(k=2.0, b=0.1, A=0.3, omega=1.1))
-    try:
-        nonlinear = Oscillator(k=1.0, spring="k*x + 0.2*x**3")
-    except TypeError:
-        pytest.skip("this Oscillator has no law formulas")
+    nonlinear = Oscillator(k=1.0, spring="k*x + 0.2*x**3")
     assert not has_linear_laws(nonlinear)
     with pytest.raises(ValueError, match="linear laws"):
         exact_solution(nonlinear, X0, V0, [0.0, 1.0])

@@ -11,11 +11,14 @@ stability limit, and invalid input of every kind. The laws checked:
   prediction of when the state passes the divergence bound;
 * ``direction_field``, ``find_equilibria`` and ``nullcline_segments`` never
   yield NaN, even for huge or tiny limits and parameters;
-* once force laws are formulas, the parser raises only ``ValueError`` and
-  evaluates nothing outside its grammar (skipped until the feature exists).
+* the law parser raises only ``ValueError`` and evaluates nothing outside
+  its grammar.
 
-``SPRINGLAB_PROPERTY_SCALE=10 python -m pytest tests/test_model_properties.py``
-runs ten times the examples.
+The examples are drawn from a fixed seed, so a run of the suite is
+repeatable; cases found by exploring are kept as ``@example``.
+``SPRINGLAB_PROPERTY_SCALE=10 SPRINGLAB_PROPERTY_RANDOM=1 python -m pytest
+tests/test_model_properties.py`` explores ten times the examples from a
+fresh seed.
 """
 
 from __future__ import annotations
@@ -30,7 +33,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from springlab.model import (
@@ -47,13 +50,17 @@ from springlab.model.equilibria import KINDS
 from springlab.model.kernels import DIVERGENCE_BOUND
 
 SCALE = max(1, int(os.environ.get("SPRINGLAB_PROPERTY_SCALE", "1")))
+EXPLORE = bool(os.environ.get("SPRINGLAB_PROPERTY_RANDOM"))
 MAX_TEST_STEPS = 20_000
 SCHEME_NAMES = tuple(SCHEMES)
 
 
 def examples(n: int) -> settings:
-    """Hypothesis settings with ``n`` examples (times the scale), no deadline (the first call compiles)."""
-    return settings(max_examples=n * SCALE, deadline=None,
+    """Hypothesis settings with ``n`` examples (times the scale), no deadline (the first call compiles).
+
+    The seed is fixed unless exploring, so the suite cannot pass on one run and fail on the next.
+    """
+    return settings(max_examples=n * SCALE, deadline=None, derandomize=not EXPLORE,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 
 
@@ -356,6 +363,7 @@ def test_direction_field_never_yields_nan(osc, xlim, ylim, n, t):
 
 @examples(100)
 @given(oscillators(extreme=True), limits(), signed(1e-300, 1e300))
+@example(Oscillator(omega=1e157), (-1.0, 1.0), 1e152)  # ω·t overflows to inf
 def test_find_equilibria_never_yields_nan(osc, xlim, t):
     equilibria = find_equilibria(osc, xlim, t, samples=401)
     xs = [eq.x for eq in equilibria]
@@ -420,7 +428,9 @@ def _formula_fields() -> set[str]:
     return {f.name for f in dataclasses.fields(Oscillator)} & set(FORMULA_FIELDS)
 
 
-needs_formulas = pytest.mark.skipif(not _formula_fields(), reason="Oscillator has no formula laws yet (issue 5)")
+def test_the_oscillator_has_every_formula_field():
+    """The formula tests below need the law fields; without them this fails rather than hiding it."""
+    assert _formula_fields() == set(FORMULA_FIELDS)
 
 
 class Tripwire:
@@ -487,7 +497,6 @@ def _check_formula(field_name: str, text: str, bird: Tripwire, run: bool = False
     assert bird.touched == 0
 
 
-@needs_formulas
 @examples(200)
 @given(st.sampled_from(FORMULA_FIELDS), st.lists(st.sampled_from(GOOD_TOKENS + EVIL_TOKENS), max_size=12),
        st.sampled_from(["", " "]))
@@ -496,7 +505,6 @@ def test_formula_token_sequences_raise_only_value_error(canary, field_name, toke
     _check_formula(field_name, joiner.join(tokens), canary)
 
 
-@needs_formulas
 @examples(200)
 @given(st.sampled_from(FORMULA_FIELDS), st.text(max_size=40))
 def test_formula_random_text_raises_only_value_error(canary, field_name, text):
@@ -504,7 +512,6 @@ def test_formula_random_text_raises_only_value_error(canary, field_name, text):
     _check_formula(field_name, text, canary)
 
 
-@needs_formulas
 @pytest.mark.parametrize("text", [
     "__import__('os').system('echo hacked')", "canary()", "canary.x", "().__class__.__bases__[0]",
     "(lambda: canary())()", "[canary() for _ in 'ab']", "x if canary() else x", "open('f')", "x.real",
@@ -517,7 +524,6 @@ def test_formula_injections_are_refused_or_harmless(canary, text):
         _check_formula(field_name, text, canary, run=True)
 
 
-@needs_formulas
 @pytest.mark.parametrize("text", ["1if x else 2", "1and x", "2or x"])
 def test_formula_parser_is_silent(text):
     """A refused formula is a ValueError only: no SyntaxWarning leaks to the terminal (found here, fixed)."""

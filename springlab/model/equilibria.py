@@ -302,7 +302,10 @@ def _linear_root(osc: Any, t: float) -> float | None:
     """The one equilibrium x = F(t)/k of the built-in linear laws (k ≠ 0), or None for any other law."""
     if not getattr(osc, "has_default_laws", False) or osc.k == 0.0:
         return None
-    root = osc.A * math.sin(osc.omega * t) / osc.k
+    phase = osc.omega * t
+    if not math.isfinite(phase):
+        return None
+    root = osc.A * math.sin(phase) / osc.k
     return root if math.isfinite(root) else None
 
 
