@@ -15,6 +15,7 @@ that uses them.
 
 from __future__ import annotations
 
+import functools
 import threading
 import types
 from collections.abc import Callable
@@ -70,7 +71,20 @@ def python_integrate() -> Callable:
             namespace["acceleration"] = _acceleration
             namespace["forcing"] = _forcing
             _python.update(namespace)
-    return _python["integrate"]
+            _python["quiet integrate"] = _as_compiled_arithmetic(namespace["integrate"])
+    return _python["quiet integrate"]
+
+
+def _as_compiled_arithmetic(function: Callable) -> Callable:
+    """``function`` with numpy's floating-point warnings off, as the compiled kernels (``error_model="numpy"``)
+    overflow to inf silently and let the divergence check say so."""
+
+    @functools.wraps(function)
+    def quiet(*args: object) -> object:
+        with np.errstate(all="ignore"):
+            return function(*args)
+
+    return quiet
 
 
 _WARMERS: list[Callable[[], object]] = []
@@ -90,7 +104,7 @@ def compiled_or_python(module: ModuleType, name: str, size: int) -> Callable:
     function = getattr(module, name)
     if size <= PURE_PYTHON_STEPS and not (is_compiled(module) and function.overloads):
         start_loading(LOAD_DELAY_S)
-        return originals(module.__name__)[name]
+        return _as_compiled_arithmetic(originals(module.__name__)[name])
     return getattr(compiled(module), name)
 
 
