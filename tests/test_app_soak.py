@@ -34,6 +34,7 @@ import time
 import traceback
 import tracemalloc
 import warnings
+import weakref
 from collections import Counter, deque
 from dataclasses import dataclass, field
 
@@ -57,6 +58,7 @@ from PySide6.QtWidgets import (
     QStyle,
     QStyleOptionSlider,
     QTableWidget,
+    QTabWidget,
     QWidget,
 )
 
@@ -73,6 +75,8 @@ configure_pyqtgraph()
 SEED = int(os.environ.get("SPRINGLAB_SOAK_SEED", "20240908"))
 SHORT_ACTIONS = int(os.environ.get("SPRINGLAB_SOAK_SHORT", "300"))
 LONG_ACTIONS = int(os.environ.get("SPRINGLAB_SOAK_ACTIONS", "5000"))
+#: Actions before the long soak's first memory measure (then every kernel is loaded and every panel shown once).
+LONG_WARM_UP = int(os.environ.get("SPRINGLAB_SOAK_WARM_UP", str(min(500, LONG_ACTIONS // 5))))
 #: The promise of issue 8: no redraw takes longer.
 REDRAW_BUDGET_MS = 250.0
 #: Frames tracemalloc keeps per allocation: enough to name the SpringLab caller of a numpy allocation.
@@ -113,6 +117,8 @@ KEEP_GOING = os.environ.get("SPRINGLAB_SOAK_KEEP_GOING", "0") == "1"
 #: tracemalloc slows Python code about fourfold: the long soak traces (unless SPRINGLAB_SOAK_TRACEMALLOC=0),
 #: the short one measures RSS only (unless SPRINGLAB_SOAK_TRACEMALLOC=1).
 TRACEMALLOC = os.environ.get("SPRINGLAB_SOAK_TRACEMALLOC")
+#: Every this many actions after the warm-up, the RSS is measured as at the end (0: never), to see when it grew.
+PROBE_EVERY = int(os.environ.get("SPRINGLAB_SOAK_PROBE_EVERY", "0"))
 
 
 # -- helpers ---------------------------------------------------------------
@@ -121,6 +127,16 @@ def laws_compiled() -> int:
     from springlab.model import native
 
     return native.compiled_count()
+
+
+def kernel_specialisations() -> set[str]:
+    """Every numba kernel's compiled or loaded specialisations in this process, as 'name(signature)'."""
+    loaded = set()
+    for module in [m for key, m in list(sys.modules.items()) if key.startswith("springlab.") and m is not None]:
+        for name, value in list(vars(module).items()):
+            for signature in getattr(value, "signatures", ()) if hasattr(value, "py_func") else ():
+                loaded.add(f"{module.__name__.rsplit('.', 1)[-1]}.{name}{signature}")
+    return loaded
 
 
 def rss_mb() -> float:
@@ -276,6 +292,10 @@ class SoakReport:
     max_seeds: int = 0
     max_steps: int = 0
     laws_compiled: int = 0
+    #: Kernel specialisations numba loaded after the warm-up measure (each holds 0.4 to 1 MB of machine code).
+    kernels_loaded: list = field(default_factory=list)
+    #: (action, RSS − start [MB] measured as at the end, that action) every PROBE_EVERY actions.
+    rss_probes: list = field(default_factory=list)
     #: Where the memory still held at the end was allocated (tracemalloc, largest first).
     growth_sites: list = field(default_factory=list)
     #: Actions slower than SLOW_ACTION_MS, with where the GUI thread spent the time.
@@ -299,11 +319,13 @@ class SoakReport:
             f"(from {self.rss_start_mb:.0f} MB, peak {self.rss_peak_mb:.0f} MB"
             + (f"; not counting tracemalloc's own {self.tracer_mb:.1f} MB" if self.tracer_mb else "") + ")\n"
             f"  force laws compiled after warm-up: {self.laws_compiled} "
-            f"(native code, freed when no longer used)\n"
+            f"(native code, freed when no longer used); kernels loaded after warm-up: "
+            f"{', '.join(self.kernels_loaded) or 'none'}\n"
             f"  most seeds {self.max_seeds}, most steps {self.max_steps:,}; "
             f"known bugs hit: {dict(self.known_bugs) or 'none'}; "
             f"dialogs closed: {dict(self.dialogs_closed) or 'none'}\n"
             f"  actions: {kinds}"
+            + "".join(f"\n  RSS after #{index}: {growth:+.1f} MB ({what})" for index, growth, what in self.rss_probes)
             + "".join(f"\n  HELD {site}" for site in self.growth_sites)
             + f"\n  actions over {SLOW_ACTION_MS:.0f} ms: {len(self.slow_actions)}"
             + "".join(f"\n  SLOW {line}: {where}" for _, line, where in sorted(self.slow_actions, reverse=True)[:15])
@@ -625,8 +647,13 @@ def _qt_problems(qtlog, seen: int) -> list[str]:
             if not r.ignored and r.type_name in ("QtWarningMsg", "QtCriticalMsg", "QtFatalMsg")]
 
 
+#: The session value each soaked window started with, which ``reset`` restores whole.
+BASE_SESSIONS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
 def reset(window) -> None:
-    """Back to the base state: first preset, no seeds, default size and zoom, paused; clean pointers and popups.
+    """Back to the base state: the window's first session value (first preset, no seeds, the default run,
+    phase-plane options and look), default size and zoom, paused; clean pointers and popups.
 
     Paused, because playing caches each plot item as a window-sized pixmap
     (bounded, freed on pause), which would blur the comparison of two measurements.
@@ -637,6 +664,9 @@ def reset(window) -> None:
     for widget in QApplication.topLevelWidgets():
         if widget is not window and widget.isVisible() and isinstance(widget, (QDialog, QMenu)):
             widget.close()
+    base = BASE_SESSIONS.get(window)
+    if base is not None:  # the whole value the window started with: laws, run, seeds, phase options, look, views
+        window.state.restore(base)
     window.seeds.clear()
     window.seeds.undo_stack.clear()
     window.apply_preset(PRESETS[0])
@@ -670,6 +700,45 @@ def load_every_kernel() -> None:
         frequency_response(osc, np.linspace(0.5, 2.0, 3), "up")
 
 
+def visit_every_panel(window) -> None:
+    """Build and show every panel and tab once, before the warm-up measure, then put the window back.
+
+    A panel shown once holds its widgets, plots and the arrays of the case
+    it shows (the schemes' comparison keeps four runs and the exact
+    solution, several MB): a one-time cost, which whether a random warm-up
+    opened that panel would otherwise count as growth.
+    """
+    for name in window.docks:
+        try:
+            window.panel(name)
+        except KeyError:  # a panel built with the window
+            continue
+    hidden = [dock for dock in window.docks.values() if dock.isHidden()]
+    for dock in window.docks.values():
+        dock.show()
+        dock.raise_()
+        settle(window)
+        for tabs in dock.findChildren(QTabWidget):
+            current = tabs.currentIndex()
+            for index in range(tabs.count()):
+                tabs.setCurrentIndex(index)
+                settle(window)
+            tabs.setCurrentIndex(current)
+    wait_for_panels(window)
+    for dock in hidden:
+        dock.hide()
+    settle(window)
+
+
+def wait_for_panels(window, timeout_s: float = 30.0) -> None:
+    """Until every panel's own worker has finished what it was asked (each recomputes on its own timer)."""
+    panels = [w for w in window.findChildren(QWidget) if isinstance(getattr(type(w), "pending", None), property)]
+    deadline = time.perf_counter() + timeout_s
+    while any(panel.pending for panel in panels) and time.perf_counter() < deadline:
+        QTest.qWait(20)
+    settle(window)
+
+
 def measure(window) -> tuple[float, float]:
     """(tracemalloc current, RSS) [MB] in the base state after a full collection.
 
@@ -686,11 +755,7 @@ def measure(window) -> tuple[float, float]:
     settle(window)
     # Each panel recomputes the base case on its own timer and worker: until it is done it still
     # shows (and holds) the last case of the soak, e.g. thousands of Poincaré points.
-    panels = [w for w in window.findChildren(QWidget) if isinstance(getattr(type(w), "pending", None), property)]
-    deadline = time.perf_counter() + 30.0
-    while any(panel.pending for panel in panels) and time.perf_counter() < deadline:
-        QTest.qWait(20)
-    settle(window)
+    wait_for_panels(window)
     gc.collect()
     QApplication.processEvents()
     # What a window left alone for a few seconds does: give freed heap back to the system.
@@ -805,6 +870,7 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
     traced_start = rss_start = 0.0
     measured = False
     laws_at_start = 0
+    kernels_at_start: set[str] = set()
     output = QtOutputGuard()
     output.start()
     try:
@@ -815,12 +881,14 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
             for index in range(actions):
                 if index == warm_up:
                     load_every_kernel()
+                    visit_every_panel(window)
                     traced_start, rss_start = measure(window)
                     if trace:
                         tracemalloc.start(TRACE_FRAMES)
                         traced_start = tracemalloc.get_traced_memory()[0] / 2**20
                     report.rss_start_mb = rss_start
                     laws_at_start = laws_compiled()
+                    kernels_at_start = kernel_specialisations()
                     measured = True
                 action = student.next_action()
                 frames = window.scheduler.frames
@@ -849,6 +917,8 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                 report.max_steps = max(report.max_steps, window.state.steps)
                 if index % 50 == 0:
                     report.rss_peak_mb = max(report.rss_peak_mb, rss_mb())
+                if measured and PROBE_EVERY and index > warm_up and (index - warm_up) % PROBE_EVERY == 0:
+                    report.rss_probes.append((index, measure(window)[1] - rss_start, description[:70]))
                 for exc_type, exc, tb in exceptions[seen_exceptions:]:
                     bug = _known_bug(exc, tb)
                     if bug is None and KEEP_GOING:
@@ -901,6 +971,7 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                 report.rss_growth_mb = rss_end - rss_start - report.tracer_mb
                 report.rss_peak_mb = max(report.rss_peak_mb, rss_end)
                 report.laws_compiled = laws_compiled() - laws_at_start
+                report.kernels_loaded = sorted(kernel_specialisations() - kernels_at_start)
             fresh = [e for e in exceptions[seen_exceptions:] if _known_bug(e[1], e[2]) is None]
             assert not fresh, fresh
             exceptions.clear()  # recorded above: pytest-qt need not report them again
@@ -961,6 +1032,7 @@ def window(qt_output, qtbot, tmp_path):
     win.show()
     qtbot.waitExposed(win)
     settle(win)
+    BASE_SESSIONS[win] = win.state.to_session()
     yield win
     reset(win)
 
@@ -987,7 +1059,7 @@ def test_short_soak(qtbot, qtlog, window, capsys):
 @pytest.mark.soak
 def test_long_soak(qtbot, qtlog, window, capsys):
     """Thousands of actions (SPRINGLAB_SOAK_ACTIONS, default 5000): memory growth under 15 MB after warm-up."""
-    report = _run_soak(qtbot, qtlog, window, LONG_ACTIONS, warm_up=min(500, LONG_ACTIONS // 5), capsys=capsys,
+    report = _run_soak(qtbot, qtlog, window, LONG_ACTIONS, warm_up=LONG_WARM_UP, capsys=capsys,
                        trace=True)
     assert report.actions == LONG_ACTIONS
     assert report.tracemalloc_growth_mb < MEMORY_BUDGET_MB, report.summary()
@@ -1105,8 +1177,7 @@ def test_demo_loop_action_toggles_the_loop_box(qtbot, window):
     """Found by the soak: Demo ▸ Loop called the box's setChecked with no argument (TypeError); fixed."""
     action = window.findChild(QAction, "action_loop")
     box = window.findChild(QCheckBox, "playback_loop")
-    if action is None or box is None:
-        pytest.skip("no Demo ▸ Loop yet")
+    assert action is not None and box is not None, "Demo ▸ Loop and the playback's loop box are in the window"
     with qtbot.capture_exceptions() as exceptions:
         action.trigger()
         settle(window)
