@@ -6,14 +6,16 @@ every spin box and formula field, clicks, drags and wheel turns on every plot,
 undo and redo, presets, schemes, phase-plane options, seed-table edits, play
 and pause, resizes — and after every action the test checks that no
 exception reached the event loop and Qt printed no warning. After a warm-up it
-measures memory (tracemalloc for Python and numpy, RSS for everything, each
-time after the window's idle release of freed heap) and at the end checks the
-window still answers.
+measures memory (RSS for everything, and tracemalloc for Python and numpy
+when asked, each time after the window's idle release of freed heap) and at
+the end checks the window still answers.
 
 The short soak runs with the suite; the long one on demand::
 
     python -m pytest -m soak -s tests/test_app_soak.py
     SPRINGLAB_SOAK_ACTIONS=20000 SPRINGLAB_SOAK_SEED=7 python -m pytest -m soak -s tests/test_app_soak.py
+    SPRINGLAB_SOAK_TRACEMALLOC=1 ...        # also where Python and numpy memory still held was allocated
+    SPRINGLAB_SOAK_PROBE_EVERY=1000 ...     # also measure every 1000 actions, to see when it grew
 
 A failure names the seed and the last actions, so it replays exactly.
 The limits (seeds, steps, redraw time) are tested through the GUI below.
@@ -114,8 +116,9 @@ KNOWN_BUGS: dict[tuple[str, str], str] = {}  # both found so far are fixed; thei
 AVOIDED: dict[str, str] = {}
 #: SPRINGLAB_SOAK_KEEP_GOING=1: record every distinct error and Qt warning, fail only at the end (a survey).
 KEEP_GOING = os.environ.get("SPRINGLAB_SOAK_KEEP_GOING", "0") == "1"
-#: tracemalloc slows Python code about fourfold: the long soak traces (unless SPRINGLAB_SOAK_TRACEMALLOC=0),
-#: the short one measures RSS only (unless SPRINGLAB_SOAK_TRACEMALLOC=1).
+#: tracemalloc slows Python code about fourfold and its own bookkeeping blurs the RSS figure, so both soaks
+#: measure RSS only unless SPRINGLAB_SOAK_TRACEMALLOC=1, which also names where the memory still held was
+#: allocated.
 TRACEMALLOC = os.environ.get("SPRINGLAB_SOAK_TRACEMALLOC")
 #: Every this many actions after the warm-up, the RSS is measured as at the end (0: never), to see when it grew.
 PROBE_EVERY = int(os.environ.get("SPRINGLAB_SOAK_PROBE_EVERY", "0"))
@@ -1059,8 +1062,7 @@ def test_short_soak(qtbot, qtlog, window, capsys):
 @pytest.mark.soak
 def test_long_soak(qtbot, qtlog, window, capsys):
     """Thousands of actions (SPRINGLAB_SOAK_ACTIONS, default 5000): memory growth under 15 MB after warm-up."""
-    report = _run_soak(qtbot, qtlog, window, LONG_ACTIONS, warm_up=LONG_WARM_UP, capsys=capsys,
-                       trace=True)
+    report = _run_soak(qtbot, qtlog, window, LONG_ACTIONS, warm_up=LONG_WARM_UP, capsys=capsys, trace=False)
     assert report.actions == LONG_ACTIONS
     assert report.tracemalloc_growth_mb < MEMORY_BUDGET_MB, report.summary()
     assert report.rss_growth_mb < MEMORY_BUDGET_MB, report.summary()
