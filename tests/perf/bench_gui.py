@@ -1,14 +1,24 @@
 """Benchmark: parameter change to repainted window, beside a bare pyqtgraph floor; and startup.
 
-Run:  python tests/perf/bench_gui.py [--startup-only | --no-startup] [--runs N]   (offscreen; prints medians)
+Run:  python tests/perf/bench_gui.py [--startup-only | --no-startup] [--runs N] [--screen WxH]
+      (offscreen; prints medians; ``--screen 1024x768`` runs on a projector-sized screen)
 
 * springlab: set b on the state, which simulates, updates both plots and the
-  25×25 direction field, then ``repaint()`` paints the whole window.
-* floor: a bare window with two PlotWidgets of the same size, redrawing the
-  same content (curve, trajectory, field segments) from precomputed data:
-  the samples SpringLab draws after thinning, painted the same way (bold
-  lines as three one-pixel passes). "naive" draws every sample with 3-px
-  pens, as plain pyqtgraph code would.
+  25×25 direction field, and the event loop repaints what changed: the
+  plots, the readout, the b slider and spin box, the animation.
+* floor, same drawing: a bare window with two PlotWidgets of the same size
+  drawing only the three curves that change (x(t), the phase trajectory,
+  the field segments) from precomputed data: the samples SpringLab draws
+  after thinning, painted the same way (bold lines as three one-pixel
+  passes). "naive" draws every sample with 3-px pens, as plain pyqtgraph
+  code would.
+* floor, all the same content: everything the window repaints for a change
+  of b, captured from it at the two values of b the springlab bench
+  alternates, shown again in bare pyqtgraph and plain Qt widgets of the same
+  sizes, fonts and places: both plots with their axes, grid, legend, button
+  and every visible view item (curves, markers, cursor line, dot, note), the
+  readout's labels, the b slider and spin box, and the animation (as the two
+  pixmaps grabbed from it). The target ratio is against this floor.
 * startup: fresh processes of the interpreter running this script, from the
   first line of the process's script to the painted main window, with the
   JIT cache and the bytecode (.pyc) cache warm (one run first warms them).
@@ -28,11 +38,13 @@ Run:  python tests/perf/bench_gui.py [--startup-only | --no-startup] [--runs N] 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -203,6 +215,363 @@ def bench_floor(app: QApplication, window, thinned: bool) -> float:
 
     samples = [_frame(app, lambda i=i: change(*variants[i % 2]), counter, 2) for i in range(REPEATS)]
     bare.close()
+    return _median_ms(samples)
+
+
+#: The values of b the springlab bench alternates between (``bench_springlab``), without its small drift.
+B_VARIANTS = (0.2, 0.3)
+
+
+def _same(a, b) -> bool:
+    """Whether two captured states are equal (arrays compared by value, NaN equal to NaN)."""
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return (isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and a.shape == b.shape
+                and bool(np.array_equal(a, b, equal_nan=True)))
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, (list, tuple)):
+        return isinstance(b, (list, tuple)) and len(a) == len(b) and all(map(_same, a, b))
+    return a == b
+
+
+def _item_state(item) -> dict:
+    """What a view item shows: its visibility, stacking and data, in copies the window cannot change."""
+    from PySide6.QtCore import QPointF, QRectF
+    from PySide6.QtGui import QBrush, QColor, QPen
+    from PySide6.QtWidgets import QGraphicsEllipseItem
+
+    state = {"visible": item.isVisible(), "z": item.zValue()}
+    if isinstance(item, pg.PlotCurveItem):  # ScreenCurve too
+        x, y = item.getData()
+        state["x"] = np.array([] if x is None else x, dtype=float)
+        state["y"] = np.array([] if y is None else y, dtype=float)
+        state["finite"] = bool(np.isfinite(state["x"]).all() and np.isfinite(state["y"]).all())
+        state["pen"] = QPen(item.opts["pen"])
+    elif isinstance(item, pg.ScatterPlotItem):
+        state["spots"] = [{"pos": (p.pos().x(), p.pos().y()), "size": p.size(), "symbol": p.symbol(),
+                           "pen": QPen(p.pen()), "brush": QBrush(p.brush())} for p in item.points()]
+    elif isinstance(item, pg.TextItem):
+        state["html"] = item.textItem.toHtml()
+        state["colour"] = QColor(item.color)
+        state["pos"] = QPointF(item.pos())
+    elif isinstance(item, pg.InfiniteLine):
+        state["value"] = float(item.value())
+        state["pen"] = QPen(item.pen)
+    elif isinstance(item, QGraphicsEllipseItem):  # the playback dot
+        state["pos"] = QPointF(item.pos())
+        state["rect"] = QRectF(item.rect())
+        state["pen"] = QPen(item.pen())
+        state["brush"] = QBrush(item.brush())
+    elif item.isVisible():
+        raise RuntimeError(f"the same-content floor has no plain equivalent of {type(item).__name__}; "
+                           "its figure would not be the same content")
+    return state
+
+
+def _plain_item(item, source_view: pg.ViewBox, view: pg.ViewBox):
+    """A plain pyqtgraph or Qt item drawn as ``item`` is, put in ``view`` where ``item`` is in ``source_view``."""
+    from PySide6.QtWidgets import QGraphicsEllipseItem
+
+    from springlab.app.drawing.screen_curve import ScreenCurve
+
+    if isinstance(item, ScreenCurve):
+        # Bold lines are three one-pixel passes: ScreenCurve fed the samples already thinned (min_px 0 keeps them).
+        clone = ScreenCurve(pen=item.opts["pen"], connect=item.opts["connect"], antialias=item.opts["antialias"],
+                            min_px=0.0, bold=item.bold, finite=item.finite)
+        clone.attach(view)
+    elif isinstance(item, pg.PlotCurveItem):
+        clone = pg.PlotCurveItem(pen=item.opts["pen"], connect=item.opts["connect"], antialias=item.opts["antialias"])
+    elif isinstance(item, pg.ScatterPlotItem):
+        clone = pg.ScatterPlotItem(pxMode=item.opts["pxMode"], antialias=item.opts["antialias"])
+    elif isinstance(item, pg.TextItem):
+        clone = pg.TextItem(anchor=(item.anchor.x(), item.anchor.y()), fill=item.fill, border=item.border)
+        clone.setFont(item.textItem.font())
+    elif isinstance(item, pg.InfiniteLine):
+        clone = pg.InfiniteLine(angle=item.angle, movable=False)
+    else:
+        clone = QGraphicsEllipseItem()
+        clone.setFlags(item.flags())
+    if item.parentItem() is source_view:
+        clone.setParentItem(view)  # in the view's pixels (an overlay note), not in its data
+    else:
+        view.addItem(clone, ignoreBounds=item not in source_view.addedItems)
+    return clone
+
+
+def _show_item(clone, state: dict) -> None:
+    """Make ``clone`` show ``state`` (one of ``_item_state``'s)."""
+    from springlab.app.drawing.screen_curve import ScreenCurve
+
+    clone.setVisible(state["visible"])
+    clone.setZValue(state["z"])
+    if isinstance(clone, ScreenCurve):
+        clone.setPen(state["pen"])
+        clone.set_samples(state["x"], state["y"])
+    elif isinstance(clone, pg.PlotCurveItem):
+        clone.setPen(state["pen"])
+        clone.setData(state["x"], state["y"], skipFiniteCheck=state["finite"])
+    elif isinstance(clone, pg.ScatterPlotItem):
+        clone.setData(spots=state["spots"])
+    elif isinstance(clone, pg.TextItem):
+        clone.setHtml(state["html"])
+        clone.setColor(state["colour"])
+        clone.setPos(state["pos"])
+    elif isinstance(clone, pg.InfiniteLine):
+        clone.setPen(state["pen"])
+        clone.setValue(state["value"])
+    else:
+        clone.setRect(state["rect"])
+        clone.setPen(state["pen"])
+        clone.setBrush(state["brush"])
+        clone.setPos(state["pos"])
+
+
+def _view_items(view: pg.ViewBox) -> list:
+    """The items a ViewBox draws: those added to it (``addedItems``, then those added without their bounds),
+    and those put on the view itself, in its pixels; not the view's own background, border and zoom box."""
+    own = {view.childGroup, view.background, view.borderRect, view.rbScaleBox}
+    items = list(view.addedItems)
+    items += [item for item in view.childGroup.childItems() if item not in items]
+    items += [item for item in view.childItems() if item not in own and item not in items]
+    return items
+
+
+def _capture(app: QApplication, window) -> list[dict]:
+    """What the window shows at each of ``B_VARIANTS``: every view item's state, the ranges, the widgets' values."""
+    from PySide6.QtWidgets import QDoubleSpinBox, QLabel, QSlider
+
+    from springlab.app.views.phase_legend import PhaseLegend
+
+    readout = window.findChild(QWidget, "readout")
+    slider, spin = window.findChild(QSlider, "slider_b"), window.findChild(QDoubleSpinBox, "param_b")
+    animation = window.findChild(QWidget, "animation_view")
+    before = window.state.value("b")
+    variants = []
+    for b in B_VARIANTS:
+        window.state.set_value("b", b)
+        for _ in range(3):
+            app.processEvents()
+        plots = []
+        for source in (window.time_plot, window.phase_plot):
+            view = source.getPlotItem().getViewBox()
+            layout = source.getPlotItem().layout
+            legends = [layout.itemAt(i) for i in range(layout.count()) if isinstance(layout.itemAt(i), PhaseLegend)]
+            plots.append({"range": [list(r) for r in view.viewRange()],
+                          "items": {id(item): (item, _item_state(item)) for item in _view_items(view)},
+                          "legend": tuple(legends[0].entries) if legends else ()})
+        variants.append({
+            "plots": plots,
+            "labels": {label.objectName(): (label.text(), label.isVisible())
+                       for label in readout.findChildren(QLabel)},
+            "slider": slider.value(),
+            "spin": spin.value(),
+            "animation": animation.grab(),
+        })
+    window.state.set_value("b", before)
+    app.processEvents()
+    return variants
+
+
+def _plain_plot(source, parent: QWidget, window, variants: list[dict], index: int, theme) -> tuple:
+    """A bare PlotWidget like ``source`` (size, place, range, grid, axes, legend, buttons), with plain items.
+
+    Returns the plot and the changes between variants: callables taking the variant's number.
+    """
+    from PySide6.QtCore import QPoint
+    from PySide6.QtWidgets import QAbstractButton, QLabel, QToolButton
+
+    from springlab.app.views.phase_legend import TEXT_SCALE, PhaseLegend
+
+    plot = pg.PlotWidget(parent, background=source.backgroundBrush().color())
+    plot.setFixedSize(source.size())
+    plot.move(source.mapTo(window, QPoint(0, 0)))
+    item, source_item = plot.getPlotItem(), source.getPlotItem()
+    item.hideButtons()
+    view, source_view = item.getViewBox(), source_item.getViewBox()
+    view.setBorder(source_view.border)
+    view.setBackgroundColor(source_view.state["background"])
+    view.disableAutoRange()
+    for name in ("left", "bottom", "top", "right"):
+        axis, source_axis = item.getAxis(name), source_item.getAxis(name)
+        item.showAxis(name, source_axis.isVisible())
+        axis.style = {k: list(v) if isinstance(v, list) else v for k, v in source_axis.style.items()}
+        axis.setTickFont(source_axis.style["tickFont"])
+        axis.setPen(source_axis.pen())
+        axis.setTextPen(source_axis.textPen())
+        axis.setGrid(source_axis.grid)
+        if source_axis.fixedWidth is not None:
+            axis.setWidth(source_axis.fixedWidth)
+        if source_axis.fixedHeight is not None:
+            axis.setHeight(source_axis.fixedHeight)
+        axis.label.setFont(source_axis.label.font())
+        axis.setLabel(source_axis.labelText, units=source_axis.labelUnits, unitPrefix=source_axis.labelUnitPrefix,
+                      **source_axis.labelStyle)
+        axis.showLabel(source_axis.label.isVisible())
+        axis.resizeEvent(None)  # places the label for its font, as a resize would
+    changes = []
+    layout = source_item.layout
+    for i in range(layout.count()):
+        entry = layout.itemAt(i)
+        if isinstance(entry, PhaseLegend):
+            # The same PhaseLegend class, not a pg.LegendItem: that one floats inside the view with 20 px
+            # samples, while this one takes the title row (so the view has the source's size) and paints
+            # its box, samples and names itself, from the entries copied here.
+            legend = PhaseLegend(item)
+            legend.set_theme(theme)
+            legend.set_point_size(entry.point_size / TEXT_SCALE)
+            entries = [variant["plots"][index]["legend"] for variant in variants]
+            legend.set_entries(list(entries[0]))
+            if entries[0] != entries[1]:
+                changes.append(lambda k, legend=legend, entries=entries: legend.set_entries(list(entries[k])))
+        elif isinstance(entry, pg.LabelItem) and entry.isVisible():
+            item.setTitle(entry.text)
+        elif not isinstance(entry, (pg.ViewBox, pg.AxisItem, pg.LabelItem)):
+            raise RuntimeError(f"the same-content floor has no plain equivalent of {type(entry).__name__}")
+    for child in source.children():
+        if not isinstance(child, QWidget) or child is source.viewport() or not child.isVisible():
+            continue
+        if isinstance(child, QAbstractButton):
+            button = QToolButton(plot)
+            button.setText(child.text())
+            button.setIcon(child.icon())
+            button.setCheckable(child.isCheckable())
+            button.setChecked(child.isChecked())
+            if isinstance(child, QToolButton):
+                button.setToolButtonStyle(child.toolButtonStyle())
+                button.setAutoRaise(child.autoRaise())
+            clone = button
+        elif isinstance(child, QLabel):
+            clone = QLabel(child.text(), plot)
+        elif child.objectName().startswith("qt_scrollarea"):
+            continue
+        else:
+            raise RuntimeError(f"the same-content floor has no plain equivalent of {type(child).__name__}")
+        clone.setFont(child.font())
+        clone.setGeometry(child.geometry())
+    ranges = [variant["plots"][index]["range"] for variant in variants]
+
+    def show_range(k: int) -> None:
+        (x0, x1), (y0, y1) = ranges[k]
+        plot.setRange(xRange=(x0, x1), yRange=(y0, y1), padding=0)
+
+    show_range(0)
+    if not _same(ranges[0], ranges[1]):
+        changes.append(show_range)
+    # Every item visible in either variant, in the source's order (the same stacking among equal z).
+    keys = list(variants[-1]["plots"][index]["items"])
+    keys += [key for key in variants[0]["plots"][index]["items"] if key not in keys]
+    for key in keys:
+        found = [variant["plots"][index]["items"].get(key) for variant in variants]
+        shown, known = next(f for f in found if f is not None)
+        states = [f[1] if f is not None else {**known, "visible": False} for f in found]  # absent: hidden
+        if not any(state["visible"] for state in states):
+            continue
+        clone = _plain_item(shown, source_view, view)
+        _show_item(clone, states[0])
+        if not _same(states[0], states[1]):
+            changes.append(lambda k, clone=clone, states=states: _show_item(clone, states[k]))
+    return plot, changes
+
+
+def bench_floor_same_content(app: QApplication, window) -> float:
+    """All that the window repaints for a change of b, from data captured from it, in bare pyqtgraph and Qt.
+
+    The window is set to each of ``B_VARIANTS`` and everything it shows is read back; a bare window of
+    the same size then shows it again, each piece where the window has it: both plots (size, range,
+    grid, axes, legend, the Measure button, and a plain equivalent of every visible view item with the
+    same data, pens and symbols), the readout's labels (their texts and fonts), the b slider and spin
+    box in a group box like the parameter panel's, and the animation. The animation is a QLabel
+    showing the two pixmaps ``grab()`` took of the window's animation view: the cheapest way to show
+    the same pixels. Each frame switches to the other variant, changing only what differs between the
+    two (as the window changes only what b changes), and is timed as the other floors are.
+    """
+    from PySide6.QtCore import QPoint
+    from PySide6.QtWidgets import QDoubleSpinBox, QGroupBox, QLabel, QSlider
+
+    variants = _capture(app, window)
+    bare = QWidget()
+    bare.setFixedSize(window.size())
+    plots, changes = [], []
+    for index, source in enumerate((window.time_plot, window.phase_plot)):
+        plot, plot_changes = _plain_plot(source, bare, window, variants, index, window.theme)
+        plots.append(plot)
+        changes += plot_changes
+
+    readout = window.findChild(QWidget, "readout")
+    panel = QWidget(bare)
+    panel.setFixedSize(readout.size())
+    panel.move(readout.mapTo(window, QPoint(0, 0)))
+    for source in readout.findChildren(QLabel):
+        label = QLabel(panel)
+        label.setFont(source.font())
+        label.setStyleSheet(source.styleSheet())
+        label.setAlignment(source.alignment())
+        label.setGeometry(source.geometry())
+        texts = [variant["labels"][source.objectName()] for variant in variants]
+
+        def show_label(k: int, label=label, texts=texts) -> None:
+            label.setText(texts[k][0])
+            label.setVisible(texts[k][1])
+
+        show_label(0)
+        if texts[0] != texts[1]:
+            changes.append(show_label)
+
+    slider, spin = window.findChild(QSlider, "slider_b"), window.findChild(QDoubleSpinBox, "param_b")
+    source_group = slider.parentWidget()
+    # The panel scrolls: a plain widget where its viewport is clips the group box as the viewport does.
+    source_clip = source_group.parentWidget()
+    while source_clip is not window and source_clip.objectName() != "qt_scrollarea_viewport":
+        source_clip = source_clip.parentWidget()
+    clip = QWidget(bare)
+    clip.setFixedSize(source_clip.size())
+    clip.move(source_clip.mapTo(window, QPoint(0, 0)))
+    group = QGroupBox(source_group.title() if isinstance(source_group, QGroupBox) else "", clip)
+    group.setFont(source_group.font())
+    group.setFixedSize(source_group.size())
+    group.move(source_group.mapTo(source_clip, QPoint(0, 0)))
+    bare_slider = QSlider(slider.orientation(), group)
+    bare_slider.setRange(slider.minimum(), slider.maximum())
+    bare_spin = QDoubleSpinBox(group)
+    bare_spin.setDecimals(spin.decimals())
+    bare_spin.setRange(spin.minimum(), spin.maximum())
+    bare_spin.setSingleStep(spin.singleStep())
+    bare_spin.setPrefix(spin.prefix())
+    bare_spin.setSuffix(spin.suffix())
+    for clone, source in ((bare_slider, slider), (bare_spin, spin)):
+        clone.setFont(source.font())
+        clone.setFixedSize(source.size())
+        clone.move(source.mapTo(source_group, QPoint(0, 0)))
+    values = [(variant["slider"], variant["spin"]) for variant in variants]
+
+    def show_values(k: int) -> None:
+        bare_slider.setValue(values[k][0])
+        bare_spin.setValue(values[k][1])
+
+    show_values(0)
+    if values[0] != values[1]:
+        changes.append(show_values)
+
+    source_animation = window.findChild(QWidget, "animation_view")
+    animation = QLabel(bare)
+    animation.setFixedSize(source_animation.size())
+    animation.move(source_animation.mapTo(window, QPoint(0, 0)))
+    pixmaps = [variant["animation"] for variant in variants]
+    animation.setPixmap(pixmaps[0])
+    changes.append(lambda k: animation.setPixmap(pixmaps[k]))
+
+    bare.show()
+    app.processEvents()
+    counter = PaintCounter(plots)
+
+    def change(k: int) -> None:
+        for apply in changes:
+            apply(k)
+
+    # Variant 0 is shown: the first frame switches to variant 1.
+    samples = [_frame(app, lambda i=i: change((i + 1) % 2), counter, 2) for i in range(REPEATS)]
+    bare.close()
+    bare.deleteLater()
     return _median_ms(samples)
 
 
@@ -415,11 +784,47 @@ def main() -> None:
     parser.add_argument("--no-startup", action="store_true", help="only the redraw bench (no startup figures)")
     parser.add_argument("--runs", type=int, default=7, help="fresh processes per startup figure (default 7)")
     parser.add_argument("--with-scipy", action="store_true", help="let numba import scipy, as a dev environment does")
+    parser.add_argument("--screen", metavar="WxH", type=_screen_size,
+                        help="run offscreen on a screen of this size, e.g. 1024x768 (a projector)")
     args = parser.parse_args()
     sys.path.insert(0, str(ROOT))
-    if args.startup_only:
-        print_startup(args.runs, args.with_scipy)
-        return
+    with tempfile.TemporaryDirectory() as folder:
+        if args.screen:
+            _use_screen(*args.screen, Path(folder))
+        if args.startup_only:
+            print_startup(args.runs, args.with_scipy)
+            return
+        run(args)
+
+
+def _screen_size(text: str) -> tuple[int, int]:
+    """``WxH`` as (width, height) in pixels."""
+    try:
+        width, height = (int(part) for part in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not WxH: {text!r}") from None
+    if width <= 0 or height <= 0:
+        raise argparse.ArgumentTypeError(f"not a screen size: {text!r}")
+    return width, height
+
+
+def _use_screen(width: int, height: int, folder: Path) -> None:
+    """Make the offscreen platform have one screen of ``width`` x ``height`` (96 dpi, no scaling).
+
+    The platform reads its screens from a JSON file named in ``QT_QPA_PLATFORM``, when the
+    QApplication is created: so before it, here and in the startup runs (which inherit the variable).
+    """
+    if QApplication.instance() is not None:
+        raise RuntimeError("--screen must be set before the QApplication exists")
+    config = folder / "screen.json"
+    screen = {"name": "bench", "x": 0, "y": 0, "width": width, "height": height,
+              "logicalDpi": 96, "logicalBaseDpi": 96, "dpr": 1}
+    config.write_text(json.dumps({"screens": [screen]}))
+    os.environ["QT_QPA_PLATFORM"] = f"offscreen:configfile={config}"
+
+
+def run(args: argparse.Namespace) -> None:
+    """The redraw bench, and the startup figures unless ``--no-startup``."""
     app = QApplication.instance() or QApplication([])
     from springlab.pg_setup import configure_pyqtgraph
 
@@ -430,26 +835,31 @@ def main() -> None:
     floor_cpu = _recent_ms(FRAME_CPU)
     naive = bench_floor(app, window, thinned=False)
     naive_cpu = _recent_ms(FRAME_CPU)
-    size = window.size()
-    print(f"window {size.width()}x{size.height()}, 25x25 field, {len(window.solution) - 1} steps, "
-          f"median of {REPEATS}")
-    print(f"{'case':<44}{'median ms':>12}{'CPU ms':>8}{'target':>12}")
-    print(f"{'naive: bare pyqtgraph, all samples, 3px pens':<44}{naive:>12.2f}{naive_cpu:>8.2f}{'':>12}")
-    print(f"{'floor: bare pyqtgraph, same drawing, no model':<44}{floor:>12.2f}{floor_cpu:>8.2f}{'':>12}")
-    print(f"{'springlab: parameter change -> repaint':<44}{ours:>12.2f}{ours_cpu:>8.2f}{'<= 16':>12}")
-    print(f"{'  of it: the change (state, model, new data)':<44}{ours_change:>12.2f}{'':>8}{'':>12}")
-    print(f"{'  of it: painting what changed':<44}{ours - ours_change:>12.2f}{'':>8}{'':>12}")
-    print(f"{'ratio springlab / floor':<44}{ours / floor:>12.2f}{ours_cpu / floor_cpu:>8.2f}{'<= 1.3 aim':>12}")
+    same = bench_floor_same_content(app, window)
+    same_cpu = _recent_ms(FRAME_CPU)
+    size, screen = window.size(), app.primaryScreen().size()
+    print(f"window {size.width()}x{size.height()} on a {screen.width()}x{screen.height()} screen, 25x25 field, "
+          f"{len(window.solution) - 1} steps, median of {REPEATS}")
+    print(f"{'case':<52}{'median ms':>12}{'CPU ms':>8}{'target':>12}")
+    print(f"{'naive: bare pyqtgraph, all samples, 3px pens':<52}{naive:>12.2f}{naive_cpu:>8.2f}{'':>12}")
+    print(f"{'floor: bare pyqtgraph, same drawing, no model':<52}{floor:>12.2f}{floor_cpu:>8.2f}{'':>12}")
+    print(f"{'floor: bare pyqtgraph + Qt, all the same content':<52}{same:>12.2f}{same_cpu:>8.2f}{'':>12}")
+    print(f"{'springlab: parameter change -> repaint':<52}{ours:>12.2f}{ours_cpu:>8.2f}{'<= 16':>12}")
+    print(f"{'  of it: the change (state, model, new data)':<52}{ours_change:>12.2f}{'':>8}{'':>12}")
+    print(f"{'  of it: painting what changed':<52}{ours - ours_change:>12.2f}{'':>8}{'':>12}")
+    print(f"{'ratio springlab / floor':<52}{ours / floor:>12.2f}{ours_cpu / floor_cpu:>8.2f}{'':>12}")
+    print(f"{'ratio springlab / same-content floor':<52}{ours / same:>12.2f}{ours_cpu / same_cpu:>8.2f}"
+          f"{'<= 1.3':>12}")
     seeds = bench_seeds(app, window)
     if seeds is not None:
-        print(f"{'springlab with 20 seeds: change -> repaint':<44}{seeds:>12.2f}{'<= 33':>12}")
+        print(f"{'springlab with 20 seeds: change -> repaint':<52}{seeds:>12.2f}{'<= 33':>12}")
     new_law, change_b = bench_new_law(app, window)
-    print(f"{'a new formula law (Enter) -> repaint':<44}{new_law:>12.2f}{'<= 5x b':>12}")
-    print(f"{'  beside: a change of b -> repaint':<44}{change_b:>12.2f}{'':>12}")
-    print(f"{'  ratio new law / change of b':<44}{new_law / change_b:>12.2f}{'<= 5':>12}")
+    print(f"{'a new formula law (Enter) -> repaint':<52}{new_law:>12.2f}{'<= 5x b':>12}")
+    print(f"{'  beside: a change of b -> repaint':<52}{change_b:>12.2f}{'':>12}")
+    print(f"{'  ratio new law / change of b':<52}{new_law / change_b:>12.2f}{'<= 5':>12}")
     constant, slider_b = bench_constant_slider(app, window)
-    print(f"{'slider of a constant eps -> repaint':<44}{constant:>12.2f}{'~ b':>12}")
-    print(f"{'  beside: slider of b -> repaint':<44}{slider_b:>12.2f}{'':>12}")
+    print(f"{'slider of a constant eps -> repaint':<52}{constant:>12.2f}{'~ b':>12}")
+    print(f"{'  beside: slider of b -> repaint':<52}{slider_b:>12.2f}{'':>12}")
     window.close()
     if not args.no_startup:
         print()
