@@ -650,13 +650,47 @@ def _qt_problems(qtlog, seen: int) -> list[str]:
             if not r.ignored and r.type_name in ("QtWarningMsg", "QtCriticalMsg", "QtFatalMsg")]
 
 
+def input_values(root: QWidget) -> dict[str, object]:
+    """The value of every named input under ``root`` (spin boxes, combo boxes, sliders, check boxes)."""
+    values: dict[str, object] = {}
+    for widget in root.findChildren(QWidget):
+        name = widget.objectName()
+        if not name or name.startswith("qt_") or name in values:
+            continue
+        if isinstance(widget, (QAbstractSpinBox, QSlider)) and hasattr(widget, "value"):
+            values[name] = widget.value()
+        elif isinstance(widget, QComboBox):
+            values[name] = widget.currentIndex()
+        elif isinstance(widget, QAbstractButton) and widget.isCheckable():
+            values[name] = widget.isChecked()
+    return values
+
+
+def restore_inputs(window, values: dict[str, object]) -> None:
+    """Set every input named in ``values`` back to its value there (what the panels compute follows it)."""
+    for name, value in values.items():
+        widget = window.findChild(QWidget, name)
+        if widget is None or not widget.isEnabled():
+            continue
+        if isinstance(widget, (QAbstractSpinBox, QSlider)) and widget.value() != value:
+            widget.setValue(value)
+        elif isinstance(widget, QComboBox) and widget.currentIndex() != value and value < widget.count():
+            widget.setCurrentIndex(value)
+        elif isinstance(widget, QAbstractButton) and widget.isChecked() != value:
+            widget.setChecked(value)
+
+
+#: The value of every input of each soaked window as it was built (a panel's when the panel was built).
+BASE_INPUTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
 #: The session value each soaked window started with, which ``reset`` restores whole.
 BASE_SESSIONS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def reset(window) -> None:
-    """Back to the base state: the window's first session value (first preset, no seeds, the default run,
-    phase-plane options and look), default size and zoom, paused; clean pointers and popups.
+    """Back to the base state: every input as it was built (the panels' own settings too), the window's
+    first session value (first preset, no seeds, the default run, phase-plane options and look), default
+    size and zoom, paused; clean pointers and popups.
 
     Paused, because playing caches each plot item as a window-sized pixmap
     (bounded, freed on pause), which would blur the comparison of two measurements.
@@ -667,6 +701,7 @@ def reset(window) -> None:
     for widget in QApplication.topLevelWidgets():
         if widget is not window and widget.isVisible() and isinstance(widget, (QDialog, QMenu)):
             widget.close()
+    restore_inputs(window, BASE_INPUTS.get(window, {}))  # the panels' own settings, e.g. Poincaré periods
     base = BASE_SESSIONS.get(window)
     if base is not None:  # the whole value the window started with: laws, run, seeds, phase options, look, views
         window.state.restore(base)
@@ -1036,6 +1071,9 @@ def window(qt_output, qtbot, tmp_path):
     qtbot.waitExposed(win)
     settle(win)
     BASE_SESSIONS[win] = win.state.to_session()
+    inputs = BASE_INPUTS[win] = input_values(win)
+    win.panel_built.connect(lambda panel: inputs.update(
+        {name: value for name, value in input_values(panel).items() if name not in inputs}))
     yield win
     reset(win)
 
