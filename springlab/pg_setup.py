@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import functools
+
 import pyqtgraph as pg
-from pyqtgraph.graphicsItems.ScatterPlotItem import SymbolAtlas
+from pyqtgraph.graphicsItems.ScatterPlotItem import ScatterPlotItem, SymbolAtlas
+from pyqtgraph.Qt.internals import PrimitiveArray
 from PySide6.QtCore import Qt
+from PySide6.QtGui import QPainter
 
 __all__ = ["configure_pyqtgraph"]
 
@@ -13,6 +17,34 @@ def configure_pyqtgraph() -> None:
     """Antialiased curves (crisp on a projector); no background row-major surprises; bounded symbol atlases."""
     pg.setConfigOptions(antialias=True, imageAxisOrder="row-major")
     SymbolAtlas._keys = _value_keys
+    if not getattr(ScatterPlotItem.setData, "_springlab_trims", False):
+        ScatterPlotItem.setData = _trimming(ScatterPlotItem.setData)
+
+
+#: A scatter item's paint buffer is released when it holds this many times more points than the item has.
+FRAGMENT_SLACK = 4
+#: ... and at least this many points (80 bytes each): small buffers are kept.
+FRAGMENT_KEEP = 4096
+
+
+def _trimming(set_data):
+    """``ScatterPlotItem.setData`` that also releases a paint buffer far larger than the new data.
+
+    pyqtgraph keeps each scatter item's buffer of pixmap fragments (80 bytes a
+    point) at the most points it ever painted: an item that once showed a
+    Poincaré section or an orbit diagram of 70,000 points holds 5.6 MB after
+    it shows a few hundred. The next paint allocates a buffer of the new size.
+    """
+
+    @functools.wraps(set_data)
+    def set_data_and_trim(self, *args, **kwargs):
+        set_data(self, *args, **kwargs)
+        held = getattr(getattr(self, "_pixmapFragments", None), "_capa", 0)  # pyqtgraph's own, since 0.13.4
+        if held > max(FRAGMENT_SLACK * len(self.data), FRAGMENT_KEEP):
+            self._pixmapFragments = PrimitiveArray(QPainter.PixmapFragment, 10)
+
+    set_data_and_trim._springlab_trims = True
+    return set_data_and_trim
 
 
 def _style_key(obj) -> object:

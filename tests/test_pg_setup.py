@@ -27,6 +27,30 @@ def test_fresh_brushes_of_the_same_colour_reuse_one_symbol(qtbot):
     assert len(item.fragmentAtlas) == 3  # a new look is a new symbol
 
 
+def test_a_scatter_item_lets_go_of_the_paint_buffer_of_many_points_once_it_shows_few(qtbot):
+    """Found by the 20,000-action soak: a Poincaré or orbit plot that once painted 70,000 points kept their
+    80-byte fragments (5.6 MB) however few it showed after."""
+    plot = pg.PlotWidget()
+    qtbot.addWidget(plot)
+    item = pg.ScatterPlotItem(size=3)
+    plot.addItem(item)
+    plot.show()
+    qtbot.waitExposed(plot)
+    rng = np.random.default_rng(2)
+    item.setData(rng.random(50_000), rng.random(50_000))
+    plot.grab()
+    assert item._pixmapFragments._capa >= 50_000  # pyqtgraph sized it for every point in view
+    item.setData(rng.random(300), rng.random(300))
+    plot.grab()
+    assert item._pixmapFragments._capa < 5_000
+    item.setData(rng.random(3_000), rng.random(3_000))  # a buffer near the data's size is kept
+    plot.grab()
+    held = item._pixmapFragments._capa
+    item.setData(rng.random(2_000), rng.random(2_000))
+    plot.grab()
+    assert item._pixmapFragments._capa == held
+
+
 def test_a_window_made_in_a_script_gets_springlab_s_pyqtgraph_options(qtbot, monkeypatch):
     import pyqtgraph as pg
     from pyqtgraph.graphicsItems.ScatterPlotItem import SymbolAtlas
