@@ -8,6 +8,7 @@ seeds on one stack, a slider drag being one step.
 from __future__ import annotations
 
 import dataclasses
+import gc
 
 import pytest
 from PySide6.QtCore import Qt
@@ -71,6 +72,29 @@ def test_a_slider_drag_is_one_undo_step(window, qtbot):
     assert window.state.undo_stack.count() == steps + 1
     window.state.undo_stack.undo()
     assert window.state.oscillator.b == start
+
+
+def test_a_long_drag_keeps_one_step_and_no_copies_of_the_values_it_passed(qtbot):
+    """Found by the soak: merged steps were Python objects Qt deleted but PySide kept, each with two values."""
+    state = SimulationState()
+    for i in range(300):
+        state.set_value("b", 0.2 + 0.001 * i)
+    gc.collect()
+    edits = [o for o in gc.get_objects() if isinstance(o, simulation._Edit) and o._owner is state]
+    assert state.undo_stack.count() == 1 and len(edits) == 1
+    state.undo_stack.undo()
+    assert state.oscillator.b == SimulationState().oscillator.b
+
+
+def test_a_step_after_undo_is_new_and_the_undone_one_is_gone(qtbot):
+    state = SimulationState()
+    state.set_value("b", 0.5)
+    state.set_value("b", 0.6)
+    state.undo_stack.undo()
+    state.set_value("b", 0.7)  # not merged into the undone step
+    assert state.undo_stack.count() == 1
+    state.undo_stack.undo()
+    assert state.oscillator.b == SimulationState().oscillator.b
 
 
 def test_edits_of_different_fields_are_separate_steps(window, qtbot):

@@ -38,7 +38,6 @@ RUN_FIELDS = ("x0", "v0", "t_end", "dt", "scheme")
 LAW_FIELDS = ("spring", "damping", "forcing")
 #: The value a constant gets when a formula first names it.
 DEFAULT_CONSTANT = 1.0
-_EDIT_ID = 1
 
 
 class _Edit(QUndoCommand):
@@ -54,14 +53,18 @@ class _Edit(QUndoCommand):
         self._time = time.monotonic()
         self._pushed = False
 
-    def id(self) -> int:
-        return _EDIT_ID if self._merge_key is not None else -1
+    def absorb(self, after: SessionState, merge_key: str | None) -> bool:
+        """Take ``after`` into this step if it edits the same field within ``MERGE_WINDOW``; True if it did.
 
-    def mergeWith(self, other: QUndoCommand) -> bool:
-        if not isinstance(other, _Edit) or other._merge_key != self._merge_key \
-                or other._time - self._time > MERGE_WINDOW:
+        Merged here rather than by ``QUndoStack``'s ``mergeWith``: there each merged
+        command is a new Python object that Qt deletes but PySide keeps alive, with
+        the two values it holds, so a slider drag leaked one per step.
+        """
+        now = time.monotonic()
+        if merge_key is None or merge_key != self._merge_key or now - self._time > MERGE_WINDOW:
             return False
-        self._after, self._time = other._after, other._time
+        self._after = {name: getattr(after, name) for name in UNDOABLE_FIELDS}
+        self._time = now
         return True
 
     def redo(self) -> None:
@@ -240,8 +243,13 @@ class SimulationState(QObject):
     def _edit(self, after: SessionState, text: str, merge_key: str | None, *, always_changed: bool = False) -> None:
         before = self._session
         self._store(after, always_changed=always_changed)
-        if after != before:
-            self.undo_stack.push(_Edit(self, text, before, after, merge_key))
+        if after == before:
+            return
+        stack = self.undo_stack
+        top = stack.command(stack.index() - 1) if stack.index() == stack.count() > 0 else None
+        if isinstance(top, _Edit) and stack.cleanIndex() != stack.index() and top.absorb(after, merge_key):
+            return  # the same field again within the window: one step (never past the saved point)
+        stack.push(_Edit(self, text, before, after, merge_key))
 
     def _store(self, after: SessionState, *, always_changed: bool = False) -> None:
         """Make ``after`` the value; ``changed`` if the motion must be computed again, ``edited`` with the fields."""
