@@ -342,8 +342,9 @@ def test_ctrl_c_stops_a_long_computation(call):
         from springlab.model import Oscillator
         from springlab.model.chaos import basins, lyapunov_exponent, orbit_diagram
         osc = Oscillator(k=1, b=0.5, A=1.5, omega=2 / 3, spring="k*sin(x)", forcing="A*cos(omega*t)")
-        orbit_diagram(osc, "A", [1.0], transient=1, periods=1)
-        basins(osc, (-1, 1), (-1, 1), 4, t_end=40 * 3 * math.pi)  # compiled or loaded before the clock starts
+        # Every kernel the call runs is compiled (a fresh install) or loaded before the clock starts.
+        orbit_diagram(osc, "A", np.linspace(1.0, 1.5, 4), transient=1, periods=1)
+        basins(osc, (-1, 1), (-1, 1), 4, t_end=40 * 3 * math.pi)
         print("ready", flush=True)
         {call}
         print("finished", flush=True)

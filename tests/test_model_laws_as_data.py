@@ -215,7 +215,10 @@ def test_ctrl_c_stops_a_long_computation_within_a_second(call):
         import numpy as np
         from springlab.model import Oscillator, frequency_response, poincare_section, simulate_many
         osc = Oscillator(k=1, b=0.1, A=0.3, omega=1.2, spring="k*x + 0.5*x**3")
-        simulate_many(osc, [0.0], [0.0], 1.0, 0.01)  # kernels loaded before the clock starts
+        # Every kernel the call runs is compiled (a fresh install) or loaded before the clock starts.
+        simulate_many(osc, [0.0], [0.0], 1.0, 0.01)
+        frequency_response(osc, np.linspace(0.5, 2.5, 2), 'up', steps_per_period=16, transient_periods=1)
+        poincare_section(osc, np.zeros(2), np.zeros(2), periods=2, transient=0)
         print("ready", flush=True)
         try:
             {call}
