@@ -337,7 +337,10 @@ def test_period_refuses_bad_arguments():
 ])
 def test_ctrl_c_stops_a_long_computation(call):
     script = textwrap.dedent(f"""
-        import math, sys
+        import signal, math, sys
+        # Ctrl-C raises KeyboardInterrupt, as in a terminal, even when this test runs in a background job
+        # (which ignores SIGINT, and Python keeps an inherited SIG_IGN).
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         import numpy as np
         from springlab.model import Oscillator
         from springlab.model.chaos import basins, lyapunov_exponent, orbit_diagram

@@ -211,7 +211,10 @@ def test_a_cancel_token_stops_a_sweep_from_another_thread():
 ])
 def test_ctrl_c_stops_a_long_computation_within_a_second(call):
     script = textwrap.dedent(f"""
-        import sys, time
+        import signal, sys, time
+        # Ctrl-C raises KeyboardInterrupt, as in a terminal, even when this test runs in a background job
+        # (which ignores SIGINT, and Python keeps an inherited SIG_IGN).
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         import numpy as np
         from springlab.model import Oscillator, frequency_response, poincare_section, simulate_many
         osc = Oscillator(k=1, b=0.1, A=0.3, omega=1.2, spring="k*x + 0.5*x**3")
