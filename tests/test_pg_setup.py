@@ -8,14 +8,20 @@ from springlab.pg_setup import configure_pyqtgraph
 configure_pyqtgraph()
 
 
-def test_fresh_brushes_of_the_same_colour_reuse_one_symbol(qtbot):
-    """Found by the soak: each setData with a new mkBrush added symbols to the atlas (keyed by object id)."""
+def shown_scatter(qtbot, size: int) -> tuple[pg.PlotWidget, pg.ScatterPlotItem]:
+    """A plot on screen with one empty scatter item of symbols ``size`` px."""
     plot = pg.PlotWidget()
     qtbot.addWidget(plot)
-    item = pg.ScatterPlotItem(size=5)
+    item = pg.ScatterPlotItem(size=size)
     plot.addItem(item)
     plot.show()
     qtbot.waitExposed(plot)
+    return plot, item
+
+
+def test_fresh_brushes_of_the_same_colour_reuse_one_symbol(qtbot):
+    """Found by the soak: each setData with a new mkBrush added symbols to the atlas (keyed by object id)."""
+    plot, item = shown_scatter(qtbot, size=5)
     rng = np.random.default_rng(1)
     for i in range(200):
         item.setData(rng.random(3000), rng.random(3000), brush=pg.mkBrush("#d55e00" if i % 2 else "#0072b2"),
@@ -30,12 +36,7 @@ def test_fresh_brushes_of_the_same_colour_reuse_one_symbol(qtbot):
 def test_a_scatter_item_lets_go_of_the_paint_buffer_of_many_points_once_it_shows_few(qtbot):
     """Found by the 20,000-action soak: a Poincaré or orbit plot that once painted 70,000 points kept their
     80-byte fragments (5.6 MB) however few it showed after."""
-    plot = pg.PlotWidget()
-    qtbot.addWidget(plot)
-    item = pg.ScatterPlotItem(size=3)
-    plot.addItem(item)
-    plot.show()
-    qtbot.waitExposed(plot)
+    plot, item = shown_scatter(qtbot, size=3)
     rng = np.random.default_rng(2)
     item.setData(rng.random(50_000), rng.random(50_000))
     plot.grab()
