@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pyqtgraph as pg
 import pytest
 from gui import settle
 from PySide6.QtCore import QEvent, QObject
@@ -107,8 +108,8 @@ def test_a_redraw_that_moves_the_view_draws_the_field_and_equilibria_once(qtbot,
     import springlab.app.views.phase_panel as phase_panel
 
     fields, scans = [], []
-    field, scan = phase_panel.direction_field, phase_panel.find_equilibria
-    monkeypatch.setattr(phase_panel, "direction_field", lambda *a, **k: fields.append(1) or field(*a, **k))
+    field, scan = phase_panel.field_segments, phase_panel.find_equilibria
+    monkeypatch.setattr(phase_panel, "field_segments", lambda *a, **k: fields.append(1) or field(*a, **k))
     monkeypatch.setattr(phase_panel, "find_equilibria", lambda *a, **k: scans.append(1) or scan(*a, **k))
     view = window.phase_plot.getPlotItem().getViewBox()
     before = view.viewRange()
@@ -119,3 +120,32 @@ def test_a_redraw_that_moves_the_view_draws_the_field_and_equilibria_once(qtbot,
     xs, _ = window.phase_plot.field.getData()
     (x0, x1), _ = view.viewRange()
     assert xs.min() >= x0 and xs.max() <= x1 and xs.max() - xs.min() > 0.8 * (x1 - x0)  # drawn for the new view
+
+
+def empty_but_shown(plot) -> list[str]:
+    """The plot's items that are visible with nothing to draw (each still costs its bounds and a paint)."""
+    found = []
+    for item in plot.getPlotItem().getViewBox().addedItems:
+        if isinstance(item, pg.PlotCurveItem):
+            data = item.xData
+        elif isinstance(item, pg.ScatterPlotItem):
+            data = item.data
+        else:
+            continue
+        if item.isVisible() and data is not None and len(data) == 0:
+            found.append(f"{type(item).__name__} {item.objectName() or getattr(item, 'opts', {}).get('name')}")
+    return found
+
+
+def test_no_empty_item_is_left_visible_in_either_plot(qtbot, window):
+    window.state.set_value("b", 0.25)
+    settle(qtbot, window)
+    assert empty_but_shown(window.phase_plot) == [] and empty_but_shown(window.time_plot) == []
+    window.state.set_phase(nullclines=True, manifolds=True)  # drawn: shown (no saddle: the manifolds stay hidden)
+    settle(qtbot, window)
+    assert window.phase_plot.nullcline_x.isVisible() and window.phase_plot.nullcline_v.isVisible()
+    assert [entry.label for entry in window.phase_plot.overlay_legend.entries][:2] == ["x-nullcline", "v-nullcline"]
+    assert empty_but_shown(window.phase_plot) == []
+    window.state.set_phase(nullclines=False)
+    settle(qtbot, window)
+    assert not window.phase_plot.nullcline_x.isVisible() and empty_but_shown(window.phase_plot) == []

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from springlab.model import Equilibrium, Oscillator, classify, find_equilibria, jacobian, saddle_manifolds
+from springlab.model import equilibria as equilibria_module
 
 
 class Pendulum:
@@ -277,3 +278,24 @@ def test_the_linear_laws_exact_equilibrium_is_the_one_the_root_finder_finds(k, b
     assert exact[0].x == pytest.approx(A * math.sin(omega * t) / k, rel=1e-15, abs=1e-300)
     assert exact[0].kind == searched[0].kind
     np.testing.assert_allclose(exact[0].eigenvalues, searched[0].eigenvalues, rtol=1e-9)
+
+
+@pytest.mark.parametrize("k", [-2.0, -1e-3, 1e-6, 0.3, 10.0, 1e4])
+@pytest.mark.parametrize("b", [-0.5, 0.0, 1e-9, 0.1, 2.0, 2 * math.sqrt(10.0), 50.0])
+@pytest.mark.parametrize("m", [0.5, 3.7])
+def test_closed_form_linearisation_of_the_lessons_laws_matches_finite_differences(m, k, b):
+    """The lesson's laws are classified in closed form; the general path (finite differences, eig) agrees."""
+    osc = Oscillator(m=m, k=k, b=b, A=1.3, omega=0.7)
+    (closed,) = find_equilibria(osc, (-5.0, 5.0), 0.0)
+    (general,) = equilibria_module._classified(osc, [(closed.x, None)], -5.0, 5.0, 0.0, None)
+    assert closed.kind == general.kind
+    np.testing.assert_allclose(closed.eigenvalues, general.eigenvalues, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(np.abs(closed.eigenvectors), np.abs(general.eigenvectors), rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(np.linalg.norm(closed.eigenvectors, axis=0), 1.0)
+
+
+def test_closed_form_linearisation_survives_coefficients_whose_squares_overflow():
+    (eq,) = find_equilibria(Oscillator(m=1e-300, k=1e-100, b=1.0), (-1.0, 1.0))
+    assert eq.kind == "degenerate"  # -1e-100 beside -1e300 is zero at any relative tolerance
+    assert eq.eigenvalues[0] == pytest.approx(-1e-100) and eq.eigenvalues[1] == pytest.approx(-1e300)
+    assert find_equilibria(Oscillator(m=5e-324, k=1.0, b=1.0), (-1.0, 1.0)) == []

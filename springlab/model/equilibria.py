@@ -271,8 +271,8 @@ def find_equilibria(
         raise ValueError(f"max_count must be a positive integer or None; got {max_count!r}")
     linear = _linear_root(osc, t)
     if linear is not None:  # the lesson's laws: g(x) = (F(t) - k·x)/m has one root, found exactly
-        found = [(linear, None)] if low <= linear <= high else []
-        return _classified(osc, found, low, high, t, max_count)
+        found = _linear_equilibrium(osc, linear) if low <= linear <= high else None
+        return [found] if found is not None else []
     xs = np.linspace(low, high, samples)
     g = _acceleration(osc, xs, t)
     finite = np.isfinite(g)
@@ -307,6 +307,40 @@ def _linear_root(osc: Any, t: float) -> float | None:
         return None
     root = osc.A * math.sin(phase) / osc.k
     return root if math.isfinite(root) else None
+
+
+def _linear_equilibrium(osc: Any, x: float) -> Equilibrium | None:
+    """The equilibrium at ``x`` of the lesson's laws, linearised in closed form (None if that overflows).
+
+    The Jacobian is [[0, 1], [-k/m, -b/m]]: λ² + (b/m)·λ + k/m = 0, with an eigenvector (1, λ)
+    for each root, exact where finite differences and a general eigensolver cost a redraw a
+    fifth of a millisecond. Ordered and oriented as ``_equilibrium`` orders them: larger real
+    part (then positive imaginary part) first, real eigenvectors pointing toward +x.
+    """
+    beta, kappa = osc.b / osc.m, osc.k / osc.m
+    if not (math.isfinite(beta) and math.isfinite(kappa)):
+        return None  # a Jacobian that overflows cannot be classified
+    # Solved for λ/s with s the size of the coefficients, so squaring them never overflows.
+    s = max(abs(beta), math.sqrt(abs(kappa)))
+    if s == 0:
+        roots: tuple[complex, complex] | tuple[float, float] = (0.0, 0.0)
+    else:
+        scaled_beta, scaled_kappa = beta / s, kappa / s / s
+        discriminant = scaled_beta * scaled_beta - 4.0 * scaled_kappa
+        if discriminant < 0:
+            half_width = 0.5 * math.sqrt(-discriminant)
+            roots = (s * complex(-0.5 * scaled_beta, half_width), s * complex(-0.5 * scaled_beta, -half_width))
+        else:
+            q = -0.5 * (scaled_beta + math.copysign(math.sqrt(discriminant), scaled_beta))
+            # The other root as product / first (the product is k/m), without cancellation or underflow.
+            first, second = (s * q, kappa / (s * q)) if q != 0 else (0.0, 0.0)
+            roots = (first, second) if first >= second else (second, first)
+    if not all(math.isfinite(part) for root in roots for part in (complex(root).real, complex(root).imag)):
+        return None
+    vectors = np.array([[1.0 + 0.0 * roots[0], 1.0 + 0.0 * roots[1]], list(roots)])
+    vectors = vectors / np.hypot(1.0, np.abs(vectors[1]))
+    pair = (complex(roots[0]), complex(roots[1]))
+    return Equilibrium(float(x), 0.0, pair, vectors, classify(pair))
 
 
 def _classified(osc: Any, found: list[tuple[float, str | None]], low: float, high: float, t: float,

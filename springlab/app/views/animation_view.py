@@ -114,6 +114,9 @@ class AnimationView(QGraphicsView):
         self.theme = theme
         self.oscillator: Oscillator | None = None
         self.side = block_side(1.0)
+        self._sized_for: float | None = None  # the m the block is drawn for
+        self._damper_drawn_for: tuple[float, float] | None = None  # the dashpot's (height, block side)
+        self._damper_look: tuple | None = None  # its colour, pen style and fluid alpha
         self.metres_per_reach = 1.0
         self.force_scale = 0.0
         self.velocity_per_reach = 1.0
@@ -246,6 +249,10 @@ class AnimationView(QGraphicsView):
         osc = self.oscillator
         b = osc.b if osc is not None else 0.0
         style = Qt.PenStyle.DashLine if b < 0 else Qt.PenStyle.SolidLine
+        look = (self._damper_colour.rgba(), style, int(50 + 110 * min(abs(b) / 3.0, 1.0)))
+        if look == self._damper_look:
+            return
+        self._damper_look = look
         self.cylinder.setPen(_pen(self._damper_colour, 2, style))
         self.piston.setPen(_pen(self._damper_colour, 2.5, style))
         fluid = QColor(self._damper_colour)
@@ -262,39 +269,44 @@ class AnimationView(QGraphicsView):
         """
         self.oscillator = osc
         self._set_mode("pendulum" if is_pendulum(osc) else "spring")
-        self.side = side = block_side(osc.m)
         with np.errstate(all="ignore"):
             x, v = np.abs(np.asarray(solution.x)), np.abs(np.asarray(solution.v))
             self._ranges = (float(np.max(x[np.isfinite(x)], initial=0.0)),
                             float(np.max(v[np.isfinite(v)], initial=0.0)))
-            forces = np.abs(driving_force(osc, np.asarray(solution.t)))
         if self._drag is None:
             self._set_scales()
-        top = float(np.max(forces[np.isfinite(forces)], initial=0.0)) if osc.is_driven else 0.0
+        top = 0.0
+        if osc.is_driven:  # the arrow's scale: the largest |F| of the run
+            with np.errstate(all="ignore"):
+                forces = np.abs(driving_force(osc, np.asarray(solution.t)))
+            top = float(np.max(forces[np.isfinite(forces)], initial=0.0))
         self.force_scale = ARROW_MAX / top if top > 0 else 0.0
-        self.pendulum.set_system(osc, top if osc.is_driven else 0.0)
-        if self.mode == "pendulum":
+        if self.mode == "pendulum":  # the hidden drawing is sized when it is shown (``_set_mode`` calls here first)
+            self.pendulum.set_system(osc, top)
             self.pendulum.set_visible(True)
             self.fit()  # the readouts may have changed
-
-        body = QRectF(-side / 2, -side, side, side)
-        self.body.setRect(body)
-        self.body.setToolTip(f"The mass m = {osc.m:g} kg (the block's volume grows with m)")
-        self.yoke.setRect(QRectF(-side / 2 - 4, YOKE[0], 8, YOKE[1] - YOKE[0]))
-        self.yoke.setVisible(side < -YOKE[0] + 2)  # only where the block is shorter than the plate
-        self.yoke.setToolTip("A rigid plate on the mass that the spring and the dashpot hold")
-        self._place_mass_label()
-        self._draw_damper(osc.b, side)
+        if self._sized_for != osc.m:  # the block and its label follow m alone
+            self._sized_for = osc.m
+            self.side = side = block_side(osc.m)
+            self.body.setRect(QRectF(-side / 2, -side, side, side))
+            self.body.setToolTip(f"The mass m = {osc.m:g} kg (the block's volume grows with m)")
+            self.yoke.setRect(QRectF(-side / 2 - 4, YOKE[0], 8, YOKE[1] - YOKE[0]))
+            self.yoke.setVisible(side < -YOKE[0] + 2)  # only where the block is shorter than the plate
+            self.yoke.setToolTip("A rigid plate on the mass that the spring and the dashpot hold")
+            self._place_mass_label()
+        self._draw_damper(osc.b, self.side)
         self.arrow.setVisible(self.force_scale > 0 and self.mode == "spring")
         self.force_label.setVisible(self.force_scale > 0 and self.mode == "spring")
 
     def _set_scales(self) -> None:
         """The metre (or radian) scale and the velocity scale of a drag, from the last trajectory."""
         largest_x, largest_v = self._ranges
-        self.metres_per_reach = nice_ceiling(largest_x)
+        metres = nice_ceiling(largest_x)
         self.velocity_per_reach = nice_ceiling(largest_v)
-        for label, k in zip(self.tick_labels, (-1, 1), strict=True):
-            label.setText(_format_metres(k * self.metres_per_reach))
+        if metres != self.metres_per_reach or not self.tick_labels[0].text():
+            self.metres_per_reach = metres
+            for label, k in zip(self.tick_labels, (-1, 1), strict=True):
+                label.setText(_format_metres(k * metres))
 
     def _set_mode(self, mode: str) -> None:
         """Show the spring drawing or the pendulum, and fit the view to the one shown."""
@@ -333,7 +345,13 @@ class AnimationView(QGraphicsView):
             item.setVisible(visible)
         if not visible:
             return
+        self.cylinder.setToolTip(f"The dashpot, b = {b:g} N·s/m" + (" (negative: it pushes energy in)" if b < 0
+                                                                    else ""))
+        self._style_damper()
         height = 8.0 + 14.0 * math.sqrt(min(abs(b) / 3.0, 1.0))
+        if self._damper_drawn_for == (height, side):
+            return
+        self._damper_drawn_for = (height, side)
         shortest = X_EQUILIBRIUM - REACH - side / 2 - WALL_X  # spring length at the largest compression
         start = WALL_X + 14.0
         length = shortest - 40.0
@@ -355,9 +373,6 @@ class AnimationView(QGraphicsView):
         piston.moveTo(face - rod, top + 3)
         piston.lineTo(face - rod, bottom - 3)
         self.piston.setPath(piston)
-        self.cylinder.setToolTip(f"The dashpot, b = {b:g} N·s/m" + (" (negative: it pushes energy in)" if b < 0
-                                                                    else ""))
-        self._style_damper()
 
     def _top(self) -> float:
         """Scene y of the top of the block and its plate."""

@@ -85,7 +85,9 @@ class ManifoldLayer:
         self.saddles = []
         self.note = ""
         for curve in (self.stable, self.unstable):
-            curve.set_samples(np.empty(0), np.empty(0))
+            if len(curve.samples[0]):
+                curve.set_samples(np.empty(0), np.empty(0))
+            curve.setVisible(False)  # even empty, a visible curve costs its bounds and a paint each frame
 
     def draw(
         self, osc: Oscillator, saddles: Sequence[Equilibrium], *, xlim: tuple[float, float],
@@ -108,8 +110,9 @@ class ManifoldLayer:
         if steps * dt < t_end * (1 - 1e-9):
             parts.append(f"Manifolds traced for {steps * dt:.3g} s of T = {t_end:.3g} s")
         self.note = "\n".join(parts)
-        self.stable.set_samples(*_joined(branches["stable"]))
-        self.unstable.set_samples(*_joined(branches["unstable"]))
+        for curve, name in ((self.stable, "stable"), (self.unstable, "unstable")):
+            curve.set_samples(*_joined(branches[name]))
+            curve.setVisible(bool(len(curve.samples[0])))
 
     def data(self) -> tuple[np.ndarray, np.ndarray]:
         """All samples drawn, stable then unstable, NaN between branches."""

@@ -107,6 +107,7 @@ class MeasureTool(QObject):
         self.marks = pg.ScatterPlotItem(symbol="o", size=11)
         self.marks.setObjectName("measure_marks")
         self.marks.setZValue(30)
+        self.marks.setVisible(False)
         plot.addItem(self.marks)
         self.transient = ScreenCurve(name="transient", increasing=True)
         self.steady = ScreenCurve(name="steady state", increasing=True)
@@ -214,10 +215,11 @@ class MeasureTool(QObject):
     def _update_split_button(self) -> None:
         osc = self.oscillator
         linear = osc is not None and has_linear_laws(osc) and osc.is_driven  # undriven, all is transient
-        self.split_button.setVisible(linear)
         if not linear and self.split_button.isChecked():
             self.split_button.setChecked(False)
-        self.place()
+        if self.split_button.isHidden() == linear:  # shown or hidden now: the buttons move
+            self.split_button.setVisible(linear)
+            self.place()
 
     def all_peaks(self) -> Peaks:
         """Every maximum of the shown x(t) (none without a solution), found once per solution."""
@@ -297,6 +299,7 @@ class MeasureTool(QObject):
             self.marks.setData([], [])
         else:
             self.marks.setData(found.t[self.picked], found.x[self.picked])
+        self.marks.setVisible(found is not None)  # even empty, a scatter item costs a paint each frame
         self._show_readout()
 
     def _show_readout(self, note: str = "") -> None:

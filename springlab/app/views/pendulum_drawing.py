@@ -29,7 +29,7 @@ from PySide6.QtWidgets import (
 from springlab.app.drawing.theme import Theme
 from springlab.app.views.scene_items import Label, cosmetic_pen
 from springlab.model import Oscillator
-from springlab.model.formula import pretty
+from springlab.model.formula import parse_formula, pretty
 
 __all__ = ["PendulumDrawing", "is_pendulum", "bob_radius", "PENDULUM_RECT", "ROD"]
 
@@ -47,15 +47,43 @@ PENDULUM_TEXTS = frozenset({"k * sin(x)", "sin(x) * k"})
 _TICKS = ((0.0, "0"), (math.pi / 2, "π/2"), (-math.pi / 2, "−π/2"), (math.pi, "±π"))
 
 
-@functools.lru_cache(maxsize=32)
+#: Spring laws whose answers are kept (with the values each reads).
+PENDULUM_CACHE_SIZE = 32
+
+
 def is_pendulum(osc: Oscillator) -> bool:
     """Whether the spring law of ``osc`` is a pendulum's: ``k*sin(x)``, or K·sin(x) for a K > 0.
 
     The text is compared as parsed (spacing and order of the factors do not
     matter); any other formula is tried on a grid of angles (once per
-    oscillator: the animation and both plots ask each frame), so ``2*sin(x)``,
+    spring law and the values it reads: the animation and both plots ask each frame, and most
+    edits, such as b, change neither), so ``2*sin(x)``,
     ``g/L*sin(x)`` with constants of its own, or ``m*k*sin(x)`` count too.
     """
+    try:
+        names = _names_read(osc.spring)
+    except (AttributeError, ValueError):
+        return False
+    values = {**osc.constants, "m": osc.m, "k": osc.k, "b": osc.b, "A": osc.A, "omega": osc.omega}
+    key = (osc.spring, tuple((name, values[name]) for name in names if name in values))
+    found = _PENDULUM.get(key)
+    if found is None:
+        if len(_PENDULUM) >= PENDULUM_CACHE_SIZE:
+            _PENDULUM.pop(next(iter(_PENDULUM)))  # the oldest
+        found = _PENDULUM[key] = _spring_is_pendulum(osc)
+    return found
+
+
+@functools.lru_cache(maxsize=PENDULUM_CACHE_SIZE)
+def _names_read(spring: str) -> tuple[str, ...]:
+    return tuple(sorted(parse_formula("spring", spring).names()))
+
+
+#: Answers kept, by spring law and the values it reads.
+_PENDULUM: dict[tuple, bool] = {}
+
+
+def _spring_is_pendulum(osc: Oscillator) -> bool:
     try:
         if osc.law("spring").canonical() in PENDULUM_TEXTS:
             return True

@@ -1,9 +1,9 @@
 """The phase plane: direction field, nullclines, equilibria and trajectories.
 
-The field is computed by ``springlab.model.direction_field`` over the visible
-region whenever the view or the parameters change, and drawn as one item of
-segment pairs, centred on grid points and of equal length on screen whatever
-the axis aspect (or scaled by speed). Clicks become plain floats and leave
+The field is the oscillator's ``rhs`` on a grid over the visible region,
+evaluated whenever the view or the parameters change, and drawn as one item
+of segment pairs (``field_segments``), centred on grid points and of equal
+length on screen whatever the axis aspect (or scaled by speed). Clicks become plain floats and leave
 through the ``clicked`` signal; this panel never changes the seeds itself.
 A legend above the plot names the nullclines, manifolds and equilibrium kinds
 drawn at the moment, and only those.
@@ -20,6 +20,7 @@ from PySide6.QtGui import QColor
 
 from springlab.app.compute.frame import Frame
 from springlab.app.compute.seed_runs import SeedRun, escape_box
+from springlab.app.drawing.field_segments import field_segments, grid_centres
 from springlab.app.drawing.plot_style import (
     ANGLE_AXES,
     PHASE_AXES,
@@ -38,7 +39,6 @@ from springlab.app.views.seed_layer import SeedLayer
 from springlab.model import (
     Oscillator,
     Solution,
-    direction_field,
     find_equilibria,
     nullcline_segments,
 )
@@ -63,32 +63,8 @@ EQUILIBRIUM_NAMES = {
 }
 
 
-def field_segments(
-    X: np.ndarray, Y: np.ndarray, U: np.ndarray, V: np.ndarray,
-    pixel_size: tuple[float, float], length_px: float | np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Endpoints of segments centred on (X, Y), ``length_px`` long on screen.
-
-    ``pixel_size`` is the data size of one pixel along x and y; the field
-    vectors are normalised in screen space, so every segment looks the same
-    length (or the given per-point lengths). Zero vectors give zero-length
-    segments. Returns x and y arrays of endpoint pairs for ``connect="pairs"``.
-    """
-    px, py = pixel_size
-    # The screen direction (U/px, V/py) is parallel to (U·py, V·px). Products of unit components and
-    # pixel sizes cannot overflow; at a pixel of 1e-300 the quotients were inf and the segments NaN.
-    su, sv = U * py, V * px
-    norm = np.hypot(su, sv)
-    norm[norm == 0] = 1.0
-    half_x = 0.5 * length_px * (su / norm) * px
-    half_y = 0.5 * length_px * (sv / norm) * py
-    xs = np.empty(2 * X.size)
-    ys = np.empty(2 * X.size)
-    xs[0::2] = (X - half_x).ravel()
-    xs[1::2] = (X + half_x).ravel()
-    ys[0::2] = (Y - half_y).ravel()
-    ys[1::2] = (Y + half_y).ravel()
-    return xs, ys
+def _count(data: np.ndarray | None) -> int:
+    return 0 if data is None else len(data)
 
 
 class PhasePlot(pg.PlotWidget):
@@ -113,6 +89,10 @@ class PhasePlot(pg.PlotWidget):
         self.equilibria: list = []
         self.equilibria_capped = False
         self._drawn_for: tuple | None = None
+        self._grid_key: tuple | None = None
+        self._note_for: tuple | None = None  # the note's text, and the width and font it was wrapped in
+        self._legend_for: tuple | None = None  # what the legend's entries were made from
+        self._grid: tuple[np.ndarray, np.ndarray, np.ndarray] = (np.empty(0), np.empty(0), np.empty((2, 0, 0)))
         self._oscillator: Oscillator | None = None
         self._solution: Solution | None = None
         self._runs: dict[int, SeedRun] = {}
@@ -281,9 +261,14 @@ class PhasePlot(pg.PlotWidget):
             lines.append(f"Equilibria: the {MAX_EQUILIBRIA_SHOWN} nearest the centre are marked")
         if self.show_manifolds and self.manifolds.note:
             lines.append(self.manifolds.note)
-        self.field_note.setText("\n".join(lines))
+        text = "\n".join(lines)
         # Wrapped to the plot's width, so a narrow plane never cuts the note off at its right edge.
         width = self.getPlotItem().getViewBox().width() - 12
+        key = (text, width, self.field_note.textItem.font().key())
+        if key == self._note_for:
+            return
+        self._note_for = key
+        self.field_note.setText(text)
         self.field_note.setTextWidth(-1)
         if self.field_note.textItem.boundingRect().width() > width:
             self.field_note.setTextWidth(max(width, 80.0))
@@ -310,6 +295,13 @@ class PhasePlot(pg.PlotWidget):
         return entries
 
     def _update_legend(self) -> None:
+        # What the entries are made of: the same key, the same entries (and no pens made for nothing).
+        key = (self.theme, self.show_nullclines and (_count(self.nullcline_x.xData), _count(self.nullcline_v.xData)),
+               self.show_manifolds and (len(self.manifolds.stable.samples[0]), len(self.manifolds.unstable.samples[0])),
+               self.show_equilibria and frozenset(eq.kind for eq in self.equilibria))
+        if key == self._legend_for:
+            return
+        self._legend_for = key
         self.overlay_legend.set_entries(self.legend_entries())
 
     def _pixel(self) -> tuple[float, float] | None:
@@ -334,33 +326,34 @@ class PhasePlot(pg.PlotWidget):
             return
         xlim, ylim = self.view_limits()
         n = self.density
-        # Grid points sit at cell centres, so no segment is cut at the border.
-        dx = (xlim[1] - xlim[0]) / n
-        dy = (ylim[1] - ylim[0]) / n
-        X, Y, U, V = direction_field(
-            self._oscillator, (xlim[0] + dx / 2, xlim[1] - dx / 2), (ylim[0] + dy / 2, ylim[1] - dy / 2),
-            n, self.field_time,
-        )
-        length = SEGMENT_FRACTION * min(dx / pixel[0], dy / pixel[1])
-        if self.field_scaled:
-            with np.errstate(all="ignore"):
-                raw_u, raw_v = self._oscillator.rhs([X, Y], self.field_time)
-                speed = np.hypot(raw_u / pixel[0], raw_v / pixel[1])
-                top = np.max(speed[np.isfinite(speed)], initial=0.0)
-                scale = np.where(np.isfinite(speed) & (top > 0), speed / (top if top > 0 else 1.0), 0.0)
-            length = length * scale
-        xs, ys = field_segments(X, Y, U, V, pixel, length)
+        grid = self._field_grid(xlim, ylim, n)
+        with np.errstate(all="ignore"):
+            u, a = self._oscillator.rhs(grid[2], self.field_time)
+        length = SEGMENT_FRACTION * min((xlim[1] - xlim[0]) / n / pixel[0], (ylim[1] - ylim[0]) / n / pixel[1])
+        xs, ys = field_segments(grid[0], grid[1], u, a, pixel, length, self.field_scaled)
         self.field.setData(xs, ys, connect="pairs", skipFiniteCheck=True)
+
+    def _field_grid(self, xlim, ylim, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The field's grid (cell centres along x and v, and the stacked [X, Y] state): kept while the view stays."""
+        key = (xlim, ylim, n)
+        if self._grid_key != key:
+            xs, ys = grid_centres(*xlim, n), grid_centres(*ylim, n)
+            self._grid = (xs, ys, np.stack(np.meshgrid(xs, ys)))
+            self._grid_key = key
+        return self._grid
 
     def _refresh_nullclines(self) -> None:
         if not self.show_nullclines or self._oscillator is None:
-            self.nullcline_x.setData([], [])
-            self.nullcline_v.setData([], [])
+            for curve in (self.nullcline_x, self.nullcline_v):
+                if curve.xData is not None and len(curve.xData):
+                    curve.setData([], [])
+                curve.setVisible(False)  # even empty, a visible curve costs its bounds and a paint each frame
             return
         xlim, ylim = self.view_limits()
         segments = nullcline_segments(self._oscillator, xlim, ylim, 120, self.field_time)
-        self.nullcline_x.setData(*segments["x"], connect="pairs")
-        self.nullcline_v.setData(*segments["v"], connect="pairs")
+        for curve, axis in ((self.nullcline_x, "x"), (self.nullcline_v, "v")):
+            curve.setData(*segments[axis], connect="pairs")
+            curve.setVisible(bool(len(segments[axis][0])))
         self.nullcline_x.setToolTip("x-nullcline: x′ = v = 0")
         self.nullcline_v.setToolTip("v-nullcline: v′ = 0 (the acceleration vanishes)")
 

@@ -119,6 +119,7 @@ class ClassroomDemo(QObject):
         window.redrawn.connect(self.refresh)
         window.redrawn.connect(self._build_tabs_when_idle)
         self.clock.timeChanged.connect(self.show_time)
+        self._plots_cached = False  # whether the plots' items are cached as pixmaps (while playing)
         self.clock.playingChanged.connect(self._cache_plots)
         for plot in (window.time_plot, window.phase_plot):
             # A zoom or resize while playing changes each cached item's size in pixels: decide again, before
@@ -260,7 +261,10 @@ class ClassroomDemo(QObject):
             self._cache_plots(True)
 
     def _cache_plots(self, playing: bool) -> None:
+        if not playing and not self._plots_cached:
+            return  # nothing cached since the last pause: new items are made uncached
         cache_plot_items((self.window.time_plot, self.window.phase_plot), playing, self.cursors.items)
+        self._plots_cached = playing
 
     def _update_panels(self) -> None:
         w = self.window
