@@ -76,3 +76,10 @@ def test_large_runs_and_formula_laws_use_the_compiled_kernels():
     duffing = Oscillator(spring="k*x + 0.5*x**3")
     assert duffing.kernel_parameters[1] is not None  # never the plain-Python path
     assert compiled_or_python(kernels, "integrate", 10**6) is compiled(kernels).integrate
+
+
+def test_wait_for_kernels_returns_once_the_compiled_kernels_are_loaded():
+    from springlab.model.warm_start import kernels_loaded, wait_for_kernels
+
+    assert wait_for_kernels(300)
+    assert kernels_loaded()

@@ -27,8 +27,8 @@ from . import kernels
 from .jit import compiled, is_compiled, originals
 from .registers import INV_M, A, B, K
 
-__all__ = ["kernels_loaded", "python_integrate", "start_loading", "also_load", "compiled_or_python",
-           "PURE_PYTHON_STEPS", "LOAD_DELAY_S"]
+__all__ = ["kernels_loaded", "python_integrate", "start_loading", "wait_for_kernels", "also_load",
+           "compiled_or_python", "PURE_PYTHON_STEPS", "LOAD_DELAY_S"]
 
 #: Most steps (trajectories × steps) a run may take in plain Python before it waits for the compiled kernels.
 PURE_PYTHON_STEPS = 20_000
@@ -123,6 +123,16 @@ def _load() -> None:
             warm()
     finally:
         _LOADED.set()
+
+
+def wait_for_kernels(timeout: float | None = None) -> bool:
+    """Start the background load if it has not started, and wait for it (at most ``timeout`` seconds).
+
+    For benchmarks and scripts that must time the compiled kernels, not their first plain-Python runs.
+    True once loaded.
+    """
+    start_loading()
+    return _LOADED.wait(timeout)
 
 
 def start_loading(delay: float = 0.0) -> None:
