@@ -68,6 +68,7 @@ class PhaseControls(QWidget):
         self._state = state
         self._t_end = 1.0
         self._omega = 0.0
+        self._driving_for: tuple | None = None  # the (ω, T, phase options) last shown by set_driving
         phase = state.phase
 
         self.field_box = QCheckBox("Field", self)
@@ -143,6 +144,10 @@ class PhaseControls(QWidget):
 
     def set_driving(self, omega: float, t_end: float) -> None:
         """Enable the time control for a driven system over [0, t_end]."""
+        key = (omega, t_end, self._state.phase)
+        if key == self._driving_for:  # most redraws (a change of m, k or b) change none of it
+            return
+        self._driving_for = key
         self._omega, self._t_end = omega, t_end
         self.time_slider.setEnabled(omega != 0.0)
         self.sync()
