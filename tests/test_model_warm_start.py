@@ -83,3 +83,25 @@ def test_wait_for_kernels_returns_once_the_compiled_kernels_are_loaded():
 
     assert wait_for_kernels(300)
     assert kernels_loaded()
+
+
+def test_a_module_imported_after_the_load_is_compiled_too():
+    """A script that simulates first and draws later: the drawing's compiled functions are loaded for it."""
+    script = textwrap.dedent("""
+        import sys, time
+        import numpy as np
+        from springlab.model.warm_start import wait_for_kernels
+        assert wait_for_kernels(300)
+        from springlab.app.drawing import field_segments, polyline  # after the load: warmed on their own
+        from springlab.model.jit import is_compiled
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            if all(is_compiled(m) and f.overloads for m, f in ((field_segments, field_segments._segments),
+                                                               (polyline, polyline._greedy))):
+                break
+            time.sleep(0.05)
+        else:
+            sys.exit("still plain Python")
+    """)
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr + result.stdout

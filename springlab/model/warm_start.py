@@ -91,8 +91,22 @@ _WARMERS: list[Callable[[], object]] = []
 
 
 def also_load(warm: Callable[[], object]) -> None:
-    """Have the background load also call ``warm()``: a tiny call of other compiled functions (curve thinning)."""
-    _WARMERS.append(warm)
+    """Have the background load also call ``warm()``: a tiny call of other compiled functions (curve thinning).
+
+    A module imported after the load started (a script that simulated before it opened a window) is
+    warmed on its own thread once the load is done; otherwise its functions would stay plain Python.
+    """
+    with _LOCK:
+        _WARMERS.append(warm)
+        late = _started or _LOADED.is_set()
+    if late:
+        thread = threading.Thread(target=_warm_after_load, args=(warm,), name="springlab-kernels-late", daemon=True)
+        thread.start()
+
+
+def _warm_after_load(warm: Callable[[], object]) -> None:
+    _LOADED.wait()
+    warm()  # a second call, if the load itself reached this warmer too, only runs compiled code
 
 
 def compiled_or_python(module: ModuleType, name: str, size: int) -> Callable:
