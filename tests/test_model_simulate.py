@@ -112,3 +112,14 @@ def test_batch_with_t0_starts_the_driving_at_t0():
 def test_scalar_initial_conditions_in_a_batch():
     (sol,) = simulate_many(UNDAMPED, 1.0, 0.0, 1.0, 0.1)
     assert sol.scheme == "rk4" and len(sol) == 11
+
+
+def test_a_solutions_extent_is_its_finite_range():
+    from springlab.model import Oscillator, Solution, simulate
+
+    run = simulate(Oscillator(k=4.0, b=0.1), 1.0, 0.5, 10.0, 0.01, "rk4")
+    assert run.extent == (run.x.min(), run.x.max(), run.v.min(), run.v.max())
+    assert run.extent is run.extent  # computed once
+    made = Solution(np.arange(3.0), np.array([1.0, np.nan, -2.0]), np.array([np.inf, 3.0, 4.0]), "rk4")
+    assert made.extent == (-2.0, 1.0, 3.0, 4.0)
+    assert Solution(np.empty(0), np.empty(0), np.empty(0), "rk4").extent == (0.0, 0.0, 0.0, 0.0)

@@ -7,6 +7,7 @@ can stop each one at a bounding box.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -61,6 +62,19 @@ class Solution:
 
     def __len__(self) -> int:
         return len(self.t)
+
+    @functools.cached_property
+    def extent(self) -> tuple[float, float, float, float]:
+        """(x_min, x_max, v_min, v_max) over the finite samples, (0, 0, 0, 0) for none: computed once,
+        for the several views that fit their ranges to one run."""
+        bounds = []
+        for values in (np.asarray(self.x, dtype=float), np.asarray(self.v, dtype=float)):
+            low, high = (float(np.min(values)), float(np.max(values))) if len(values) else (0.0, 0.0)
+            if not (math.isfinite(low) and math.isfinite(high)):  # finite by contract; a hand-made one may not be
+                finite = values[np.isfinite(values)]
+                low, high = (float(np.min(finite)), float(np.max(finite))) if len(finite) else (0.0, 0.0)
+            bounds += [low, high]
+        return bounds[0], bounds[1], bounds[2], bounds[3]
 
 
 def _step_count(t_end: object, dt: object) -> tuple[float, float, int]:

@@ -269,10 +269,8 @@ class AnimationView(QGraphicsView):
         """
         self.oscillator = osc
         self._set_mode("pendulum" if is_pendulum(osc) else "spring")
-        with np.errstate(all="ignore"):
-            x, v = np.abs(np.asarray(solution.x)), np.abs(np.asarray(solution.v))
-            self._ranges = (float(np.max(x[np.isfinite(x)], initial=0.0)),
-                            float(np.max(v[np.isfinite(v)], initial=0.0)))
+        x_low, x_high, v_low, v_high = solution.extent
+        self._ranges = (max(-x_low, x_high, 0.0), max(-v_low, v_high, 0.0))
         if self._drag is None:
             self._set_scales()
         top = 0.0

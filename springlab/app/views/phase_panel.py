@@ -170,8 +170,8 @@ class PhasePlot(pg.PlotWidget):
         if start != self._start:  # a parameter change keeps the start; setData would rebuild the item
             self._start = start
             self.start_marker.setData([start[0]], [start[1]])
-        x_bounds = (min(float(np.min(solution.x)), 0.0), max(float(np.max(solution.x)), 0.0))
-        v_bounds = (min(float(np.min(solution.v)), 0.0), max(float(np.max(solution.v)), 0.0))
+        x_low, x_high, v_low, v_high = solution.extent
+        x_bounds, v_bounds = (min(x_low, 0.0), max(x_high, 0.0)), (min(v_low, 0.0), max(v_high, 0.0))
         self.ranges.fit(x_bounds, v_bounds, cap=cap)
         self.trajectory.set_samples(solution.x, solution.v)
         self._refresh_view_dependent()

@@ -105,7 +105,7 @@ class TimePlot(pg.PlotWidget):
         if solution is None:
             return
         t_low, t_high = float(solution.t[0]), float(solution.t[-1])
-        x_low, x_high = float(np.min(solution.x)), float(np.max(solution.x))
+        x_low, x_high = solution.extent[:2]
         for run in runs.values():
             t_low = min(t_low, float(run.t[0]))
             x_low = min(x_low, float(np.min(run.x)))
