@@ -149,3 +149,14 @@ def test_no_empty_item_is_left_visible_in_either_plot(qtbot, window):
     window.state.set_phase(nullclines=False)
     settle(qtbot, window)
     assert not window.phase_plot.nullcline_x.isVisible() and empty_but_shown(window.phase_plot) == []
+
+
+def test_readout_labels_fit_every_number_a_sweep_of_b_shows(qtbot, window):
+    """Texts are measured once per shape (digits at their widest): no number is ever cut off."""
+    for b in (0.01, 0.0111, 0.888, 1.11, 1.9999, 0.4747, 2.0, 0.123456, 3.3, 0.7):
+        window.state.set_value("b", b)
+        settle(qtbot, window)
+        for key, label in window.readout.labels.items():
+            if label.isVisible():
+                assert label.width() >= label.fontMetrics().horizontalAdvance(label.text()), (key, label.text())
+                assert fits(label), (key, label.text())

@@ -116,7 +116,8 @@ class AnimationView(QGraphicsView):
         self.side = block_side(1.0)
         self._sized_for: float | None = None  # the m the block is drawn for
         self._damper_drawn_for: tuple[float, float] | None = None  # the dashpot's (height, block side)
-        self._damper_look: tuple | None = None  # its colour, pen style and fluid alpha
+        self._damper_pens: tuple | None = None  # the dashpot's pen colour and style
+        self._damper_fluid: int | None = None  # and its fluid's colour with alpha
         self.metres_per_reach = 1.0
         self.force_scale = 0.0
         self.velocity_per_reach = 1.0
@@ -249,16 +250,17 @@ class AnimationView(QGraphicsView):
         osc = self.oscillator
         b = osc.b if osc is not None else 0.0
         style = Qt.PenStyle.DashLine if b < 0 else Qt.PenStyle.SolidLine
-        look = (self._damper_colour.rgba(), style, int(50 + 110 * min(abs(b) / 3.0, 1.0)))
-        if look == self._damper_look:
-            return
-        self._damper_look = look
-        self.cylinder.setPen(_pen(self._damper_colour, 2, style))
-        self.piston.setPen(_pen(self._damper_colour, 2.5, style))
+        pens = (self._damper_colour.rgba(), style)
+        if pens != self._damper_pens:  # the colour or the sign of b: most changes of b keep both
+            self._damper_pens = pens
+            self.cylinder.setPen(_pen(self._damper_colour, 2, style))
+            self.piston.setPen(_pen(self._damper_colour, 2.5, style))
+            self.fluid.setPen(QPen(Qt.PenStyle.NoPen))
         fluid = QColor(self._damper_colour)
-        fluid.setAlpha(int(50 + 110 * min(abs(b) / 3.0, 1.0)))
-        self.fluid.setBrush(QBrush(fluid))
-        self.fluid.setPen(QPen(Qt.PenStyle.NoPen))
+        fluid.setAlpha(int(50 + 110 * min(abs(b) / 3.0, 1.0)))  # a more viscous fluid for a larger |b|
+        if fluid.rgba() != self._damper_fluid:
+            self._damper_fluid = fluid.rgba()
+            self.fluid.setBrush(QBrush(fluid))
 
     # -- data in ----------------------------------------------------------
     def set_system(self, osc: Oscillator, solution) -> None:

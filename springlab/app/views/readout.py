@@ -225,6 +225,8 @@ class Readout(QWidget):
         }
         self.labels: dict[str, QLabel] = {}
         self._pads: dict[str, int] = {}  # per label: its size hint's width beyond the text's advance
+        self._advances: dict[tuple[str, str], int] = {}  # by font and shape of text: its advance
+        self._widest_digit: dict[str, dict[int, str]] = {}  # by font: the table that makes every digit the widest
         places = {"omega0": (0, 0), "period": (0, 1), "zeta": (0, 2), "quality": (0, 3),
                   "amplitude": (1, 0), "resonance": (1, 1), "note": (1, 2)}
         for key, tip in tips.items():
@@ -269,17 +271,41 @@ class Readout(QWidget):
         A label of fixed size that gets a new text only repaints itself; one that may
         resize makes the window lay out again and paint a second time. The numbers
         change on every parameter edit, so the readout neither jitters nor costs that
-        second paint. Whether a text fits is judged from its advance plus the padding
-        the label's size hint added last time (the hint itself lays the text out: slow).
+        second paint. Whether a text fits is judged from the advance of its shape (``_advance``)
+        plus the padding the label's size hint added last time (the hint itself lays the text out: slow).
         """
-        advance = label.fontMetrics().horizontalAdvance(label.text())
+        advance = self._advance(label)
         pad = self._pads.get(label.objectName())
         if not shrink and pad is not None and advance + pad <= label.maximumWidth():
             return
         hint = label.sizeHint()
-        self._pads[label.objectName()] = hint.width() - advance
-        width = hint.width() if shrink else max(hint.width(), label.minimumWidth())
-        label.setFixedSize(width, hint.height())
+        actual = label.fontMetrics().horizontalAdvance(label.text())
+        self._pads[label.objectName()] = hint.width() - actual
+        width = hint.width() + advance - actual  # room for every text of this shape, not only this one
+        label.setFixedSize(width if shrink else max(width, label.minimumWidth()), hint.height())
+
+    def _advance(self, label: QLabel) -> int:
+        """At least the advance of the label's text: measured once per shape of text and font.
+
+        Laying a text out costs a redraw tens of microseconds, and the numbers change on every edit
+        while their shape rarely does. The shape is the text with every digit made the font's widest,
+        and its advance, measured once, bounds that of every text of the shape (kerning aside, which
+        the few pixels of slack in ``_hold_size`` cover).
+        """
+        metrics = label.fontMetrics()
+        font = label.font().key()
+        widest = self._widest_digit.get(font)
+        if widest is None:
+            digits = "0123456789"
+            widest = self._widest_digit[font] = str.maketrans(
+                digits, max(digits, key=metrics.horizontalAdvance) * len(digits))
+        shape = label.text().translate(widest)
+        advance = self._advances.get((font, shape))
+        if advance is None:
+            if len(self._advances) >= 512:
+                self._advances.clear()
+            advance = self._advances[(font, shape)] = metrics.horizontalAdvance(shape)
+        return advance
 
     def changeEvent(self, event) -> None:
         super().changeEvent(event)
