@@ -477,6 +477,40 @@ def _plain_plot(source, parent: QWidget, window, variants: list[dict], index: in
 
 
 def bench_floor_same_content(app: QApplication, window) -> float:
+    """All that the window repaints for a change of b, shown again in bare pyqtgraph and Qt: median ms."""
+    frame, bare = same_content_floor(app, window)
+    samples = [frame(i) for i in range(REPEATS)]
+    bare.close()
+    bare.deleteLater()
+    return _median_ms(samples)
+
+
+def bench_interleaved(app: QApplication, window, rounds: int = 10, block: int = 20) -> tuple[float, float]:
+    """SpringLab's change of b and the same-content floor in alternating blocks of ``block`` frames: median ms
+    of each. On a shared machine the load then weighs on both alike, where back-to-back runs of 200 frames
+    can each meet a different load."""
+    frame, bare = same_content_floor(app, window)
+    counter = PaintCounter([window.time_plot, window.phase_plot])
+    ours, floor, cpu_ours, cpu_floor = [], [], [], []
+    for r in range(rounds):
+        for i in range(block):
+            b = 0.2 + 0.1 * (i % 2) + 1e-4 * (r * block + i)
+            ours.append(_frame(app, lambda b=b: window.state.set_value("b", b), counter, 2))
+            cpu_ours.append(FRAME_CPU[-1])
+        for i in range(block):
+            floor.append(frame(r * block + i))
+            cpu_floor.append(FRAME_CPU[-1])
+    bare.close()
+    bare.deleteLater()
+    INTERLEAVED_CPU[:] = [_median_ms(cpu_ours), _median_ms(cpu_floor)]
+    return _median_ms(ours), _median_ms(floor)
+
+
+#: CPU ms (SpringLab, floor) of the last ``bench_interleaved``.
+INTERLEAVED_CPU: list[float] = []
+
+
+def same_content_floor(app: QApplication, window):
     """All that the window repaints for a change of b, from data captured from it, in bare pyqtgraph and Qt.
 
     The window is set to each of ``B_VARIANTS`` and everything it shows is read back; a bare window of
@@ -486,7 +520,8 @@ def bench_floor_same_content(app: QApplication, window) -> float:
     box in a group box like the parameter panel's, and the animation. The animation is a QLabel
     showing the two pixmaps ``grab()`` took of the window's animation view: the cheapest way to show
     the same pixels. Each frame switches to the other variant, changing only what differs between the
-    two (as the window changes only what b changes), and is timed as the other floors are.
+    two (as the window changes only what b changes), and is timed as the other floors are. Returns
+    ``(frame, bare)``: ``frame(i)`` shows and times frame ``i``; ``bare`` is the shown window.
     """
     from PySide6.QtCore import QPoint
     from PySide6.QtWidgets import QDoubleSpinBox, QGroupBox, QLabel, QSlider
@@ -571,11 +606,11 @@ def bench_floor_same_content(app: QApplication, window) -> float:
         for apply in changes:
             apply(k)
 
-    # Variant 0 is shown: the first frame switches to variant 1.
-    samples = [_frame(app, lambda i=i: change((i + 1) % 2), counter, 2) for i in range(REPEATS)]
-    bare.close()
-    bare.deleteLater()
-    return _median_ms(samples)
+    def frame(i: int) -> float:
+        """Frame ``i`` (variant 0 is shown: frame 0 switches to variant 1), timed: seconds."""
+        return _frame(app, lambda: change((i + 1) % 2), counter, 2)
+
+    return frame, bare
 
 
 def bench_seeds(app: QApplication, window, count: int = 20) -> float | None:
@@ -852,6 +887,12 @@ def run(args: argparse.Namespace) -> None:
     print(f"{'  of it: painting what changed':<52}{ours - ours_change:>12.2f}{'':>8}{'':>12}")
     print(f"{'ratio springlab / floor':<52}{ours / floor:>12.2f}{ours_cpu / floor_cpu:>8.2f}{'':>12}")
     print(f"{'ratio springlab / same-content floor':<52}{ours / same:>12.2f}{ours_cpu / same_cpu:>8.2f}"
+          f"{'<= 1.3':>12}")
+    mixed_ours, mixed_floor = bench_interleaved(app, window)
+    mixed_cpu_ours, mixed_cpu_floor = INTERLEAVED_CPU
+    print(f"{'interleaved, 10 x 20 frames each: springlab':<52}{mixed_ours:>12.2f}{mixed_cpu_ours:>8.2f}{'':>12}")
+    print(f"{'  beside: same-content floor':<52}{mixed_floor:>12.2f}{mixed_cpu_floor:>8.2f}{'':>12}")
+    print(f"{'  ratio, interleaved':<52}{mixed_ours / mixed_floor:>12.2f}{mixed_cpu_ours / mixed_cpu_floor:>8.2f}"
           f"{'<= 1.3':>12}")
     seeds = bench_seeds(app, window)
     if seeds is not None:
