@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import functools
 
+import numpy as np
 import pyqtgraph as pg
-from pyqtgraph.graphicsItems.ScatterPlotItem import ScatterPlotItem, SymbolAtlas
+from pyqtgraph.graphicsItems.ScatterPlotItem import ScatterPlotItem, SpotItem, SymbolAtlas
 from pyqtgraph.Qt.internals import PrimitiveArray
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QPainter
@@ -19,6 +20,8 @@ def configure_pyqtgraph() -> None:
     SymbolAtlas._keys = _value_keys
     if not getattr(ScatterPlotItem.setData, "_springlab_trims", False):
         ScatterPlotItem.setData = _trimming(ScatterPlotItem.setData)
+    ScatterPlotItem.points = _points
+    ScatterPlotItem.pointsAt = _points_at
 
 
 #: A scatter item's paint buffer is released when it holds this many times more points than the item has.
@@ -39,12 +42,47 @@ def _trimming(set_data):
     @functools.wraps(set_data)
     def set_data_and_trim(self, *args, **kwargs):
         set_data(self, *args, **kwargs)
+        self.__dict__.pop("_springlab_spots", None)  # the spots of the data just replaced
         held = getattr(getattr(self, "_pixmapFragments", None), "_capa", 0)  # pyqtgraph's own, since 0.13.4
         if held > max(FRAGMENT_SLACK * len(self.data), FRAGMENT_KEEP):
             self._pixmapFragments = PrimitiveArray(QPainter.PixmapFragment, 10)
 
     set_data_and_trim._springlab_trims = True
     return set_data_and_trim
+
+
+def _spots(item: ScatterPlotItem) -> np.ndarray:
+    """The item's ``SpotItem`` objects made so far (None where not yet), for its current data array."""
+    cached = item.__dict__.get("_springlab_spots")
+    if cached is None or cached[0] is not item.data:
+        cached = item._springlab_spots = (item.data, np.full(len(item.data), None, dtype=object))
+    return cached[1]
+
+
+def _points(self) -> np.ndarray:
+    """``ScatterPlotItem.points`` with the spots kept beside the data, not in it.
+
+    pyqtgraph keeps each spot in the ``item`` field of the item's data array,
+    and each spot holds a row of that array: a cycle through a numpy object
+    array, which Python's garbage collector cannot see into (numpy issue 6581).
+    So once a click made the spots (``pointsAt`` makes one for every point),
+    the next ``setData`` leaked the old array with all its spots, about 270
+    bytes a point, and so did an item removed from its plot. Kept in an array of
+    their own, the spots go with the data they describe.
+    """
+    spots = _spots(self)
+    for index in np.flatnonzero(np.equal(spots, None)):
+        spots[index] = SpotItem(self.data[index], self, int(index))
+    return spots
+
+
+def _points_at(self, pos) -> np.ndarray:
+    """``ScatterPlotItem.pointsAt`` that makes spots for the points at ``pos`` only, not for every point."""
+    hit = self._maskAt(pos)
+    spots = _spots(self)
+    for index in np.flatnonzero(hit & np.equal(spots, None)):
+        spots[index] = SpotItem(self.data[index], self, int(index))
+    return spots[hit][::-1]
 
 
 def _style_key(obj) -> object:

@@ -64,3 +64,36 @@ def test_a_window_made_in_a_script_gets_springlab_s_pyqtgraph_options(qtbot, mon
     qtbot.addWidget(window)
     assert pg.getConfigOption("antialias") is True
     assert SymbolAtlas._keys.__name__ == "_value_keys"
+
+
+def _spots_of(item: pg.ScatterPlotItem) -> int:
+    import gc
+
+    from pyqtgraph.graphicsItems.ScatterPlotItem import SpotItem
+
+    gc.collect()
+    return sum(1 for o in gc.get_objects() if isinstance(o, SpotItem) and o._plot is item)
+
+
+def test_a_clicked_scatter_item_frees_its_spots_with_the_data_they_describe(qtbot):
+    """Found by the soak: a click made a spot object for every point, held in the data array it pointed
+    into, a cycle the garbage collector cannot see through a numpy object array (numpy issue 6581), so
+    every later setData leaked the old array and its spots (about 270 bytes a point)."""
+    _plot, item = shown_scatter(qtbot, size=5)
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        item.setData(rng.random(2_000), rng.random(2_000))
+        item.points()  # what pyqtgraph's own pointsAt did on every click
+    assert _spots_of(item) == 2_000  # the spots of the data shown, none of the four arrays before
+
+
+def test_a_click_on_a_scatter_item_makes_spots_for_the_points_under_it_only(qtbot):
+    plot, item = shown_scatter(qtbot, size=5)
+    item.setData(np.r_[np.linspace(0.0, 0.4, 999), 0.9], np.r_[np.zeros(999), 0.9])
+    plot.grab()
+    hit = item.pointsAt(pg.QtCore.QPointF(0.9, 0.9))
+    assert [(spot.pos().x(), spot.pos().y()) for spot in hit] == [(0.9, 0.9)]
+    assert hit[0].index() == 999
+    assert _spots_of(item) == 1
+    assert item.pointsAt(pg.QtCore.QPointF(0.9, 0.9))[0] is hit[0]  # the same spot, as pyqtgraph keeps them
+    assert len(item.points()) == 1_000 and item.points()[999] is hit[0]
