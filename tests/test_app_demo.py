@@ -429,3 +429,28 @@ def test_the_error_plot_survives_a_zoom_out_past_any_run(qtbot, window):
     (x0, x1), _ = view.viewRange()
     assert -1e6 <= x0 < x1 <= 1e6
     comparison.error_plot.repaint()
+
+
+@pytest.mark.parametrize("size, beside", [((420, 400), False), ((900, 320), True)])
+def test_the_energy_panel_fits_its_legend_and_bars_in_a_narrow_or_a_wide_dock(qtbot, size, beside):
+    from PySide6.QtWidgets import QWidget
+
+    from springlab.app.drawing.theme import LIGHT
+    from springlab.app.views.energy_panel import EnergyPanel
+
+    holder = QWidget()
+    panel = EnergyPanel(LIGHT, holder)
+    panel.resize(*size)
+    holder.resize(*size)
+    qtbot.addWidget(holder)
+    holder.show()
+    qtbot.waitExposed(holder)
+    panel.show_solution(Oscillator(k=4.0, b=0.2), simulate(Oscillator(k=4.0, b=0.2), 1.0, 0.0, 20.0, 0.01, "rk4"))
+    qtbot.waitUntil(lambda: not panel.pending, timeout=10_000)
+    QApplication.processEvents()
+    plot, bars = panel.plot.geometry(), panel.bars_plot.geometry()
+    assert (bars.left() >= plot.right()) == beside and (bars.top() >= plot.bottom()) == (not beside)
+    view = panel.plot.getPlotItem().getViewBox().sceneBoundingRect()
+    legend = panel.legend.sceneBoundingRect()
+    assert view.left() <= legend.left() and legend.right() <= view.right() + 1, (legend, view)
+    assert bars.right() <= panel.width() and bars.bottom() <= panel.height()

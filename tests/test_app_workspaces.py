@@ -111,7 +111,8 @@ def test_every_workspace_fits_the_screen(qtbot, screen):
         elif workspace.key == "classroom":
             animation = plots["animation_view"]
             assert win.demo.energy_dock.widget().isVisible()
-            assert animation.width() >= max(r.width() for n, r in plots.items() if n != "time_plot"), plots
+            area = animation.width() * animation.height()  # the largest view, as the phase plane is in its own
+            assert all(area >= r.width() * r.height() for r in plots.values()), plots
 
 
 @pytest.mark.parametrize("screen", [(1024, 768)], indirect=True)

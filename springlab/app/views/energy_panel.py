@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QHBoxLayout, QWidget
+from PySide6.QtWidgets import QBoxLayout, QWidget
 
 from springlab.app.compute.background import JobContext
 from springlab.app.compute.panel_jobs import PENDING_OPACITY, PanelJobs
@@ -30,6 +30,16 @@ from springlab.app.drawing.theme import Theme
 from springlab.model import EnergyBudget, Oscillator, Solution, energy_budget
 
 __all__ = ["EnergyPanel", "TERMS", "style_legend", "energy_cost", "EnergyView", "energy_view"]
+
+#: The bar chart beside the curves, this wide [px], in a panel at least ``BESIDE_MIN_WIDTH`` wide;
+#: under them in a narrower one, with a share of its height (at least ``BARS_MIN_HEIGHT``).
+BARS_WIDTH = 260
+BESIDE_MIN_WIDTH = 620
+BARS_HEIGHT_SHARE = 0.35
+BARS_MIN_HEIGHT = 120
+QWIDGETSIZE_MAX = 16777215
+#: Where the legend sits in the curves' plot, from its top left [px].
+LEGEND_OFFSET = (60, 4)
 
 #: Room above the data for the legend, as a fraction of the data's span.
 LEGEND_HEADROOM = 0.32
@@ -112,7 +122,7 @@ class EnergyPanel(QWidget):
         configure_plot(self.plot, "energy_plot", "Time t [s]", "Energy E [J]")
         self.plot.setToolTip("Kinetic, potential and total energy of the main trajectory, and the work done by "
                              "damping and driving. Drag to pan, wheel to zoom.")
-        self.legend = self.plot.getPlotItem().addLegend(offset=(60, 4), labelTextSize="9pt", colCount=3)
+        self.legend = self.plot.getPlotItem().addLegend(offset=LEGEND_OFFSET, labelTextSize="9pt", colCount=3)
         view = self.plot.getPlotItem().getViewBox()
         self.curves: dict[str, ScreenCurve] = {}
         for key, name, _ in TERMS:
@@ -137,9 +147,9 @@ class EnergyPanel(QWidget):
         axis = self.bars_plot.getPlotItem().getAxis("bottom")
         axis.setTicks([[(i, label) for i, (_, _, label) in enumerate(TERMS)]])
         self.bars_plot.setXRange(-0.6, len(TERMS) - 0.4, padding=0)
-        self.bars_plot.setFixedWidth(260)
+        self.bars_plot.setFixedWidth(BARS_WIDTH)
 
-        layout = QHBoxLayout(self)
+        layout = QBoxLayout(QBoxLayout.Direction.LeftToRight, self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.plot, 1)
         layout.addWidget(self.bars_plot)
@@ -167,6 +177,36 @@ class EnergyPanel(QWidget):
     def set_font_size(self, point_size: float) -> None:
         for plot in (self.plot, self.bars_plot):
             apply_font_size(plot, point_size)
+        self._fit_legend()
+
+    def resizeEvent(self, event) -> None:
+        """The bars beside the curves in a wide panel, under them in a narrow one; the legend wraps to fit."""
+        super().resizeEvent(event)
+        layout = self.layout()
+        beside = self.width() >= BESIDE_MIN_WIDTH
+        direction = QBoxLayout.Direction.LeftToRight if beside else QBoxLayout.Direction.TopToBottom
+        if layout.direction() != direction:
+            layout.setDirection(direction)
+            if beside:
+                self.bars_plot.setMinimumHeight(0)
+                self.bars_plot.setMaximumHeight(QWIDGETSIZE_MAX)
+                self.bars_plot.setFixedWidth(BARS_WIDTH)
+            else:
+                self.bars_plot.setMinimumWidth(0)
+                self.bars_plot.setMaximumWidth(QWIDGETSIZE_MAX)
+        if not beside:
+            self.bars_plot.setFixedHeight(int(max(BARS_HEIGHT_SHARE * self.height(), BARS_MIN_HEIGHT)))
+        self._fit_legend()
+
+    def _fit_legend(self) -> None:
+        """As many legend columns (at most three) as fit beside the legend's offset in the curves' plot."""
+        room = self.plot.width() - self.plot.getPlotItem().getAxis("left").width() - LEGEND_OFFSET[0] - 8
+        for columns in (3, 2, 1):
+            if self.legend.columnCount != columns:
+                self.legend.setColumnCount(columns)
+            self.legend.layout.activate()
+            if self.legend.layout.preferredWidth() <= room:
+                break
 
     @property
     def pending(self) -> bool:
