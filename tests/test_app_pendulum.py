@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 from gui import settle
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
@@ -196,3 +197,15 @@ def test_the_plots_axes_are_in_radians_for_a_pendulum_and_in_metres_for_a_spring
     window.apply_preset(find_preset("Damped"))
     window.flush_redraw()
     assert labels()[0] == "Position x [m]"
+
+
+def test_a_small_bobs_mass_label_never_covers_the_scale(qtbot, window):
+    view = pendulum_window(qtbot, window)
+    drawing = view.pendulum
+    assert drawing.radius < 22  # the 1 kg preset: the label sits outside the bob
+    for theta in np.linspace(-math.pi, math.pi, 33):
+        drawing.show(float(theta), 0.0)
+        label = drawing.mass_label.sceneBoundingRect()
+        assert not label.intersects(drawing.bob.sceneBoundingRect()), theta
+        for tick in drawing.tick_labels:
+            assert not label.intersects(tick.sceneBoundingRect()), (theta, tick.text())

@@ -241,14 +241,27 @@ class PendulumDrawing:
         self._move_mass_label()
 
     def _move_mass_label(self) -> None:
-        """Inside a large bob; beyond a small one, on the far side from the pivot."""
+        """Inside a large bob; beside a small one."""
         if self.radius >= 22:
             self.mass_label.set_anchor((0.5, 0.5))
             self.mass_label.setPos(self.bob_centre)
             return
-        outward = self._point(self.theta, 1.0)
-        self.mass_label.set_anchor((0.5 - 0.5 * outward.x(), 0.5 - 0.5 * outward.y()))
-        self.mass_label.setPos(self._point(self.theta, ROD + self.radius + 4.0))
+        # Beside the bob and inward, on the side facing right: outward lie the scale's ticks and labels,
+        # which the text would cross, and inside the circle only the rod (which this side keeps clear of).
+        side_x, side_y = math.cos(self.theta), -math.sin(self.theta)
+        if side_x < 0 or (side_x == 0 and side_y > 0):
+            side_x, side_y = -side_x, -side_y
+        side_x, side_y = side_x - math.sin(self.theta), side_y - math.cos(self.theta)
+        norm = math.hypot(side_x, side_y)
+        side_x, side_y = side_x / norm, side_y / norm
+        # Centred far enough along that side that its box and the bob's clear each other: the sum of
+        # both boxes' half-extents in that direction, and a gap.
+        size = self.mass_label.boundingRect()
+        reach = (self.radius * (abs(side_x) + abs(side_y)) + 4.0
+                 + 0.5 * size.width() * abs(side_x) + 0.5 * size.height() * abs(side_y))
+        self.mass_label.set_anchor((0.5, 0.5))
+        centre = self.bob_centre
+        self.mass_label.setPos(QPointF(centre.x() + reach * side_x, centre.y() + reach * side_y))
 
     # -- frames -----------------------------------------------------------
     @property
