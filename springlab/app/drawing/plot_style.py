@@ -9,7 +9,8 @@ from PySide6.QtGui import QFont
 from springlab.app.drawing.auto_range import stable_range
 from springlab.app.drawing.theme import Theme
 
-__all__ = ["configure_plot", "label_axes", "apply_theme", "apply_font_size", "RangeKeeper", "PHASE_AXES", "ANGLE_AXES"]
+__all__ = ["configure_plot", "label_axes", "apply_theme", "apply_font_size", "RangeKeeper", "PHASE_AXES", "ANGLE_AXES",
+           "QWIDGETSIZE_MAX"]
 
 
 def configure_plot(plot: pg.PlotWidget, name: str, bottom: str, left: str) -> None:
@@ -26,6 +27,8 @@ def configure_plot(plot: pg.PlotWidget, name: str, bottom: str, left: str) -> No
         item.getAxis(axis).enableAutoSIPrefix(False)
 
 
+#: Qt's largest widget size (QWIDGETSIZE_MAX, which PySide6 does not export): a maximum that does not limit.
+QWIDGETSIZE_MAX = (1 << 24) - 1
 #: The phase plane's axes for a spring (metres) and for a pendulum (the angle in radians).
 PHASE_AXES = ("Position x [m]", "Velocity v [m/s]")
 ANGLE_AXES = ("Angle θ = x [rad]", "Angular velocity θ′ = v [rad/s]")

@@ -32,7 +32,7 @@ from springlab.app.compute.frame import Results, compute_frame
 from springlab.app.compute.memory import IdleTrimmer, tune_allocator
 from springlab.app.compute.redraw import RedrawScheduler
 from springlab.app.compute.seed_runs import SeedRun, rerun_when_view_grows
-from springlab.app.drawing.plot_style import apply_font_size
+from springlab.app.drawing.plot_style import QWIDGETSIZE_MAX, apply_font_size
 from springlab.app.drawing.theme import LIGHT, THEMES, Theme
 from springlab.app.shell.declared import Action, Menu, Panel
 from springlab.app.shell.features import install_features
@@ -74,7 +74,6 @@ BASE_POINT_SIZE = 11.0
 MIN_PLOT_SIDE = 160
 #: Smallest window the user may make; the layout never raises it, so the window never resizes itself.
 MIN_WINDOW = QSize(480, 360)
-QWIDGETSIZE_MAX = (1 << 24) - 1
 #: The settings key of the workspace the window shows, so that the app reopens in it.
 WORKSPACE_KEY = "window/workspace"
 

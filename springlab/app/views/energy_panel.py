@@ -24,7 +24,7 @@ from PySide6.QtWidgets import QBoxLayout, QWidget
 from springlab.app.compute.background import JobContext
 from springlab.app.compute.panel_jobs import PENDING_OPACITY, PanelJobs
 from springlab.app.drawing.overlay_note import OverlayNote
-from springlab.app.drawing.plot_style import apply_font_size, apply_theme, configure_plot
+from springlab.app.drawing.plot_style import QWIDGETSIZE_MAX, apply_font_size, apply_theme, configure_plot
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
 from springlab.model import EnergyBudget, Oscillator, Solution, energy_budget
@@ -37,7 +37,6 @@ BARS_WIDTH = 260
 BESIDE_MIN_WIDTH = 620
 BARS_HEIGHT_SHARE = 0.35
 BARS_MIN_HEIGHT = 120
-QWIDGETSIZE_MAX = 16777215
 #: Where the legend sits in the curves' plot, from its top left [px].
 LEGEND_OFFSET = (60, 4)
 
