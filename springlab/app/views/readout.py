@@ -289,8 +289,8 @@ class Readout(QWidget):
 
         Laying a text out costs a redraw tens of microseconds, and the numbers change on every edit
         while their shape rarely does. The shape is the text with every digit made the font's widest,
-        and its advance, measured once, bounds that of every text of the shape (kerning aside, which
-        the few pixels of slack in ``_hold_size`` cover).
+        and its advance, measured once, bounds that of every text of the shape (text fonts do not kern
+        digits against each other, so the bound holds for the numbers the readout shows).
         """
         metrics = label.fontMetrics()
         font = label.font().key()
