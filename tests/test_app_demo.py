@@ -279,19 +279,42 @@ def test_energy_panel_draws_the_model_budget_and_follows_the_cursor(qtbot, windo
     assert demo.energy.cursor.value() == pytest.approx(window.solution.t[i])
 
 
-def test_hidden_docks_do_no_work_until_shown(qtbot, window):
+def test_hidden_docks_do_no_work_until_shown_and_hold_no_old_runs(qtbot, window):
     demo = window.demo
     assert demo.energy.budget is None and demo.comparison.solutions == {}  # never shown yet
     show_dock(qtbot, window, demo.energy_dock)
-    old = demo.energy.budget
+    assert demo.energy.budget is not None
+    assert all(len(curve.samples[0]) == len(window.solution.t) for curve in demo.energy.curves.values())
     show_dock(qtbot, window, demo.animation_dock)
+    assert demo.energy.budget is None and demo.energy.terms == {}  # behind a tab: the old run is let go
+    assert all(len(curve.samples[0]) == 0 and len(curve.xData) == 0 for curve in demo.energy.curves.values())
     window.state.set_value("k", 2.0)
     settle(qtbot, window)
-    assert demo.energy.budget is old  # hidden: not recomputed
+    assert demo.energy.budget is None  # hidden: not recomputed
     assert demo.comparison.solutions == {}
     show_dock(qtbot, window, demo.energy_dock)
-    assert demo.energy.budget is not old
     np.testing.assert_array_equal(demo.energy.budget.potential, 0.5 * 2.0 * window.solution.x ** 2)
+    demo.clock.seek(4.2)
+    assert demo.energy.bars.opts["height"][1] == pytest.approx(demo.energy.budget.potential[index_at(window, 4.2)])
+
+
+def test_the_schemes_tab_lets_go_of_its_runs_when_hidden_and_recomputes_when_shown(qtbot, window):
+    demo = window.demo
+    panel = demo.comparison
+    show_dock(qtbot, window, demo.comparison_dock)
+    settle(qtbot, window)
+    drawn = {name: len(curve.samples[0]) for name, curve in panel.curves.items() if curve.isVisible()}
+    assert panel.solutions and all(drawn.values())
+    show_dock(qtbot, window, demo.animation_dock)
+    assert panel.solutions == {} and panel.errors == {} and panel.exact is None
+    assert all(len(curve.samples[0]) == 0 for curve in (panel.exact_curve, *panel.curves.values()))
+    assert all(len(curve.xData if curve.xData is not None else []) == 0 for curve in panel.error_curves.values())
+    show_dock(qtbot, window, demo.comparison_dock)
+    settle(qtbot, window)
+    assert {name: len(panel.curves[name].samples[0]) for name in drawn} == drawn
+    run = window.state.run
+    expected = simulate(window.state.oscillator, run.x0, run.v0, run.t_end, panel.dt, "euler")
+    np.testing.assert_array_equal(panel.solutions["euler"].x, expected.x)
 
 
 # -- schemes ------------------------------------------------------------------------------------

@@ -181,3 +181,23 @@ def test_asking_for_a_panel_while_it_is_built_is_an_error(qtbot):
     lazy = LazyPanel(dock, lambda: lazy.get())
     with pytest.raises(RuntimeError, match="while being built"):
         lazy.get()
+
+
+def test_the_spectrum_tab_lets_go_of_its_spectrum_behind_another_and_shows_the_current_run_again(qtbot, window):
+    dock = window.docks["spectrum"]
+    dock.show()
+    show_tab(qtbot, window, dock)
+    panel = window.panel("spectrum")
+    assert panel.result is not None and len(panel.curve.getData()[0]) > 0
+    other = window.docks["resonance"]
+    other.show()
+    window.tabifyDockWidget(dock, other)
+    show_tab(qtbot, window, other)
+    drawn = panel.curve.getData()[0]
+    assert panel.result is None and (drawn is None or len(drawn) == 0)
+    window.state.set_value("k", 4.0)
+    settle(qtbot, window)
+    assert panel.result is None  # behind a tab: nothing is computed
+    show_tab(qtbot, window, dock)
+    assert panel.result is not None
+    assert panel.natural_line.value() == pytest.approx(2.0)  # ω₀ = √(k/m) of the current run

@@ -222,10 +222,28 @@ class ComparisonPanel(QWidget):
             self.scheduler.request()
 
     def set_active(self, active: bool) -> None:
-        """Compute only while shown: a hidden panel just remembers that it is out of date."""
+        """Compute only while shown: a hidden panel holds no runs and recomputes its case when shown.
+
+        Four runs and their errors for a long case are megabytes, which a tab behind another would keep
+        for the rest of the lesson; the lesson's cases recompute within the frame when the tab comes back.
+        """
         self.active = active
-        if active and self.dirty:
+        if not active:
+            self._release()
+        elif self.dirty:
             self.scheduler.request()
+
+    def _release(self) -> None:
+        self.jobs.cancel()
+        self.pending_note.show_text("")
+        self.solutions, self.errors, self.exact = {}, {}, None
+        self.shown = self.case = None
+        empty = np.empty(0)
+        for curve in (self.exact_curve, *self.curves.values()):
+            curve.set_samples(empty, empty)
+        for curve in self.error_curves.values():
+            curve.setData(empty, empty)
+        self.dirty = True
 
     # -- computing ------------------------------------------------------------
     @property

@@ -255,6 +255,16 @@ class EnergyPanel(QWidget):
         self.cursor.setValue(float(budget.t[index]))
         self.bars.setOpts(height=self.split(index))
 
+    def release(self) -> None:
+        """Drop the drawn budget (a hidden panel's old run); ``show_solution`` draws the next one."""
+        self.jobs.cancel()
+        self.note.show_text("")
+        self.budget, self.terms, self.wanted = None, {}, None
+        empty = np.empty(0)
+        for curve in self.curves.values():
+            curve.set_samples(empty, empty)
+        self.bars.setOpts(height=np.zeros(len(TERMS)))
+
     def split(self, index: int) -> np.ndarray:
         """The bar heights at sample ``index``: K, U, E, heat and W_F [J]."""
         return np.array([float(self.terms[key][index]) for key, _, _ in TERMS])

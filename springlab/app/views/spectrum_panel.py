@@ -153,6 +153,12 @@ class SpectrumPanel(QWidget):
         """Draw the spectrum of the last run handed over (when the panel comes to the front)."""
         self._draw()
 
+    def release(self) -> None:
+        """Drop the drawn spectrum (a tab behind another); ``refresh`` draws the current run's when shown."""
+        self.result = None
+        self.curve.setData([], [])
+        self.peak_dot.setData([], [])
+
     def showEvent(self, event) -> None:
         super().showEvent(event)
         self._draw()

@@ -276,6 +276,7 @@ class ClassroomDemo(QObject):
             self._stale["energy"] = False
 
     def _shown(self, which: str, shown: bool) -> None:
+        """A dock came to the front (it catches up) or went behind another (its panel lets go of its runs)."""
         self.showing[which] = shown
         if which == "comparison":
             if shown or self._comparison.is_built:
@@ -283,6 +284,9 @@ class ClassroomDemo(QObject):
         elif shown and self.window.solution is not None:
             self._update_panels()
             self.show_time(self.clock.t)
+        elif not shown and which == "energy" and self._energy.is_built:
+            self.energy.release()
+            self._stale["energy"] = True
 
     def show_time(self, t: float) -> None:
         """One frame: move the cursors, the block and the bars to sample round(t/dt)."""

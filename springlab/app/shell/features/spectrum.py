@@ -1,7 +1,8 @@
 """Feature: the spectrum and Lyapunov exponent dock (its panel is built when the dock is first shown).
 
 The panel gets the run of every frame the window computes, and draws it when on
-screen: a tab behind another catches up when it comes to the front.
+screen: a tab behind another lets go of its spectrum and draws the current one when it comes to the
+front.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ def _build(window):
     panel = SpectrumPanel(window.state, window.theme, window)
     window.results.ready.connect(lambda frame: panel.set_solution(frame.solution))
     panel.set_solution(window.solution)
-    window.docks["spectrum"].visibilityChanged.connect(lambda shown: panel.refresh() if shown else None)
+    window.docks["spectrum"].visibilityChanged.connect(lambda shown: panel.refresh() if shown else panel.release())
     return panel
 
 
