@@ -11,12 +11,14 @@ from __future__ import annotations
 import pytest
 from gui import settle
 from PySide6.QtCore import QPoint, QRect
-from PySide6.QtWidgets import QDockWidget, QGraphicsView
+from PySide6.QtGui import QFontMetrics
+from PySide6.QtWidgets import QDockWidget, QGraphicsView, QScrollArea
 
 import springlab.app.shell.main_window as main_window_module
 import springlab.app.shell.workspaces as workspaces
 from springlab.app import MainWindow
 from springlab.app.shell.workspaces import WORKSPACES, initial_geometry, phase_plane_side
+from springlab.app.views.parameter_panel import SLIDER_CHARS
 
 SCREENS = [(1024, 768), (1280, 720), (1920, 1080), (3840, 2160)]
 
@@ -128,6 +130,41 @@ def test_zoom_in_three_times_then_ctrl_0_restores_exactly(qtbot, screen):
     actions["action_zoom_reset"].trigger()
     qtbot.wait(10)
     assert win.size() == size and win.font().pointSizeF() == font and win.zoom == 1.0
+
+
+def cut_at_the_side(win: MainWindow) -> list[str]:
+    """The docks on screen whose controls run past their right edge (their scroll area scrolls sideways)."""
+    return [dock.objectName() for dock in win.findChildren(QDockWidget)
+            if dock.isVisible() and not dock.visibleRegion().isEmpty() and isinstance(dock.widget(), QScrollArea)
+            and dock.widget().horizontalScrollBar().maximum() > 0]
+
+
+@pytest.mark.parametrize("screen", [(1024, 768), (1280, 720)], indirect=True, ids=["1024x768", "1280x720"])
+def test_no_dock_is_cut_at_the_side_at_zoom_1_or_the_largest_zoom(qtbot, screen):
+    win = open_window(qtbot)
+    least_slider = win.parameter_panel.fontMetrics().averageCharWidth() * SLIDER_CHARS
+    for workspace in WORKSPACES:
+        win.workspace_actions[workspace.key].trigger()
+        settle(qtbot, win)
+        assert cut_at_the_side(win) == [], (workspace.key, 1.0)
+        for _ in range(15):
+            win.step_zoom(+1)
+            qtbot.wait(10)
+        settle(qtbot, win)
+        assert win.zoom > 1.0, workspace.key  # a presentation zoom is left at every size
+        assert cut_at_the_side(win) == [], (workspace.key, win.zoom)
+        least = win.parameter_panel.fontMetrics().averageCharWidth() * SLIDER_CHARS
+        assert least > least_slider
+        if win.parameter_dock.isVisible():
+            assert all(slider.width() >= least for slider in win.parameter_panel.sliders.values()), workspace.key
+        if workspace.key == "classroom":  # the bar chart's y label is never cut: short where the plot is short
+            bars = win.demo.energy.bars_plot
+            axis = bars.getPlotItem().getAxis("left")
+            text = axis.labelText
+            assert text in ("Energy E [J]", "E [J]")
+            assert QFontMetrics(axis.label.font()).horizontalAdvance(text) <= axis.height()
+        win.apply_zoom(1.0)
+        settle(qtbot, win)
 
 
 @pytest.mark.parametrize("screen", [(1024, 768)], indirect=True)

@@ -40,6 +40,7 @@ from springlab.app.shell.lazy_panel import LazyPanel, after_next_paint
 from springlab.app.shell.side_dock import add_side_dock
 from springlab.app.shell.workspaces import (
     DEFAULT_WORKSPACE,
+    LEFT_MAX_SHARE,
     WORKSPACES,
     Workspace,
     apply_workspace,
@@ -49,6 +50,7 @@ from springlab.app.shell.workspaces import (
     initial_geometry,
     main_view_is_largest,
     phase_plane_side,
+    scrolls_sideways,
     size_docks,
 )
 from springlab.app.state.limits import ZOOM_LIMITS
@@ -246,18 +248,28 @@ class MainWindow(QMainWindow):
         """The readout in ``font``, made smaller (down to ``least`` points) where that is wider than the window."""
         room = self.width() - 24
         current = self.readout.font().pointSizeF()
-        # The readout's width grows with its font size: one font, chosen from the present width, set once.
+        # The readout's width grows with its font size: a font chosen from the present width, then corrected.
         wide = self.readout.sizeHint().width() * font.pointSizeF() / current if current > 0 else 0
         if wide > room:
             font = QFont(font)
             font.setPointSizeF(max(least, font.pointSizeF() * room / wide))
+        self._set_readout_font(font)
+        for _ in range(3):  # text widths do not scale exactly with the point size: correct the estimate
+            wide = self.readout.sizeHint().width()
+            if wide <= room or font.pointSizeF() <= least:
+                break
+            font = QFont(font)
+            font.setPointSizeF(max(least, 0.99 * font.pointSizeF() * room / wide))
+            self._set_readout_font(font)
+        self._fit_readout_height()
+
+    def _set_readout_font(self, font: QFont) -> None:
         for label in self.readout.labels.values():
             # A label's size hint never drops below its fixed size: free it, so the readout's own
             # FontChange handler fits each label to its text at the new size (smaller ones too).
             label.setMinimumSize(0, 0)
             label.setMaximumSize(QWIDGETSIZE_MAX, QWIDGETSIZE_MAX)
         self.readout.setFont(font)
-        self._fit_readout_height()
 
     def _fit_readout_height(self) -> None:
         """The readout's scroll area as tall as the readout (and its scroll bar, when it needs one)."""
@@ -275,13 +287,14 @@ class MainWindow(QMainWindow):
     def _zoom_minimums(self) -> None:
         """Minimum sizes that grow with the zoom, so that the largest zoom is one that still reads well.
 
-        The parameter panel keeps the width it needs (up to 35 % of the window:
-        past that it scrolls sideways), and the plots keep ``MIN_PLOT_SIDE``
-        times the zoom.
+        The parameter panel keeps the width it needs (up to ``LEFT_MAX_SHARE``
+        of the window: past that it scrolls sideways), and the plots keep
+        ``MIN_PLOT_SIDE`` times the zoom.
         """
         scroll = self.parameter_dock.widget()
         bar = scroll.verticalScrollBar().sizeHint().width()
-        scroll.setMinimumWidth(min(self.parameter_panel.minimumSizeHint().width() + bar, int(0.35 * self.width())))
+        scroll.setMinimumWidth(min(self.parameter_panel.minimumSizeHint().width() + bar,
+                                   int(LEFT_MAX_SHARE * self.width())))
         side = round(MIN_PLOT_SIDE * self.zoom)
         for view in (self.time_plot, self.phase_plot):
             view.setMinimumSize(side, side)
@@ -627,6 +640,8 @@ class MainWindow(QMainWindow):
         need = self.layout().totalMinimumSize()
         slack = 12  # minimums that follow the zoom on a later layout pass (status lines, spin boxes)
         if need.width() > self.width() - slack or need.height() > self.height() - slack:
+            return False
+        if scrolls_sideways(self):  # a control cut at the dock's edge
             return False
         if self.workspace is None:
             return True

@@ -25,6 +25,9 @@ __all__ = [
     "apply_workspace",
     "dock_widgets",
     "initial_geometry",
+    "LEFT_MAX_SHARE",
+    "natural_width",
+    "scrolls_sideways",
     "main_view_is_largest",
     "available_geometry",
     "fit_to_screen",
@@ -92,6 +95,9 @@ WORKSPACES: tuple[Workspace, ...] = (
 DEFAULT_WORKSPACE = "phase_plane"
 #: Left column width limits [px at zoom 1]: readable sliders, and no wider than they need.
 LEFT_WIDTH_RANGE = (250, 440)
+#: The left column's widest share of the window, so the plots keep most of it; past this it scrolls sideways,
+#: and ``MainWindow.zoom_fits`` refuses a zoom that makes it.
+LEFT_MAX_SHARE = 0.4
 #: Frame margins assumed before the window manager has decorated the window (left, top, right, bottom).
 FRAME_GUESS = QMargins(4, 30, 4, 4)
 
@@ -259,7 +265,7 @@ def size_docks(window, workspace: Workspace) -> None:
     low, high = LEFT_WIDTH_RANGE
     if left:
         width = min(max(workspace.left_width * size.width(), low * min(zoom, 1.5)), high * zoom)
-        width = min(max(width, _natural_width(left[0])), 0.35 * size.width())
+        width = min(max(width, natural_width(left[0])), LEFT_MAX_SHARE * size.width())
         window.resizeDocks([left[0]], [round(width)], H)
         window.resizeDocks(left, _sizes(size.height(), workspace.left_shares[:len(left)]), V)
     if right:
@@ -270,13 +276,20 @@ def size_docks(window, workspace: Workspace) -> None:
         window.resizeDocks(bottom, _sizes(size.width(), shares), H)
 
 
-def _natural_width(dock: QDockWidget) -> int:
+def natural_width(dock: QDockWidget) -> int:
     """The width at which a dock's content needs no sideways scrolling (its minimum when it does not scroll)."""
     content = dock.widget()
     if isinstance(content, QScrollArea) and content.widget() is not None:
         bar = content.verticalScrollBar().sizeHint().width()
         return content.widget().minimumSizeHint().width() + bar + 2 * content.frameWidth()
     return dock.minimumSizeHint().width()
+
+
+def scrolls_sideways(window) -> list[str]:
+    """The docks on screen whose content is wider than they are (so it scrolls sideways), by object name."""
+    return [dock.objectName() for dock in window.findChildren(QDockWidget)
+            if dock.isVisible() and not dock.visibleRegion().isEmpty() and isinstance(dock.widget(), QScrollArea)
+            and (natural_width(dock) > dock.widget().width() or dock.widget().horizontalScrollBar().maximum() > 0)]
 
 
 def _arrange_central(window, workspace: Workspace) -> None:

@@ -19,12 +19,19 @@ from dataclasses import dataclass
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt
+from PySide6.QtGui import QFontMetrics
 from PySide6.QtWidgets import QBoxLayout, QWidget
 
 from springlab.app.compute.background import JobContext
 from springlab.app.compute.panel_jobs import PENDING_OPACITY, PanelJobs
 from springlab.app.drawing.overlay_note import OverlayNote
-from springlab.app.drawing.plot_style import QWIDGETSIZE_MAX, apply_font_size, apply_theme, configure_plot
+from springlab.app.drawing.plot_style import (
+    QWIDGETSIZE_MAX,
+    apply_font_size,
+    apply_theme,
+    configure_plot,
+    label_axes,
+)
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
 from springlab.model import EnergyBudget, Oscillator, Solution, energy_budget
@@ -37,6 +44,8 @@ BARS_WIDTH = 260
 BESIDE_MIN_WIDTH = 620
 BARS_HEIGHT_SHARE = 0.35
 BARS_MIN_HEIGHT = 120
+#: The bar chart's y label, in full and short (for a plot too short to hold the full one).
+BARS_LABELS = ("Energy E [J]", "E [J]")
 #: Where the legend sits in the curves' plot, from its top left [px].
 LEGEND_OFFSET = (60, 4)
 
@@ -134,7 +143,7 @@ class EnergyPanel(QWidget):
         self.plot.addItem(self.cursor)
 
         self.bars_plot = pg.PlotWidget(self)
-        configure_plot(self.bars_plot, "energy_bars", "", "Energy E [J]")
+        configure_plot(self.bars_plot, "energy_bars", "", BARS_LABELS[0])
         self.bars_plot.setToolTip("The energy at the playback time: K + U = E; heat is what the damping took out "
                                   "since t = 0, W_F what the driving put in")
         self.bars_plot.setMouseEnabled(x=False, y=False)
@@ -177,6 +186,7 @@ class EnergyPanel(QWidget):
         for plot in (self.plot, self.bars_plot):
             apply_font_size(plot, point_size)
         self._fit_legend()
+        self._fit_bars_label()
 
     def resizeEvent(self, event) -> None:
         """The bars beside the curves in a wide panel, under them in a narrow one; the legend wraps to fit."""
@@ -196,6 +206,14 @@ class EnergyPanel(QWidget):
         if not beside:
             self.bars_plot.setFixedHeight(int(max(BARS_HEIGHT_SHARE * self.height(), BARS_MIN_HEIGHT)))
         self._fit_legend()
+        self._fit_bars_label()
+
+    def _fit_bars_label(self) -> None:
+        """The bars' y label in full where the plot is tall enough for it, else its short form."""
+        axis = self.bars_plot.getPlotItem().getAxis("left")
+        room = self.bars_plot.height() - self.bars_plot.getPlotItem().getAxis("bottom").height() - 8
+        wide = QFontMetrics(axis.label.font()).horizontalAdvance(BARS_LABELS[0])
+        label_axes(self.bars_plot, "", BARS_LABELS[0] if wide <= room else BARS_LABELS[1])
 
     def _fit_legend(self) -> None:
         """As many legend columns (at most three) as fit beside the legend's offset in the curves' plot."""

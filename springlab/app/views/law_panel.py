@@ -24,6 +24,9 @@ __all__ = ["LawPanel", "APPLY_DELAY_MS"]
 #: Pause in typing after which a valid formula is applied.
 APPLY_DELAY_MS = 500
 CUSTOM = "Custom formula"
+#: Characters a law picker shows at its narrowest.
+PICKER_CHARS = 10
+EQUATION = "m·x″ = F(t) − b(v) − k(x)"
 TITLES = {"spring": "Spring k(x)", "damping": "Damping b(v)", "forcing": "Driving F(t)"}
 
 
@@ -38,7 +41,7 @@ class LawPanel(QGroupBox):
 
     def __init__(self, state: SimulationState, apply, parent: QWidget | None = None) -> None:
         """``apply(**laws)`` sets laws on the window."""
-        super().__init__("Force laws   m·x″ = F(t) − b(v) − k(x)", parent)
+        super().__init__("Force laws", parent)
         self.setObjectName("law_panel")
         self._state = state
         self._apply = apply
@@ -50,6 +53,13 @@ class LawPanel(QGroupBox):
         self._tips: dict[str, str] = {}
         grid = QGridLayout(self)
         grid.setColumnStretch(1, 1)
+        # The equation in the group rather than in its title: a title never wraps, and its width would
+        # be the whole side column's least width at a large presentation zoom.
+        equation = QLabel(EQUATION, self)
+        equation.setObjectName("law_equation")
+        equation.setWordWrap(True)
+        equation.setToolTip("Newton's second law with the three force laws below")
+        grid.addWidget(equation, 0, 0, 1, 2)
         for row, law in enumerate(LAW_VARIABLES):
             picker = QComboBox(self)
             picker.setObjectName(f"law_{law}_picker")
@@ -58,6 +68,9 @@ class LawPanel(QGroupBox):
                 picker.setItemData(picker.count() - 1, f"{tip}\n{formula}", 3)  # 3: ToolTipRole
             picker.addItem(CUSTOM, None)
             picker.setToolTip(f"Choose a named {law} law; it fills in the formula")
+            # As narrow as ten characters (a longer name is elided): the side column fits at a large zoom.
+            picker.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon)
+            picker.setMinimumContentsLength(PICKER_CHARS)
             picker.activated.connect(lambda index, law=law: self._picked(law, index))
             field = QLineEdit(self)
             field.setObjectName(f"law_{law}")
@@ -80,11 +93,12 @@ class LawPanel(QGroupBox):
             timer.setSingleShot(True)
             timer.setInterval(APPLY_DELAY_MS)
             timer.timeout.connect(lambda law=law: self._commit(law))
-            grid.addWidget(QLabel(TITLES[law], self), 3 * row, 0)
-            grid.addWidget(picker, 3 * row, 1)
-            grid.addWidget(field, 3 * row + 1, 0, 1, 2)
-            grid.addWidget(shown, 3 * row + 2, 0, 1, 2)
-            grid.addWidget(error, 3 * row + 2, 0, 1, 2)
+            top = 1 + 3 * row
+            grid.addWidget(QLabel(TITLES[law], self), top, 0)
+            grid.addWidget(picker, top, 1)
+            grid.addWidget(field, top + 1, 0, 1, 2)
+            grid.addWidget(shown, top + 2, 0, 1, 2)
+            grid.addWidget(error, top + 2, 0, 1, 2)
             self.pickers[law], self.fields[law], self.shown[law], self.errors[law] = picker, field, shown, error
             self._timers[law] = timer
         self._shown_laws: tuple[str, str, str] | None = None

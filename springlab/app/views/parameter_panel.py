@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-from PySide6.QtCore import QSignalBlocker, Qt
+from PySide6.QtCore import QEvent, QSignalBlocker, Qt
 from PySide6.QtWidgets import (
     QComboBox,
     QDoubleSpinBox,
@@ -31,7 +31,10 @@ from springlab.app.state.specs import OSCILLATOR_SPECS, RUN_SPECS, ParameterSpec
 from springlab.app.views.phase_controls import parameter_tab_order, set_tab_order
 from springlab.model import SCHEMES
 
-__all__ = ["ParameterPanel"]
+__all__ = ["ParameterPanel", "SLIDER_CHARS"]
+
+#: Least length of a parameter's slider, in average characters of the panel's font.
+SLIDER_CHARS = 7
 
 
 def _spin_box(spec: ParameterSpec, parent: QWidget) -> QDoubleSpinBox:
@@ -64,6 +67,7 @@ class ParameterPanel(QWidget):
         self._ranges: dict[str, tuple[float, float]] = {}
 
         layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)  # the group boxes have margins of their own
         layout.addWidget(self._build_oscillator_group())
         layout.addWidget(self._build_run_group())
         layout.addStretch(1)
@@ -71,6 +75,18 @@ class ParameterPanel(QWidget):
         state.changed.connect(self.sync_from_state)
         self.sync_from_state()
         set_tab_order(parameter_tab_order(self))
+        self._size_sliders()
+
+    def changeEvent(self, event) -> None:
+        super().changeEvent(event)
+        if event.type() == QEvent.Type.FontChange:  # the presentation zoom
+            self._size_sliders()
+
+    def _size_sliders(self) -> None:
+        """Each slider at least ``SLIDER_CHARS`` characters of the panel's font long: a grip with room to move."""
+        least = self.fontMetrics().averageCharWidth() * SLIDER_CHARS
+        for slider in self.sliders.values():
+            slider.setMinimumWidth(least)
 
     # -- construction -----------------------------------------------------
     def _build_oscillator_group(self) -> QGroupBox:
@@ -125,6 +141,7 @@ class ParameterPanel(QWidget):
             slider.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
             slider.customContextMenuRequested.connect(lambda _pos, name=name: self._ask_range(name))
             self._constant_rows[name] = (label, slider, box)
+        self._size_sliders()
         set_tab_order(parameter_tab_order(self))
 
     def set_constant_range(self, name: str, low: float, high: float) -> None:

@@ -13,6 +13,7 @@ from PySide6.QtWidgets import (
     QAbstractItemView,
     QComboBox,
     QDoubleSpinBox,
+    QGridLayout,
     QHBoxLayout,
     QHeaderView,
     QPushButton,
@@ -92,11 +93,12 @@ class SeedPanel(QWidget):
         clear.setToolTip("Remove every seed (undo brings them back)")
         clear.clicked.connect(seeds.clear)
 
-        entry = QHBoxLayout()
-        entry.addWidget(self.x0_box)
-        entry.addWidget(self.v0_box)
-        entry.addWidget(self.direction_box)
-        entry.addWidget(add)
+        # Two rows, (x₀, v₀) over (direction, Add): one row would be the side column's least width.
+        entry = QGridLayout()
+        entry.addWidget(self.x0_box, 0, 0)
+        entry.addWidget(self.v0_box, 0, 1)
+        entry.addWidget(self.direction_box, 1, 0)
+        entry.addWidget(add, 1, 1)
         buttons = QHBoxLayout()
         buttons.addWidget(delete)
         buttons.addWidget(clear)
