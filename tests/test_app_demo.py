@@ -252,6 +252,28 @@ def test_the_spring_keeps_its_coils_and_spans_wall_to_block(qtbot, window):
     assert len(set(np.round(widths, 6))) == 4  # it stretches and compresses
 
 
+def test_a_change_of_b_at_the_same_time_redraws_no_spring_and_moves_no_dot_but_x0_does(qtbot, window, monkeypatch):
+    demo = window.demo
+    view = demo.animation
+    demo.clock.seek(0.0)
+    settle(qtbot, window)
+    drawn, moved = [], []
+    monkeypatch.setattr(view.spring, "setPath", lambda path: drawn.append(path.boundingRect()))
+    dot = demo.cursors.dots[0]
+    monkeypatch.setattr(dot, "setPos", lambda x, v: moved.append((x, v)))
+    window.state.set_value("b", 0.7)
+    settle(qtbot, window)
+    assert drawn == [] and moved == []  # the block and the dot stay at x₀: nothing to redraw
+    window.state.set_value("x0", 0.5)
+    settle(qtbot, window)
+    assert drawn and drawn[-1].right() == pytest.approx(view.block.pos().x() - view.side / 2)
+    assert moved and moved[-1] == (pytest.approx(0.5), pytest.approx(0.0))
+    assert view.displayed_x == pytest.approx(0.5)
+    window.state.update(m=6.0)  # a bigger block at the same place: the spring ends at its new face
+    settle(qtbot, window)
+    assert drawn[-1].right() == pytest.approx(view.block.pos().x() - view.side / 2)
+
+
 def test_themes_reach_the_demo(qtbot, window):
     window.set_theme("dark")
     assert window.demo.animation.backgroundBrush().color().name().upper() == DARK.background.upper()

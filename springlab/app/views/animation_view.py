@@ -124,6 +124,7 @@ class AnimationView(QGraphicsView):
         self.t = 0.0
         self.x = 0.0
         self.force = 0.0
+        self._drawn_sample: tuple | None = None  # what show_sample last drew the spring drawing for
         self.mode = "spring"
         self._ranges = (0.0, 0.0)  # the last trajectory's largest |x| and |v|, for the scales after a drag
         self._drag: _Drag | None = None
@@ -395,10 +396,17 @@ class AnimationView(QGraphicsView):
     def show_sample(self, t: float, x: float, force: float) -> None:
         """Draw the system at time ``t`` with the mass at ``x`` [m] and driving force ``force`` [N]."""
         self.t, self.x, self.force = t, x, force
-        self.time_label.setText(f"t = {t:.2f} s")
         if self.mode == "pendulum":
+            self._drawn_sample = None
+            self.time_label.setText(f"t = {t:.2f} s")
             self.pendulum.show(x, force)
             return
+        # A parameter change at the same time and place (b, mostly) redraws nothing here.
+        drawn = (t, x, force, self.side, self.metres_per_reach, self.force_scale, self.yoke.isVisible())
+        if drawn == self._drawn_sample:
+            return
+        self._drawn_sample = drawn
+        self.time_label.setText(f"t = {t:.2f} s")
         centre = self.scene_x(x)
         self.block.setPos(centre, 0.0)
         self.spring.setPath(self._spring_path(WALL_X, centre - self.side / 2))

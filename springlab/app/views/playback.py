@@ -401,6 +401,7 @@ class PlaybackCursors:
         self.dots: list[_Dot] = []
         self.theme = theme
         self.points: list[tuple[int | None, float, float]] = []
+        self._styles: dict[int, int] = {}  # the seeds' styles the dots were coloured for
         self.visible = True
         self.set_theme(theme)
 
@@ -443,7 +444,9 @@ class PlaybackCursors:
         self.line.setValue(t)
         points = cursor_points(t, solution, seed_runs, dt)
         styles = {seed.id: seed.style for seed in seeds}
-        self.points = points
+        if points == self.points and styles == self._styles and all(self._colours[:len(points)]):
+            return  # the dots are where they are (a parameter change at the same time and start)
+        self.points, self._styles = points, styles
         for k, (seed_id, x, v) in enumerate(points):
             dot = self._dot(k)
             colour = self.theme.main_curve if seed_id is None else seed_colour(self.theme, styles.get(seed_id, 0))
