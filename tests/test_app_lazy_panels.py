@@ -7,6 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 from gui import settle
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QDockWidget, QLabel, QWidget
 
 from springlab.app import MainWindow
@@ -201,3 +202,25 @@ def test_the_spectrum_tab_lets_go_of_its_spectrum_behind_another_and_shows_the_c
     show_tab(qtbot, window, dock)
     assert panel.result is not None
     assert panel.natural_line.value() == pytest.approx(2.0)  # ω₀ = √(k/m) of the current run
+
+
+@pytest.mark.parametrize("preset", ["Resonance", "Duffing, hardening"])
+def test_the_resonance_legend_sits_above_every_curve_at_any_dock_size(qtbot, window, preset):
+    window.apply_preset(find_preset(preset))
+    window.apply_workspace("resonance")
+    dock = window.docks["resonance"]
+    panel = window.panel("resonance")
+    qtbot.waitUntil(lambda: not panel.pending, timeout=120_000)
+    settle(qtbot, window)
+    item = panel.plot.getPlotItem()
+    view = item.getViewBox()
+    for width in (340, 600):
+        window.resizeDocks([dock], [width], Qt.Orientation.Horizontal)
+        settle(qtbot, window)
+        assert item.legend.boundingRect().height() < 0.4 * view.height()  # a plot with room for its legend
+        legend = view.mapSceneToView(item.legend.sceneBoundingRect()).boundingRect()
+        bottom = min(legend.top(), legend.bottom())  # the y axis points up: the legend's lower edge
+        drawn = [curve for curve in (panel.analytic, panel.up, panel.down) if curve.xData is not None]
+        highest = max(float(np.nanmax(curve.yData)) for curve in drawn if len(curve.yData))
+        assert highest < bottom, (width, highest, legend)
+        assert view.viewRange()[1][1] >= highest  # and the peak is on the plot

@@ -50,6 +50,8 @@ SHORT_PHASE_TICKS = (0, 90, 180)
 PHASE_TICK_LINES = 7
 #: Least room above 180° and below 0° on the phase axis, as a fraction of its span.
 PHASE_PADDING = 0.1
+#: Room between the legend's bottom and the highest point of the curves [px].
+LEGEND_GAP_PX = 8
 #: Pen widths of the closed-form curve and of the sweeps at zoom 1 [px].
 ANALYTIC_WIDTH = 3
 SWEEP_WIDTH = 2
@@ -167,6 +169,11 @@ class ResonancePanel(QWidget):
         self.hint.setParentItem(self.plot.getPlotItem().getViewBox())
         self.hint.setVisible(False)
         self.plot.getPlotItem().getViewBox().sigResized.connect(self._place_hint)
+        # The ω range and peak amplitude last fitted, shown again at a new size until the user pans or zooms.
+        self._fitted: tuple[float, float, float] | None = None
+        view = self.plot.getPlotItem().getViewBox()
+        view.sigResized.connect(self._show_fitted)
+        view.sigRangeChangedManually.connect(self._forget_fit)
         self.marker = pg.InfiniteLine(angle=90, movable=True, label="ω", labelOpts={"position": 0.92})
         self.marker.setObjectName("resonance_marker")
         self.marker.setZValue(20)
@@ -368,6 +375,7 @@ class ResonancePanel(QWidget):
             self._fade(False)
             self._sync_legend()
             self.status.setText(f"{NO_DRIVING}.")
+            self._fitted = None
             self.hint.setVisible(True)
             self._place_hint()
             self.plot.setRange(xRange=tuple(float(w) for w in sweep_omegas(osc)[[0, -1]]), yRange=(0.0, 1.0),
@@ -489,10 +497,28 @@ class ResonancePanel(QWidget):
     def _fit(self, omegas: np.ndarray, amplitude: np.ndarray, lags: tuple[float, float] = (0.0, 180.0)) -> None:
         finite = amplitude[np.isfinite(amplitude)]
         top = float(np.max(finite)) if finite.size else 1.0
-        self.plot.setRange(xRange=(float(omegas[0]), float(omegas[-1])), yRange=(0.0, 1.1 * max(top, 1e-9)),
-                           padding=0)
+        self._fitted = (float(omegas[0]), float(omegas[-1]), max(top, 1e-9))
+        self._show_fitted()
         self._lags = lags
         self._phase_ticks()
+
+    def _forget_fit(self, *_args) -> None:
+        self._fitted = None
+
+    def _show_fitted(self, *_args) -> None:
+        """The fitted ω range, and the amplitude up to its peak with room above it for the legend.
+
+        The legend takes the plot's top rows: the curves stay below it however tall the plot is.
+        """
+        if self._fitted is None:
+            return
+        low, high, top = self._fitted
+        view = self.plot.getPlotItem().getViewBox()
+        legend = self.plot.getPlotItem().legend
+        shown = legend is not None and legend.isVisible()
+        rows = legend.mapRectToParent(legend.boundingRect()).bottom() + LEGEND_GAP_PX if shown else 0.0
+        share = min(max(rows / view.height(), 0.1), 0.45) if view.height() > 0 else 0.1
+        self.plot.setRange(xRange=(low, high), yRange=(0.0, top / (1.0 - share)), padding=0)
 
     # -- the marker moves ω ------------------------------------------------------
     def _marker_moved(self) -> None:
