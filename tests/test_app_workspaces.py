@@ -11,7 +11,6 @@ from __future__ import annotations
 import pytest
 from gui import settle
 from PySide6.QtCore import QPoint, QRect
-from PySide6.QtGui import QFontMetrics
 from PySide6.QtWidgets import QDockWidget, QGraphicsView, QScrollArea
 
 import springlab.app.shell.main_window as main_window_module
@@ -162,7 +161,7 @@ def test_no_dock_is_cut_at_the_side_at_zoom_1_or_the_largest_zoom(qtbot, screen)
             axis = bars.getPlotItem().getAxis("left")
             text = axis.labelText
             assert text in ("Energy E [J]", "E [J]")
-            assert QFontMetrics(axis.label.font()).horizontalAdvance(text) <= axis.height()
+            assert axis.label.boundingRect().width() <= bars.getPlotItem().getViewBox().height() + 1, text
         win.apply_zoom(1.0)
         settle(qtbot, win)
 

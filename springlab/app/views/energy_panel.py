@@ -156,6 +156,7 @@ class EnergyPanel(QWidget):
         axis.setTicks([[(i, label) for i, (_, _, label) in enumerate(TERMS)]])
         self.bars_plot.setXRange(-0.6, len(TERMS) - 0.4, padding=0)
         self.bars_plot.setFixedWidth(BARS_WIDTH)
+        self.bars_plot.getPlotItem().getViewBox().sigResized.connect(self._fit_bars_label)
 
         layout = QBoxLayout(QBoxLayout.Direction.LeftToRight, self)
         layout.setContentsMargins(0, 0, 0, 0)
@@ -208,12 +209,17 @@ class EnergyPanel(QWidget):
         self._fit_legend()
         self._fit_bars_label()
 
-    def _fit_bars_label(self) -> None:
-        """The bars' y label in full where the plot is tall enough for it, else its short form."""
-        axis = self.bars_plot.getPlotItem().getAxis("left")
-        room = self.bars_plot.height() - self.bars_plot.getPlotItem().getAxis("bottom").height() - 8
-        wide = QFontMetrics(axis.label.font()).horizontalAdvance(BARS_LABELS[0])
-        label_axes(self.bars_plot, "", BARS_LABELS[0] if wide <= room else BARS_LABELS[1])
+    def _fit_bars_label(self, *_args) -> None:
+        """The bars' y label in full where their plot area is tall enough for it, else its short form.
+
+        The label is drawn in its own (HTML) font size: the full text's length is scaled from the drawn one's.
+        """
+        item = self.bars_plot.getPlotItem()
+        axis = item.getAxis("left")
+        metrics = QFontMetrics(axis.label.font())
+        drawn = axis.label.boundingRect().width()
+        wide = drawn * metrics.horizontalAdvance(BARS_LABELS[0]) / max(metrics.horizontalAdvance(axis.labelText), 1)
+        label_axes(self.bars_plot, "", BARS_LABELS[0] if wide <= item.getViewBox().height() else BARS_LABELS[1])
 
     def _fit_legend(self) -> None:
         """As many legend columns (at most three) as fit beside the legend's offset in the curves' plot."""
