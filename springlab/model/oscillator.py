@@ -217,7 +217,12 @@ class Oscillator:
 
     @property
     def kernel_parameters(self) -> tuple:
-        """What the compiled kernels read: the laws' program with its registers set to this oscillator."""
+        """What the compiled kernels read: the laws' program with its registers set to this oscillator.
+
+        A formula law's native code lives as long as a ``LawProgram`` of it: for a call that another
+        thread may outlast, hold ``program = osc.program`` and pass ``program.kernel_data``, as
+        ``simulate`` does; the addresses in this tuple alone may be freed meanwhile.
+        """
         return self.program.kernel_data
 
     @property

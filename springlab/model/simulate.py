@@ -197,7 +197,10 @@ def simulate_many(
     counts = np.zeros(count, dtype=np.int64)
     codes = np.full(count, kernels.STATUS_RUNNING, dtype=np.int64)
     t = np.empty(n + 1)
-    law = osc.kernel_parameters
+    # The program owns the native code of a formula law: held here, its addresses stay valid for every
+    # slice, whatever other threads compile meanwhile (the cache of recent laws may let go of this one).
+    program = osc.program
+    law = program.kernel_data
     if law[1] is None and law[2] is None and count * n <= PURE_PYTHON_STEPS and not kernels_loaded():
         integrate = python_integrate()  # the same result, without waiting for numba to load the kernels
         start_loading(LOAD_DELAY_S)
