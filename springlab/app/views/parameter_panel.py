@@ -90,7 +90,7 @@ class ParameterPanel(QWidget):
 
     # -- construction -----------------------------------------------------
     def _build_oscillator_group(self) -> QGroupBox:
-        group = QGroupBox("Parameters", self)
+        group = QGroupBox("Oscillator", self)
         grid = QGridLayout(group)
         grid.setColumnStretch(1, 1)
         for row, spec in enumerate(OSCILLATOR_SPECS):
