@@ -8,15 +8,18 @@ ratio of 2 is 1920 × 1080 logical pixels, the size Qt lays out in).
 
 from __future__ import annotations
 
+import time
+
 import pytest
 from gui import settle
 from PySide6.QtCore import QPoint, QRect
-from PySide6.QtWidgets import QDockWidget, QGraphicsView, QScrollArea
+from PySide6.QtWidgets import QApplication, QDockWidget, QGraphicsView, QScrollArea, QTabBar
 
 import springlab.app.shell.main_window as main_window_module
 import springlab.app.shell.workspaces as workspaces
 from springlab.app import MainWindow
 from springlab.app.shell.workspaces import WORKSPACES, initial_geometry, phase_plane_side
+from springlab.app.state.presets import find_preset
 from springlab.app.views.parameter_panel import SLIDER_CHARS
 
 SCREENS = [(1024, 768), (1280, 720), (1920, 1080), (3840, 2160)]
@@ -231,3 +234,32 @@ def test_the_app_reopens_in_the_workspace_it_closed_in(qtbot, screen, tmp_path):
     second.show()
     qtbot.waitUntil(lambda: second.workspace == "chaos", timeout=3000)
     assert second.workspace_actions["chaos"].isChecked() and second.docks["poincare"].isVisible()
+
+
+def run_event_loop(seconds: float) -> None:
+    """The event loop for ``seconds``, its timers included, as the running app has it."""
+    app = QApplication.instance()
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        app.processEvents()
+        time.sleep(0.02)
+
+
+@pytest.mark.parametrize("screen", [(1024, 768)], indirect=True)
+def test_switching_workspaces_leaves_no_old_tab_bar_on_screen(qtbot, screen):
+    win = MainWindow(paint_first=True)  # as the app starts
+    qtbot.addWidget(win)
+    win.show()
+    run_event_loop(3.0)  # the first draw, the tabbed panels built after it
+    win.apply_preset(find_preset("Ueda, chaotic"))
+    for workspace in ("chaos", "resonance", "chaos", "phase_plane", "chaos"):
+        win.apply_workspace(workspace)
+        run_event_loop(1.0)
+        inside = win.rect()
+        bars = [bar for bar in win.findChildren(QTabBar) if bar.parent() is win and bar.isVisible()
+                and bar.count() and inside.intersects(bar.geometry())]
+        titles = [[bar.tabText(k) for k in range(bar.count())] for bar in bars]
+        if workspace == "chaos":  # the side panels in one group, behind the Poincaré section: one tab bar
+            assert titles == [["Poincaré section", "Orbit diagram", "Basins", "Spectrum, λ"]], titles
+        else:
+            assert all(not a.geometry().intersects(b.geometry()) for a in bars for b in bars if a is not b), titles

@@ -234,6 +234,10 @@ def apply_workspace(window, workspace: Workspace) -> None:
         for key, dock in docks.items():
             if key not in named:
                 dock.hide()
+        for dock in named.values():
+            # Out of every old tab group first: a group dissolved one dock at a time while others join
+            # the new one can leave its tab bar on screen beside the new group's.
+            window.removeDockWidget(dock)
         left = [named[k] for k in workspace.left if k in named]
         right = [named[k] for k in workspace.right if k in named]
         bottom = [named[k] for k in workspace.bottom if k in named]
