@@ -263,3 +263,34 @@ def test_switching_workspaces_leaves_no_old_tab_bar_on_screen(qtbot, screen):
             assert titles == [["Poincaré section", "Orbit diagram", "Basins", "Spectrum, λ"]], titles
         else:
             assert all(not a.geometry().intersects(b.geometry()) for a in bars for b in bars if a is not b), titles
+
+
+def tab_bars_on_screen(win: MainWindow) -> list[list[str]]:
+    """The tabs of every tab bar the window shows on screen."""
+    inside = win.rect()
+    return [[bar.tabText(k) for k in range(bar.count())] for bar in win.findChildren(QTabBar)
+            if bar.parent() is win and bar.isVisible() and bar.count() and inside.intersects(bar.geometry())]
+
+
+@pytest.mark.parametrize("screen", [(1024, 768)], indirect=True)
+def test_reopened_after_closing_in_chaos_it_shows_only_its_own_tab_bars(qtbot, screen, settings_dir):
+    first = MainWindow(paint_first=True)
+    qtbot.addWidget(first)
+    first.sessions.start(restore_last=False)
+    first.show()
+    run_event_loop(2.0)
+    first.apply_workspace("chaos")
+    run_event_loop(1.0)
+    first.sessions.maybe_discard = lambda: True
+    first.close()  # saves the geometry, the dock layout and the workspace
+    second = MainWindow(paint_first=True)
+    qtbot.addWidget(second)
+    second.sessions.start(restore_last=False)
+    second.show()
+    run_event_loop(2.0)
+    for workspace in ("chaos", "phase_plane", "classroom", "chaos"):
+        second.apply_workspace(workspace)
+        run_event_loop(1.0)
+        expected = {"chaos": [["Poincaré section", "Orbit diagram", "Basins", "Spectrum, λ"]], "phase_plane": [],
+                    "classroom": []}[workspace]
+        assert tab_bars_on_screen(second) == expected, workspace

@@ -352,7 +352,9 @@ class SessionController(QObject):
             logger.warning("Settings %s: %s is not a saved window geometry; ignored",
                            settings.fileName(), session_io.GEOMETRY_KEY)
         state = session_io.read_bytes(settings, session_io.WINDOW_STATE_KEY)
-        if state is not None and not window.restoreState(state):
+        # A window in a workspace is arranged by it (the workspace is saved, and applied again once shown):
+        # a dock layout restored under it would leave that layout's tab bars on screen.
+        if state is not None and window.workspace is None and not window.restoreState(state):
             logger.warning("Settings %s: %s is not a saved window layout; ignored",
                            settings.fileName(), session_io.WINDOW_STATE_KEY)
         self._remove_stale_temporaries()
