@@ -499,3 +499,7 @@ def test_the_energy_panel_fits_its_legend_and_bars_in_a_narrow_or_a_wide_dock(qt
     legend = panel.legend.sceneBoundingRect()
     assert view.left() <= legend.left() and legend.right() <= view.right() + 1, (legend, view)
     assert bars.right() <= panel.width() and bars.bottom() <= panel.height()
+    box = panel.plot.getPlotItem().getViewBox()
+    lowest_legend_y = box.mapSceneToView(panel.legend.sceneBoundingRect()).boundingRect().top()  # y points up
+    highest = max(float(np.max(curve.yData)) for curve in panel.curves.values() if curve.yData is not None)
+    assert highest < lowest_legend_y <= box.viewRange()[1][1]  # every curve under the legend

@@ -49,8 +49,10 @@ BARS_LABELS = ("Energy E [J]", "E [J]")
 #: Where the legend sits in the curves' plot, from its top left [px].
 LEGEND_OFFSET = (60, 4)
 
-#: Room above the data for the legend, as a fraction of the data's span.
-LEGEND_HEADROOM = 0.32
+#: Least and most of the curves' plot height kept above the data for the legend.
+LEGEND_SHARE = (0.15, 0.6)
+#: Room between the legend's bottom and the highest curve [px].
+LEGEND_GAP_PX = 6
 #: Cost per sample of a budget with formula laws, relative to the lesson's laws
 #: (the potential alone evaluates the spring law at 24 quadrature nodes).
 FORMULA_LAW_WEIGHT = 30
@@ -126,11 +128,14 @@ class EnergyPanel(QWidget):
         self.terms: dict[str, np.ndarray] = {}
         self.index = 0
         self.wanted: Solution | None = None  # the trajectory the panel should show
+        self._fitted: tuple[float, float] | None = None  # the energy axis' bottom and the highest term fitted
         self.plot = pg.PlotWidget(self)
         configure_plot(self.plot, "energy_plot", "Time t [s]", "Energy E [J]")
         self.plot.setToolTip("Kinetic, potential and total energy of the main trajectory, and the work done by "
                              "damping and driving. Drag to pan, wheel to zoom.")
         self.legend = self.plot.getPlotItem().addLegend(offset=LEGEND_OFFSET, labelTextSize="9pt", colCount=3)
+        self.legend.layout.setVerticalSpacing(0)  # one column of five rows in a narrow dock: as short as it reads
+        self.legend.layout.setContentsMargins(4, 2, 4, 2)
         view = self.plot.getPlotItem().getViewBox()
         self.curves: dict[str, ScreenCurve] = {}
         for key, name, _ in TERMS:
@@ -157,6 +162,9 @@ class EnergyPanel(QWidget):
         self.bars_plot.setXRange(-0.6, len(TERMS) - 0.4, padding=0)
         self.bars_plot.setFixedWidth(BARS_WIDTH)
         self.bars_plot.getPlotItem().getViewBox().sigResized.connect(self._fit_bars_label)
+        curves_view = self.plot.getPlotItem().getViewBox()
+        curves_view.sigResized.connect(self._show_fitted)
+        curves_view.sigRangeChangedManually.connect(self._forget_fit)
 
         layout = QBoxLayout(QBoxLayout.Direction.LeftToRight, self)
         layout.setContentsMargins(0, 0, 0, 0)
@@ -188,6 +196,7 @@ class EnergyPanel(QWidget):
             apply_font_size(plot, point_size)
         self._fit_legend()
         self._fit_bars_label()
+        self._show_fitted()
 
     def resizeEvent(self, event) -> None:
         """The bars beside the curves in a wide panel, under them in a narrow one; the legend wraps to fit."""
@@ -208,6 +217,7 @@ class EnergyPanel(QWidget):
             self.bars_plot.setFixedHeight(int(max(BARS_HEIGHT_SHARE * self.height(), BARS_MIN_HEIGHT)))
         self._fit_legend()
         self._fit_bars_label()
+        self._show_fitted()
 
     def _fit_bars_label(self, *_args) -> None:
         """The bars' y label in full where their plot area is tall enough for it, else its short form.
@@ -265,9 +275,27 @@ class EnergyPanel(QWidget):
         low, high = view.low, view.high
         span = (high - low) or 1.0
         self.plot.setXRange(float(budget.t[0]), float(budget.t[-1]), padding=0)
-        self.plot.setYRange(low - 0.05 * span, high + LEGEND_HEADROOM * span, padding=0)
+        self._fitted = (low - 0.05 * span, high)
+        self._show_fitted()
         self.bars_plot.setYRange(low - 0.05 * span, high + 0.05 * span, padding=0)
         self.show_index(min(self.index, len(budget.t) - 1))
+
+    def _forget_fit(self, *_args) -> None:
+        self._fitted = None
+
+    def _show_fitted(self, *_args) -> None:
+        """The energy axis from the lowest term to the highest, with room above them for the legend.
+
+        The legend takes the plot's top rows (more of them in a narrow dock, where it has one column):
+        the curves stay below it, until the user pans or zooms.
+        """
+        if self._fitted is None:
+            return
+        bottom, high = self._fitted
+        view = self.plot.getPlotItem().getViewBox()
+        rows = self.legend.mapRectToParent(self.legend.boundingRect()).bottom() + LEGEND_GAP_PX
+        share = min(max(rows / view.height(), LEGEND_SHARE[0]), LEGEND_SHARE[1]) if view.height() > 0 else 0.25
+        self.plot.setYRange(bottom, (high - share * bottom) / (1.0 - share), padding=0)
 
     def show_index(self, index: int) -> None:
         """Bars and cursor at sample ``index`` of the budget."""
@@ -283,7 +311,7 @@ class EnergyPanel(QWidget):
         """Drop the drawn budget (a hidden panel's old run); ``show_solution`` draws the next one."""
         self.jobs.cancel()
         self.note.show_text("")
-        self.budget, self.terms, self.wanted = None, {}, None
+        self.budget, self.terms, self.wanted, self._fitted = None, {}, None, None
         empty = np.empty(0)
         for curve in self.curves.values():
             curve.set_samples(empty, empty)
