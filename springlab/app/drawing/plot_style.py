@@ -10,7 +10,7 @@ from springlab.app.drawing.auto_range import stable_range
 from springlab.app.drawing.theme import Theme
 
 __all__ = ["configure_plot", "label_axes", "apply_theme", "apply_font_size", "RangeKeeper", "PHASE_AXES", "ANGLE_AXES",
-           "QWIDGETSIZE_MAX"]
+           "QWIDGETSIZE_MAX", "top_above_legend"]
 
 
 def configure_plot(plot: pg.PlotWidget, name: str, bottom: str, left: str) -> None:
@@ -32,6 +32,20 @@ QWIDGETSIZE_MAX = (1 << 24) - 1
 #: The phase plane's axes for a spring (metres) and for a pendulum (the angle in radians).
 PHASE_AXES = ("Position x [m]", "Velocity v [m/s]")
 ANGLE_AXES = ("Angle θ = x [rad]", "Angular velocity θ′ = v [rad/s]")
+
+
+def top_above_legend(plot: pg.PlotWidget, bottom: float, highest: float, gap_px: float,
+                     share: tuple[float, float]) -> float:
+    """The y axis' top at which ``highest`` sits ``gap_px`` below the plot's legend (at the top of its view).
+
+    The legend's rows, as a fraction of the view's height, are kept within ``share`` (least, most).
+    """
+    item = plot.getPlotItem()
+    view, legend = item.getViewBox(), item.legend
+    shown = legend is not None and legend.isVisible()
+    rows = legend.mapRectToParent(legend.boundingRect()).bottom() + gap_px if shown else 0.0
+    fraction = min(max(rows / view.height(), share[0]), share[1]) if view.height() > 0 else share[0]
+    return (highest - fraction * bottom) / (1.0 - fraction)
 
 
 def label_axes(plot: pg.PlotWidget, bottom: str, left: str) -> None:

@@ -31,6 +31,7 @@ from springlab.app.drawing.plot_style import (
     apply_theme,
     configure_plot,
     label_axes,
+    top_above_legend,
 )
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
@@ -292,10 +293,7 @@ class EnergyPanel(QWidget):
         if self._fitted is None:
             return
         bottom, high = self._fitted
-        view = self.plot.getPlotItem().getViewBox()
-        rows = self.legend.mapRectToParent(self.legend.boundingRect()).bottom() + LEGEND_GAP_PX
-        share = min(max(rows / view.height(), LEGEND_SHARE[0]), LEGEND_SHARE[1]) if view.height() > 0 else 0.25
-        self.plot.setYRange(bottom, (high - share * bottom) / (1.0 - share), padding=0)
+        self.plot.setYRange(bottom, top_above_legend(self.plot, bottom, high, LEGEND_GAP_PX, LEGEND_SHARE), padding=0)
 
     def show_index(self, index: int) -> None:
         """Bars and cursor at sample ``index`` of the budget."""

@@ -23,7 +23,7 @@ from PySide6.QtWidgets import QHBoxLayout, QLabel, QProgressBar, QPushButton, QV
 
 from springlab.app.compute.background import BackgroundRunner, JobContext
 from springlab.app.compute.panel_jobs import PENDING_OPACITY
-from springlab.app.drawing.plot_style import apply_theme, configure_plot
+from springlab.app.drawing.plot_style import apply_theme, configure_plot, top_above_legend
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.simulation import SimulationState
 from springlab.app.state.specs import SPECS
@@ -52,6 +52,8 @@ PHASE_TICK_LINES = 7
 PHASE_PADDING = 0.1
 #: Room between the legend's bottom and the highest point of the curves [px].
 LEGEND_GAP_PX = 8
+#: Least and most of the amplitude plot's height kept above the curves for the legend.
+LEGEND_SHARE = (0.1, 0.45)
 #: Pen widths of the closed-form curve and of the sweeps at zoom 1 [px].
 ANALYTIC_WIDTH = 3
 SWEEP_WIDTH = 2
@@ -513,12 +515,8 @@ class ResonancePanel(QWidget):
         if self._fitted is None:
             return
         low, high, top = self._fitted
-        view = self.plot.getPlotItem().getViewBox()
-        legend = self.plot.getPlotItem().legend
-        shown = legend is not None and legend.isVisible()
-        rows = legend.mapRectToParent(legend.boundingRect()).bottom() + LEGEND_GAP_PX if shown else 0.0
-        share = min(max(rows / view.height(), 0.1), 0.45) if view.height() > 0 else 0.1
-        self.plot.setRange(xRange=(low, high), yRange=(0.0, top / (1.0 - share)), padding=0)
+        top = top_above_legend(self.plot, 0.0, top, LEGEND_GAP_PX, LEGEND_SHARE)
+        self.plot.setRange(xRange=(low, high), yRange=(0.0, top), padding=0)
 
     # -- the marker moves ω ------------------------------------------------------
     def _marker_moved(self) -> None:
