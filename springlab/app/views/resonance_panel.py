@@ -510,7 +510,8 @@ class ResonancePanel(QWidget):
     def _show_fitted(self, *_args) -> None:
         """The fitted ω range, and the amplitude up to its peak with room above it for the legend.
 
-        The legend takes the plot's top rows: the curves stay below it however tall the plot is.
+        The legend takes the plot's top rows (at most ``LEGEND_SHARE``'s upper share of a short plot):
+        the curves stay below it, until the user pans or zooms.
         """
         if self._fitted is None:
             return
