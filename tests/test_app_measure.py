@@ -60,6 +60,43 @@ def test_the_measure_button_is_on_the_plot(plot):
     assert area.contains(button.geometry())
 
 
+def test_in_a_narrow_plot_the_buttons_go_above_the_curve_and_come_back_when_it_widens(qtbot, plot):
+    """The Resonance workspace's x(t) on a projector: stacked over the plot they hid its top right peaks."""
+    plot.show_solution(simulate(DRIVEN, 1.0, 0.0, 40.0, 0.005, "rk4"), oscillator=DRIVEN)  # both buttons shown
+    buttons = [plot.measure.button, plot.measure.split_button]
+    view = plot.getPlotItem().getViewBox()
+
+    def area():
+        return plot.mapFromScene(view.sceneBoundingRect()).boundingRect()
+
+    assert all(area().contains(b.geometry()) for b in buttons) and not plot.measure.buttons_above
+    tall_height = area().height()
+    for width in (260, 170):  # at 170 px only the short text of the split fits beside Measure
+        plot.resize(width, 600)
+        qtbot.waitUntil(lambda: plot.measure.buttons_above)
+        qtbot.wait(10)
+        for button in buttons:
+            assert button.isVisible() and not area().intersects(button.geometry())
+            assert plot.rect().contains(button.geometry())
+        assert not buttons[0].geometry().intersects(buttons[1].geometry())
+    plot.resize(700, 450)
+    qtbot.waitUntil(lambda: not plot.measure.buttons_above)
+    qtbot.wait(10)
+    assert area().height() == tall_height  # the strip is given back
+    assert all(area().contains(b.geometry()) for b in buttons)
+
+
+def test_in_a_short_plot_the_buttons_stay_on_it(qtbot, plot):
+    """A short x(t) (the Classroom workspace's) keeps its height for the curve: no strip above it."""
+    plot.show_solution(simulate(DRIVEN, 1.0, 0.0, 40.0, 0.005, "rk4"), oscillator=DRIVEN)
+    plot.resize(300, 150)
+    qtbot.wait(50)
+    assert not plot.measure.buttons_above
+    view = plot.getPlotItem().getViewBox()
+    area = plot.mapFromScene(view.sceneBoundingRect()).boundingRect()
+    assert area.contains(plot.measure.button.geometry())
+
+
 def test_a_click_near_a_peak_snaps_to_it(qtbot, plot):
     found = peaks(plot.measure.solution)
     click(qtbot, plot, found.t[2], found.x[2])  # off: measure mode is not on, nothing is picked

@@ -42,6 +42,10 @@ __all__ = ["MeasureTool", "SNAP_PIXELS", "readout_text"]
 SNAP_PIXELS = 40.0
 #: Room between the overlay widgets and the plot area's edges [px].
 MARGIN = 6
+#: Buttons wider than this share of the plot area go in a strip above it rather than over the curve.
+COVER_SHARE = 0.4
+#: ... unless the plot is less than this many strips tall: a short plot keeps its height for the curve.
+TALL_STRIPS = 6
 #: The split button's text, and the shorter one for a narrow plot.
 SPLIT_TEXT = ("Transient + steady", "Split")
 #: Opacity of the readout's background: the curve under it stays visible.
@@ -88,6 +92,8 @@ class MeasureTool(QObject):
         self.view = plot.getPlotItem().getViewBox()
         self.solution: Solution | None = None
         self.oscillator: Oscillator | None = None
+        self.buttons_above = False  # the buttons in a strip above the plot area (a narrow plot)
+        self._strip = 0  # that strip's height [px]
         self._peaks: Peaks | None = None  # every peak of the solution, found when first needed
         self.picked: list[int] = []  # indices into the peaks, in time order
 
@@ -165,31 +171,52 @@ class MeasureTool(QObject):
     def place(self, *_args) -> None:
         """The buttons in the plot area's top-right corner and the readout under them, inside the plot.
 
-        Top right: where a decaying motion, the one whose decrement is read, has died down.
+        Top right: where a decaying motion, the one whose decrement is read, has died down. In a
+        narrow plot (the Resonance workspace's x(t) on a projector) the buttons would cover much of
+        its top, where a growing motion peaks: there they go in a strip above the plot area instead.
         """
-        area = self.plot.mapFromScene(self.view.sceneBoundingRect()).boundingRect()
         buttons = [b for b in (self.button, self.split_button) if not b.isHidden()]
         self.split_button.setText(SPLIT_TEXT[0])
         for button in buttons:
             button.adjustSize()
+        area = self._area()
         if self.split_button.width() > area.width() - 2 * MARGIN:
             self.split_button.setText(SPLIT_TEXT[1])
             self.split_button.adjustSize()
-        row = sum(b.width() for b in buttons) + MARGIN * (len(buttons) + 1) <= area.width()
-        right, top = area.right() - MARGIN, area.top() + MARGIN
+        row_width = sum(b.width() for b in buttons) + MARGIN * (len(buttons) + 1)
+        strip = max((b.height() for b in buttons), default=0) + MARGIN
+        # Judged on the plot's height with no strip, so placing the strip never changes the choice.
+        tall = area.height() + self._strip >= TALL_STRIPS * strip
+        above = bool(buttons) and tall and row_width > COVER_SHARE * area.width()
+        if above and row_width > area.right() - MARGIN and self.split_button in buttons:
+            self.split_button.setText(SPLIT_TEXT[1])  # the strip runs over the axis too, but no further
+            self.split_button.adjustSize()
+        strip = strip if above else 0
+        if strip != self._strip:
+            self._strip = strip
+            layout = self.plot.getPlotItem().layout
+            layout.setRowFixedHeight(0, strip)
+            layout.activate()  # the view moves down now, so the buttons are placed against its new top
+            area = self._area()
+        self.buttons_above = above
+        row = above or row_width <= area.width()
+        right, top = area.right() - MARGIN, area.top() - strip + MARGIN // 2 if above else area.top() + MARGIN
         for button in buttons:  # side by side, or one under the other in a narrow plot
             button.move(right - button.width(), top)
             if row:
                 right -= button.width() + MARGIN
             else:
                 top += button.height() + MARGIN
-        if row:
-            top += self.button.height() + MARGIN
+        top = area.top() + MARGIN if above else top + (self.button.height() + MARGIN if row else 0)
         if not self.readout.isHidden():
             self.readout.setMaximumWidth(max(80, area.width() - 2 * MARGIN))
             self.readout.setWordWrap(True)
             self.readout.adjustSize()
             self.readout.move(max(area.left() + MARGIN, area.right() - MARGIN - self.readout.width()), top)
+
+    def _area(self):
+        """The plot area (the view box) in the plot widget's pixels."""
+        return self.plot.mapFromScene(self.view.sceneBoundingRect()).boundingRect()
 
     # -- the solution ---------------------------------------------------------------
     def show_solution(self, solution: Solution, osc: Oscillator | None = None) -> None:
