@@ -23,6 +23,7 @@ The limits (seeds, steps, redraw time) are tested through the GUI below.
 
 from __future__ import annotations
 
+import ctypes
 import dataclasses
 import gc
 import os
@@ -122,6 +123,9 @@ KEEP_GOING = os.environ.get("SPRINGLAB_SOAK_KEEP_GOING", "0") == "1"
 TRACEMALLOC = os.environ.get("SPRINGLAB_SOAK_TRACEMALLOC")
 #: Every this many actions after the warm-up, the RSS is measured as at the end (0: never), to see when it grew.
 PROBE_EVERY = int(os.environ.get("SPRINGLAB_SOAK_PROBE_EVERY", "0"))
+#: SPRINGLAB_SOAK_BREAKDOWN=1: each probe also says where the resident memory sits (malloc's live and free
+#: bytes, Python's blocks, the mappings by kind), as change from the warm-up measure.
+BREAKDOWN = os.environ.get("SPRINGLAB_SOAK_BREAKDOWN", "0") == "1"
 
 
 # -- helpers ---------------------------------------------------------------
@@ -150,6 +154,46 @@ def rss_mb() -> float:
     except OSError:
         return 0.0
     return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+class _MallInfo2(ctypes.Structure):
+    _fields_ = [(name, ctypes.c_size_t) for name in
+                ("arena", "ordblks", "smblks", "hblks", "hblkhd", "usmblks", "fsmblks", "uordblks", "fordblks",
+                 "keepcost")]
+
+
+def memory_breakdown() -> dict[str, float]:
+    """Where the resident memory sits [MB]: malloc's bytes in use and free, Python's blocks, mappings by kind.
+
+    Free malloc bytes still resident after a trim are fragmentation: pages that
+    also hold a live object. Linux and glibc only; empty elsewhere.
+    """
+    parts: dict[str, float] = {}
+    try:
+        libc = ctypes.CDLL("libc.so.6")
+        libc.mallinfo2.restype = _MallInfo2
+        info = libc.mallinfo2()
+        parts.update(malloc_used=info.uordblks / 2**20, malloc_free=info.fordblks / 2**20,
+                     malloc_mmapped=info.hblkhd / 2**20)
+    except (OSError, AttributeError):
+        pass
+    parts["python_blocks_k"] = sys.getallocatedblocks() / 1e3
+    try:
+        with open("/proc/self/smaps") as smaps:
+            kind = "anon"
+            for line in smaps:
+                head = line.split(None, 1)
+                if "-" in head[0] and len(head[0]) > 8 and not head[0].endswith(":"):
+                    fields = line.split()
+                    name = fields[5] if len(fields) > 5 else ""
+                    kind = ("heap" if name == "[heap]" else "stack" if name.startswith("[stack") else
+                            "anon" if not name or name.startswith("[anon") else
+                            "file_rw" if "w" in fields[1] else "file_ro")
+                elif head[0] == "Rss:":
+                    parts[kind] = parts.get(kind, 0.0) + int(head[1].split()[0]) / 1024
+    except OSError:
+        pass
+    return parts
 
 
 def settle(window, budget_s: float = 10.0) -> None:
@@ -925,6 +969,8 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                         tracemalloc.start(TRACE_FRAMES)
                         traced_start = tracemalloc.get_traced_memory()[0] / 2**20
                     report.rss_start_mb = rss_start
+                    breakdown_start = memory_breakdown() if BREAKDOWN else {}
+                    types_start = Counter(type(o).__name__ for o in gc.get_objects()) if BREAKDOWN else Counter()
                     laws_at_start = laws_compiled()
                     kernels_at_start = kernel_specialisations()
                     measured = True
@@ -956,7 +1002,12 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                 if index % 50 == 0:
                     report.rss_peak_mb = max(report.rss_peak_mb, rss_mb())
                 if measured and PROBE_EVERY and index > warm_up and (index - warm_up) % PROBE_EVERY == 0:
-                    report.rss_probes.append((index, measure(window)[1] - rss_start, description[:70]))
+                    growth = measure(window)[1] - rss_start
+                    if BREAKDOWN:
+                        now = memory_breakdown()
+                        description = description[:50] + "; " + " ".join(
+                            f"{key} {now[key] - breakdown_start.get(key, 0.0):+.1f}" for key in now)
+                    report.rss_probes.append((index, growth, description if BREAKDOWN else description[:70]))
                 for exc_type, exc, tb in exceptions[seen_exceptions:]:
                     bug = _known_bug(exc, tb)
                     if bug is None and KEEP_GOING:
@@ -1007,6 +1058,14 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                     report.tracemalloc_growth_mb = traced_end - traced_start
                     report.growth_sites = _growth_sites(tracemalloc.take_snapshot())
                 report.rss_growth_mb = rss_end - rss_start - report.tracer_mb
+                if BREAKDOWN:
+                    now = memory_breakdown()
+                    report.rss_probes.append((actions, rss_end - rss_start, "end; " + " ".join(
+                        f"{key} {now[key] - breakdown_start.get(key, 0.0):+.1f}" for key in now)))
+                    types = Counter(type(o).__name__ for o in gc.get_objects())
+                    types.subtract(types_start)
+                    report.rss_probes.append((actions, 0.0, "objects gained: " + ", ".join(
+                        f"{name} {count:+}" for name, count in types.most_common(12))))
                 report.rss_peak_mb = max(report.rss_peak_mb, rss_end)
                 report.laws_compiled = laws_compiled() - laws_at_start
                 report.kernels_loaded = sorted(kernel_specialisations() - kernels_at_start)
