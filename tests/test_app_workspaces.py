@@ -169,6 +169,23 @@ def test_no_dock_is_cut_at_the_side_at_zoom_1_or_the_largest_zoom(qtbot, screen)
         settle(qtbot, win)
 
 
+@pytest.mark.parametrize("screen", [(1024, 768), (1920, 1080)], indirect=True)
+def test_at_the_largest_zoom_the_seed_table_still_shows_a_whole_row(qtbot, screen):
+    """Squeezed to its header, the table hid every seed clicked into the plane."""
+    win = open_window(qtbot)
+    win.seeds.add(0.3, 0.2, "forward")
+    for _ in range(15):
+        win.step_zoom(+1)
+        qtbot.wait(10)
+    settle(qtbot, win)
+    assert win.zoom > 1.3  # 1.32 at 1024 × 768
+    table = win.seed_panel.table
+    assert table.isVisible() and table.rowCount() == 1
+    assert table.rowHeight(0) >= table.fontMetrics().height()
+    top = table.rowViewportPosition(0)
+    assert top >= 0 and top + table.rowHeight(0) <= table.viewport().height()
+
+
 @pytest.mark.parametrize("screen", [(1024, 768)], indirect=True)
 def test_the_largest_zoom_still_fits(qtbot, screen):
     win = open_window(qtbot)

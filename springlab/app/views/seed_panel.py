@@ -7,7 +7,7 @@ goes back through it, so undo and redo see everything.
 
 from __future__ import annotations
 
-from PySide6.QtCore import QSignalBlocker, Qt
+from PySide6.QtCore import QEvent, QSignalBlocker, Qt
 from PySide6.QtGui import QBrush, QColor, QIcon, QKeySequence, QPixmap, QShortcut
 from PySide6.QtWidgets import (
     QAbstractItemView,
@@ -31,6 +31,8 @@ from springlab.app.views.seed_layer import seed_colour
 __all__ = ["SeedPanel"]
 
 COLUMNS = ("", "x₀ [m]", "v₀ [m/s]", "direction", "stopped")
+#: Rows of the table always in view, at every zoom: past them the dock scrolls, not the table away.
+LEAST_ROWS = 1
 
 
 def _swatch(colour: QColor) -> QIcon:
@@ -48,6 +50,7 @@ class SeedPanel(QWidget):
         self._seeds = seeds
         self._theme = theme
         self._runs: dict[int, SeedRun] = {}
+        self._row_height: int | None = None
 
         self.table = QTableWidget(0, len(COLUMNS), self)
         self.table.setObjectName("seed_table")
@@ -110,6 +113,28 @@ class SeedPanel(QWidget):
 
         seeds.changed.connect(self.refresh)
         seeds.selected.connect(self._select_row)
+        self._size_table()
+
+    def changeEvent(self, event) -> None:
+        super().changeEvent(event)
+        if event.type() == QEvent.Type.FontChange:  # the presentation zoom
+            self._size_table()
+
+    def _size_table(self) -> None:
+        """Rows as tall as the font needs; the table at least its header, ``LEAST_ROWS`` rows and the
+        sideways scroll bar tall.
+
+        Left to its own minimum, a large presentation zoom squeezed it to its header alone,
+        so seeds clicked into the plane could not be seen or edited in it.
+        """
+        table = self.table
+        rows = table.verticalHeader()
+        if self._row_height is None:
+            self._row_height = rows.defaultSectionSize()  # the style's, at zoom 1
+        row = max(self._row_height, table.fontMetrics().height() + 6)
+        rows.setDefaultSectionSize(row)
+        table.setMinimumHeight(table.horizontalHeader().sizeHint().height() + LEAST_ROWS * row
+                               + table.horizontalScrollBar().sizeHint().height() + 2 * table.frameWidth())
 
     @property
     def default_direction(self) -> str:
