@@ -730,11 +730,17 @@ BASE_INPUTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 #: The session value each soaked window started with, which ``reset`` restores whole.
 BASE_SESSIONS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
+#: The dock layout each soaked window started with (``saveState``), which ``reset`` restores.
+BASE_LAYOUTS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
 
 def reset(window) -> None:
     """Back to the base state: every input as it was built (the panels' own settings too), the window's
     first session value (first preset, no seeds, the default run, phase-plane options and look), default
-    size and zoom, paused; clean pointers and popups.
+    size and zoom, its first dock layout, paused; clean pointers and popups.
+
+    The dock layout, because a dock the soak floated is a window of its own with its own backing
+    store, and a plot in a larger dock holds larger paint buffers: bounded by the layout, not growth.
 
     Paused, because playing caches each plot item as a window-sized pixmap
     (bounded, freed on pause), which would blur the comparison of two measurements.
@@ -756,6 +762,9 @@ def reset(window) -> None:
     if window.isFullScreen():
         window.toggle_full_screen()
     window.resize(1400, 860)
+    layout = BASE_LAYOUTS.get(window)
+    if layout is not None:
+        window.restoreState(layout)
     settle(window)
 
 
@@ -971,6 +980,7 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                     report.rss_start_mb = rss_start
                     breakdown_start = memory_breakdown() if BREAKDOWN else {}
                     types_start = Counter(type(o).__name__ for o in gc.get_objects()) if BREAKDOWN else Counter()
+                    modules_start = set(sys.modules)
                     laws_at_start = laws_compiled()
                     kernels_at_start = kernel_specialisations()
                     measured = True
@@ -1066,6 +1076,8 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                     types.subtract(types_start)
                     report.rss_probes.append((actions, 0.0, "objects gained: " + ", ".join(
                         f"{name} {count:+}" for name, count in types.most_common(12))))
+                    report.rss_probes.append((actions, 0.0, "modules imported after the warm-up: " + ", ".join(
+                        sorted(set(sys.modules) - modules_start))))
                 report.rss_peak_mb = max(report.rss_peak_mb, rss_end)
                 report.laws_compiled = laws_compiled() - laws_at_start
                 report.kernels_loaded = sorted(kernel_specialisations() - kernels_at_start)
@@ -1130,6 +1142,7 @@ def window(qt_output, qtbot, tmp_path):
     qtbot.waitExposed(win)
     settle(win)
     BASE_SESSIONS[win] = win.state.to_session()
+    BASE_LAYOUTS[win] = win.saveState()
     inputs = BASE_INPUTS[win] = input_values(win)
     win.panel_built.connect(lambda panel: inputs.update(
         {name: value for name, value in input_values(panel).items() if name not in inputs}))
