@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import ctypes
 import dataclasses
+import functools
 import gc
 import os
 import random
@@ -162,6 +163,38 @@ class _MallInfo2(ctypes.Structure):
                  "keepcost")]
 
 
+@functools.cache
+def _mallinfo2():
+    try:
+        libc = ctypes.CDLL("libc.so.6")
+        libc.mallinfo2.restype = _MallInfo2
+        return libc.mallinfo2
+    except (OSError, AttributeError):
+        return None
+
+
+def malloc_used() -> int:
+    """malloc's bytes in use, all arenas (glibc's mallinfo2; 0 elsewhere)."""
+    mallinfo2 = _mallinfo2()
+    return 0 if mallinfo2 is None else mallinfo2().uordblks
+
+
+def _widget_path(widget) -> str:
+    """The objectNames (else class names) of a widget's first named ancestors, nearest first."""
+    names, parent = [], widget.parentWidget()
+    while parent is not None and len(names) < 3:
+        if parent.objectName():
+            names.append(parent.objectName())
+        parent = parent.parentWidget()
+    return "/".join(names) or "window"
+
+
+def _action_key(kind: str, description: str) -> str:
+    """An action's kind and the widget it acted on, from its description."""
+    names = [word.strip("'\",;()") for word in description.split() if "_" in word and word[:1].isalpha()]
+    return f"{kind} {names[0] if names else ''}".strip()
+
+
 def memory_breakdown() -> dict[str, float]:
     """Where the resident memory sits [MB]: malloc's bytes in use and free, Python's blocks, mappings by kind.
 
@@ -169,14 +202,11 @@ def memory_breakdown() -> dict[str, float]:
     also hold a live object. Linux and glibc only; empty elsewhere.
     """
     parts: dict[str, float] = {}
-    try:
-        libc = ctypes.CDLL("libc.so.6")
-        libc.mallinfo2.restype = _MallInfo2
-        info = libc.mallinfo2()
+    mallinfo2 = _mallinfo2()
+    if mallinfo2 is not None:
+        info = mallinfo2()
         parts.update(malloc_used=info.uordblks / 2**20, malloc_free=info.fordblks / 2**20,
                      malloc_mmapped=info.hblkhd / 2**20)
-    except (OSError, AttributeError):
-        pass
     parts["python_blocks_k"] = sys.getallocatedblocks() / 1e3
     try:
         with open("/proc/self/smaps") as smaps:
@@ -347,6 +377,9 @@ class SoakReport:
     growth_sites: list = field(default_factory=list)
     #: Actions slower than SLOW_ACTION_MS, with where the GUI thread spent the time.
     slow_actions: list = field(default_factory=list)
+    #: BREAKDOWN only: malloc's bytes in use after an action minus before it, summed by kind of action and
+    #: the widget it acted on: where live memory that is not Python's grows.
+    malloc_by_action: Counter = field(default_factory=Counter)
     #: KEEP_GOING only: distinct problems -> [count, the action after which it first happened, details].
     problems: dict = field(default_factory=dict)
 
@@ -374,6 +407,8 @@ class SoakReport:
             f"  actions: {kinds}"
             + "".join(f"\n  RSS after #{index}: {growth:+.1f} MB ({what})" for index, growth, what in self.rss_probes)
             + "".join(f"\n  HELD {site}" for site in self.growth_sites)
+            + "".join(f"\n  MALLOC {change / 2**20:+.2f} MB after {key}"
+                      for key, change in self.malloc_by_action.most_common(12))
             + f"\n  actions over {SLOW_ACTION_MS:.0f} ms: {len(self.slow_actions)}"
             + "".join(f"\n  SLOW {line}: {where}" for _, line, where in sorted(self.slow_actions, reverse=True)[:15])
             + "".join(f"\n  PROBLEM ×{count} first after {line}:\n{details}"
@@ -981,15 +1016,19 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                     breakdown_start = memory_breakdown() if BREAKDOWN else {}
                     types_start = Counter(type(o).__name__ for o in gc.get_objects()) if BREAKDOWN else Counter()
                     modules_start = set(sys.modules)
+                    widgets_start = {id(w) for w in window.findChildren(QWidget)} if BREAKDOWN else set()
                     laws_at_start = laws_compiled()
                     kernels_at_start = kernel_specialisations()
                     measured = True
                 action = student.next_action()
                 frames = window.scheduler.frames
+                used_before = malloc_used() if BREAKDOWN and measured else 0
                 began = time.perf_counter()
                 sampler.start_action()
                 description = action()
                 settle(window)
+                if BREAKDOWN and measured:
+                    report.malloc_by_action[_action_key(action.__name__, description)] += malloc_used() - used_before
                 elapsed_ms = 1e3 * (time.perf_counter() - began)
                 where = sampler.top()
                 line = f"#{index} {action.__name__}: {description} ({elapsed_ms:.0f} ms)"
@@ -1078,6 +1117,11 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                         f"{name} {count:+}" for name, count in types.most_common(12))))
                     report.rss_probes.append((actions, 0.0, "modules imported after the warm-up: " + ", ".join(
                         sorted(set(sys.modules) - modules_start))))
+                    new_widgets = Counter(
+                        f"{type(w).__name__} in {_widget_path(w)}" for w in window.findChildren(QWidget)
+                        if id(w) not in widgets_start)
+                    report.rss_probes.append((actions, 0.0, "widgets gained: " + ", ".join(
+                        f"{name} ×{count}" for name, count in new_widgets.most_common(12))))
                 report.rss_peak_mb = max(report.rss_peak_mb, rss_end)
                 report.laws_compiled = laws_compiled() - laws_at_start
                 report.kernels_loaded = sorted(kernel_specialisations() - kernels_at_start)
