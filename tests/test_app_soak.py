@@ -179,6 +179,39 @@ def malloc_used() -> int:
     return 0 if mallinfo2 is None else mallinfo2().uordblks
 
 
+def arrays_by_holder() -> Counter:
+    """Bytes of every numpy array a gc-tracked object holds, by the holder's type (or dict key).
+
+    Arrays made by compiled kernels are allocated by numba's runtime, which
+    tracemalloc does not see; this sees them. Containers of arrays only are
+    not tracked by gc (numpy arrays are not), so those are looked into too.
+    A base array shared by views is counted once.
+    """
+    held: Counter = Counter()
+    seen: set[int] = set()
+
+    def visit(value, where: str, depth: int) -> None:
+        if isinstance(value, np.ndarray):
+            base = value
+            while isinstance(base.base, np.ndarray):
+                base = base.base
+            if id(base) not in seen:
+                seen.add(id(base))
+                held[where] += base.nbytes
+        elif depth and isinstance(value, (tuple, list, dict)) and not gc.is_tracked(value):
+            for item in (value.values() if isinstance(value, dict) else value):
+                visit(item, where, depth - 1)
+
+    for holder in gc.get_objects():
+        if isinstance(holder, dict):
+            for key, value in list(holder.items()):
+                visit(value, f"dict[{key!r}]" if isinstance(key, str) else "dict", 3)
+        else:
+            for value in gc.get_referents(holder):
+                visit(value, type(holder).__name__, 3)
+    return held
+
+
 def _widget_path(widget) -> str:
     """The objectNames (else class names) of a widget's first named ancestors, nearest first."""
     names, parent = [], widget.parentWidget()
@@ -1017,6 +1050,7 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                     types_start = Counter(type(o).__name__ for o in gc.get_objects()) if BREAKDOWN else Counter()
                     modules_start = set(sys.modules)
                     widgets_start = {id(w) for w in window.findChildren(QWidget)} if BREAKDOWN else set()
+                    arrays_start = arrays_by_holder() if BREAKDOWN else Counter()
                     laws_at_start = laws_compiled()
                     kernels_at_start = kernel_specialisations()
                     measured = True
@@ -1117,6 +1151,11 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                         f"{name} {count:+}" for name, count in types.most_common(12))))
                     report.rss_probes.append((actions, 0.0, "modules imported after the warm-up: " + ", ".join(
                         sorted(set(sys.modules) - modules_start))))
+                    arrays = arrays_by_holder()
+                    total = (sum(arrays.values()) - sum(arrays_start.values())) / 2**20
+                    arrays.subtract(arrays_start)
+                    report.rss_probes.append((actions, 0.0, f"numpy arrays held: {total:+.2f} MB; " + ", ".join(
+                        f"{where} {change / 2**20:+.2f}" for where, change in arrays.most_common(8))))
                     new_widgets = Counter(
                         f"{type(w).__name__} in {_widget_path(w)}" for w in window.findChildren(QWidget)
                         if id(w) not in widgets_start)
