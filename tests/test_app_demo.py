@@ -503,3 +503,30 @@ def test_the_energy_panel_fits_its_legend_and_bars_in_a_narrow_or_a_wide_dock(qt
     lowest_legend_y = box.mapSceneToView(panel.legend.sceneBoundingRect()).boundingRect().top()  # y points up
     highest = max(float(np.max(curve.yData)) for curve in panel.curves.values() if curve.yData is not None)
     assert highest < lowest_legend_y <= box.viewRange()[1][1]  # every curve under the legend
+
+
+def test_the_energy_panel_shows_a_run_that_blew_up_to_the_largest_float(qtbot):
+    """Found by the soak (seed 2024): Euler on a stiff cubic spring reaches 1.4e308 J, and the room for
+    the legend above it took the axis' top to inf, which pyqtgraph refuses with an exception."""
+    from PySide6.QtWidgets import QWidget
+
+    from springlab.app.drawing.theme import LIGHT
+    from springlab.app.views.energy_panel import EnergyPanel
+
+    holder = QWidget()
+    panel = EnergyPanel(LIGHT, holder)
+    panel.resize(500, 400)
+    holder.resize(500, 400)
+    qtbot.addWidget(holder)
+    holder.show()
+    qtbot.waitExposed(holder)
+    osc = Oscillator(m=0.01, k=140.0, b=3.0, A=0.0, omega=0.297, spring="k*x**3")
+    solution = simulate(osc, 2.5, 1.23, 3.141, 0.007539822368615503, "euler")
+    assert not solution.ok  # it diverged, and what it computed up to then is shown
+    with qtbot.capture_exceptions() as exceptions:
+        panel.show_solution(osc, solution)
+        qtbot.waitUntil(lambda: not panel.pending, timeout=10_000)
+        QApplication.processEvents()
+    assert exceptions == []
+    low, high = panel.plot.getPlotItem().getViewBox().viewRange()[1]
+    assert np.isfinite(low) and np.isfinite(high) and np.isfinite(high - low) and high > 1e300  # capped at 1e307

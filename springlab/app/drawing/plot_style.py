@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pyqtgraph as pg
 from PySide6.QtCore import QObject
 from PySide6.QtGui import QFont
@@ -39,13 +41,17 @@ def top_above_legend(plot: pg.PlotWidget, bottom: float, highest: float, gap_px:
     """The y axis' top at which ``highest`` sits ``gap_px`` below the plot's legend (at the top of its view).
 
     The legend's rows, as a fraction of the view's height, are kept within ``share`` (least, most).
+    Where that room would take the range past the largest float (a run that blew up to 1e306 J),
+    the top is ``highest`` itself: the legend may then cover the curves' top, but the range is one
+    the plot can show.
     """
     item = plot.getPlotItem()
     view, legend = item.getViewBox(), item.legend
     shown = legend is not None and legend.isVisible()
     rows = legend.mapRectToParent(legend.boundingRect()).bottom() + gap_px if shown else 0.0
     fraction = min(max(rows / view.height(), share[0]), share[1]) if view.height() > 0 else share[0]
-    return (highest - fraction * bottom) / (1.0 - fraction)
+    top = highest / (1.0 - fraction) - fraction / (1.0 - fraction) * bottom  # no product of two large numbers
+    return top if math.isfinite(top) and math.isfinite(top - bottom) else highest
 
 
 def label_axes(plot: pg.PlotWidget, bottom: str, left: str) -> None:
