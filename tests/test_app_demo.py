@@ -530,3 +530,12 @@ def test_the_energy_panel_shows_a_run_that_blew_up_to_the_largest_float(qtbot):
     assert exceptions == []
     low, high = panel.plot.getPlotItem().getViewBox().viewRange()[1]
     assert np.isfinite(low) and np.isfinite(high) and np.isfinite(high - low) and high > 1e300  # capped at 1e307
+
+
+def test_the_energy_ranges_stay_finite_next_to_the_largest_float():
+    """The bars' padding of 5 % above 1.75e308 J would overflow: the range is then the terms' own."""
+    from springlab.app.views.energy_panel import _padded
+
+    assert _padded(0.0, 10.0, 0.05, 0.05) == (-0.5, 10.5)
+    assert _padded(-1e307, 1.75e308, 0.05, 0.05) == (-1e307, 1.75e308)
+    assert _padded(-1.7e308, 1.7e308, 0.05, 0.0) == (-1.7e308, 1.7e308)  # even the span is past the float range

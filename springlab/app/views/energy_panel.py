@@ -14,6 +14,7 @@ the current trajectory's.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -117,6 +118,18 @@ def energy_view(osc: Oscillator, solution: Solution, context: JobContext | None 
         low = min(low, float(np.min(finite, initial=0.0)))
         high = max(high, float(np.max(finite, initial=0.0)))
     return EnergyView(solution, budget, terms, low, high)
+
+
+def _padded(low: float, high: float, below: float, above: float) -> tuple[float, float]:
+    """``low`` and ``high`` widened by these fractions of their span, where that stays a finite range.
+
+    A run that blew up spans energies near the largest float, where the padding itself would overflow.
+    """
+    span = (high - low) or 1.0
+    bottom, top = low - below * span, high + above * span
+    if math.isfinite(bottom) and math.isfinite(top) and math.isfinite(top - bottom):
+        return bottom, top
+    return low, high
 
 
 class EnergyPanel(QWidget):
@@ -274,11 +287,10 @@ class EnergyPanel(QWidget):
         self.cursor.setOpacity(1.0)
         self.note.show_text("")
         low, high = view.low, view.high
-        span = (high - low) or 1.0
         self.plot.setXRange(float(budget.t[0]), float(budget.t[-1]), padding=0)
-        self._fitted = (low - 0.05 * span, high)
+        self._fitted = (_padded(low, high, 0.05, 0.0)[0], high)
         self._show_fitted()
-        self.bars_plot.setYRange(low - 0.05 * span, high + 0.05 * span, padding=0)
+        self.bars_plot.setYRange(*_padded(low, high, 0.05, 0.05), padding=0)
         self.show_index(min(self.index, len(budget.t) - 1))
 
     def _forget_fit(self, *_args) -> None:
