@@ -39,7 +39,9 @@ WORKSPACE_KEYS = ("phase_plane", "resonance", "chaos", "classroom")
 #: The preset each workspace is shown with, so the screenshots show what the workspace is for.
 PRESET_OF = {"phase_plane": "Phase plane, damped", "resonance": "Duffing, hardening", "chaos": "Ueda, chaotic",
              "classroom": "Driven"}
-PROBE_TIMEOUT_S = 100
+#: All five probes together, run at once: about 90 s on a quiet 2-core machine; the limit only catches a hang,
+#: so it leaves room for a loaded one (100 s timed out with two soaks running beside the suite).
+PROBE_TIMEOUT_S = 300
 #: Where the screenshots go; SPRINGLAB_SCREENSHOTS chooses another folder.
 SHOTS_ENV = "SPRINGLAB_SCREENSHOTS"
 
