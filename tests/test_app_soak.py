@@ -173,12 +173,6 @@ def _mallinfo2():
         return None
 
 
-def malloc_used() -> int:
-    """malloc's bytes in use, all arenas (glibc's mallinfo2; 0 elsewhere)."""
-    mallinfo2 = _mallinfo2()
-    return 0 if mallinfo2 is None else mallinfo2().uordblks
-
-
 def arrays_by_holder() -> Counter:
     """Bytes of every numpy array a gc-tracked object holds, by the holder's type (or dict key).
 
@@ -220,12 +214,6 @@ def _widget_path(widget) -> str:
             names.append(parent.objectName())
         parent = parent.parentWidget()
     return "/".join(names) or "window"
-
-
-def _action_key(kind: str, description: str) -> str:
-    """An action's kind and the widget it acted on, from its description."""
-    names = [word.strip("'\",;()") for word in description.split() if "_" in word and word[:1].isalpha()]
-    return f"{kind} {names[0] if names else ''}".strip()
 
 
 def memory_breakdown() -> dict[str, float]:
@@ -410,9 +398,6 @@ class SoakReport:
     growth_sites: list = field(default_factory=list)
     #: Actions slower than SLOW_ACTION_MS, with where the GUI thread spent the time.
     slow_actions: list = field(default_factory=list)
-    #: BREAKDOWN only: malloc's bytes in use after an action minus before it, summed by kind of action and
-    #: the widget it acted on: where live memory that is not Python's grows.
-    malloc_by_action: Counter = field(default_factory=Counter)
     #: KEEP_GOING only: distinct problems -> [count, the action after which it first happened, details].
     problems: dict = field(default_factory=dict)
 
@@ -440,8 +425,6 @@ class SoakReport:
             f"  actions: {kinds}"
             + "".join(f"\n  RSS after #{index}: {growth:+.1f} MB ({what})" for index, growth, what in self.rss_probes)
             + "".join(f"\n  HELD {site}" for site in self.growth_sites)
-            + "".join(f"\n  MALLOC {change / 2**20:+.2f} MB after {key}"
-                      for key, change in self.malloc_by_action.most_common(12))
             + f"\n  actions over {SLOW_ACTION_MS:.0f} ms: {len(self.slow_actions)}"
             + "".join(f"\n  SLOW {line}: {where}" for _, line, where in sorted(self.slow_actions, reverse=True)[:15])
             + "".join(f"\n  PROBLEM ×{count} first after {line}:\n{details}"
@@ -1056,13 +1039,10 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                     measured = True
                 action = student.next_action()
                 frames = window.scheduler.frames
-                used_before = malloc_used() if BREAKDOWN and measured else 0
                 began = time.perf_counter()
                 sampler.start_action()
                 description = action()
                 settle(window)
-                if BREAKDOWN and measured:
-                    report.malloc_by_action[_action_key(action.__name__, description)] += malloc_used() - used_before
                 elapsed_ms = 1e3 * (time.perf_counter() - began)
                 where = sampler.top()
                 line = f"#{index} {action.__name__}: {description} ({elapsed_ms:.0f} ms)"
