@@ -8,7 +8,7 @@ import numpy as np
 from gui import settle
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtTest import QTest
-from PySide6.QtWidgets import QApplication, QDialog, QLineEdit, QMessageBox, QPushButton
+from PySide6.QtWidgets import QApplication, QDialog, QDoubleSpinBox, QLineEdit, QMessageBox, QPushButton
 
 from springlab.app.compute.seed_runs import SeedRun, escape_box, outgrown, rerun_when_view_grows
 from springlab.app.shell.features.exports import ExportDialog
@@ -20,6 +20,45 @@ from springlab.app.views.resonance_panel import NO_DRIVING
 
 def view_of(window):
     return window.phase_plot.getPlotItem().getViewBox()
+
+
+# -- a refused value is not left in its box ----------------------------------------
+def _type_into(box, text: str) -> None:
+    box.setFocus()
+    box.selectAll()
+    QTest.keyClicks(box, text)
+    QTest.keyClick(box, Qt.Key.Key_Return)
+
+
+def test_a_refused_typed_value_gives_way_to_the_value_in_use_when_the_edit_ends(qtbot, window):
+    window.activateWindow()
+    t_end = window.findChild(QDoubleSpinBox, "param_t_end")
+    dt = window.findChild(QDoubleSpinBox, "param_dt")
+    _type_into(t_end, "900")
+    settle(qtbot, window)
+    assert window.state.run.t_end == 900.0
+    in_use = window.state.run.dt
+    _type_into(dt, "0.00001")  # 90,000,000 steps: refused
+    settle(qtbot, window)
+    assert "Not applied" in window.banner.text()
+    assert window.state.run.dt == in_use
+    assert dt.value() == round(in_use, dt.decimals())  # the box shows what is drawn, not what was refused
+    _type_into(t_end, "9000")  # 900 is kept on the way, 9000 refused
+    settle(qtbot, window)
+    assert window.state.run.t_end == 900.0 and t_end.value() == 900.0
+
+
+def test_a_refused_value_set_from_code_shows_the_value_in_use_at_once(qtbot, window):
+    dt = window.findChild(QDoubleSpinBox, "param_dt")
+    in_use = window.state.run.dt
+    window.findChild(QDoubleSpinBox, "param_t_end").setValue(9000.0)
+    dt.setValue(0.00001)
+    settle(qtbot, window)
+    assert window.state.run.dt == in_use
+    assert dt.value() == round(in_use, dt.decimals())
+    window.state.set_value("dt", 0.005)  # the next accepted value reaches the box as before
+    settle(qtbot, window)
+    assert dt.value() == 0.005
 
 
 # -- a law error does not outlive a valid law ------------------------------------

@@ -65,6 +65,8 @@ class ParameterPanel(QWidget):
         self.specs: dict[str, ParameterSpec] = {}
         self._constant_rows: dict[str, tuple[QLabel, QSlider, QDoubleSpinBox]] = {}
         self._ranges: dict[str, tuple[float, float]] = {}
+        #: The value each editor was last synced to, so a sync touches only what moved.
+        self._synced: dict[str, float] = {}
 
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)  # the group boxes have margins of their own
@@ -113,6 +115,8 @@ class ParameterPanel(QWidget):
         slider.valueChanged.connect(lambda pos, name=spec.name: self._slider_moved(name, pos))
         box = _spin_box(spec, parent)
         box.valueChanged.connect(lambda value, name=spec.name: self._box_changed(name, value))
+        box.editingFinished.connect(lambda name=spec.name: self._show_in_use(name))
+        slider.sliderReleased.connect(lambda name=spec.name: self._show_in_use(name))
         label.setBuddy(box)
         grid.addWidget(label, row, 0)
         grid.addWidget(slider, row, 1)
@@ -175,7 +179,8 @@ class ParameterPanel(QWidget):
         form = QFormLayout(group)
         for spec in RUN_SPECS:
             box = _spin_box(spec, group)
-            box.valueChanged.connect(lambda value, s=spec: self._state.set_value(s.name, value))
+            box.valueChanged.connect(lambda value, name=spec.name: self._box_changed(name, value))
+            box.editingFinished.connect(lambda name=spec.name: self._show_in_use(name))
             label = QLabel(spec.label, group)
             label.setToolTip(spec.tooltip)
             label.setBuddy(box)
@@ -201,8 +206,10 @@ class ParameterPanel(QWidget):
 
     # -- two-way binding --------------------------------------------------
     def _box_changed(self, name: str, value: float) -> None:
-        if name in self.specs:  # not a constant whose row the laws just dropped
-            self._state.set_value(name, value)
+        if name not in self.spin_boxes:  # a constant whose row the laws just dropped
+            return
+        if not self._state.set_value(name, value):
+            self._refused(name, editing=self.spin_boxes[name].hasFocus())
 
     def _slider_moved(self, name: str, position: int) -> None:
         spec = self.specs.get(name)
@@ -213,19 +220,50 @@ class ParameterPanel(QWidget):
         # when the slider merely re-reports the position it already shows.
         if spec.to_slider(float(self._state.value(spec.name))) == position:
             return
-        self._state.set_value(spec.name, value)
+        if not self._state.set_value(spec.name, value):
+            self._refused(name, editing=self.sliders[name].isSliderDown())
+
+    def _refused(self, name: str, *, editing: bool) -> None:
+        """A refused value is not left in its editor as if in use: the editor shows the value in use.
+
+        While the user is still typing (or dragging), the typed text stays, since the next keystroke
+        may make it valid; the editor shows the value in use when the edit ends.
+        """
+        self._synced.pop(name, None)
+        if not editing:
+            self._show_in_use(name)
+
+    def _show_in_use(self, name: str) -> None:
+        """Write the state's value of ``name`` into its box and slider (after an edit ends)."""
+        if name not in self.spin_boxes:
+            return
+        self._synced.pop(name, None)
+        self.sync_from_state()
 
     def sync_from_state(self) -> None:
-        """Write the state's values into every editor without re-emitting."""
+        """Write the state's values into every editor without re-emitting.
+
+        Only the editors whose value moved since the last sync are touched: a drag
+        changes one field, and reading back every box and slider was most of the cost.
+        A box the user typed into still shows the state's value after a refused edit,
+        since ``_box_changed`` forgets what that box was synced to.
+        """
         state = self._state
         self._sync_constants()
-        for name, box in self.spin_boxes.items():
-            value = float(state.value(name))
+        values = {name: float(state.value(name)) for name in self.spin_boxes}
+        synced = self._synced
+        moved = [name for name, value in values.items() if synced.get(name) != value]
+        self._synced = values
+        for name in moved:
+            box, value = self.spin_boxes[name], values[name]
             if box.value() != round(value, box.decimals()):
                 with QSignalBlocker(box):
                     box.setValue(value)
-        for name, slider in self.sliders.items():
-            value = float(state.value(name))
+        for name in moved:
+            slider = self.sliders.get(name)
+            if slider is None:
+                continue
+            value = values[name]
             spec = self.specs[name]
             if name in self._constant_rows and not spec.slider_range[0] <= value <= spec.slider_range[1]:
                 reach = 2.0 * abs(value)  # a typed value past the slider's ends widens it
