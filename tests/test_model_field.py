@@ -30,6 +30,17 @@ def test_rhs_includes_the_driving_force_at_time_t():
     np.testing.assert_allclose(osc.rhs([1.0, 2.0], t), [2.0, (0.7 * np.sin(1.3 * t) - 3.0 - 1.0) / 2.0])
 
 
+@pytest.mark.parametrize("t", [0.0, 0.9, np.array(2.5)])
+def test_rhs_of_the_lesson_laws_is_the_three_laws_arithmetic_to_the_bit(t):
+    """The lesson's laws take a short path; it must give what the laws one by one give."""
+    osc = Oscillator(m=2.0, k=3.0, b=0.5, A=0.7, omega=1.3)
+    X, Y = np.meshgrid(np.linspace(-2, 2, 25), np.linspace(-1, 1, 25))
+    _, G = osc.rhs([X, Y], t)
+    laws = (osc.driving_force(t) - osc.spring_force(X) - osc.damping_force(Y, X)) / osc.m
+    np.testing.assert_array_equal(G, laws)
+    assert osc.rhs([1.0, 2.0], t).shape == (2,)
+
+
 def test_rhs_rejects_a_state_that_is_not_a_pair():
     with pytest.raises(ValueError, match=r"^state must be \[x, v\]"):
         LESSON.rhs([1.0, 2.0, 3.0])

@@ -212,7 +212,10 @@ class Oscillator:
             raise ValueError(f"state must be [x, v] (first dimension 2); got shape {state.shape}")
         x, v = state[0], state[1]
         with np.errstate(all="ignore"):
-            a = (self.driving_force(t) - self.spring_force(x) - self.damping_force(v, x)) / self.m
+            if self.has_default_laws:  # the same arithmetic as the three laws below, without their dispatch
+                a = (self.A * np.sin(self.omega * np.asarray(t, dtype=float)) - self.k * x - self.b * v) / self.m
+            else:
+                a = (self.driving_force(t) - self.spring_force(x) - self.damping_force(v, x)) / self.m
         return np.stack(np.broadcast_arrays(v, a))
 
     @property
