@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 import pyqtgraph as pg
 
+from springlab.app.drawing.bounded_curve import BoundedCurve
 from springlab.app.drawing.polyline import column_extrema_indices, thin_indices
 
 __all__ = ["ScreenCurve", "MAX_POINTS"]
@@ -32,7 +33,7 @@ MAX_POINTS = 30_000
 BOLD_OFFSETS = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0))
 
 
-class ScreenCurve(pg.PlotCurveItem):
+class ScreenCurve(BoundedCurve):
     """``PlotCurveItem`` fed with all samples; paints those >= ``min_px`` apart on screen.
 
     ``samples`` keeps the full arrays and ``drawn`` the indices on screen,
@@ -54,6 +55,11 @@ class ScreenCurve(pg.PlotCurveItem):
         self.drawn = np.empty(0, dtype=np.int64)
         self._view: pg.ViewBox | None = None
         self._pixel = (0.0, 0.0)
+
+    @property
+    def extra_px(self) -> float:
+        """The bold passes reach one pixel past the samples: the bounds cover them."""
+        return 1.0 if self.bold else 0.0
 
     def attach(self, view: pg.ViewBox) -> None:
         """Re-thin whenever ``view`` changes range or size."""

@@ -20,6 +20,7 @@ from PySide6.QtGui import QColor
 
 from springlab.app.compute.frame import Frame
 from springlab.app.compute.seed_runs import SeedRun, escape_box
+from springlab.app.drawing.bounded_curve import BoundedCurve
 from springlab.app.drawing.field_segments import field_segments, grid_centres
 from springlab.app.drawing.plot_style import (
     ANGLE_AXES,
@@ -101,10 +102,10 @@ class PhasePlot(pg.PlotWidget):
         self._equilibria_key: tuple | None = None  # what equilibrium_markers show, and how
         view = self.getPlotItem().getViewBox()
 
-        self.field = pg.PlotCurveItem(connect="pairs")
+        self.field = BoundedCurve(connect="pairs")
         self.field.setZValue(-10)
-        self.nullcline_x = pg.PlotCurveItem(connect="pairs")
-        self.nullcline_v = pg.PlotCurveItem(connect="pairs")
+        self.nullcline_x = BoundedCurve(connect="pairs")
+        self.nullcline_v = BoundedCurve(connect="pairs")
         self.trajectory = ScreenCurve(name="trajectory")
         self.start_marker = pg.ScatterPlotItem(size=14, symbol="o")
         self.equilibrium_markers = pg.ScatterPlotItem(size=16, hoverable=True, tip=self._equilibrium_tip)
