@@ -10,7 +10,8 @@ Run:  python tests/perf/bench_gui.py [--startup-only | --no-startup] [--runs N] 
   drawing only the three curves that change (x(t), the phase trajectory,
   the field segments) from precomputed data: the samples SpringLab draws
   after thinning, painted the same way (bold lines as three one-pixel
-  passes). "naive" draws every sample with 3-px pens, as plain pyqtgraph
+  passes of pyqtgraph's own curve item: its data, bounds and paths are
+  pyqtgraph's, only the three passes are SpringLab's). "naive" draws every sample with 3-px pens, as plain pyqtgraph
   code would.
 * floor, all the same content: everything the window repaints for a change
   of b, captured from it at the two values of b the springlab bench
@@ -162,6 +163,31 @@ def bench_constant_slider(app: QApplication, window, count: int = 60) -> tuple[f
     return _median_ms(constants), _median_ms(changes)
 
 
+class ThreePassCurve(pg.PlotCurveItem):
+    """Bare pyqtgraph's curve, painted as SpringLab paints a bold line: three one-pixel passes.
+
+    Only the paint is SpringLab's (``ScreenCurve.paint``), so the floor draws the same pixels;
+    its data, bounds and path are pyqtgraph's own, as a bare program would have them.
+    """
+
+    def __init__(self, *args, bold: bool = True, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.bold = bold
+
+    def paint(self, painter, option, widget) -> None:
+        from springlab.app.drawing.screen_curve import BOLD_OFFSETS
+
+        view = self.getViewBox()
+        if not self.bold or view is None:
+            super().paint(painter, option, widget)
+            return
+        px, py = view.viewPixelSize()
+        for dx, dy in BOLD_OFFSETS:
+            painter.translate(dx * px, dy * py)
+            super().paint(painter, option, widget)
+            painter.translate(-dx * px, -dy * py)
+
+
 def bench_floor(app: QApplication, window, thinned: bool) -> float:
     """The same pictures from precomputed data, in bare PlotWidgets of the same size.
 
@@ -189,12 +215,8 @@ def bench_floor(app: QApplication, window, thinned: bool) -> float:
         plots.append(plot)
     if thinned:
         # The same drawing as SpringLab's (bold = three 1-px passes), no computing.
-        from springlab.app.drawing.screen_curve import ScreenCurve
-
-        curve = ScreenCurve(pen=pg.mkPen("#0072B2", width=1), min_px=0.0)
-        trajectory = ScreenCurve(pen=pg.mkPen("#0072B2", width=1), min_px=0.0)
-        curve.attach(plots[0].getPlotItem().getViewBox())
-        trajectory.attach(plots[1].getPlotItem().getViewBox())
+        curve = ThreePassCurve(pen=pg.mkPen("#0072B2", width=1))
+        trajectory = ThreePassCurve(pen=pg.mkPen("#0072B2", width=1))
     else:
         curve = pg.PlotCurveItem(pen=pg.mkPen("#0072B2", width=3))
         trajectory = pg.PlotCurveItem(pen=pg.mkPen("#0072B2", width=3))
@@ -208,12 +230,8 @@ def bench_floor(app: QApplication, window, thinned: bool) -> float:
     variants = [(x, px, pv), (x * 0.999, px * 0.999, pv * 0.999)]
 
     def change(x, px, pv) -> None:
-        if thinned:
-            curve.set_samples(t, x)
-            trajectory.set_samples(px, pv)
-        else:
-            curve.setData(t, x, skipFiniteCheck=True)
-            trajectory.setData(px, pv, skipFiniteCheck=True)
+        curve.setData(t, x, skipFiniteCheck=True)
+        trajectory.setData(px, pv, skipFiniteCheck=True)
         field.setData(field_x, field_y, connect="pairs", skipFiniteCheck=True)
 
     samples = [_frame(app, lambda i=i: change(*variants[i % 2]), counter, 2) for i in range(REPEATS)]
@@ -278,10 +296,9 @@ def _plain_item(item, source_view: pg.ViewBox, view: pg.ViewBox):
     from springlab.app.drawing.screen_curve import ScreenCurve
 
     if isinstance(item, ScreenCurve):
-        # Bold lines are three one-pixel passes: ScreenCurve fed the samples already thinned (min_px 0 keeps them).
-        clone = ScreenCurve(pen=item.opts["pen"], connect=item.opts["connect"], antialias=item.opts["antialias"],
-                            min_px=0.0, bold=item.bold, finite=item.finite)
-        clone.attach(view)
+        # Bold lines are three one-pixel passes, of the samples SpringLab drew (already thinned).
+        clone = ThreePassCurve(pen=item.opts["pen"], connect=item.opts["connect"], antialias=item.opts["antialias"],
+                               bold=item.bold)
     elif isinstance(item, pg.PlotCurveItem):
         clone = pg.PlotCurveItem(pen=item.opts["pen"], connect=item.opts["connect"], antialias=item.opts["antialias"])
     elif isinstance(item, pg.ScatterPlotItem):
@@ -303,14 +320,10 @@ def _plain_item(item, source_view: pg.ViewBox, view: pg.ViewBox):
 
 def _show_item(clone, state: dict) -> None:
     """Make ``clone`` show ``state`` (one of ``_item_state``'s)."""
-    from springlab.app.drawing.screen_curve import ScreenCurve
 
     clone.setVisible(state["visible"])
     clone.setZValue(state["z"])
-    if isinstance(clone, ScreenCurve):
-        clone.setPen(state["pen"])
-        clone.set_samples(state["x"], state["y"])
-    elif isinstance(clone, pg.PlotCurveItem):
+    if isinstance(clone, pg.PlotCurveItem):
         clone.setPen(state["pen"])
         clone.setData(state["x"], state["y"], skipFiniteCheck=state["finite"])
     elif isinstance(clone, pg.ScatterPlotItem):
