@@ -381,11 +381,16 @@ def test_cancel_stops_basins_in_a_worker_thread_and_progress_is_reported():
 
     thread = threading.Thread(target=work)
     thread.start()
-    time.sleep(0.5)
+    deadline = time.monotonic() + 30
+    while not (fractions and fractions[-1] > 0) and thread.is_alive() and time.monotonic() < deadline:
+        time.sleep(0.01)  # under way: a slice done
     token.cancel()
-    cancelled = time.monotonic()
-    thread.join(timeout=5)
-    assert not thread.is_alive() and time.monotonic() - cancelled < 0.5
+    reported = len(fractions)
+    thread.join(timeout=30)
+    assert not thread.is_alive()
+    # Work after the cancel is at most the slice under way (counted in slices, not seconds: the
+    # machine's load sets how long a slice takes, bench figures how long that is).
+    assert len(fractions) - reported <= 1
     assert len(outcome) == 1 and isinstance(outcome[0], CancelledError)
     assert fractions and fractions == sorted(fractions) and 0 < fractions[-1] < 0.5
 
