@@ -10,8 +10,10 @@ calls it a few seconds after the last redraw, never during a burst, in a
 thread of its own: on a heap of a few hundred MB the call takes up to a
 couple of hundred ms, and ctypes lets the GUI thread run meanwhile.
 
-Before trimming it empties Qt's pixmap cache (the style's pre-drawn
-controls at every size the presentation zoom asked for, up to 10 MiB):
+Before trimming it lets the plots' items drop the drawing buffers they keep
+at the largest size they ever drew (``drawing.item_buffers``), and empties
+Qt's pixmap cache (the style's pre-drawn controls at every size the
+presentation zoom asked for, up to 10 MiB):
 those pixmaps are redrawn when next needed, in microseconds. While the
 animation plays, the plots' items live in that cache (its limit raised):
 then it is left alone.
@@ -38,9 +40,13 @@ import functools
 import os
 import sys
 import threading
+from collections.abc import Callable, Iterable
 
 from PySide6.QtCore import QObject, QTimer
 from PySide6.QtGui import QPixmapCache
+from PySide6.QtWidgets import QGraphicsView
+
+from springlab.app.drawing.item_buffers import release_item_buffers
 
 __all__ = ["IdleTrimmer", "release_free_memory", "tune_allocator", "IDLE_MS", "MMAP_THRESHOLD", "ARENA_MAX"]
 
@@ -104,9 +110,12 @@ def release_free_memory() -> bool:
 class IdleTrimmer(QObject):
     """``poke()`` on every redraw; memory is released once none came for ``IDLE_MS``."""
 
-    def __init__(self, parent: QObject | None = None, idle_ms: int = IDLE_MS) -> None:
+    def __init__(self, parent: QObject | None = None, idle_ms: int = IDLE_MS,
+                 views: Callable[[], Iterable[QGraphicsView]] | None = None) -> None:
         super().__init__(parent)
         self.releases = 0
+        #: The graphics views whose items' drawing buffers are shrunk at each release.
+        self._views = views
         self._worker: threading.Thread | None = None
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
@@ -133,6 +142,8 @@ class IdleTrimmer(QObject):
             return  # the last release is still running
         if QPixmapCache.cacheLimit() <= PIXMAP_CACHE_DEFAULT_KB:  # not while playback caches the plots there
             QPixmapCache.clear()
+        if self._views is not None:
+            release_item_buffers(self._views())
         self._worker = threading.Thread(target=self._run, name="springlab-memory", daemon=True)
         self._worker.start()
 

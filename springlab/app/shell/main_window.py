@@ -17,6 +17,7 @@ from PySide6.QtWidgets import (
     QApplication,
     QDockWidget,
     QFrame,
+    QGraphicsView,
     QLabel,
     QMainWindow,
     QMenu,
@@ -193,7 +194,8 @@ class MainWindow(QMainWindow):
             self.results.ready.connect(view.show_frame)
         rerun_when_view_grows(self.phase_plot, lambda: self.seed_runs, self.scheduler.request)
         tune_allocator()  # large arrays get pages of their own, so freeing them never leaves holes
-        self.memory = IdleTrimmer(self)  # freed arrays go back to the system between bursts
+        # Freed arrays, and the plots' oversized drawing buffers, go back to the system between bursts.
+        self.memory = IdleTrimmer(self, views=lambda: self.findChildren(QGraphicsView))
         self.redrawn.connect(self.memory.poke)
         self.state.changed.connect(self.scheduler.request)
         self.state.edited.connect(self._state_edited)
