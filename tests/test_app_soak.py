@@ -201,9 +201,37 @@ def arrays_by_holder() -> Counter:
             for key, value in list(holder.items()):
                 visit(value, f"dict[{key!r}]" if isinstance(key, str) else "dict", 3)
         else:
+            name = type(holder).__name__
+            if name in DRAWING_BUFFERS:
+                name = f"{name} of {_owner(holder)}"
             for value in gc.get_referents(holder):
-                visit(value, type(holder).__name__, 3)
+                visit(value, name, 3)
     return held
+
+
+#: pyqtgraph's drawing buffers, named in the breakdown by the item (and the view) that holds them.
+DRAWING_BUFFERS = ("PrimitiveArray", "SymbolAtlas")
+
+
+def _owner(buffer) -> str:
+    """The class, name and widget of the object whose attribute ``buffer`` is (a plot item, for a buffer)."""
+    for referrer in gc.get_referrers(buffer):
+        if not isinstance(referrer, dict):
+            continue
+        for owner in gc.get_referrers(referrer):
+            if getattr(owner, "__dict__", None) is referrer:
+                opts = getattr(owner, "opts", None)
+                label = opts.get("name") if isinstance(opts, dict) else None
+                try:
+                    widget = owner.getViewWidget()
+                except (AttributeError, RuntimeError):
+                    widget = None
+                place = widget.objectName() if widget is not None and widget.objectName() else ""
+                if widget is not None and not place:
+                    place = _widget_path(widget)
+                return " ".join(part for part in (type(owner).__name__, label and repr(label), place and f"in {place}")
+                                if part)
+    return "?"
 
 
 def _widget_path(widget) -> str:
