@@ -61,6 +61,16 @@ def test_a_refused_value_set_from_code_shows_the_value_in_use_at_once(qtbot, win
     assert dt.value() == 0.005
 
 
+def test_a_constants_value_shows_in_the_new_row_a_changed_law_builds(qtbot, window):
+    assert window.apply_laws(spring="k*x + eps*x**3")
+    assert window.state.set_value("eps", 0.7)
+    settle(qtbot, window)
+    assert window.apply_laws(spring="k*x + eps*x**3 + mu*x")  # a new set of constants: every row is built again
+    settle(qtbot, window)
+    box = window.findChild(QDoubleSpinBox, "param_eps")
+    assert window.state.value("eps") == 0.7 and box.value() == 0.7
+
+
 # -- a law error does not outlive a valid law ------------------------------------
 def test_a_law_error_clears_once_a_valid_law_is_typed_or_picked(qtbot, window):
     panel = window.law_panel

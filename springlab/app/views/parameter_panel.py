@@ -132,6 +132,7 @@ class ParameterPanel(QWidget):
         constants = self._state.oscillator.constants
         if tuple(constants) == tuple(self._constant_rows):
             return
+        self._synced.clear()  # new rows show nothing yet: the sync writes every editor
         for name in list(self._constant_rows):
             for widget in self._constant_rows.pop(name):
                 widget.blockSignals(True)  # a row on its way out edits nothing (a drag may still be under way)
@@ -245,8 +246,8 @@ class ParameterPanel(QWidget):
 
         Only the editors whose value moved since the last sync are touched: a drag
         changes one field, and reading back every box and slider was most of the cost.
-        A box the user typed into still shows the state's value after a refused edit,
-        since ``_box_changed`` forgets what that box was synced to.
+        After a refused edit, ``_refused`` forgets what that editor was synced to, so
+        the sync writes the value in use back into it.
         """
         state = self._state
         self._sync_constants()
