@@ -88,7 +88,11 @@ def test_the_rect_holds_pyqtgraphs_and_a_bold_lines_passes(plot):
 
 
 def test_every_pixel_a_bold_curve_paints_lies_inside_its_rect(plot, qtbot):
-    """A rect smaller than the paint leaves trails on screen when the curve moves."""
+    """A rect smaller than the paint leaves trails on screen when the curve moves.
+
+    Checked to a pixel's rounding, so it catches a rect short by a pixel or more; the passes'
+    exact one-pixel reach is checked in data units by the test above.
+    """
     curve = ScreenCurve(pen=pg.mkPen(QColor(255, 0, 0), width=1), bold=True, antialias=False)
     view = plot.getPlotItem().getViewBox()
     plot.addItem(curve)
