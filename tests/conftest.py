@@ -11,6 +11,27 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 import pytest
 
 
+@pytest.fixture(autouse=True, scope="session")
+def _gui_thread_collector(qapp):
+    """As in the app, cycles are collected in the GUI thread only (``gui_thread_gc``), for every test.
+
+    With CPython's automatic collection, a worker thread of one test (the
+    kernels' load, say) could destroy the closed plots of an earlier one, and
+    deadlock with the GUI thread.
+    """
+    from springlab.app.compute.gui_thread_gc import collect_in_gui_thread, release_gui_thread_collection
+
+    yield collect_in_gui_thread()
+    release_gui_thread_collection()
+
+
+@pytest.fixture(autouse=True)
+def _collection_between_tests(_gui_thread_collector):
+    """Run the collection that is due after each test, also one that never ran Qt's event loop."""
+    yield
+    _gui_thread_collector.check()
+
+
 @pytest.fixture
 def window(qtbot):
     """A shown main window, its first redraw done (test files with other needs define their own)."""

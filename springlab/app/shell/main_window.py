@@ -30,6 +30,7 @@ from PySide6.QtWidgets import (
 )
 
 from springlab.app.compute.frame import Results, compute_frame
+from springlab.app.compute.gui_thread_gc import collect_in_gui_thread
 from springlab.app.compute.memory import IdleTrimmer, tune_allocator
 from springlab.app.compute.redraw import RedrawScheduler
 from springlab.app.compute.seed_runs import SeedRun, rerun_when_view_grows
@@ -194,6 +195,7 @@ class MainWindow(QMainWindow):
             self.results.ready.connect(view.show_frame)
         rerun_when_view_grows(self.phase_plot, lambda: self.seed_runs, self.scheduler.request)
         tune_allocator()  # large arrays get pages of their own, so freeing them never leaves holes
+        collect_in_gui_thread()  # a worker thread never destroys a Qt object caught in a cycle
         # Freed arrays, and the plots' oversized drawing buffers, go back to the system between bursts.
         self.memory = IdleTrimmer(self, views=lambda: self.findChildren(QGraphicsView))
         self.redrawn.connect(self.memory.poke)
