@@ -16,6 +16,8 @@ def check_finite(name: str, value: object, *, positive: bool = False) -> float:
     Shared by every validating entry point so that messages read the same:
     the argument, the value given, and what is allowed.
     """
+    if type(value) is float and math.isfinite(value) and (value > 0.0 or not positive):
+        return value  # the common case, without the checks below (a slider's move runs it a dozen times)
     allowed = "a finite real number" + (" greater than 0" if positive else "")
     if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
         raise ValueError(f"{name} must be {allowed}; got {shown(value)} ({type(value).__name__})")

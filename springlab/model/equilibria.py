@@ -337,8 +337,9 @@ def _linear_equilibrium(osc: Any, x: float) -> Equilibrium | None:
             roots = (first, second) if first >= second else (second, first)
     if not all(math.isfinite(part) for root in roots for part in (complex(root).real, complex(root).imag)):
         return None
-    vectors = np.array([[1.0 + 0.0 * roots[0], 1.0 + 0.0 * roots[1]], list(roots)])
-    vectors = vectors / np.hypot(1.0, np.abs(vectors[1]))
+    norms = [math.hypot(1.0, abs(root)) for root in roots]  # scalars: numpy's overhead is most of a 2×2
+    vectors = np.array([[1.0 / norms[0] + 0.0 * roots[0], 1.0 / norms[1] + 0.0 * roots[1]],
+                        [roots[0] / norms[0], roots[1] / norms[1]]])
     pair = (complex(roots[0]), complex(roots[1]))
     return Equilibrium(float(x), 0.0, pair, vectors, classify(pair))
 

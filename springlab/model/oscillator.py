@@ -212,10 +212,17 @@ class Oscillator:
             raise ValueError(f"state must be [x, v] (first dimension 2); got shape {state.shape}")
         x, v = state[0], state[1]
         with np.errstate(all="ignore"):
-            if self.has_default_laws:  # the same arithmetic as the three laws below, without their dispatch
-                a = (self.A * np.sin(self.omega * np.asarray(t, dtype=float)) - self.k * x - self.b * v) / self.m
-            else:
-                a = (self.driving_force(t) - self.spring_force(x) - self.damping_force(v, x)) / self.m
+            if self.has_default_laws:  # the three laws' arithmetic, without their dispatch, into one array
+                force = self.A * np.sin(self.omega * np.asarray(t, dtype=float))
+                out = np.empty((2, *np.broadcast_shapes(x.shape, v.shape, force.shape)))
+                out[0] = v
+                a = out[1, ...]  # a view, also where the state is one point
+                np.multiply(self.k, x, out=a)
+                np.subtract(force, a, out=a)
+                np.subtract(a, self.b * v, out=a)
+                np.divide(a, self.m, out=a)
+                return out
+            a = (self.driving_force(t) - self.spring_force(x) - self.damping_force(v, x)) / self.m
         return np.stack(np.broadcast_arrays(v, a))
 
     @property

@@ -316,9 +316,8 @@ class PhasePlot(pg.PlotWidget):
         width, height = view.width(), view.height()
         if width < 1 or height < 1:
             return None
-        with np.errstate(over="ignore"):
-            pixel = ((x1 - x0) / width, (y1 - y0) / height)
-        return pixel if all(0 < size < np.inf for size in pixel) else None
+        pixel = ((float(x1) - float(x0)) / width, (float(y1) - float(y0)) / height)  # floats: inf, no warning
+        return pixel if 0 < pixel[0] < math.inf and 0 < pixel[1] < math.inf else None
 
     def _refresh_field(self) -> None:
         pixel = self._pixel()
