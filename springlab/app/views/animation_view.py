@@ -120,6 +120,7 @@ class AnimationView(QGraphicsView):
         self._damper_fluid: int | None = None  # and its fluid's colour with alpha
         self.metres_per_reach = 1.0
         self.force_scale = 0.0
+        self._force_top: tuple[tuple, float] | None = None  # (what the driving and the run were, largest |F|)
         self.velocity_per_reach = 1.0
         self.t = 0.0
         self.x = 0.0
@@ -276,11 +277,7 @@ class AnimationView(QGraphicsView):
         self._ranges = (max(-x_low, x_high, 0.0), max(-v_low, v_high, 0.0))
         if self._drag is None:
             self._set_scales()
-        top = 0.0
-        if osc.is_driven:  # the arrow's scale: the largest |F| of the run
-            with np.errstate(all="ignore"):
-                forces = np.abs(driving_force(osc, np.asarray(solution.t)))
-            top = float(np.max(forces[np.isfinite(forces)], initial=0.0))
+        top = self._largest_force(osc, solution.t) if osc.is_driven else 0.0
         self.force_scale = ARROW_MAX / top if top > 0 else 0.0
         if self.mode == "pendulum":  # the hidden drawing is sized when it is shown (``_set_mode`` calls here first)
             self.pendulum.set_system(osc, top)
@@ -298,6 +295,18 @@ class AnimationView(QGraphicsView):
         self._draw_damper(osc.b, self.side)
         self.arrow.setVisible(self.force_scale > 0 and self.mode == "spring")
         self.force_label.setVisible(self.force_scale > 0 and self.mode == "spring")
+
+    def _largest_force(self, osc: Oscillator, t: np.ndarray) -> float:
+        """The largest |F| at the run's samples: the arrow's scale, kept while the driving and the run's
+        times stay (the lesson's A·sin(ω·t) reads neither m, k nor b; a formula law may)."""
+        parameters = (osc.A, osc.omega) if osc.has_default_laws else (osc.m, osc.k, osc.b, osc.A, osc.omega)
+        key = (osc.forcing, parameters, osc.constants, len(t), float(t[0]) if len(t) else 0.0,
+               float(t[-1]) if len(t) else 0.0)
+        if self._force_top is None or self._force_top[0] != key:
+            with np.errstate(all="ignore"):
+                forces = np.abs(driving_force(osc, np.asarray(t)))
+            self._force_top = (key, float(np.max(forces[np.isfinite(forces)], initial=0.0)))
+        return self._force_top[1]
 
     def _set_scales(self) -> None:
         """The metre (or radian) scale and the velocity scale of a drag, from the last trajectory."""

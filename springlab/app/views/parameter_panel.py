@@ -67,6 +67,7 @@ class ParameterPanel(QWidget):
         self._ranges: dict[str, tuple[float, float]] = {}
         #: The value each editor was last synced to, so a sync touches only what moved.
         self._synced: dict[str, float] = {}
+        self._synced_run = None  # the run settings the scheme box and step count show
 
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)  # the group boxes have margins of their own
@@ -133,6 +134,7 @@ class ParameterPanel(QWidget):
         if tuple(constants) == tuple(self._constant_rows):
             return
         self._synced.clear()  # new rows show nothing yet: the sync writes every editor
+        self._synced_run = None
         for name in list(self._constant_rows):
             for widget in self._constant_rows.pop(name):
                 widget.blockSignals(True)  # a row on its way out edits nothing (a drag may still be under way)
@@ -239,6 +241,7 @@ class ParameterPanel(QWidget):
         if name not in self.spin_boxes:
             return
         self._synced.pop(name, None)
+        self._synced_run = None
         self.sync_from_state()
 
     def sync_from_state(self) -> None:
@@ -274,6 +277,9 @@ class ParameterPanel(QWidget):
             if slider.value() != position:
                 with QSignalBlocker(slider):
                     slider.setValue(position)
+        if state.run is self._synced_run:
+            return  # a change of the oscillator alone: the scheme and the step count stay
+        self._synced_run = state.run
         index = self.scheme_box.findData(state.run.scheme)
         if index != self.scheme_box.currentIndex():
             with QSignalBlocker(self.scheme_box):
