@@ -6,14 +6,13 @@ background jobs, the idle memory release), so a cycle that holds Qt objects
 (a closed plot with its menus, say) could be destroyed from one of them.
 That is not safe: a QObject destroyed in a worker holds Qt's connection lock
 while it asks Python for overrides, and the GUI thread, holding the
-interpreter while it destroys another object, waits on that lock. Both wait
-forever; a test run froze that way after a few plots had been closed. This
-is the pattern pyqtgraph's ``GarbageCollector``, napari and calibre use:
-automatic collection off, the same generational rule run from a timer in the
+interpreter while it destroys another object, waits on that lock: both wait
+forever. So, as pyqtgraph's ``GarbageCollector`` and calibre do, automatic
+collection is off and the same generational rule runs from a timer in the
 GUI thread.
 
 Objects without cycles are still freed at once by reference counting; only
-cycles wait, for at most ``INTERVAL_MS``.
+cycles wait, until a check (every ``INTERVAL_MS``) finds a generation due.
 """
 
 from __future__ import annotations
