@@ -539,3 +539,22 @@ def test_the_energy_ranges_stay_finite_next_to_the_largest_float():
     assert _padded(0.0, 10.0, 0.05, 0.05) == (-0.5, 10.5)
     assert _padded(-1e307, 1.75e308, 0.05, 0.05) == (-1e307, 1.75e308)
     assert _padded(-1.7e308, 1.7e308, 0.05, 0.0) == (-1.7e308, 1.7e308)  # even the span is past the float range
+
+
+def test_the_force_arrow_scale_follows_what_the_driving_reads(qtbot, window):
+    """The arrow's scale is the run's largest |F|: kept when m, k or b change under A·sin(ω·t), but
+    recomputed when A changes, and when b changes under a driving law that reads b."""
+    animation = window.demo.animation
+
+    def scale_after(**values) -> float:
+        window.state.update(**values)
+        settle(qtbot, window)
+        return animation.force_scale
+
+    scale = scale_after(A=2.0, omega=1.3)
+    assert scale > 0
+    assert scale_after(b=0.7, k=2.0) == scale
+    assert scale_after(A=4.0) == pytest.approx(scale / 2, rel=1e-3)
+    assert window.apply_laws(forcing="b*sin(omega*t)")
+    half = scale_after(b=0.5)
+    assert scale_after(b=1.0) == pytest.approx(half / 2, rel=1e-3)
