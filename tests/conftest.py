@@ -21,15 +21,21 @@ def _gui_thread_collector(qapp):
     """
     from springlab.app.compute.gui_thread_gc import collect_in_gui_thread, release_gui_thread_collection
 
-    yield collect_in_gui_thread()
+    collect_in_gui_thread()
+    yield
     release_gui_thread_collection()
 
 
 @pytest.fixture(autouse=True)
 def _collection_between_tests(_gui_thread_collector):
-    """Run the collection that is due after each test, also one that never ran Qt's event loop."""
+    """Run the collection that is due after each test, also one that never ran Qt's event loop.
+
+    The collector is looked up each time: a test may release it and have a window install another.
+    """
+    from springlab.app.compute.gui_thread_gc import collect_in_gui_thread
+
     yield
-    _gui_thread_collector.check()
+    collect_in_gui_thread().check()
 
 
 @pytest.fixture

@@ -6,9 +6,13 @@ import gc
 import threading
 import weakref
 
-from PySide6.QtCore import QObject
+from PySide6.QtCore import QCoreApplication, QObject
 
-from springlab.app.compute.gui_thread_gc import GuiThreadCollector, collect_in_gui_thread
+from springlab.app.compute.gui_thread_gc import (
+    GuiThreadCollector,
+    collect_in_gui_thread,
+    release_gui_thread_collection,
+)
 
 
 class _Cyclic(QObject):
@@ -76,6 +80,13 @@ def test_release_gives_collection_back_as_it_was(qtbot):
         gc.disable()  # the session's collector stays in charge
 
 
-def test_the_window_installs_it(window):
+def test_the_window_installs_it(qtbot):
+    """Without the test session's collector, a window turns automatic collection off and installs one."""
+    from gui import shown_window
+
+    release_gui_thread_collection()
+    assert gc.isenabled()
+    window = shown_window(qtbot)
     assert not gc.isenabled()
-    assert collect_in_gui_thread().parent() is not None  # owned by the application, not a window
+    assert collect_in_gui_thread().parent() is QCoreApplication.instance()  # not the window: it outlives it
+    window.close()
