@@ -69,7 +69,8 @@ class Solution:
         for the several views that fit their ranges to one run."""
         bounds = []
         for values in (np.asarray(self.x, dtype=float), np.asarray(self.v, dtype=float)):
-            low, high = (float(np.min(values)), float(np.max(values))) if len(values) else (0.0, 0.0)
+            low, high = (float(np.minimum.reduce(values)), float(np.maximum.reduce(values))) if len(values) \
+                else (0.0, 0.0)
             if not (math.isfinite(low) and math.isfinite(high)):  # finite by contract; a hand-made one may not be
                 finite = values[np.isfinite(values)]
                 low, high = (float(np.min(finite)), float(np.max(finite))) if len(finite) else (0.0, 0.0)
@@ -97,9 +98,19 @@ def _check_box(box: Sequence[float] | None) -> np.ndarray:
 
 def _as_floats(name: str, values: object) -> np.ndarray:
     try:
-        return np.atleast_1d(np.asarray(values, dtype=float))
+        return np.array(values, dtype=float, copy=None, ndmin=1)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a real number or a sequence of real numbers; got {values!r}") from None
+
+
+#: Up to this many values, a check in Python beats numpy's per-call cost (the window's run is one).
+_FEW = 32
+
+
+def _all_finite(values: np.ndarray) -> bool:
+    if values.size <= _FEW:
+        return all(map(math.isfinite, values.flat))
+    return bool(np.isfinite(values).all())
 
 
 def _check_oscillator(osc: object) -> Oscillator:
@@ -184,7 +195,7 @@ def simulate_many(
     if x0s.ndim != 1 or x0s.shape != v0s.shape:
         raise ValueError(f"x0 and v0 must be equal-length 1-D sequences; got shapes {x0s.shape} and {v0s.shape}")
     for name, values in (("x0", x0s), ("v0", v0s)):
-        if not np.isfinite(values).all():
+        if not _all_finite(values):
             raise ValueError(f"{name} must hold finite real numbers; got {values[~np.isfinite(values)][0]!r}")
     count = len(x0s)
     if count * (n + 1) > MAX_SAMPLES:
@@ -195,7 +206,8 @@ def simulate_many(
     xs = np.empty((count, n + 1))
     vs = np.empty((count, n + 1))
     counts = np.zeros(count, dtype=np.int64)
-    codes = np.full(count, kernels.STATUS_RUNNING, dtype=np.int64)
+    codes = np.empty(count, dtype=np.int64)
+    codes.fill(kernels.STATUS_RUNNING)
     t = np.empty(n + 1)
     # The program owns the native code of a formula law: held here, its addresses stay valid for every
     # slice, whatever other threads compile meanwhile (the cache of recent laws may let go of this one).
