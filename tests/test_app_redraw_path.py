@@ -54,6 +54,9 @@ def test_readout_labels_grow_to_fit_longer_texts_and_follow_the_zoom(qtbot, wind
     assert all(fits(label) for label in labels.values() if label.isVisible())
     window.apply_zoom(1.6)
     assert all(fits(label) for label in labels.values() if label.isVisible())
+    window.state.update(b=0.123456)  # new numbers measured in the zoomed font
+    settle(qtbot, window)
+    assert all(fits(label) for label in labels.values() if label.isVisible())
     window.apply_zoom(1.0)  # and shrink back with the text
     assert all(label.width() == label.sizeHint().width() for label in labels.values() if label.isVisible())
 

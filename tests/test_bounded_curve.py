@@ -87,6 +87,22 @@ def test_the_rect_holds_pyqtgraphs_and_a_bold_lines_passes(plot):
     assert ours.top() <= y0 - py and ours.bottom() >= y1 + py  # ... and one up
 
 
+def test_the_rect_grows_with_a_wider_pen_as_pyqtgraphs_does(plot):
+    curve = BoundedCurve(pen=pg.mkPen("k", width=1))
+    plot.addItem(curve)
+    x = np.linspace(-1.0, 1.0, 101)
+    curve.setData(x, np.sin(3 * x))
+    thin = curve.boundingRect()
+    for width in (6, 12, 2):
+        curve.setPen(pg.mkPen("k", width=width))
+        ours, theirs = curve.boundingRect(), pg.PlotCurveItem.boundingRect(curve)
+        assert ours.contains(theirs), width
+        assert ours.width() == pytest.approx(theirs.width(), rel=1e-9)
+    assert curve.boundingRect().width() > thin.width()
+    curve.setShadowPen(pg.mkPen("w", width=20))  # a wider shadow pads further
+    assert curve.boundingRect().contains(pg.PlotCurveItem.boundingRect(curve))
+
+
 def test_every_pixel_a_bold_curve_paints_lies_inside_its_rect(plot, qtbot):
     """A rect smaller than the paint leaves trails on screen when the curve moves.
 

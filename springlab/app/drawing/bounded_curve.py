@@ -31,6 +31,8 @@ class BoundedCurve(pg.PlotCurveItem):
     _extent: tuple[float, ...] | None = None
     #: Screen pixels the paint reaches past the samples beyond the pen's half width (shifted passes).
     extra_px: float = 0.0
+    #: (pen, shadow pen, their padding [px]): pyqtgraph's ``pixelPadding`` costs more than the rest of the bounds.
+    _padding: tuple | None = None
 
     def invalidateBounds(self) -> None:
         self._extent = None
@@ -67,13 +69,22 @@ class BoundedCurve(pg.PlotCurveItem):
             self._boundingRect = rect = QRectF()
             return rect
         px, py = view.viewPixelSize()
-        pad = self.pixelPadding() + self.extra_px
+        pad = self._pen_padding() + self.extra_px
         x0, x1, y0, y1 = self._extent
         left, top, width, height = x0 - pad * px, y0 - pad * py, x1 - x0 + 2 * pad * px, y1 - y0 + 2 * pad * py
         if not math.isfinite(left + top + width + height):
             return super().boundingRect()
         self._boundingRect = rect = QRectF(left, top, width, height)
         return rect
+
+
+    def _pen_padding(self) -> float:
+        """``pixelPadding()``, computed again only when a pen is replaced (``setPen`` makes a new one)."""
+        pen, shadow = self.opts["pen"], self.opts["shadowPen"]
+        cached = self._padding
+        if cached is None or cached[0] is not pen or cached[1] is not shadow:
+            cached = self._padding = (pen, shadow, self.pixelPadding())
+        return cached[2]
 
 
 def _finite_extent(x: np.ndarray | None, y: np.ndarray | None) -> tuple[float, ...]:

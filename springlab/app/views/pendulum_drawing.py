@@ -60,6 +60,9 @@ def is_pendulum(osc: Oscillator) -> bool:
     edits, such as b, change neither), so ``2*sin(x)``,
     ``g/L*sin(x)`` with constants of its own, or ``m*k*sin(x)`` count too.
     """
+    global _last
+    if _last[0] is osc:
+        return _last[1]
     try:
         names = _names_read(osc.spring)
     except (AttributeError, ValueError):
@@ -71,6 +74,7 @@ def is_pendulum(osc: Oscillator) -> bool:
         if len(_PENDULUM) >= PENDULUM_CACHE_SIZE:
             _PENDULUM.pop(next(iter(_PENDULUM)))  # the oldest
         found = _PENDULUM[key] = _spring_is_pendulum(osc)
+    _last = (osc, found)
     return found
 
 
@@ -81,6 +85,8 @@ def _names_read(spring: str) -> tuple[str, ...]:
 
 #: Answers kept, by spring law and the values it reads.
 _PENDULUM: dict[tuple, bool] = {}
+#: The last oscillator asked about and its answer: the animation and both plots ask of the same one each redraw.
+_last: tuple[Oscillator | None, bool] = (None, False)
 
 
 def _spring_is_pendulum(osc: Oscillator) -> bool:

@@ -263,6 +263,8 @@ class PhasePlot(pg.PlotWidget):
         if self.show_manifolds and self.manifolds.note:
             lines.append(self.manifolds.note)
         text = "\n".join(lines)
+        if not text and self._note_for is not None and not self._note_for[0]:
+            return  # empty and shown empty: nothing to lay out at any width or font
         # Wrapped to the plot's width, so a narrow plane never cuts the note off at its right edge.
         width = self.getPlotItem().getViewBox().width() - 12
         key = (text, width, self.field_note.textItem.font().key())

@@ -227,6 +227,7 @@ class Readout(QWidget):
         self._pads: dict[str, int] = {}  # per label: its size hint's width beyond the text's advance
         self._advances: dict[tuple[str, str], int] = {}  # by font and shape of text: its advance
         self._widest_digit: dict[str, dict[int, str]] = {}  # by font: the table that makes every digit the widest
+        self._font_keys: dict[str, str] = {}  # per label: its font's key, until the next font change
         places = {"omega0": (0, 0), "period": (0, 1), "zeta": (0, 2), "quality": (0, 3),
                   "amplitude": (1, 0), "resonance": (1, 1), "note": (1, 2)}
         for key, tip in tips.items():
@@ -292,23 +293,25 @@ class Readout(QWidget):
         and its advance, measured once, bounds that of every text of the shape (text fonts do not kern
         digits against each other, so the bound holds for the numbers the readout shows).
         """
-        metrics = label.fontMetrics()
-        font = label.font().key()
+        font = self._font_keys.get(label.objectName())
+        if font is None:
+            font = self._font_keys[label.objectName()] = label.font().key()
         widest = self._widest_digit.get(font)
         if widest is None:
             digits = "0123456789"
             widest = self._widest_digit[font] = str.maketrans(
-                digits, max(digits, key=metrics.horizontalAdvance) * len(digits))
+                digits, max(digits, key=label.fontMetrics().horizontalAdvance) * len(digits))
         shape = label.text().translate(widest)
         advance = self._advances.get((font, shape))
         if advance is None:
             if len(self._advances) >= 512:
                 self._advances.clear()
-            advance = self._advances[(font, shape)] = metrics.horizontalAdvance(shape)
+            advance = self._advances[(font, shape)] = label.fontMetrics().horizontalAdvance(shape)
         return advance
 
     def changeEvent(self, event) -> None:
         super().changeEvent(event)
         if event.type() == QEvent.Type.FontChange:  # the presentation zoom: sizes start again from the text
+            self._font_keys.clear()
             for label in self.labels.values():
                 self._hold_size(label, shrink=True)
