@@ -126,3 +126,24 @@ def test_every_pixel_a_bold_curve_paints_lies_inside_its_rect(plot, qtbot):
     # Pixel (i, j) covers [i, i + 1) x [j, j + 1): all of it lies in the rect, to a pixel's rounding.
     assert math.floor(rect.left() * ratio) <= columns.min() and columns.max() + 1 <= math.ceil(rect.right() * ratio)
     assert math.floor(rect.top() * ratio) <= rows.min() and rows.max() + 1 <= math.ceil(rect.bottom() * ratio)
+
+
+@pytest.mark.parametrize("antialias", [False, True])
+def test_a_bold_curve_paints_the_pixels_of_three_pyqtgraph_passes(plot, qtbot, monkeypatch, antialias):
+    """The shifted passes stroke the first pass's path again: the same pixels as pyqtgraph's paint three times."""
+    curve = ScreenCurve(pen=pg.mkPen(QColor(0, 90, 200), width=1), bold=True, antialias=antialias)
+    view = plot.getPlotItem().getViewBox()
+    plot.addItem(curve)
+    curve.attach(view)
+    t = np.linspace(0.0, 2 * np.pi, 400)
+    curve.set_samples(1.2 * np.cos(t), 0.9 * np.sin(3 * t))
+    qtbot.wait(50)
+    assert curve._one_path()
+    ours = plot.grab().toImage()
+    monkeypatch.setattr(ScreenCurve, "_one_path", lambda self: False)  # every pass through pyqtgraph's paint
+    plot.viewport().update()
+    qtbot.wait(50)
+    assert plot.grab().toImage() == ours
+    curve.setShadowPen(pg.mkPen("w", width=3))  # pyqtgraph then strokes two pens: each pass is its paint
+    monkeypatch.undo()
+    assert not curve._one_path()

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 import pyqtgraph as pg
+from PySide6.QtCore import Qt
 
 from springlab.app.drawing.bounded_curve import BoundedCurve
 from springlab.app.drawing.polyline import column_extrema_indices, thin_indices
@@ -97,7 +98,23 @@ class ScreenCurve(BoundedCurve):
             super().paint(painter, option, widget)
             return
         px, py = self._pixel
-        for dx, dy in BOLD_OFFSETS:
+        super().paint(painter, option, widget)  # the first pass, unshifted: it sets the pen and render hints
+        one_path = self._one_path()
+        for dx, dy in BOLD_OFFSETS[1:]:
             painter.translate(dx * px, dy * py)
-            super().paint(painter, option, widget)
+            if one_path:
+                painter.drawPath(self.path)  # what pyqtgraph's paint would stroke, with the same painter state
+            else:
+                super().paint(painter, option, widget)
             painter.translate(-dx * px, -dy * py)
+
+    def _one_path(self) -> bool:
+        """Whether pyqtgraph's paint just stroked ``self.path`` with the pen alone (no fill, shadow or segments).
+
+        Then a shifted pass is that one ``drawPath`` again; pyqtgraph's paint would first check its options,
+        pens and widget again, which costs more than stroking the thinned path.
+        """
+        opts = self.opts
+        pen = opts["pen"]
+        return (self.path is not None and opts["fillLevel"] is None and opts["shadowPen"] is None
+                and pen is not None and pen.style() != Qt.PenStyle.NoPen and not self._shouldUseDrawLineSegments(pen))
