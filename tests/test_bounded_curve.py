@@ -9,8 +9,9 @@ import pyqtgraph as pg
 import pytest
 from PySide6.QtGui import QColor
 
+from springlab.app.drawing import screen_curve
 from springlab.app.drawing.bounded_curve import BoundedCurve
-from springlab.app.drawing.screen_curve import ScreenCurve
+from springlab.app.drawing.screen_curve import ScreenCurve, strokes_one_path
 
 
 @pytest.fixture
@@ -138,12 +139,11 @@ def test_a_bold_curve_paints_the_pixels_of_three_pyqtgraph_passes(plot, qtbot, m
     t = np.linspace(0.0, 2 * np.pi, 400)
     curve.set_samples(1.2 * np.cos(t), 0.9 * np.sin(3 * t))
     qtbot.wait(50)
-    assert curve._one_path()
+    assert strokes_one_path(curve)
     ours = plot.grab().toImage()
-    monkeypatch.setattr(ScreenCurve, "_one_path", lambda self: False)  # every pass through pyqtgraph's paint
+    monkeypatch.setattr(screen_curve, "strokes_one_path", lambda item: False)  # every pass is pyqtgraph's paint
     plot.viewport().update()
     qtbot.wait(50)
     assert plot.grab().toImage() == ours
     curve.setShadowPen(pg.mkPen("w", width=3))  # pyqtgraph then strokes two pens: each pass is its paint
-    monkeypatch.undo()
-    assert not curve._one_path()
+    assert not strokes_one_path(curve)

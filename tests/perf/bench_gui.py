@@ -166,7 +166,7 @@ def bench_constant_slider(app: QApplication, window, count: int = 60) -> tuple[f
 class ThreePassCurve(pg.PlotCurveItem):
     """Bare pyqtgraph's curve, painted as SpringLab paints a bold line: three one-pixel passes.
 
-    Only the paint is SpringLab's (``ScreenCurve.paint``), so the floor draws the same pixels;
+    Only the paint is SpringLab's (``screen_curve.paint_bold``), so the floor draws the same pixels;
     its data, bounds and path are pyqtgraph's own, as a bare program would have them.
     """
 
@@ -175,17 +175,13 @@ class ThreePassCurve(pg.PlotCurveItem):
         self.bold = bold
 
     def paint(self, painter, option, widget) -> None:
-        from springlab.app.drawing.screen_curve import BOLD_OFFSETS
+        from springlab.app.drawing.screen_curve import paint_bold
 
         view = self.getViewBox()
         if not self.bold or view is None:
             super().paint(painter, option, widget)
             return
-        px, py = view.viewPixelSize()
-        for dx, dy in BOLD_OFFSETS:
-            painter.translate(dx * px, dy * py)
-            super().paint(painter, option, widget)
-            painter.translate(-dx * px, -dy * py)
+        paint_bold(self, painter, option, widget, view.viewPixelSize())
 
 
 def bench_floor(app: QApplication, window, thinned: bool) -> float:

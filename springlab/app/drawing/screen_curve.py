@@ -25,7 +25,7 @@ from PySide6.QtCore import Qt
 from springlab.app.drawing.bounded_curve import BoundedCurve
 from springlab.app.drawing.polyline import column_extrema_indices, thin_indices
 
-__all__ = ["ScreenCurve", "MAX_POINTS"]
+__all__ = ["ScreenCurve", "MAX_POINTS", "paint_bold", "strokes_one_path"]
 
 #: Most samples one curve draws, unless told otherwise (about 3 ms a pass with Qt's raster engine).
 MAX_POINTS = 30_000
@@ -94,27 +94,34 @@ class ScreenCurve(BoundedCurve):
         return drawn[np.unique(keep)]
 
     def paint(self, painter, option, widget) -> None:
-        if not self.bold:
+        if self.bold:
+            paint_bold(self, painter, option, widget, self._pixel)
+        else:
             super().paint(painter, option, widget)
-            return
-        px, py = self._pixel
-        super().paint(painter, option, widget)  # the first pass, unshifted: it sets the pen and render hints
-        one_path = self._one_path()
-        for dx, dy in BOLD_OFFSETS[1:]:
-            painter.translate(dx * px, dy * py)
-            if one_path:
-                painter.drawPath(self.path)  # what pyqtgraph's paint would stroke, with the same painter state
-            else:
-                super().paint(painter, option, widget)
-            painter.translate(-dx * px, -dy * py)
 
-    def _one_path(self) -> bool:
-        """Whether pyqtgraph's paint just stroked ``self.path`` with the pen alone (no fill, shadow or segments).
 
-        Then a shifted pass is that one ``drawPath`` again; pyqtgraph's paint would first check its options,
-        pens and widget again, which costs more than stroking the thinned path.
-        """
-        opts = self.opts
-        pen = opts["pen"]
-        return (self.path is not None and opts["fillLevel"] is None and opts["shadowPen"] is None
-                and pen is not None and pen.style() != Qt.PenStyle.NoPen and not self._shouldUseDrawLineSegments(pen))
+def paint_bold(item: pg.PlotCurveItem, painter, option, widget, pixel: tuple[float, float]) -> None:
+    """Paint ``item`` as a bold line: pyqtgraph's paint, then shifted by ``BOLD_OFFSETS`` (``pixel``: one pixel).
+
+    A shifted pass strokes the first pass's path again with the painter as it left it, where pyqtgraph's
+    paint would check its options, pens and widget again at more cost than the stroke; with a fill, a
+    shadow pen or line segments each pass is pyqtgraph's paint.
+    """
+    px, py = pixel
+    pg.PlotCurveItem.paint(item, painter, option, widget)
+    one_path = strokes_one_path(item)
+    for dx, dy in BOLD_OFFSETS[1:]:
+        painter.translate(dx * px, dy * py)
+        if one_path:
+            painter.drawPath(item.path)
+        else:
+            pg.PlotCurveItem.paint(item, painter, option, widget)
+        painter.translate(-dx * px, -dy * py)
+
+
+def strokes_one_path(item: pg.PlotCurveItem) -> bool:
+    """Whether pyqtgraph's paint of ``item`` strokes ``item.path`` with its pen alone (no fill, shadow or segments)."""
+    opts = item.opts
+    pen = opts["pen"]
+    return (item.path is not None and opts["fillLevel"] is None and opts["shadowPen"] is None
+            and pen is not None and pen.style() != Qt.PenStyle.NoPen and not item._shouldUseDrawLineSegments(pen))
