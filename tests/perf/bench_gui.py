@@ -102,11 +102,12 @@ def _median_ms(samples: list[float]) -> float:
     return statistics.median(samples) * 1e3
 
 
-def bench_springlab(app: QApplication) -> tuple[float, object]:
+def bench_springlab(app: QApplication, workspace: str | None = None) -> tuple[float, object]:
+    """A change of b to the repainted window: ``MainWindow()`` as it is built, or arranged as ``workspace``."""
     from springlab.app import MainWindow
     from springlab.model.warm_start import wait_for_kernels
 
-    window = MainWindow()
+    window = MainWindow(workspace=workspace)
     window.show()
     app.processEvents()
     wait_for_kernels(300)  # time the compiled kernels, not their plain-Python runs while numba loads them
@@ -377,7 +378,7 @@ def _capture(app: QApplication, window) -> list[dict]:
                        for label in readout.findChildren(QLabel)},
             "slider": slider.value(),
             "spin": spin.value(),
-            "animation": animation.grab(),
+            "animation": animation.grab() if animation.isVisible() else None,  # a workspace may hide it
         })
     window.state.set_value("b", before)
     app.processEvents()
@@ -600,12 +601,13 @@ def same_content_floor(app: QApplication, window):
         changes.append(show_values)
 
     source_animation = window.findChild(QWidget, "animation_view")
-    animation = QLabel(bare)
-    animation.setFixedSize(source_animation.size())
-    animation.move(source_animation.mapTo(window, QPoint(0, 0)))
-    pixmaps = [variant["animation"] for variant in variants]
-    animation.setPixmap(pixmaps[0])
-    changes.append(lambda k: animation.setPixmap(pixmaps[k]))
+    if source_animation.isVisible():
+        animation = QLabel(bare)
+        animation.setFixedSize(source_animation.size())
+        animation.move(source_animation.mapTo(window, QPoint(0, 0)))
+        pixmaps = [variant["animation"] for variant in variants]
+        animation.setPixmap(pixmaps[0])
+        changes.append(lambda k: animation.setPixmap(pixmaps[k]))
 
     bare.show()
     app.processEvents()
@@ -833,6 +835,9 @@ def main() -> None:
     parser.add_argument("--with-scipy", action="store_true", help="let numba import scipy, as a dev environment does")
     parser.add_argument("--screen", metavar="WxH", type=_screen_size,
                         help="run offscreen on a screen of this size, e.g. 1024x768 (a projector)")
+    parser.add_argument("--workspace", metavar="KEY",
+                        help="arrange the window as this workspace (e.g. phase_plane, the app's first); "
+                             "default: MainWindow() as it is built")
     args = parser.parse_args()
     sys.path.insert(0, str(ROOT))
     with tempfile.TemporaryDirectory() as folder:
@@ -876,7 +881,7 @@ def run(args: argparse.Namespace) -> None:
     from springlab.pg_setup import configure_pyqtgraph
 
     configure_pyqtgraph()  # the app's own drawing options (antialiasing)
-    ours, window = bench_springlab(app)
+    ours, window = bench_springlab(app, args.workspace)
     ours_cpu, ours_change = _recent_ms(FRAME_CPU), _recent_ms(FRAME_CHANGE)
     floor = bench_floor(app, window, thinned=True)
     floor_cpu = _recent_ms(FRAME_CPU)
@@ -885,8 +890,9 @@ def run(args: argparse.Namespace) -> None:
     same = bench_floor_same_content(app, window)
     same_cpu = _recent_ms(FRAME_CPU)
     size, screen = window.size(), app.primaryScreen().size()
-    print(f"window {size.width()}x{size.height()} on a {screen.width()}x{screen.height()} screen, 25x25 field, "
-          f"{len(window.solution) - 1} steps, median of {REPEATS}")
+    layout = f"workspace {args.workspace}" if args.workspace else "MainWindow() as built"
+    print(f"window {size.width()}x{size.height()} ({layout}) on a {screen.width()}x{screen.height()} screen, "
+          f"25x25 field, {len(window.solution) - 1} steps, median of {REPEATS}")
     print(f"{'case':<52}{'median ms':>12}{'CPU ms':>8}{'target':>12}")
     print(f"{'naive: bare pyqtgraph, all samples, 3px pens':<52}{naive:>12.2f}{naive_cpu:>8.2f}{'':>12}")
     print(f"{'floor: bare pyqtgraph, same drawing, no model':<52}{floor:>12.2f}{floor_cpu:>8.2f}{'':>12}")
