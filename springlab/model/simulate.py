@@ -98,9 +98,10 @@ def _check_box(box: Sequence[float] | None) -> np.ndarray:
 
 def _as_floats(name: str, values: object) -> np.ndarray:
     try:
-        return np.array(values, dtype=float, copy=None, ndmin=1)
+        floats = np.asarray(values, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a real number or a sequence of real numbers; got {values!r}") from None
+    return floats.reshape(1) if floats.ndim == 0 else floats
 
 
 #: Up to this many values, a check in Python beats numpy's per-call cost (the window's run is one).

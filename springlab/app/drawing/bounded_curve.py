@@ -77,7 +77,6 @@ class BoundedCurve(pg.PlotCurveItem):
         self._boundingRect = rect = QRectF(left, top, width, height)
         return rect
 
-
     def _pen_padding(self) -> float:
         """``pixelPadding()``, computed again only when a pen is replaced (``setPen`` makes a new one)."""
         pen, shadow = self.opts["pen"], self.opts["shadowPen"]
