@@ -104,19 +104,24 @@ def test_the_rect_grows_with_a_wider_pen_as_pyqtgraphs_does(plot):
     assert curve.boundingRect().contains(pg.PlotCurveItem.boundingRect(curve))
 
 
+def _drawn_bold_curve(plot, qtbot, colour: QColor, antialias: bool) -> ScreenCurve:
+    """A bold curve (a loop crossing itself) drawn in ``plot``."""
+    curve = ScreenCurve(pen=pg.mkPen(colour, width=1), bold=True, antialias=antialias)
+    plot.addItem(curve)
+    curve.attach(plot.getPlotItem().getViewBox())
+    t = np.linspace(0.0, 2 * np.pi, 400)
+    curve.set_samples(1.2 * np.cos(t), 0.9 * np.sin(3 * t))
+    qtbot.wait(50)
+    return curve
+
+
 def test_every_pixel_a_bold_curve_paints_lies_inside_its_rect(plot, qtbot):
     """A rect smaller than the paint leaves trails on screen when the curve moves.
 
     Checked to a pixel's rounding, so it catches a rect short by a pixel or more; the passes'
     exact one-pixel reach is checked in data units by the test above.
     """
-    curve = ScreenCurve(pen=pg.mkPen(QColor(255, 0, 0), width=1), bold=True, antialias=False)
-    view = plot.getPlotItem().getViewBox()
-    plot.addItem(curve)
-    curve.attach(view)
-    t = np.linspace(0.0, 2 * np.pi, 400)
-    curve.set_samples(1.2 * np.cos(t), 0.9 * np.sin(3 * t))
-    qtbot.wait(50)
+    curve = _drawn_bold_curve(plot, qtbot, QColor(255, 0, 0), antialias=False)
     image = plot.grab().toImage()
     red = np.array([[QColor(image.pixel(i, j)).red() > 200 and QColor(image.pixel(i, j)).green() < 80
                      for i in range(image.width())] for j in range(image.height())])
@@ -132,13 +137,7 @@ def test_every_pixel_a_bold_curve_paints_lies_inside_its_rect(plot, qtbot):
 @pytest.mark.parametrize("antialias", [False, True])
 def test_a_bold_curve_paints_the_pixels_of_three_pyqtgraph_passes(plot, qtbot, monkeypatch, antialias):
     """The shifted passes stroke the first pass's path again: the same pixels as pyqtgraph's paint three times."""
-    curve = ScreenCurve(pen=pg.mkPen(QColor(0, 90, 200), width=1), bold=True, antialias=antialias)
-    view = plot.getPlotItem().getViewBox()
-    plot.addItem(curve)
-    curve.attach(view)
-    t = np.linspace(0.0, 2 * np.pi, 400)
-    curve.set_samples(1.2 * np.cos(t), 0.9 * np.sin(3 * t))
-    qtbot.wait(50)
+    curve = _drawn_bold_curve(plot, qtbot, QColor(0, 90, 200), antialias=antialias)
     assert strokes_one_path(curve)
     ours = plot.grab().toImage()
     monkeypatch.setattr(screen_curve, "strokes_one_path", lambda item: False)  # every pass is pyqtgraph's paint
