@@ -105,7 +105,8 @@ def paint_bold(item: pg.PlotCurveItem, painter, option, widget, pixel: tuple[flo
 
     A shifted pass strokes the first pass's path again with the painter as it left it, where pyqtgraph's
     paint would check its options, pens and widget again at more cost than the stroke; with a fill, a
-    shadow pen or line segments each pass is pyqtgraph's paint.
+    shadow pen or line segments each pass is pyqtgraph's paint. ``path`` and ``_shouldUseDrawLineSegments``
+    are pyqtgraph internals: ``tests/test_bounded_curve.py`` fails if a release renames them.
     """
     px, py = pixel
     pg.PlotCurveItem.paint(item, painter, option, widget)
