@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from gui import settle
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
-from PySide6.QtGui import QAction, QMouseEvent
-from PySide6.QtWidgets import QApplication, QPushButton
+from PySide6.QtGui import QAction, QHelpEvent, QMouseEvent
+from PySide6.QtWidgets import QApplication, QPushButton, QToolTip
 
 from springlab.app.state.presets import find_preset
 from springlab.app.state.seeds import MAX_SEEDS
@@ -69,10 +69,10 @@ def test_click_adds_a_trajectory_from_the_clicked_point(qtbot, window):
         xs, vs = layer.curves[seed.id].samples
         assert abs(xs[0] - x) <= px and abs(vs[0] - v) <= py
         assert xs[0] == seed.x0 and vs[0] == seed.v0  # the trajectory starts exactly at the seed
-        colours.add(layer.curves[seed.id].opts["pen"].color().name())
+        colours.add(layer.curves[seed.id].pen.color().name())
         # ... and its x(t) is in the time plot in the same colour
         time_curve = window.time_plot.seed_layer.curves[seed.id]
-        assert time_curve.opts["pen"].color() == layer.curves[seed.id].opts["pen"].color()
+        assert time_curve.pen.color() == layer.curves[seed.id].pen.color()
         np.testing.assert_array_equal(time_curve.samples[1], xs)
     assert len(colours) == 4  # three seeds and the main trajectory, all different
 
@@ -166,8 +166,13 @@ def test_hide_and_select(qtbot, window):
     assert second.id in window.phase_plot.seed_layer.curves
     window.seed_panel.table.selectRow(1)
     assert window.seeds.selected_id == second.id
-    assert window.phase_plot.seed_layer.curves[second.id].bold
-    assert window.time_plot.seed_layer.curves[second.id].zValue() > window.time_plot.curve.zValue() - 10
+    assert window.phase_plot.seed_layer.is_bold(second.id)
+    layer = window.time_plot.seed_layer
+    assert layer.is_on_top(second.id) and layer.over.zValue() > window.time_plot.curve.zValue()
+    window.seed_panel.table.item(0, 0).setCheckState(Qt.CheckState.Checked)
+    settle(qtbot, window)
+    assert not layer.is_on_top(first.id) and layer.under.zValue() < window.time_plot.curve.zValue()
+    assert layer.under.opacity() < 1.0 and not layer.is_bold(first.id)  # the others fade while one is selected
 
 
 def test_palette_runs_out_into_dash_styles(qtbot, window):
@@ -176,7 +181,7 @@ def test_palette_runs_out_into_dash_styles(qtbot, window):
     for i in range(len(LIGHT.seed_colours) + 1):
         window.seeds.add(0.1 * i, 0.2)
     settle(qtbot, window)
-    pens = [window.phase_plot.seed_layer.curves[s.id].opts["pen"] for s in window.seeds]
+    pens = [window.phase_plot.seed_layer.curves[s.id].pen for s in window.seeds]
     first = pens[: len(LIGHT.seed_colours)]
     assert len({p.color().name() for p in first}) == len(first)
     assert pens[-1].color() == pens[0].color() and pens[-1].style() != pens[0].style()
@@ -192,7 +197,17 @@ def test_stop_rules_are_visible(qtbot, window):
     box = window.phase_plot.escape_box()
     assert not (box[0] <= run.x[-1] <= box[1] and box[2] <= run.v[-1] <= box[3])
     assert "left the region" in window.seed_panel.table.item(0, 4).text()
-    assert window.phase_plot.seed_layer.curves[seed.id].toolTip() == run.stop_reason
+    # the pointer on the seed's curve (in view, away from its start marker) shows why it stopped
+    viewport, curve = window.phase_plot.viewport(), window.phase_plot.seed_layer.curves[seed.id]
+    start = to_pixel(window, seed.x0, seed.v0)
+    pixel = next(p for p in (to_pixel(window, curve.x[k], curve.y[k]) for k in curve.drawn)
+                 if viewport.rect().contains(p) and (p - start).manhattanLength() > 30)
+    qtbot.wait(40)  # pyqtgraph's scene acts on one pointer move in so many milliseconds
+    none, no_key = Qt.MouseButton.NoButton, Qt.KeyboardModifier.NoModifier
+    move = QMouseEvent(QEvent.Type.MouseMove, QPointF(pixel), QPointF(viewport.mapToGlobal(pixel)), none, none, no_key)
+    QApplication.sendEvent(viewport, move)
+    QApplication.sendEvent(viewport, QHelpEvent(QEvent.Type.ToolTip, pixel, viewport.mapToGlobal(pixel)))
+    assert QToolTip.text() == run.stop_reason
 
 
 def test_seed_limit(qtbot, window):

@@ -21,7 +21,7 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QRectF
 
-__all__ = ["BoundedCurve"]
+__all__ = ["BoundedCurve", "finite_extent"]
 
 
 class BoundedCurve(pg.PlotCurveItem):
@@ -41,7 +41,7 @@ class BoundedCurve(pg.PlotCurveItem):
     def data_extent(self) -> tuple[float, ...]:
         """(x min, x max, y min, y max) over the finite samples, ``()`` where an axis has none."""
         if self._extent is None:
-            self._extent = _finite_extent(self.xData, self.yData)
+            self._extent = finite_extent(self.xData, self.yData)
         return self._extent
 
     def _plain(self) -> bool:
@@ -86,7 +86,7 @@ class BoundedCurve(pg.PlotCurveItem):
         return cached[2]
 
 
-def _finite_extent(x: np.ndarray | None, y: np.ndarray | None) -> tuple[float, ...]:
+def finite_extent(x: np.ndarray | None, y: np.ndarray | None) -> tuple[float, ...]:
     """The extent of the finite samples along each axis (NaN breaks and infinities left out), or ``()``."""
     if x is None or y is None or len(x) == 0 or len(y) == 0:
         return ()

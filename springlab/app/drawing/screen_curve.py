@@ -25,7 +25,7 @@ from PySide6.QtCore import Qt
 from springlab.app.drawing.bounded_curve import BoundedCurve
 from springlab.app.drawing.polyline import column_extrema_indices, thin_indices
 
-__all__ = ["ScreenCurve", "MAX_POINTS", "paint_bold", "strokes_one_path"]
+__all__ = ["ScreenCurve", "MAX_POINTS", "BOLD_OFFSETS", "paint_bold", "screen_indices", "strokes_one_path"]
 
 #: Most samples one curve draws, unless told otherwise (about 3 ms a pass with Qt's raster engine).
 MAX_POINTS = 30_000
@@ -80,18 +80,7 @@ class ScreenCurve(BoundedCurve):
         self.setData(x[self.drawn], y[self.drawn], skipFiniteCheck=self.finite)
 
     def _thinned(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-        if self.increasing:
-            columns = column_extrema_indices(x, y, self._pixel[0])
-            return columns[thin_indices(x[columns], y[columns], self._pixel, self.min_px)]
-        step = self.min_px
-        drawn = thin_indices(x, y, self._pixel, step)
-        for _ in range(4):  # the count falls about as fast as the step grows
-            if len(drawn) <= self.max_points:
-                return drawn
-            step *= 1.1 * len(drawn) / self.max_points
-            drawn = thin_indices(x, y, self._pixel, step)
-        keep = np.linspace(0, len(drawn) - 1, self.max_points).round().astype(np.int64)
-        return drawn[np.unique(keep)]
+        return screen_indices(x, y, self._pixel, self.min_px, self.increasing, self.max_points)
 
     def paint(self, painter, option, widget) -> None:
         if self.bold:
@@ -126,3 +115,24 @@ def strokes_one_path(item: pg.PlotCurveItem) -> bool:
     pen = opts["pen"]
     return (item.path is not None and opts["fillLevel"] is None and opts["shadowPen"] is None
             and pen is not None and pen.style() != Qt.PenStyle.NoPen and not item._shouldUseDrawLineSegments(pen))
+
+
+def screen_indices(x: np.ndarray, y: np.ndarray, pixel: tuple[float, float], min_px: float,
+                   increasing: bool = False, max_points: int = MAX_POINTS) -> np.ndarray:
+    """Indices of the samples a curve draws at ``pixel`` (the view's pixel size in data units).
+
+    Samples ``min_px`` apart on screen; over an increasing ``x``, first the
+    samples that set each pixel column; otherwise at most ``max_points``.
+    """
+    if increasing:
+        columns = column_extrema_indices(x, y, pixel[0])
+        return columns[thin_indices(x[columns], y[columns], pixel, min_px)]
+    step = min_px
+    drawn = thin_indices(x, y, pixel, step)
+    for _ in range(4):  # the count falls about as fast as the step grows
+        if len(drawn) <= max_points:
+            return drawn
+        step *= 1.1 * len(drawn) / max_points
+        drawn = thin_indices(x, y, pixel, step)
+    keep = np.linspace(0, len(drawn) - 1, max_points).round().astype(np.int64)
+    return drawn[np.unique(keep)]

@@ -1,19 +1,21 @@
-"""Draw seeded trajectories in a plot: one curve per seed, styled by its palette slot.
+"""Draw seeded trajectories in a plot, each in the colour of its palette slot.
 
 Colours come from the theme's colour-blind-safe palette, where a style slot is
 the same colour family in every theme (so a seed keeps its family when the
 theme changes); once every colour is taken, styles repeat the colours with
-another dash pattern. The selected seed is drawn on top and wider.
+another dash pattern. The selected seed is drawn on top and bold, the others
+faded. All seeds but the selected one are one item (``CurveBundle``), which
+costs a fifth less per frame with 20 seeds than a curve item each.
 """
 
 from __future__ import annotations
 
 import pyqtgraph as pg
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QColor
+from PySide6.QtGui import QColor, QPen
 
 from springlab.app.compute.seed_runs import SeedRun
-from springlab.app.drawing.screen_curve import ScreenCurve
+from springlab.app.drawing.curve_bundle import CurveBundle, Polyline
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.seeds import Seed
 
@@ -38,17 +40,28 @@ def seed_dash(theme: Theme, style: int) -> Qt.PenStyle:
 
 
 class SeedLayer:
-    """The seeds' curves (and, in the phase plane, their start markers) in one plot."""
+    """The seeds' curves (and, in the phase plane, their start markers) in one plot.
+
+    ``curves`` holds each shown seed's line (its samples, pen and tooltip, the
+    reason it stopped); ``under`` draws all but the selected seed, ``over``
+    the selected one, above the main curve.
+    """
 
     def __init__(self, plot: pg.PlotWidget, axes: str, theme: Theme) -> None:
         self._plot = plot
-        self._view = plot.getPlotItem().getViewBox()
         self._axes = axes  # "phase": (x, v); "time": (t, x)
         self.theme = theme
-        self.curves: dict[int, ScreenCurve] = {}
+        self.curves: dict[int, Polyline] = {}
         self._seeds: dict[int, Seed] = {}
-        self._styled: dict[int, tuple] = {}  # what each curve was last styled with
+        self._pens: dict[tuple, QPen] = {}  # by (theme, style): a parameter change makes no pen
         self.selected_id: int | None = None
+        view = plot.getPlotItem().getViewBox()
+        self.under = CurveBundle(min_px=2.5, increasing=axes == "time")
+        self.over = CurveBundle(min_px=2.5, increasing=axes == "time", bold=True)
+        for bundle, z in ((self.under, 5), (self.over, 12)):
+            bundle.setZValue(z)
+            bundle.attach(view)
+            plot.addItem(bundle)
         self.starts = pg.ScatterPlotItem(size=11, symbol="o") if axes == "phase" else None
         self._starts_key: tuple | None = None  # what the start markers show, and how
         if self.starts is not None:
@@ -56,28 +69,17 @@ class SeedLayer:
             plot.addItem(self.starts)
 
     def show(self, seeds: tuple[Seed, ...], runs: dict[int, SeedRun]) -> None:
-        """Draw ``runs`` (of the visible ``seeds``); remove curves of seeds that are gone."""
+        """Draw ``runs`` (of the visible ``seeds``) instead of the curves before."""
         self._seeds = {seed.id: seed for seed in seeds}
-        for seed_id in list(self.curves):
-            if seed_id not in runs:
-                self._plot.removeItem(self.curves.pop(seed_id))
-                self._styled.pop(seed_id, None)
+        phase = self._axes == "phase"
+        self.curves = {
+            seed_id: Polyline(run.x, run.v, self._pen(self._seeds[seed_id].style), run.stop_reason) if phase
+            else Polyline(run.t, run.x, self._pen(self._seeds[seed_id].style), run.stop_reason)
+            for seed_id, run in runs.items()
+        }
         share = max(MIN_POINTS_PER_SEED, DRAWN_POINTS_BUDGET // max(1, len(runs)))
-        for seed_id, run in runs.items():
-            curve = self.curves.get(seed_id)
-            if curve is None:
-                curve = ScreenCurve(min_px=2.5, bold=False, increasing=self._axes == "time")
-                curve.attach(self._view)
-                self._plot.addItem(curve)
-                self.curves[seed_id] = curve
-            curve.max_points = share
-            if self._axes == "phase":
-                curve.set_samples(run.x, run.v)
-            else:
-                curve.set_samples(run.t, run.x)
-            if curve.toolTip() != run.stop_reason:
-                curve.setToolTip(run.stop_reason)
-        self.restyle()
+        self.under.max_points = self.over.max_points = share
+        self._place()
         if self.starts is not None:
             shown = [self._seeds[i] for i in runs]
             key = (self.theme, tuple((s.id, s.x0, s.v0, s.style) for s in shown))
@@ -93,20 +95,38 @@ class SeedLayer:
             )
 
     def restyle(self, theme: Theme | None = None, selected_id: int | None = ...) -> None:
+        """Draw in ``theme`` and with ``selected_id`` (None: no seed) on top; either may stay as it is."""
         if theme is not None:
             self.theme = theme
+            for seed_id, curve in self.curves.items():
+                curve.pen = self._pen(self._seeds[seed_id].style)
+            self.under.restyled()
+            self.over.restyled()
         if selected_id is not ...:
             self.selected_id = selected_id
-        few = len(self.curves) <= BOLD_LIMIT
-        for seed_id, curve in self.curves.items():
-            seed = self._seeds[seed_id]
-            selected = seed_id == self.selected_id
-            key = (self.theme.name, seed.style, selected, self.selected_id is None, few)
-            if self._styled.get(seed_id) == key:
-                continue  # restyling every frame would cost more than drawing
-            self._styled[seed_id] = key
-            curve.bold = selected or (self.selected_id is None and few)
-            colour, dash = seed_colour(self.theme, seed.style), seed_dash(self.theme, seed.style)
-            curve.setPen(pg.mkPen(colour, width=1, style=dash))
-            curve.setZValue(12 if selected else 5)
-            curve.setOpacity(1.0 if selected or self.selected_id is None else 0.45)
+        self._place()
+
+    def is_bold(self, seed_id: int) -> bool:
+        """Whether the seed's curve is drawn bold: the selected one, or all while few and none is selected."""
+        bundle = self.over if seed_id in self.over.lines else self.under
+        return seed_id in bundle.lines and bundle.bold
+
+    def is_on_top(self, seed_id: int) -> bool:
+        """Whether the seed's curve is drawn above the main curve (the selected seed is)."""
+        return seed_id in self.over.lines
+
+    def _place(self) -> None:
+        """The selected seed in ``over``, the rest in ``under``: bold while few, faded while one is selected."""
+        selected = self.selected_id if self.selected_id in self.curves else None
+        self.under.bold = self.selected_id is None and len(self.curves) <= BOLD_LIMIT
+        self.under.setOpacity(1.0 if self.selected_id is None else 0.45)
+        self.under.set_lines({i: curve for i, curve in self.curves.items() if i != selected})
+        self.over.set_lines({selected: self.curves[selected]} if selected is not None else {})
+
+    def _pen(self, style: int) -> QPen:
+        key = (self.theme.name, style)
+        pen = self._pens.get(key)
+        if pen is None:
+            pen = self._pens[key] = pg.mkPen(seed_colour(self.theme, style), width=1,
+                                             style=seed_dash(self.theme, style))
+        return pen
