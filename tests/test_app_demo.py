@@ -426,17 +426,23 @@ def test_plots_are_cached_only_while_playing(qtbot, window):
     from PySide6.QtGui import QPixmapCache
     from PySide6.QtWidgets import QGraphicsItem
 
-    for k in range(15):  # enough items that their pixmaps outgrow the default cache
+    for k in range(15):
         window.seeds.add(-1.5 + 0.2 * k, 0.5)
     settle(qtbot, window)
-    limit = QPixmapCache.cacheLimit()
-    curve = window.phase_plot.trajectory
-    window.demo.clock.play()
-    assert curve.cacheMode() == QGraphicsItem.CacheMode.DeviceCoordinateCache
-    assert window.demo.cursors.dots[0].cacheMode() == QGraphicsItem.CacheMode.NoCache
-    assert QPixmapCache.cacheLimit() > limit
-    window.demo.clock.pause()
-    assert curve.cacheMode() == QGraphicsItem.CacheMode.NoCache and QPixmapCache.cacheLimit() == limit
+    default = QPixmapCache.cacheLimit()
+    limit = 1024  # [KiB]: less than the plots need, as the default 10 MiB is on a large screen
+    QPixmapCache.setCacheLimit(limit)
+    try:
+        curve = window.phase_plot.trajectory
+        window.demo.clock.play()
+        assert curve.cacheMode() == QGraphicsItem.CacheMode.DeviceCoordinateCache
+        assert window.demo.cursors.dots[0].cacheMode() == QGraphicsItem.CacheMode.NoCache
+        assert window.phase_plot.seed_layer.under.cacheMode() == QGraphicsItem.CacheMode.DeviceCoordinateCache
+        assert QPixmapCache.cacheLimit() > limit
+        window.demo.clock.pause()
+        assert curve.cacheMode() == QGraphicsItem.CacheMode.NoCache and QPixmapCache.cacheLimit() == limit
+    finally:
+        QPixmapCache.setCacheLimit(default)
 
 
 def test_the_playback_label_shows_the_duration_before_playing(qtbot, window):
