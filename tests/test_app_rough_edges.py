@@ -303,6 +303,25 @@ def test_the_stopped_column_is_as_wide_as_its_reasons(qtbot, window):
     assert table.columnWidth(4) >= table.sizeHintForColumn(4)
 
 
+def test_new_reasons_reach_the_table_in_one_change_sized_to_fit(qtbot, window):
+    """The column sizes itself to its contents on every change of the model: one per row cost seconds."""
+    window.state.update(k=-1.0, b=0.0)  # a saddle: every seed leaves the region, when depends on b
+    for k in range(6):
+        window.seeds.add(0.2 + 0.1 * k, 0.1, "both")
+    settle(qtbot, window)
+    table = window.seed_panel.table
+    before = [table.item(row, 4).text() for row in range(6)]
+    changes = []
+    table.model().dataChanged.connect(lambda *args: changes.append(args))
+    window.state.set_value("b", 0.4)
+    settle(qtbot, window)
+    after = [table.item(row, 4).text() for row in range(6)]
+    assert after == [window.seed_runs[seed.id].stop_reason for seed in window.seeds]
+    assert sum(a != b for a, b in zip(after, before, strict=True)) > 1
+    assert len(changes) == 1
+    assert table.columnWidth(4) >= max(table.fontMetrics().horizontalAdvance(text) for text in after)
+
+
 
 def test_the_guide_and_export_dialogs_reject_on_cancel(qtbot, window):
     for dialog, button in ((show_guide(window), "Close"), (ExportDialog(window), "Cancel")):

@@ -31,6 +31,8 @@ from springlab.app.views.seed_layer import seed_colour
 __all__ = ["SeedPanel"]
 
 COLUMNS = ("", "x₀ [m]", "v₀ [m/s]", "direction", "stopped")
+#: The column that says why each trajectory stopped.
+STOPPED_COLUMN = COLUMNS.index("stopped")
 #: Rows of the table always in view, at every zoom: past them the dock scrolls, not the table away.
 LEAST_ROWS = 1
 
@@ -151,14 +153,21 @@ class SeedPanel(QWidget):
     def set_runs(self, runs: dict[int, SeedRun]) -> None:
         """Show why each trajectory stopped."""
         self._runs = runs
-        for row in range(self.table.rowCount()):
-            item = self.table.item(row, 4)
-            run = runs.get(item.data(Qt.ItemDataRole.UserRole)) if item is not None else None
-            text = run.stop_reason if run is not None else "hidden"
-            if item.text() != text:
-                with QSignalBlocker(self.table):
+        model = self.table.model()
+        changed = []
+        with QSignalBlocker(model):  # the columns fit their contents: one change per row would size them per row
+            for row in range(self.table.rowCount()):
+                item = self.table.item(row, STOPPED_COLUMN)
+                run = runs.get(item.data(Qt.ItemDataRole.UserRole)) if item is not None else None
+                text = run.stop_reason if run is not None else "hidden"
+                if item.text() != text:
                     item.setText(text)
                     item.setToolTip(text)
+                    changed.append(row)
+        if changed:
+            with QSignalBlocker(self.table):
+                first, last = model.index(changed[0], STOPPED_COLUMN), model.index(changed[-1], STOPPED_COLUMN)
+                model.dataChanged.emit(first, last)
 
     def refresh(self) -> None:
         with QSignalBlocker(self.table):
@@ -173,7 +182,7 @@ class SeedPanel(QWidget):
                          QTableWidgetItem(seed.direction), QTableWidgetItem("")]
                 for column, item in enumerate(cells):
                     item.setData(Qt.ItemDataRole.UserRole, seed.id)
-                    if column in (3, 4):
+                    if column in (COLUMNS.index("direction"), STOPPED_COLUMN):
                         item.setFlags(item.flags() & ~Qt.ItemFlag.ItemIsEditable)
                     if not seed.visible:
                         item.setForeground(QBrush(QColor("#808080")))
