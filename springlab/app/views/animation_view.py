@@ -117,7 +117,7 @@ class AnimationView(QGraphicsView):
         self._sized_for: float | None = None  # the m the block is drawn for
         self._damper_drawn_for: tuple[float, float] | None = None  # the dashpot's (height, block side)
         self._damper_pens: tuple | None = None  # the dashpot's pen colour and style
-        self._damper_fluid: int | None = None  # and its fluid's colour with alpha
+        self._damper_fluid: tuple[int, int] | None = None  # and its fluid's colour and alpha
         self.metres_per_reach = 1.0
         self.force_scale = 0.0
         self._force_top: tuple[tuple, float] | None = None  # (what the driving and the run were, largest |F|)
@@ -258,10 +258,11 @@ class AnimationView(QGraphicsView):
             self.cylinder.setPen(_pen(self._damper_colour, 2, style))
             self.piston.setPen(_pen(self._damper_colour, 2.5, style))
             self.fluid.setPen(QPen(Qt.PenStyle.NoPen))
-        fluid = QColor(self._damper_colour)
-        fluid.setAlpha(int(50 + 110 * min(abs(b) / 3.0, 1.0)))  # a more viscous fluid for a larger |b|
-        if fluid.rgba() != self._damper_fluid:
-            self._damper_fluid = fluid.rgba()
+        alpha = int(50 + 110 * min(abs(b) / 3.0, 1.0))  # a more viscous fluid for a larger |b|
+        if (pens[0], alpha) != self._damper_fluid:
+            self._damper_fluid = (pens[0], alpha)
+            fluid = QColor(self._damper_colour)
+            fluid.setAlpha(alpha)
             self.fluid.setBrush(QBrush(fluid))
 
     # -- data in ----------------------------------------------------------
