@@ -23,6 +23,7 @@ from PySide6.QtGui import QPainter, QPainterPath, QPen
 
 from springlab.app.drawing.bounded_curve import finite_extent
 from springlab.app.drawing.screen_curve import BOLD_OFFSETS, MAX_POINTS, screen_indices
+from springlab.app.drawing.view_scale import same_scale, scale_watch
 
 __all__ = ["Polyline", "CurveBundle", "HOVER_PX"]
 
@@ -86,39 +87,46 @@ class CurveBundle(pg.GraphicsObject):
             self._geometry_changed()
 
     def attach(self, view: pg.ViewBox) -> None:
-        """Thin again whenever ``view`` changes range or size."""
+        """Thin again whenever ``view`` changes scale (``scale_watch``)."""
         self._view = view
-        view.sigRangeChanged.connect(self.refresh)
-        view.sigResized.connect(self.refresh)
+        scale_watch(view).connect(self.refresh)
 
     def set_lines(self, lines: Mapping[Hashable, Polyline]) -> None:
         """Draw ``lines`` (painted in their order) instead of the lines before."""
+        if not lines and not self.lines:
+            return  # most plots have no seeds: every change would pay a geometry change for nothing
         self.lines = dict(lines)
-        self._layout(force=False)
+        self._layout(replaced=True)
 
     def restyled(self) -> None:
         """Repaint after the lines' pens were replaced."""
         self._geometry_changed()
 
-    def refresh(self, *_args) -> None:
-        """Thin every line again at the view's current scale."""
-        self._layout(force=True)
+    def refresh(self) -> None:
+        """Thin the lines again where the view's scale is not the one they were thinned at."""
+        if self.lines:
+            self._layout(replaced=False)
 
-    def _layout(self, force: bool) -> None:
+    def _layout(self, replaced: bool) -> None:
         pixel = self._view.viewPixelSize() if self._view is not None else (0.0, 0.0)
-        scale = (pixel, self.max_points)
         low_x = low_y = math.inf
         high_x = high_y = -math.inf
+        thinned = False
         for line in self.lines.values():
-            if force or line.scale != scale:
+            scale = line.scale
+            if scale is None or scale[1] != self.max_points or not same_scale(pixel, scale[0]):
                 _thin(line, pixel, self.min_px, self.increasing, self.max_points)
-                line.scale = scale
+                line.scale = (pixel, self.max_points)
+                thinned = True
             if line.extent:
                 x0, x1, y0, y1 = line.extent
                 low_x, high_x, low_y, high_y = min(low_x, x0), max(high_x, x1), min(low_y, y0), max(high_y, y1)
+        if not (replaced or thinned):
+            return  # a pan: the same paths, and the bounds in data units stay
         self._pixel = pixel
         self._extent = (low_x, high_x, low_y, high_y) if low_x <= high_x else ()
-        self.setVisible(bool(self.lines))
+        if self.isVisible() != bool(self.lines):
+            self.setVisible(bool(self.lines))  # through pyqtgraph's itemChange: not free
         self._geometry_changed()
         self.informViewBoundsChanged()
 

@@ -24,6 +24,7 @@ from PySide6.QtCore import Qt
 
 from springlab.app.drawing.bounded_curve import BoundedCurve
 from springlab.app.drawing.polyline import column_extrema_indices, thin_indices
+from springlab.app.drawing.view_scale import same_scale, scale_watch
 
 __all__ = ["ScreenCurve", "MAX_POINTS", "BOLD_OFFSETS", "paint_bold", "screen_indices", "strokes_one_path"]
 
@@ -56,6 +57,7 @@ class ScreenCurve(BoundedCurve):
         self.drawn = np.empty(0, dtype=np.int64)
         self._view: pg.ViewBox | None = None
         self._pixel = (0.0, 0.0)
+        self._thinned_for: tuple = (None, None, None)  # (pixel size, x, y) of the last thinning
 
     @property
     def extra_px(self) -> float:
@@ -63,21 +65,30 @@ class ScreenCurve(BoundedCurve):
         return 1.0 if self.bold else 0.0
 
     def attach(self, view: pg.ViewBox) -> None:
-        """Re-thin whenever ``view`` changes range or size."""
+        """Re-thin whenever ``view`` changes scale (``scale_watch``)."""
         self._view = view
-        view.sigRangeChanged.connect(self.refresh)
-        view.sigResized.connect(self.refresh)
+        scale_watch(view).connect(self._rescaled)
 
     def set_samples(self, x: np.ndarray, y: np.ndarray) -> None:
         """Replace the samples (finite by the model's contract, unless ``finite`` is off) and draw them."""
         self.samples = (x, y)
         self.refresh()
 
-    def refresh(self, *_args) -> None:
+    def refresh(self) -> None:
+        """Thin the samples at the view's current scale and draw them."""
         x, y = self.samples
         self._pixel = self._view.viewPixelSize() if self._view is not None else (0.0, 0.0)
+        self._thinned_for = (self._pixel, x, y)
         self.drawn = self._thinned(x, y)
         self.setData(x[self.drawn], y[self.drawn], skipFiniteCheck=self.finite)
+
+    def _rescaled(self) -> None:
+        """The view moved or resized: thin again, unless these samples are thinned at this scale (a pan)."""
+        x, y = self.samples
+        pixel, thinned_x, thinned_y = self._thinned_for
+        if thinned_x is x and thinned_y is y and same_scale(self._view.viewPixelSize(), pixel):
+            return
+        self.refresh()
 
     def _thinned(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         return screen_indices(x, y, self._pixel, self.min_px, self.increasing, self.max_points)

@@ -32,6 +32,7 @@ from springlab.app.drawing.plot_style import (
 )
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
+from springlab.app.drawing.view_scale import held
 from springlab.app.state.limits import FIELD_DENSITY_RANGE
 from springlab.app.views.manifold_layer import ManifoldLayer
 from springlab.app.views.pendulum_drawing import is_pendulum
@@ -180,10 +181,11 @@ class PhasePlot(pg.PlotWidget):
     def show_frame(self, frame: Frame) -> None:
         """Draw a computed frame: its options, the main trajectory, the field and the seeds."""
         state = frame.state
-        label_axes(self, *(ANGLE_AXES if is_pendulum(state.oscillator) else PHASE_AXES))
-        self.set_options(state.phase, frame.field_time)
-        self.show_solution(state.oscillator, frame.solution, state.run, frame.cap)
-        self.show_seeds(state.seeds, frame.seed_runs)
+        with held(self):  # the range follows the new run before the curves get it: thin them once, after
+            label_axes(self, *(ANGLE_AXES if is_pendulum(state.oscillator) else PHASE_AXES))
+            self.set_options(state.phase, frame.field_time)
+            self.show_solution(state.oscillator, frame.solution, state.run, frame.cap)
+            self.show_seeds(state.seeds, frame.seed_runs)
 
     def show_seeds(self, seeds, runs: dict[int, SeedRun]) -> None:
         self._runs = runs

@@ -119,7 +119,9 @@ class SeedLayer:
         """The selected seed in ``over``, the rest in ``under``: bold while few, faded while one is selected."""
         selected = self.selected_id if self.selected_id in self.curves else None
         self.under.bold = self.selected_id is None and len(self.curves) <= BOLD_LIMIT
-        self.under.setOpacity(1.0 if self.selected_id is None else 0.45)
+        opacity = 1.0 if self.selected_id is None else 0.45
+        if self.under.opacity() != opacity:
+            self.under.setOpacity(opacity)  # through pyqtgraph's itemChange: not free
         self.under.set_lines({i: curve for i, curve in self.curves.items() if i != selected})
         self.over.set_lines({selected: self.curves[selected]} if selected is not None else {})
 
