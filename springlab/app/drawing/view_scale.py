@@ -12,8 +12,7 @@ scale by then have nothing to do.
 from __future__ import annotations
 
 import weakref
-from collections.abc import Callable, Iterator
-from contextlib import ExitStack, contextmanager
+from collections.abc import Callable
 
 import pyqtgraph as pg
 
@@ -23,7 +22,7 @@ _WATCHES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 class ScaleWatch:
-    """Calls its listeners when the view's range or size changes, or once after a hold if it changed meanwhile."""
+    """Calls its listeners when the view's range or size changes; held (``with watch:``), once after the hold."""
 
     def __init__(self, view: pg.ViewBox) -> None:
         self._listeners: list[weakref.WeakMethod] = []  # a curve removed from the plot is not kept alive
@@ -48,17 +47,16 @@ class ScaleWatch:
                 listener()
         self._listeners = alive
 
-    @contextmanager
-    def held(self) -> Iterator[None]:
-        """Within the block, changes are noted; after it the listeners hear of them once."""
+    def __enter__(self) -> ScaleWatch:
+        """Hold: within the block, changes are noted; after it the listeners hear of them once."""
         self._holds += 1
-        try:
-            yield
-        finally:
-            self._holds -= 1
-            if not self._holds and self._pending:
-                self._pending = False
-                self._changed()
+        return self
+
+    def __exit__(self, *_exc) -> None:
+        self._holds -= 1
+        if not self._holds and self._pending:
+            self._pending = False
+            self._changed()
 
 
 def scale_watch(view: pg.ViewBox) -> ScaleWatch:
@@ -69,13 +67,9 @@ def scale_watch(view: pg.ViewBox) -> ScaleWatch:
     return watch
 
 
-@contextmanager
-def held(*plots: pg.PlotWidget) -> Iterator[None]:
-    """Hold the scale watches of ``plots``' views for the block (a redraw)."""
-    with ExitStack() as stack:
-        for plot in plots:
-            stack.enter_context(scale_watch(plot.getPlotItem().getViewBox()).held())
-        yield
+def held(plot: pg.PlotWidget) -> ScaleWatch:
+    """The scale watch of ``plot``'s view, to hold for a block (a redraw): ``with held(plot): ...``."""
+    return scale_watch(plot.getPlotItem().getViewBox())
 
 
 def same_scale(a: tuple[float, float], b: tuple[float, float] | None) -> bool:

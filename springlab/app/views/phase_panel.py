@@ -32,7 +32,7 @@ from springlab.app.drawing.plot_style import (
 )
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
-from springlab.app.drawing.view_scale import held
+from springlab.app.drawing.view_scale import scale_watch
 from springlab.app.state.limits import FIELD_DENSITY_RANGE
 from springlab.app.views.manifold_layer import ManifoldLayer
 from springlab.app.views.pendulum_drawing import is_pendulum
@@ -102,6 +102,7 @@ class PhasePlot(pg.PlotWidget):
         self._start: tuple[float, float] | None = None  # what start_marker shows
         self._equilibria_key: tuple | None = None  # what equilibrium_markers show, and how
         view = self.getPlotItem().getViewBox()
+        self._scale = scale_watch(view)  # held while a frame is drawn
 
         self.field = BoundedCurve(connect="pairs")
         self.field.setZValue(-10)
@@ -181,7 +182,7 @@ class PhasePlot(pg.PlotWidget):
     def show_frame(self, frame: Frame) -> None:
         """Draw a computed frame: its options, the main trajectory, the field and the seeds."""
         state = frame.state
-        with held(self):  # the range follows the new run before the curves get it: thin them once, after
+        with self._scale:  # the range follows the new run before the curves get it: thin them once, after
             label_axes(self, *(ANGLE_AXES if is_pendulum(state.oscillator) else PHASE_AXES))
             self.set_options(state.phase, frame.field_time)
             self.show_solution(state.oscillator, frame.solution, state.run, frame.cap)
@@ -223,12 +224,18 @@ class PhasePlot(pg.PlotWidget):
 
     def set_options(self, phase, field_time: float) -> None:
         """Show the phase-plane options of a ``PhaseOptions`` value, the field drawn at ``field_time``; draw once."""
-        self.field_visible, self.field_scaled = bool(phase.field), bool(phase.scaled)
-        self.density = int(min(max(phase.density, FIELD_DENSITY_RANGE[0]), FIELD_DENSITY_RANGE[1]))
-        self.show_nullclines, self.show_equilibria = bool(phase.nullclines), bool(phase.equilibria)
-        self.show_manifolds = bool(phase.manifolds)
-        self.field_time = float(field_time)
+        options = (bool(phase.field), bool(phase.scaled),
+                   int(min(max(phase.density, FIELD_DENSITY_RANGE[0]), FIELD_DENSITY_RANGE[1])),
+                   bool(phase.nullclines), bool(phase.equilibria), bool(phase.manifolds), float(field_time))
+        if options == self._options():
+            return  # a parameter change keeps them: the new solution redraws what depends on the view
+        (self.field_visible, self.field_scaled, self.density, self.show_nullclines, self.show_equilibria,
+         self.show_manifolds, self.field_time) = options
         self._refresh_view_dependent()
+
+    def _options(self) -> tuple:
+        return (self.field_visible, self.field_scaled, self.density, self.show_nullclines, self.show_equilibria,
+                self.show_manifolds, self.field_time)
 
     def set_field_time(self, t: float) -> None:
         """Show the field (and the trajectories' dots) at time ``t`` of a driven system."""

@@ -22,7 +22,7 @@ from springlab.app.drawing.plot_style import (
 )
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
-from springlab.app.drawing.view_scale import held
+from springlab.app.drawing.view_scale import scale_watch
 from springlab.app.views.measure_tool import MeasureTool
 from springlab.app.views.pendulum_drawing import is_pendulum
 from springlab.app.views.seed_layer import SeedLayer
@@ -39,6 +39,7 @@ class TimePlot(pg.PlotWidget):
         configure_plot(self, "time_plot", "Time t [s]", PHASE_AXES[0])
         self.setToolTip("Position x(t). Drag to pan, wheel to zoom; View ▸ Reset view restores.")
         view = self.getPlotItem().getViewBox()
+        self._scale = scale_watch(view)  # held while a frame is drawn
         self.curve = ScreenCurve(name="x(t)", increasing=True)
         self.curve.setZValue(10)
         self.addItem(self.curve)
@@ -79,7 +80,7 @@ class TimePlot(pg.PlotWidget):
         """Draw a computed frame: x(t) of the run and the seeds, and the field time of a driven system."""
         state = frame.state
         label_axes(self, "Time t [s]", ANGLE_AXES[0] if is_pendulum(state.oscillator) else PHASE_AXES[0])
-        with held(self):  # the range follows the new run before the curves get it: thin them once, after
+        with self._scale:  # the range follows the new run before the curves get it: thin them once, after
             self.show_solution(frame.solution, state.seeds, frame.seed_runs, frame.cap, oscillator=state.oscillator)
         self.show_time_cursor(frame.field_time if state.oscillator.is_driven else None)
 
