@@ -115,3 +115,26 @@ def test_the_resonance_badge_has_its_room_before_it_appears(qtbot):
     readout.show_oscillator(resonant)
     assert not readout.badge.isHidden()
     assert (readout.sizeHint(), readout.minimumSizeHint(), readout.labels["quality"].geometry()) == before
+
+
+def test_the_figures_are_selectable_while_the_pointer_is_over_them(qtbot):
+    """A selectable label lays its text out as a document on every change: only while the mouse may select."""
+    from PySide6.QtCore import QEvent, QPointF, Qt
+    from PySide6.QtGui import QEnterEvent
+    from PySide6.QtWidgets import QApplication
+
+    readout = Readout()
+    qtbot.addWidget(readout)
+    readout.show_oscillator(Oscillator(m=1.0, k=4.0, b=0.5))
+    readout.show()
+    qtbot.waitExposed(readout)
+    selectable = Qt.TextInteractionFlag.TextSelectableByMouse
+    labels = readout.labels.values()
+    assert not any(label.textInteractionFlags() & selectable for label in labels)
+    QApplication.sendEvent(readout, QEnterEvent(QPointF(5, 5), QPointF(5, 5), QPointF(5, 5)))
+    assert all(label.textInteractionFlags() & selectable for label in labels)
+    period = readout.labels["period"]
+    period.setSelection(0, 3)  # the user selected part of T₀ to copy it
+    QApplication.sendEvent(readout, QEvent(QEvent.Type.Leave))
+    assert period.textInteractionFlags() & selectable and period.selectedText() == period.text()[:3]
+    assert not any(label.textInteractionFlags() & selectable for label in labels if label is not period)

@@ -234,7 +234,6 @@ class Readout(QWidget):
             label = QLabel(self)
             label.setObjectName(f"readout_{key}")
             label.setToolTip(tip)
-            label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
             grid.addWidget(label, *places[key])
             self.labels[key] = label
         self.badge = QLabel("RESONANCE", self)
@@ -308,6 +307,28 @@ class Readout(QWidget):
                 self._advances.clear()
             advance = self._advances[(font, shape)] = label.fontMetrics().horizontalAdvance(shape)
         return advance
+
+    def enterEvent(self, event) -> None:
+        self._set_selectable(True)
+        super().enterEvent(event)
+
+    def leaveEvent(self, event) -> None:
+        self._set_selectable(False)
+        super().leaveEvent(event)
+
+    def _set_selectable(self, selectable: bool) -> None:
+        """Let the mouse select the figures (to copy them) while it is over the readout.
+
+        A selectable label lays its text out as a text document on every
+        change (a QWidgetTextControl), 0.7 ms of a 10 ms redraw; a label keeps being
+        selectable while it holds a selection or the focus, so a copy still works.
+        """
+        flags = Qt.TextInteractionFlag.TextSelectableByMouse if selectable else Qt.TextInteractionFlag.NoTextInteraction
+        for label in self.labels.values():
+            if not selectable and (label.hasSelectedText() or label.hasFocus()):
+                continue
+            if label.textInteractionFlags() != flags:
+                label.setTextInteractionFlags(flags)
 
     def changeEvent(self, event) -> None:
         super().changeEvent(event)
