@@ -118,6 +118,7 @@ class AnimationView(QGraphicsView):
         self._damper_drawn_for: tuple[float, float] | None = None  # the dashpot's (height, block side)
         self._damper_pens: tuple | None = None  # the dashpot's pen colour and style
         self._damper_fluid: tuple[int, int] | None = None  # and its fluid's colour and alpha
+        self._fluid_brushes: dict[tuple[int, int], QBrush] = {}  # by colour and alpha: at most 111 per colour
         self.metres_per_reach = 1.0
         self.force_scale = 0.0
         self._force_top: tuple[tuple, float] | None = None  # (what the driving and the run were, largest |F|)
@@ -258,12 +259,15 @@ class AnimationView(QGraphicsView):
             self.cylinder.setPen(_pen(self._damper_colour, 2, style))
             self.piston.setPen(_pen(self._damper_colour, 2.5, style))
             self.fluid.setPen(QPen(Qt.PenStyle.NoPen))
-        alpha = int(50 + 110 * min(abs(b) / 3.0, 1.0))  # a more viscous fluid for a larger |b|
-        if (pens[0], alpha) != self._damper_fluid:
-            self._damper_fluid = (pens[0], alpha)
-            fluid = QColor(self._damper_colour)
-            fluid.setAlpha(alpha)
-            self.fluid.setBrush(QBrush(fluid))
+        key = (pens[0], int(50 + 110 * min(abs(b) / 3.0, 1.0)))  # a more viscous fluid for a larger |b|
+        if key != self._damper_fluid:
+            self._damper_fluid = key
+            brush = self._fluid_brushes.get(key)
+            if brush is None:  # a drag of b goes back and forth over the same few alphas
+                fluid = QColor(self._damper_colour)
+                fluid.setAlpha(key[1])
+                brush = self._fluid_brushes[key] = QBrush(fluid)
+            self.fluid.setBrush(brush)
 
     # -- data in ----------------------------------------------------------
     def set_system(self, osc: Oscillator, solution) -> None:
