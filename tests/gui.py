@@ -1,14 +1,18 @@
-"""What the GUI tests share: a shown main window, and waiting for its coalesced redraw."""
+"""What the GUI tests share: a shown main window, waiting for its coalesced redraw, a bare plot."""
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
+import pyqtgraph as pg
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QDockWidget
 
 from springlab.app import MainWindow
 from springlab.pg_setup import configure_pyqtgraph
 
-__all__ = ["settle", "show_every_dock", "shown_window"]
+__all__ = ["assert_painted_inside", "settle", "show_every_dock", "shown_plot", "shown_window"]
 
 configure_pyqtgraph()  # the app's own drawing options (antialiasing), as in the running app
 
@@ -40,3 +44,32 @@ def show_every_dock(window: MainWindow) -> None:
         window.removeDockWidget(dock)
         window.addDockWidget(area, dock, orientation)
         dock.show()
+
+
+def shown_plot(qtbot, size: tuple[int, int] = (400, 300), x: tuple[float, float] = (-2.0, 2.0),
+               y: tuple[float, float] = (-1.5, 1.5), axes: bool = True) -> pg.PlotWidget:
+    """A bare pyqtgraph plot on white, its range fixed at ``x`` by ``y``, shown; closed with the test."""
+    widget = pg.PlotWidget(background="w")
+    widget.resize(*size)
+    if not axes:
+        widget.hideAxis("left")
+        widget.hideAxis("bottom")
+    widget.getPlotItem().getViewBox().disableAutoRange()
+    widget.setRange(xRange=x, yRange=y, padding=0)
+    qtbot.addWidget(widget)
+    widget.show()
+    qtbot.waitExposed(widget)
+    return widget
+
+
+def assert_painted_inside(plot: pg.PlotWidget, item, painted: np.ndarray) -> None:
+    """Every pixel set in ``painted`` (a mask of ``plot``'s grab) lies in ``item``'s bounding rect.
+
+    A rect smaller than the paint leaves trails on screen when the item moves. Checked to a pixel's rounding.
+    """
+    rows, columns = np.nonzero(painted)
+    rect = plot.viewportTransform().mapRect(item.mapRectToScene(item.boundingRect()))
+    ratio = painted.shape[1] / plot.viewport().width()
+    # Pixel (i, j) covers [i, i + 1) x [j, j + 1): all of it lies in the rect, to a pixel's rounding.
+    assert math.floor(rect.left() * ratio) <= columns.min() and columns.max() + 1 <= math.ceil(rect.right() * ratio)
+    assert math.floor(rect.top() * ratio) <= rows.min() and rows.max() + 1 <= math.ceil(rect.bottom() * ratio)

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pyqtgraph as pg
 import pytest
+from gui import assert_painted_inside, shown_plot
 from PySide6.QtGui import QColor
 
 from springlab.app.drawing import screen_curve
@@ -16,16 +15,7 @@ from springlab.app.drawing.screen_curve import ScreenCurve, strokes_one_path
 
 @pytest.fixture
 def plot(qtbot):
-    widget = pg.PlotWidget(background="w")
-    widget.resize(400, 300)
-    widget.hideAxis("left")
-    widget.hideAxis("bottom")
-    widget.getPlotItem().getViewBox().disableAutoRange()
-    widget.setRange(xRange=(-2.0, 2.0), yRange=(-1.5, 1.5), padding=0)
-    qtbot.addWidget(widget)
-    widget.show()
-    qtbot.waitExposed(widget)
-    return widget
+    return shown_plot(qtbot, axes=False)
 
 
 def _pg_bounds(item, ax):
@@ -125,13 +115,8 @@ def test_every_pixel_a_bold_curve_paints_lies_inside_its_rect(plot, qtbot):
     image = plot.grab().toImage()
     red = np.array([[QColor(image.pixel(i, j)).red() > 200 and QColor(image.pixel(i, j)).green() < 80
                      for i in range(image.width())] for j in range(image.height())])
-    rows, columns = np.nonzero(red)
-    assert len(rows) > 100
-    rect = plot.viewportTransform().mapRect(curve.mapRectToScene(curve.boundingRect()))
-    ratio = image.width() / plot.viewport().width()
-    # Pixel (i, j) covers [i, i + 1) x [j, j + 1): all of it lies in the rect, to a pixel's rounding.
-    assert math.floor(rect.left() * ratio) <= columns.min() and columns.max() + 1 <= math.ceil(rect.right() * ratio)
-    assert math.floor(rect.top() * ratio) <= rows.min() and rows.max() + 1 <= math.ceil(rect.bottom() * ratio)
+    assert red.sum() > 100
+    assert_painted_inside(plot, curve, red)
 
 
 @pytest.mark.parametrize("antialias", [False, True])

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pyqtgraph as pg
 import pytest
+from gui import assert_painted_inside, shown_plot
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QColor, QHelpEvent, QMouseEvent
 from PySide6.QtWidgets import QApplication, QToolTip
@@ -19,16 +18,7 @@ COLOURS = ("#d55e00", "#0072b2", "#009e73")
 
 @pytest.fixture
 def plot(qtbot):
-    widget = pg.PlotWidget(background="w")
-    widget.resize(400, 300)
-    widget.hideAxis("left")
-    widget.hideAxis("bottom")
-    widget.getPlotItem().getViewBox().disableAutoRange()
-    widget.setRange(xRange=(-2.0, 2.0), yRange=(-1.5, 1.5), padding=0)
-    qtbot.addWidget(widget)
-    widget.show()
-    qtbot.waitExposed(widget)
-    return widget
+    return shown_plot(qtbot, axes=False)
 
 
 def _lines() -> list[tuple[np.ndarray, np.ndarray, object]]:
@@ -85,15 +75,11 @@ def test_every_pixel_a_bold_bundle_paints_lies_inside_its_rect(plot, qtbot, monk
     image = _grab(plot, qtbot)
     pixels = np.array([[QColor(image.pixel(i, j)).lightness() < 240 for i in range(image.width())]
                        for j in range(image.height())])
-    rows, columns = np.nonzero(pixels)
-    assert len(rows) > 300
-    rect = plot.viewportTransform().mapRect(bundle.mapRectToScene(bundle.boundingRect()))
-    ratio = image.width() / plot.viewport().width()
-    assert math.floor(rect.left() * ratio) <= columns.min() and columns.max() + 1 <= math.ceil(rect.right() * ratio)
-    assert math.floor(rect.top() * ratio) <= rows.min() and rows.max() + 1 <= math.ceil(rect.bottom() * ratio)
-    thin = QPointF(bundle.boundingRect().width(), 0.0)
+    assert pixels.sum() > 300
+    assert_painted_inside(plot, bundle, pixels)
+    bold_width = bundle.boundingRect().width()
     bundle.bold = False  # the passes' pixel is no longer in the rect
-    assert bundle.boundingRect().width() < thin.x()
+    assert bundle.boundingRect().width() < bold_width
 
 
 def test_lines_given_again_keep_their_paths_and_a_zoom_thins_them_again(plot, qtbot):

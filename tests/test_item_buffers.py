@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pyqtgraph as pg
 import pytest
-from gui import settle
+from gui import settle, shown_plot
 from PySide6.QtGui import QColor
 
 from springlab.app.drawing.item_buffers import SMALL_BYTES, release_item_buffers
@@ -13,14 +13,7 @@ from springlab.app.drawing.item_buffers import SMALL_BYTES, release_item_buffers
 
 @pytest.fixture
 def plot(qtbot):
-    widget = pg.PlotWidget(background="w")
-    widget.resize(300, 240)
-    widget.getPlotItem().getViewBox().disableAutoRange()
-    widget.setRange(xRange=(-1.0, 1.0), yRange=(-1.0, 1.0), padding=0)
-    qtbot.addWidget(widget)
-    widget.show()
-    qtbot.waitExposed(widget)
-    return widget
+    return shown_plot(qtbot, size=(300, 240), x=(-1.0, 1.0), y=(-1.0, 1.0))
 
 
 def _painted(widget, qtbot) -> np.ndarray:

@@ -7,6 +7,7 @@ import gc
 import numpy as np
 import pyqtgraph as pg
 import pytest
+from gui import shown_plot
 
 from springlab.app.drawing import screen_curve
 from springlab.app.drawing.curve_bundle import CurveBundle, Polyline
@@ -16,14 +17,7 @@ from springlab.app.drawing.view_scale import held, scale_watch
 
 @pytest.fixture
 def plot(qtbot):
-    widget = pg.PlotWidget()
-    widget.resize(400, 300)
-    widget.getPlotItem().getViewBox().disableAutoRange()
-    widget.setRange(xRange=(-2.0, 2.0), yRange=(-1.5, 1.5), padding=0)
-    qtbot.addWidget(widget)
-    widget.show()
-    qtbot.waitExposed(widget)
-    return widget
+    return shown_plot(qtbot)
 
 
 @pytest.fixture
