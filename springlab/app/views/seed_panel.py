@@ -158,7 +158,9 @@ class SeedPanel(QWidget):
         with QSignalBlocker(model):  # the columns fit their contents: one change per row would size them per row
             for row in range(self.table.rowCount()):
                 item = self.table.item(row, STOPPED_COLUMN)
-                run = runs.get(item.data(Qt.ItemDataRole.UserRole)) if item is not None else None
+                if item is None:
+                    continue
+                run = runs.get(item.data(Qt.ItemDataRole.UserRole))
                 text = run.stop_reason if run is not None else "hidden"
                 if item.text() != text:
                     item.setText(text)
