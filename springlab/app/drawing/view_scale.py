@@ -39,13 +39,11 @@ class ScaleWatch:
         if self._holds:
             self._pending = True
             return
-        alive = []
-        for ref in self._listeners:
+        for ref in tuple(self._listeners):
             listener = ref()
             if listener is not None:
-                alive.append(ref)
                 listener()
-        self._listeners = alive
+        self._listeners = [ref for ref in self._listeners if ref() is not None]  # one connected meanwhile stays
 
     def __enter__(self) -> ScaleWatch:
         """Hold: within the block, changes are noted; after it the listeners hear of them once."""
