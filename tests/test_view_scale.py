@@ -12,7 +12,7 @@ from gui import shown_plot
 from springlab.app.drawing import screen_curve
 from springlab.app.drawing.curve_bundle import CurveBundle, Polyline
 from springlab.app.drawing.screen_curve import ScreenCurve
-from springlab.app.drawing.view_scale import held, scale_watch
+from springlab.app.drawing.view_scale import scale_watch
 
 
 @pytest.fixture
@@ -67,7 +67,7 @@ def test_a_pan_thins_nothing_again_and_a_zoom_thins_each_curve_once(plot, thinni
 def test_a_held_redraw_thins_its_new_samples_once_at_the_new_scale(plot, thinnings):
     curve, bundle = _curves(plot)
     thinnings.clear()
-    with held(plot):
+    with scale_watch(plot.getPlotItem().getViewBox()):  # as the plots hold it while they draw a frame
         plot.setRange(xRange=(-0.5, 0.5), yRange=(-0.4, 0.4), padding=0)  # the range fits the new run first
         assert thinnings == []
         curve.set_samples(*_samples(0.4))
@@ -78,7 +78,7 @@ def test_a_held_redraw_thins_its_new_samples_once_at_the_new_scale(plot, thinnin
                                            curve.max_points)
     np.testing.assert_array_equal(curve.drawn, expected)
     thinnings.clear()
-    with held(plot):
+    with scale_watch(plot.getPlotItem().getViewBox()):  # as the plots hold it while they draw a frame
         plot.setRange(xRange=(-2.0, 2.0), yRange=(-1.5, 1.5), padding=0)  # a change with no new samples
     assert len(thinnings) == 2  # the old samples are thinned at the new scale when the hold ends
 

@@ -4,9 +4,9 @@ A curve thinned to the screen (``ScreenCurve``, ``CurveBundle``) must be
 thinned again when its view zooms or resizes. A redraw fits the plot's range
 to the new run first and gives the curves their new samples after: each range
 change would thin every curve's old samples at the new scale, a moment before
-they are replaced. While a view is ``held``, its changes are noted, and its
-curves are told once when the hold ends; those that got new samples at the new
-scale by then have nothing to do.
+they are replaced. While a view's watch is held (``with watch:``), its
+changes are noted, and its curves are told once when the hold ends; those
+that got new samples at the new scale by then have nothing to do.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from collections.abc import Callable
 
 import pyqtgraph as pg
 
-__all__ = ["ScaleWatch", "scale_watch", "held", "same_scale"]
+__all__ = ["ScaleWatch", "scale_watch", "same_scale"]
 
 _WATCHES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
@@ -63,11 +63,6 @@ def scale_watch(view: pg.ViewBox) -> ScaleWatch:
     if watch is None:
         watch = _WATCHES[view] = ScaleWatch(view)
     return watch
-
-
-def held(plot: pg.PlotWidget) -> ScaleWatch:
-    """The scale watch of ``plot``'s view, to hold for a block (a redraw): ``with held(plot): ...``."""
-    return scale_watch(plot.getPlotItem().getViewBox())
 
 
 def same_scale(a: tuple[float, float], b: tuple[float, float] | None) -> bool:
