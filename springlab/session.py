@@ -20,6 +20,21 @@ from dataclasses import dataclass
 from typing import Any
 
 import springlab
+from springlab.document import (
+    BasinsSettings,
+    ComparisonSettings,
+    ConstantRange,
+    Display,
+    OrbitSettings,
+    PanelSettings,
+    PhaseOptions,
+    PoincareSettings,
+    RunRecord,
+    SeedRecord,
+    Session,
+    SpectrumSettings,
+    ViewRecord,
+)
 from springlab.model import SCHEMES, Oscillator
 from springlab.model.formula import check_constant_name
 from springlab.model.oscillator import MAX_CONSTANTS
@@ -50,8 +65,9 @@ __all__ = [
 #: The value of the document's ``format`` key: says what the file is.
 FORMAT = "springlab-session"
 #: The format version this code writes; it reads exactly the versions in ``KNOWN_VERSIONS``.
-VERSION = 1
-KNOWN_VERSIONS = (1,)
+VERSION = 2
+#: Version 1 lacks the panels' settings, the constants' slider ranges and the workspace: they take defaults.
+KNOWN_VERSIONS = (1, 2)
 #: File name ending of a session.
 SUFFIX = ".springlab.json"
 #: Largest file loaded. 200 seeds take about 30 kB, so 1 MB is generous and a
@@ -84,65 +100,8 @@ class SessionLimits:
     density: tuple[int, int]
     zoom: tuple[float, float]
     max_steps: int
-
-
-@dataclass(frozen=True)
-class SeedRecord:
-    """A seeded initial condition and its palette slot (colour, then dash pattern)."""
-
-    x0: float
-    v0: float
-    direction: str = "forward"
-    style: int = 0
-    visible: bool = True
-
-
-#: The run of a session is the model's ``RunSettings``, validated by the same one rule for steps.
-RunRecord = RunSettings
-
-
-@dataclass(frozen=True)
-class ViewRecord:
-    """One plot's visible ranges; ``automatic`` means the app fits them to the data."""
-
-    x: tuple[float, float]
-    y: tuple[float, float]
-    automatic: bool = True
-
-
-@dataclass(frozen=True)
-class PhaseOptions:
-    """The phase plane's panel choices."""
-
-    field: bool = True
-    density: int = 25
-    scaled: bool = False
-    nullclines: bool = False
-    equilibria: bool = True
-    manifolds: bool = False
-    field_time: float = 0.0
-
-
-@dataclass(frozen=True)
-class Display:
-    """How the window looks: plot theme and presentation zoom."""
-
-    theme: str = "light"
-    zoom: float = 1.0
-
-
-@dataclass(frozen=True)
-class Session:
-    """Everything a session file holds, validated."""
-
-    oscillator: Oscillator
-    run: RunRecord
-    seeds: tuple[SeedRecord, ...] = ()
-    time_view: ViewRecord | None = None
-    phase_view: ViewRecord | None = None
-    phase: PhaseOptions = PhaseOptions()
-    display: Display = Display()
-    preset: str | None = None
+    #: The workspace keys a file may name; empty accepts any name.
+    workspaces: tuple[str, ...] = ()
 
 
 # -- writing ------------------------------------------------------------------
@@ -166,11 +125,22 @@ def to_dict(session: Session) -> dict[str, Any]:
         # Every dataclass field, so law fields added to Oscillator are saved with no edit here.
         "oscillator": {f.name: _plain(getattr(session.oscillator, f.name)) for f in dataclasses.fields(Oscillator)},
         "run": dataclasses.asdict(session.run),
-        "seeds": [dataclasses.asdict(seed) for seed in session.seeds],
+        "seeds": [{name: value for name, value in dataclasses.asdict(seed).items() if name != "id"}
+                  for seed in session.seeds],
         "view": views,
-        "phase_plane": dataclasses.asdict(session.phase),
+        # A field time past a run shortened since is drawn at the run's end, and saved so.
+        "phase_plane": dataclasses.asdict(dataclasses.replace(
+            session.phase, field_time=min(session.phase.field_time, session.run.t_end))),
         "display": dataclasses.asdict(session.display),
+        "panels": {f.name: _plain_panel(getattr(session.panels, f.name)) for f in dataclasses.fields(PanelSettings)},
+        "constant_ranges": {entry.name: [entry.low, entry.high] for entry in session.constant_ranges},
     }
+
+
+def _plain_panel(settings: object) -> dict[str, Any]:
+    """A panel's settings as JSON has them: pairs and tuples become lists."""
+    return {name: list(value) if isinstance(value, tuple) else value
+            for name, value in dataclasses.asdict(settings).items()}
 
 
 def _plain(value: object) -> object:
@@ -435,12 +405,66 @@ def _phase(value: object, path: str, limits: SessionLimits, t_end: float) -> Pha
 
 
 def _display(value: object, path: str, limits: SessionLimits) -> Display:
-    obj = _object(value, path, (), ("theme", "zoom"))
+    obj = _object(value, path, (), ("theme", "zoom", "workspace"))
     low, high = limits.zoom
+    workspace = Display().workspace
+    if "workspace" in obj:
+        workspace = _text(obj["workspace"], f"{path}.workspace", limits.workspaces or None)
     return Display(
         theme=_text(obj.get("theme", limits.themes[0]), f"{path}.theme", limits.themes),
         zoom=_number(obj.get("zoom", 1.0), f"{path}.zoom", low=low, high=high),
+        workspace=workspace,
     )
+
+
+#: The settings class of each panel in the file's ``panels`` object.
+_PANEL_TYPES = {"poincare": PoincareSettings, "basins": BasinsSettings, "orbit": OrbitSettings,
+                "spectrum": SpectrumSettings, "comparison": ComparisonSettings}
+
+
+def _panel_value(value: object, default: object, where: str) -> object:
+    """A file's value for a panel setting, shaped like the default: pairs and lists become tuples."""
+    if isinstance(value, list):
+        if len(value) > 64:
+            raise SessionError(where, f"must be a short list, got {len(value):,} items")
+        return tuple(_panel_value(item, None, f"{where}[{i}]") for i, item in enumerate(value))
+    if isinstance(value, int | float) and not isinstance(value, bool) and isinstance(default, float):
+        return float(value)
+    if value is not None and not isinstance(value, bool | int | float | str):
+        raise SessionError(where, f"must be a number, text, true/false or a list, got {_shown(value)}")
+    if isinstance(value, str):
+        return _text(value, where)
+    if isinstance(value, float) and not math.isfinite(value):
+        raise SessionError(where, f"must be a finite number, got {_shown(value)}")
+    return value
+
+
+def _panels(value: object, path: str) -> PanelSettings:
+    obj = _object(value, path, (), tuple(_PANEL_TYPES))
+    panels = {}
+    for name, cls in _PANEL_TYPES.items():
+        defaults = cls()
+        names = tuple(f.name for f in dataclasses.fields(cls))
+        settings = _object(obj.get(name, {}), _join(path, name), (), names)
+        values = {key: _panel_value(item, getattr(defaults, key), _join(_join(path, name), key))
+                  for key, item in settings.items()}
+        try:
+            panels[name] = cls(**values)
+        except (TypeError, ValueError) as error:
+            raise SessionError(_join(path, name), str(error)) from None
+    return PanelSettings(**panels)
+
+
+def _constant_ranges(value: object, path: str, oscillator: Oscillator) -> tuple[ConstantRange, ...]:
+    obj = _object(value, path, (), tuple(oscillator.constants))
+    ranges = []
+    for name, pair in obj.items():
+        low, high = _pair(pair, _join(path, name))
+        try:
+            ranges.append(ConstantRange(name, low, high))
+        except ValueError as error:
+            raise SessionError(_join(path, name), str(error)) from None
+    return tuple(ranges)
 
 
 def from_dict(document: object, limits: SessionLimits) -> Session:
@@ -454,10 +478,10 @@ def from_dict(document: object, limits: SessionLimits) -> Session:
         raise SessionError("format", f"must be {json.dumps(FORMAT)} (this is not a SpringLab session), "
                                      f"got {_shown(document['format'])}")
     top = _object(document, "", ("format", "version", "oscillator", "run"),
-                  ("app_version", "preset", "seeds", "view", "phase_plane", "display"))
+                  ("app_version", "preset", "seeds", "view", "phase_plane", "display", "panels", "constant_ranges"))
     version = top["version"]
     if isinstance(version, bool) or not isinstance(version, int) or version not in KNOWN_VERSIONS:
-        known = ", ".join(str(v) for v in KNOWN_VERSIONS)
+        known = " or ".join(str(v) for v in KNOWN_VERSIONS)
         newer = " (written by a newer SpringLab?)" if isinstance(version, int) and version > VERSION else ""
         raise SessionError("version", f"must be {known}{newer}, got {_shown(version)}")
     if "app_version" in top:
@@ -473,7 +497,9 @@ def from_dict(document: object, limits: SessionLimits) -> Session:
     phase_view = _view(views_obj["phase"], "view.phase") if "phase" in views_obj else None
     phase = _phase(top.get("phase_plane", {}), "phase_plane", limits, run.t_end)
     display = _display(top.get("display", {}), "display", limits)
-    return Session(oscillator, run, seeds, time_view, phase_view, phase, display, preset)
+    panels = _panels(top.get("panels", {}), "panels")
+    constant_ranges = _constant_ranges(top.get("constant_ranges", {}), "constant_ranges", oscillator)
+    return Session(oscillator, run, seeds, time_view, phase_view, phase, display, preset, panels, constant_ranges)
 
 
 # -- reading: bytes and files ---------------------------------------------------------

@@ -835,7 +835,7 @@ def reset(window) -> None:
     if base is not None:  # the whole value the window started with: laws, run, seeds, phase options, look, views
         window.state.restore(base)
     window.seeds.clear()
-    window.seeds.undo_stack.clear()
+    window.seeds.history.clear()
     window.apply_preset(PRESETS[0])
     window.apply_zoom(1.0)
     if window.isFullScreen():
@@ -1318,7 +1318,7 @@ def test_the_seed_limit_is_a_message_and_the_session_is_kept(qtbot, window):
     for i in range(MAX_SEEDS):
         window.seeds.add(0.001 * i, 0.0)
     settle(window)
-    before, undo_steps = window.seeds.seeds, window.seeds.undo_stack.count()
+    before, undo_steps = window.seeds.seeds, window.seeds.history.count()
     plot = window.phase_plot
     with qtbot.waitSignal(window.seeds.rejected, timeout=2000) as blocker:
         QTest.mouseClick(plot.viewport(), Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier,
@@ -1326,7 +1326,7 @@ def test_the_seed_limit_is_a_message_and_the_session_is_kept(qtbot, window):
     settle(window)
     assert f"at most {MAX_SEEDS} seeds" in blocker.args[0]
     assert f"at most {MAX_SEEDS} seeds" in window.banner.text() and window.banner.isVisible()
-    assert window.seeds.seeds == before and window.seeds.undo_stack.count() == undo_steps
+    assert window.seeds.seeds == before and window.seeds.history.count() == undo_steps
     assert window.seed_panel.table.rowCount() == MAX_SEEDS
 
 

@@ -209,7 +209,7 @@ def settle(qtbot, window) -> None:
 
 
 def snapshot(window):
-    return window.state.oscillator, window.state.run, window.seeds.seeds, window.seeds.undo_stack.count()
+    return window.state.oscillator, window.state.run, window.seeds.seeds, window.seeds.history.count()
 
 
 def test_an_error_in_a_slot_is_logged_shown_once_and_the_session_survives(qtbot, window, guard, caplog):

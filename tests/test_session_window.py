@@ -94,7 +94,7 @@ def snapshot(win) -> dict:
     return {
         "session": capture(win),
         "seeds": seeds.seeds,
-        "undo": (seeds.undo_stack.count(), seeds.undo_stack.index()),
+        "undo": (seeds.history.count(), seeds.history.index()),
         "selected": seeds.selected_id,
         "preset": win.state.preset_name,
         "title": win.windowTitle(),
@@ -112,7 +112,7 @@ def test_save_then_open_reproduces_the_session_exactly(qtbot, window, tmp_path):
     path = tmp_path / "demo.springlab.json"
     assert window.sessions.save_to(path)
     document = json.loads(path.read_text("utf-8"))
-    assert document["version"] == 1 and len(document["seeds"]) == 3
+    assert document["version"] == 2 and len(document["seeds"]) == 3
 
     other = make_window(qtbot)
     assert other.sessions.open_path(path)
@@ -126,7 +126,7 @@ def test_save_then_open_reproduces_the_session_exactly(qtbot, window, tmp_path):
     assert other.theme.name == "dark" and other.zoom == pytest.approx(1.3)
     assert other.phase_plot.show_nullclines and not other.phase_plot.show_equilibria
     assert other.phase_plot.density == 37 and other.phase_plot.field_scaled
-    assert other.seeds.undo_stack.count() == 0  # an opened file starts a fresh history
+    assert other.seeds.history.count() == 0  # an opened file starts a fresh history
     assert not other.sessions.dirty and other.sessions.path == path.resolve()
     assert other.windowTitle() == "demo.springlab.json[*] — SpringLab" and not other.isWindowModified()
     assert not other.sessions.errors
@@ -264,7 +264,7 @@ def test_unsaved_changes_are_asked_about_before_new_and_open(qtbot, settings_dir
     assert ctl.new_session()  # discard
     assert win.state.oscillator == DEFAULT_PRESET.oscillator and win.state.run == DEFAULT_PRESET.run
     assert win.state.preset_name == DEFAULT_PRESET.name
-    assert len(win.seeds) == 0 and win.seeds.undo_stack.count() == 0
+    assert len(win.seeds) == 0 and win.seeds.history.count() == 0
     assert ctl.path is None and not ctl.dirty and win.windowTitle() == "SpringLab"
     win.state.update(b=0.7)
     ctl.ask_open_path = lambda: pytest.fail("no file is asked for after cancel")

@@ -1,7 +1,7 @@
 """One state turned into what the window draws: the main run, the seeds' runs and what goes with them.
 
 ``compute_frame`` is the one compute path of a redraw: it reads only the
-``SessionState`` value (never a widget) and returns a ``Frame``, which
+``Session`` value (never a widget) and returns a ``Frame``, which
 ``Results`` hands to every view that subscribes. The work is bounded (the
 state allows at most ``MAX_INTERACTIVE_STEPS`` per run and the seeds share
 ``SEED_SAMPLE_BUDGET``), so a frame takes milliseconds on the GUI thread;
@@ -21,7 +21,7 @@ from PySide6.QtCore import QObject, Signal
 
 from springlab.app.compute.seed_runs import SeedRun, escape_box, run_seeds, seed_duration
 from springlab.app.drawing.auto_range import growth_cap
-from springlab.app.state.value import SessionState
+from springlab.app.state.value import Session
 from springlab.model import Solution, simulate, steady_state_amplitude
 
 __all__ = ["Frame", "compute_frame", "field_time_of", "Results"]
@@ -31,7 +31,7 @@ __all__ = ["Frame", "compute_frame", "field_time_of", "Results"]
 class Frame:
     """The results of one state: every view draws from the same frame."""
 
-    state: SessionState
+    state: Session
     solution: Solution
     seed_runs: Mapping[int, SeedRun]
     #: The time the seeds reach (less than the run's T when their budget ran out).
@@ -53,14 +53,14 @@ class Frame:
         return tuple(found)
 
 
-def field_time_of(state: SessionState) -> float:
+def field_time_of(state: Session) -> float:
     """The time the field is drawn at: the state's, within the run; 0 for an undriven system."""
     if not state.oscillator.is_driven:
         return 0.0
     return min(max(state.phase.field_time, 0.0), state.run.t_end)
 
 
-def compute_frame(state: SessionState) -> Frame:
+def compute_frame(state: Session) -> Frame:
     """Simulate ``state``'s run and its seeds (``ValueError`` if the model refuses the run)."""
     osc, run = state.oscillator, state.run
     solution = simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme)
@@ -70,7 +70,7 @@ def compute_frame(state: SessionState) -> Frame:
     return Frame(state, solution, MappingProxyType(runs), seed_duration(state.seeds, run), field_time_of(state), cap)
 
 
-def _escape_box(state: SessionState, solution: Solution, cap: float) -> tuple[float, float, float, float]:
+def _escape_box(state: Session, solution: Solution, cap: float) -> tuple[float, float, float, float]:
     """Seeds stop ten times the phase plane's view away: the view the state records, else the run's extent."""
     view = state.phase_view
     if view is not None:

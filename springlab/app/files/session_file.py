@@ -1,6 +1,6 @@
 """Between the window and the session document: capture a ``Session``, apply one atomically.
 
-The window's state is one ``SessionState`` value, so ``capture`` is that
+The window's state is one ``Session`` value, so ``capture`` is that
 value as a document and ``apply`` replaces it (``SimulationState.restore``).
 Validation happens entirely before ``apply`` (``read_session`` with
 ``APP_LIMITS``), so a refused file leaves the window exactly as it was.

@@ -38,6 +38,7 @@ from springlab.app.drawing.plot_style import QWIDGETSIZE_MAX, apply_font_size
 from springlab.app.drawing.theme import LIGHT, THEMES, Theme
 from springlab.app.shell.declared import Action, Menu, Panel
 from springlab.app.shell.features import install_features
+from springlab.app.shell.history_actions import history_actions
 from springlab.app.shell.lazy_panel import LazyPanel, after_next_paint
 from springlab.app.shell.side_dock import add_side_dock
 from springlab.app.shell.workspaces import (
@@ -122,14 +123,13 @@ class MainWindow(QMainWindow):
         self.setWindowTitle("SpringLab")
         self.setObjectName("main_window")
         self.state = state if state is not None else SimulationState()
-        self.state.setParent(self)
         self.theme: Theme = LIGHT
         self.zoom = 1.0
         self.workspace: str | None = None
         self._size_before_zoom: QSize | None = None
         self._placed_on_screen = False
         self.last_redraw_ms = 0.0
-        self.seeds = SeedList(self.state, self)
+        self.seeds = SeedList(self.state)
 
         #: The newest computed frame; every view that draws results subscribes to ``results.ready``.
         self.results = Results(self)
@@ -468,12 +468,7 @@ class MainWindow(QMainWindow):
         file_menu.addAction(self.quit_action)
 
         edit = bar.addMenu("&Edit")
-        undo = self.seeds.undo_stack.createUndoAction(self, "&Undo")
-        undo.setShortcuts(QKeySequence.StandardKey.Undo)
-        undo.setObjectName("action_undo")
-        redo = self.seeds.undo_stack.createRedoAction(self, "&Redo")
-        redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
-        redo.setObjectName("action_redo")
+        undo, redo = history_actions(self.state.history, self)
         for action in (undo, redo):
             self.addAction(action)
             edit.addAction(action)

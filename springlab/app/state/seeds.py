@@ -11,8 +11,9 @@ from __future__ import annotations
 import dataclasses
 import itertools
 
-from PySide6.QtCore import QObject, Signal
+from psygnal import Signal
 
+from springlab.app.state.history import History
 from springlab.app.state.simulation import SimulationState
 from springlab.app.state.value import Seed
 from springlab.model.oscillator import check_finite
@@ -25,24 +26,23 @@ MAX_SEEDS = 200
 DIRECTIONS = ("forward", "backward", "both")
 
 
-class SeedList(QObject):
+class SeedList:
     """The ordered seeds of the phase plane: the state's ``seeds``, edited with undo."""
 
     changed = Signal()
     selected = Signal(object)  # a seed id, or None
     rejected = Signal(str)
 
-    def __init__(self, state: SimulationState, parent: QObject | None = None) -> None:
-        super().__init__(parent)
+    def __init__(self, state: SimulationState) -> None:
         self._state = state
         self.selected_id: int | None = None
         state.edited.connect(self._state_edited)
 
     # -- reading ----------------------------------------------------------
     @property
-    def undo_stack(self):
+    def history(self) -> History:
         """The window's one history (parameters and seeds)."""
-        return self._state.undo_stack
+        return self._state.history
 
     @property
     def seeds(self) -> tuple[Seed, ...]:
@@ -79,7 +79,7 @@ class SeedList(QObject):
             return None
         used = {seed.style for seed in self._seeds}
         style = next(i for i in itertools.count() if i not in used)
-        seed = Seed(self._state.new_seed_id(), x0, v0, direction, style)
+        seed = Seed(x0, v0, direction, style, id=self._state.new_seed_id())
         self._push(f"Add seed at ({x0:.3g}, {v0:.3g})", (*self._seeds, seed))
         return seed
 
@@ -120,8 +120,8 @@ class SeedList(QObject):
         for order, entry in enumerate(seeds):
             x0, v0, direction, *rest = entry
             style, visible = (rest + [order, True][len(rest):])[:2] if rest else (order, True)
-            new.append(Seed(self._state.new_seed_id(), check_finite("x0", x0), check_finite("v0", v0),
-                            self._check_direction(direction), int(style), bool(visible)))
+            new.append(Seed(check_finite("x0", x0), check_finite("v0", v0), self._check_direction(direction),
+                            int(style), bool(visible), id=self._state.new_seed_id()))
         self._push("Replace seeds", tuple(new))
 
     def select(self, seed_id: int | None) -> None:

@@ -1,37 +1,35 @@
-"""The window's single source of truth: one ``SessionState`` value, edited through one object.
+"""The window's single source of truth: one ``Session`` value, edited through one Qt-free object.
 
-Views never hold parameters of their own. They call the setters here with
-plain values; the state validates through the model, stores a new immutable
-value and says which fields changed (``edited``). Invalid input is refused
-with a message on ``rejected`` and leaves the state exactly as it was. Edits
-of what the user made (parameters, laws, run settings, seeds, presets) are
-undo steps on one ``undo_stack``; how the window looks at them (phase-plane
-options, views, theme, zoom) is not. A slider dragged, or a number typed key
-by key, is one step.
+Views never hold settings of their own. They call the setters here with
+plain values (or ``set`` with a field's dotted path, as widgets bound by
+name do); the state validates through the model and the document's own
+checks, stores a new immutable value, counts a new ``version`` and says
+which fields changed (``edited``). Invalid input is refused with a message
+on ``rejected`` and leaves the state exactly as it was. Edits of what the
+user made (parameters, laws, run settings, seeds, presets) are undo steps
+on one plain-Python ``history``; how the window looks at them (phase-plane
+options, views, theme, zoom, workspace, panel settings, slider ranges) is
+not. A slider dragged, or a number typed key by key, is one step.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import itertools
-import time
+from collections.abc import Mapping
 
-from PySide6.QtCore import QObject, Signal
-from PySide6.QtGui import QUndoCommand, QUndoStack
+from psygnal import Signal
 
+from springlab.app.state.history import UNDO_LIMIT, History, Step
 from springlab.app.state.presets import DEFAULT_PRESET, Preset
-from springlab.app.state.value import UNDOABLE_FIELDS, Seed, SessionState, changed_fields, from_session, to_session
+from springlab.app.state.value import UNDOABLE_FIELDS, Seed, Session, changed_fields
+from springlab.document import ConstantRange, Display, PhaseOptions, ViewRecord
 from springlab.model import Oscillator, RunSettings, parse_formula
-from springlab.session import Display, PhaseOptions, Session, ViewRecord
 
-__all__ = ["SimulationState", "MAX_INTERACTIVE_STEPS", "UNDO_LIMIT"]
+__all__ = ["SimulationState", "MAX_INTERACTIVE_STEPS", "UNDO_LIMIT", "DrawWriteError"]
 
 #: Most time steps the window runs per trajectory, so a redraw stays instant.
 MAX_INTERACTIVE_STEPS = 200_000
-#: Undo steps kept; older ones are forgotten, so a lesson-long session does not grow.
-UNDO_LIMIT = 500
-#: Edits of the same fields closer together than this [s] are one undo step (a slider drag).
-MERGE_WINDOW = 1.5
 
 OSCILLATOR_FIELDS = ("m", "k", "b", "A", "omega", "spring", "damping", "forcing", "constants")
 RUN_FIELDS = ("x0", "v0", "t_end", "dt", "scheme")
@@ -40,67 +38,36 @@ LAW_FIELDS = ("spring", "damping", "forcing")
 DEFAULT_CONSTANT = 1.0
 
 
-class _Edit(QUndoCommand):
-    """One undo step: the undoable fields before and after; undo restores them, leaving the look alone."""
-
-    def __init__(self, owner: SimulationState, text: str, before: SessionState, after: SessionState,
-                 merge_key: str | None) -> None:
-        super().__init__(text)
-        self._owner = owner
-        self._before = {name: getattr(before, name) for name in UNDOABLE_FIELDS}
-        self._after = {name: getattr(after, name) for name in UNDOABLE_FIELDS}
-        self._merge_key = merge_key
-        self._time = time.monotonic()
-        self._pushed = False
-
-    def absorb(self, after: SessionState, merge_key: str | None) -> bool:
-        """Take ``after`` into this step if it edits the same field within ``MERGE_WINDOW``; True if it did.
-
-        Merged here rather than by ``QUndoStack``'s ``mergeWith``: there each merged
-        command is a new Python object that Qt deletes but PySide keeps alive, with
-        the two values it holds, so a slider drag leaked one per step.
-        """
-        now = time.monotonic()
-        if merge_key is None or merge_key != self._merge_key or now - self._time > MERGE_WINDOW:
-            return False
-        self._after = {name: getattr(after, name) for name in UNDOABLE_FIELDS}
-        self._time = now
-        return True
-
-    def redo(self) -> None:
-        if not self._pushed:  # the state is already ``after`` when the edit is pushed
-            self._pushed = True
-            return
-        self._owner._store(self._owner.session.replace(**self._after))
-
-    def undo(self) -> None:
-        self._owner._store(self._owner.session.replace(**self._before))
+class DrawWriteError(RuntimeError):
+    """A view wrote the state while drawing it: a draw only reads."""
 
 
-class SimulationState(QObject):
-    """Holds the window's ``SessionState``; every accepted edit goes through here."""
+class SimulationState:
+    """Holds the window's ``Session`` value; every accepted edit goes through here."""
 
     #: The oscillator or the run changed: the motion must be computed again.
     changed = Signal()
-    #: After every change of the value, with the frozenset of the ``SessionState`` fields that changed.
+    #: After every change of the value, with the frozenset of the ``Session`` fields that changed.
     edited = Signal(object)
     rejected = Signal(str)
     #: Everything replaced at once (a preset, an opened session): editors drop their drafts.
     replaced = Signal()
-    #: With the ``SessionState`` of an opened session, before ``changed``: the window shows its look and views.
+    #: With the ``Session`` of an opened session, before ``changed``: the window shows its look and views.
     restored = Signal(object)
 
-    def __init__(self, preset: Preset = DEFAULT_PRESET, parent: QObject | None = None) -> None:
-        super().__init__(parent)
-        self._session = SessionState(preset.oscillator, preset.run, preset=preset.name)
+    def __init__(self, preset: Preset = DEFAULT_PRESET) -> None:
+        self._session = Session(preset.oscillator, preset.run, preset=preset.name)
         self._dropped: dict[str, float] = {}
         self._ids = itertools.count(1)
-        self.undo_stack = QUndoStack(self)
-        self.undo_stack.setUndoLimit(UNDO_LIMIT)
+        self._drawing = 0
+        #: Counts every stored change: a result computed for an older version is stale.
+        self.version = 0
+        #: The one undo history of parameters, laws, run settings, seeds and presets.
+        self.history = History(self._restore_fields, UNDO_LIMIT)
 
     # -- reading ----------------------------------------------------------
     @property
-    def session(self) -> SessionState:
+    def session(self) -> Session:
         """The whole current value."""
         return self._session
 
@@ -143,8 +110,15 @@ class SimulationState(QObject):
         return getattr(self._session.run, name)
 
     def to_session(self) -> Session:
-        """The current value as a session document (what Save writes)."""
-        return to_session(self._session)
+        """The current value, which is the session document Save writes."""
+        return self._session
+
+    def get(self, path: str) -> object:
+        """The value at a dotted field path: ``oscillator.k``, ``panels.basins.grid``, ``display.zoom``."""
+        value: object = self._session
+        for part in path.split("."):
+            value = getattr(value, part)
+        return value
 
     # -- the oscillator and the run (undoable) --------------------------------
     def set_value(self, name: str, value: float | str) -> bool:
@@ -192,7 +166,10 @@ class SimulationState(QObject):
             return False
         if oscillator == session.oscillator and run == session.run:
             return True
-        self._edit(session.replace(oscillator=oscillator, run=run, preset=None),
+        phase = session.phase
+        if phase.field_time > run.t_end:  # the driven field is drawn within the run
+            phase = dataclasses.replace(phase, field_time=run.t_end)
+        self._edit(session.replace(oscillator=oscillator, run=run, phase=phase, preset=None),
                    text or f"Change {', '.join(sorted(values))}", merge_key)
         return True
 
@@ -226,35 +203,84 @@ class SimulationState(QObject):
             raise KeyError(f"no plot {which!r}: the views are 'time' and 'phase'")
         self._store(self._session.replace(**{f"{which}_view": view}))
 
+    def set_panel(self, panel: str, **settings: object) -> bool:
+        """Change a side panel's settings (``panels.<panel>``); refused in words when out of range."""
+        panels = self._session.panels
+        try:
+            updated = dataclasses.replace(getattr(panels, panel), **settings)
+        except (TypeError, ValueError) as error:
+            self.rejected.emit(str(error))
+            return False
+        self._store(self._session.replace(panels=dataclasses.replace(panels, **{panel: updated})))
+        return True
+
+    def set_constant_range(self, name: str, low: float, high: float) -> bool:
+        """Let constant ``name``'s slider cover low … high; refused in words when the range is not usable."""
+        try:
+            entry = ConstantRange(name, float(low), float(high))
+        except (TypeError, ValueError) as error:
+            self.rejected.emit(str(error))
+            return False
+        kept = tuple(r for r in self._session.constant_ranges if r.name != name)
+        self._store(self._session.replace(constant_ranges=(*kept, entry)))
+        return True
+
+    def set(self, path: str, value: object) -> bool:
+        """Set the field at a dotted path (what a widget bound by name writes); returns whether accepted."""
+        section, _, name = path.rpartition(".")
+        if section in ("oscillator", "run"):
+            return self.set_value(name, value)
+        if section == "oscillator.constants":
+            return self.set_value(name, value)
+        if section == "phase":
+            self.set_phase(**{name: value})
+            return True
+        if section == "display":
+            self.set_display(**{name: value})
+            return True
+        if section.startswith("panels."):
+            return self.set_panel(section.removeprefix("panels."), **{name: value})
+        raise KeyError(f"no settable field {path!r}")
+
+    def drawing(self) -> _Drawing:
+        """A context in which the views draw: any write of the state inside it is a bug and raises."""
+        return _Drawing(self)
+
     # -- whole values -----------------------------------------------------------
     def restore(self, session: Session) -> None:
         """Show an opened (fully validated) session: everything replaced, a fresh history."""
+        self._validated_run(session.run)
         self._dropped.clear()
-        self.undo_stack.clear()
-        value = from_session(session, self.new_seed_id)
-        self._validated_run(value.run)
+        self.history.clear()
+        seeds = tuple(dataclasses.replace(seed, id=self.new_seed_id()) for seed in session.seeds)
+        value = session.replace(seeds=seeds)
         before, self._session = self._session, value
+        self.version += 1
         self.restored.emit(value)  # the look and the views first, so the new motion is drawn into them
         self.changed.emit()
         self.edited.emit(changed_fields(before, value) | {"oscillator", "run"})
         self.replaced.emit()
 
     # -- internals ----------------------------------------------------------
-    def _edit(self, after: SessionState, text: str, merge_key: str | None, *, always_changed: bool = False) -> None:
+    def _edit(self, after: Session, text: str, merge_key: str | None, *, always_changed: bool = False) -> None:
         before = self._session
         self._store(after, always_changed=always_changed)
-        if after == before:
+        if after == before and [s.id for s in after.seeds] == [s.id for s in before.seeds]:
             return
-        stack = self.undo_stack
-        top = stack.command(stack.index() - 1) if stack.index() == stack.count() > 0 else None
-        if isinstance(top, _Edit) and stack.cleanIndex() != stack.index() and top.absorb(after, merge_key):
-            return  # the same field again within the window: one step (never past the saved point)
-        stack.push(_Edit(self, text, before, after, merge_key))
+        self.history.push(Step(text, {name: getattr(before, name) for name in UNDOABLE_FIELDS},
+                               {name: getattr(after, name) for name in UNDOABLE_FIELDS}, merge_key))
 
-    def _store(self, after: SessionState, *, always_changed: bool = False) -> None:
+    def _restore_fields(self, fields: Mapping[str, object]) -> None:
+        self._store(self._session.replace(**fields))
+
+    def _store(self, after: Session, *, always_changed: bool = False) -> None:
         """Make ``after`` the value; ``changed`` if the motion must be computed again, ``edited`` with the fields."""
+        if self._drawing:
+            raise DrawWriteError("the state was written while a view was drawing it")
         fields = changed_fields(self._session, after)
         self._session = after
+        if fields or always_changed:
+            self.version += 1
         if always_changed or "oscillator" in fields or "run" in fields:
             self.changed.emit()
         if fields:
@@ -269,3 +295,17 @@ class SimulationState(QObject):
         except ValueError as error:
             raise ValueError(f"{error} (the most the window draws live)") from None
         return run
+
+
+class _Drawing:
+    """While entered, the state refuses writes (``DrawWriteError``); nests."""
+
+    def __init__(self, state: SimulationState) -> None:
+        self._state = state
+
+    def __enter__(self) -> SimulationState:
+        self._state._drawing += 1
+        return self._state
+
+    def __exit__(self, *exc: object) -> None:
+        self._state._drawing -= 1
