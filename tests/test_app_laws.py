@@ -12,6 +12,7 @@ from PySide6.QtGui import QMouseEvent
 from PySide6.QtWidgets import QApplication, QComboBox, QDoubleSpinBox, QLineEdit, QSlider
 
 from springlab.app.state.presets import find_preset
+from springlab.app.state.simulation import SimulationState
 from springlab.app.state.specs import SPECS
 from springlab.model import Oscillator, simulate, steady_state_amplitude
 from springlab.pg_setup import configure_pyqtgraph
@@ -123,8 +124,14 @@ def test_a_constant_slider_range_can_be_changed_and_a_typed_value_widens_it(qtbo
     window.findChild(QDoubleSpinBox, "param_A2").setValue(50.0)
     assert window.state.oscillator.constants["A2"] == 50.0
     assert panel.specs["A2"].slider_range[1] >= 50.0 and slider.value() < slider.maximum()
-    with pytest.raises(ValueError, match="low < high"):
-        panel.set_constant_range("A2", 3.0, 1.0)
+    refused: list[str] = []
+    window.state.rejected.connect(refused.append)
+    assert not panel.set_constant_range("A2", 3.0, 1.0)
+    assert "A2" in refused[0] and "smaller to a larger" in refused[0]
+    assert window.state.session.constant_range("A2") == (0.0, 2.0)  # the range in use is kept
+    again = SimulationState()
+    again.restore(window.state.session)  # the state keeps the chosen range: a session file does too
+    assert again.session.constant_range("A2") == (0.0, 2.0)
 
 
 def test_a_constant_may_not_shadow_a_name_with_a_meaning(qtbot, window):

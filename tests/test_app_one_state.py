@@ -182,8 +182,8 @@ def test_the_field_time_is_the_states_and_never_past_the_run(window, qtbot):
 
 def test_the_plots_ranges_and_the_look_are_in_the_state(window, qtbot):
     view = window.phase_plot.getPlotItem().getViewBox()
-    window.phase_plot.ranges.automatic = False
     view.setRange(xRange=(-3.0, 4.0), yRange=(-2.0, 2.5), padding=0)
+    view.sigRangeChangedManually.emit(view.state["mouseEnabled"])  # what a pan or a wheel zoom reports
     window.apply_zoom(1.3)
     window.set_theme("projector")
     session = window.state.session

@@ -71,9 +71,9 @@ def compute_frame(state: Session) -> Frame:
 
 
 def _escape_box(state: Session, solution: Solution, cap: float) -> tuple[float, float, float, float]:
-    """Seeds stop ten times the phase plane's view away: the view the state records, else the run's extent."""
+    """Seeds stop ten times the phase plane's view away: the view the user chose, else the run's extent."""
     view = state.phase_view
-    if view is not None:
+    if view is not None and not view.automatic:
         return escape_box(view.x, view.y)
     with np.errstate(all="ignore"):
         x, v = np.asarray(solution.x), np.asarray(solution.v)

@@ -10,9 +10,8 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping
 
-import pyqtgraph as pg
-from PySide6.QtCore import QEvent, QSize, Qt, QTimer, Signal
-from PySide6.QtGui import QAction, QActionGroup, QFont, QKeySequence, QPen
+from PySide6.QtCore import QSize, Qt, QTimer, Signal
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 from PySide6.QtWidgets import (
     QApplication,
     QDockWidget,
@@ -34,16 +33,16 @@ from springlab.app.compute.gui_thread_gc import collect_in_gui_thread
 from springlab.app.compute.memory import IdleTrimmer, tune_allocator
 from springlab.app.compute.redraw import RedrawScheduler
 from springlab.app.compute.seed_runs import SeedRun, rerun_when_view_grows
-from springlab.app.drawing.plot_style import QWIDGETSIZE_MAX, apply_font_size
 from springlab.app.drawing.theme import LIGHT, THEMES, Theme
 from springlab.app.shell.declared import Action, Menu, Panel
 from springlab.app.shell.features import install_features
 from springlab.app.shell.history_actions import history_actions
 from springlab.app.shell.lazy_panel import LazyPanel, after_next_paint
 from springlab.app.shell.side_dock import add_side_dock
+from springlab.app.shell.window_theme import WindowTheme
+from springlab.app.shell.window_zoom import MIN_PLOT_SIDE, WindowZoom
 from springlab.app.shell.workspaces import (
     DEFAULT_WORKSPACE,
-    LEFT_MAX_SHARE,
     WORKSPACES,
     Workspace,
     apply_workspace,
@@ -51,12 +50,7 @@ from springlab.app.shell.workspaces import (
     by_key,
     fit_to_screen,
     initial_geometry,
-    main_view_is_largest,
-    phase_plane_side,
-    scrolls_sideways,
-    size_docks,
 )
-from springlab.app.state.limits import ZOOM_LIMITS
 from springlab.app.state.presets import PRESETS, Preset
 from springlab.app.state.seeds import SeedList
 from springlab.app.state.simulation import SimulationState
@@ -73,10 +67,6 @@ from springlab.session import ViewRecord
 
 __all__ = ["MainWindow"]
 
-ZOOM_STEP = 1.15
-BASE_POINT_SIZE = 11.0
-#: Smallest width and height of a plot [px]: small enough that every workspace fits 1024 × 768.
-MIN_PLOT_SIDE = 160
 #: Smallest window the user may make; the layout never raises it, so the window never resizes itself.
 MIN_WINDOW = QSize(480, 360)
 #: The settings key of the workspace the window shows, so that the app reopens in it.
@@ -123,10 +113,8 @@ class MainWindow(QMainWindow):
         self.setWindowTitle("SpringLab")
         self.setObjectName("main_window")
         self.state = state if state is not None else SimulationState()
-        self.theme: Theme = LIGHT
-        self.zoom = 1.0
-        self.workspace: str | None = None
-        self._size_before_zoom: QSize | None = None
+        #: Whether the window is arranged as the state's workspace (a bare window keeps the features' docks).
+        self._arranged = False
         self._placed_on_screen = False
         self.last_redraw_ms = 0.0
         self.seeds = SeedList(self.state)
@@ -138,8 +126,8 @@ class MainWindow(QMainWindow):
         self.banner.setObjectName("message_banner")
         self.banner.setWordWrap(True)
         self.banner.setVisible(False)
-        self.time_plot = TimePlot(self.theme, parent=self)
-        self.phase_plot = PhasePlot(self.theme, parent=self)
+        self.time_plot = TimePlot(LIGHT, parent=self)
+        self.phase_plot = PhasePlot(LIGHT, parent=self)
 
         self.phase_controls = PhaseControls(self.state, self)
         phase_area = QWidget(self)
@@ -180,7 +168,7 @@ class MainWindow(QMainWindow):
         self.parameter_dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
                                         | QDockWidget.DockWidgetFeature.DockWidgetFloatable)
         self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, self.parameter_dock)
-        self.seed_panel = SeedPanel(self.seeds, self.theme, self)
+        self.seed_panel = SeedPanel(self.seeds, LIGHT, self)
         self.seed_dock = QDockWidget("Seeds", self)
         self.seed_dock.setObjectName("seed_dock")
         self.seed_dock.setWidget(_scrolling(self.seed_panel, self))
@@ -207,12 +195,16 @@ class MainWindow(QMainWindow):
         self.seeds.rejected.connect(self._show_rejection)
         self.seeds.selected.connect(self._seed_selected)
         self.phase_plot.clicked.connect(self._phase_clicked)
+        # Only the user moves a view: a fit to the data while drawing writes nothing into the state.
         for which, plot in (("time", self.time_plot), ("phase", self.phase_plot)):
-            plot.getPlotItem().getViewBox().sigRangeChanged.connect(
+            plot.getPlotItem().getViewBox().sigRangeChangedManually.connect(
                 lambda *_, w=which, p=plot: self.state.set_view(w, _view_of(p)))
         self.setGeometry(initial_geometry(available_geometry(self)))
-        self.apply_zoom(1.0)
-        self.set_theme(LIGHT.name)
+        self.zoom_control = WindowZoom(self)
+        self.theme_control = WindowTheme(self)
+        self.theme_control.actions = self._theme_actions
+        self.zoom_control.show(self.state.display.zoom)
+        self.theme_control.show(self.theme_control.theme)
         splitter.setSizes([1000, 1000])
         install_features(self)
         self._build_workspace_actions()
@@ -246,62 +238,6 @@ class MainWindow(QMainWindow):
         dock.setWidget(scroll)
         self.readout_dock = dock
         self.addDockWidget(Qt.DockWidgetArea.TopDockWidgetArea, dock)
-        self.readout.installEventFilter(self)
-
-    def _fit_readout(self, font: QFont, least: float) -> None:
-        """The readout in ``font``, made smaller (down to ``least`` points) where that is wider than the window."""
-        room = self.width() - 24
-        current = self.readout.font().pointSizeF()
-        # The readout's width grows with its font size: a font chosen from the present width, then corrected.
-        wide = self.readout.sizeHint().width() * font.pointSizeF() / current if current > 0 else 0
-        if wide > room:
-            font = QFont(font)
-            font.setPointSizeF(max(least, font.pointSizeF() * room / wide))
-        self._set_readout_font(font)
-        for _ in range(3):  # text widths do not scale exactly with the point size: correct the estimate
-            wide = self.readout.sizeHint().width()
-            if wide <= room or font.pointSizeF() <= least:
-                break
-            font = QFont(font)
-            font.setPointSizeF(max(least, 0.99 * font.pointSizeF() * room / wide))
-            self._set_readout_font(font)
-        self._fit_readout_height()
-
-    def _set_readout_font(self, font: QFont) -> None:
-        for label in self.readout.labels.values():
-            # A label's size hint never drops below its fixed size: free it, so the readout's own
-            # FontChange handler fits each label to its text at the new size (smaller ones too).
-            label.setMinimumSize(0, 0)
-            label.setMaximumSize(QWIDGETSIZE_MAX, QWIDGETSIZE_MAX)
-        self.readout.setFont(font)
-
-    def _fit_readout_height(self) -> None:
-        """The readout's scroll area as tall as the readout (and its scroll bar, when it needs one)."""
-        bar = self.readout_scroll.horizontalScrollBar()
-        wide = self.readout.sizeHint().width() > self.readout_scroll.width()
-        height = self.readout.sizeHint().height() + (bar.sizeHint().height() if wide else 0)
-        if self.readout_scroll.height() != height:
-            self.readout_scroll.setFixedHeight(height)
-
-    def eventFilter(self, watched, event) -> bool:
-        if watched is self.readout and event.type() == QEvent.Type.LayoutRequest:
-            self._fit_readout_height()  # a longer text (the nonlinear note) may add a line
-        return super().eventFilter(watched, event)
-
-    def _zoom_minimums(self) -> None:
-        """Minimum sizes that grow with the zoom, so that the largest zoom is one that still reads well.
-
-        The parameter panel keeps the width it needs (up to ``LEFT_MAX_SHARE``
-        of the window: past that it scrolls sideways), and the plots keep
-        ``MIN_PLOT_SIDE`` times the zoom.
-        """
-        scroll = self.parameter_dock.widget()
-        bar = scroll.verticalScrollBar().sizeHint().width()
-        scroll.setMinimumWidth(min(self.parameter_panel.minimumSizeHint().width() + bar,
-                                   int(LEFT_MAX_SHARE * self.width())))
-        side = round(MIN_PLOT_SIDE * self.zoom)
-        for view in (self.time_plot, self.phase_plot):
-            view.setMinimumSize(side, side)
 
     # -- workspaces -----------------------------------------------------------
     def _build_workspace_actions(self) -> None:
@@ -328,6 +264,8 @@ class MainWindow(QMainWindow):
     def apply_workspace(self, key: str | Workspace) -> None:
         """Arrange the window as a workspace (see ``springlab.app.shell.workspaces``), fitted to its screen."""
         workspace = key if isinstance(key, Workspace) else by_key(key)
+        self._arranged = True
+        self.state.set_display(workspace=workspace.key)
         apply_workspace(self, workspace)
         action = getattr(self, "workspace_actions", {}).get(workspace.key)
         if action is not None:
@@ -500,13 +438,15 @@ class MainWindow(QMainWindow):
                                     "Toggle full screen", "action_full_screen"))
         themes = view.addMenu("&Theme")
         group = QActionGroup(self)
+        self._theme_actions: dict[str, QAction] = {}
         for name in THEMES:
             action = self.make_action(name.capitalize(), lambda _=False, n=name: self.set_theme(n),
                                   tip=f"{name.capitalize()} plot background", name=f"theme_{name}")
             action.setCheckable(True)
-            action.setChecked(name == self.theme.name)
+            action.setChecked(name == self.state.display.theme)
             group.addAction(action)
             themes.addAction(action)
+            self._theme_actions[name] = action
         view.addAction(self.parameter_dock.toggleViewAction())
         view.addAction(self.seed_dock.toggleViewAction())
         #: The side panels' toggles follow this separator; features put their own docks' toggles before it.
@@ -575,9 +515,9 @@ class MainWindow(QMainWindow):
             self.time_plot.show_time_cursor(field_time if self.state.oscillator.is_driven else None)
 
     def _show_restored(self, session) -> None:
-        """An opened session: its look (theme, zoom, the plots' ranges) and phase-plane options."""
-        self.set_theme(session.display.theme)
-        self.apply_zoom(session.display.zoom)
+        """An opened session: its plots' ranges, workspace and phase-plane options (theme and zoom follow the state)."""
+        if self._arranged and session.display.workspace != self.workspace:
+            self.apply_workspace(session.display.workspace)
         _apply_view(self.time_plot, session.time_view)
         _apply_view(self.phase_plot, session.phase_view)
         self.seeds.select(None)
@@ -615,112 +555,44 @@ class MainWindow(QMainWindow):
     def reset_view(self) -> None:
         self.time_plot.ranges.reset()
         self.phase_plot.ranges.reset()
+        for which in ("time", "phase"):
+            self.state.set_view(which, None)
         self.scheduler.request()
 
-    def step_zoom(self, steps: int) -> None:
-        """Zoom ``steps`` presentation steps in (> 0) or out; a step in that the window cannot hold is undone.
+    # -- the look: the state's, shown by the zoom and theme parts ----------------
+    @property
+    def theme(self) -> Theme:
+        """The theme the state names (``display.theme``)."""
+        return self.theme_control.theme
 
-        The window's size never changes with the zoom. In a workspace, the
-        largest zoom is the one at which every view still gets its minimum
-        size in the window and the workspace's main view stays the largest;
-        without one, only ``ZOOM_LIMITS`` bound it.
-        """
-        before = self.zoom
-        factor = before * ZOOM_STEP ** steps
-        self.apply_zoom(1.0 if abs(factor - 1.0) < 1e-6 else factor)
-        if steps > 0 and self.zoom > before and self.workspace is not None and not self.zoom_fits():
-            self.apply_zoom(before)
-            self.statusBar().showMessage("This is the largest zoom that fits the window", 4000)
+    @property
+    def zoom(self) -> float:
+        """The presentation zoom the state holds (``display.zoom``)."""
+        return self.zoom_control.factor
+
+    @property
+    def workspace(self) -> str | None:
+        """The key of the workspace the window is arranged as (the state's), or ``None`` in a bare window."""
+        return self.state.display.workspace if self._arranged else None
+
+    def set_theme(self, name: str) -> None:
+        self.theme_control.request(name)
+
+    def apply_zoom(self, factor: float) -> None:
+        """Scale fonts, pens, markers and legends together (through the state's ``display.zoom``)."""
+        self.zoom_control.request(factor)
+
+    def step_zoom(self, steps: int) -> None:
+        """Zoom ``steps`` presentation steps in (> 0) or out; a step in that the window cannot hold is refused."""
+        self.zoom_control.step(steps)
 
     def zoom_fits(self) -> bool:
         """True if the window's layout, at the current zoom, fits the window's size."""
-        for _ in range(3):  # nested layouts settle level by level
-            QApplication.sendPostedEvents(None, QEvent.Type.LayoutRequest)
-        need = self.layout().totalMinimumSize()
-        slack = 12  # minimums that follow the zoom on a later layout pass (status lines, spin boxes)
-        if need.width() > self.width() - slack or need.height() > self.height() - slack:
-            return False
-        if scrolls_sideways(self):  # a control cut at the dock's edge
-            return False
-        if self.workspace is None:
-            return True
-        workspace = by_key(self.workspace)
-        if workspace.key == "phase_plane":
-            least = phase_plane_side(available_geometry(self).size())
-            if min(self.phase_plot.width(), self.phase_plot.height()) < 1.05 * least:  # margin: layouts settle
-                return False
-        return main_view_is_largest(self, workspace)
-
-    def apply_zoom(self, factor: float) -> None:
-        """Scale the fonts of controls and plot axes, and the pens, markers and legends, together.
-
-        The window keeps its size; back at 1.0 it has exactly the size it had
-        before zooming, whatever the layout asked for meanwhile.
-        """
-        zoom = min(max(factor, ZOOM_LIMITS[0]), ZOOM_LIMITS[1])
-        full = Qt.WindowState.WindowMaximized | Qt.WindowState.WindowFullScreen
-        if self.zoom == 1.0 and zoom != 1.0 and not self.windowState() & full:
-            self._size_before_zoom = self.size()
-        self.zoom = zoom
-        self.state.set_display(zoom=zoom)
-        size = BASE_POINT_SIZE * self.zoom
-        font = QFont(self.font())
-        font.setPointSizeF(size)
-        self.setFont(font)
-        self.parameter_panel.setFont(font)
-        readout_font = QFont(font)
-        readout_font.setPointSizeF(size * 1.25)
-        self.banner.setFont(readout_font)
-        self._fit_readout(readout_font, BASE_POINT_SIZE)
-        for plot in (self.time_plot, self.phase_plot):
-            apply_font_size(plot, size)
-        self._zoom_minimums()
-        self.scale_plot_items()
-        self.zoomed.emit(self.zoom)
-        if self.workspace is not None:
-            size_docks(self, by_key(self.workspace))  # the workspace's proportions at the new minimums
-        if self.zoom == 1.0 and self._size_before_zoom is not None:
-            if not self.windowState() & full:
-                self.resize(self._size_before_zoom)
-            self._size_before_zoom = None
+        return self.zoom_control.fits()
 
     def scale_plot_items(self) -> None:
-        """Pens, symbols and legends of every plot in the window at the presentation zoom.
-
-        Each item keeps the size its owner last gave it as its base, so a
-        theme change or a restyle that sets a new pen is scaled from there.
-        The direction field stays hair-thin: wide pens there cost far more
-        to stroke than they add.
-        """
-        zoom = self.zoom
-        if zoom == 1.0 and not getattr(self, "_items_scaled", False):
-            return
-        self._items_scaled = zoom != 1.0
-        skip = {id(getattr(self.phase_plot, "field", None))}
-        for plot in self.findChildren(pg.PlotWidget):
-            item = plot.getPlotItem()
-            for child in item.items:
-                if id(child) not in skip:
-                    _scale_item(child, zoom)
-            legend = item.legend
-            owner = plot.parentWidget()
-            if legend is not None and not hasattr(owner, "set_font_size"):  # such panels size their own legends
-                legend.setScale(zoom ** 0.5)  # a legend grows more slowly than the text: it must not cover curves
-
-    def set_theme(self, name: str) -> None:
-        from springlab.app.drawing.palette import apply_window_theme
-
-        self.theme = THEMES[name]
-        self.state.set_display(theme=name)
-        apply_window_theme(self.theme)  # the whole window: Fusion style and the theme's QPalette
-        for plot in (self.time_plot, self.phase_plot):
-            plot.set_theme(self.theme)
-        self.seed_panel.set_theme(self.theme)
-        self.banner.setStyleSheet(f"QLabel {{ color: {self.theme.banner}; font-weight: bold; }}")
-        for action in self.actions():
-            if action.objectName() == f"theme_{name}":
-                action.setChecked(True)
-        self.theme_changed.emit(self.theme)
+        """Pens, symbols and legends of every plot at the presentation zoom."""
+        self.zoom_control.scale_plot_items()
 
     def toggle_full_screen(self) -> None:
         self.setWindowState(self.windowState() ^ Qt.WindowState.WindowFullScreen)
@@ -756,46 +628,6 @@ def _scrolling(widget: QWidget, parent: QWidget, *, vertical: bool = True) -> QS
     scroll.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAsNeeded if vertical
                                       else Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
     return scroll
-
-
-def _scale_item(item, zoom: float) -> None:
-    """One plot item's pen width and symbol size at ``zoom`` times the base its owner set."""
-    if isinstance(item, pg.PlotDataItem):
-        pen = item.opts.get("pen")
-        if pen is not None:
-            pen = pg.mkPen(pen)
-            width = _based(item, "_zoom_pen", pen.widthF(), zoom)
-            if width is not None:
-                pen.setWidthF(width)
-                item.setPen(pen)
-        if item.opts.get("symbol") is not None:
-            size = _based(item, "_zoom_symbol", float(item.opts.get("symbolSize", 10)), zoom)
-            if size is not None:
-                item.setSymbolSize(size)
-    elif isinstance(item, pg.ScatterPlotItem):
-        size = _based(item, "_zoom_symbol", float(item.opts.get("size", 7)), zoom)
-        if size is not None:
-            item.setSize(size)
-    elif isinstance(item, pg.InfiniteLine):
-        pen = QPen(item.pen)
-        width = _based(item, "_zoom_pen", pen.widthF(), zoom)
-        if width is not None:
-            pen.setWidthF(width)
-            item.setPen(pen)
-
-
-def _based(item, name: str, current: float, zoom: float) -> float | None:
-    """The value to set for ``zoom``, or None if ``current`` already is it.
-
-    ``item.<name>`` holds (base, value set last); a current value other than
-    the one set last was set by the item's owner and becomes the new base.
-    """
-    base, applied = getattr(item, name, (current, current))
-    if current != applied:
-        base = current
-    value = base * zoom
-    setattr(item, name, (base, value))
-    return None if value == current else value
 
 
 def ensure_application() -> QApplication:

@@ -255,7 +255,6 @@ def apply_workspace(window, workspace: Workspace) -> None:
         window.setUpdatesEnabled(True)
     # Docks just added are laid out on the next event-loop turn: size them again then.
     QTimer.singleShot(0, window, lambda: size_docks(window, workspace) if window.workspace == workspace.key else None)
-    window.workspace = workspace.key
 
 
 def size_docks(window, workspace: Workspace) -> None:

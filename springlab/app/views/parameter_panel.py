@@ -9,8 +9,6 @@ and its spin box never feed back into each other.
 
 from __future__ import annotations
 
-import math
-
 from PySide6.QtCore import QEvent, QSignalBlocker, Qt
 from PySide6.QtWidgets import (
     QComboBox,
@@ -29,6 +27,7 @@ from PySide6.QtWidgets import (
 from springlab.app.state.simulation import SimulationState
 from springlab.app.state.specs import OSCILLATOR_SPECS, RUN_SPECS, ParameterSpec, constant_spec
 from springlab.app.views.phase_controls import parameter_tab_order, set_tab_order
+from springlab.document import ConstantRange
 from springlab.model import SCHEMES
 
 __all__ = ["ParameterPanel", "SLIDER_CHARS"]
@@ -64,7 +63,6 @@ class ParameterPanel(QWidget):
         self.sliders: dict[str, QSlider] = {}
         self.specs: dict[str, ParameterSpec] = {}
         self._constant_rows: dict[str, tuple[QLabel, QSlider, QDoubleSpinBox]] = {}
-        self._ranges: dict[str, tuple[float, float]] = {}
         #: The value each editor was last synced to, so a sync touches only what moved.
         self._synced: dict[str, float] = {}
         self._synced_run = None  # the run settings the scheme box and step count show
@@ -76,6 +74,7 @@ class ParameterPanel(QWidget):
         layout.addStretch(1)
 
         state.changed.connect(self.sync_from_state)
+        state.edited.connect(self._state_edited)
         self.sync_from_state()
         set_tab_order(parameter_tab_order(self))
         self._size_sliders()
@@ -143,7 +142,7 @@ class ParameterPanel(QWidget):
                 widget.deleteLater()
             del self.sliders[name], self.spin_boxes[name], self.specs[name]
         for row, (name, value) in enumerate(constants.items(), start=self._first_constant_row):
-            spec = constant_spec(name, value, self._ranges.get(name))
+            spec = constant_spec(name, value, self._state.session.constant_range(name))
             label, slider, box = self._add_row(self._grid, row, spec)
             slider.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
             slider.customContextMenuRequested.connect(lambda _pos, name=name: self._ask_range(name))
@@ -151,12 +150,23 @@ class ParameterPanel(QWidget):
         self._size_sliders()
         set_tab_order(parameter_tab_order(self))
 
-    def set_constant_range(self, name: str, low: float, high: float) -> None:
-        """Let constant ``name``'s slider cover low … high (its spin box takes any value in its limits)."""
-        if not (math.isfinite(low) and math.isfinite(high) and low < high):
-            raise ValueError(f"the slider range of {name} must be two numbers with low < high; got {low}, {high}")
-        self._ranges[name] = (low, high)
-        spec = constant_spec(name, float(self._state.value(name)), (low, high))
+    def set_constant_range(self, name: str, low: float, high: float) -> bool:
+        """Let constant ``name``'s slider cover low … high (the state keeps it); False, said in words, if refused."""
+        return self._state.set_constant_range(name, low, high)
+
+    def _state_edited(self, fields: frozenset[str]) -> None:
+        if "constant_ranges" in fields:
+            for name in self._constant_rows:
+                self._show_constant_range(name, self._state.session.constant_range(name))
+
+    def _show_constant_range(self, name: str, chosen: tuple[float, float] | None) -> None:
+        """The slider of ``name`` over the chosen range, widened to reach a typed value past its ends."""
+        value = float(self._state.value(name))
+        spec = constant_spec(name, value, chosen)
+        low, high = spec.slider_range
+        if not low <= value <= high:
+            reach = 2.0 * abs(value)
+            spec = constant_spec(name, value, (min(low, -reach), max(high, reach)))
         self.specs[name] = spec
         slider = self.sliders[name]
         with QSignalBlocker(slider):
@@ -172,10 +182,13 @@ class ParameterPanel(QWidget):
             return
         try:
             low, high = (float(part) for part in text.replace(" to ", ",").split(","))
-            self.set_constant_range(name, low, high)
-        except ValueError:
-            QMessageBox.warning(self, "SpringLab", f"Not applied: type two numbers, low then high, e.g. -2, 2 "
-                                                   f"(got {text[:40]!r}).")
+            ConstantRange(name, low, high)  # refused in words before the state is asked
+        except ValueError as error:
+            reason = str(error) if "range" in str(error) else f"type two numbers, low then high, e.g. -2, 2 " \
+                                                               f"(got {text[:40]!r})"
+            QMessageBox.warning(self, "SpringLab", f"Not applied: {reason}.")
+            return
+        self.set_constant_range(name, low, high)
 
     def _build_run_group(self) -> QGroupBox:
         group = QGroupBox("Run", self)
@@ -270,8 +283,7 @@ class ParameterPanel(QWidget):
             value = values[name]
             spec = self.specs[name]
             if name in self._constant_rows and not spec.slider_range[0] <= value <= spec.slider_range[1]:
-                reach = 2.0 * abs(value)  # a typed value past the slider's ends widens it
-                self.set_constant_range(name, min(spec.slider_range[0], -reach), max(spec.slider_range[1], reach))
+                self._show_constant_range(name, self._state.session.constant_range(name))
                 spec = self.specs[name]
             position = spec.to_slider(value)
             if slider.value() != position:

@@ -17,8 +17,19 @@ from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QSlider
 from springlab.app.compute.frame import field_time_of
 from springlab.app.state.limits import FIELD_DENSITY_RANGE, TIME_STEPS
 from springlab.app.state.simulation import SimulationState
+from springlab.app.views.binding import autoconnect
 
-__all__ = ["PhaseControls", "set_tab_order", "parameter_tab_order"]
+__all__ = ["PhaseControls", "set_tab_order", "parameter_tab_order", "BINDINGS"]
+
+#: The phase-plane editors by objectName, and the state field each one edits.
+BINDINGS = {
+    "field_visible": "phase.field",
+    "field_density": "phase.density",
+    "field_style": "phase.scaled",
+    "show_nullclines": "phase.nullclines",
+    "show_equilibria": "phase.equilibria",
+    "show_manifolds": "phase.manifolds",
+}
 
 
 
@@ -69,37 +80,26 @@ class PhaseControls(QWidget):
         self._t_end = 1.0
         self._omega = 0.0
         self._driving_for: tuple | None = None  # the (ω, T, phase options) last shown by set_driving
-        phase = state.phase
 
         self.field_box = QCheckBox("Field", self)
         self.field_box.setObjectName("field_visible")
-        self.field_box.setChecked(phase.field)
         self.field_box.setToolTip("Show the direction field")
-        self.field_box.toggled.connect(lambda on: state.set_phase(field=on))
         self.density_box = QSpinBox(self)
         self.density_box.setObjectName("field_density")
         self.density_box.setRange(*FIELD_DENSITY_RANGE)
-        self.density_box.setValue(phase.density)
         self.density_box.setPrefix("grid ")
         self.density_box.setToolTip("Grid points of the direction field along each axis")
-        self.density_box.valueChanged.connect(lambda n: state.set_phase(density=n))
         self.style_box = QComboBox(self)
         self.style_box.setObjectName("field_style")
         self.style_box.addItem("Equal length", False)
         self.style_box.addItem("By speed", True)
-        self.style_box.setCurrentIndex(self.style_box.findData(phase.scaled))
         self.style_box.setToolTip("Equal-length segments (the lesson's) or lengths proportional to the speed")
-        self.style_box.currentIndexChanged.connect(
-            lambda i: state.set_phase(scaled=bool(self.style_box.itemData(i))))
-        self.nullcline_box = self._toggle("Nullclines", "show_nullclines", phase.nullclines,
-                                          "Curves where x′ = 0 and where v′ = 0",
-                                          lambda on: state.set_phase(nullclines=on))
-        self.equilibria_box = self._toggle("Equilibria", "show_equilibria", phase.equilibria,
-                                           "Mark and classify the equilibria (hover a marker for its eigenvalues)",
-                                           lambda on: state.set_phase(equilibria=on))
-        self.manifold_box = self._toggle("Manifolds", "show_manifolds", phase.manifolds,
-                                         "Stable and unstable manifolds of saddle points",
-                                         lambda on: state.set_phase(manifolds=on))
+        self.nullcline_box = self._toggle("Nullclines", "show_nullclines", "Curves where x′ = 0 and where v′ = 0")
+        self.equilibria_box = self._toggle("Equilibria", "show_equilibria",
+                                           "Mark and classify the equilibria (hover a marker for its eigenvalues)")
+        self.manifold_box = self._toggle("Manifolds", "show_manifolds",
+                                         "Stable and unstable manifolds of saddle points")
+        self.bindings = autoconnect(self, state, BINDINGS)
         self.time_slider = QSlider(Qt.Orientation.Horizontal, self)
         self.time_slider.setObjectName("field_time")
         self.time_slider.setRange(0, TIME_STEPS)
@@ -134,12 +134,10 @@ class PhaseControls(QWidget):
                        self.manifold_box, self.time_slider])
         self.set_driving(0.0, 1.0)
 
-    def _toggle(self, text: str, name: str, checked: bool, tip: str, slot) -> QCheckBox:
+    def _toggle(self, text: str, name: str, tip: str) -> QCheckBox:
         box = QCheckBox(text, self)
         box.setObjectName(name)
-        box.setChecked(checked)
         box.setToolTip(tip)
-        box.toggled.connect(slot)
         return box
 
     def set_driving(self, omega: float, t_end: float) -> None:
@@ -153,20 +151,7 @@ class PhaseControls(QWidget):
         self.sync()
 
     def sync(self) -> None:
-        """Show the state's options in the editors, without editing the state back."""
-        phase = self._state.phase
-        for box, on in ((self.field_box, phase.field), (self.nullcline_box, phase.nullclines),
-                        (self.equilibria_box, phase.equilibria), (self.manifold_box, phase.manifolds)):
-            if box.isChecked() != on:
-                with QSignalBlocker(box):
-                    box.setChecked(on)
-        if self.density_box.value() != phase.density:
-            with QSignalBlocker(self.density_box):
-                self.density_box.setValue(phase.density)
-        style = self.style_box.findData(phase.scaled)
-        if self.style_box.currentIndex() != style:
-            with QSignalBlocker(self.style_box):
-                self.style_box.setCurrentIndex(style)
+        """Show the state's field time on the slider (the other editors are bound by name)."""
         position = round(self.field_time / self._t_end * TIME_STEPS) if self._t_end > 0 else 0
         if self.time_slider.value() != position:
             with QSignalBlocker(self.time_slider):
