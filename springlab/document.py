@@ -28,6 +28,7 @@ __all__ = [
     "OrbitSettings",
     "SpectrumSettings",
     "ComparisonSettings",
+    "PlaybackSettings",
     "PanelSettings",
     "ConstantRange",
     "Session",
@@ -199,6 +200,18 @@ class ComparisonSettings:
 
 
 @dataclass(frozen=True)
+class PlaybackSettings:
+    """The classroom animation: whether it loops, and whether the plots show its time cursor."""
+
+    loop: bool = False
+    time_cursor: bool = True
+
+    def __post_init__(self) -> None:
+        _flag("Loop", self.loop)
+        _flag("Time cursor", self.time_cursor)
+
+
+@dataclass(frozen=True)
 class PanelSettings:
     """Every side panel's own settings, so a session keeps them."""
 
@@ -207,6 +220,7 @@ class PanelSettings:
     orbit: OrbitSettings = OrbitSettings()
     spectrum: SpectrumSettings = SpectrumSettings()
     comparison: ComparisonSettings = ComparisonSettings()
+    playback: PlaybackSettings = PlaybackSettings()
 
 
 @dataclass(frozen=True)

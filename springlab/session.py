@@ -28,6 +28,7 @@ from springlab.document import (
     OrbitSettings,
     PanelSettings,
     PhaseOptions,
+    PlaybackSettings,
     PoincareSettings,
     RunRecord,
     SeedRecord,
@@ -419,7 +420,7 @@ def _display(value: object, path: str, limits: SessionLimits) -> Display:
 
 #: The settings class of each panel in the file's ``panels`` object.
 _PANEL_TYPES = {"poincare": PoincareSettings, "basins": BasinsSettings, "orbit": OrbitSettings,
-                "spectrum": SpectrumSettings, "comparison": ComparisonSettings}
+                "spectrum": SpectrumSettings, "comparison": ComparisonSettings, "playback": PlaybackSettings}
 
 
 def _panel_value(value: object, default: object, where: str) -> object:

@@ -13,6 +13,7 @@ from PySide6.QtWidgets import QDockWidget, QMainWindow
 import springlab.app.shell.features as features
 from springlab.app import MainWindow
 from springlab.app.shell.declared import Action, Menu, Panel
+from springlab.document import PlaybackSettings
 
 
 def feature_modules():
@@ -90,6 +91,38 @@ def test_declared_actions_run_their_trigger(window, qtbot):
     assert not window.demo.cursors.visible and not window.demo.cursors.line.isVisible()
     window.action("loop").setChecked(True)
     assert window.demo.controls.loop.isChecked()
+    assert window.state.session.panels.playback == PlaybackSettings(loop=True, time_cursor=False)
+
+
+def test_a_checkable_action_shows_the_state_and_holds_no_truth_of_its_own(window):
+    window.state.set_panel("playback", loop=True)  # a script, an opened session: not the menu
+    assert window.action("loop").isChecked() and window.demo.clock.loop
+    assert window.demo.controls.loop.isChecked()
+    window.demo.controls.loop.setChecked(False)
+    assert not window.action("loop").isChecked() and not window.state.session.panels.playback.loop
+
+
+def test_every_declared_action_asks_only_for_what_the_window_provides(window):
+    import inspect
+    import pkgutil
+
+    from springlab.app.shell import features
+
+    providers = window.providers()
+    for info in pkgutil.iter_modules(features.__path__):
+        module = __import__(f"springlab.app.shell.features.{info.name}", fromlist=["ACTIONS"])
+        for action in getattr(module, "ACTIONS", ()):
+            if action.trigger is not None:
+                asked = set(inspect.signature(action.trigger).parameters)
+                assert asked <= set(providers), (action.name, asked - set(providers))
+                assert "window" not in asked  # a callback gets the state or a controller, not the window
+
+
+def test_an_action_asking_for_something_unknown_is_refused_in_words():
+    from springlab.app.shell.declared import inject
+
+    with pytest.raises(LookupError, match="asks for engine"):
+        inject(lambda engine: None, {"state": object()})
 
 
 def test_menus_read_in_order(window):

@@ -78,6 +78,7 @@ def decorate(qtbot, win) -> None:
     view = win.phase_plot.getPlotItem().getViewBox()
     win.phase_plot.ranges.automatic = False
     view.setRange(xRange=(-3.25, 4.5), yRange=(-2.0, 2.75), padding=0)
+    view.sigRangeChangedManually.emit(view.state["mouseEnabled"])  # as a drag ends
     settle(qtbot, win)
 
 

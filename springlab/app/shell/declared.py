@@ -7,18 +7,27 @@ window builds each declared panel in a dock when the dock is first shown,
 puts each action in its menu with its shortcut, and keeps the controllers in
 ``window.features``; no feature sets attributes on the window or replaces
 its methods.
+
+An action's callback names what it needs by its parameters, and the window
+passes just that (``inject``): ``state`` (the one state), ``seeds``, a
+feature's controller by the feature's name (``demo``, ``exports``,
+``sessions``…), or ``parent`` (the window, as a dialog's parent). A
+checkable action names a true/false state field (``state_field``): its check
+is read from the state and toggling it writes the state, so the action
+holds no truth of its own.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import inspect
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 from PySide6.QtGui import QKeySequence
 from PySide6.QtWidgets import QWidget
 
-__all__ = ["Menu", "Panel", "Action", "MENUS"]
+__all__ = ["Menu", "Panel", "Action", "MENUS", "inject"]
 
 #: The window's top-level menus, by key, in the order of the menu bar.
 MENUS = ("file", "edit", "presets", "view", "help")
@@ -53,20 +62,34 @@ class Panel:
 class Action:
     """A menu entry with a shortcut; objectName ``action_<name>``.
 
-    ``trigger(window)`` runs when it is chosen; a ``checkable`` action calls
-    ``trigger(window, checked)`` whenever it is toggled, in code or by the user.
-    ``before`` names actions (by ``name``) to put this one in front of, the
-    first that exists in the menu; without one the entry goes at the end.
+    ``trigger`` runs when it is chosen, given what its parameters name (see
+    ``inject``). A checkable action has a ``state_field`` instead: the dotted
+    path of the flag in the state its check shows and sets. ``before`` names
+    actions (by ``name``) to put this one in front of, the first that exists
+    in the menu; without one the entry goes at the end.
     """
 
     name: str
     text: str
-    trigger: Callable[..., object]
+    trigger: Callable[..., object] | None
     menu: str
     #: A key sequence ("Ctrl+E"), a platform's standard key, or several.
     shortcut: str | QKeySequence.StandardKey | tuple[str | QKeySequence.StandardKey, ...] = ()
     tip: str = ""
     before: tuple[str, ...] = ()
     separator_after: bool = False
-    checkable: bool = False
-    checked: bool = False
+    state_field: str | None = None
+
+    @property
+    def checkable(self) -> bool:
+        return self.state_field is not None
+
+
+def inject(callback: Callable[..., object], providers: Mapping[str, object]) -> object:
+    """Call ``callback`` with the providers its parameters name; a name no provider has is a ``LookupError``."""
+    names = list(inspect.signature(callback).parameters)
+    missing = [name for name in names if name not in providers]
+    if missing:
+        raise LookupError(f"{getattr(callback, '__qualname__', callback)} asks for {', '.join(missing)}; "
+                          f"an action may ask for {', '.join(sorted(providers))}")
+    return callback(**{name: providers[name] for name in names})

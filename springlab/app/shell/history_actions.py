@@ -1,4 +1,4 @@
-"""The Edit menu's Undo and Redo, following the state's plain-Python history."""
+"""Actions whose truth is the state's: Undo and Redo follow its history, checkable actions its flags."""
 
 from __future__ import annotations
 
@@ -6,8 +6,9 @@ from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QWidget
 
 from springlab.app.state.history import History
+from springlab.app.state.simulation import SimulationState
 
-__all__ = ["history_actions"]
+__all__ = ["history_actions", "bind_checkable"]
 
 
 def history_actions(history: History, parent: QWidget) -> tuple[QAction, QAction]:
@@ -31,3 +32,20 @@ def history_actions(history: History, parent: QWidget) -> tuple[QAction, QAction
     undo.destroyed.connect(lambda: history.changed.disconnect(follow))
     follow()
     return undo, redo
+
+
+def bind_checkable(action: QAction, state: SimulationState, path: str) -> None:
+    """Make ``action`` show the flag at ``path`` in the state and set it when toggled."""
+    action.setCheckable(True)
+    field = path.split(".")[0]
+
+    def show(fields: frozenset[str] = frozenset({field})) -> None:
+        if field in fields and action.isChecked() != bool(state.get(path)):
+            action.blockSignals(True)
+            action.setChecked(bool(state.get(path)))
+            action.blockSignals(False)
+
+    action.toggled.connect(lambda on: state.set(path, on))
+    state.edited.connect(show)
+    action.destroyed.connect(lambda: state.edited.disconnect(show))
+    show()

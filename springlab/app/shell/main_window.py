@@ -34,9 +34,9 @@ from springlab.app.compute.memory import IdleTrimmer, tune_allocator
 from springlab.app.compute.redraw import RedrawScheduler
 from springlab.app.compute.seed_runs import SeedRun, rerun_when_view_grows
 from springlab.app.drawing.theme import LIGHT, THEMES, Theme
-from springlab.app.shell.declared import Action, Menu, Panel
+from springlab.app.shell.declared import Action, Menu, Panel, inject
 from springlab.app.shell.features import install_features
-from springlab.app.shell.history_actions import history_actions
+from springlab.app.shell.history_actions import bind_checkable, history_actions
 from springlab.app.shell.lazy_panel import LazyPanel, after_next_paint
 from springlab.app.shell.side_dock import add_side_dock
 from springlab.app.shell.window_theme import WindowTheme
@@ -320,15 +320,14 @@ class MainWindow(QMainWindow):
     def add_declared_action(self, declared: Action) -> QAction:
         """Put a declared action in its menu, before the first entry it names that exists, with its shortcut(s)."""
         shortcuts = list(declared.shortcut) if isinstance(declared.shortcut, tuple) else [declared.shortcut]
+        shortcuts = [s for s in shortcuts if s] or None
+        name = f"action_{declared.name}"
         if declared.checkable:
-            action = self.make_action(declared.text, lambda _=False: None, [s for s in shortcuts if s] or None,
-                                      declared.tip, f"action_{declared.name}")
-            action.setCheckable(True)
-            action.setChecked(declared.checked)
-            action.toggled.connect(lambda on, d=declared: d.trigger(self, on))
+            action = self.make_action(declared.text, lambda _=False: None, shortcuts, declared.tip, name)
+            bind_checkable(action, self.state, declared.state_field)
         else:
-            action = self.make_action(declared.text, lambda _=False, d=declared: d.trigger(self),
-                                      [s for s in shortcuts if s] or None, declared.tip, f"action_{declared.name}")
+            action = self.make_action(declared.text, lambda _=False, d=declared: inject(d.trigger, self.providers()),
+                                      shortcuts, declared.tip, name)
         menu = self.menus[declared.menu]
         names = {a.objectName(): a for a in menu.actions()}
         anchor = next((names[f"action_{name}"] for name in declared.before if f"action_{name}" in names), None)
@@ -336,6 +335,10 @@ class MainWindow(QMainWindow):
         if declared.separator_after:
             menu.insertSeparator(anchor)
         return action
+
+    def providers(self) -> dict[str, object]:
+        """What a declared action may ask for by name (``declared.inject``)."""
+        return {"state": self.state, "seeds": self.seeds, "parent": self, **self.features}
 
     def action(self, name: str) -> QAction:
         """The window's action ``action_<name>`` (``KeyError`` if there is none)."""

@@ -317,7 +317,6 @@ class PlaybackControls(QWidget):
         self.loop = QCheckBox("Loop", self)
         self.loop.setObjectName("playback_loop")
         self.loop.setToolTip("Start again from t = 0 at the end instead of stopping")
-        self.loop.toggled.connect(lambda on: setattr(clock, "loop", on))
         self.slider = QSlider(Qt.Orientation.Horizontal, self)
         self.slider.setObjectName("playback_slider")
         self.slider.setRange(0, SLIDER_STEPS)

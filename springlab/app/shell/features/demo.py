@@ -24,6 +24,7 @@ from springlab.app.drawing.theme import Theme
 from springlab.app.shell.declared import Action, Menu
 from springlab.app.shell.lazy_panel import after_next_paint
 from springlab.app.views.animation_view import AnimationView
+from springlab.app.views.binding import bind
 from springlab.app.views.playback import (
     PlaybackClock,
     PlaybackControls,
@@ -175,9 +176,10 @@ class ClassroomDemo(QObject):
         self.menu = w.menus["demo"]
         self.play_action = w.action("play_pause")
         self.loop_action = w.action("loop")
-        self.loop_action.toggled.connect(self.controls.loop.setChecked)
-        self.controls.loop.toggled.connect(self.loop_action.setChecked)
         self.cursor_action = w.action("time_cursor")
+        bind(self.controls.loop, w.state, "panels.playback.loop")  # the same flag as Demo ▸ Loop
+        w.state.edited.connect(lambda fields: self._follow_playback() if "panels" in fields else None)
+        self._follow_playback()
         view = w.menus["view"]
         view.insertSeparator(w.panels_separator)
         for dock in (self.animation_dock, self.energy_dock, self.comparison_dock):
@@ -185,6 +187,13 @@ class ClassroomDemo(QObject):
             toggle.setObjectName(f"action_show_{dock.objectName()}")
             self.menu.addAction(toggle)
             view.insertAction(w.panels_separator, toggle)
+
+    def _follow_playback(self) -> None:
+        """The state's playback settings: the clock loops, the cursors show, as it says."""
+        settings = self.window.state.session.panels.playback
+        self.clock.loop = settings.loop
+        if self.cursors.visible != settings.time_cursor:
+            self.show_cursors(settings.time_cursor)
 
     def show_cursors(self, on: bool) -> None:
         """The playback time as a line on x(t) and dots on the phase plane, or not."""
@@ -307,18 +316,17 @@ class ClassroomDemo(QObject):
 MENUS = (Menu("demo", "&Demo"),)
 
 ACTIONS = (
-    Action("play_pause", "&Play / pause", lambda w: w.demo.clock.toggle(), "demo", "Space",
+    Action("play_pause", "&Play / pause", lambda demo: demo.clock.toggle(), "demo", "Space",
            "Play or pause the animation and the time cursors"),
-    Action("restart", "&Restart", lambda w: w.demo.clock.restart(), "demo", "Home", "Back to t = 0"),
-    Action("faster", "&Faster", lambda w: w.demo.step_speed(+1), "demo", "]", "Play faster (up to 4×)"),
-    Action("slower", "&Slower", lambda w: w.demo.step_speed(-1), "demo", "[", "Play slower (down to 0.1×)",
+    Action("restart", "&Restart", lambda demo: demo.clock.restart(), "demo", "Home", "Back to t = 0"),
+    Action("faster", "&Faster", lambda demo: demo.step_speed(+1), "demo", "]", "Play faster (up to 4×)"),
+    Action("slower", "&Slower", lambda demo: demo.step_speed(-1), "demo", "[", "Play slower (down to 0.1×)",
            separator_after=True),
-    # Checkable: called on ``toggled``, set in code or by the user (the controls' Loop box too).
-    Action("loop", "&Loop", lambda w, on: None, "demo", (), "Start again at the end instead of stopping",
-           checkable=True),
-    Action("time_cursor", "Time &cursor in the plots", lambda w, on: w.demo.show_cursors(on), "demo", (),
-           "Show the playback time as a line on x(t) and dots on the phase plane", checkable=True, checked=True,
-           separator_after=True),
+    Action("loop", "&Loop", None, "demo", (), "Start again at the end instead of stopping",
+           state_field="panels.playback.loop"),
+    Action("time_cursor", "Time &cursor in the plots", None, "demo", (),
+           "Show the playback time as a line on x(t) and dots on the phase plane",
+           state_field="panels.playback.time_cursor", separator_after=True),
 )
 
 

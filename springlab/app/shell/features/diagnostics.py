@@ -39,9 +39,9 @@ class Diagnostics:
         return self.dialog
 
 
-def show_diagnostics(window) -> DiagnosticsDialog:
+def show_diagnostics(diagnostics: Diagnostics) -> DiagnosticsDialog:
     """Show the window's one diagnostics dialog (Help ▸ Diagnostics…)."""
-    return window.features["diagnostics"].show()
+    return diagnostics.show()
 
 
 ACTIONS = (Action("diagnostics", "&Diagnostics…", show_diagnostics, "help",

@@ -284,16 +284,16 @@ class ExportCommands(QObject):
 
 
 ACTIONS = (
-    Action("export_image", "Export &image…", lambda w: w.exports.image_dialog(), "file", "Ctrl+E",
+    Action("export_image", "Export &image…", lambda exports: exports.image_dialog(), "file", "Ctrl+E",
            "Save the window or a plot as PNG (e.g. 1920×1080 for slides) or SVG", before=("quit",)),
-    Action("export_csv", "Export &data (CSV)…", lambda w: w.exports.data_dialog(), "file", "Ctrl+Shift+E",
+    Action("export_csv", "Export &data (CSV)…", lambda exports: exports.data_dialog(), "file", "Ctrl+Shift+E",
            "Save t, x, v of the main and every seeded trajectory, with the parameters", before=("quit",)),
-    Action("record_animation", "&Record animation…", lambda w: w.exports.record_dialog(), "file", (),
+    Action("record_animation", "&Record animation…", lambda exports: exports.record_dialog(), "file", (),
            "Save the animation (and the plots, if chosen) as an MP4 video or an animated GIF", before=("quit",),
            separator_after=True),
-    Action("copy_phase", "Copy &phase-plane image", lambda w: w.exports.copy("phase"), "edit", "Ctrl+Shift+C",
+    Action("copy_phase", "Copy &phase-plane image", lambda exports: exports.copy("phase"), "edit", "Ctrl+Shift+C",
            "Put the phase plane on the clipboard as an image"),
-    Action("copy_time", "Copy &x(t) image", lambda w: w.exports.copy("time"), "edit", (),
+    Action("copy_time", "Copy &x(t) image", lambda exports: exports.copy("time"), "edit", (),
            "Put the x(t) plot on the clipboard as an image"),
 )
 

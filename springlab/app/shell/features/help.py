@@ -10,10 +10,10 @@ from springlab.app.shell.declared import Action
 __all__ = ["ACTIONS", "install"]
 
 
-def _show_guide(window) -> None:
+def _show_guide(parent) -> None:
     from springlab.app.views.help_dialogs import show_guide  # imported when the guide is first opened
 
-    show_guide(window)
+    show_guide(parent)
 
 
 ACTIONS = (Action("guide", "SpringLab &guide", _show_guide, "help",

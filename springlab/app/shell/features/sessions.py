@@ -469,13 +469,13 @@ def _fill_recent(menu: QMenu, controller: SessionController) -> None:
 _FIRST = ("export_image", "quit")  # the session commands come first in File, above the exports and Quit
 
 ACTIONS = (
-    Action("new", "&New session", lambda w: w.sessions.new_session(), "file", QKeySequence.StandardKey.New,
+    Action("new", "&New session", lambda sessions: sessions.new_session(), "file", QKeySequence.StandardKey.New,
            "Start again from the default example, with no seeds", before=_FIRST),
-    Action("open", "&Open…", lambda w: w.sessions.open_dialog(), "file", QKeySequence.StandardKey.Open,
+    Action("open", "&Open…", lambda sessions: sessions.open_dialog(), "file", QKeySequence.StandardKey.Open,
            "Open a saved session (*.springlab.json)", before=_FIRST),
-    Action("save", "&Save", lambda w: w.sessions.save(), "file", QKeySequence.StandardKey.Save,
+    Action("save", "&Save", lambda sessions: sessions.save(), "file", QKeySequence.StandardKey.Save,
            "Save the session: parameters, laws, seeds, views and options", before=_FIRST),
-    Action("save_as", "Save &As…", lambda w: w.sessions.save_as(), "file", "Ctrl+Shift+S",
+    Action("save_as", "Save &As…", lambda sessions: sessions.save_as(), "file", "Ctrl+Shift+S",
            "Save the session to a new file", before=_FIRST, separator_after=True),
 )
 
