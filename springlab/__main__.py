@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import logging
 import os
 import sys
+
+logger = logging.getLogger("springlab")
 
 
 def _display_available() -> bool:
@@ -27,6 +30,30 @@ def _guard_once_qt_runs(exc_type, exc, tb) -> None:
     install_error_guard().handle(exc_type, exc, tb)  # the guard is sys.excepthook from now on
 
 
+def use_writable_numba_cache() -> bool:
+    """Point numba at a writable cache folder when none of its own is writable; False when there is none.
+
+    The entry point's process policy, set before numba is imported: numba
+    raises when a ``cache=True`` kernel cannot be cached anywhere, so a
+    read-only install on a machine whose home is read-only too would not
+    start. The library itself never sets it (:mod:`springlab.jit_cache`).
+    """
+    from springlab import jit_cache
+
+    choice = jit_cache.choose()
+    if choice.needs_setting:
+        os.environ["NUMBA_CACHE_DIR"] = choice.path
+        logger.warning("SpringLab: no writable cache for compiled kernels (%s); caching them in %s instead.",
+                       choice.reason, choice.path)
+    elif choice.path is None:
+        print(f"springlab: no folder can hold the compiled kernels ({choice.reason}); "
+              "set NUMBA_CACHE_DIR to a writable folder and start again", file=sys.stderr)
+        return False
+    elif choice.reason:  # the user's NUMBA_CACHE_DIR is unusable: numba quietly skips it, so say so
+        logger.warning("SpringLab: %s; numba caches compiled kernels in %s instead.", choice.reason, choice.path)
+    return True
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line (``springlab.cli``): the app, a preset, a session, or a headless export.
 
@@ -35,6 +62,12 @@ def main(argv: list[str] | None = None) -> int:
     instead of letting Qt abort.
     """
     arguments = sys.argv[1:] if argv is None else argv
+    if "numba" not in sys.modules and not use_writable_numba_cache():
+        return 2
+    if arguments[:1] == ["--prepare"]:
+        from springlab.prepare import main as prepare_main
+
+        return prepare_main(arguments[1:])
     from springlab.cli import main as cli_main
 
     previous_hook = sys.excepthook

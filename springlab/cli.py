@@ -79,6 +79,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="open on a preset, e.g. resonance (case-insensitive; see --list-presets)")
     parser.add_argument("--list-presets", action="store_true", help="print the presets and exit")
     parser.add_argument("--version", action="version", version=f"springlab {springlab.__version__}")
+    # Handled by springlab.__main__ before anything imports numba; listed here for --help.
+    parser.add_argument("--prepare", action="store_true",
+                        help="compile the numerical kernels once, so that no start waits for it, and exit")
     return parser
 
 
@@ -151,8 +154,7 @@ def _import_the_model_before_qt() -> None:
 
     From its import on, PySide6 reads the source of every module imported after it (with
     inspect.getsource, looking for its opt-in ``__feature__`` switches); numpy is a good part
-    of the start's modules. numba is not imported here at all: the model compiles its kernels
-    on first use (``springlab.model.jit``), after the first curves are painted.
+    of the start's modules, and so are numba and llvmlite, which the model's kernels import.
     """
     import springlab.model  # noqa: F401
 
@@ -324,6 +326,10 @@ def main(argv: Sequence[str] | None = None, *, display_available: Callable[[], b
         return _run_export(parser, parser.parse_args(args_list[1:]))
     parser = build_parser()
     args = parser.parse_args(args_list)
+    if args.prepare:
+        from springlab.prepare import main as prepare_main
+
+        return prepare_main()
     if args.list_presets:
         if args.session or args.preset:
             parser.error("--list-presets takes no session or preset")

@@ -1,20 +1,18 @@
-"""Pick a writable place for numba's compiled-code cache before anything is compiled.
+"""Where numba caches SpringLab's compiled kernels: found out, never changed, by the library.
 
 numba caches every ``cache=True`` function in ``NUMBA_CACHE_DIR`` if set, else
 next to its module (``__pycache__``), else in the user's cache directory; when
 none of them can be written (a read-only install on a machine whose home is
-read-only too) it raises ``RuntimeError`` at import and SpringLab would not
-start. ``configure()`` runs when ``springlab.model`` is imported, before numba
-is: it checks those places and, only when none is writable, points
-``NUMBA_CACHE_DIR`` at a private per-user folder in the temporary directory,
-or as a last resort turns on-disk caching off (each start then compiles
-again). Either fallback logs one warning that says why. No Qt, no numba import
-unless caching must be turned off.
+read-only too) it raises ``RuntimeError`` when the kernels are defined.
+``choose()`` finds the place numba will use, and, when there is none, a
+private per-user folder in the temporary directory; it changes nothing.
+SpringLab's own entry point (:mod:`springlab.__main__`) acts on that choice
+by setting ``NUMBA_CACHE_DIR`` before numba is imported; a program that
+imports the library keeps numba's own rules. No Qt, no numba import.
 """
 
 from __future__ import annotations
 
-import logging
 import os
 import stat
 import sys
@@ -22,9 +20,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["CacheChoice", "configure", "choice", "describe", "will_compile"]
-
-logger = logging.getLogger(__name__)
+__all__ = ["CacheChoice", "choose", "describe", "will_compile"]
 
 #: The package folders that hold ``cache=True`` functions.
 _PACKAGE = Path(__file__).resolve().parent
@@ -35,12 +31,14 @@ _MODULE_DIRS = (_PACKAGE / "model", _PACKAGE / "app")
 class CacheChoice:
     """Where compiled kernels are cached: ``kind``, the folder (None when off) and why, if unusual."""
 
-    kind: str  # "NUMBA_CACHE_DIR", "in-tree", "user", "temporary" or "off"
+    kind: str  # "NUMBA_CACHE_DIR", "in-tree", "user", "temporary" (to be set) or "none"
     path: str | None
     reason: str = ""
 
-
-_choice: CacheChoice | None = None
+    @property
+    def needs_setting(self) -> bool:
+        """True when numba finds this place only if ``NUMBA_CACHE_DIR`` names it."""
+        return self.kind == "temporary"
 
 
 def _problem(path: Path) -> str:
@@ -84,69 +82,36 @@ def _private_temporary_dir() -> tuple[Path | None, str]:
     return (None, problem) if problem else (path, "")
 
 
-def _turn_caching_off() -> None:
-    """Make ``njit(cache=True)`` compile in memory only: numba would otherwise raise at import."""
-    from numba.core import dispatcher
+def choose() -> CacheChoice:
+    """Where compiled kernels can be cached in this environment, and why there if it is not numba's default.
 
-    dispatcher.Dispatcher.enable_caching = lambda self: None
-
-
-def _use_cache_dir(path: Path) -> None:
-    os.environ["NUMBA_CACHE_DIR"] = str(path)
-    config = sys.modules.get("numba.core.config")
-    if config is not None:  # numba already imported: its locators read config.CACHE_DIR
-        config.CACHE_DIR = str(path)
-
-
-def configure() -> CacheChoice:
-    """Decide once per process where compiled kernels are cached; returns (and remembers) the choice."""
-    global _choice
-    if _choice is not None:
-        return _choice
+    Creates the private temporary folder when it is the only choice (so it
+    can be checked); sets nothing.
+    """
     problems = []
     given = os.environ.get("NUMBA_CACHE_DIR")
     if given:
         problem = _problem(Path(given))
         if not problem:
-            _choice = CacheChoice("NUMBA_CACHE_DIR", given)
-            return _choice
+            return CacheChoice("NUMBA_CACHE_DIR", given)
         problems.append(f"NUMBA_CACHE_DIR {problem}")
     in_tree = [_problem(folder / "__pycache__") for folder in _MODULE_DIRS]
-    user = _user_cache_dir()
     if not any(in_tree):
-        _choice = CacheChoice("in-tree", str(_MODULE_DIRS[0] / "__pycache__"), "; ".join(problems))
-    elif not (user_problem := _problem(user)):
-        _choice = CacheChoice("user", str(user), "; ".join([*problems, *filter(None, in_tree)]))
-    else:
-        problems += [*filter(None, in_tree), user_problem]
-        folder, why_not = _private_temporary_dir()
-        if folder is not None:
-            _use_cache_dir(folder)
-            _choice = CacheChoice("temporary", str(folder), "; ".join(problems))
-            logger.warning("SpringLab: no writable cache for compiled kernels (%s); caching them in %s instead.",
-                           _choice.reason, folder)
-            return _choice
-        problems.append(why_not)
-        _turn_caching_off()
-        _choice = CacheChoice("off", None, "; ".join(problems))
-        logger.warning("SpringLab: compiled kernels cannot be cached on disk (%s), so each start compiles "
-                       "them again (a few seconds). Set NUMBA_CACHE_DIR to a writable folder to fix this.",
-                       _choice.reason)
-        return _choice
-    if problems:  # the user's NUMBA_CACHE_DIR is unusable: numba quietly skips it, so say so
-        logger.warning("SpringLab: %s; numba caches compiled kernels in %s instead.", problems[0], _choice.path)
-    return _choice
-
-
-def choice() -> CacheChoice:
-    """The cache decision made at import (making it now if it was not made yet)."""
-    return configure()
+        return CacheChoice("in-tree", str(_MODULE_DIRS[0] / "__pycache__"), "; ".join(problems))
+    user = _user_cache_dir()
+    if not (user_problem := _problem(user)):
+        return CacheChoice("user", str(user), "; ".join([*problems, *filter(None, in_tree)]))
+    problems += [*filter(None, in_tree), user_problem]
+    folder, why_not = _private_temporary_dir()
+    if folder is not None:
+        return CacheChoice("temporary", str(folder), "; ".join(problems))
+    return CacheChoice("none", None, "; ".join([*problems, why_not]))
 
 
 def describe() -> str:
-    """One line for Help ▸ Diagnostics and bug reports."""
-    current = choice()
-    where = "off (compiled in memory each start)" if current.path is None else f"{current.kind}: {current.path}"
+    """One line for Help ▸ Diagnostics and bug reports: where this process caches compiled kernels."""
+    current = choose()
+    where = "nowhere writable" if current.path is None else f"{current.kind}: {current.path}"
     return f"{where}" + (f" — because {current.reason}" if current.reason else "")
 
 
@@ -171,5 +136,3 @@ def will_compile(dispatcher: object) -> bool:
     except Exception:  # an unreadable index: numba compiles, as it would
         return True
 
-
-configure()

@@ -3,10 +3,8 @@
 import numpy as np
 import pytest
 
-from springlab.app.drawing import field_segments as module
 from springlab.app.drawing.field_segments import field_segments, grid_centres
 from springlab.model import Oscillator, direction_field
-from springlab.model.jit import compiled
 
 
 def reference(osc, xlim, ylim, n, t, pixel, scaled):
@@ -44,13 +42,10 @@ CASES = [
 ]
 
 
-@pytest.mark.parametrize("compiled_loop", [False, True])
 @pytest.mark.parametrize("scaled", [False, True])
 @pytest.mark.parametrize("case", range(len(CASES)))
-def test_segments_match_the_direction_field(case, scaled, compiled_loop, monkeypatch):
+def test_segments_match_the_direction_field(case, scaled):
     osc, xlim, ylim, pixel = CASES[case]
-    if compiled_loop:
-        monkeypatch.setattr(module, "compiled_or_python", lambda mod, name, size: getattr(compiled(mod), name))
     xs, ys = drawn(osc, xlim, ylim, 25, 0.3, pixel, scaled)
     ref_x, ref_y = reference(osc, xlim, ylim, 25, 0.3, pixel, scaled)
     assert np.isfinite(xs).all() and np.isfinite(ys).all()
@@ -58,10 +53,7 @@ def test_segments_match_the_direction_field(case, scaled, compiled_loop, monkeyp
     np.testing.assert_allclose(ys, ref_y, rtol=0, atol=1e-12 * (ylim[1] - ylim[0]))
 
 
-@pytest.mark.parametrize("compiled_loop", [False, True])
-def test_a_vanishing_or_undefined_field_draws_a_point_not_a_nan(compiled_loop, monkeypatch):
-    if compiled_loop:
-        monkeypatch.setattr(module, "compiled_or_python", lambda mod, name, size: getattr(compiled(mod), name))
+def test_a_vanishing_or_undefined_field_draws_a_point_not_a_nan():
     u = np.array([[0.0, np.nan], [np.inf, 1.0]])
     a = np.array([[0.0, 1.0], [1.0, 1e308]])
     for scaled in (False, True):

@@ -6,7 +6,6 @@
     'complete'
 """
 
-from .. import jit_cache  # noqa: F401  first: picks a writable numba cache before anything compiles
 from .analysis import steady_state_amplitude, steady_state_phase
 from .energy import EnergyBudget, energy, energy_balance_error, energy_budget
 from .equilibria import Equilibrium, classify, find_equilibria, jacobian, saddle_manifolds

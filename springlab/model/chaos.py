@@ -27,19 +27,16 @@ from concurrent.futures import ThreadPoolExecutor, wait
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from . import kernels
 from .checks import check_finite
-from .jit import compiled, import_numba
 from .oscillator import Oscillator
 from .registers import INV_M
 from .schemes import get_scheme
 from .simulate import MAX_SAMPLES
 from .work import SLICE_STEPS, check_work, checkpoint
 
-# The chaos kernels below call the compiled steps: this module loads them (it is imported on first use).
-compiled(kernels)
-njit = import_numba().njit
 DIVERGENCE_BOUND, driving_table, own_law, step = kernels.DIVERGENCE_BOUND, kernels.driving_table, kernels.own_law, \
     kernels.step
 
@@ -252,7 +249,7 @@ def _strobe_slices(law: tuple, index: int, x: np.ndarray, v: np.ndarray, status:
     per_slice = max(1, SLICE_STEPS // max(1, x.size * every))
     for start in range(r_from, r_to, per_slice):
         end = min(r_to, start + per_slice)
-        compiled(kernels).strobe(index, law, x, v, status, 0.0, dt, every, start, end, skip, out_x, out_v)
+        kernels.strobe(index, law, x, v, status, 0.0, dt, every, start, end, skip, out_x, out_v)
         tick(float(end - start) * x.size * every)
 
 

@@ -1,8 +1,9 @@
 """The compiled kernels: the force laws, the scheme steps and the integration loops.
 
-Compiled by numba on first use (``springlab.model.jit``: until then they are
-plain Python) and cached on disk, they run every force law: a law
-arrives as ``law = (registers, restoring, driving)`` (see
+Plain ``numba.njit(cache=True)`` functions: compiled once per machine
+(``springlab --prepare`` does it ahead of need), then loaded from numba's
+disk cache by the first call in a process. They run every force law: a
+law arrives as ``law = (registers, restoring, driving)`` (see
 :mod:`springlab.model.program`), where the lesson's linear spring and
 damper and its A·sin(ω·t) driving are ``None`` and evaluated here, and any
 other formula is the address of its own native code
@@ -24,8 +25,10 @@ arithmetic as one in a single call.
 from math import cos, pi, sin
 
 import numpy as np
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic, overload
 
-from .jit import jit, on_compile
 from .registers import INV_M as _INV_M
 from .registers import OMEGA as _OMEGA
 from .registers import A as _A
@@ -45,83 +48,81 @@ STATUS_RUNNING = 3
 
 
 def acceleration(x, v, f, law):
-    """a = (1/m)·(F − k(x) − b(v)), the lesson's arithmetic.
-
-    This body is the plain-Python one, for the lesson's k·x + b·v only;
-    compiled, each kind of law gets its own implementation (below).
-    """
-    reg = law[0]
-    return reg[_INV_M] * (f - reg[_K] * x - reg[_B] * v)
+    """a = (1/m)·(F − k(x) − b(v)), the lesson's arithmetic: compiled code only (see ``_acceleration``)."""
+    raise TypeError("acceleration is called from compiled kernels only")
 
 
 def forcing(t, s, c, law):
-    """F(t); ``s`` and ``c`` are sin(ω·t) and cos(ω·t), supplied by the loop (plain Python: A·sin(ω·t) only)."""
-    return law[0][_A] * s
+    """F(t); ``s`` and ``c`` are sin(ω·t) and cos(ω·t), supplied by the loop: compiled code only."""
+    raise TypeError("forcing is called from compiled kernels only")
 
 
-def _register_laws() -> None:
-    """The compiled laws: a law tuple is (registers, restoring law, driving law).
+# A law tuple is (registers, restoring law, driving law). A law given as None is the lesson's k·x + b·v or
+# A·sin(ω·t), evaluated inline; otherwise it is the address of its native code, called through a pointer.
+# The kernels are compiled once for each of these kinds, so the lesson's laws never make a call.
+@intrinsic
+def _data_pointer(typingctx, array):
+    """The address of an array's first element, for the native law functions."""
+    def codegen(context, builder, signature, args):
+        return context.make_array(signature.args[0])(context, builder, args[0]).data
 
-    A law given as None is the lesson's k·x + b·v or A·sin(ω·t), evaluated
-    inline; otherwise it is the address of its native code, called through a
-    pointer. The kernels are compiled once for each of these kinds, so the
-    lesson's laws never make a call.
+    return types.CPointer(array.dtype)(array), codegen
+
+
+@intrinsic
+def _call_law(typingctx, address, a, b, c, registers):
+    """Call the native law at ``address``: double law(double, double, double, double* registers)."""
+    def codegen(context, builder, signature, args):
+        double = ir.DoubleType()
+        function = ir.FunctionType(double, [double, double, double, double.as_pointer()])
+        pointer = builder.inttoptr(args[0], function.as_pointer())
+        return builder.call(pointer, list(args[1:]))
+
+    return types.float64(address, a, b, c, registers), codegen
+
+
+@overload(acceleration, inline="always", jit_options={"error_model": "numpy"})
+def _acceleration(x, v, f, law):
+    if isinstance(law.types[1], types.NoneType):
+        def linear(x, v, f, law):
+            reg = law[0]
+            return reg[_INV_M] * (f - reg[_K] * x - reg[_B] * v)
+
+        return linear
+
+    def native(x, v, f, law):
+        return _call_law(law[1], x, v, f, _data_pointer(law[0]))
+
+    return native
+
+
+@overload(forcing, inline="always", jit_options={"error_model": "numpy"})
+def _forcing(t, s, c, law):
+    if isinstance(law.types[2], types.NoneType):
+        def sine(t, s, c, law):
+            return law[0][_A] * s
+
+        return sine
+
+    def native(t, s, c, law):
+        return _call_law(law[2], t, s, c, _data_pointer(law[0]))
+
+    return native
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def evaluate(address, registers, a, b, c, out):
+    """``out[p] = law(a[p], b[p], c[p], registers)`` for the native law function at ``address``.
+
+    The field, energy, equilibria and nullclines read a formula law through
+    this: the very code the loops step with, at many points in one call.
     """
-    from llvmlite import ir
-    from numba import types
-    from numba.extending import intrinsic, overload
-
-    @intrinsic
-    def _data_pointer(typingctx, array):
-        """The address of an array's first element, for the native law functions."""
-        def codegen(context, builder, signature, args):
-            return context.make_array(signature.args[0])(context, builder, args[0]).data
-
-        return types.CPointer(array.dtype)(array), codegen
-
-    @intrinsic
-    def _call_law(typingctx, address, a, b, c, registers):
-        """Call the native law at ``address``: double law(double, double, double, double* registers)."""
-        def codegen(context, builder, signature, args):
-            double = ir.DoubleType()
-            function = ir.FunctionType(double, [double, double, double, double.as_pointer()])
-            pointer = builder.inttoptr(args[0], function.as_pointer())
-            return builder.call(pointer, list(args[1:]))
-
-        return types.float64(address, a, b, c, registers), codegen
-
-    @overload(acceleration, inline="always", jit_options={"error_model": "numpy"})
-    def _acceleration(x, v, f, law):
-        if isinstance(law.types[1], types.NoneType):
-            def linear(x, v, f, law):
-                reg = law[0]
-                return reg[_INV_M] * (f - reg[_K] * x - reg[_B] * v)
-
-            return linear
-
-        def native(x, v, f, law):
-            return _call_law(law[1], x, v, f, _data_pointer(law[0]))
-
-        return native
-
-    @overload(forcing, inline="always", jit_options={"error_model": "numpy"})
-    def _forcing(t, s, c, law):
-        if isinstance(law.types[2], types.NoneType):
-            def sine(t, s, c, law):
-                return law[0][_A] * s
-
-            return sine
-
-        def native(t, s, c, law):
-            return _call_law(law[2], t, s, c, _data_pointer(law[0]))
-
-        return native
+    pointer = _data_pointer(registers)
+    for p in range(out.shape[0]):
+        out[p] = _call_law(address, a[p], b[p], c[p], pointer)
 
 
-on_compile(__name__, _register_laws)
-
-
-@jit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def table_row(index, law, table, row, t, t1, dt, s, c, s1, c1, sin_half, cos_half):
     """F at the start (t), middle and end (t1) of one step into ``table[row]``, as scheme ``index`` uses them.
 
@@ -138,7 +139,7 @@ def table_row(index, law, table, row, t, t1, dt, s, c, s1, c1, sin_half, cos_hal
         table[row, 2] = forcing(t1, s1, c1, law) if index == 3 else f0
 
 
-@jit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def driving_table(index, law, t0, dt, i_from, i_to, table):
     """F at the start, middle and end of steps ``i_from`` to ``i_to``, into rows of ``table``.
 
@@ -166,14 +167,14 @@ def driving_table(index, law, t0, dt, i_from, i_to, table):
         c = c_next
 
 
-@jit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def euler_step(x, v, dt, f0, fh, f1, law):
     """Explicit Euler: both updates use the derivatives at the start."""
     a = acceleration(x, v, f0, law)
     return x + v * dt, v + a * dt
 
 
-@jit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def euler_cromer_step(x, v, dt, f0, fh, f1, law):
     """The lesson's ``euler_cromer``: an Euler step to a mid state, then the
     velocity is updated with the acceleration of that mid state at t_n."""
@@ -184,7 +185,7 @@ def euler_cromer_step(x, v, dt, f0, fh, f1, law):
     return x_mid, v + a_mid * dt
 
 
-@jit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def rk2_step(x, v, dt, f0, fh, f1, law):
     """Explicit midpoint rule (second-order Runge-Kutta)."""
     a1 = acceleration(x, v, f0, law)
@@ -194,7 +195,7 @@ def rk2_step(x, v, dt, f0, fh, f1, law):
     return x + dt * v_mid, v + dt * a2
 
 
-@jit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def rk4_step(x, v, dt, f0, fh, f1, law):
     """Classical fourth-order Runge-Kutta."""
     h = 0.5 * dt
@@ -213,7 +214,7 @@ def rk4_step(x, v, dt, f0, fh, f1, law):
     )
 
 
-@jit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def step(index, x, v, dt, f0, fh, f1, law):
     """Dispatch to the step of scheme number ``index`` (see ``schemes.SCHEMES``)."""
     if index == 0:
@@ -225,7 +226,7 @@ def step(index, x, v, dt, f0, fh, f1, law):
     return rk4_step(x, v, dt, f0, fh, f1, law)
 
 
-@jit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def own_law(law):
     """A private copy of the law's registers, which a sweep writes: one per running loop."""
     return (law[0].copy(), law[1], law[2])
@@ -235,7 +236,7 @@ def own_law(law):
 BLOCK = 4096
 
 
-@jit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def integrate(index, law, x0s, v0s, t0, dt, n, box, i_from, i_to, ts, xs, vs, counts, status):
     """Steps ``i_from`` to ``i_to`` (of ``n``) of every running (x0s[j], v0s[j]) into rows of ``xs``/``vs``.
 
@@ -283,7 +284,7 @@ def integrate(index, law, x0s, v0s, t0, dt, n, box, i_from, i_to, ts, xs, vs, co
                 status[j] = STATUS_COMPLETE
 
 
-@jit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def period_table(index, law, dt, steps_per_period, table):
     """F at the start, middle and end of each step of one driving period, at t = (i mod steps)·dt."""
     w = law[0][_OMEGA]
@@ -295,7 +296,7 @@ def period_table(index, law, dt, steps_per_period, table):
                   cos_half)
 
 
-@jit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def sweep(index, law, slot, values, steps, transient_periods, measure_periods, position, state, budget,
           amplitudes, finals):
     """Steady-state amplitude at each value of one register, continuing state from one value to the next.
@@ -367,7 +368,7 @@ def sweep(index, law, slot, values, steps, transient_periods, measure_periods, p
     return True
 
 
-@jit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def strobe(index, law, xs, vs, status, t0, dt, every, r_from, r_to, skip, out_x, out_v):
     """Stroboscopic samples: every ``every`` steps, the state of each running trajectory.
 

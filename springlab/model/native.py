@@ -4,18 +4,21 @@ The kernels (:mod:`springlab.model.kernels`) are compiled by numba once and
 cached on disk; a law reaches them as the address of a small native
 function, called through a pointer. That function is emitted here from a
 law program's rows (:mod:`springlab.model.program`), never from the text the
-user typed, so only the whitelisted operations can appear in it. Two
-functions per oscillator's laws:
+user typed, so only the whitelisted operations can appear in it. Four
+functions per oscillator's laws, all ``double f(double, double, double, double* reg)``:
 
-* ``double restoring(double x, double v, double f, double* reg)`` returns the
-  acceleration (1/m)·(f − k(x) − b(v)), the lesson's arithmetic;
-* ``double driving(double t, double s, double c, double* reg)`` returns F(t),
-  with s and c the loop's sin(ω·t) and cos(ω·t).
+* ``restoring(x, v, f, reg)`` returns the acceleration (1/m)·(f − k(x) − b(v)),
+  the lesson's arithmetic;
+* ``driving(t, s, c, reg)`` returns F(t), with s and c the loop's sin(ω·t)
+  and cos(ω·t);
+* ``spring(x, v, 0, reg)`` and ``damping(x, v, 0, reg)`` return k(x) and
+  b(v, x) alone, for ``kernels.evaluate`` (the field, energy, equilibria).
 
 Parameters and named constants are loaded from ``reg``, so moving a slider
 never recompiles. A compiled law lives in its own execution engine, freed
-when the last program using it is gone; a small cache keeps the recent
-ones, so memory stays flat however many laws are tried.
+when the last program using it is gone; a cache keyed by the laws' text
+keeps the recent ones, so laws used in turn compile once and memory stays
+bounded however many laws are tried.
 """
 
 from __future__ import annotations
@@ -27,14 +30,16 @@ import threading
 
 import llvmlite.binding as llvm
 import numpy as np
+from numba.core.compiler_lock import global_compiler_lock
 
 from .registers import INV_M, OPCODE_NAMES, C, S, T, V, X
 
 __all__ = ["NativeLaw", "compile_native", "compiled_count", "describe", "CACHED_LAWS"]
 
-#: Compiled laws kept after their last user is gone: the last two, so undo and redo between two laws never
-#: recompile. Each engine holds about 0.72 MB (its own target machine), and a law compiles in about 2 ms.
-CACHED_LAWS = 2
+#: Compiled laws kept after their last user is gone, by their text: a sweep over a dozen laws, with undo and
+#: redo among them, never recompiles. Each engine holds about 0.8 MB (its own target machine), so the cache
+#: holds at most about 26 MB; a law compiles in about 2 ms.
+CACHED_LAWS = 32
 
 _LOCK = threading.Lock()
 _INTRINSIC = {"sqrt": "llvm.sqrt.f64", "sin": "llvm.sin.f64", "cos": "llvm.cos.f64", "exp": "llvm.exp.f64",
@@ -61,15 +66,12 @@ class NativeLaw:
             self._engine.finalize_object()
             self.restoring = self._engine.get_function_address("restoring")
             self.driving = self._engine.get_function_address("driving")
+            self.spring = self._engine.get_function_address("spring")
+            self.damping = self._engine.get_function_address("damping")
 
 
 def _compiler_lock():
     """numba's compiler lock: LLVM is not to be used from two threads at once."""
-    from .jit import import_numba
-
-    import_numba()  # under the jit lock, never beside a background import of numba
-    from numba.core.compiler_lock import global_compiler_lock
-
     return global_compiler_lock
 
 
@@ -200,6 +202,11 @@ def emit_ir(restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray, num
     restoring_lines += [f"  %a1 = fsub double %f, {spring}", f"  %a2 = fsub double %a1, {damping}",
                         f"  %a3 = fmul double {inverse_mass}, %a2", "  ret double %a3"]
 
+    def one_force(slot: int) -> list[str]:  # the restoring rows again; LLVM drops those the force does not use
+        lines, known = body(restoring, {X: "%x", V: "%v"})
+        result = output(slot, known, lines)
+        return [*lines, f"  ret double {result}"]
+
     driving_lines, driving_values = body(driving, {T: "%t", S: "%s", C: "%c"})
     force = output(int(outputs[2]), driving_values, driving_lines)
     driving_lines.append(f"  ret double {force}")
@@ -211,6 +218,12 @@ def emit_ir(restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray, num
         "}",
         "define double @driving(double %t, double %s, double %c, double* %reg) {",
         *driving_lines,
+        "}",
+        "define double @spring(double %x, double %v, double %f, double* %reg) {",
+        *one_force(int(outputs[0])),
+        "}",
+        "define double @damping(double %x, double %v, double %f, double* %reg) {",
+        *one_force(int(outputs[1])),
         "}",
         "",
     ])

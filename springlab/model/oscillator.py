@@ -20,8 +20,7 @@ import numpy as np
 from . import kernels
 from .checks import check_finite
 from .formula import Formula, check_constant_name, parse_formula
-from .jit import compiled
-from .program import LawProgram, compile_laws
+from .program import LawLayout, LawProgram, lay_out_laws
 
 __all__ = ["Oscillator", "Constants", "check_finite", "MAX_CONSTANTS"]
 
@@ -150,37 +149,44 @@ class Oscillator:
     @property
     def kernels(self) -> ModuleType:
         """The compiled kernel module: one for every law, since laws reach it as data."""
-        return compiled(kernels)
+        return kernels
 
     def kernel(self, name: str) -> Callable[..., None]:
         """Compiled kernel ``name`` ("integrate", "sweep" or "strobe"), ready to call with ``kernel_parameters``."""
-        return getattr(compiled(kernels), name)
+        return getattr(kernels, name)
 
     @property
     def program(self) -> LawProgram:
         """The laws as a register program with native code, for the kernels; hold it while they run."""
-        return _program(self)
+        return self._layout.program()
 
-    def _values(self, **variables) -> dict[str, object]:
-        return {**self.constants, "m": self.m, "k": self.k, "b": self.b, "A": self.A, "omega": self.omega,
-                **variables}
+    @functools.cached_property
+    def _layout(self) -> LawLayout:
+        """The laws' code and registers, built once: an oscillator is immutable."""
+        return _layout(self)
 
     # -- dynamics ---------------------------------------------------------
-    # The three laws, elementwise. Everything else (rhs, energy, equilibria)
-    # goes through them.
+    # The three laws, elementwise, by the kernels' own interpreter of the laws' program. Everything else
+    # (rhs, field, energy, equilibria, nullclines) goes through them.
+    def _law_values(self, law: str, shape: tuple[int, ...], x: object = 0.0, v: object = 0.0,
+                    t: object = 0.0) -> float | np.ndarray:
+        columns = [np.ascontiguousarray(np.broadcast_to(value, shape), dtype=float).reshape(-1)
+                   for value in (x, v, t)]
+        return self.program.values(law, *columns).reshape(shape)[()]
+
     def driving_force(self, t: float | np.ndarray) -> float | np.ndarray:
         """The driving force F(t) [N], by default A·sin(ω·t)."""
         t = np.asarray(t, dtype=float)
         if self._is_default("forcing"):
             return self.A * np.sin(self.omega * t)
-        return np.broadcast_to(self.law("forcing").evaluate(self._values(t=t)), t.shape) + 0.0
+        return self._law_values("forcing", t.shape, t=t)
 
     def spring_force(self, x: float | np.ndarray) -> float | np.ndarray:
         """The restoring force k(x) [N], by default k·x (it acts as −k(x))."""
         x = np.asarray(x, dtype=float)
         if self._is_default("spring"):
             return self.k * x
-        return np.broadcast_to(self.law("spring").evaluate(self._values(x=x)), x.shape) + 0.0
+        return self._law_values("spring", x.shape, x=x)
 
     def damping_force(self, v: float | np.ndarray, x: float | np.ndarray = 0.0) -> float | np.ndarray:
         """The damping force b(v) [N], by default b·v (it acts as −b(v)); a law may also use x."""
@@ -189,7 +195,7 @@ class Oscillator:
             return self.b * v
         x = np.asarray(x, dtype=float)
         shape = np.broadcast_shapes(v.shape, x.shape)
-        return np.broadcast_to(self.law("damping").evaluate(self._values(v=v, x=x)), shape) + 0.0
+        return self._law_values("damping", shape, x=x, v=v)
 
     def potential_energy(self, x: float | np.ndarray) -> float | np.ndarray:
         """Spring potential energy ∫₀ˣ k(s) ds [J]: ½·k·x² for the linear spring,
@@ -229,9 +235,7 @@ class Oscillator:
     def kernel_parameters(self) -> tuple:
         """What the compiled kernels read: the laws' program with its registers set to this oscillator.
 
-        A formula law's native code lives as long as a ``LawProgram`` of it: for a call that another
-        thread may outlast, hold ``program = osc.program`` and pass ``program.kernel_data``, as
-        ``simulate`` does; the addresses in this tuple alone may be freed meanwhile.
+        ``(registers, code, info)``: data only, valid as long as it is held.
         """
         return self.program.kernel_data
 
@@ -313,10 +317,10 @@ class Oscillator:
         return "underdamped" if zeta < 1.0 else "overdamped"
 
 
-def _program(osc: Oscillator) -> LawProgram:
-    """Built per call (microseconds): the code is cached per law, only the registers are this oscillator's."""
+def _layout(osc: Oscillator) -> LawLayout:
+    """The code is cached per law text, only the registers are this oscillator's."""
     parameters = {name: getattr(osc, name) for name in NUMBER_FIELDS}
-    return compile_laws(osc.law("spring"), osc.law("damping"), osc.law("forcing"), parameters, osc.constants,
+    return lay_out_laws(osc.law("spring"), osc.law("damping"), osc.law("forcing"), parameters, osc.constants,
                         linear_restoring=osc.is_linear, sine_driving=osc._is_default("forcing"))
 
 

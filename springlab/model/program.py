@@ -29,12 +29,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import kernels
 from .formula import CONSTANTS, Formula
-from .native import NativeLaw, compile_native
+from .native import CACHED_LAWS, NativeLaw, compile_native
 from .registers import (
     FIRST_FREE,
     INV_M,
     LINEAR_RESTORING,
+    OMEGA,
     OPCODES,
     PI,
     REGISTERS,
@@ -44,7 +46,7 @@ from .registers import (
     S,
 )
 
-__all__ = ["LawProgram", "compile_laws"]
+__all__ = ["LawLayout", "LawProgram", "compile_laws", "lay_out_laws"]
 
 _BINARY = {ast.Add: "add", ast.Sub: "sub", ast.Mult: "mul", ast.Div: "div", ast.Pow: "pow"}
 _POWERS = {2.0: "square", 3.0: "cube", 4.0: "fourth", 0.5: "sqrt"}
@@ -77,6 +79,45 @@ class LawProgram:
         native = self.native
         return (self.registers, None if self.mode & LINEAR_RESTORING else native.restoring,
                 None if self.mode & SINE_DRIVING else native.driving)
+
+    def values(self, law: str, x: np.ndarray, v: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """Formula law ``law`` ("spring", "damping" or "forcing") at each point of 1-D float arrays of one
+        length, by its native code (the code the kernels step with); the lesson's laws need no program."""
+        out = np.empty(len(x))
+        native = self.native
+        if law == "forcing":
+            phase = self.registers[OMEGA] * t
+            kernels.evaluate(native.driving, self.registers, t, np.sin(phase), np.cos(phase), out)
+        else:
+            address = native.spring if law == "spring" else native.damping
+            kernels.evaluate(address, self.registers, x, v, np.zeros_like(x), out)
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class LawLayout:
+    """What an oscillator's laws give the kernels apart from native code: built once per oscillator.
+
+    ``program()`` attaches the native code, from the cache of recent laws
+    (compiling it again only if it was let go), so an oscillator kept in an
+    undo history holds no native code of its own.
+    """
+
+    registers: np.ndarray
+    restoring: np.ndarray
+    driving: np.ndarray
+    outputs: np.ndarray
+    mode: int
+    slots: Mapping[str, int]
+    key: tuple
+    numbers: Mapping[int, float]
+
+    def program(self) -> LawProgram:
+        """The program, with native code for a formula law; hold it while the kernels run."""
+        native = None
+        if self.mode != LINEAR_RESTORING | SINE_DRIVING:
+            native = compile_native(self.key, self.restoring, self.driving, self.outputs, self.numbers)
+        return LawProgram(self.registers, self.restoring, self.driving, self.outputs, self.mode, self.slots, native)
 
 
 class _Builder:
@@ -148,7 +189,7 @@ class _Builder:
         raise AssertionError(f"unvalidated node {type(node).__name__}")  # parse_formula rules this out
 
 
-@functools.lru_cache(maxsize=64)
+@functools.lru_cache(maxsize=2 * CACHED_LAWS)
 def _code(spring: Formula, damping: Formula, forcing: Formula, constants: tuple[str, ...]) -> tuple:
     """The laws' code and register layout, which depend on the formulas and constant names only."""
     builder = _Builder(constants)
@@ -175,8 +216,16 @@ def compile_laws(spring: Formula, damping: Formula, forcing: Formula, parameters
     ``linear_restoring`` and ``sine_driving`` say that the laws are the
     lesson's k·x + b·v and A·sin(ω·t), which the kernels evaluate directly;
     otherwise the program gets its native code (compiled once per law, in
-    milliseconds, and kept while in use).
+    milliseconds, and kept while in use and among the recent laws).
     """
+    return lay_out_laws(spring, damping, forcing, parameters, constants, linear_restoring=linear_restoring,
+                        sine_driving=sine_driving).program()
+
+
+def lay_out_laws(spring: Formula, damping: Formula, forcing: Formula, parameters: Mapping[str, float],
+                 constants: Mapping[str, float], *, linear_restoring: bool = False,
+                 sine_driving: bool = False) -> LawLayout:
+    """The laws' code and registers without native code (see ``compile_laws`` for the arguments)."""
     key = (spring, damping, forcing, tuple(sorted(constants)))
     template, restoring, driving, outputs, slots, numbers = _code(*key)
     registers = template.copy()
@@ -184,7 +233,4 @@ def compile_laws(spring: Formula, damping: Formula, forcing: Formula, parameters
         registers[slots[name]] = value
     registers[INV_M] = 1.0 / parameters["m"]
     mode = (LINEAR_RESTORING if linear_restoring else 0) | (SINE_DRIVING if sine_driving else 0)
-    native = None
-    if mode != LINEAR_RESTORING | SINE_DRIVING:
-        native = compile_native(key, restoring, driving, outputs, numbers)
-    return LawProgram(registers, restoring, driving, outputs, mode, slots, native)
+    return LawLayout(registers, restoring, driving, outputs, mode, slots, key, numbers)

@@ -11,7 +11,6 @@ import numpy as np
 
 from . import kernels
 from .analysis import steady_state_amplitude
-from .jit import compiled
 from .oscillator import Oscillator, check_finite
 from .schemes import get_scheme
 from .simulate import MAX_SAMPLES, simulate
@@ -191,7 +190,7 @@ def run_sweep(osc: Oscillator, scheme_index: int, parameter: str, values: np.nda
     state = np.array([start[0], start[1], np.inf, -np.inf])
     total = float(np.sum(steps, dtype=float)) * (transient_periods + measure_periods)
     done = 0.0
-    while not compiled(kernels).sweep(scheme_index, program.kernel_data, program.slots[parameter], values, steps,
+    while not kernels.sweep(scheme_index, program.kernel_data, program.slots[parameter], values, steps,
                             transient_periods, measure_periods, position, state, SLICE_STEPS, amplitudes, finals):
         done += SLICE_STEPS
         checkpoint(done / total)
@@ -267,7 +266,7 @@ def stroboscope(osc: Oscillator, x0: Sequence[float] | np.ndarray, v0: Sequence[
     per_slice = max(1, SLICE_STEPS // max(1, count * every))
     total = skip + records
     for start in range(0, total, per_slice):
-        compiled(kernels).strobe(index, law, x0s, v0s, status, t0, dt, every, start, min(total, start + per_slice),
+        kernels.strobe(index, law, x0s, v0s, status, t0, dt, every, start, min(total, start + per_slice),
                                  skip, x_out, v_out)
         checkpoint(min(total, start + per_slice) / total)
     return x_out, v_out, status == kernels.STATUS_DIVERGED

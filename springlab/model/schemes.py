@@ -19,9 +19,8 @@ __all__ = ["Scheme", "SCHEMES", "get_scheme"]
 class Scheme:
     """A time-stepping scheme: its identity, its accuracy, and its step.
 
-    The registry is plain data, so naming or checking a scheme loads no
-    compiled code; ``step`` (the compiled step, for tests and scripts)
-    loads the kernels the first time it is read.
+    The registry is plain data; ``step`` is the compiled step, for tests
+    and scripts.
     """
 
     name: str
@@ -34,9 +33,8 @@ class Scheme:
     @property
     def step(self) -> Callable:
         from . import kernels
-        from .jit import compiled
 
-        return getattr(compiled(kernels), self.step_name)
+        return getattr(kernels, self.step_name)
 
 
 _ALL = (

@@ -2,7 +2,10 @@
 
 ``simulate`` is the one-trajectory call of the lesson; ``simulate_many`` runs a
 batch of initial conditions in one compiled loop (the phase-plane seeds) and
-can stop each one at a bounding box.
+can stop each one at a bounding box. Every call runs the compiled kernels
+(the first in a process loads them from numba's disk cache, or compiles
+them once); the Python around them is kept to a few microseconds, since a
+slider and a sweep call them thousands of times with short runs.
 """
 
 from __future__ import annotations
@@ -15,11 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import kernels
-from .jit import compiled
 from .oscillator import Oscillator, check_finite
 from .run import step_count
 from .schemes import Scheme, get_scheme
-from .warm_start import LOAD_DELAY_S, PURE_PYTHON_STEPS, kernels_loaded, python_integrate, start_loading
 from .work import SLICE_STEPS, checkpoint
 
 __all__ = ["Solution", "simulate", "simulate_many", "MAX_STEPS", "MAX_SAMPLES"]
@@ -86,7 +87,7 @@ def _step_count(t_end: object, dt: object) -> tuple[float, float, int]:
 
 def _check_box(box: Sequence[float] | None) -> np.ndarray:
     if box is None:
-        return np.array([-math.inf, math.inf, -math.inf, math.inf])
+        return _NO_BOX
     try:
         values = np.asarray(box, dtype=float)
     except (TypeError, ValueError):
@@ -110,8 +111,12 @@ _FEW = 32
 
 def _all_finite(values: np.ndarray) -> bool:
     if values.size <= _FEW:
-        return all(map(math.isfinite, values.flat))
+        return all(map(math.isfinite, values.tolist()))
     return bool(np.isfinite(values).all())
+
+
+#: The box of a run without one (the kernels only read it).
+_NO_BOX = np.array([-math.inf, math.inf, -math.inf, math.inf])
 
 
 def _check_oscillator(osc: object) -> Oscillator:
@@ -199,26 +204,19 @@ def simulate_many(
         if not _all_finite(values):
             raise ValueError(f"{name} must hold finite real numbers; got {values[~np.isfinite(values)][0]!r}")
     count = len(x0s)
+    if count == 0:  # no initial conditions: no trajectories
+        return []
     if count * (n + 1) > MAX_SAMPLES:
         raise ValueError(
             f"a batch may hold at most {MAX_SAMPLES:,} samples; {count} trajectories × {n + 1:,} samples is too many"
         )
     signed_dt = -dt if backward else dt
-    xs = np.empty((count, n + 1))
-    vs = np.empty((count, n + 1))
+    samples = np.empty((2 * count + 1, n + 1))  # x rows, v rows and t: one allocation
+    xs, vs, t = samples[:count], samples[count:2 * count], samples[2 * count]
     counts = np.zeros(count, dtype=np.int64)
-    codes = np.empty(count, dtype=np.int64)
-    codes.fill(kernels.STATUS_RUNNING)
-    t = np.empty(n + 1)
-    # The program owns the native code of a formula law: held here, its addresses stay valid for every
-    # slice, whatever other threads compile meanwhile (the cache of recent laws may let go of this one).
-    program = osc.program
-    law = program.kernel_data
-    if law[1] is None and law[2] is None and count * n <= PURE_PYTHON_STEPS and not kernels_loaded():
-        integrate = python_integrate()  # the same result, without waiting for numba to load the kernels
-        start_loading(LOAD_DELAY_S)
-    else:
-        integrate = compiled(kernels).integrate
+    codes = np.full(count, kernels.STATUS_RUNNING, dtype=np.int64)
+    law = osc.program.kernel_data
+    integrate = kernels.integrate
     per_slice = max(kernels.ANCHOR, SLICE_STEPS // count // kernels.ANCHOR * kernels.ANCHOR)
     start = 0
     while True:  # slices on multiples of ANCHOR: the same arithmetic as one call, and Ctrl-C in between
@@ -232,12 +230,13 @@ def simulate_many(
         start = stop
         checkpoint(stop / n)
     solutions = []
-    for j in range(count):
-        used = int(counts[j])
-        status = _STATUS_NAMES[int(codes[j])]
-        t_stop = float(t[min(used, n)]) if status == DIVERGED else float(t[used - 1])
-        message = _message(status, t_stop, scheme, osc, (float(t[used - 1]), float(xs[j, used - 1]),
-                                                         float(vs[j, used - 1])), signed_dt)
+    for j, (used, code) in enumerate(zip(counts.tolist(), codes.tolist(), strict=True)):
+        status = _STATUS_NAMES[code]
+        message = ""
+        if status != COMPLETE:
+            t_stop = float(t[min(used, n)]) if status == DIVERGED else float(t[used - 1])
+            message = _message(status, t_stop, scheme, osc, (float(t[used - 1]), float(xs[j, used - 1]),
+                                                             float(vs[j, used - 1])), signed_dt)
         solutions.append(Solution(t[:used], xs[j, :used], vs[j, :used], scheme.name, status, message))
     return solutions
 

@@ -105,12 +105,9 @@ def _median_ms(samples: list[float]) -> float:
 def bench_springlab(app: QApplication, workspace: str | None = None) -> tuple[float, object]:
     """A change of b to the repainted window: ``MainWindow()`` as it is built, or arranged as ``workspace``."""
     from springlab.app import MainWindow
-    from springlab.model.warm_start import wait_for_kernels
 
     window = MainWindow(workspace=workspace)
     window.show()
-    app.processEvents()
-    wait_for_kernels(300)  # time the compiled kernels, not their plain-Python runs while numba loads them
     app.processEvents()
     counter = PaintCounter([window.time_plot, window.phase_plot])
     samples = []

@@ -11,17 +11,14 @@ model's ``rhs`` gives them, so every force law draws the same way.
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
-
-from springlab.model.jit import compiled, jit
-from springlab.model.warm_start import also_load, compiled_or_python
+from numba import njit
 
 __all__ = ["field_segments", "grid_centres"]
 
 
-@jit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _segments(xs, ys, u, a, px, py, length_px, scaled, out_x, out_y):
     """Endpoints of segments centred on the grid (xs[i], ys[j]) along (u, a)[j, i] seen on screen.
 
@@ -83,19 +80,7 @@ def field_segments(xs: np.ndarray, ys: np.ndarray, u: np.ndarray, a: np.ndarray,
     a = np.ascontiguousarray(a, dtype=float)
     out_x = np.empty(2 * u.size)
     out_y = np.empty(2 * u.size)
-    segments = compiled_or_python(sys.modules[__name__], "_segments", u.size)
-    segments(np.ascontiguousarray(xs, dtype=float), np.ascontiguousarray(ys, dtype=float), u, a,
+    _segments(np.ascontiguousarray(xs, dtype=float), np.ascontiguousarray(ys, dtype=float), u, a,
              px, py, float(length_px), bool(scaled), out_x, out_y)
     return out_x, out_y
 
-
-def _load_compiled() -> None:
-    """Load the compiled loop (with the model's kernels, in the background)."""
-    module = compiled(sys.modules[__name__])
-    tiny = np.ones((2, 2))
-    out = np.empty(8)
-    module._segments(np.ones(2), np.ones(2), tiny, tiny, 1.0, 1.0, 1.0, True, out, out.copy())
-    module._segments(np.ones(2), np.ones(2), tiny, tiny, 1.0, 1.0, 1.0, False, out, out.copy())
-
-
-also_load(_load_compiled)

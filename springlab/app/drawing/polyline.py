@@ -12,17 +12,13 @@ first sample after it, so thinning never joins two pieces.
 
 from __future__ import annotations
 
-import sys
-
 import numpy as np
-
-from springlab.model.jit import compiled, jit
-from springlab.model.warm_start import also_load, compiled_or_python
+from numba import njit
 
 __all__ = ["thin_indices", "column_extrema_indices"]
 
 
-@jit(cache=True)
+@njit(cache=True)
 def _greedy(x, y, inv_px, inv_py, min_px):
     n = x.shape[0]
     keep = np.empty(n, dtype=np.int64)
@@ -58,7 +54,7 @@ def _greedy(x, y, inv_px, inv_py, min_px):
     return keep[:count]
 
 
-@jit(cache=True)
+@njit(cache=True)
 def _m4(t, y, inv_pt):
     n = t.shape[0]
     keep = np.empty(n, dtype=np.int64)
@@ -105,8 +101,7 @@ def column_extrema_indices(t: np.ndarray, y: np.ndarray, pixel_width: float) -> 
     """
     if not (pixel_width > 0 and np.isfinite(pixel_width)) or len(t) < 5:
         return np.arange(len(t))
-    m4 = compiled_or_python(sys.modules[__name__], "_m4", len(t))
-    return m4(np.ascontiguousarray(t, dtype=float), np.ascontiguousarray(y, dtype=float), 1.0 / pixel_width)
+    return _m4(np.ascontiguousarray(t, dtype=float), np.ascontiguousarray(y, dtype=float), 1.0 / pixel_width)
 
 
 def thin_indices(x: np.ndarray, y: np.ndarray, pixel_size: tuple[float, float], min_px: float = 1.5) -> np.ndarray:
@@ -116,17 +111,6 @@ def thin_indices(x: np.ndarray, y: np.ndarray, pixel_size: tuple[float, float], 
         # Up to two samples are all kept anyway; an empty curve (a plot before its first draw)
         # then never calls into numba, whose first call in a process costs a few tenths of a second.
         return np.arange(len(x))
-    greedy = compiled_or_python(sys.modules[__name__], "_greedy", len(x))
-    return greedy(np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(y, dtype=float),
+    return _greedy(np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(y, dtype=float),
                   1.0 / px, 1.0 / py, float(min_px))
 
-
-def _load_compiled() -> None:
-    """Load both compiled thinners (with the model's kernels, in the background)."""
-    module = compiled(sys.modules[__name__])
-    tiny = np.linspace(0.0, 1.0, 8)
-    module._m4(tiny, tiny, 1.0)
-    module._greedy(tiny, tiny, 1.0, 1.0, 1.5)
-
-
-also_load(_load_compiled)

@@ -526,14 +526,17 @@ class MainWindow(QMainWindow):
     def _draw_after_first_paint(self) -> None:
         """Hold the first draw (and any request before it) until the window has painted once.
 
-        The first simulation is the first call into numba in the process, a few tenths of a
-        second; painting first shows the window without waiting for it. The readout needs no
+        The first simulation needs the compiled kernels, which ``first_start`` loads off the GUI
+        thread; painting first shows the window without waiting for them. The readout needs no
         simulation, so it is filled in now.
         """
         self.readout.show_oscillator(self.state.oscillator, (self.state.run.x0, self.state.run.v0))
         self.scheduler.hold()
         self.scheduler.request()
-        after_next_paint(self, self._first_draw)
+        # The kernels load (with an empty cache: compile in a child process) while the window paints.
+        first_start = self.features["first_start"]
+        first_start.start()
+        after_next_paint(self, lambda: first_start.when_ready(self._first_draw))
 
     def _first_draw(self) -> None:
         self.flush_redraw()
