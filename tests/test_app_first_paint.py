@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -40,7 +41,7 @@ def test_the_window_paints_first_and_draws_the_curves_on_the_next_turn(qtbot):
     assert win.solution is None and win.scheduler.held and win.scheduler.frames == 0
     assert len(win.time_plot.curve.samples[0]) == 0
     assert win.readout.labels["omega0"].text() == describe(win.state.oscillator)["omega0"]  # needs no simulation
-    with qtbot.waitSignal(win.first_drawn, timeout=10_000):
+    with qtbot.waitSignal(win.first_drawn, timeout=300_000):  # after the kernels load (or compile, cold)
         win.show()
     assert win.solution is not None and not win.scheduler.held and win.scheduler.frames == 1
     assert_shows(win, model_of(win))
@@ -53,7 +54,7 @@ def test_changes_before_the_first_paint_are_drawn_once_in_their_newest_state(qtb
     win.state.set_value("k", 2.0)
     assert win.solution is None and win.scheduler.frames == 0
     win.show()
-    qtbot.waitUntil(lambda: win.solution is not None, timeout=10_000)
+    qtbot.waitUntil(lambda: win.solution is not None, timeout=300_000)
     qtbot.wait(20)
     assert win.scheduler.frames == 1
     assert (win.state.oscillator.b, win.state.oscillator.k) == (0.5, 2.0)
@@ -85,7 +86,7 @@ def test_a_held_scheduler_draws_the_requests_as_one_on_release(qtbot):
 
 
 @pytest.mark.parametrize("n", [0, 1, 2])
-def test_short_curves_keep_every_sample_without_numba(n):
+def test_short_curves_keep_every_sample(n):
     x = np.linspace(0.0, 1.0, n)
     expected = _greedy(x, x, 100.0, 100.0, 1.5)
     np.testing.assert_array_equal(thin_indices(x, x, (0.01, 0.01)), expected)
@@ -93,39 +94,35 @@ def test_short_curves_keep_every_sample_without_numba(n):
 
 
 FIRST_PAINT = textwrap.dedent("""
-    import os, sys
+    import json, os, sys, threading, time
     os.environ["QT_QPA_PLATFORM"] = "offscreen"
     from PySide6.QtWidgets import QApplication
     app = QApplication([])
-    from numba.core.dispatcher import Dispatcher
     from springlab.app import MainWindow
+    from springlab.app.shell.features import first_start
+    from springlab.model import kernels
     window = MainWindow(paint_first=True)
+    threads = [t.name for t in threading.enumerate()]
+    at_first_draw = []
+    window.first_drawn.connect(lambda: at_first_draw.append(first_start.loader().is_ready))
     window.show()
-    window.repaint()
-    def used():
-        return sorted(f"{name}.{attr}" for name, module in list(sys.modules.items()) if name.startswith("springlab")
-                      for attr, value in vars(module).items() if isinstance(value, Dispatcher) and value.signatures)
-    before = used()
-    window.flush_redraw()
-    drawn = window.solution is not None
-    after_draw = bool(used())
-    import time
-    from springlab.model import warm_start
-    warm_start.start_loading()
-    deadline = time.monotonic() + 120
-    while not warm_start.kernels_loaded() and time.monotonic() < deadline:
-        time.sleep(0.02)
-    print(before, drawn, after_draw, bool(used()))
+    deadline = time.monotonic() + 300
+    while not at_first_draw and time.monotonic() < deadline:
+        app.processEvents()
+        time.sleep(0.005)
+    print(json.dumps({"loader": "springlab-kernels" in threads, "ready_at_first_draw": at_first_draw,
+                      "compiled": bool(kernels.integrate.signatures), "drawn": window.solution is not None}))
 """)
 
 
-def test_nothing_calls_numba_before_the_first_paint():
-    """numba's first call in a process costs a few tenths of a second: neither the first frame nor the first
-    curves wait for it (they run in plain Python); the compiled kernels load afterwards."""
+def test_the_first_draw_waits_for_the_kernels_loaded_off_the_gui_thread():
+    """The window is built while a background thread loads the compiled kernels; the first curves are drawn
+    once they are loaded, so the GUI thread never loads or compiles them itself."""
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
     result = subprocess.run([sys.executable, "-c", FIRST_PAINT], cwd=ROOT, env=env, capture_output=True, text=True,
-                            timeout=300, check=True)
-    assert result.stdout.strip().splitlines()[-1] == "[] True False True"
+                            timeout=600, check=True)
+    report = json.loads(result.stdout.strip().splitlines()[-1])
+    assert report == {"loader": True, "ready_at_first_draw": [True], "compiled": True, "drawn": True}, report
 
 
 IMPORT_ORDER = textwrap.dedent("""
@@ -146,11 +143,10 @@ IMPORT_ORDER = textwrap.dedent("""
 """)
 
 
-def test_the_app_imports_numpy_before_qt_and_numba_not_at_all():
-    """PySide6 reads the source of each module imported after it; numpy's need not be, and numba waits for the
-    first curves (it loads in the background once they are painted)."""
+def test_the_app_imports_numpy_and_numba_before_qt():
+    """PySide6 reads the source of each module imported after it; numpy's and numba's need not be."""
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
     result = subprocess.run([sys.executable, "-c", IMPORT_ORDER], cwd=ROOT, env=env, capture_output=True, text=True,
                             timeout=300, check=True)
     order = result.stdout.split()
-    assert order.index("numpy") < order.index("PySide6") and "numba" not in order, order
+    assert order.index("numpy") < order.index("PySide6") and order.index("numba") < order.index("PySide6"), order

@@ -1,8 +1,9 @@
 """Failure paths a classroom meets: no writable JIT cache, no display, a bug inside a slot.
 
 * A read-only install on a machine whose cache folders are not writable:
-  numba alone raises at import; ``springlab.jit_cache`` falls back to a private
-  temporary folder, or to no disk cache, and says why in one log line.
+  numba alone raises at import; the app's entry point (``springlab.__main__``)
+  points numba at a private temporary folder and says why in one log line, or,
+  with nothing writable at all, says what to set and exits.
   Tested in subprocesses on a copy of the package whose ``__pycache__``
   folders are regular files and whose cache variables point below a regular
   file — that fails for root too, who ignores permission bits.
@@ -83,29 +84,29 @@ def unwritable_caches(blocker: Path, tmp_path: Path) -> dict[str, str]:
 
 
 SIMULATE = """
-    import sys
+    import os, sys
+    import springlab.__main__ as entry
+    if not entry.use_writable_numba_cache():  # what the app's entry point does before numba is imported
+        sys.exit(2)
     import springlab.model as model
     from springlab import jit_cache
-    # 100,000 steps: past the plain-Python first runs (warm_start), so the compiled kernels run and are cached
     solution = model.simulate(model.Oscillator(m=1.0, k=1.0, b=0.3), 1.0, 0.0, 10.0, 0.0001, "rk4")
     print(solution.status, len(solution))
-    print("choice", jit_cache.choice().kind, jit_cache.choice().path)
+    print("cache", jit_cache.choose().kind, os.environ.get("NUMBA_CACHE_DIR"))
     print("qt loaded", any(name.startswith("PySide6") for name in sys.modules))
 """
 
 
 # -- (a) a JIT cache that cannot be written ----------------------------------
 def test_numba_alone_cannot_start_without_a_writable_cache(tmp_path, blocker):
-    """Why jit_cache exists: this numba raises at import when no cache location is writable."""
+    """Why the entry point chooses a cache: this numba raises at import when no cache location is writable."""
     module_dir = tmp_path / "plain"
     module_dir.mkdir()
     (module_dir / "__pycache__").write_text("a file")
     (module_dir / "kernel.py").write_text("from numba import njit\n\n@njit(cache=True)\ndef one():\n    return 1\n")
     result = run_python("import kernel\nprint(kernel.one())", module_dir,
                         clean_env(**unwritable_caches(blocker, tmp_path)), timeout=120)
-    if result.returncode == 0:
-        pytest.skip("this numba version falls back to no caching by itself")
-    assert "cannot cache function" in result.stderr
+    assert result.returncode != 0 and "cannot cache function" in result.stderr
 
 
 def test_a_read_only_install_caches_in_a_private_temporary_folder(tmp_path, blocker, read_only_install):
@@ -116,7 +117,7 @@ def test_a_read_only_install_caches_in_a_private_temporary_folder(tmp_path, bloc
     lines = result.stdout.splitlines()
     assert lines[0] == "complete 100001"
     folder = tmp_path / "tmp" / f"springlab-numba-{os.getuid()}"
-    assert lines[1] == f"choice temporary {folder}"
+    assert lines[1] == f"cache NUMBA_CACHE_DIR {folder}"
     assert lines[2] == "qt loaded False"
     messages = result.stderr.strip().splitlines()
     assert len(messages) == 1, result.stderr  # one line, and it says why
@@ -134,28 +135,27 @@ def test_a_fallback_folder_another_user_could_write_is_not_used(tmp_path, blocke
     planted.chmod(0o777)
     env = clean_env(PYTHONPATH=str(read_only_install), **unwritable_caches(blocker, tmp_path))
     result = run_python(SIMULATE, read_only_install, env)
-    assert result.returncode == 0, result.stderr
-    assert result.stdout.splitlines()[1] == "choice off None"
-    assert "writable by others" in result.stderr
+    assert result.returncode == 2 and result.stdout == "", result.stderr
+    assert "writable by others" in result.stderr and "set NUMBA_CACHE_DIR" in result.stderr
 
 
-def test_with_nothing_writable_caching_is_off_and_the_app_still_computes(tmp_path, blocker, read_only_install):
+def test_with_nothing_writable_the_app_says_so_and_what_to_do(tmp_path, blocker, read_only_install):
     env = clean_env(PYTHONPATH=str(read_only_install), **unwritable_caches(blocker, tmp_path))
     code = f"import tempfile\ntempfile.tempdir = {str(blocker / 'tmp')!r}\n" + textwrap.dedent(SIMULATE)
     result = run_python(code, read_only_install, env)
-    assert result.returncode == 0, result.stderr
-    assert result.stdout.splitlines()[:2] == ["complete 100001", "choice off None"]
+    assert result.returncode == 2 and result.stdout == "", result.stderr
     messages = result.stderr.strip().splitlines()
     assert len(messages) == 1, result.stderr
-    assert "cannot be cached on disk" in messages[0] and "Set NUMBA_CACHE_DIR" in messages[0]
+    assert "no folder can hold the compiled kernels" in messages[0] and "set NUMBA_CACHE_DIR" in messages[0]
 
 
 def test_an_unusable_numba_cache_dir_is_named_and_the_default_used(tmp_path, read_only_install):
-    """NUMBA_CACHE_DIR=/dev/null/x: numba would skip it silently; we say so and cache next to the modules."""
+    """NUMBA_CACHE_DIR=/dev/null/x: numba would skip it silently; the entry point says so."""
     for folder in ("model", "app"):
         (read_only_install / "springlab" / folder / "__pycache__").unlink()
     env = clean_env(PYTHONPATH=str(read_only_install), NUMBA_CACHE_DIR="/dev/null/x")
-    code = "import springlab.model\nfrom springlab import jit_cache\nprint(jit_cache.choice().kind)"
+    code = ("import springlab.__main__ as entry\nassert entry.use_writable_numba_cache()\n"
+            "import springlab.model\nfrom springlab import jit_cache\nprint(jit_cache.choose().kind)")
     result = run_python(code, read_only_install, env)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "in-tree"
@@ -166,7 +166,8 @@ def test_a_writable_default_is_used_quietly(tmp_path, read_only_install):
     for folder in ("model", "app"):
         (read_only_install / "springlab" / folder / "__pycache__").unlink()
     env = clean_env(PYTHONPATH=str(read_only_install))
-    code = "import springlab.model\nfrom springlab import jit_cache\nprint(jit_cache.describe())"
+    code = ("import springlab.__main__ as entry\nassert entry.use_writable_numba_cache()\n"
+            "import springlab.model\nfrom springlab import jit_cache\nprint(jit_cache.describe())")
     result = run_python(code, read_only_install, env)
     assert result.returncode == 0, result.stderr
     assert result.stdout.startswith("in-tree: ") and result.stderr == ""
