@@ -294,8 +294,9 @@ def test_closed_form_linearisation_of_the_lessons_laws_matches_finite_difference
     np.testing.assert_allclose(np.linalg.norm(closed.eigenvectors, axis=0), 1.0)
 
 
-def test_closed_form_linearisation_survives_coefficients_whose_squares_overflow():
-    (eq,) = find_equilibria(Oscillator(m=1e-300, k=1e-100, b=1.0), (-1.0, 1.0))
-    assert eq.kind == "degenerate"  # -1e-100 beside -1e300 is zero at any relative tolerance
-    assert eq.eigenvalues[0] == pytest.approx(-1e-100) and eq.eigenvalues[1] == pytest.approx(-1e300)
-    assert find_equilibria(Oscillator(m=5e-324, k=1.0, b=1.0), (-1.0, 1.0)) == []
+def test_closed_form_linearisation_at_the_ends_of_the_parameter_bounds():
+    (eq,) = find_equilibria(Oscillator(m=1e-6, k=1e-12, b=1e6), (-1.0, 1.0))
+    assert eq.kind == "degenerate"  # -1e-18 beside -1e12 is zero at any relative tolerance
+    assert eq.eigenvalues[0] == pytest.approx(-1e-18) and eq.eigenvalues[1] == pytest.approx(-1e12)
+    with pytest.raises(ValueError, match=r"^m must be between"):
+        Oscillator(m=5e-324, k=1.0, b=1.0)  # 1/m would overflow: refused before any linearisation

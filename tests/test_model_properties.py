@@ -48,6 +48,7 @@ from springlab.model import (
 )
 from springlab.model.equilibria import KINDS
 from springlab.model.kernels import DIVERGENCE_BOUND
+from springlab.model.oscillator import MASS_RANGE, MAX_MAGNITUDE, MIN_MAGNITUDE
 
 SCALE = max(1, int(os.environ.get("SPRINGLAB_PROPERTY_SCALE", "1")))
 EXPLORE = bool(os.environ.get("SPRINGLAB_PROPERTY_RANDOM"))
@@ -82,9 +83,10 @@ MASSES = log_uniform(1e-6, 1e6)
 
 @st.composite
 def oscillators(draw, driven: bool = True, extreme: bool = False) -> Oscillator:
-    """Finite, valid parameters; ``extreme`` adds masses and forces near the ends of float64."""
-    masses = st.one_of(MASSES, st.sampled_from([1e-300, 1e300, 5e-324])) if extreme else MASSES
-    values = st.one_of(WIDE, signed(1e-300, 1e300)) if extreme else WIDE
+    """Finite, valid parameters; ``extreme`` adds masses and forces at the ends of the bounds the model allows."""
+    masses = st.one_of(MASSES, st.sampled_from(list(MASS_RANGE))) if extreme else MASSES
+    ends = st.sampled_from([0.0, MIN_MAGNITUDE, -MIN_MAGNITUDE, MAX_MAGNITUDE, -MAX_MAGNITUDE])
+    values = st.one_of(WIDE, ends) if extreme else WIDE
     amplitude = draw(values) if driven else 0.0
     omega = draw(values) if driven else 0.0
     return Oscillator(m=draw(masses), k=draw(values), b=draw(values), A=amplitude, omega=omega)
@@ -363,7 +365,7 @@ def test_direction_field_never_yields_nan(osc, xlim, ylim, n, t):
 
 @examples(100)
 @given(oscillators(extreme=True), limits(), signed(1e-300, 1e300))
-@example(Oscillator(omega=1e157), (-1.0, 1.0), 1e152)  # ω·t overflows to inf
+@example(Oscillator(omega=1e6), (-1.0, 1.0), 1e303)  # ω·t overflows to inf
 def test_find_equilibria_never_yields_nan(osc, xlim, t):
     equilibria = find_equilibria(osc, xlim, t, samples=401)
     xs = [eq.x for eq in equilibria]

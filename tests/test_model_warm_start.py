@@ -43,9 +43,9 @@ def test_the_plain_python_kernels_give_the_compiled_result_bit_for_bit(scheme, o
 
 @pytest.mark.parametrize("scheme", range(4))
 def test_the_plain_python_kernels_overflow_silently_as_the_compiled_ones_do(scheme, recwarn):
-    """m = 1e-300 overflows in the first step: inf, then the divergence check, and no RuntimeWarning."""
-    osc = Oscillator(m=1e-300, k=0.0, b=-3930.3, A=-3930.3, omega=0.0)
-    args = (osc, scheme, [1773.04], [-1773.04], 44, 7.6e-304, (-math.inf, math.inf, -math.inf, math.inf))
+    """b/m = -1e12 at dt = 1e250 overflows in the first step: inf, then the divergence check, and no RuntimeWarning."""
+    osc = Oscillator(m=1e-6, k=0.0, b=-1e6, A=-1e6, omega=0.0)
+    args = (osc, scheme, [1773.04], [-1773.04], 44, 1e250, (-math.inf, math.inf, -math.inf, math.inf))
     got = _integrate(python_integrate(), *args)
     assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
     expected = _integrate(compiled(kernels).integrate, *args)

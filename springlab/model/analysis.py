@@ -11,9 +11,15 @@ from .oscillator import Oscillator
 __all__ = ["steady_state_amplitude", "steady_state_phase", "energy"]
 
 
-def _response_terms(osc: Oscillator) -> tuple[float, float]:
-    _require_linear(osc)
-    return osc.k - osc.m * osc.omega**2, osc.b * osc.omega
+def _response_terms(osc: Oscillator, w):
+    """(k − m·ω², b·ω) divided by max(1, ω²): the same angle and ratio, never an overflow however large ω is."""
+    w = np.asarray(w, dtype=float)
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        size = np.abs(w)
+        scale = np.where(size > 1.0, size, 1.0)  # |ω|, or 1 where |ω| <= 1 (no division then)
+        stiffness = (osc.k / scale) / scale - osc.m * ((w / scale) * (w / scale))
+        damping = osc.b * (w / scale) / scale
+    return stiffness, damping, scale
 
 
 def _require_linear(osc: Oscillator) -> None:
@@ -27,30 +33,33 @@ def steady_state_amplitude(osc: Oscillator, omega=None):
 
     At the oscillator's own ω, or at each frequency of ``omega`` (a number or
     an array: the whole resonance curve in one call). ``math.inf`` when driven
-    exactly at resonance without damping, where the amplitude grows without bound.
+    exactly at resonance without damping, where the amplitude grows without
+    bound. Computed with both terms divided by ω² for |ω| > 1, so no
+    frequency overflows (far above resonance X tends to |A|/(m·ω²), down to 0).
     """
-    if omega is not None:
-        _require_linear(osc)
-        w = np.asarray(omega, dtype=float)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            denominator = np.hypot(osc.k - osc.m * w * w, osc.b * w)
-            amplitude = np.where(denominator == 0.0, 0.0 if osc.A == 0.0 else np.inf,
-                                 abs(osc.A) / np.where(denominator == 0.0, 1.0, denominator))
-        return float(amplitude) if amplitude.ndim == 0 else amplitude
-    stiffness, damping = _response_terms(osc)
-    denominator = math.hypot(stiffness, damping)
-    if denominator == 0.0:
-        return 0.0 if osc.A == 0.0 else math.inf
-    return abs(osc.A) / denominator
+    _require_linear(osc)
+    w = osc.omega if omega is None else omega
+    stiffness, damping, scale = _response_terms(osc, w)
+    with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+        denominator = np.hypot(stiffness, damping)
+        amplitude = np.where(denominator == 0.0, 0.0 if osc.A == 0.0 else np.inf,
+                             (abs(osc.A) / scale / scale) / np.where(denominator == 0.0, 1.0, denominator))
+    return float(amplitude) if amplitude.ndim == 0 else amplitude
 
 
 def steady_state_phase(osc: Oscillator) -> float:
-    """Phase lag δ [rad] in x(t) = X·sin(ω·t − δ), from 0 (below resonance) to π.
+    """Phase lag δ [rad] in x(t) = X·sin(ω·t − δ), X >= 0 from ``steady_state_amplitude``.
 
-    π/2 at resonance; for b = 0 it is 0 below and π above ω₀.
+    δ = atan2(b·ω, k − m·ω²), plus π when A < 0 (the force −|A|·sin(ω·t) is
+    itself half a period behind sin(ω·t)). For A >= 0 and b·ω >= 0 it runs
+    from 0 (below resonance) through π/2 (at resonance) to π; for b = 0 it
+    is 0 below and π above ω₀. With b·ω < 0 (negative damping) x leads the
+    force: δ in (−π, 0). With A < 0 the same values plus π, in (0, 2π].
+    ``FrequencyResponse.phase`` is the lag behind F(t) itself, without the π.
     """
-    stiffness, damping = _response_terms(osc)
-    phase = math.atan2(damping, stiffness)
+    _require_linear(osc)
+    stiffness, damping, _ = _response_terms(osc, osc.omega)
+    phase = math.atan2(float(damping), float(stiffness))
     return phase + math.pi if osc.A < 0 else phase
 
 

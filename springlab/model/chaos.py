@@ -30,7 +30,9 @@ import numpy as np
 
 from . import kernels
 from .checks import check_finite
+from .equilibria import jacobian
 from .jit import compiled, import_numba
+from .orbit_index import OrbitIndex
 from .oscillator import Oscillator
 from .registers import INV_M
 from .schemes import get_scheme
@@ -52,6 +54,8 @@ MAX_ORBIT_VALUES = 5000
 MAX_BASIN_SIDE = 2000
 #: Threads for work that splits into independent starts (the kernels release the GIL).
 WORKERS = max(1, min(8, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1))
+#: The separations ``lyapunov_exponent`` allows as ``d0``: below, rounding swamps the growth it measures.
+MIN_SEPARATION, MAX_SEPARATION = 1e-12, 1e-3
 #: Most lattice cells one non-repeating set of a chunk may visit (16 times a 64 × 64 view); beyond, undecided.
 MAX_CELLS = 65_536
 
@@ -82,6 +86,8 @@ def _check_limits(name: str, limits: object) -> tuple[float, float]:
     high = check_finite(f"{name}[1]", high)
     if not low < high:
         raise ValueError(f"{name} must have low < high; got {limits!r}")
+    if not math.isfinite(high - low):
+        raise ValueError(f"{name} must span a finite range (high - low representable); got {limits!r}")
     return low, high
 
 
@@ -447,15 +453,15 @@ def _classify(x: np.ndarray, v: np.ndarray, tol: float, max_period: int, cell: t
     orbits: list[np.ndarray] = []
     for p in np.unique(period[period > 0]):
         members = np.flatnonzero(period == p)
-        found: list[tuple[int, np.ndarray]] = []
-        for j in members:
-            orbit = np.column_stack([_wrapped(x[j, -p:], wrap), v[j, -p:]])
-            for number, known in found:
-                if _same_orbit(orbit, known, tol, wrap):
+        index = OrbitIndex((tol, tol), wrap)
+        tails_x, tails_v = _wrapped(x[members, -p:], wrap), v[members, -p:]
+        for j, orbit in zip(members.tolist(), np.stack([tails_x, tails_v], axis=-1), strict=True):
+            for number in index.near(orbit[0]):
+                if _same_orbit(orbit, orbits[number], tol, wrap):
                     labels[j] = number
                     break
             else:
-                found.append((len(orbits), orbit))
+                index.add(len(orbits), orbit)
                 labels[j] = len(orbits)
                 orbits.append(orbit)
     rest = np.flatnonzero((period == 0) & ~diverged)
@@ -486,6 +492,7 @@ class _Merge:
         self.periodic: list[bool] = []
         self.parent: list[int] = []
         self.owner: dict[int, int] = {}  # cell key -> a global number of a non-repeating attractor
+        self.index = OrbitIndex((tol, tol), wrap)  # the periodic orbits, to find a match in constant time
 
     def _new(self, orbit: np.ndarray, periodic: bool) -> int:
         self.orbits.append(orbit)
@@ -502,13 +509,14 @@ class _Merge:
     def add(self, chunk: _Chunk) -> np.ndarray:
         mapping = []
         for orbit in chunk.orbits:
-            for number, known in enumerate(self.orbits):
-                if (self.periodic[number] and len(known) == len(orbit)
-                        and _same_orbit(orbit, known, self.tol, self.wrap)):
+            for number in self.index.near(orbit[0]):
+                known = self.orbits[number]
+                if len(known) == len(orbit) and _same_orbit(orbit, known, self.tol, self.wrap):
                     mapping.append(number)
                     break
             else:
                 mapping.append(self._new(orbit, True))
+                self.index.add(mapping[-1], orbit)
         for cells, sample in zip(chunk.cells, chunk.samples, strict=True):
             roots = sorted({self.find(self.owner[key]) for key in cells.tolist() if key in self.owner})
             if roots:
@@ -535,19 +543,25 @@ class _Merge:
         transient, so their starts are undecided."""
         # A period-p orbit within a cell of a period-q orbit, q dividing p, is the approach to it along a
         # multiplier near -1 (its points alternate about the orbit's): the same attractor.
-        for number, orbit in enumerate(self.orbits):
-            for other, lower in enumerate(self.orbits):
-                if (self.periodic[number] and self.periodic[other] and len(lower) < len(orbit)
-                        and len(orbit) % len(lower) == 0 and self._near(orbit, lower, cell)):
+        periodic = [number for number, flag in enumerate(self.periodic) if flag]
+        lattice = OrbitIndex(cell, self.wrap)
+        for number in periodic:
+            lattice.add(number, self.orbits[number])
+        for number in periodic:
+            orbit = self.orbits[number]
+            if len(orbit) == 1:
+                continue
+            for other in lattice.near(orbit[0]):
+                lower = self.orbits[other]
+                if len(lower) < len(orbit) and len(orbit) % len(lower) == 0 and self._near(orbit, lower, cell):
                     self.parent[self.find(number)] = self.find(other)
         roots = np.array([*(self.find(number) for number in range(len(self.parent))), -1], dtype=np.int64)
         labels = roots[labels]
-        for number, periodic in enumerate(self.periodic):
-            if periodic:
-                keys = _cell_keys(self.orbits[number][:, 0], self.orbits[number][:, 1], cell, self.wrap)
-                for key in keys.tolist():
-                    if key in self.owner:
-                        labels[labels == self.find(self.owner[key])] = -1
+        if self.owner and periodic:
+            points = np.concatenate([self.orbits[number] for number in periodic])
+            for key in _cell_keys(points[:, 0], points[:, 1], cell, self.wrap).tolist():
+                if key in self.owner:
+                    labels[labels == self.find(self.owner[key])] = -1
         # A non-repeating set that few starts reach is a long chaotic transient near a basin boundary.
         counts = np.bincount(labels[labels >= 0], minlength=len(self.parent))
         few = [number for number, periodic in enumerate(self.periodic)
@@ -561,6 +575,25 @@ class _Merge:
         renumber[order] = np.arange(len(order))
         return renumber[labels], [self.orbits[number] for number in order], \
             [len(self.orbits[number]) if self.periodic[number] else 0 for number in order]
+
+
+def _without_unstable_equilibria(osc: Oscillator, labels: np.ndarray, orbits: list[np.ndarray],
+                                 kinds: list) -> tuple[np.ndarray, list[np.ndarray], list]:
+    """The attractors less the equilibria with an eigenvalue of positive real part (a saddle, say): only a
+    start exactly on one stays there, and it is not an attractor, so such starts are undecided."""
+    unstable = []
+    for number, (orbit, kind) in enumerate(zip(orbits, kinds, strict=True)):
+        if kind == 1:
+            values = np.linalg.eigvals(jacobian(osc, float(orbit[-1, 0]), float(orbit[-1, 1])))
+            scale = max(1.0, float(np.max(np.abs(values))))
+            if np.isfinite(values).all() and float(np.max(values.real)) > 1e-6 * scale:
+                unstable.append(number)
+    if not unstable:
+        return labels, orbits, kinds
+    kept = [number for number in range(len(orbits)) if number not in set(unstable)]
+    renumber = np.full(len(orbits) + 1, -1, dtype=np.int64)
+    renumber[kept] = np.arange(len(kept))
+    return renumber[labels], [orbits[number] for number in kept], [kinds[number] for number in kept]
 
 
 def basins(
@@ -654,6 +687,8 @@ def basins(
     merge = _Merge(tol, wrap)
     labels = np.concatenate([merge.add(result) for result in chunks])
     labels, orbits, kinds = merge.finish(labels, side, max(3, n * n // 10_000))
+    if not driven:
+        labels, orbits, kinds = _without_unstable_equilibria(osc, labels, orbits, kinds)
     attractors = np.array([orbit[-1] for orbit in orbits]).reshape(-1, 2)
     diverged = np.concatenate([result.diverged for result in chunks]).reshape(n, n)
     return Basins(xs, vs, labels.reshape(n, n), attractors, np.array(kinds, dtype=np.int64), orbits, diverged,
@@ -705,9 +740,15 @@ def lyapunov_exponent(
     mean log growth per second over ``periods`` periods after
     ``transient`` (which also aligns the companion). Rounding perturbs each
     period's log growth by about 1e-16·|state|/d0 (1e-8 at d0 = 1e-8), which
-    averages out; the limit is the averaging time: an O(1/(periods·T)) bias
-    for regular motion (within 1e-5 of −b/2m for a linear oscillator over
-    the default 2000 periods), the ``error`` for chaos.
+    averages out; ``d0`` may be from 1e-12 to 1e-3. The limit is the
+    averaging time: an O(1/(periods·T)) bias for regular motion, the
+    ``error`` for chaos. For a linear oscillator the exponent is the larger
+    real part of the roots of m·s² + b·s + k: −b/2m when underdamped, within
+    ln(max(ω₀, 1/ω₀))/(periods·T) + 1e-6 (the separation turns with the
+    orbit's ellipse, whose axes differ by the factor ω₀ = √(k/m): 6.7e-5 for
+    k = 4, b = 0.05 over the default 2000 periods, 5e-4 for k = 100);
+    (−b + √(b² − 4mk))/2m when overdamped; −b/2m with an O(ln(t)/t) bias when
+    critically damped.
     """
     osc = _check_oscillator(osc)
     x0 = check_finite("x0", x0)
@@ -716,8 +757,9 @@ def lyapunov_exponent(
     transient = _check_int("transient", transient, 0, 10_000_000)
     steps_per_period = _check_int("steps_per_period", steps_per_period, 8, 4096)
     d0 = check_finite("d0", d0, positive=True)
-    if d0 > 1e-3:
-        raise ValueError(f"d0 must be at most 1e-3 (a small separation); got {d0!r}")
+    if not MIN_SEPARATION <= d0 <= MAX_SEPARATION:
+        raise ValueError(f"d0 must be from 1e-12 to 1e-3 (a separation small against the motion, yet large "
+                         f"against its rounding, about 1e-16 of the state); got {d0!r}")
     index = get_scheme(scheme).index
     period, _ = _sampling_period(osc, "the Lyapunov exponent")
     total = transient + periods

@@ -23,10 +23,21 @@ from .formula import Formula, check_constant_name, parse_formula
 from .jit import compiled
 from .program import LawProgram, compile_laws
 
-__all__ = ["Oscillator", "Constants", "check_finite", "MAX_CONSTANTS"]
+__all__ = ["Oscillator", "Constants", "check_finite", "MAX_CONSTANTS", "MAX_MAGNITUDE", "MIN_MAGNITUDE",
+           "MASS_RANGE"]
 
 #: Most named constants one oscillator's laws may declare.
 MAX_CONSTANTS = 16
+
+#: Largest |value| of k, b, A, ω and of a law's constant; with m in ``MASS_RANGE`` every product the model and
+#: the app form stays finite and far from overflow: ω² and k/m below 1e12, m·ω² and the step counts of a slider
+#: (a step of 0.001 over the whole range) below 1e18, and the energy of any state inside the kernels'
+#: divergence bound of 1e100 below 1e207.
+MAX_MAGNITUDE = 1e6
+#: Smallest |value| of a non-zero k or ω: the periods 2π/ω and 2π·√(m/|k|) stay below 1e13 s.
+MIN_MAGNITUDE = 1e-12
+#: The masses allowed [kg]: 1/m, k/m and b/m stay below 1e12.
+MASS_RANGE = (1e-6, 1e6)
 
 #: Relative tolerance under which a damping ratio counts as exactly critical.
 CRITICAL_TOLERANCE = 1e-9
@@ -57,7 +68,7 @@ class Constants(Mapping):
         items = []
         for name, value in values.items():
             check_constant_name(name)
-            items.append((name, check_finite(f"constants[{name!r}]", value)))
+            items.append((name, _check_magnitude(f"constants[{name!r}]", check_finite(f"constants[{name!r}]", value))))
         self._items = tuple(sorted(items))
 
     def __getitem__(self, name: str) -> float:
@@ -84,6 +95,29 @@ class Constants(Mapping):
         return repr(dict(self._items))
 
 
+def _power(value: float) -> str:
+    """A bound as a message shows it: 1e6, -1e6, 1e-12."""
+    mantissa, exponent = f"{value:.0e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def _check_mass(value: float) -> float:
+    low, high = MASS_RANGE
+    if not low <= value <= high:
+        raise ValueError(f"m must be between {_power(low)} and {_power(high)} kg; got {value!r}")
+    return value
+
+
+def _check_magnitude(name: str, value: float, *, small: bool = False) -> float:
+    """``value`` if its size is at most ``MAX_MAGNITUDE`` (and, with ``small``, 0 or at least ``MIN_MAGNITUDE``)."""
+    size = abs(value)
+    if size > MAX_MAGNITUDE or (small and 0.0 < size < MIN_MAGNITUDE):
+        allowed = (f"0 or between {_power(MIN_MAGNITUDE)} and {_power(MAX_MAGNITUDE)} in size (either sign)"
+                   if small else f"between {_power(-MAX_MAGNITUDE)} and {_power(MAX_MAGNITUDE)}")
+        raise ValueError(f"{name} must be {allowed}; got {value!r}")
+    return value
+
+
 @functools.lru_cache(maxsize=128)
 def _is_default_law(name: str, text: str) -> bool:
     return parse_formula(name, text).canonical() == parse_formula(name, LINEAR_LAWS[name]).canonical()
@@ -93,9 +127,12 @@ def _is_default_law(name: str, text: str) -> bool:
 class Oscillator:
     """A driven, damped spring-mass system, validated on construction.
 
-    Parameters are keyword arguments with SI units: ``m`` mass [kg] (> 0),
-    ``k`` spring constant [N/m], ``b`` damping coefficient [N·s/m], ``A``
-    driving amplitude [N] and ``omega`` driving frequency [rad/s]. ``k`` and
+    Parameters are keyword arguments with SI units: ``m`` mass [kg] (from
+    1e-6 to 1e6), ``k`` spring constant [N/m], ``b`` damping coefficient
+    [N·s/m], ``A`` driving amplitude [N] and ``omega`` driving frequency
+    [rad/s], each from −1e6 to 1e6 (a non-zero k or ω at least 1e-12 in
+    size), as is a law's constant: bounds under which no product of them
+    (ω², k/m, an energy, a slider's step count) can overflow. ``k`` and
     ``b`` may be zero or negative (an inverted spring, negative damping).
 
     The laws are formulas (see :mod:`springlab.model.formula`): ``spring`` is
@@ -119,7 +156,9 @@ class Oscillator:
 
     def __post_init__(self) -> None:
         for name in NUMBER_FIELDS:
-            object.__setattr__(self, name, check_finite(name, getattr(self, name), positive=name == "m"))
+            value = check_finite(name, getattr(self, name), positive=name == "m")
+            object.__setattr__(self, name, _check_mass(value) if name == "m" else
+                               _check_magnitude(name, value, small=name in ("k", "omega")))
         if not isinstance(self.constants, Mapping):
             raise ValueError(f"constants must be a mapping of names to numbers, e.g. {{'eps': 0.3}}; "
                              f"got {type(self.constants).__name__}")

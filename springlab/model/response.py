@@ -12,7 +12,7 @@ import numpy as np
 from . import kernels
 from .analysis import steady_state_amplitude
 from .jit import compiled
-from .oscillator import Oscillator, check_finite
+from .oscillator import MAX_MAGNITUDE, MIN_MAGNITUDE, Oscillator, check_finite
 from .schemes import get_scheme
 from .simulate import MAX_SAMPLES, simulate
 from .work import SLICE_STEPS, check_work, checkpoint
@@ -21,6 +21,13 @@ __all__ = ["FrequencyResponse", "frequency_response", "measured_phases", "poinca
 
 #: Most driving frequencies one sweep may visit.
 MAX_SWEEP_POINTS = 5000
+#: Most steps per driving period a simulated sweep takes (slow driving of a stiff spring needs many).
+MAX_STEPS_PER_PERIOD = 100_000
+#: Decay times 2m/b a simulated sweep lets settle at each frequency, beside ``transient_periods``: the free
+#: motion left from the previous frequency shrinks by e^(−SETTLE_DECAYS) = 6e-6 over them.
+SETTLE_DECAYS = 12
+#: Most driving periods one frequency may settle for, whatever the decay time (it bounds the work).
+MAX_TRANSIENT_PERIODS = 100_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -48,6 +55,35 @@ class FrequencyResponse:
     method: str
     final: tuple[float, float] | None = None
     phase: np.ndarray | None = None
+
+
+def _check_simulated_omegas(osc: Oscillator, values: np.ndarray, steps_per_period: int) -> np.ndarray:
+    """The steps per driving period at each frequency, or ``ValueError`` naming the frequencies allowed.
+
+    Whole steps per period keep the phase continuous; at low ω the step must still resolve the spring's
+    own period 2π·√(m/|k|), so slow driving gets more steps per period, up to ``MAX_STEPS_PER_PERIOD``.
+    """
+    stiffness = math.sqrt(abs(osc.k) / osc.m) if osc.k else 0.0
+    low = max(MIN_MAGNITUDE, steps_per_period * stiffness / MAX_STEPS_PER_PERIOD)
+    outside = values[(values < low) | (values > MAX_MAGNITUDE)]
+    if outside.size:
+        why = (f" (below that a driving period would need more than {MAX_STEPS_PER_PERIOD:,} steps to give the "
+               f"spring's own period, ω₀ = {stiffness:.6g} rad/s, {steps_per_period} steps)"
+               if low > MIN_MAGNITUDE else "")
+        raise ValueError(f"omegas of a simulated sweep must be from {low:.6g} to {MAX_MAGNITUDE:,.0f} rad/s{why}; "
+                         f"got {float(outside[0])!r}")
+    steps = np.ceil(np.maximum(steps_per_period, steps_per_period * stiffness / values))
+    return np.minimum(steps, MAX_STEPS_PER_PERIOD).astype(np.int64)
+
+
+def _settle_periods(osc: Oscillator, omegas: np.ndarray, transient_periods: int) -> np.ndarray:
+    """Driving periods to settle at each frequency: ``transient_periods``, and ``SETTLE_DECAYS`` decay times
+    2m/b when b > 0, at most ``MAX_TRANSIENT_PERIODS``."""
+    periods = np.full(omegas.size, transient_periods, dtype=np.int64)
+    if osc.b > 0:
+        decay = SETTLE_DECAYS * 2.0 * osc.m / osc.b
+        periods = np.maximum(periods, np.ceil(decay * omegas / (2.0 * math.pi)).astype(np.int64))
+    return np.minimum(periods, max(MAX_TRANSIENT_PERIODS, transient_periods))
 
 
 def _check_omegas(omegas: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -80,8 +116,16 @@ def frequency_response(
 
     ``method="auto"`` uses the closed form for linear laws with sinusoidal
     driving and simulates otherwise; ``"simulate"`` always simulates: for each
-    frequency, ``transient_periods`` driving periods settle and the half
-    peak-to-peak of x over ``measure_periods`` more is the amplitude. Each
+    frequency, the motion settles for ``transient_periods`` driving periods
+    or ``SETTLE_DECAYS`` (12) decay times 2m/b when b > 0, whichever is
+    longer (at most ``MAX_TRANSIENT_PERIODS`` periods), and the half
+    peak-to-peak of x over ``measure_periods`` more is the amplitude: for a
+    linear law within the sampling's 1 − cos(π/steps) (1.2e-3 at 64 steps) of
+    ``steady_state_amplitude``, and the phase within 1e-4 rad of
+    ``steady_state_phase``, in either sweep direction. The omegas of a
+    simulated sweep must lie from ``steps_per_period``·ω₀/100000 (slow driving
+    gets more steps per period, to resolve the spring's own ω₀ = √(|k|/m)) to
+    1e6 rad/s; the closed form takes any ω > 0. Each
     frequency starts from the previous one's final state, taken in the sweep
     direction ("up": increasing ω, "down": decreasing), so the two sweeps of a
     nonlinear spring show its jump and hysteresis, starting from (x0, v0).
@@ -93,8 +137,8 @@ def frequency_response(
     run with the same steps and scheme, and the lag is read off the
     fundamental Fourier components of x(t) and F(t) over them (the sweep
     itself, its amplitudes and ``final``, are the same with or without it).
-    It costs about ``measure_periods``/(``transient_periods`` +
-    ``measure_periods``) more work plus a short run per frequency.
+    It costs about ``measure_periods``/(settling + ``measure_periods``) more
+    work plus a short run per frequency.
     """
     if not isinstance(osc, Oscillator):
         raise ValueError(f"osc must be an Oscillator; got {type(osc).__name__}")
@@ -111,7 +155,9 @@ def frequency_response(
     if method == "analytic" or (method == "auto" and analytic_ok):
         amplitude = steady_state_amplitude(osc, values)
         # steady_state_phase's atan2, at every frequency at once; the lag behind F(t) whatever the sign of A.
-        phase = np.arctan2(osc.b * values, osc.k - osc.m * values * values)
+        with np.errstate(over="ignore", invalid="ignore"):
+            lag = np.arctan2(osc.b * values, osc.k - osc.m * values * values)
+        phase = np.where(np.isfinite(lag), (lag + 0.5 * math.pi) % (2.0 * math.pi) - 0.5 * math.pi, math.pi)
         return FrequencyResponse(values, amplitude, np.isfinite(amplitude), sweep, "analytic", phase=phase)
     for name, value, low in (("steps_per_period", steps_per_period, 8), ("transient_periods", transient_periods, 0),
                              ("measure_periods", measure_periods, 1)):
@@ -119,22 +165,21 @@ def frequency_response(
             raise ValueError(f"{name} must be an integer from {low} to 100000; got {value!r}")
     x0 = check_finite("x0", x0)
     v0 = check_finite("v0", v0)
+    steps = _check_simulated_omegas(osc, values, int(steps_per_period))
     order = np.argsort(values, kind="stable")
     if sweep == "down":
         order = order[::-1]
     swept = np.ascontiguousarray(values[order])
+    steps = np.ascontiguousarray(steps[order])
+    settle = _settle_periods(osc, swept, int(transient_periods))
     amplitude = np.empty_like(swept)
     finals = np.empty((swept.size, 2))
-    # Whole steps per driving period keep the phase continuous; at low ω the step must
-    # still resolve the spring's own period, so slow driving gets more steps per period.
-    stiffness = math.sqrt(abs(osc.k) / osc.m) if osc.k else 0.0
-    steps = np.maximum(steps_per_period, np.ceil(steps_per_period * stiffness / swept)).astype(np.int64)
-    steps = np.minimum(steps, 100_000)
-    periods = transient_periods + measure_periods + (measure_periods if with_phase else 0)
+    phase_periods = measure_periods if with_phase else 0
     check_work("frequencies × (transient_periods + measure_periods) × steps per period",
-               float(np.sum(steps, dtype=float)) * periods, "use fewer frequencies, periods or steps_per_period")
-    run_sweep(osc, get_scheme(scheme).index, "omega", swept, steps, int(transient_periods), int(measure_periods),
-              (x0, v0), amplitude, finals)
+               float(np.sum(steps * (settle + measure_periods + phase_periods), dtype=float)),
+               "use fewer frequencies, periods or steps_per_period")
+    run_sweep(osc, get_scheme(scheme).index, "omega", swept, steps, settle, int(measure_periods), (x0, v0),
+              amplitude, finals)
     result = np.empty_like(amplitude)
     result[order] = amplitude
     final = (float(finals[-1, 0]), float(finals[-1, 1]))
@@ -183,17 +228,34 @@ def measured_phases(osc: Oscillator, omegas: np.ndarray, steps: np.ndarray, star
 
 
 def run_sweep(osc: Oscillator, scheme_index: int, parameter: str, values: np.ndarray, steps: np.ndarray,
-              transient_periods: int, measure_periods: int, start: tuple[float, float], amplitudes: np.ndarray,
-              finals: np.ndarray) -> None:
-    """The sweep kernel over ``values`` of one parameter or constant, in slices (Ctrl-C and Cancel in between)."""
+              transient_periods: int | np.ndarray, measure_periods: int, start: tuple[float, float],
+              amplitudes: np.ndarray, finals: np.ndarray) -> None:
+    """The sweep kernel over ``values`` of one parameter or constant, in slices (Ctrl-C and Cancel in between).
+
+    ``transient_periods`` is one count for every value or one per value; each run of values with the same
+    count is one kernel sweep, continuing from the state the previous run left.
+    """
     program = osc.program
-    position = np.zeros(2, dtype=np.int64)
-    state = np.array([start[0], start[1], np.inf, -np.inf])
-    total = float(np.sum(steps, dtype=float)) * (transient_periods + measure_periods)
+    settle = np.broadcast_to(np.asarray(transient_periods, dtype=np.int64), values.shape)
+    total = float(np.sum(steps * (settle + measure_periods), dtype=float))
     done = 0.0
-    while not compiled(kernels).sweep(scheme_index, program.kernel_data, program.slots[parameter], values, steps,
-                            transient_periods, measure_periods, position, state, SLICE_STEPS, amplitudes, finals):
-        done += SLICE_STEPS
+    state = np.array([start[0], start[1], np.inf, -np.inf])
+    edges = np.flatnonzero(np.diff(settle)) + 1
+    for first, last in zip(np.concatenate([[0], edges]), np.concatenate([edges, [values.size]]), strict=True):
+        position = np.zeros(2, dtype=np.int64)
+        state[2:] = (np.inf, -np.inf)
+        part = slice(int(first), int(last))
+        values_part, steps_part = np.ascontiguousarray(values[part]), np.ascontiguousarray(steps[part])
+        amplitudes_part, finals_part = np.empty(last - first), np.empty((last - first, 2))
+        while not compiled(kernels).sweep(scheme_index, program.kernel_data, program.slots[parameter],
+                                          values_part, steps_part, int(settle[first]), measure_periods, position,
+                                          state, SLICE_STEPS, amplitudes_part, finals_part):
+            done += SLICE_STEPS
+            checkpoint(done / total)
+        amplitudes[part] = amplitudes_part
+        finals[part] = finals_part
+        state[:2] = finals_part[-1]
+        done = float(np.sum(steps[:last] * (settle[:last] + measure_periods), dtype=float))
         checkpoint(done / total)
 
 
