@@ -30,7 +30,7 @@ import numpy as np
 
 from . import kernels
 from .checks import check_finite
-from .equilibria import jacobian
+from .equilibria import _jacobians
 from .jit import compiled, import_numba
 from .orbit_index import OrbitIndex
 from .oscillator import Oscillator
@@ -581,13 +581,15 @@ def _without_unstable_equilibria(osc: Oscillator, labels: np.ndarray, orbits: li
                                  kinds: list) -> tuple[np.ndarray, list[np.ndarray], list]:
     """The attractors less the equilibria with an eigenvalue of positive real part (a saddle, say): only a
     start exactly on one stays there, and it is not an attractor, so such starts are undecided."""
-    unstable = []
-    for number, (orbit, kind) in enumerate(zip(orbits, kinds, strict=True)):
-        if kind == 1:
-            values = np.linalg.eigvals(jacobian(osc, float(orbit[-1, 0]), float(orbit[-1, 1])))
-            scale = max(1.0, float(np.max(np.abs(values))))
-            if np.isfinite(values).all() and float(np.max(values.real)) > 1e-6 * scale:
-                unstable.append(number)
+    points = [number for number, kind in enumerate(kinds) if kind == 1]
+    unstable: list[int] = []
+    if points:
+        where = np.array([orbits[number][-1] for number in points])
+        with np.errstate(all="ignore"):
+            values = np.linalg.eigvals(np.nan_to_num(_jacobians(osc, where[:, 0], where[:, 1], 0.0)))
+        scale = np.maximum(1.0, np.max(np.abs(values), axis=1))
+        unstable = [number for number, grows in zip(points, np.max(values.real, axis=1) > 1e-6 * scale, strict=True)
+                    if grows]
     if not unstable:
         return labels, orbits, kinds
     kept = [number for number in range(len(orbits)) if number not in set(unstable)]
@@ -625,9 +627,18 @@ def basins(
     a slow approach to it, and one reached by fewer than max(3, n²/10⁴)
     starts a chaotic transient: their starts stay undecided (-1), as do
     starts that diverge. Distinct attractors closer than a cell may be
-    joined. ``wrap`` compares x modulo an angle's period (2π for a
+    joined. An equilibrium of an undriven system with an eigenvalue of
+    positive real part (a saddle) is no attractor: a start exactly on it is
+    undecided. ``wrap`` compares x modulo an angle's period (2π for a
     pendulum). A start stops as soon as its samples repeat; chunks of the
     grid run in parallel threads.
+
+    Work: at most n²·(t_end/T)·``steps_per_period`` scheme steps (refused
+    beyond ``MAX_WORK_STEPS``, a few minutes), and telling the attractors
+    apart costs about 50 µs of CPU per start however many there are (each
+    is compared only with the attractors within a cell of it): even where
+    every start has an attractor of its own (a line of equilibria, k = 0
+    with damping), n = 200 takes about 2 s of CPU.
     """
     osc = _check_oscillator(osc)
     x_low, x_high = _check_limits("xlim", xlim)
