@@ -103,11 +103,13 @@ def test_spectrum_equals_scipy_periodogram(window):
     """periodogram(scaling="spectrum") is the power X²/2 of each sinusoid: √(2·P) is our amplitude."""
     rec = sampled(lambda t: 0.3 + np.sin(3.3 * t) + 0.5 * np.sin(11.7 * t + 1.0) + 0.01 * t, 2501, 0.013)
     spec = spectrum(rec, window=window)
-    f, p = scipy.signal.periodogram(rec.x, fs=1 / 0.013, window=window, scaling="spectrum", detrend="constant")
+    # 2501 = 41·61: the FFT takes the latest 2500 = 2²·5⁴ samples, a length it transforms fast.
+    f, p = scipy.signal.periodogram(rec.x[1:], fs=1 / 0.013, window=window, scaling="spectrum", detrend="constant")
     np.testing.assert_allclose(spec.omega, 2 * math.pi * f, rtol=1e-12)
-    np.testing.assert_allclose(spec.amplitude[1:], np.sqrt(2 * p[1:]), rtol=1e-9, atol=1e-15)
-    assert spec.samples == 2501
-    assert spec.resolution == pytest.approx(2 * math.pi / (2501 * 0.013))
+    np.testing.assert_allclose(spec.amplitude[1:-1], np.sqrt(2 * p[1:-1]), rtol=1e-9, atol=1e-15)
+    assert spec.amplitude[-1] == pytest.approx(math.sqrt(p[-1]), rel=1e-9)  # the Nyquist bin has no mirror
+    assert spec.samples == 2500
+    assert spec.resolution == pytest.approx(2 * math.pi / (2500 * 0.013))
 
 
 def test_spectrum_even_length_matches_scipy_including_nyquist():

@@ -11,6 +11,8 @@ import pytest
 import springlab.model.chaos as chaos
 from springlab.model import Oscillator, frequency_response, steady_state_amplitude, steady_state_phase
 from springlab.model.chaos import basins, lyapunov_exponent
+from springlab.model.fft_length import smooth_length
+from springlab.model.measurement import peaks, spectrum
 
 DOUBLE_WELL = Oscillator(k=1, b=0.3, spring="-k*x + x**3")
 
@@ -96,3 +98,53 @@ def test_an_overdamped_linear_exponent_is_the_larger_root(m, k, b):
     larger = (-b + math.sqrt(b * b - 4 * m * k)) / (2 * m)
     assert result.exponent == pytest.approx(larger, abs=1e-6)
     assert abs(result.exponent + b / (2 * m)) > 0.1  # not −b/2m
+
+
+# -- measurement ---------------------------------------------------------------------------------------------------
+@dataclasses.dataclass(frozen=True)
+class Record:
+    """A Solution-like record of uniformly sampled t and x."""
+
+    t: np.ndarray
+    x: np.ndarray
+
+
+@pytest.mark.parametrize("per_period", [6, 8, 16, 32, 64])
+def test_peaks_are_within_the_documented_error_wherever_they_fall_between_samples(per_period):
+    h = 2 * math.pi / per_period
+    dt = 0.01
+    t = dt * np.arange(5 * per_period + 1)
+    worst_height = worst_time = 0.0
+    for offset in np.linspace(-0.5, 0.5, 101):  # ±0.5: the peak exactly midway, two equal samples
+        found = peaks(Record(t, 2.5 * np.cos(h * (t / dt - offset))))
+        assert len(found) >= 4
+        true_t = dt * (offset + per_period * np.round((found.t / dt - offset) / per_period))
+        worst_height = max(worst_height, float(np.max(np.abs(found.x / 2.5 - 1.0))))
+        worst_time = max(worst_time, float(np.max(np.abs(found.t - true_t))))
+    assert worst_height <= h**4 / 42
+    assert worst_time <= h**2 / 58 * dt
+
+
+def test_spectrum_takes_a_length_the_fft_transforms_fast():
+    for n in (2501, 10_007, 65_537):  # 41·61 and two primes
+        t = 0.01 * np.arange(n)
+        result = spectrum(Record(t, np.sin(3.0 * t)))
+        assert result.samples == smooth_length(n) and n - result.samples <= 0.04 * n
+        rest = result.samples
+        for prime in (2, 3, 5, 7):
+            while rest % prime == 0:
+                rest //= prime
+        assert rest == 1
+
+
+@pytest.mark.parametrize(("per_period", "bound"), [(3.0, 1e-4), (4.3, 1e-4), (6.0, 1e-4), (20.0, 3e-5),
+                                                   (100.0, 3e-5)])
+def test_the_spectrum_peak_is_within_its_documented_bound_at_that_sampling(per_period, bound):
+    rng = np.random.default_rng(3)
+    for _ in range(60):
+        cycles, phase = rng.uniform(6, 60), rng.uniform(0, 2 * math.pi)
+        n = max(16, int(cycles * per_period))
+        omega = 2 * math.pi / per_period * (1 + rng.uniform(-0.01, 0.01))
+        t = np.arange(n, dtype=float)
+        _, height = spectrum(Record(t, 1.3 * np.sin(omega * t + phase))).peak()
+        assert abs(height / 1.3 - 1.0) <= bound

@@ -24,6 +24,7 @@ import numpy as np
 
 from .analysis import steady_state_amplitude, steady_state_phase
 from .exact import exact_solution, has_linear_laws
+from .fft_length import smooth_length
 from .oscillator import Oscillator, check_finite
 
 if TYPE_CHECKING:
@@ -144,7 +145,8 @@ class Spectrum:
     Scaled so that a sinusoid X·sin(ω·t + φ) shows a peak of height X.
     ``omega`` runs from 0 in steps of ``resolution`` = 2π/(N·dt) up to the
     Nyquist frequency π/dt; ``window`` names the window used and
-    ``samples`` is N, the number of samples analysed.
+    ``samples`` is N, the number of samples analysed (the latest ones: see
+    ``spectrum``).
     """
 
     omega: np.ndarray
@@ -221,9 +223,17 @@ def spectrum(solution: Solution, *, skip: float = 0.0, window: str = "flattop") 
     either between bins. The price of flat-top is a main lobe ±5 bins wide:
     frequencies closer than about 10·``resolution`` merge, and a sinusoid
     needs 5 cycles after ``skip`` for its height to be clean of its own
-    mirror image at −ω (measured for an isolated sinusoid: with 6 cycles or
-    more, ``peak()`` is within 3e-5 in amplitude and 1e-5 in frequency; with
-    Hann, within 0.4 % from 3 cycles and 2e-4 from 8).
+    mirror image at −ω (measured for an isolated sinusoid of 6 cycles or
+    more: ``peak()`` is within 3e-5 in amplitude with 20 or more samples per
+    period, within 1e-4 with 3 or more, where the images past the Nyquist
+    frequency leak in (6.7e-5 at 3 to 4.3 samples per period), and 1e-5 in
+    frequency; with Hann, within 0.4 % from 3 cycles and 2e-4 from 8).
+
+    The FFT takes the latest N samples, N the largest length at most their
+    number with no prime factor above 7 (``smooth_length``: within 1.1 % of
+    it from a million samples on), so no length is slow: at the limit of
+    ``MAX_MEASURE_SAMPLES``, a prime number of samples included, about 2.5 s
+    of CPU and 400 MiB beside the input.
 
     Raises ``ValueError`` naming the argument for a ``solution`` that is not
     uniformly sampled, finite, at most ``MAX_MEASURE_SAMPLES`` long and at least
@@ -233,6 +243,7 @@ def spectrum(solution: Solution, *, skip: float = 0.0, window: str = "flattop") 
     if window not in WINDOWS:
         raise ValueError(f"window must be one of {', '.join(map(repr, WINDOWS))}; got {window!r}")
     _, dt, x = _samples(solution, skip, minimum=MIN_SPECTRUM_SAMPLES)
+    x = x[len(x) - smooth_length(len(x)):]  # the latest samples, as many as the FFT takes fast
     n = len(x)
     coefficients = WINDOWS[window]
     mean = x.mean()
@@ -278,8 +289,11 @@ def peaks(solution: Solution, *, skip: float = 0.0) -> Peaks:
     with a lower one on each side (then its middle, as in
     ``scipy.signal.find_peaks``); the first and last samples never are.
     Each strict maximum is refined by the parabola through it and its
-    neighbours, which for a sinusoid of P samples per period is off by about
-    (2π/P)⁴/100 of the amplitude and (2π/P)²/1000 of dt in time.
+    neighbours, and a maximum of two equal samples by the parabolas through
+    each and its outer neighbour (its top midway between them): for a
+    sinusoid of P >= 6 samples per period the height is off by at most
+    (2π/P)⁴/42 of the amplitude and the time by at most (2π/P)²/58 of dt
+    (the worst offsets of the peak between samples: midway for the height).
     Raises ``ValueError`` for the same inputs as ``spectrum``.
     """
     t0, dt, x = _samples(solution, skip, minimum=1)
@@ -303,6 +317,10 @@ def peaks(solution: Solution, *, skip: float = 0.0) -> Peaks:
     shift = np.where(strict, 0.5 * (before - after) / np.where(strict, curvature, -1.0), 0.0)
     position = np.where(strict, left + shift, 0.5 * (left + right))
     height = np.where(strict, top - 0.25 * (before - after) * shift, top)
+    # Two equal samples are a peak midway between them: the parabolas through each with its outer
+    # neighbour put the top (top − neighbour)/8 higher.
+    pair = right == left + 1
+    height = np.where(pair, top + (2.0 * top - before - after) / 16.0, height)
     return Peaks(t0 + position * dt, height, index + offset)
 
 
