@@ -184,7 +184,7 @@ def test_work_past_the_limits_is_refused_naming_the_arguments():
     duffing = Oscillator(k=1, b=0.1, A=0.3, omega=1.2, spring="k*x + eps*x**3", constants={"eps": 0.5})
     with pytest.raises(ValueError, match=r"frequencies × \(transient_periods \+ measure_periods\) × steps per "
                                          r"period = 5e\+13 steps in all; at most 2e\+09"):
-        frequency_response(duffing, np.linspace(0.5, 2, 5000), "up", steps_per_period=100000,
+        frequency_response(duffing, np.linspace(1.0, 2.0, 5000), "up", steps_per_period=100000,
                            transient_periods=100000, measure_periods=1)
     with pytest.raises(ValueError, match="starts × "):
         poincare_section(duffing, np.zeros(2000), np.zeros(2000), periods=20000, transient=20000,
