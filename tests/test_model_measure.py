@@ -13,7 +13,7 @@ from springlab.model import Oscillator, exact_solution, steady_state_amplitude, 
 from springlab.model.measurement import (
     MAX_MEASURE_SAMPLES,
     MIN_SPECTRUM_SAMPLES,
-    Measurement,
+    PeakMeasurement,
     decrement,
     measure,
     peaks,
@@ -196,7 +196,7 @@ def test_measure_damped_free_motion(b):
     zeta = osc.damping_ratio
     rec = free_motion(osc, t_end=12.0 * math.pi, n=60000, x0=1.0, v0=0.5)
     result = measure(rec)
-    assert isinstance(result, Measurement)
+    assert isinstance(result, PeakMeasurement)
     assert result.message == ""
     assert result.cycles == len(result.peaks) - 1 >= 2
     assert result.damping_ratio == pytest.approx(zeta, abs=1e-4)
@@ -417,7 +417,7 @@ def test_public_names():
     import springlab.model
 
     module = importlib.import_module("springlab.model.measurement")
-    for name in ("Spectrum", "spectrum", "Peaks", "peaks", "Measurement", "measure", "decrement",
+    for name in ("Spectrum", "spectrum", "Peaks", "peaks", "PeakMeasurement", "measure", "decrement",
                  "transient_and_steady", "MAX_MEASURE_SAMPLES"):
         assert name in springlab.model.__all__
         assert getattr(springlab.model, name) is getattr(module, name)

@@ -15,7 +15,7 @@ from .field import MAX_FIELD_POINTS, direction_field
 from .formula import Formula, parse_formula, pretty
 from .measurement import (
     MAX_MEASURE_SAMPLES,
-    Measurement,
+    PeakMeasurement,
     Peaks,
     Spectrum,
     decrement,
@@ -26,6 +26,7 @@ from .measurement import (
 )
 from .nullclines import nullcline_segments, nullclines
 from .oscillator import LINEAR_LAWS, Oscillator
+from .recording import Measurement, RecordingError
 from .response import FrequencyResponse, frequency_response, poincare_section
 from .run import RunSettings, step_count
 from .schemes import SCHEMES, Scheme, get_scheme
@@ -77,7 +78,9 @@ __all__ = [
     "spectrum",
     "Peaks",
     "peaks",
+    "PeakMeasurement",
     "Measurement",
+    "RecordingError",
     "measure",
     "decrement",
     "transient_and_steady",

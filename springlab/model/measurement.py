@@ -37,7 +37,7 @@ __all__ = [
     "spectrum",
     "Peaks",
     "peaks",
-    "Measurement",
+    "PeakMeasurement",
     "measure",
     "decrement",
     "transient_and_steady",
@@ -307,7 +307,7 @@ def peaks(solution: Solution, *, skip: float = 0.0) -> Peaks:
 
 
 @dataclass(frozen=True, eq=False)
-class Measurement:
+class PeakMeasurement:
     """Period, amplitude and damping read off the peaks of a motion.
 
     ``period`` [s] is the mean time from one peak to the next; ``amplitude``
@@ -334,29 +334,29 @@ class Measurement:
         return None if self.period is None else 2.0 * math.pi / self.period
 
 
-def _from_peaks(found: Peaks, cycles: int) -> Measurement:
-    """The ``Measurement`` of peaks spanning ``cycles`` periods from the first to the last."""
+def _from_peaks(found: Peaks, cycles: int) -> PeakMeasurement:
+    """The ``PeakMeasurement`` of peaks spanning ``cycles`` periods from the first to the last."""
     count = len(found)
     if count == 0:
-        return Measurement(found, 0, None, None, None, None,
-                           "no peak: x has no local maximum there (it does not oscillate, or too briefly)")
+        return PeakMeasurement(found, 0, None, None, None, None,
+                               "no peak: x has no local maximum there (it does not oscillate, or too briefly)")
     period = (float(found.t[-1] - found.t[0]) / cycles) if count > 1 else None
     low = int(np.argmin(found.x))
     if found.x[low] <= 0.0:
         why = (f"the peak at t = {found.t[low]:.6g} s is at x = {found.x[low]:.6g} <= 0: the amplitude and the "
                "decrement need peaks above the equilibrium x = 0")
-        return Measurement(found, cycles, period, None, None, None,
-                           why + ("" if count > 1 else "; one peak has no period"))
+        return PeakMeasurement(found, cycles, period, None, None, None,
+                               why + ("" if count > 1 else "; one peak has no period"))
     amplitude = float(np.mean(found.x))
     if count == 1:
-        return Measurement(found, 0, None, amplitude, None, None,
-                           "only one peak: the period and the decrement need two")
+        return PeakMeasurement(found, 0, None, amplitude, None, None,
+                               "only one peak: the period and the decrement need two")
     delta = math.log(float(found.x[0]) / float(found.x[-1])) / cycles
     zeta = delta / math.sqrt(4.0 * math.pi**2 + delta * delta)
-    return Measurement(found, cycles, period, amplitude, delta, zeta)
+    return PeakMeasurement(found, cycles, period, amplitude, delta, zeta)
 
 
-def measure(solution: Solution, *, skip: float = 0.0) -> Measurement:
+def measure(solution: Solution, *, skip: float = 0.0) -> PeakMeasurement:
     """Period, amplitude, logarithmic decrement and damping ratio from the peaks after ``skip`` seconds.
 
     Uses every peak ``peaks(solution, skip=skip)`` finds (they are in the
@@ -379,14 +379,14 @@ def _point(name: str, point: object) -> tuple[float, float]:
     return check_finite(f"{name}[0] (t)", t), check_finite(f"{name}[1] (x)", x)
 
 
-def decrement(first: tuple[float, float], second: tuple[float, float], *, cycles: int = 1) -> Measurement:
+def decrement(first: tuple[float, float], second: tuple[float, float], *, cycles: int = 1) -> PeakMeasurement:
     """Period, amplitude, decrement and damping ratio from two peaks (t, x) picked by hand.
 
     For an app's "click two peaks" readout: ``cycles`` is the number of
     periods from one to the other (1 for neighbouring peaks). The peaks may
     come in either order; the earlier is x_first, so a decaying motion gives
     δ = ln(x_first/x_second)/cycles > 0. The result is the same
-    ``Measurement`` as ``measure`` gives, its ``peaks`` the two points.
+    ``PeakMeasurement`` as ``measure`` gives, its ``peaks`` the two points.
     Raises ``ValueError`` naming the argument for non-finite numbers, two
     peaks at the same time, or ``cycles`` not a whole number >= 1.
     """

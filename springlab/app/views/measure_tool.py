@@ -26,8 +26,8 @@ from PySide6.QtWidgets import QLabel, QToolButton
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
 from springlab.model import (
-    Measurement,
     Oscillator,
+    PeakMeasurement,
     Peaks,
     Solution,
     decrement,
@@ -52,7 +52,7 @@ SPLIT_TEXT = ("Transient + steady", "Split")
 READOUT_ALPHA = 215
 
 
-def readout_text(picked: Peaks, measurement: Measurement | None, *, driven: bool = False) -> str:
+def readout_text(picked: Peaks, measurement: PeakMeasurement | None, *, driven: bool = False) -> str:
     """What the readout says about the ``picked`` peaks and what they measure, one figure per line.
 
     One figure a line, since the plot may be narrow. ``driven``: the motion
@@ -311,7 +311,7 @@ class MeasureTool(QObject):
         self._show_marks()
         return nearest
 
-    def measurement(self) -> Measurement | None:
+    def measurement(self) -> PeakMeasurement | None:
         """Period, amplitude, δ and ζ from the first and last marked peaks (None with fewer than two)."""
         if len(self.picked) < 2:
             return None
