@@ -71,7 +71,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="springlab",
         description="SpringLab: explore spring-mass vibrations, resonance and the phase plane.",
         epilog="Headless figures: springlab export (--preset NAME | --session FILE) --png OUT.png "
-               "[--size 1600x900] [--csv OUT.csv] [--animation OUT.mp4]; see 'springlab export --help'.",
+               "[--size 1600x900] [--csv OUT.csv] [--animation OUT.mp4]; see 'springlab export --help'. "
+               "Fit the model to a recorded motion: springlab fit DATA.csv; see 'springlab fit --help'.",
     )
     parser.add_argument("session", nargs="?", metavar="SESSION",
                         help="a session file (*.springlab.json) to open")
@@ -319,6 +320,10 @@ def _run_app(session_path: str | None, preset) -> int:
 def main(argv: Sequence[str] | None = None, *, display_available: Callable[[], bool] = lambda: True) -> int:
     """Run the command line; returns the exit status (argparse exits with 2 on bad arguments)."""
     args_list = list(sys.argv[1:] if argv is None else argv)
+    if args_list[:1] == ["fit"]:
+        from springlab.cli_fit import main as fit_main
+
+        return fit_main(args_list[1:])
     if args_list[:1] == ["export"]:
         parser = build_export_parser()
         return _run_export(parser, parser.parse_args(args_list[1:]))

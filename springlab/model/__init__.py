@@ -12,6 +12,7 @@ from .energy import EnergyBudget, energy, energy_balance_error, energy_budget
 from .equilibria import Equilibrium, classify, find_equilibria, jacobian, saddle_manifolds
 from .exact import exact_solution, has_linear_laws
 from .field import MAX_FIELD_POINTS, direction_field
+from .fit import Fit, FitError, FitStep, fit
 from .formula import Formula, parse_formula, pretty
 from .measurement import (
     MAX_MEASURE_SAMPLES,
@@ -81,6 +82,10 @@ __all__ = [
     "PeakMeasurement",
     "Measurement",
     "RecordingError",
+    "fit",
+    "Fit",
+    "FitError",
+    "FitStep",
     "measure",
     "decrement",
     "transient_and_steady",
