@@ -27,7 +27,8 @@ DROPOUT = (6.0, 6.4)
 TARGET = ROOT / "springlab" / "resources" / "sample-spring.csv"
 
 
-def main() -> None:
+def write_sample(target: Path = TARGET) -> int:
+    """Write the sample recording to ``target``; returns its number of rows."""
     rng = np.random.default_rng(29)
     nominal = np.arange(0.0, DURATION, 1.0 / RATE)
     t = nominal + rng.normal(0.0, JITTER, nominal.size)
@@ -38,8 +39,12 @@ def main() -> None:
     lines = ["Run 1: Time (s),Run 1: Position (m)"]
     for time, value, shown in zip(nominal, t, position, strict=True):
         lines.append(f"{value:.4f}," if DROPOUT[0] <= time < DROPOUT[1] else f"{value:.4f},{shown:.5f}")
-    TARGET.write_text("\n".join(lines) + "\n", encoding="utf-8")
-    print(f"wrote {TARGET.relative_to(ROOT)}: {len(lines) - 1} rows")
+    target.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return len(lines) - 1
+
+
+def main() -> None:
+    print(f"wrote {TARGET.relative_to(ROOT)}: {write_sample()} rows")
 
 
 if __name__ == "__main__":

@@ -86,12 +86,15 @@ def _check_decidable(osc: Oscillator, free: set[str]) -> None:
             raise FitError("A cannot be found without a driving frequency: give omega (fixed or free, not 0)")
 
 
-def degenerate(jacobian: np.ndarray, names: Iterable[str], tolerance: float = 1e-9) -> list[str] | None:
+def degenerate(jacobian: np.ndarray, names: Iterable[str], tolerance: float = 1e-5) -> list[str] | None:
     """The free quantities the data cannot tell apart, or ``None`` when each is decided.
 
     The Jacobian's columns, scaled to unit length, are nearly dependent
-    when their smallest singular value is below ``tolerance``; the names
-    returned weigh most in that combination.
+    when their smallest singular value is below ``tolerance`` times the
+    largest; the names returned weigh most in that combination. Finite
+    differences leave about 1e-6 where two quantities act exactly alike;
+    two columns whose cosine is c give √(1 − c), above 1e-5 up to
+    c = 1 − 1e-10, far past any correlation a fit could still report.
     """
     names = list(names)
     norms = np.linalg.norm(jacobian, axis=0)

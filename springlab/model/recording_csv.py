@@ -257,7 +257,7 @@ def _choose(columns: list[Column], rows: list[list[str]], first: int, decimal_co
     else:
         times = [c for c in columns if c.kind == "t"]
         if not times:
-            if any(c.kind for c in columns):
+            if any(c.name for c in columns):
                 labels = ", ".join(repr(c.label) for c in columns)
                 raise RecordingError(f"{name}, line {first}: no column of the header is the time; expected one "
                                      f"named like 't (s)' or 'Time (s)', got {labels}")
@@ -282,8 +282,8 @@ def _choose(columns: list[Column], rows: list[list[str]], first: int, decimal_co
                 names = ", ".join(f"'{c.label}'" for c in candidates)
                 notes.append(f"read '{chosen.label}', the one of {names} that moves most")
             return time_column, chosen, notes
-    unnamed = [c for c in others if c.kind is None]
-    if unnamed and not any(c.kind for c in others):
+    unnamed = [c for c in others if not c.name]
+    if unnamed and not any(c.name for c in others):
         notes.append(f"the header does not say which column is the motion: read '{unnamed[0].label}' as x")
         return time_column, Column(unnamed[0].index, unnamed[0].label, unnamed[0].name, unnamed[0].unit, "x"), notes
     labels = ", ".join(repr(c.label) for c in columns)
