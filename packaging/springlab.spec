@@ -9,7 +9,9 @@
 #   them, and numba's cache=True needs the source file to find its cache.
 # - numba and llvmlite: the hooks of pyinstaller-hooks-contrib collect most of
 #   it; llvmlite's shared library is added explicitly so a hook change can't drop it.
-# - The icon PNG/SVG files are package data, read with importlib.resources.
+# - The icon PNG/SVG files and the sample recording are package data, read with importlib.resources.
+# - scipy.optimize is imported inside springlab.model.fit (only when a fit runs); it is listed so
+#   the frozen app can fit.
 # ruff: noqa: F821  (Analysis, PYZ, EXE, COLLECT and SPECPATH are PyInstaller's)
 
 import os
@@ -23,7 +25,7 @@ hiddenimports = (
     + collect_submodules("springlab")
     + collect_submodules("numba.core.typing")
     + collect_submodules("numba.np")
-    + ["PySide6.QtSvg", "llvmlite.binding"]
+    + ["PySide6.QtSvg", "llvmlite.binding", "scipy.optimize"]
 )
 datas = collect_data_files("springlab", includes=["resources/*"])
 binaries = collect_dynamic_libs("llvmlite")
@@ -34,8 +36,7 @@ a = Analysis(
     binaries=binaries,
     datas=datas,
     hiddenimports=hiddenimports,
-    excludes=["tkinter", "matplotlib", "IPython", "pytest", "hypothesis", "PyQt5", "PyQt6", "PySide2",
-              "scipy"],
+    excludes=["tkinter", "matplotlib", "IPython", "pytest", "hypothesis", "PyQt5", "PyQt6", "PySide2"],
     module_collection_mode={"springlab": "pyz+py"},
     noarchive=False,
 )
