@@ -73,7 +73,8 @@ def build_fit_parser() -> argparse.ArgumentParser:
     parser.add_argument("--damping", metavar="FORMULA", help="the damping law b(v), e.g. \"b*v\" (default)")
     parser.add_argument("--forcing", metavar="FORMULA", help="the driving F(t), e.g. \"A*sin(omega*t)\" (default)")
     parser.add_argument("--free", type=_names, default=None, metavar="NAMES",
-                        help="comma-separated quantities to fit (default k,b,x0,v0 and x_eq or a_offset)")
+                        help="comma-separated quantities to fit (default k,b,x0,v0 and x_eq or a_offset, "
+                             "less those --fix sets)")
     parser.add_argument("--fix", type=parse_assignments, action="append", default=[], metavar="NAME=VALUE,...",
                         help="values of quantities that are not free, e.g. m=0.2 (default m=1, b=0, A=0)")
     parser.add_argument("--start", type=parse_assignments, action="append", default=[], metavar="NAME=VALUE,...",
@@ -175,7 +176,7 @@ def main(argv: Sequence[str]) -> int:
                                            value_unit=args.unit)
         osc = _oscillator(args, fixed, start)
         offset = "x_eq" if measurement.quantity == "x" else "a_offset"
-        free = args.free or ("k", "b", "x0", "v0", offset)
+        free = args.free or tuple(name for name in ("k", "b", "x0", "v0", offset) if name not in fixed)
         state = {name: {**fixed, **start}[name] for name in ("x0", "v0", "x_eq", "a_offset", "t0")
                  if name in {**fixed, **start}}
         known = {"m", "k", "b", "A", "omega", *osc.constants, "x0", "v0", "x_eq", "a_offset", "t0"}

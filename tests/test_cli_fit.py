@@ -46,6 +46,14 @@ def test_the_sample_gives_back_the_parameters_it_was_made_from(capsys):
     assert report["residual_rms"] == pytest.approx(5e-4, rel=0.1) and report["converged"]
 
 
+def test_fixed_quantities_leave_the_default_free_list(capsys):
+    report = fitted(capsys, "--sample", "--fix", f"x_eq={TRUTH['x_eq']},v0=0")
+    assert report["free"] == ["k", "b", "x0"]
+    assert report["x_eq"] == TRUTH["x_eq"] and report["v0"] == 0.0
+    for name in report["free"]:
+        assert abs(report["values"][name] - TRUTH[name]) < 4 * report["stderr"][name], name
+
+
 def test_a_user_runs_it_and_reads_values_with_errors():
     result = run("--sample", "--fix", "m=0.2")
     assert result.returncode == 0, result.stderr

@@ -80,6 +80,16 @@ def test_phyphox_acceleration_export(tmp_path, sep, decimal):
     assert "Acceleration z" in measurement.source
 
 
+def test_several_runs_side_by_side_pair_the_motion_with_its_own_time(tmp_path):
+    """Capstone writes each run's columns side by side; the run that moves most is read with its own times."""
+    header = "Time (s) Run #1,Position (m) Run #1,Time (s) Run #2,Position (m) Run #2\n"
+    quiet = np.full_like(X, 0.3)
+    measurement = Measurement.from_csv(write(tmp_path, header + rows((T + 100, quiet, T, X))))
+    np.testing.assert_allclose(measurement.t, T, atol=1e-9)
+    np.testing.assert_allclose(measurement.x, X, atol=1e-9)
+    assert "Run #2" in measurement.source and "nearest before" in " ".join(measurement.notes)
+
+
 def test_position_is_preferred_to_acceleration(tmp_path):
     text = "Time (s),Acceleration (m/s^2),Position (m)\n" + rows((T, A, X))
     measurement = Measurement.from_csv(write(tmp_path, text))

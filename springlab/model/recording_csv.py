@@ -250,30 +250,41 @@ def _spread(rows: list[list[str]], first: int, column: Column, decimal_comma: bo
 
 def _choose(columns: list[Column], rows: list[list[str]], first: int, decimal_comma: bool,
             time: str | int | None, value: str | int | None, name: str) -> tuple[Column, Column, list[str]]:
-    """The time column and the motion's column, with notes on any choice made among several."""
+    """The time column and the motion's column, with notes on any choice made among several.
+
+    With several runs side by side (Capstone, Graphical Analysis), the motion
+    is the column that moves most, and its time the nearest time column
+    before it.
+    """
     notes: list[str] = []
-    if time is not None:
-        time_column = _pick(columns, time, "time", name)
-    else:
-        times = [c for c in columns if c.kind == "t"]
-        if not times:
-            if any(c.name for c in columns):
-                labels = ", ".join(repr(c.label) for c in columns)
-                raise RecordingError(f"{name}, line {first}: no column of the header is the time; expected one "
-                                     f"named like 't (s)' or 'Time (s)', got {labels}")
-            time_column = columns[0]
-            notes.append(f"the header names no columns: read '{time_column.label}' as the time")
-        else:
-            time_column = times[0]
-            if len(times) > 1:
-                notes.append(f"several time columns: read the first, '{time_column.label}'")
+    times = [c for c in columns if c.kind == "t"]
+    time_column = _pick(columns, time, "time", name) if time is not None else None
+    if time_column is None and not times:
+        if any(c.name for c in columns):
+            labels = ", ".join(repr(c.label) for c in columns)
+            raise RecordingError(f"{name}, line {first}: no column of the header is the time; expected one "
+                                 f"named like 't (s)' or 'Time (s)', got {labels}")
+        time_column = columns[0]
+        notes.append(f"the header names no columns: read '{time_column.label}' as the time")
     if value is not None:
         value_column = _pick(columns, value, "the motion", name)
         if value_column.kind not in ("x", "a"):
             value_column = Column(value_column.index, value_column.label, value_column.name, value_column.unit,
                                   "a" if (value_column.unit or "") in ACCELERATION_UNITS else "x")
-        return time_column, value_column, notes
-    others = [c for c in columns if c.index != time_column.index]
+    else:
+        value_column = _motion(columns, rows, first, decimal_comma, time_column, notes, name)
+    if time_column is None:
+        before = [c for c in times if c.index < value_column.index]
+        time_column = before[-1] if before else times[0]
+        if len(times) > 1:
+            notes.append(f"several time columns: read '{time_column.label}', the nearest before the motion's")
+    return time_column, value_column, notes
+
+
+def _motion(columns: list[Column], rows: list[list[str]], first: int, decimal_comma: bool,
+            time_column: Column | None, notes: list[str], name: str) -> Column:
+    """The column that records the motion: a position if there is one, else an acceleration."""
+    others = [c for c in columns if c.kind != "t" and (time_column is None or c.index != time_column.index)]
     for kind in ("x", "a"):
         candidates = [c for c in others if c.kind == kind]
         if candidates:
@@ -281,11 +292,11 @@ def _choose(columns: list[Column], rows: list[list[str]], first: int, decimal_co
             if len(candidates) > 1:
                 names = ", ".join(f"'{c.label}'" for c in candidates)
                 notes.append(f"read '{chosen.label}', the one of {names} that moves most")
-            return time_column, chosen, notes
+            return chosen
     unnamed = [c for c in others if not c.name]
     if unnamed and not any(c.name for c in others):
         notes.append(f"the header does not say which column is the motion: read '{unnamed[0].label}' as x")
-        return time_column, Column(unnamed[0].index, unnamed[0].label, unnamed[0].name, unnamed[0].unit, "x"), notes
+        return Column(unnamed[0].index, unnamed[0].label, unnamed[0].name, unnamed[0].unit, "x")
     labels = ", ".join(repr(c.label) for c in columns)
     raise RecordingError(f"{name}, line {first}: no column records the motion; expected a position such as "
                          f"'x (m)', 'Position (m)' or 'y (cm)', or an acceleration such as "
