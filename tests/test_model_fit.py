@@ -91,6 +91,16 @@ def test_a_driven_spring_with_its_transient_and_the_driving_clock():
     assert_recovered(result, truth, {"k": 1e-3, "A": 1e-2})
 
 
+@pytest.mark.parametrize("k_start,t0_start", [(8.0, 0.0), (16.0, 1.1)])
+def test_the_driving_clock_is_found_in_one_period_whatever_the_start(k_start, t0_start):
+    true = Oscillator(m=0.3, k=12.0, b=0.15, A=0.2, omega=5.0)
+    measurement, truth = recording(true, 0.05, 0.0, t0=0.7, duration=20.0, n=2000, x_eq=0.5, seed=3)
+    start = Oscillator(m=0.3, k=k_start, b=0.1, A=0.15, omega=5.0)
+    result = fit(start, measurement, ("k", "b", "A", "x0", "v0", "x_eq", "t0"), t0=t0_start)
+    assert 0.0 <= result.t0 < 2 * math.pi / 5.0 and result.values["A"] > 0
+    assert_recovered(result, truth, {"k": 1e-3, "A": 1e-2})
+
+
 def test_a_driven_spring_with_a_free_driving_frequency():
     true = Oscillator(m=0.3, k=12.0, b=0.3, A=0.2, omega=4.0)
     measurement, truth = recording(true, 0.0, 0.0, duration=15.0, n=1500, seed=4)

@@ -147,7 +147,9 @@ def fit(
     for what the data cannot decide (m, k and b together from free motion,
     ω or t0 without driving, quantities whose effects coincide), and
     ``work.CancelledError`` when cancelled; ``progress`` gets a ``FitStep``
-    per evaluation and may raise to stop the fit.
+    per evaluation and may raise to stop the fit. A free t0 of the sine
+    driving is returned in [0, 2π/ω), with A >= 0 when A is free too: the
+    driving repeats itself after a period (and after half of one with −A).
     """
     if not isinstance(osc, Oscillator):
         raise FitError(f"osc must be an Oscillator; got {type(osc).__name__}")
@@ -208,11 +210,16 @@ def fit(
     if stuck:
         raise FitError(degenerate_message(stuck))
     final = {**values, **dict(zip(names, map(float, result.x), strict=True))}
+    flipped = _canonical_phase(osc, final, names)
     prediction, r, model = evaluate(final)
     if not prediction.ok or model is None:
         raise FitError(f"the fit ended where the model does not run ({prediction.message}); fix more quantities "
                        "or start nearer the recording")
     stderr, correlation = _uncertainties(result.jac, r, len(names))
+    if flipped:  # A's sign changed: so do its correlations with the others
+        i = names.index("A")
+        correlation[i, :] *= -1.0
+        correlation[:, i] *= -1.0
     seen = r + data
     solution = Solution(measurement.t, prediction.x + final["x_eq"], prediction.v, scheme_name)
     return Fit(model, final["x0"], final["v0"], final["x_eq"], final["a_offset"], final["t0"], names,
@@ -220,6 +227,24 @@ def fit(
                float(np.sqrt(np.mean(r * r))), -r, seen, solution, count[0], result.status > 0,
                "" if result.status > 0 else f"stopped after {max_iterations} iterations without converging: "
                "fix more quantities or start nearer the recording")
+
+
+def _canonical_phase(osc: Oscillator, final: dict[str, float], names: tuple[str, ...]) -> bool:
+    """Put a free t0 in [0, 2π/ω) and, when A is free too, A >= 0; True when A's sign was changed.
+
+    A·sin(ω·(t0 + t)) is the same driving for t0 a whole period later, and
+    for −A half a period later, so the optimiser may end on any of these;
+    the result names one of them.
+    """
+    if "t0" not in names or not osc._is_default("forcing") or final["omega"] == 0.0:
+        return False
+    period = 2.0 * math.pi / abs(final["omega"])
+    flipped = "A" in names and final["A"] < 0.0
+    if flipped:
+        final["A"] = -final["A"]
+        final["t0"] += 0.5 * period
+    final["t0"] %= period
+    return flipped
 
 
 def _listed(values: dict[str, float], names: tuple[str, ...]) -> str:
