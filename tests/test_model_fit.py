@@ -127,6 +127,22 @@ def test_an_accelerometer_recording_with_gravity_along_its_axis():
     assert_recovered(result, truth, {"k": 1e-3, "x0": 1e-2})
 
 
+@pytest.mark.parametrize("x_eq", [0.0, 0.6])
+def test_the_start_is_read_off_the_recording(x_eq):
+    """Frequency, decay, swing, equilibrium and initial state, as a student reads them off the plot."""
+    from springlab.model.fit_guess import read_recording
+
+    true = Oscillator(m=0.2, k=8.0, b=0.05)
+    measurement, truth = recording(true, 0.04, 0.0, x_eq=x_eq, seed=14)
+    reading = read_recording(measurement, None)
+    assert reading.omega_d == pytest.approx(true.damped_frequency, rel=2e-3)
+    assert reading.decay == pytest.approx(true.b / (2 * true.m), rel=0.1)
+    assert reading.amplitude == pytest.approx(0.04, rel=0.1)  # the first period's swing
+    assert reading.offset == pytest.approx(x_eq, abs=2e-3)
+    assert reading.x0 == pytest.approx(truth["x0"], abs=2e-3)
+    assert reading.v0 == pytest.approx(truth["v0"], abs=0.06)  # a quarter of the peak speed X·ω₀ = 0.25 m/s
+
+
 def test_the_standard_errors_are_the_scatter_of_the_fits():
     """Over 16 independent recordings, (fit − truth)/stderr has a spread of about 1 (not 0.1, not 10)."""
     true = Oscillator(m=0.2, k=8.0, b=0.05)
@@ -242,3 +258,16 @@ def test_bad_arguments_are_refused():
         fit(Oscillator(), FREE_MOTION, ("k",), x0=math.nan)
     with pytest.raises(ValueError, match="scheme"):
         fit(Oscillator(), FREE_MOTION, ("k",), scheme="leapfrog-ish")
+
+
+def test_a_long_recording_of_thousands_of_periods_starts_from_its_own_frequency():
+    """3,000 periods at 10 samples each: the start is read at full resolution, not from an aliased resampling."""
+    true = Oscillator(m=0.2, k=8.0, b=0.001)
+    period = 2 * math.pi / true.damped_frequency
+    rng = np.random.default_rng(13)
+    t = np.sort(rng.uniform(0.0, 3000 * period, 30_000))
+    x, _ = exact_solution(true, 0.04, 0.0, t - t[0])
+    measurement = Measurement(t, x + 0.3 + rng.normal(0.0, 5e-4, t.size))
+    result = fit(Oscillator(m=0.2, k=5.0), measurement, ("k", "b", "x0", "v0", "x_eq"))
+    truth = {"k": 8.0, "b": 0.001, "x0": float(x[0]), "v0": 0.0, "x_eq": 0.3}
+    assert_recovered(result, truth, {"k": 1e-5})

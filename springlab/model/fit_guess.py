@@ -21,8 +21,8 @@ from .recording import Measurement
 
 __all__ = ["Reading", "read_recording", "effective_stiffness"]
 
-#: Uniform samples the recording is resampled to for its spectrum.
-_SPECTRUM_SAMPLES = 8192
+#: Most uniform samples the recording is resampled to for its spectrum and swings (two per measured one).
+_SPECTRUM_SAMPLES = 1 << 17
 
 
 @dataclass(frozen=True)
@@ -63,8 +63,8 @@ def _tail_mean(tau: np.ndarray, y: np.ndarray) -> float:
 
 
 def _frequency(tau: np.ndarray, y: np.ndarray) -> tuple[float | None, np.ndarray, np.ndarray]:
-    """The strongest frequency of y and the uniform resampling it was read from."""
-    grid = np.linspace(0.0, tau[-1], min(_SPECTRUM_SAMPLES, max(64, 4 * len(tau))))
+    """The strongest frequency of y (centred) and the uniform resampling it was read from."""
+    grid = np.linspace(0.0, tau[-1], min(_SPECTRUM_SAMPLES, max(64, 2 * len(tau))))
     uniform = np.interp(grid, tau, y)
     peak = spectrum(_Uniform(grid, uniform), window="hann").peak()
     return (None if peak is None else float(peak[0])), grid, uniform
@@ -74,24 +74,33 @@ def _decay(grid: np.ndarray, centred: np.ndarray, omega_d: float) -> tuple[float
     """(γ, amplitude): the slope of ln(swing height) per period, and the first swing's height."""
     period = 2.0 * math.pi / omega_d
     dt = grid[1] - grid[0]
-    width = max(1, round(period / 12.0 / dt))
-    smooth = np.convolve(centred, np.ones(width) / width, mode="same")
+    width = max(1, min(len(grid) // 4, round(period / 12.0 / dt)))
+    padded = np.pad(centred, (width // 2, width - 1 - width // 2), mode="edge")  # no dip to 0 at the ends
+    smooth = np.convolve(padded, np.ones(width) / width, mode="valid")
     noise = float(np.std(centred - smooth))
-    times, heights = [], []
-    for start in np.arange(0.0, grid[-1] - period, period):
-        inside = (grid >= start) & (grid < start + period)
-        if np.count_nonzero(inside) < 4:
-            continue
-        swing = 0.5 * (smooth[inside].max() - smooth[inside].min())
-        times.append(start + 0.5 * period)
-        heights.append(swing)
-    heights_array = np.array(heights)
-    amplitude = float(heights_array[0]) if len(heights) else float(0.5 * np.ptp(centred))
-    clear = heights_array > 3.0 * noise + 1e-300
+    cycle = np.floor(grid / period).astype(np.int64)
+    starts = np.flatnonzero(np.diff(cycle, prepend=-1))
+    full = starts[:-1][np.diff(starts) >= 4]  # whole periods with a few samples: the last one is partial
+    if len(full) == 0:
+        return None, float(0.5 * np.ptp(centred))
+    ends = starts[np.searchsorted(starts, full) + 1]
+    heights = _swings(smooth, full, ends)
+    times = (cycle[full] + 0.5) * period
+    clear = heights > 3.0 * noise + 1e-300
     if np.count_nonzero(clear) < 2:
-        return None, amplitude
-    slope = np.polyfit(np.array(times)[clear], np.log(heights_array[clear]), 1)[0]
-    return max(0.0, float(-slope)), amplitude
+        return None, float(heights[0])
+    slope = np.polyfit(times[clear], np.log(heights[clear]), 1)[0]
+    return max(0.0, float(-slope)), float(heights[0])
+
+
+def _swings(smooth: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """Half the peak-to-peak of ``smooth`` over each [starts[i], ends[i]), in one pass."""
+    bounds = np.stack([starts, ends], axis=1).ravel()
+    if bounds[-1] == len(smooth):
+        bounds = bounds[:-1]
+    highs = np.maximum.reduceat(smooth, bounds)[::2]
+    lows = np.minimum.reduceat(smooth, bounds)[::2]
+    return 0.5 * (highs - lows)[:len(starts)]
 
 
 def _start(tau: np.ndarray, y: np.ndarray, window: float) -> tuple[float, float]:
@@ -111,7 +120,7 @@ def read_recording(measurement: Measurement, fallback_omega: float | None) -> Re
     omega_d, grid, uniform = _frequency(tau, y - offset)
     if omega_d is None or omega_d * tau[-1] < 2.0 * math.pi:  # less than a period: the line says nothing
         omega_d = fallback_omega
-    decay, amplitude = (None, float(0.5 * np.ptp(y))) if omega_d is None else _decay(grid, uniform - offset, omega_d)
+    decay, amplitude = (None, float(0.5 * np.ptp(y))) if omega_d is None else _decay(grid, uniform, omega_d)
     window = (0.1 * 2.0 * math.pi / omega_d) if omega_d else 0.05 * tau[-1]
     y0, slope = _start(tau, y - offset, window)
     if measurement.quantity == "a":  # a = −ω₀²·x for the linear spring: a first position from the acceleration
