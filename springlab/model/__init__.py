@@ -11,10 +11,11 @@ from .energy import EnergyBudget, energy, energy_balance_error, energy_budget
 from .equilibria import Equilibrium, classify, find_equilibria, jacobian, saddle_manifolds
 from .exact import exact_solution, has_linear_laws
 from .field import MAX_FIELD_POINTS, direction_field
+from .fit import Fit, FitError, FitStep, fit
 from .formula import Formula, parse_formula, pretty
 from .measurement import (
     MAX_MEASURE_SAMPLES,
-    Measurement,
+    PeakMeasurement,
     Peaks,
     Spectrum,
     decrement,
@@ -25,6 +26,7 @@ from .measurement import (
 )
 from .nullclines import nullcline_segments, nullclines
 from .oscillator import LINEAR_LAWS, Oscillator
+from .recording import Measurement, RecordingError
 from .response import FrequencyResponse, frequency_response, poincare_section
 from .run import RunSettings, step_count
 from .schemes import SCHEMES, Scheme, get_scheme
@@ -76,7 +78,13 @@ __all__ = [
     "spectrum",
     "Peaks",
     "peaks",
+    "PeakMeasurement",
     "Measurement",
+    "RecordingError",
+    "fit",
+    "Fit",
+    "FitError",
+    "FitStep",
     "measure",
     "decrement",
     "transient_and_steady",
