@@ -16,7 +16,7 @@ import os
 import stat
 from typing import BinaryIO
 
-__all__ = ["NotRegularFileError", "kind_of", "check_regular", "check_target", "open_regular"]
+__all__ = ["NotRegularFileError", "BadPathError", "kind_of", "check_regular", "check_target", "open_regular"]
 
 _KINDS = (
     (stat.S_ISDIR, "a folder"),
@@ -42,6 +42,29 @@ class NotRegularFileError(OSError):
         return self.sentence
 
 
+class BadPathError(OSError):
+    """``path`` cannot name any file (it holds a NUL character); ``str()`` is the user-facing sentence."""
+
+    def __init__(self, path: str | os.PathLike) -> None:
+        shown = os.fspath(path)
+        shown = shown.replace("\0", "\\0") if isinstance(shown, str) else repr(shown)
+        self.sentence = f"{shown[:200]} is not a usable path: it holds a NUL character, which no file name can"
+        super().__init__(self.sentence)
+        self.filename = os.fspath(path)
+        self.strerror = self.sentence
+
+    def __str__(self) -> str:
+        return self.sentence
+
+
+def _stat(path: str | os.PathLike) -> os.stat_result:
+    """``os.stat``, with a path no file can have (a NUL inside) refused as an ``OSError`` like the others."""
+    try:
+        return os.stat(path)
+    except ValueError:  # "embedded null byte"
+        raise BadPathError(path) from None
+
+
 def kind_of(mode: int) -> str:
     """What a ``st_mode`` describes, in words ("a named pipe"); "a regular file" for one."""
     if stat.S_ISREG(mode):
@@ -55,10 +78,10 @@ def kind_of(mode: int) -> str:
 def check_regular(path: str | os.PathLike, purpose: str = "SpringLab opens only session files") -> os.stat_result:
     """The ``stat`` of ``path`` if it is a regular file; ``NotRegularFileError`` if it is anything else.
 
-    ``FileNotFoundError`` and other ``OSError`` pass through. ``stat`` never opens
-    the file, so a pipe is refused without blocking.
+    ``FileNotFoundError`` and other ``OSError`` pass through (``BadPathError`` for a path
+    holding a NUL). ``stat`` never opens the file, so a pipe is refused without blocking.
     """
-    info = os.stat(path)
+    info = _stat(path)
     if not stat.S_ISREG(info.st_mode):
         raise NotRegularFileError(path, kind_of(info.st_mode), purpose)
     return info

@@ -61,6 +61,10 @@ MAX_FILE_BYTES = 1_000_000
 MAX_TEXT = 500
 #: Largest magnitude accepted for a view limit: beyond it pyqtgraph's ticks break down.
 MAX_VIEW = 1e12
+#: Largest magnitude accepted for a parameter, a law's constant, a start or a run's length: far
+#: above any spring-mass lesson, and far enough below the float range that what the views and the
+#: analysis compute from it (m·ω², k·x over the plot, a slider position) never overflows.
+MAX_MAGNITUDE = 1e12
 #: Largest seed style index (a palette slot; colours repeat with dashes beyond the palette).
 MAX_STYLE = 9999
 
@@ -228,7 +232,8 @@ def _shown(value: object) -> str:
 
 
 def _number(value: object, path: str, *, positive: bool = False, low: float | None = None,
-            high: float | None = None) -> float:
+            high: float | None = None, bounded: bool = False) -> float:
+    """A finite float; ``bounded`` also refuses a magnitude over ``MAX_MAGNITUDE`` (what the app can show)."""
     allowed = "a finite number"
     if positive:
         allowed += " greater than 0"
@@ -244,7 +249,14 @@ def _number(value: object, path: str, *, positive: bool = False, low: float | No
         raise SessionError(path, f"must be {allowed}, got {_shown(value)}")
     if (low is not None and number < low) or (high is not None and number > high):
         raise SessionError(path, f"must be {allowed}, got {_shown(value)}")
+    if bounded and abs(number) > MAX_MAGNITUDE:
+        span = f"at most {_LIMIT}" if positive else f"from -{_LIMIT} to {_LIMIT}"
+        raise SessionError(path, f"must be {span} (larger values overflow the plots and the analysis), "
+                                 f"got {_shown(value)}")
     return number
+
+
+_LIMIT = f"{MAX_MAGNITUDE:.0e}".replace("e+", "e")
 
 
 def _integer(value: object, path: str, low: int, high: int) -> int:
@@ -271,7 +283,18 @@ def _text(value: object, path: str, choices: tuple[str, ...] | None = None) -> s
         raise SessionError(path, f"must be a string, got {_shown(value)}")
     if len(value) > MAX_TEXT:
         raise SessionError(path, f"must be at most {MAX_TEXT} characters, got {len(value):,}")
+    _check_encodable(value, path)
     return value
+
+
+def _check_encodable(text: str, path: str) -> None:
+    """Refuse a lone surrogate (``"\\ud800"`` is valid JSON): no UTF-8 file could ever hold it again."""
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError as error:
+        code = ord(text[error.start])
+        raise SessionError(path, f"holds an invalid character (a lone UTF-16 surrogate, U+{code:04X}, "
+                                 f"at position {error.start + 1}); text must be valid Unicode") from None
 
 
 def _object(value: object, path: str, required: tuple[str, ...], optional: tuple[str, ...] = ()) -> dict:
@@ -337,7 +360,7 @@ def _numbers_by_name(value: object, path: str) -> dict[str, float]:
             check_constant_name(name)
         except ValueError as error:
             raise SessionError(where, str(error).removeprefix("constants: ")) from None
-        numbers[name] = _number(number, where)
+        numbers[name] = _number(number, where, bounded=True)
     return numbers
 
 
@@ -366,7 +389,7 @@ def _oscillator(value: object, path: str, cls: type = Oscillator) -> Oscillator:
         elif kind == "mapping":
             values[field.name] = _numbers_by_name(raw, where)
         else:
-            values[field.name] = _number(raw, where)
+            values[field.name] = _number(raw, where, bounded=True)
     try:
         return cls(**values)
     except (ValueError, TypeError) as error:
@@ -380,10 +403,10 @@ def _oscillator(value: object, path: str, cls: type = Oscillator) -> Oscillator:
 
 def _run(value: object, path: str, limits: SessionLimits) -> RunRecord:
     obj = _object(value, path, ("x0", "v0", "t_end", "dt", "scheme"))
-    x0 = _number(obj["x0"], f"{path}.x0")
-    v0 = _number(obj["v0"], f"{path}.v0")
-    t_end = _number(obj["t_end"], f"{path}.t_end", positive=True)
-    dt = _number(obj["dt"], f"{path}.dt", positive=True)
+    x0 = _number(obj["x0"], f"{path}.x0", bounded=True)
+    v0 = _number(obj["v0"], f"{path}.v0", bounded=True)
+    t_end = _number(obj["t_end"], f"{path}.t_end", positive=True, bounded=True)
+    dt = _number(obj["dt"], f"{path}.dt", positive=True, bounded=True)
     scheme = _text(obj["scheme"], f"{path}.scheme", tuple(SCHEMES))
     try:
         run = RunSettings(x0, v0, t_end, dt, scheme)
@@ -403,8 +426,8 @@ def _seeds(value: object, path: str, limits: SessionLimits) -> tuple[SeedRecord,
         where = f"{path}[{index}]"
         obj = _object(item, where, ("x0", "v0"), ("direction", "style", "visible"))
         seeds.append(SeedRecord(
-            x0=_number(obj["x0"], f"{where}.x0"),
-            v0=_number(obj["v0"], f"{where}.v0"),
+            x0=_number(obj["x0"], f"{where}.x0", bounded=True),
+            v0=_number(obj["v0"], f"{where}.v0", bounded=True),
             direction=_text(obj.get("direction", "forward"), f"{where}.direction", limits.directions),
             style=_integer(obj.get("style", index), f"{where}.style", 0, MAX_STYLE),
             visible=_boolean(obj.get("visible", True), f"{where}.visible"),

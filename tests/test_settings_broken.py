@@ -70,3 +70,36 @@ def test_a_recent_list_keeps_its_paths_and_drops_what_is_not_one(settings_dir, c
     with caplog.at_level(logging.WARNING):
         assert session_io.recent_files(settings) == ["/a.springlab.json", "/b.springlab.json"]
     assert any("not paths" in r.getMessage() for r in caplog.records)
+
+
+def test_a_settings_folder_that_is_a_file_starts_with_defaults_and_says_so(qtbot, settings_dir, caplog):
+    settings_dir.mkdir(parents=True, exist_ok=True)
+    (settings_dir / "SpringLab").write_text("not a folder", "utf-8")
+    win = MainWindow()
+    qtbot.addWidget(win)
+    ctl = win.sessions
+    errors: list[str] = []
+    ctl.show_error = lambda title, text: errors.append(text)
+    with caplog.at_level(logging.WARNING):
+        ctl.start()
+    try:
+        warnings = [r.getMessage() for r in caplog.records if r.levelno >= logging.WARNING]
+        assert any("is not a folder (it is a regular file)" in w and "using defaults" in w for w in warnings), warnings
+        assert ctl.path is None and not errors
+        win.seeds.add(0.5, 0.5)
+        assert ctl.autosave_now()  # the work of this run is still protected, in the stand-in folder
+        assert (settings_dir / "SpringLab").read_text("utf-8") == "not a folder"
+    finally:
+        ctl.started = False
+        ctl.clear_recovery()
+
+
+def test_a_path_holding_a_nul_is_refused_in_words_by_every_file_check(tmp_path):
+    from springlab.app.files.session_io import remove_stale_temporaries
+    from springlab.regular_files import BadPathError, check_regular, check_target, open_regular
+
+    bad = str(tmp_path / "a\0b.springlab.json")
+    for check in (check_regular, check_target, open_regular):
+        with pytest.raises(BadPathError, match="holds a NUL character"):
+            check(bad)
+    assert remove_stale_temporaries([bad, str(tmp_path)]) == []

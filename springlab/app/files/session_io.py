@@ -28,7 +28,7 @@ from pathlib import Path
 
 from PySide6.QtCore import QByteArray, QSettings
 
-from springlab.regular_files import NotRegularFileError, check_regular, check_target, open_regular
+from springlab.regular_files import NotRegularFileError, check_regular, check_target, kind_of, open_regular
 from springlab.session import Session, dumps
 
 __all__ = [
@@ -129,12 +129,24 @@ def open_settings() -> QSettings:
     """
     path = settings_path()
     try:
+        _check_folder(path.parent)
         check_target(path, "SpringLab keeps its settings only in a regular file")
-    except NotRegularFileError as error:
+    except OSError as error:  # not a regular file, a folder that is a file, no access
+        error = error if isinstance(error, NotRegularFileError) else (error.strerror or error)
         fallback = Path(tempfile.mkdtemp(prefix="springlab-settings-")) / f"{APPLICATION}.ini"
         logger.warning("Settings %s: %s; using defaults, kept in %s for this run only", path, error, fallback)
         path = fallback
     return QSettings(str(path), QSettings.Format.IniFormat)
+
+
+def _check_folder(folder: Path) -> None:
+    """Refuse a settings folder that exists as something else than a folder (a file named like it)."""
+    try:
+        info = os.stat(folder)
+    except FileNotFoundError:
+        return  # made on the first write
+    if not stat.S_ISDIR(info.st_mode):
+        raise NotADirectoryError(0, f"{folder} is not a folder (it is {kind_of(info.st_mode)})", str(folder))
 
 
 def _kind(value: object) -> str:
@@ -152,6 +164,10 @@ def read_text(settings: QSettings, key: str) -> str:
         return ""
     if not isinstance(value, str):
         logger.warning("Settings %s: %s must be text, got %s; ignored", settings.fileName(), key, _kind(value))
+        return ""
+    if "\0" in value:
+        logger.warning("Settings %s: %s holds a NUL character, which no path or name can; ignored",
+                       settings.fileName(), key)
         return ""
     return value
 
@@ -180,7 +196,7 @@ def _string_list(settings: QSettings, key: str) -> list[str]:
         logger.warning("Settings %s: %s must be a list of paths, got %s; ignored",
                        settings.fileName(), key, _kind(value))
         return []
-    kept = [item for item in value if isinstance(item, str) and item]
+    kept = [item for item in value if isinstance(item, str) and item and "\0" not in item]
     if len(kept) != len([item for item in value if item != ""]):
         logger.warning("Settings %s: %s holds entries that are not paths; they are ignored",
                        settings.fileName(), key)
@@ -289,7 +305,7 @@ def remove_stale_temporaries(directories: Iterable[str | os.PathLike], now: floa
     for directory in dict.fromkeys(str(d) for d in directories):
         try:
             names = os.listdir(directory)
-        except OSError:
+        except (OSError, ValueError):  # gone, unreadable, or a path holding a NUL
             continue
         for name in names:
             match = pattern.match(name)

@@ -5,7 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["ParameterSpec", "OSCILLATOR_SPECS", "RUN_SPECS", "SPECS", "constant_spec", "CONSTANT_LIMITS"]
+__all__ = ["ParameterSpec", "OSCILLATOR_SPECS", "RUN_SPECS", "SPECS", "constant_spec", "check_constant_range",
+           "CONSTANT_LIMITS"]
 
 
 @dataclass(frozen=True)
@@ -31,9 +32,13 @@ class ParameterSpec:
         return round((high - low) / self.step)
 
     def to_slider(self, value: float) -> int:
-        """The slider position for ``value``, clamped to the slider's ends."""
+        """The slider position for ``value``, clamped to the slider's ends (any float, even inf or NaN)."""
         low, _ = self.slider_range
-        return min(max(round((value - low) / self.step), 0), self.slider_steps)
+        steps = self.slider_steps
+        position = (value - low) / self.step
+        if not position > 0:  # below the start, or NaN
+            return 0
+        return steps if position >= steps else min(round(position), steps)
 
     def from_slider(self, position: int) -> float:
         return round(self.slider_range[0] + position * self.step, self.decimals)
@@ -74,10 +79,42 @@ CONSTANT_LIMITS = (-1e6, 1e6)
 CONSTANT_SLIDER_STEPS = 1000
 
 
+def check_constant_range(low: float, high: float) -> None:
+    """Refuse, in words, a slider range for a constant that its editor cannot cover (``ValueError``).
+
+    Allowed: finite ends within ``CONSTANT_LIMITS``, low < high, and a width that
+    its ``CONSTANT_SLIDER_STEPS`` steps can resolve (each step a normal float that
+    the three to six decimals of the spin box can show).
+    """
+    limit = CONSTANT_LIMITS[1]
+    if not (math.isfinite(low) and math.isfinite(high)):
+        raise ValueError(f"the range must be two finite numbers; got {low!r} … {high!r}")
+    if not (CONSTANT_LIMITS[0] <= low <= limit and CONSTANT_LIMITS[0] <= high <= limit):
+        raise ValueError(f"the range must lie within {CONSTANT_LIMITS[0]:g} … {limit:g}; got {low!r} … {high!r}")
+    if not low < high:
+        raise ValueError(f"the low end must be below the high end (low < high); got {low!r} … {high!r}")
+    if (high - low) / CONSTANT_SLIDER_STEPS < MIN_CONSTANT_STEP:
+        raise ValueError(f"the range must be at least {MIN_CONSTANT_STEP * CONSTANT_SLIDER_STEPS:g} wide "
+                         f"(its {CONSTANT_SLIDER_STEPS} steps must show in the spin box); got {low!r} … {high!r}")
+
+
+#: The smallest slider step of a constant: the spin box shows at most six decimals.
+MIN_CONSTANT_STEP = 1e-6
+
+
 def constant_spec(name: str, value: float, slider_range: tuple[float, float] | None = None) -> ParameterSpec:
-    """The editor of a formula's own constant: by default a slider over −10 … 10, widened to hold ``value``."""
+    """The editor of a formula's own constant: by default a slider over −10 … 10, widened to hold ``value``.
+
+    Never raises for a finite ``value``: the default range stops at ``CONSTANT_LIMITS``, and a
+    ``slider_range`` that ``check_constant_range`` refuses is replaced by the default.
+    """
+    if slider_range is not None:
+        try:
+            check_constant_range(*slider_range)
+        except (ValueError, TypeError):
+            slider_range = None
     if slider_range is None:
-        reach = max(10.0, 2.0 * abs(value))
+        reach = min(max(10.0, 2.0 * abs(value)), CONSTANT_LIMITS[1]) if math.isfinite(value) else 10.0
         slider_range = (-reach, reach)
     low, high = slider_range
     step = (high - low) / CONSTANT_SLIDER_STEPS

@@ -9,8 +9,6 @@ and its spin box never feed back into each other.
 
 from __future__ import annotations
 
-import math
-
 from PySide6.QtCore import QEvent, QSignalBlocker, Qt
 from PySide6.QtWidgets import (
     QComboBox,
@@ -27,7 +25,14 @@ from PySide6.QtWidgets import (
 )
 
 from springlab.app.state.simulation import SimulationState
-from springlab.app.state.specs import OSCILLATOR_SPECS, RUN_SPECS, ParameterSpec, constant_spec
+from springlab.app.state.specs import (
+    CONSTANT_LIMITS,
+    OSCILLATOR_SPECS,
+    RUN_SPECS,
+    ParameterSpec,
+    check_constant_range,
+    constant_spec,
+)
 from springlab.app.views.phase_controls import parameter_tab_order, set_tab_order
 from springlab.model import SCHEMES
 
@@ -152,9 +157,15 @@ class ParameterPanel(QWidget):
         set_tab_order(parameter_tab_order(self))
 
     def set_constant_range(self, name: str, low: float, high: float) -> None:
-        """Let constant ``name``'s slider cover low … high (its spin box takes any value in its limits)."""
-        if not (math.isfinite(low) and math.isfinite(high) and low < high):
-            raise ValueError(f"the slider range of {name} must be two numbers with low < high; got {low}, {high}")
+        """Let constant ``name``'s slider cover low … high (its spin box takes any value in its limits).
+
+        ``ValueError`` in words (``check_constant_range``) for a range the slider cannot cover;
+        the range in use is then kept.
+        """
+        try:
+            check_constant_range(low, high)
+        except ValueError as error:
+            raise ValueError(f"the slider range of {name}: {error}") from None
         self._ranges[name] = (low, high)
         spec = constant_spec(name, float(self._state.value(name)), (low, high))
         self.specs[name] = spec
@@ -172,10 +183,14 @@ class ParameterPanel(QWidget):
             return
         try:
             low, high = (float(part) for part in text.replace(" to ", ",").split(","))
-            self.set_constant_range(name, low, high)
         except ValueError:
             QMessageBox.warning(self, "SpringLab", f"Not applied: type two numbers, low then high, e.g. -2, 2 "
                                                    f"(got {text[:40]!r}).")
+            return
+        try:
+            self.set_constant_range(name, low, high)
+        except ValueError as error:
+            QMessageBox.warning(self, "SpringLab", f"Not applied: {error}. The slider keeps its range.")
 
     def _build_run_group(self) -> QGroupBox:
         group = QGroupBox("Run", self)
@@ -270,9 +285,13 @@ class ParameterPanel(QWidget):
             value = values[name]
             spec = self.specs[name]
             if name in self._constant_rows and not spec.slider_range[0] <= value <= spec.slider_range[1]:
-                reach = 2.0 * abs(value)  # a typed value past the slider's ends widens it
-                self.set_constant_range(name, min(spec.slider_range[0], -reach), max(spec.slider_range[1], reach))
-                spec = self.specs[name]
+                # A typed value past the slider's ends widens it, as far as the constant's limits.
+                reach = min(2.0 * abs(value), CONSTANT_LIMITS[1])
+                wider = (max(min(spec.slider_range[0], -reach), CONSTANT_LIMITS[0]),
+                         min(max(spec.slider_range[1], reach), CONSTANT_LIMITS[1]))
+                if wider != spec.slider_range:
+                    self.set_constant_range(name, *wider)
+                    spec = self.specs[name]
             position = spec.to_slider(value)
             if slider.value() != position:
                 with QSignalBlocker(slider):

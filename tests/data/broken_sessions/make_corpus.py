@@ -86,6 +86,17 @@ EXPECTED = {
                               "dt = 1e-300 s is about 3.8e+301",
     "huge_integer.springlab.json": "oscillator.k: must be a finite number, got an integer with 5,000 digits, "
                                    "which is too large",
+    # Values that pass as finite numbers but overflow what is computed from them (m·ω², a slider position).
+    "omega_overflows.springlab.json": "oscillator.omega: must be from -1e12 to 1e12 (larger values overflow",
+    "k_overflows.springlab.json": "oscillator.k: must be from -1e12 to 1e12",
+    "b_overflows.springlab.json": "oscillator.b: must be from -1e12 to 1e12",
+    "amplitude_overflows.springlab.json": "oscillator.A: must be from -1e12 to 1e12",
+    "constant_overflows.springlab.json": "oscillator.constants.eps: must be from -1e12 to 1e12",
+    "start_overflows.springlab.json": "run.x0: must be from -1e12 to 1e12",
+    "seed_overflows.springlab.json": "seeds[1].v0: must be from -1e12 to 1e12",
+    "duration_overflows.springlab.json": "run.t_end: must be at most 1e12",
+    "lone_surrogate_preset.springlab.json": "preset: holds an invalid character (a lone UTF-16 surrogate, U+D800",
+    "lone_surrogate_law.springlab.json": "oscillator.spring: holds an invalid character",
 }
 
 
@@ -143,6 +154,18 @@ def main() -> None:
         "unterminated_string.springlab.json": text[: text.index('"preset"')] + '"preset": "Reso',
         "tiny_dt.springlab.json": changed(lambda d: d["run"].update(dt=1e-300)),
         "huge_integer.springlab.json": text.replace('"k": 1.0', '"k": 1' + "0" * 4999),
+        "omega_overflows.springlab.json": changed(lambda d: d["oscillator"].update(omega=1e155)),
+        "k_overflows.springlab.json": changed(lambda d: d["oscillator"].update(k=2e306)),
+        "b_overflows.springlab.json": changed(lambda d: d["oscillator"].update(b=1e306)),
+        "amplitude_overflows.springlab.json": changed(lambda d: d["oscillator"].update(A=1e308)),
+        "constant_overflows.springlab.json": changed(lambda d: d["oscillator"].update(
+            spring="k*x + eps*x**3", constants={"eps": 1e308})),
+        "start_overflows.springlab.json": changed(lambda d: d["run"].update(x0=-1e300)),
+        "seed_overflows.springlab.json": changed(lambda d: d["seeds"][1].update(v0=1e200)),
+        "duration_overflows.springlab.json": changed(lambda d: d["run"].update(t_end=1e300, dt=1e296)),
+        # JSON may spell a lone surrogate ("\ud800"); json.dumps writes it escaped, as a hostile file would.
+        "lone_surrogate_preset.springlab.json": text.replace('"preset": null', '"preset": "\\ud800"'),
+        "lone_surrogate_law.springlab.json": text.replace('"k": 1.0,', '"k": 1.0, "spring": "k*x\\udfff",'),
     }
     assert set(files) - {"valid.springlab.json"} == set(EXPECTED)
     (HERE / "expected.json").write_text(json.dumps(EXPECTED, indent=2, ensure_ascii=False) + "\n", "utf-8")
