@@ -23,7 +23,7 @@ import springlab
 from springlab.model import SCHEMES, Oscillator
 from springlab.model.formula import check_constant_name
 from springlab.model.oscillator import MAX_CONSTANTS
-from springlab.model.run import RunSettings, format_figure
+from springlab.model.run import RunSettings
 from springlab.regular_files import open_regular
 
 __all__ = [
@@ -322,7 +322,7 @@ def _pair(value: object, path: str) -> tuple[float, float]:
     high = _number(value[1], f"{path}[1]", low=-MAX_VIEW, high=MAX_VIEW)
     if not low < high or not math.isfinite(high - low) or (high - low) <= 1e-12 * max(abs(low), abs(high)):
         raise SessionError(path, f"must have low < high (a range of non-zero width), "
-                                 f"got [{format_figure(low)}, {format_figure(high)}]")
+                                 f"got [{low!r}, {high!r}]")  # every digit: the ends may differ in the last
     return low, high
 
 

@@ -318,3 +318,23 @@ def test_a_law_error_takes_the_warning_colour_of_the_theme(qtbot, window):
     assert DARK.banner in window.law_panel.errors["spring"].styleSheet() and DARK.banner in field.styleSheet()
     window.set_theme("light")
     assert LIGHT.banner in window.law_panel.errors["spring"].styleSheet()
+
+
+@pytest.mark.parametrize("order", [("x/0", "1/(x-x)"), ("1/(x-x)", "x/0"), ("1/(x-x)", "k*x + 1/(x-x)")])
+def test_a_law_field_shows_the_reason_of_its_own_refusal(qtbot, window, order):
+    """Each refused formula shows its own reason, whether the parser or the model refused it."""
+    from PySide6.QtWidgets import QLabel
+
+    field = window.findChild(QLineEdit, "law_spring")
+    error = window.findChild(QLabel, "law_spring_error")
+    reasons = {"x/0": "division by zero in x/0", "1/(x-x)": "not finite anywhere",
+               "k*x + 1/(x-x)": "not finite anywhere"}
+    for text in order:
+        field.selectAll()
+        qtbot.keyClicks(field, text)
+        qtbot.keyClick(field, Qt.Key.Key_Return)
+        qtbot.waitUntil(lambda: error.isVisibleTo(window))
+        assert reasons[text] in error.text() and reasons[text] in field.toolTip(), (text, error.text())
+        assert window.state.oscillator.spring == "k*x"
+        other = next(r for t, r in reasons.items() if r != reasons[text])
+        assert other not in error.text()

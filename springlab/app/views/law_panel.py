@@ -51,6 +51,9 @@ class LawPanel(QGroupBox):
         self.errors: dict[str, QLabel] = {}
         self._timers: dict[str, QTimer] = {}
         self._tips: dict[str, str] = {}
+        #: The reason the state gave for refusing the last law applied from here.
+        self._refusal = ""
+        state.rejected.connect(self._note_refusal)
         grid = QGridLayout(self)
         grid.setColumnStretch(1, 1)
         # The equation in the group rather than in its title: a title never wraps, and its width would
@@ -138,7 +141,14 @@ class LawPanel(QGroupBox):
             self._show_error(law, str(error))
             return
         if text.strip() != getattr(self._state.oscillator, law):
-            self._apply(**{law: text.strip()})
+            self._refusal = ""
+            if not self._apply(**{law: text.strip()}):
+                # The formula parses, but the model refused it (1/(x-x) is finite nowhere): the field
+                # says why, in place of what it said about the formula typed before.
+                self._show_error(law, self._refusal or "the force law was refused")
+
+    def _note_refusal(self, message: str) -> None:
+        self._refusal = message
 
     def _show_error(self, law: str, message: str) -> None:
         field = self.fields[law]

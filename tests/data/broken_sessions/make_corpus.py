@@ -97,6 +97,8 @@ EXPECTED = {
     "duration_overflows.springlab.json": "run.t_end: must be at most 1e12",
     "lone_surrogate_preset.springlab.json": "preset: holds an invalid character (a lone UTF-16 surrogate, U+D800",
     "lone_surrogate_law.springlab.json": "oscillator.spring: holds an invalid character",
+    "range_of_one_float_width.springlab.json": "view.time.y: must have low < high (a range of non-zero width), "
+                                               "got [1.0, 1.0000000000000002]",
 }
 
 
@@ -166,6 +168,8 @@ def main() -> None:
         # JSON may spell a lone surrogate ("\ud800"); json.dumps writes it escaped, as a hostile file would.
         "lone_surrogate_preset.springlab.json": text.replace('"preset": null', '"preset": "\\ud800"'),
         "lone_surrogate_law.springlab.json": text.replace('"k": 1.0,', '"k": 1.0, "spring": "k*x\\udfff",'),
+        "range_of_one_float_width.springlab.json": changed(
+            lambda d: d["view"]["time"].update(y=[1.0, 1.0000000000000002])),
     }
     assert set(files) - {"valid.springlab.json"} == set(EXPECTED)
     (HERE / "expected.json").write_text(json.dumps(EXPECTED, indent=2, ensure_ascii=False) + "\n", "utf-8")
