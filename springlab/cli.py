@@ -214,6 +214,29 @@ def _targets_writable(args: argparse.Namespace) -> bool:
     return fine
 
 
+def _outputs_apart(args: argparse.Namespace) -> bool:
+    """False, after one line, if an output would overwrite the session read or another output."""
+    outputs = [(option, path) for option, path in (("--png", args.png), ("--svg", args.svg), ("--csv", args.csv),
+                                                   ("--animation", args.animation)) if path]
+    seen: dict[str, str] = {}
+    if args.session:
+        seen[os.path.realpath(args.session)] = "--session"
+    for option, path in outputs:
+        real = os.path.realpath(path)
+        same = seen.get(real)
+        if same is None and args.session:
+            try:
+                same = "--session" if os.path.samefile(path, args.session) else None  # a hard link, say
+            except (OSError, ValueError):
+                same = None
+        if same is not None:
+            what = "the session being exported" if same == "--session" else f"the file {same} writes"
+            print(f"springlab: {option} {path} is {what}: give another file name", file=sys.stderr)
+            return False
+        seen[real] = option
+    return True
+
+
 def _check_recording(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
     """The recording's file name, size and rate, checked before any window is made (its length needs the run)."""
     if not args.animation:
@@ -248,11 +271,12 @@ def _run_export(parser: argparse.ArgumentParser, args: argparse.Namespace) -> in
         parser.error("nothing to write: give --png OUT.png, --svg OUT.svg, --csv OUT.csv or --animation OUT.mp4")
     _check_recording(parser, args)
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
-    if not _targets_writable(args):
+    if not _outputs_apart(args) or not _targets_writable(args):
         return USAGE_ERROR
-    preset = _find_preset(parser, args.preset) if args.preset else None
-    session = _load_session(args.session) if args.session else None
-    if args.session and session is None:
+    # "is not None": an empty name (--preset "") is a name to refuse, not a missing option.
+    preset = _find_preset(parser, args.preset) if args.preset is not None else None
+    session = _load_session(args.session) if args.session is not None else None
+    if args.session is not None and session is None:
         return USAGE_ERROR
     _quiet_offscreen_notices()
     app = _application()
@@ -325,13 +349,13 @@ def main(argv: Sequence[str] | None = None, *, display_available: Callable[[], b
     parser = build_parser()
     args = parser.parse_args(args_list)
     if args.list_presets:
-        if args.session or args.preset:
+        if args.session is not None or args.preset is not None:
             parser.error("--list-presets takes no session or preset")
         return _print_presets()
-    if args.session and args.preset:
+    if args.session is not None and args.preset is not None:
         parser.error("give a session file or --preset, not both")
-    preset = _find_preset(parser, args.preset) if args.preset else None
-    if args.session and _load_session(args.session) is None:
+    preset = _find_preset(parser, args.preset) if args.preset is not None else None
+    if args.session is not None and _load_session(args.session) is None:
         return USAGE_ERROR
     if not display_available():
         print(NO_DISPLAY_MESSAGE, file=sys.stderr)
