@@ -374,9 +374,9 @@ def test_declined_or_stale_recovery_is_removed(qtbot, settings_dir, tmp_path):
     first.state.update(b=0.32)
     assert first.sessions.autosave_now()
     recovery = first.sessions.recovery_file
-    os.utime(saved, (recovery.stat().st_mtime + 10, recovery.stat().st_mtime + 10))  # saved after the autosave
+    saved.write_bytes(recovery.read_bytes())  # the same work saved to the file after the autosave
     abandon(first)
-    assert not win.sessions.offer_recovery()  # nothing to offer: the file is newer
+    assert not win.sessions.offer_recovery()  # nothing to offer: the file holds that work
     assert not recovery.exists()
 
 

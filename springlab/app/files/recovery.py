@@ -35,6 +35,8 @@ RECOVERY_DIR = "recovery"
 SUFFIX = ".springlab.json"
 #: The one recovery file per user of SpringLab 0.1, beside the settings (its source was a settings key).
 LEGACY_FILE = "recovery.springlab.json"
+#: What an unusable recovery file is renamed with (before ``SUFFIX``), so that no start offers it again.
+UNUSABLE = ".unusable"
 #: Longest ``.source`` file read: a path, not a document.
 MAX_SOURCE_BYTES = 8192
 _ID = re.compile(r"^[0-9]+-[0-9a-f]{6,32}$")
@@ -85,6 +87,23 @@ class Orphan:
     def release(self) -> None:
         """Keep the files for a later start, and let go of the lock."""
         self.lock.unlock()
+
+    def set_aside(self) -> Path | None:
+        """Keep an unusable recovery file under a name no start offers again; its new path (None if it stays).
+
+        A file that cannot be read or validated would be offered, and refused, at every start;
+        it may still hold work a person can read, so it is renamed, not deleted.
+        """
+        kept = self.file.with_name(f"{self.instance}{UNUSABLE}{SUFFIX}")
+        try:
+            os.replace(self.file, kept)
+        except OSError as error:
+            logger.warning("Cannot set the recovery file %s aside: %s", self.file, error.strerror or error)
+            kept = None
+        with contextlib.suppress(OSError):
+            self.file.with_name(f"{self.instance}.source").unlink(missing_ok=True)
+        self.lock.unlock()
+        return kept
 
 
 def find_orphans(directory: Path, own: str = "") -> list[Orphan]:

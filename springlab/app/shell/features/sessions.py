@@ -235,11 +235,11 @@ class SessionController(QObject):
                 and session_io.changed_since(path, self._stamp) and not self.ask_overwrite_changed(path.name)):
             self._status(f"Not saved: {path.name} was changed by another program")
             return False
-        data = dumps(session_file.capture(self.window)).encode("utf-8")
         try:
+            data = dumps(session_file.capture(self.window)).encode("utf-8")
             session_io.atomic_write(path, data)
-        except OSError as error:
-            self.show_error("Cannot save session", f"{path}: {error.strerror or error}\n\n"
+        except (OSError, UnicodeEncodeError) as error:
+            self.show_error("Cannot save session", f"{path}: {_write_problem(error)}\n\n"
                                                    "Nothing was overwritten.")
             return False
         self.path = path.resolve()
@@ -261,8 +261,8 @@ class SessionController(QObject):
             recovery.claim()
             session_io.save_session(session_file.capture(self.window), recovery.file)
             recovery.write_source(str(self.path) if self.path else "")
-        except OSError as error:
-            self._set_autosave_problem(error.strerror or str(error))
+        except (OSError, UnicodeEncodeError) as error:
+            self._set_autosave_problem(_write_problem(error))
             return False
         self._set_autosave_problem("")
         self._autosaved = self._generation
@@ -309,21 +309,18 @@ class SessionController(QObject):
         return restored
 
     def _offer(self, orphan) -> bool:
+        """Offer one orphan: unusable ones are set aside, ones whose work its file already holds are deleted."""
         source = orphan.source
-        try:
-            if source and Path(source).stat().st_mtime >= orphan.file.stat().st_mtime:
-                orphan.discard()  # the file was saved after the autosave: nothing is lost
-                return False
-        except OSError:
-            pass
-        what = f"unsaved changes to {Path(source).name}" if source else "an unsaved session"
-        if not self.ask_restore(what):
-            orphan.discard()
-            return False
         try:
             session = session_file.load(orphan.file)
         except (SessionError, OSError) as error:
-            self.show_error("Cannot recover session", f"The recovery file is unusable: {error}")
+            self._set_aside(orphan, str(error))
+            return False
+        if source and self._file_holds(Path(source), session):
+            orphan.discard()  # the session file holds this very work: nothing is lost
+            return False
+        what = f"unsaved changes to {Path(source).name}" if source else "an unsaved session"
+        if not self.ask_restore(what):
             orphan.discard()
             return False
         if not self._apply(session):
@@ -339,6 +336,28 @@ class SessionController(QObject):
             orphan.release()
         self._status("Recovered unsaved work")
         return True
+
+    @staticmethod
+    def _file_holds(path: Path, session: Session) -> bool:
+        """True when the session file at ``path`` holds the same work as ``session`` (not merely a newer time).
+
+        Another window may have saved its own, different edits to that file after this
+        autosave: only the same content means the autosaved work is kept there.
+        """
+        try:
+            saved = session_file.load(path)
+        except (SessionError, OSError):
+            return False
+        return session_file.content_of(saved) == session_file.content_of(session)
+
+    def _set_aside(self, orphan, reason: str) -> None:
+        kept = orphan.set_aside()
+        where = (f"It was kept as {kept} and will not be offered again." if kept is not None
+                 else "It is left where it is.")
+        logger.warning("Unusable recovery file %s: %s", orphan.file, reason)
+        self.show_error("Cannot recover session", f"A recovery file left by a window that closed without saving "
+                                                  f"cannot be used: {reason}\n\n{where} "
+                                                  "SpringLab starts without it.")
 
     # -- start and close -----------------------------------------------------------
     def start(self, *, restore_last: bool = True) -> None:
@@ -360,9 +379,21 @@ class SessionController(QObject):
         self._remove_stale_temporaries()
         last = session_io.read_text(settings, session_io.LAST_KEY)
         if restore_last and last:
-            self._open_last(last)
-        self.offer_recovery()
+            self._at_start("Reopening the last session", lambda: self._open_last(last))
+        self._at_start("Recovering unsaved work", self.offer_recovery)
         self.autosave_timer.start()
+
+    def _at_start(self, what: str, step: Callable[[], object]) -> None:
+        """Run one step of the start; whatever a previous run left that it trips on, the start goes on.
+
+        The steps refuse what they know in words already; this is for what they do not
+        foresee, so that no file or setting can make every start fail.
+        """
+        try:
+            step()
+        except Exception as error:
+            logger.exception("%s failed", what)
+            self.show_error("SpringLab", f"{what} failed: {error}\n\nSpringLab starts with the default session.")
 
     def _open_last(self, last: str) -> None:
         """Reopen the last session; one that is gone or not a regular file is only noted, never opened."""
@@ -448,6 +479,14 @@ class SessionController(QObject):
 
     def _dialog_error(self, title: str, text: str) -> None:
         QMessageBox.warning(self.window, title, text)
+
+
+def _write_problem(error: OSError | UnicodeEncodeError) -> str:
+    """Why a write failed, in words: the system's reason, or the text no UTF-8 file can hold."""
+    if isinstance(error, UnicodeEncodeError):
+        code = ord(error.object[error.start])
+        return f"the session holds text that cannot be written as UTF-8 (character U+{code:04X})"
+    return error.strerror or str(error)
 
 
 def _fill_recent(menu: QMenu, controller: SessionController) -> None:
