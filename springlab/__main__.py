@@ -22,8 +22,11 @@ def _guard_once_qt_runs(exc_type, exc, tb) -> None:
     if widgets is None or widgets.QApplication.instance() is None:
         sys.__excepthook__(exc_type, exc, tb)
         return
-    from springlab.app.shell.error_guard import install_error_guard
+    from springlab.app.shell.error_guard import install_error_guard, stop_application
 
+    if issubclass(exc_type, (KeyboardInterrupt, SystemExit)):  # Ctrl-C in a slot: quit, do not carry on
+        stop_application(exc_type, exc, tb)
+        return
     install_error_guard().handle(exc_type, exc, tb)  # the guard is sys.excepthook from now on
 
 
@@ -43,6 +46,9 @@ def main(argv: list[str] | None = None) -> int:
         status = cli_main(arguments, display_available=_display_available)
         sys.stdout.flush()  # here, where a closed pipe is caught below, not at exit
         return status
+    except KeyboardInterrupt:  # Ctrl-C before the application's own handler was installed
+        print("springlab: interrupted", file=sys.stderr)
+        return 130
     except BrokenPipeError:  # the reader went away (springlab --list-presets | head -1): nothing left to say
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())  # so that flushing stdout at exit does not raise again

@@ -253,14 +253,18 @@ def _check_recording(parser: argparse.ArgumentParser, args: argparse.Namespace) 
         parser.error(str(error))
 
 
-def _record(window, args: argparse.Namespace) -> str:
-    """Record the window's animation as asked; returns the path, or raises ``ValueError``/``OSError``."""
+def _record(window, args: argparse.Namespace, jobs: list) -> str:
+    """Record the window's animation as asked; returns the path, or raises ``ValueError``/``OSError``.
+
+    The job is put in ``jobs`` while it runs, so that Ctrl-C can cancel it.
+    """
     from springlab.app.views.record_dialog import RecordRequest
 
     duration = args.duration if args.duration is not None else window.state.run.t_end
     kind = args.animation.rsplit(".", 1)[-1].lower()
     request = RecordRequest(kind, args.size or DEFAULT_VIDEO_SIZE, args.fps, duration, args.with_plots)
     job = window.exports.start_recording(request, args.animation)
+    jobs.append(job)
     if job.wait() != "finished":
         raise OSError(0, job.reason or "the recording stopped", args.animation)
     return args.animation
@@ -280,6 +284,35 @@ def _run_export(parser: argparse.ArgumentParser, args: argparse.Namespace) -> in
         return USAGE_ERROR
     _quiet_offscreen_notices()
     app = _application()
+    from springlab import interrupt
+
+    jobs: list = []  # the recording under way, for Ctrl-C to cancel
+    watch = interrupt.install(lambda _number: [job.cancel() for job in jobs])
+    try:
+        status = _export_outputs(args, app, preset, session, jobs)
+    finally:
+        watch.uninstall()
+    return status
+
+
+def _stopped() -> bool:
+    """Whether Ctrl-C (or SIGTERM) asked the export to stop."""
+    from springlab import interrupt
+
+    return bool(interrupt.interrupted())
+
+
+def _stop_status(written: list[str]) -> int:
+    """Say what an interrupted export left (only whole files) and return 128 + the signal's number."""
+    from springlab import interrupt
+
+    kept = f" (written before it: {', '.join(written)})" if written else ""
+    print(f"springlab: interrupted; no file was half-written{kept}", file=sys.stderr)
+    return 128 + interrupt.interrupted()
+
+
+def _export_outputs(args: argparse.Namespace, app, preset, session, jobs: list) -> int:
+    """Make the hidden window, then write each output asked for; stops at Ctrl-C with no file half-written."""
     from PySide6.QtCore import Qt
 
     from springlab.app import MainWindow
@@ -302,42 +335,66 @@ def _run_export(parser: argparse.ArgumentParser, args: argparse.Namespace) -> in
     written = []
     try:
         for path, size in ((args.png, args.size or DEFAULT_SIZE), (args.svg, None)):
-            if path:
+            if path and not _stopped():
                 export.save_image(target, path, size)
                 written.append(path)
-        if args.csv:
+        if args.csv and not _stopped():
             export.save_csv(window, args.csv)
             written.append(args.csv)
-        if args.animation:
+        if args.animation and not _stopped():
             try:
-                written.append(_record(window, args))
+                written.append(_record(window, args, jobs))
             except ValueError as error:  # what was asked cannot be recorded (e.g. longer than the run)
                 print(f"springlab: cannot record {args.animation}: {error}", file=sys.stderr)
                 return USAGE_ERROR
     except (OSError, ValueError) as error:
+        if _stopped():  # the recording was cancelled by the interrupt
+            return _stop_status(written)
         reason = error.strerror if isinstance(error, OSError) and error.strerror else str(error)
         print(f"springlab: cannot write {getattr(error, 'filename', None) or 'the output'}: {reason}",
               file=sys.stderr)
         return 1
     finally:
         window.close()
+    if _stopped():
+        return _stop_status(written)
     print("springlab: wrote " + ", ".join(written))
     return 0
 
 
 def _run_app(session_path: str | None, preset) -> int:
     app = _application()
+    from springlab import interrupt
     from springlab.app import MainWindow
 
     window = MainWindow(paint_first=True)  # shown before the first simulation; the curves follow at once
     sessions = window.sessions
-    sessions.start(restore_last=session_path is None and preset is None)
-    if session_path is not None:
-        sessions.open_path(session_path, confirmed=False)
-    elif preset is not None and sessions.maybe_discard():
-        window.apply_preset(preset)
-    window.show()
-    return app.exec()
+    watch = interrupt.install(lambda number: _quit_on_signal(app, number))
+    try:
+        sessions.start(restore_last=session_path is None and preset is None)
+        if session_path is not None:
+            sessions.open_path(session_path, confirmed=False)
+        elif preset is not None and sessions.maybe_discard():
+            window.apply_preset(preset)
+        window.show()
+        return app.exec()
+    finally:
+        watch.uninstall()
+
+
+def _quit_on_signal(app, number: int) -> None:
+    """Ctrl-C or SIGTERM: unsaved work goes to each window's recovery file, then the app quits.
+
+    No unsaved-changes question: whoever sent the signal is not at the window. The next
+    start offers the work back.
+    """
+    from PySide6.QtWidgets import QApplication
+
+    for widget in QApplication.topLevelWidgets():
+        sessions = getattr(widget, "sessions", None)
+        if sessions is not None and getattr(sessions, "started", False):
+            sessions.autosave_now()
+    app.exit(128 + number)
 
 
 def main(argv: Sequence[str] | None = None, *, display_available: Callable[[], bool] = lambda: True) -> int:

@@ -28,6 +28,7 @@ from pathlib import Path
 
 from PySide6.QtCore import QByteArray, QSettings
 
+from springlab.interrupt import hold_temporary, release_temporary
 from springlab.regular_files import NotRegularFileError, check_regular, check_target, kind_of, open_regular
 from springlab.session import Session, dumps
 
@@ -83,7 +84,11 @@ def atomic_write(path: str | os.PathLike, data: bytes) -> None:
     except FileNotFoundError:
         mode = _new_file_mode()
     # The pid in the name lets a later start tell a crashed save's leftover from one in progress.
-    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp", dir=directory)
+    try:
+        handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp", dir=directory)
+    except OSError as error:
+        raise _about(error, target) from None
+    hold_temporary(temporary)
     try:
         with os.fdopen(handle, "wb") as stream:
             stream.write(data)
@@ -91,10 +96,14 @@ def atomic_write(path: str | os.PathLike, data: bytes) -> None:
             os.fsync(stream.fileno())
         os.chmod(temporary, mode)
         os.replace(temporary, target)
-    except BaseException:
+    except BaseException as error:
         with contextlib.suppress(OSError):
             os.unlink(temporary)
+        if isinstance(error, OSError):  # the user's file, not the temporary one, is what could not be written
+            raise _about(error, target) from error
         raise
+    finally:
+        release_temporary(temporary)
     # Make the rename itself durable; not every file system allows fsync on a directory.
     with contextlib.suppress(OSError):
         fd = os.open(directory, os.O_RDONLY)
@@ -102,6 +111,17 @@ def atomic_write(path: str | os.PathLike, data: bytes) -> None:
             os.fsync(fd)
         finally:
             os.close(fd)
+
+
+def _about(error: OSError, target: Path) -> OSError:
+    """``error`` naming ``target``: a failed write is the user's file that could not be written."""
+    if error.filename == os.fspath(target):
+        return error
+    reason = error.strerror or str(error)
+    try:
+        return type(error)(error.errno or 0, reason, os.fspath(target))
+    except TypeError:  # a subclass with arguments of its own
+        return OSError(error.errno or 0, reason, os.fspath(target))
 
 
 def save_session(session: Session, path: str | os.PathLike) -> None:

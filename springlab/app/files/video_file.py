@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from springlab.app.state.limits import LONGEST_RECORDING
+from springlab.interrupt import hold_temporary, release_temporary
 from springlab.regular_files import check_target
 
 __all__ = ["VideoSettings", "VideoEncoder", "video_settings", "VIDEO_KINDS", "FPS_RANGE", "MAX_SIDE", "MAX_PIXELS",
@@ -148,6 +149,7 @@ class VideoEncoder:
         handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp", dir=directory)
         os.close(handle)
         self.temporary = Path(temporary)
+        hold_temporary(self.temporary)
         self.frames = 0
         self._table: np.ndarray | None = None
         self._palette: np.ndarray | None = None
@@ -171,6 +173,7 @@ class VideoEncoder:
             self.stream = stream
         except BaseException:
             self.temporary.unlink(missing_ok=True)
+            release_temporary(self.temporary)
             raise
 
     def encode(self, pixels: np.ndarray) -> None:
@@ -203,6 +206,7 @@ class VideoEncoder:
         except BaseException:
             self.abort()
             raise
+        release_temporary(self.temporary)
         return self.settings.path
 
     def abort(self) -> None:
@@ -210,6 +214,7 @@ class VideoEncoder:
         with contextlib.suppress(Exception):
             self.container.close()
         self.temporary.unlink(missing_ok=True)
+        release_temporary(self.temporary)
 
 
 def _new_file_mode() -> int:

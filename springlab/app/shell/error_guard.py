@@ -22,7 +22,7 @@ from types import TracebackType
 from PySide6.QtCore import QObject, Qt, Signal
 from PySide6.QtWidgets import QApplication, QMainWindow, QMessageBox, QWidget
 
-__all__ = ["ErrorGuard", "install_error_guard"]
+__all__ = ["ErrorGuard", "install_error_guard", "stop_application"]
 
 logger = logging.getLogger("springlab")
 
@@ -92,8 +92,7 @@ class ErrorGuard(QObject):
     def handle(self, exc_type: type[BaseException], exc: BaseException, tb: TracebackType | None) -> None:
         """The hook: log the error, count it, and queue the user's notice for the GUI thread."""
         if issubclass(exc_type, (KeyboardInterrupt, SystemExit)):
-            previous = self._previous_hook or sys.__excepthook__
-            previous(exc_type, exc, tb)
+            stop_application(exc_type, exc, tb)
             return
         try:
             logger.error("Unhandled error (the session continues): %s: %s", exc_type.__name__, exc,
@@ -151,6 +150,25 @@ class ErrorGuard(QObject):
         box.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
         box.show()
         return box
+
+
+def stop_application(exc_type: type[BaseException], exc: BaseException, tb: TracebackType | None) -> None:
+    """A ``KeyboardInterrupt`` (Ctrl-C) or ``SystemExit`` raised in a slot: the application quits.
+
+    Qt would otherwise return to its event loop as if nothing had happened; every running
+    event loop ends and ``exec`` returns 130 for Ctrl-C or the exit's own status.
+    """
+    app = QApplication.instance()
+    if app is None:
+        sys.__excepthook__(exc_type, exc, tb)
+        return
+    if issubclass(exc_type, KeyboardInterrupt):
+        status = 130
+    else:
+        code = exc.code if isinstance(exc, SystemExit) else 1
+        status = code if isinstance(code, int) else (0 if code is None else 1)
+    logger.info("%s in an event handler: quitting with status %d", exc_type.__name__, status)
+    app.exit(status)
 
 
 def install_error_guard(window: QWidget | None = None) -> ErrorGuard:
