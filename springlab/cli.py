@@ -217,6 +217,29 @@ def _targets_writable(args: argparse.Namespace) -> bool:
     return fine
 
 
+def _outputs_apart(args: argparse.Namespace) -> bool:
+    """False, after one line, if an output would overwrite the session read or another output."""
+    outputs = [(option, path) for option, path in (("--png", args.png), ("--svg", args.svg), ("--csv", args.csv),
+                                                   ("--animation", args.animation)) if path]
+    seen: dict[str, str] = {}
+    if args.session:
+        seen[os.path.realpath(args.session)] = "--session"
+    for option, path in outputs:
+        real = os.path.realpath(path)
+        same = seen.get(real)
+        if same is None and args.session:
+            try:
+                same = "--session" if os.path.samefile(path, args.session) else None  # a hard link, say
+            except (OSError, ValueError):
+                same = None
+        if same is not None:
+            what = "the session being exported" if same == "--session" else f"the file {same} writes"
+            print(f"springlab: {option} {path} is {what}: give another file name", file=sys.stderr)
+            return False
+        seen[real] = option
+    return True
+
+
 def _check_recording(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
     """The recording's file name, size and rate, checked before any window is made (its length needs the run)."""
     if not args.animation:
@@ -233,14 +256,18 @@ def _check_recording(parser: argparse.ArgumentParser, args: argparse.Namespace) 
         parser.error(str(error))
 
 
-def _record(window, args: argparse.Namespace) -> str:
-    """Record the window's animation as asked; returns the path, or raises ``ValueError``/``OSError``."""
+def _record(window, args: argparse.Namespace, jobs: list) -> str:
+    """Record the window's animation as asked; returns the path, or raises ``ValueError``/``OSError``.
+
+    The job is put in ``jobs`` while it runs, so that Ctrl-C can cancel it.
+    """
     from springlab.app.views.record_dialog import RecordRequest
 
     duration = args.duration if args.duration is not None else window.state.run.t_end
     kind = args.animation.rsplit(".", 1)[-1].lower()
     request = RecordRequest(kind, args.size or DEFAULT_VIDEO_SIZE, args.fps, duration, args.with_plots)
     job = window.exports.start_recording(request, args.animation)
+    jobs.append(job)
     if job.wait() != "finished":
         raise OSError(0, job.reason or "the recording stopped", args.animation)
     return args.animation
@@ -251,14 +278,44 @@ def _run_export(parser: argparse.ArgumentParser, args: argparse.Namespace) -> in
         parser.error("nothing to write: give --png OUT.png, --svg OUT.svg, --csv OUT.csv or --animation OUT.mp4")
     _check_recording(parser, args)
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
-    if not _targets_writable(args):
+    if not _outputs_apart(args) or not _targets_writable(args):
         return USAGE_ERROR
-    preset = _find_preset(parser, args.preset) if args.preset else None
-    session = _load_session(args.session) if args.session else None
-    if args.session and session is None:
+    # "is not None": an empty name (--preset "") is a name to refuse, not a missing option.
+    preset = _find_preset(parser, args.preset) if args.preset is not None else None
+    session = _load_session(args.session) if args.session is not None else None
+    if args.session is not None and session is None:
         return USAGE_ERROR
     _quiet_offscreen_notices()
     app = _application()
+    from springlab import interrupt
+
+    jobs: list = []  # the recording under way, for Ctrl-C to cancel
+    watch = interrupt.install(lambda _number: [job.cancel() for job in jobs])
+    try:
+        status = _export_outputs(args, app, preset, session, jobs)
+    finally:
+        watch.uninstall()
+    return status
+
+
+def _stopped() -> bool:
+    """Whether Ctrl-C (or SIGTERM) asked the export to stop."""
+    from springlab import interrupt
+
+    return bool(interrupt.interrupted())
+
+
+def _stop_status(written: list[str]) -> int:
+    """Say what an interrupted export left (only whole files) and return 128 + the signal's number."""
+    from springlab import interrupt
+
+    kept = f" (written before it: {', '.join(written)})" if written else ""
+    print(f"springlab: interrupted; no file was half-written{kept}", file=sys.stderr)
+    return 128 + interrupt.interrupted()
+
+
+def _export_outputs(args: argparse.Namespace, app, preset, session, jobs: list) -> int:
+    """Make the hidden window, then write each output asked for; stops at Ctrl-C with no file half-written."""
     from PySide6.QtCore import Qt
 
     from springlab.app import MainWindow
@@ -281,42 +338,66 @@ def _run_export(parser: argparse.ArgumentParser, args: argparse.Namespace) -> in
     written = []
     try:
         for path, size in ((args.png, args.size or DEFAULT_SIZE), (args.svg, None)):
-            if path:
+            if path and not _stopped():
                 export.save_image(target, path, size)
                 written.append(path)
-        if args.csv:
+        if args.csv and not _stopped():
             export.save_csv(window, args.csv)
             written.append(args.csv)
-        if args.animation:
+        if args.animation and not _stopped():
             try:
-                written.append(_record(window, args))
+                written.append(_record(window, args, jobs))
             except ValueError as error:  # what was asked cannot be recorded (e.g. longer than the run)
                 print(f"springlab: cannot record {args.animation}: {error}", file=sys.stderr)
                 return USAGE_ERROR
     except (OSError, ValueError) as error:
+        if _stopped():  # the recording was cancelled by the interrupt
+            return _stop_status(written)
         reason = error.strerror if isinstance(error, OSError) and error.strerror else str(error)
         print(f"springlab: cannot write {getattr(error, 'filename', None) or 'the output'}: {reason}",
               file=sys.stderr)
         return 1
     finally:
         window.close()
+    if _stopped():
+        return _stop_status(written)
     print("springlab: wrote " + ", ".join(written))
     return 0
 
 
 def _run_app(session_path: str | None, preset) -> int:
     app = _application()
+    from springlab import interrupt
     from springlab.app import MainWindow
 
     window = MainWindow(paint_first=True)  # shown before the first simulation; the curves follow at once
     sessions = window.sessions
-    sessions.start(restore_last=session_path is None and preset is None)
-    if session_path is not None:
-        sessions.open_path(session_path, confirmed=False)
-    elif preset is not None and sessions.maybe_discard():
-        window.apply_preset(preset)
-    window.show()
-    return app.exec()
+    watch = interrupt.install(lambda number: _quit_on_signal(app, number))
+    try:
+        sessions.start(restore_last=session_path is None and preset is None)
+        if session_path is not None:
+            sessions.open_path(session_path, confirmed=False)
+        elif preset is not None and sessions.maybe_discard():
+            window.apply_preset(preset)
+        window.show()
+        return app.exec()
+    finally:
+        watch.uninstall()
+
+
+def _quit_on_signal(app, number: int) -> None:
+    """Ctrl-C or SIGTERM: unsaved work goes to each window's recovery file, then the app quits.
+
+    No unsaved-changes question: whoever sent the signal is not at the window. The next
+    start offers the work back.
+    """
+    from PySide6.QtWidgets import QApplication
+
+    for widget in QApplication.topLevelWidgets():
+        sessions = getattr(widget, "sessions", None)
+        if sessions is not None and getattr(sessions, "started", False):
+            sessions.autosave_now()
+    app.exit(128 + number)
 
 
 def main(argv: Sequence[str] | None = None, *, display_available: Callable[[], bool] = lambda: True) -> int:
@@ -336,13 +417,13 @@ def main(argv: Sequence[str] | None = None, *, display_available: Callable[[], b
 
         return prepare_main()
     if args.list_presets:
-        if args.session or args.preset:
+        if args.session is not None or args.preset is not None:
             parser.error("--list-presets takes no session or preset")
         return _print_presets()
-    if args.session and args.preset:
+    if args.session is not None and args.preset is not None:
         parser.error("give a session file or --preset, not both")
-    preset = _find_preset(parser, args.preset) if args.preset else None
-    if args.session and _load_session(args.session) is None:
+    preset = _find_preset(parser, args.preset) if args.preset is not None else None
+    if args.session is not None and _load_session(args.session) is None:
         return USAGE_ERROR
     if not display_available():
         print(NO_DISPLAY_MESSAGE, file=sys.stderr)

@@ -45,7 +45,7 @@ MAX_BASINS_GRID = 1000
 COMPARISON_DT_RANGE = (0.001, 0.5)
 #: Largest magnitude a constant slider's end may have, and the narrowest range it may cover.
 MAX_CONSTANT_RANGE = 1e6
-MIN_CONSTANT_WIDTH = 1e-9
+MIN_CONSTANT_WIDTH = 1e-3  # 1000 slider steps, each one the spin box can show
 
 
 def _whole(name: str, value: object, low: int, high: int) -> None:

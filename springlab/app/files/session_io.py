@@ -28,7 +28,8 @@ from pathlib import Path
 
 from PySide6.QtCore import QByteArray, QSettings
 
-from springlab.regular_files import NotRegularFileError, check_regular, check_target, open_regular
+from springlab.interrupt import hold_temporary, release_temporary
+from springlab.regular_files import NotRegularFileError, check_regular, check_target, kind_of, open_regular
 from springlab.session import Session, dumps
 
 __all__ = [
@@ -83,7 +84,11 @@ def atomic_write(path: str | os.PathLike, data: bytes) -> None:
     except FileNotFoundError:
         mode = _new_file_mode()
     # The pid in the name lets a later start tell a crashed save's leftover from one in progress.
-    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp", dir=directory)
+    try:
+        handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp", dir=directory)
+    except OSError as error:
+        raise _about(error, target) from None
+    hold_temporary(temporary)
     try:
         with os.fdopen(handle, "wb") as stream:
             stream.write(data)
@@ -91,10 +96,14 @@ def atomic_write(path: str | os.PathLike, data: bytes) -> None:
             os.fsync(stream.fileno())
         os.chmod(temporary, mode)
         os.replace(temporary, target)
-    except BaseException:
+    except BaseException as error:
         with contextlib.suppress(OSError):
             os.unlink(temporary)
+        if isinstance(error, OSError):  # the user's file, not the temporary one, is what could not be written
+            raise _about(error, target) from error
         raise
+    finally:
+        release_temporary(temporary)
     # Make the rename itself durable; not every file system allows fsync on a directory.
     with contextlib.suppress(OSError):
         fd = os.open(directory, os.O_RDONLY)
@@ -102,6 +111,17 @@ def atomic_write(path: str | os.PathLike, data: bytes) -> None:
             os.fsync(fd)
         finally:
             os.close(fd)
+
+
+def _about(error: OSError, target: Path) -> OSError:
+    """``error`` naming ``target``: a failed write is the user's file that could not be written."""
+    if error.filename == os.fspath(target):
+        return error
+    reason = error.strerror or str(error)
+    try:
+        return type(error)(error.errno or 0, reason, os.fspath(target))
+    except TypeError:  # a subclass with arguments of its own
+        return OSError(error.errno or 0, reason, os.fspath(target))
 
 
 def save_session(session: Session, path: str | os.PathLike) -> None:
@@ -129,12 +149,24 @@ def open_settings() -> QSettings:
     """
     path = settings_path()
     try:
+        _check_folder(path.parent)
         check_target(path, "SpringLab keeps its settings only in a regular file")
-    except NotRegularFileError as error:
+    except OSError as error:  # not a regular file, a folder that is a file, no access
+        error = error if isinstance(error, NotRegularFileError) else (error.strerror or error)
         fallback = Path(tempfile.mkdtemp(prefix="springlab-settings-")) / f"{APPLICATION}.ini"
         logger.warning("Settings %s: %s; using defaults, kept in %s for this run only", path, error, fallback)
         path = fallback
     return QSettings(str(path), QSettings.Format.IniFormat)
+
+
+def _check_folder(folder: Path) -> None:
+    """Refuse a settings folder that exists as something else than a folder (a file named like it)."""
+    try:
+        info = os.stat(folder)
+    except FileNotFoundError:
+        return  # made on the first write
+    if not stat.S_ISDIR(info.st_mode):
+        raise NotADirectoryError(0, f"{folder} is not a folder (it is {kind_of(info.st_mode)})", str(folder))
 
 
 def _kind(value: object) -> str:
@@ -152,6 +184,10 @@ def read_text(settings: QSettings, key: str) -> str:
         return ""
     if not isinstance(value, str):
         logger.warning("Settings %s: %s must be text, got %s; ignored", settings.fileName(), key, _kind(value))
+        return ""
+    if "\0" in value:
+        logger.warning("Settings %s: %s holds a NUL character, which no path or name can; ignored",
+                       settings.fileName(), key)
         return ""
     return value
 
@@ -180,7 +216,7 @@ def _string_list(settings: QSettings, key: str) -> list[str]:
         logger.warning("Settings %s: %s must be a list of paths, got %s; ignored",
                        settings.fileName(), key, _kind(value))
         return []
-    kept = [item for item in value if isinstance(item, str) and item]
+    kept = [item for item in value if isinstance(item, str) and item and "\0" not in item]
     if len(kept) != len([item for item in value if item != ""]):
         logger.warning("Settings %s: %s holds entries that are not paths; they are ignored",
                        settings.fileName(), key)
@@ -289,7 +325,7 @@ def remove_stale_temporaries(directories: Iterable[str | os.PathLike], now: floa
     for directory in dict.fromkeys(str(d) for d in directories):
         try:
             names = os.listdir(directory)
-        except OSError:
+        except (OSError, ValueError):  # gone, unreadable, or a path holding a NUL
             continue
         for name in names:
             match = pattern.match(name)

@@ -25,7 +25,13 @@ from PySide6.QtWidgets import (
 )
 
 from springlab.app.state.simulation import SimulationState
-from springlab.app.state.specs import OSCILLATOR_SPECS, RUN_SPECS, ParameterSpec, constant_spec
+from springlab.app.state.specs import (
+    CONSTANT_LIMITS,
+    OSCILLATOR_SPECS,
+    RUN_SPECS,
+    ParameterSpec,
+    constant_spec,
+)
 from springlab.app.views.phase_controls import parameter_tab_order, set_tab_order
 from springlab.document import ConstantRange
 from springlab.model import SCHEMES
@@ -165,7 +171,7 @@ class ParameterPanel(QWidget):
         spec = constant_spec(name, value, chosen)
         low, high = spec.slider_range
         if not low <= value <= high:
-            reach = 2.0 * abs(value)
+            reach = min(2.0 * abs(value), CONSTANT_LIMITS[1])
             spec = constant_spec(name, value, (min(low, -reach), max(high, reach)))
         self.specs[name] = spec
         slider = self.sliders[name]
