@@ -182,6 +182,9 @@ def _application():
     from springlab.app.drawing.icon import app_icon
 
     app.setWindowIcon(app_icon())
+    from springlab.app.compute.gui_thread_gc import collect_in_gui_thread
+
+    collect_in_gui_thread()  # this process's policy: no worker thread ever destroys a Qt object caught in a cycle
     return app
 
 
@@ -306,6 +309,9 @@ def _run_app(session_path: str | None, preset) -> int:
     from springlab.app import MainWindow
 
     window = MainWindow(paint_first=True)  # shown before the first simulation; the curves follow at once
+    from springlab.app.compute.memory import release_when_idle
+
+    release_when_idle(window)  # this process's policy: freed heap goes back to the system between bursts
     sessions = window.sessions
     sessions.start(restore_last=session_path is None and preset is None)
     if session_path is not None:

@@ -67,7 +67,7 @@ from PySide6.QtWidgets import (
 )
 
 from springlab.app import MainWindow
-from springlab.app.compute.memory import IDLE_MS
+from springlab.app.compute.memory import IDLE_MS, IdleTrimmer, release_when_idle
 from springlab.app.state.presets import PRESETS
 from springlab.app.state.seeds import MAX_SEEDS
 from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
@@ -928,11 +928,12 @@ def measure(window) -> tuple[float, float]:
     wait_for_panels(window)
     gc.collect()
     QApplication.processEvents()
-    # What a window left alone for a few seconds does: give freed heap back to the system.
-    released = window.memory.releases
-    window.memory.poke()
+    # What the springlab command does for a window left alone for a few seconds: give freed heap back.
+    memory = window.findChild(IdleTrimmer) or release_when_idle(window)
+    released = memory.releases
+    memory.poke()
     deadline = time.perf_counter() + IDLE_MS / 1e3 + 5.0
-    while window.memory.releases == released and time.perf_counter() < deadline:
+    while memory.releases == released and time.perf_counter() < deadline:
         QTest.qWait(50)
     traced = tracemalloc.get_traced_memory()[0] / 2**20 if tracemalloc.is_tracing() else 0.0
     resident = rss_mb()

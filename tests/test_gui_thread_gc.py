@@ -80,13 +80,18 @@ def test_release_gives_collection_back_as_it_was(qtbot):
         gc.disable()  # the session's collector stays in charge
 
 
-def test_the_window_installs_it(qtbot):
-    """Without the test session's collector, a window turns automatic collection off and installs one."""
+def test_the_command_line_installs_it_and_a_window_alone_does_not(qtbot):
+    """Collection in the GUI thread is the springlab command's policy: a window built elsewhere leaves gc alone."""
     from gui import shown_window
+
+    from springlab import cli
 
     release_gui_thread_collection()
     assert gc.isenabled()
+    thresholds = gc.get_threshold()
     window = shown_window(qtbot)
-    assert not gc.isenabled()
-    assert collect_in_gui_thread().parent() is QCoreApplication.instance()  # not the window: it outlives it
+    assert gc.isenabled() and gc.get_threshold() == thresholds
     window.close()
+    assert cli._application() is QCoreApplication.instance()
+    assert not gc.isenabled()
+    assert collect_in_gui_thread().parent() is QCoreApplication.instance()  # not a window: it outlives them

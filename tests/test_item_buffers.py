@@ -83,12 +83,14 @@ def test_small_buffers_and_items_that_use_theirs_are_left_alone(plot, qtbot):
     assert scatter._pixmapFragments._capa == 30_000
 
 
-def test_the_window_releases_them_when_idle(qtbot, window):
-    """The idle release (memory.IdleTrimmer) shrinks what the window's plots hold."""
+def test_the_command_line_s_idle_release_shrinks_them(qtbot, window):
+    """The springlab command's idle release (memory.release_when_idle) shrinks what the window's plots hold."""
+    from springlab.app.compute.memory import release_when_idle
+
+    trimmer = release_when_idle(window)
     scatter = window.phase_plot.start_marker
     scatter._pixmapFragments.resize(50_000)  # as if it had once drawn 50,000 points
-    released = window.memory.releases
-    window.memory.poke()
-    qtbot.waitUntil(lambda: window.memory.releases > released, timeout=15_000)
+    trimmer.poke()
+    qtbot.waitUntil(lambda: trimmer.releases > 0, timeout=15_000)
     assert scatter._pixmapFragments._capa <= 2
     settle(qtbot, window)

@@ -1,15 +1,21 @@
-"""Python's cyclic garbage collection, run in the GUI thread only.
+"""Python's cyclic garbage collection, run in the GUI thread only: the ``springlab`` command's policy.
 
 CPython collects cycles in whichever thread happens to cross the allocation
 threshold. SpringLab runs Python in worker threads (the kernels' load, the
 background jobs, the idle memory release), so a cycle that holds Qt objects
-(a closed plot with its menus, say) could be destroyed from one of them.
-That is not safe: a QObject destroyed in a worker holds Qt's connection lock
-while it asks Python for overrides, and the GUI thread, holding the
-interpreter while it destroys another object, waits on that lock: both wait
-forever. So, as pyqtgraph's ``GarbageCollector`` and calibre do, automatic
-collection is off and the same generational rule runs from a timer in the
-GUI thread.
+(a closed plot with its menus, say) could be destroyed from one of them,
+whoever made the cycle: the workers returning plain data does not prevent
+it, since the cycles are the GUI thread's own garbage (pyqtgraph's items
+and menus hold references to each other). That is not safe: a QObject
+destroyed in a worker holds Qt's connection lock while it asks Python for
+overrides, and the GUI thread, holding the interpreter while it destroys
+another object, waits on that lock: both wait forever. So, as pyqtgraph's
+``GarbageCollector`` and calibre do, automatic collection is off and the
+same generational rule runs from a timer in the GUI thread.
+
+That is a setting of the whole process, so only the ``springlab`` command
+(``cli``) and the test session install it; a window built in a notebook or
+another program leaves that program's collector as it was.
 
 Objects without cycles are still freed at once by reference counting; only
 cycles wait, until a check (every ``INTERVAL_MS``) finds a generation due.

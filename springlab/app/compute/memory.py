@@ -1,35 +1,27 @@
-"""Give memory the window freed back to the system once it is idle.
+"""Give memory the window freed back to the system once it is idle: the ``springlab`` command's policy.
 
 A redraw of a long run allocates and frees arrays of megabytes. glibc's
-malloc keeps much of what is freed for reuse (it raises its mmap threshold
-after the first large free, so later large arrays come from the heap, and
-worker threads get heaps of their own), so the resident size of a session
-left running all lesson creeps up although nothing leaks: the GUI soak saw
-about 40 MB of its growth go away with one ``malloc_trim``. ``IdleTrimmer``
-calls it a few seconds after the last redraw, never during a burst, in a
-thread of its own: on a heap of a few hundred MB the call takes up to a
-couple of hundred ms, and ctypes lets the GUI thread run meanwhile.
+malloc keeps much of what is freed for reuse, so the resident size of a
+session left running all lesson creeps up although nothing leaks.
+``IdleTrimmer`` calls ``malloc_trim`` a few seconds after the last redraw,
+never during a burst, in a thread of its own: on a heap of a few hundred MB
+the call takes up to a couple of hundred ms, and ctypes lets the GUI thread
+run meanwhile.
 
 Before trimming it lets the plots' items drop the drawing buffers they keep
 at the largest size they ever drew (``drawing.item_buffers``), and empties
 Qt's pixmap cache (the style's pre-drawn controls at every size the
-presentation zoom asked for, up to 10 MiB):
-those pixmaps are redrawn when next needed, in microseconds. While the
-animation plays, the plots' items live in that cache (its limit raised):
-then it is left alone.
+presentation zoom asked for, up to 10 MiB): those pixmaps are redrawn when
+next needed, in microseconds. While the animation plays, the plots' items
+live in that cache (its limit raised): then it is left alone.
 
-Trimming cannot return a page that still holds one small live object, so
-``tune_allocator`` also stops the fragmentation at its source, once at
-start: a fixed mmap threshold gives every array of ``MMAP_THRESHOLD`` or more
-pages of its own, unmapped the moment it is freed, and ``ARENA_MAX`` heaps
-serve all threads. In the 5,000-action soak with no new law typed, that
-halved the growth after warm-up (+60 MB to +29 MB) and cut the peak (571 MB
-to 408 MB); with 40 new laws, 128 KiB and 1 MiB gave the same growth. With force
-laws compiled to small native functions (no per-law numba modules), a 3,000-action
-soak still grew +34.2 MB untuned against +3.5 MB tuned (peaks 425 and 363 MB), so the
-tuning stays. Variables
-``MALLOC_MMAP_THRESHOLD_`` or ``MALLOC_ARENA_MAX`` set by the user win.
-Elsewhere than glibc all of this does nothing.
+Trimming the heap and emptying Qt's cache act on the whole process, so only
+the ``springlab`` command installs this (``release_when_idle``); a window
+built in a notebook or another program leaves that program's memory to it.
+malloc's own settings (mmap threshold, arenas) are never changed: glibc's
+sliding mmap threshold costs a recording a fraction of the page faults a
+fixed one did (docs/upstream-notes.md has the figures). Elsewhere than glibc
+the heap is not trimmed.
 """
 
 from __future__ import annotations
@@ -37,32 +29,22 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import functools
-import os
 import sys
 import threading
 from collections.abc import Callable, Iterable
 
 from PySide6.QtCore import QObject, QTimer
 from PySide6.QtGui import QPixmapCache
-from PySide6.QtWidgets import QGraphicsView
+from PySide6.QtWidgets import QGraphicsView, QWidget
 
 from springlab.app.drawing.item_buffers import release_item_buffers
 
-__all__ = ["IdleTrimmer", "release_free_memory", "tune_allocator", "IDLE_MS", "MMAP_THRESHOLD", "ARENA_MAX"]
+__all__ = ["IdleTrimmer", "release_free_memory", "release_when_idle", "IDLE_MS"]
 
 #: Quiet time after the last redraw before freed memory is returned.
 IDLE_MS = 3000
 #: Qt's own limit of its pixmap cache [KiB]; a larger one means the animation's playback holds items there.
 PIXMAP_CACHE_DEFAULT_KB = 10240
-
-
-#: Allocations of at least this many bytes get pages of their own. glibc starts at 128 KiB; that
-#: gave the same soak figures but cost 20 seeds ~2 ms a redraw in fresh pages (bench_gui.py).
-MMAP_THRESHOLD = 1024 * 1024
-#: Most malloc heaps (arenas) for all threads together.
-ARENA_MAX = 2
-_M_MMAP_THRESHOLD = -3  # mallopt parameters, from glibc's malloc.h
-_M_ARENA_MAX = -8
 
 
 @functools.cache
@@ -73,8 +55,6 @@ def _glibc():
         libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
         libc.malloc_trim.argtypes = [ctypes.c_size_t]
         libc.malloc_trim.restype = ctypes.c_int
-        libc.mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
-        libc.mallopt.restype = ctypes.c_int
     except (OSError, AttributeError):  # not glibc (e.g. musl)
         return None
     return libc
@@ -83,19 +63,6 @@ def _glibc():
 def _malloc_trim():
     libc = _glibc()
     return None if libc is None else libc.malloc_trim
-
-
-def tune_allocator() -> dict[str, int]:
-    """Fix glibc's mmap threshold and cap its arenas (see the module docstring); returns what was set."""
-    libc = _glibc()
-    if libc is None:
-        return {}
-    chosen = {}
-    for variable, parameter, value in (("MALLOC_MMAP_THRESHOLD_", _M_MMAP_THRESHOLD, MMAP_THRESHOLD),
-                                       ("MALLOC_ARENA_MAX", _M_ARENA_MAX, ARENA_MAX)):
-        if variable not in os.environ and libc.mallopt(parameter, value) == 1:
-            chosen[variable] = value
-    return chosen
 
 
 def release_free_memory() -> bool:
@@ -150,3 +117,14 @@ class IdleTrimmer(QObject):
     def _run(self) -> None:
         if release_free_memory():
             self.releases += 1  # read by the GUI thread (tests, the soak) only
+
+
+def release_when_idle(window: QWidget) -> IdleTrimmer:
+    """The command line's policy: ``window``'s freed memory goes back to the system a while after each redraw.
+
+    ``window`` is the main window: its ``redrawn`` signal starts the wait, and
+    its graphics views are those whose items' buffers are shrunk.
+    """
+    trimmer = IdleTrimmer(window, views=lambda: window.findChildren(QGraphicsView))
+    window.redrawn.connect(trimmer.poke)
+    return trimmer

@@ -25,7 +25,8 @@ __all__ = ["BoundedCurve", "finite_extent"]
 
 
 class BoundedCurve(pg.PlotCurveItem):
-    """``PlotCurveItem`` with cheap bounds; ``extra_px`` pads them by that many more screen pixels."""
+    """``PlotCurveItem`` with cheap bounds, antialiased unless told otherwise; ``extra_px`` pads them by that many
+    more screen pixels."""
 
     #: (x min, x max, y min, y max) of the finite data, () when an axis has none; None until asked.
     _extent: tuple[float, ...] | None = None
@@ -33,6 +34,10 @@ class BoundedCurve(pg.PlotCurveItem):
     extra_px: float = 0.0
     #: (pen, shadow pen, their padding [px]): pyqtgraph's ``pixelPadding`` costs more than the rest of the bounds.
     _padding: tuple | None = None
+
+    def __init__(self, *args, **kwargs) -> None:
+        kwargs.setdefault("antialias", True)  # the item's own choice: the same look wherever the window is made
+        super().__init__(*args, **kwargs)
 
     def invalidateBounds(self) -> None:
         self._extent = None

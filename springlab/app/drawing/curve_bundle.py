@@ -62,7 +62,7 @@ class CurveBundle(pg.GraphicsObject):
     """
 
     def __init__(self, *, min_px: float = 1.5, increasing: bool = False, bold: bool = False,
-                 max_points: int = MAX_POINTS) -> None:
+                 max_points: int = MAX_POINTS, antialias: bool = True) -> None:
         super().__init__()
         self.min_px = min_px
         self.increasing = increasing
@@ -73,7 +73,7 @@ class CurveBundle(pg.GraphicsObject):
         self._pixel = (0.0, 0.0)
         self._extent: tuple[float, ...] = ()
         self._rect: QRectF | None = None
-        self._antialias = bool(pg.getConfigOption("antialias"))
+        self._antialias = antialias
         self.setVisible(False)  # nothing to draw yet; a visible empty item still costs a paint
 
     @property

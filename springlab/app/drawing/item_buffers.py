@@ -4,12 +4,12 @@ pyqtgraph paints a scatter from an array of pixmap fragments (80 bytes a
 point) and a wide aliased curve from an array of line segments, and keeps
 each array at the largest size that item ever needed: it only grows, to save
 a reallocation per frame. A scatter's symbol atlas likewise keeps every look
-it drew until it holds more than 1,000. ``pg_setup`` already trims a
-scatter's fragments when ``setData`` gives it far fewer points; points added
+it drew until it holds more than 1,000. ``drawing.scatter.Scatter`` already
+trims its fragments when ``setData`` gives it far fewer points; points added
 with ``addPoints``, peaks under that trim's thresholds, atlases and curves'
 segments stay at their high-water mark. ``release_item_buffers`` drops what
 an item holds beyond twice what it draws now; its next paint allocates only
-what it needs. The window calls it when idle, with its other releases
+what it needs. The ``springlab`` command's idle release calls it
 (``compute.memory``).
 
 These are pyqtgraph internals (``PrimitiveArray``, ``_pixmapFragments``,

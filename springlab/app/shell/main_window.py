@@ -17,7 +17,6 @@ from PySide6.QtWidgets import (
     QApplication,
     QDockWidget,
     QFrame,
-    QGraphicsView,
     QLabel,
     QMainWindow,
     QMenu,
@@ -30,8 +29,6 @@ from PySide6.QtWidgets import (
 )
 
 from springlab.app.compute.frame import Results, compute_frame
-from springlab.app.compute.gui_thread_gc import collect_in_gui_thread
-from springlab.app.compute.memory import IdleTrimmer, tune_allocator
 from springlab.app.compute.redraw import RedrawScheduler
 from springlab.app.compute.seed_runs import SeedRun, rerun_when_view_grows
 from springlab.app.drawing.plot_style import QWIDGETSIZE_MAX, apply_font_size
@@ -67,7 +64,6 @@ from springlab.app.views.readout import Readout
 from springlab.app.views.seed_panel import SeedPanel
 from springlab.app.views.time_panel import TimePlot
 from springlab.model import SCHEMES, Solution
-from springlab.pg_setup import configure_pyqtgraph
 from springlab.session import ViewRecord
 
 __all__ = ["MainWindow"]
@@ -112,7 +108,6 @@ class MainWindow(QMainWindow):
         Otherwise the plots are drawn before the constructor returns, as code that reads them at once
         expects. ``workspace``: the key of the workspace to open in; without one (and without
         ``paint_first``) the docks stay where the features put them."""
-        configure_pyqtgraph()  # also for a window made in a notebook or script, not only by the command line
         super().__init__(parent)
         #: Controllers of the installed features, by module name (``sessions``, ``demo``, ``exports``, …).
         self.features: dict[str, object] = {}
@@ -194,11 +189,6 @@ class MainWindow(QMainWindow):
         for view in (self.phase_plot, self.time_plot, self.seed_panel, self.readout):
             self.results.ready.connect(view.show_frame)
         rerun_when_view_grows(self.phase_plot, lambda: self.seed_runs, self.scheduler.request)
-        tune_allocator()  # large arrays get pages of their own, so freeing them never leaves holes
-        collect_in_gui_thread()  # a worker thread never destroys a Qt object caught in a cycle
-        # Freed arrays, and the plots' oversized drawing buffers, go back to the system between bursts.
-        self.memory = IdleTrimmer(self, views=lambda: self.findChildren(QGraphicsView))
-        self.redrawn.connect(self.memory.poke)
         self.state.changed.connect(self.scheduler.request)
         self.state.edited.connect(self._state_edited)
         self.state.restored.connect(self._show_restored)

@@ -20,7 +20,9 @@ from PySide6.QtCore import QRectF, Qt
 from PySide6.QtWidgets import QGridLayout, QLabel, QLineEdit, QPushButton, QSpinBox, QVBoxLayout, QWidget
 
 from springlab.app.compute.panel_jobs import PENDING_OPACITY
+from springlab.app.drawing.grid_image import GridImage
 from springlab.app.drawing.plot_style import apply_theme, configure_plot
+from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.simulation import SimulationState
 from springlab.app.views.compute_job import ComputeJob
@@ -64,11 +66,11 @@ def attractor_name(period: int, driven: bool) -> str:
     return "chaotic or quasi-periodic attractor"
 
 
-class BasinPicture(ClickThrough, pg.ImageItem):
+class BasinPicture(ClickThrough, GridImage):
     """The picture; a click on it goes to the panel (it seeds an orbit)."""
 
 
-class AttractorPoints(ClickThrough, pg.ScatterPlotItem):
+class AttractorPoints(ClickThrough, Scatter):
     """The attractors' marks; a click on them seeds an orbit, as on the picture."""
 
 

@@ -23,6 +23,7 @@ from PySide6.QtWidgets import QCheckBox, QDoubleSpinBox, QHBoxLayout, QLabel, QS
 from springlab.app.compute.comparison_runs import ERROR_FLOOR, Case, Comparison, compare, comparison_cost
 from springlab.app.compute.panel_jobs import PENDING_OPACITY, PanelJobs
 from springlab.app.compute.redraw import RedrawScheduler
+from springlab.app.drawing.marked_curve import MarkedCurve
 from springlab.app.drawing.overlay_note import OverlayNote
 from springlab.app.drawing.plot_style import RangeKeeper, apply_font_size, apply_theme, configure_plot
 from springlab.app.drawing.screen_curve import ScreenCurve
@@ -145,7 +146,7 @@ class ComparisonPanel(QWidget):
             curve.attach(view)
             self.plot.addItem(curve)
             self.curves[name] = curve
-            error = pg.PlotDataItem(name=scheme.label)
+            error = MarkedCurve(name=scheme.label)
             self.error_plot.addItem(error)
             self.error_curves[name] = error
 

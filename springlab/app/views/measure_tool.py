@@ -23,6 +23,7 @@ from PySide6.QtCore import QObject, QPointF, Qt
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QLabel, QToolButton
 
+from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
 from springlab.model import (
@@ -110,7 +111,7 @@ class MeasureTool(QObject):
         self.readout.setVisible(False)
         self.readout.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents)
 
-        self.marks = pg.ScatterPlotItem(symbol="o", size=11)
+        self.marks = Scatter(symbol="o", size=11)
         self.marks.setObjectName("measure_marks")
         self.marks.setZValue(30)
         self.marks.setVisible(False)

@@ -28,6 +28,7 @@ from PySide6.QtWidgets import (
 
 from springlab.app.compute.panel_jobs import PENDING_OPACITY
 from springlab.app.drawing.plot_style import apply_theme, configure_plot
+from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.simulation import SimulationState
 from springlab.app.state.specs import SPECS
@@ -69,7 +70,7 @@ def label_of(name: str) -> str:
     return f"{spec.symbol} [{spec.unit}]" if spec is not None else f"{name} (a constant of the laws)"
 
 
-class DiagramPoints(ClickThrough, pg.ScatterPlotItem):
+class DiagramPoints(ClickThrough, Scatter):
     """The diagram's points; a click on them goes to the panel (it sets the parameter)."""
 
 

@@ -30,6 +30,7 @@ from springlab.app.drawing.plot_style import (
     configure_plot,
     label_axes,
 )
+from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
 from springlab.app.drawing.view_scale import scale_watch
@@ -109,9 +110,9 @@ class PhasePlot(pg.PlotWidget):
         self.nullcline_x = BoundedCurve(connect="pairs")
         self.nullcline_v = BoundedCurve(connect="pairs")
         self.trajectory = ScreenCurve(name="trajectory")
-        self.start_marker = pg.ScatterPlotItem(size=14, symbol="o")
-        self.equilibrium_markers = pg.ScatterPlotItem(size=16, hoverable=True, tip=self._equilibrium_tip)
-        self.time_dots = pg.ScatterPlotItem(size=10, symbol="o")
+        self.start_marker = Scatter(size=14, symbol="o")
+        self.equilibrium_markers = Scatter(size=16, hoverable=True, tip=self._equilibrium_tip)
+        self.time_dots = Scatter(size=10, symbol="o")
         for item, z in ((self.nullcline_x, -5), (self.nullcline_v, -5),
                         (self.equilibrium_markers, 18), (self.time_dots, 19), (self.start_marker, 16)):
             item.setZValue(z)

@@ -19,6 +19,7 @@ from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSpinBox, QVBoxL
 from springlab.app.compute.background import BackgroundRunner, JobContext
 from springlab.app.compute.panel_jobs import PENDING_OPACITY
 from springlab.app.drawing.plot_style import apply_theme, configure_plot
+from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.simulation import SimulationState
 from springlab.model import Oscillator, poincare_section
@@ -42,7 +43,7 @@ def sections_of(osc: Oscillator, starts: list[tuple[float, float]], periods: int
     return sections
 
 
-class SectionPoints(pg.ScatterPlotItem):
+class SectionPoints(Scatter):
     """The points of one orbit's section. A click on them seeds an orbit (the panel's scene handler);
     pyqtgraph's own point picking would first build a SpotItem object for every point, tens of
     thousands, on each click: seconds, and megabytes kept until the next section."""

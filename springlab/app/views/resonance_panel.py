@@ -23,6 +23,7 @@ from PySide6.QtWidgets import QHBoxLayout, QLabel, QProgressBar, QPushButton, QV
 
 from springlab.app.compute.background import BackgroundRunner, JobContext
 from springlab.app.compute.panel_jobs import PENDING_OPACITY
+from springlab.app.drawing.marked_curve import MarkedCurve
 from springlab.app.drawing.plot_style import apply_theme, configure_plot, top_above_legend
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.simulation import SimulationState
@@ -154,9 +155,11 @@ class ResonancePanel(QWidget):
         self.plot.setToolTip("Steady-state amplitude (above) and phase lag (below) against driving frequency. "
                              "Drag the line to change ω.")
         self.legend = self.plot.getPlotItem().addLegend(offset=(-10, 10))
-        self.analytic = self.plot.plot()
-        self.up = self.plot.plot(symbol="t1", symbolSize=6)
-        self.down = self.plot.plot(symbol="t", symbolSize=6)
+        self.analytic = MarkedCurve()
+        self.up = MarkedCurve(symbol="t1", symbolSize=6)
+        self.down = MarkedCurve(symbol="t", symbolSize=6)
+        for curve in (self.analytic, self.up, self.down):
+            self.plot.addItem(curve)
         self._names = {self.analytic: "closed form (linear)", self.up: "sweep up", self.down: "sweep down"}
         self._build_phase_plot()
         self._listed: tuple = ()  # the curves the legend lists now
@@ -255,9 +258,11 @@ class ResonancePanel(QWidget):
         for row, stretch in enumerate(PLOT_STRETCH):
             layout.layout.setRowStretchFactor(row, stretch)
         self.plot_layout = layout
-        self.analytic_phase = self.phase_plot.plot()
-        self.up_phase = self.phase_plot.plot(symbol="t1", symbolSize=6)
-        self.down_phase = self.phase_plot.plot(symbol="t", symbolSize=6)
+        self.analytic_phase = MarkedCurve()
+        self.up_phase = MarkedCurve(symbol="t1", symbolSize=6)
+        self.down_phase = MarkedCurve(symbol="t", symbolSize=6)
+        for curve in (self.analytic_phase, self.up_phase, self.down_phase):
+            self.phase_plot.addItem(curve)
         #: Each amplitude curve's phase curve, drawn in its colour.
         self.phase_of = {self.analytic: self.analytic_phase, self.up: self.up_phase, self.down: self.down_phase}
 

@@ -16,6 +16,7 @@ from PySide6.QtGui import QColor, QPen
 
 from springlab.app.compute.seed_runs import SeedRun
 from springlab.app.drawing.curve_bundle import CurveBundle, Polyline
+from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.seeds import Seed
 
@@ -62,7 +63,7 @@ class SeedLayer:
             bundle.setZValue(z)
             bundle.attach(view)
             plot.addItem(bundle)
-        self.starts = pg.ScatterPlotItem(size=11, symbol="o") if axes == "phase" else None
+        self.starts = Scatter(size=11, symbol="o") if axes == "phase" else None
         self._starts_key: tuple | None = None  # what the start markers show, and how
         if self.starts is not None:
             self.starts.setZValue(15)

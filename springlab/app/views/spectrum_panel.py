@@ -17,7 +17,9 @@ import pyqtgraph as pg
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QGridLayout, QLabel, QSpinBox, QVBoxLayout, QWidget
 
+from springlab.app.drawing.marked_curve import MarkedCurve
 from springlab.app.drawing.plot_style import apply_theme, configure_plot
+from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.simulation import SimulationState
 from springlab.app.views.compute_job import ComputeJob
@@ -67,9 +69,10 @@ class SpectrumPanel(QWidget):
         configure_plot(self.plot, "spectrum_plot", "Angular frequency ω [rad/s]", "Amplitude [m]")
         self.plot.setToolTip("Amplitude spectrum of x(t) after the skipped transient: a sinusoid of amplitude X "
                              "shows a peak of height X at its frequency.")
-        self.curve = self.plot.plot()
+        self.curve = MarkedCurve()
+        self.plot.addItem(self.curve)
         self.curve.setObjectName("spectrum_curve")
-        self.peak_dot = pg.ScatterPlotItem(size=9, symbol="o")
+        self.peak_dot = Scatter(size=9, symbol="o")
         self.peak_dot.setObjectName("spectrum_peak")
         self.peak_dot.setZValue(15)
         self.plot.addItem(self.peak_dot)

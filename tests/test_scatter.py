@@ -1,18 +1,17 @@
-"""The pyqtgraph options SpringLab draws with: the scatter items' symbol atlas stays bounded."""
+"""The app's scatter item: its symbol atlas, paint buffer and spots stay the size of what it shows."""
 
 import numpy as np
 import pyqtgraph as pg
 
-from springlab.pg_setup import configure_pyqtgraph
+from springlab.app.drawing.marked_curve import MarkedCurve
+from springlab.app.drawing.scatter import Scatter
 
-configure_pyqtgraph()
 
-
-def shown_scatter(qtbot, size: int) -> tuple[pg.PlotWidget, pg.ScatterPlotItem]:
+def shown_scatter(qtbot, size: int) -> tuple[pg.PlotWidget, Scatter]:
     """A plot on screen with one empty scatter item of symbols ``size`` px."""
     plot = pg.PlotWidget()
     qtbot.addWidget(plot)
-    item = pg.ScatterPlotItem(size=size)
+    item = Scatter(size=size)
     plot.addItem(item)
     plot.show()
     qtbot.waitExposed(plot)
@@ -52,20 +51,6 @@ def test_a_scatter_item_lets_go_of_the_paint_buffer_of_many_points_once_it_shows
     assert item._pixmapFragments._capa == held
 
 
-def test_a_window_made_in_a_script_gets_springlab_s_pyqtgraph_options(qtbot, monkeypatch):
-    import pyqtgraph as pg
-    from pyqtgraph.graphicsItems.ScatterPlotItem import SymbolAtlas
-
-    from springlab.app import MainWindow
-
-    monkeypatch.setattr(SymbolAtlas, "_keys", lambda self, styles: [])  # as if never configured; restored after
-    monkeypatch.setitem(pg.CONFIG_OPTIONS, "antialias", False)
-    window = MainWindow()
-    qtbot.addWidget(window)
-    assert pg.getConfigOption("antialias") is True
-    assert SymbolAtlas._keys.__name__ == "_value_keys"
-
-
 def _spots_of(item: pg.ScatterPlotItem) -> int:
     import gc
 
@@ -87,6 +72,22 @@ def test_a_clicked_scatter_item_frees_its_spots_with_the_data_they_describe(qtbo
     assert _spots_of(item) == 2_000  # the spots of the data shown, none of the four arrays before
 
 
+def test_a_curve_with_symbols_draws_them_with_the_app_s_scatter(qtbot):
+    plot = pg.PlotWidget()
+    qtbot.addWidget(plot)
+    curve = MarkedCurve([0.0, 1.0, 2.0], [0.0, 1.0, 0.5], symbol="t", symbolSize=6)
+    plot.addItem(curve)
+    clicked = []
+    curve.sigPointsClicked.connect(lambda _item, points, _event: clicked.extend(points))
+    assert isinstance(curve.scatter, Scatter) and curve.scatter.parentItem() is curve
+    assert curve.scatter.isVisible() and len(curve.scatter.data) == 3
+    assert curve.opts["antialias"] and curve.curve.opts["antialias"]  # chosen by the item, not by pyqtgraph's option
+    curve.setData([5.0], [5.0])
+    assert curve.scatter.getData()[0].tolist() == [5.0]
+    curve.scatter.sigClicked.emit(curve.scatter, curve.scatter.points(), None)
+    assert [spot.pos().x() for spot in clicked] == [5.0]  # its clicks still reach the curve
+
+
 def test_a_click_on_a_scatter_item_makes_spots_for_the_points_under_it_only(qtbot):
     plot, item = shown_scatter(qtbot, size=5)
     item.setData(np.r_[np.linspace(0.0, 0.4, 999), 0.9], np.r_[np.zeros(999), 0.9])
@@ -97,3 +98,24 @@ def test_a_click_on_a_scatter_item_makes_spots_for_the_points_under_it_only(qtbo
     assert _spots_of(item) == 1
     assert item.pointsAt(pg.QtCore.QPointF(0.9, 0.9))[0] is hit[0]  # the same spot, as pyqtgraph keeps them
     assert len(item.points()) == 1_000 and item.points()[999] is hit[0]
+
+
+def test_every_scatter_and_curve_the_window_draws_is_the_app_s_own(qtbot, monkeypatch):
+    """Each item chooses its drawing itself: with pyqtgraph's process option off, the window is still antialiased."""
+    from gui import shown_window
+    from PySide6.QtWidgets import QGraphicsView
+
+    monkeypatch.setitem(pg.CONFIG_OPTIONS, "antialias", False)
+    window = shown_window(qtbot)
+    for dock in window.docks.values():  # every panel built
+        dock.show()
+    qtbot.wait(50)
+    items = [item for view in window.findChildren(QGraphicsView) if view.scene() is not None
+             for item in view.scene().items()]
+    scatters = [item for item in items if isinstance(item, pg.ScatterPlotItem)]
+    assert len(scatters) >= 5
+    assert [type(item).__name__ for item in scatters if not isinstance(item, Scatter)] == []
+    curves = [item for item in items if isinstance(item, pg.PlotCurveItem)]
+    assert len(curves) >= 5
+    assert [type(item).__name__ for item in curves + scatters if not item.opts["antialias"]] == []
+    window.close()
