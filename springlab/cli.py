@@ -185,6 +185,9 @@ def _application():
     from springlab.app.drawing.icon import app_icon
 
     app.setWindowIcon(app_icon())
+    from springlab.app.compute.gui_thread_gc import collect_in_gui_thread
+
+    collect_in_gui_thread()  # this process's policy: no worker thread ever destroys a Qt object caught in a cycle
     return app
 
 
@@ -371,6 +374,9 @@ def _run_app(session_path: str | None, preset) -> int:
     from springlab.app import MainWindow
 
     window = MainWindow(paint_first=True)  # shown before the first simulation; the curves follow at once
+    from springlab.app.compute.memory import release_when_idle
+
+    release_when_idle(window)  # this process's policy: freed heap goes back to the system between bursts
     sessions = window.sessions
     watch = interrupt.install(lambda number: _quit_on_signal(app, number))
     try:
