@@ -14,6 +14,7 @@ def rss_mb() -> float:
         return int(statm.read().split()[1]) * 4096 / 2**20
 
 
+@pytest.mark.perf
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's malloc_trim")
 def test_release_returns_freed_heap_to_the_system():
     # Many mid-sized arrays (below the mmap threshold) land in the heap; freed, glibc keeps them.

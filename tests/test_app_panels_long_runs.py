@@ -345,6 +345,7 @@ def test_a_superseded_background_job_stops_inside_the_model(qtbot):
 
     from springlab.app.compute.background import BackgroundRunner
     from springlab.model import Oscillator, frequency_response
+    from springlab.model.work import CancelledError
 
     runner = BackgroundRunner("test")
     duffing = Oscillator(k=1, b=0.1, A=0.3, omega=1.2, spring="k*x + 0.5*x**3")
@@ -352,12 +353,13 @@ def test_a_superseded_background_job_stops_inside_the_model(qtbot):
 
     def long_sweep(context):
         started.set()
-        began = time.perf_counter()
         try:
             frequency_response(duffing, np.linspace(0.5, 2.5, 4000), "up", steps_per_period=256,
                                transient_periods=1000)
-        finally:
-            ended.append(time.perf_counter() - began)
+        except BaseException as error:
+            ended.append(type(error))
+            raise
+        ended.append(None)
 
     runner.submit(long_sweep)
     assert started.wait(10)
@@ -365,5 +367,5 @@ def test_a_superseded_background_job_stops_inside_the_model(qtbot):
     with qtbot.waitSignal(runner.finished, timeout=10000) as blocker:
         runner.submit(lambda context: "newest")
     assert blocker.args[1] == "newest"
-    assert ended and ended[0] < 2.0  # the full sweep would take minutes
+    assert ended == [CancelledError]  # stopped by the model's cancel check, not run to its end
     runner.shutdown()

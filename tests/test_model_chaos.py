@@ -331,11 +331,14 @@ def test_period_refuses_bad_arguments():
 
 
 # -- interruption ----------------------------------------------------------------------------------------------
-@pytest.mark.parametrize("call", [
+CTRL_C_CALLS = [
     "orbit_diagram(osc, 'A', np.linspace(1.0, 1.5, 5000), transient=2000, periods=1000)",
     "basins(osc, (-3, 3), (-3, 3), 500, t_end=100 * 3 * math.pi)",
-])
-def test_ctrl_c_stops_a_long_computation(call):
+]
+
+
+def _interrupt(call: str) -> tuple[str, int, float]:
+    """Run ``call`` in a fresh interpreter, Ctrl-C it a second in: (its stderr, exit status, seconds to stop)."""
     script = textwrap.dedent(f"""
         import signal, math, sys
         # Ctrl-C raises KeyboardInterrupt, as in a terminal, even when this test runs in a background job
@@ -359,12 +362,25 @@ def test_ctrl_c_stops_a_long_computation(call):
         time.sleep(1.0)
         process.send_signal(signal.SIGINT)
         sent = time.monotonic()
-        _, stderr = process.communicate(timeout=10)
+        stdout, stderr = process.communicate(timeout=60)  # a hang guard: the whole call takes minutes
         elapsed = time.monotonic() - sent
     finally:
         process.kill()
-    assert "KeyboardInterrupt" in stderr and process.returncode != 0
-    assert elapsed < 1.5
+    assert "finished" not in stdout
+    return stderr, process.returncode, elapsed
+
+
+@pytest.mark.parametrize("call", CTRL_C_CALLS)
+def test_ctrl_c_stops_a_long_computation(call):
+    stderr, status, _ = _interrupt(call)
+    assert "KeyboardInterrupt" in stderr and status != 0
+
+
+@pytest.mark.perf
+@pytest.mark.parametrize("call", CTRL_C_CALLS)
+def test_ctrl_c_stops_a_long_computation_within_a_second_and_a_half(call):
+    stderr, status, elapsed = _interrupt(call)
+    assert "KeyboardInterrupt" in stderr and status != 0 and elapsed < 1.5
 
 
 def test_cancel_stops_basins_in_a_worker_thread_and_progress_is_reported():

@@ -11,6 +11,7 @@ import sys
 import textwrap
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -127,21 +128,32 @@ def test_huge_integers_are_a_value_error_naming_the_field():
         simulate(Oscillator(), 10**5000, 0.0, 1.0, 0.1)
 
 
-def test_a_new_law_compiles_in_milliseconds_and_slider_moves_never_recompile(monkeypatch):
+def _compile_a_law_and_move_its_sliders(monkeypatch) -> list:
+    """One new law, then 30 slider moves of b and of its constant: the native code compiled meanwhile."""
     compiled = []
     real = native.NativeLaw.__init__
     monkeypatch.setattr(native.NativeLaw, "__init__", lambda self, ir: compiled.append(ir) or real(self, ir))
     base = Oscillator(k=1, b=0.1, A=0.3, omega=1.2, spring="k*x + eps*x**3 + 0.012345*x**5", constants={"eps": 1.0})
-    started = time.process_time()
     simulate(base, 1.0, 0.0, 10.0, 0.01)
     assert len(compiled) == 1
     for value in np.linspace(0.0, 2.0, 30):
         simulate(dataclasses.replace(base, b=value / 10, constants={"eps": value}), 1.0, 0.0, 10.0, 0.01)
-    assert len(compiled) == 1
+    return compiled
+
+
+def test_a_new_law_compiles_once_and_slider_moves_never_recompile(monkeypatch):
+    assert len(_compile_a_law_and_move_its_sliders(monkeypatch)) == 1
+
+
+@pytest.mark.perf
+def test_a_new_law_and_thirty_slider_moves_take_under_five_cpu_seconds(monkeypatch):
+    started = time.process_time()
+    _compile_a_law_and_move_its_sliders(monkeypatch)
     assert time.process_time() - started < 5.0  # a generous bound against a regression to numba's pipeline
 
 
-def test_a_thousand_new_laws_keep_memory_flat_write_no_file_and_start_no_process(tmp_path):
+def _run_new_laws(tmp_path, count: int) -> tuple[float, str, Path]:
+    """``count`` new laws simulated in a fresh interpreter: (RSS growth [MB], its child processes, its cache)."""
     script = textwrap.dedent("""
         import os, sys
         from springlab.model import Oscillator, simulate
@@ -153,7 +165,7 @@ def test_a_thousand_new_laws_keep_memory_flat_write_no_file_and_start_no_process
         for i in range(40):  # warm-up: the kernels load, the law cache fills
             simulate(Oscillator(spring=f"k*x + {0.001 * (i + 1)!r}*x**3"), 1.0, 0.0, 2.0, 0.01)
         before = rss()
-        for i in range(1000):
+        for i in range(int(sys.argv[1])):
             simulate(Oscillator(spring=f"k*x + {1 + 0.001 * i!r}*x**3 - x**5/{i + 7}"), 1.0, 0.0, 2.0, 0.01)
         children = open(f"/proc/{os.getpid()}/task/{os.getpid()}/children").read().split()
         print(rss() - before, len(children))
@@ -161,13 +173,24 @@ def test_a_thousand_new_laws_keep_memory_flat_write_no_file_and_start_no_process
     cache = tmp_path / "cache"
     env = {**os.environ, "XDG_CACHE_HOME": str(cache), "SPRINGLAB_CACHE_DIR": str(cache / "springlab")}
     before = set(_files_under(os.environ.get("NUMBA_CACHE_DIR") or _numba_cache_of_kernels()))
-    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env, timeout=300)
+    result = subprocess.run([sys.executable, "-c", script, str(count)], capture_output=True, text=True, env=env,
+                            timeout=300)
     assert result.returncode == 0, result.stderr
     growth, children = result.stdout.split()
-    assert float(growth) < 4.0, f"RSS grew {growth} MB over 1000 new laws"
+    assert set(_files_under(os.environ.get("NUMBA_CACHE_DIR") or _numba_cache_of_kernels())) == before
+    return float(growth), children, cache
+
+
+def test_new_laws_write_no_file_and_start_no_process(tmp_path):
+    _, children, cache = _run_new_laws(tmp_path, 200)
     assert children == "0"
     assert not cache.exists() or not any(cache.rglob("*"))
-    assert set(_files_under(os.environ.get("NUMBA_CACHE_DIR") or _numba_cache_of_kernels())) == before
+
+
+@pytest.mark.perf
+def test_a_thousand_new_laws_keep_memory_flat(tmp_path):
+    growth, _, _ = _run_new_laws(tmp_path, 1000)
+    assert growth < 4.0, f"RSS grew {growth} MB over 1000 new laws"
 
 
 def _numba_cache_of_kernels() -> str:
@@ -197,19 +220,26 @@ def test_a_cancel_token_stops_a_sweep_from_another_thread():
     duffing = Oscillator(k=1, b=0.1, A=0.3, omega=1.2, spring="k*x + 0.5*x**3")
     token = CancelToken()
     progress: list[float] = []
-    threading.Timer(0.3, token.cancel).start()
-    started = time.perf_counter()
-    with pytest.raises(CancelledError), cancellable(token, progress.append):
+    under_way = threading.Event()
+    reported: list[int] = []
+
+    def cancel_once_under_way() -> None:
+        under_way.wait(60)
+        token.cancel()
+        reported.append(len(progress))
+
+    canceller = threading.Thread(target=cancel_once_under_way)
+    canceller.start()
+    with pytest.raises(CancelledError), cancellable(token, lambda f: (progress.append(f), under_way.set())):
         frequency_response(duffing, np.linspace(0.5, 2.5, 4000), "up", steps_per_period=256, transient_periods=400)
-    assert time.perf_counter() - started < 1.5
+    canceller.join()
+    # Work after the cancel is at most the slice under way (counted in slices, not seconds).
+    assert len(progress) - reported[0] <= 1
     assert progress and 0.0 < progress[-1] < 1.0 and progress == sorted(progress)
 
 
-@pytest.mark.parametrize("call", [
-    "frequency_response(osc, np.linspace(0.5, 2.5, 4000), 'up', steps_per_period=256, transient_periods=1500)",
-    "poincare_section(osc, np.zeros(200), np.zeros(200), periods=20000, transient=0)",
-])
-def test_ctrl_c_stops_a_long_computation_within_a_second(call):
+def _interrupt(call: str) -> tuple[str, float]:
+    """Run ``call`` in a fresh interpreter, Ctrl-C it a second in: (what it printed, seconds to stop)."""
     script = textwrap.dedent(f"""
         import signal, sys, time
         # Ctrl-C raises KeyboardInterrupt, as in a terminal, even when this test runs in a background job
@@ -236,9 +266,27 @@ def test_ctrl_c_stops_a_long_computation_within_a_second(call):
     sent = time.perf_counter()
     process.send_signal(signal.SIGINT)
     try:
-        out, _ = process.communicate(timeout=10)
+        out, _ = process.communicate(timeout=60)  # a hang guard: the whole call takes minutes
     finally:
         process.kill()
     word, *when = out.split()
-    assert word == "interrupted"
-    assert float(when[0]) - sent < 1.0
+    return word, (float(when[0]) - sent if when else math.inf)
+
+
+CTRL_C_CALLS = [
+    "frequency_response(osc, np.linspace(0.5, 2.5, 4000), 'up', steps_per_period=256, transient_periods=1500)",
+    "poincare_section(osc, np.zeros(200), np.zeros(200), periods=20000, transient=0)",
+]
+
+
+@pytest.mark.parametrize("call", CTRL_C_CALLS)
+def test_ctrl_c_stops_a_long_computation(call):
+    word, _ = _interrupt(call)
+    assert word == "interrupted"  # not "finished"
+
+
+@pytest.mark.perf
+@pytest.mark.parametrize("call", CTRL_C_CALLS)
+def test_ctrl_c_stops_a_long_computation_within_a_second(call):
+    word, seconds = _interrupt(call)
+    assert word == "interrupted" and seconds < 1.0

@@ -88,6 +88,7 @@ def test_springlab_prints_the_missing_libraries_instead_of_aborting(broken_plugi
     assert "could not load the Qt platform plugin" not in result.stderr.lower()
 
 
+@pytest.mark.perf
 def test_the_check_is_cheap_when_the_plugin_loads():
     """Loading the plugin is work Qt does anyway at start; the check itself adds little."""
     probe = ("import time; t = time.perf_counter(); from springlab import qt_platform; "
