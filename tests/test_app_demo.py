@@ -453,7 +453,7 @@ def test_the_playback_label_shows_the_duration_before_playing(qtbot, window):
 
 
 def test_a_zoom_far_in_while_playing_stops_caching_what_no_longer_fits_a_pixmap(qtbot, window):
-    """Found by the soak: zooming far in while playing left curves cached, and Qt painted them into a null pixmap."""
+    """Zoomed far in while playing, a curve too large for a pixmap is not cached: Qt would paint a null pixmap."""
     from PySide6.QtWidgets import QGraphicsItem
 
     settle(qtbot, window)
@@ -470,7 +470,7 @@ def test_a_zoom_far_in_while_playing_stops_caching_what_no_longer_fits_a_pixmap(
 
 
 def test_the_error_plot_survives_a_zoom_out_past_any_run(qtbot, window):
-    """Found by the soak: pyqtgraph's downsampling of the error plot raised for a view ~1e16 s wide."""
+    """The error plot draws a view ~1e16 s wide without an exception from pyqtgraph's downsampling."""
     window.demo.comparison_dock.show()
     comparison = window.demo.comparison
     settle(qtbot, window)
@@ -512,8 +512,8 @@ def test_the_energy_panel_fits_its_legend_and_bars_in_a_narrow_or_a_wide_dock(qt
 
 
 def test_the_energy_panel_shows_a_run_that_blew_up_to_the_largest_float(qtbot):
-    """Found by the soak (seed 2024): Euler on a stiff cubic spring reaches 1.4e308 J, and the room for
-    the legend above it took the axis' top to inf, which pyqtgraph refuses with an exception."""
+    """Euler on a stiff cubic spring reaches 1.4e308 J: the room for the legend above it keeps the axis'
+    top finite (pyqtgraph refuses an infinite range with an exception)."""
     from PySide6.QtWidgets import QWidget
 
     from springlab.app.drawing.theme import LIGHT

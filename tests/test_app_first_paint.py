@@ -80,7 +80,7 @@ def test_a_held_scheduler_draws_the_requests_as_one_on_release(qtbot):
     scheduler.release()  # nothing owed: no draw
     assert draws == [1]
     qtbot.waitUntil(lambda: not scheduler.pending, timeout=1000)
-    scheduler.request()  # not held: at once, as before
+    scheduler.request()  # not held: drawn at once
     assert draws == [1, 1]
 
 

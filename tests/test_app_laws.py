@@ -285,7 +285,7 @@ def test_poincare_says_when_undriven(qtbot, window):
 
 
 def test_a_constant_row_that_the_laws_drop_edits_nothing_while_it_goes(qtbot, window):
-    """Found by the soak: a slider of a dropped constant still reported a move before it was deleted."""
+    """The slider and box of a constant the laws drop change nothing while they are being deleted."""
     assert window.apply_laws(spring="k*x + abc*x**3")
     slider = window.findChild(QSlider, "slider_abc")
     box = window.findChild(QDoubleSpinBox, "param_abc")

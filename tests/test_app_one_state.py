@@ -75,7 +75,7 @@ def test_a_slider_drag_is_one_undo_step(window, qtbot):
 
 
 def test_a_long_drag_keeps_one_step_and_no_copies_of_the_values_it_passed(qtbot):
-    """Found by the soak: merged steps were Python objects Qt deleted but PySide kept, each with two values."""
+    """A 300-step drag is one undo step, and no command object of the merged steps stays alive."""
     state = SimulationState()
     for i in range(300):
         state.set_value("b", 0.2 + 0.001 * i)

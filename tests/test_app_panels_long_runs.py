@@ -1,4 +1,4 @@
-"""Long runs never block the GUI thread: each analysis panel computes them in its worker (issue 8).
+"""Long runs never block the GUI thread: each analysis panel computes them in its worker.
 
 Structural checks, no timings: a state change returns with the panel in a
 pending state (old curves faded, a note saying so), the model call ran in a

@@ -289,8 +289,8 @@ def test_segments_have_equal_length_on_screen(qtbot, window):
 
 @pytest.mark.parametrize("span", [(1e-300, 2e-300), (-1e300, 1e300), (1e8, 1e8 + 1e-6)])
 def test_extreme_views_draw_equal_segments_without_a_warning(qtbot, window, span):
-    """Zoomed to a pixel of 1e-303, the screen direction U/px overflowed and the segments were NaN
-    (a RuntimeWarning, an error here); out at ±1e300 pyqtgraph's own pixel size is off by 1e17."""
+    """Zoomed to a pixel of 1e-303 the screen direction U/px would overflow to NaN segments (a RuntimeWarning,
+    an error here); out at ±1e300 pyqtgraph's own pixel size is off by 1e17."""
     view = view_of(window)
     view.setRange(xRange=span, yRange=span, padding=0)
     settle(qtbot, window)

@@ -72,7 +72,7 @@ def test_equilibrium_markers_are_rebuilt_only_when_an_equilibrium_moves_or_chang
     spot_data = plot.equilibrium_markers.data["data"]
     assert list(spot_data) == plot.equilibria  # the tooltips describe the new linearisation
     assert plot.equilibria[0].eigenvalues[0].real == pytest.approx(-0.175)
-    window.state.set_value("b", 3.0)  # now a stable node: drawn again
+    window.state.set_value("b", 3.0)  # b = 3: a stable node, drawn again
     settle(qtbot, window)
     assert rebuilt == [1] and plot.equilibria[0].kind == "stable node"
     window.set_theme("dark")  # new colours: drawn again

@@ -56,7 +56,7 @@ def test_a_refused_value_set_from_code_shows_the_value_in_use_at_once(qtbot, win
     settle(qtbot, window)
     assert window.state.run.dt == in_use
     assert dt.value() == round(in_use, dt.decimals())
-    window.state.set_value("dt", 0.005)  # the next accepted value reaches the box as before
+    window.state.set_value("dt", 0.005)  # the next accepted value reaches the box
     settle(qtbot, window)
     assert dt.value() == 0.005
 
@@ -304,7 +304,7 @@ def test_the_stopped_column_is_as_wide_as_its_reasons(qtbot, window):
 
 
 def test_new_reasons_reach_the_table_in_one_change_sized_to_fit(qtbot, window):
-    """The column sizes itself to its contents on every change of the model: one per row cost seconds."""
+    """The column sizes itself to its contents on every change of the model: one change per row would take seconds."""
     window.state.update(k=-1.0, b=0.0)  # a saddle: every seed leaves the region, when depends on b
     for k in range(6):
         window.seeds.add(0.2 + 0.1 * k, 0.1, "both")

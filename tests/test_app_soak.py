@@ -81,7 +81,7 @@ SHORT_ACTIONS = int(os.environ.get("SPRINGLAB_SOAK_SHORT", "300"))
 LONG_ACTIONS = int(os.environ.get("SPRINGLAB_SOAK_ACTIONS", "5000"))
 #: Actions before the long soak's first memory measure (then every kernel is loaded and every panel shown once).
 LONG_WARM_UP = int(os.environ.get("SPRINGLAB_SOAK_WARM_UP", str(min(500, LONG_ACTIONS // 5))))
-#: The promise of issue 8: no redraw takes longer.
+#: No redraw within the limits takes longer (a perf test below).
 REDRAW_BUDGET_MS = 250.0
 #: Frames tracemalloc keeps per allocation: enough to name the SpringLab caller of a numpy allocation.
 TRACE_FRAMES = 4
@@ -111,10 +111,8 @@ SIZES = [(200, 150), (640, 480), (1024, 700), (1400, 860), (1920, 1080), (3000, 
 
 #: Exceptions from known bugs, each pinned by an xfail test: (message part, file part) -> the test's name.
 #: Counted and reported by the soak, not failed on, so the soak keeps finding new ones.
-KNOWN_BUGS: dict[tuple[str, str], str] = {}  # both found so far are fixed; their tests now pass
+KNOWN_BUGS: dict[tuple[str, str], str] = {}  # none open
 #: Widgets the soak leaves alone while a known freeze they trigger is open: objectName -> its xfail test.
-#: (Ticking Manifolds with a periodic law in a wide view froze the window for minutes and took 2 GB, until
-#: the manifold layer got its budget.)
 AVOIDED: dict[str, str] = {}
 #: SPRINGLAB_SOAK_KEEP_GOING=1: record every distinct error and Qt warning, fail only at the end (a survey).
 KEEP_GOING = os.environ.get("SPRINGLAB_SOAK_KEEP_GOING", "0") == "1"
@@ -1353,7 +1351,7 @@ def _fill_seeds(window, count: int, direction: str = "forward") -> None:
 
 
 def test_seeds_times_steps_beyond_the_sample_cap_still_draw(qtbot, window):
-    """Found by the soak: 100 seeds at 200,000 steps made run_seeds raise inside the redraw (fixed by a budget)."""
+    """100 seeds at 200,000 steps, more than one batch of the model holds, draw without an exception."""
     window.state.update(t_end=20.0, dt=0.0001)
     assert window.state.steps == MAX_INTERACTIVE_STEPS
     count = MAX_SAMPLES // (MAX_INTERACTIVE_STEPS + 1) + 1  # 100: one trajectory too many for one batch
@@ -1391,7 +1389,7 @@ def test_no_redraw_within_the_limits_takes_more_than_250_ms(qtbot, window):
 
 
 def test_demo_loop_action_toggles_the_loop_box(qtbot, window):
-    """Found by the soak: Demo ▸ Loop called the box's setChecked with no argument (TypeError); fixed."""
+    """Demo ▸ Loop checks the playback's loop box, without an exception."""
     action = window.findChild(QAction, "action_loop")
     box = window.findChild(QCheckBox, "playback_loop")
     assert action is not None and box is not None, "Demo ▸ Loop and the playback's loop box are in the window"
@@ -1423,8 +1421,8 @@ def test_scheme_comparison_survives_a_reference_that_diverges_first(qtbot, windo
 
 
 def test_scheme_comparison_survives_an_exact_solution_that_overflows(qtbot, window):
-    """Found by the soak: negative damping made the exact solution overflow to NaN, and the error plot's
-    range NaN ("Cannot set range [nan, nan]"): the reference ends where it stops being a number."""
+    """Negative damping makes the exact solution overflow: the reference ends where it stops being a
+    number, so the error plot's range stays finite (pyqtgraph refuses "Cannot set range [nan, nan]")."""
     from springlab.app.views.comparison_panel import ComparisonPanel
     from springlab.model import Oscillator
 
@@ -1472,9 +1470,8 @@ def test_resonance_sweeps_that_all_diverge_draw_quietly(qtbot):
 
 
 def test_manifolds_of_many_saddles_stay_within_their_budget(qtbot, window):
-    """The soak's freeze: a pendulum law in a wide view at the step cap traced 16 saddles x 4 branches x
-    200,000 steps on every pan (193 s for one edit, 2.2 GB). Now the nearest saddles are traced, within a
-    sample budget, and the plot says so."""
+    """A pendulum law in a wide view at the step cap has 16 saddles (x 4 branches x 200,000 steps): only
+    the nearest saddles are traced, within a sample budget, and the plot says so."""
     from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
     from springlab.app.views.manifold_layer import MANIFOLD_SAMPLE_BUDGET, MAX_MANIFOLD_SADDLES
 

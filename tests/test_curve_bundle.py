@@ -78,7 +78,7 @@ def test_every_pixel_a_bold_bundle_paints_lies_inside_its_rect(plot, qtbot, monk
     assert pixels.sum() > 300
     assert_painted_inside(plot, bundle, pixels)
     bold_width = bundle.boundingRect().width()
-    bundle.bold = False  # the passes' pixel is no longer in the rect
+    bundle.bold = False  # not bold: the passes' pixel is outside the rect
     assert bundle.boundingRect().width() < bold_width
 
 

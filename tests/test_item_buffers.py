@@ -1,4 +1,4 @@
-"""Items give back the drawing buffers they keep at their largest size, and draw as before."""
+"""Items give back the drawing buffers they keep at their largest size, and draw the same pixels."""
 
 from __future__ import annotations
 
@@ -64,7 +64,7 @@ def test_a_thin_curve_lets_go_of_its_largest_segments(plot, qtbot):
     _painted(plot, qtbot)
     segments = curve._lineSegments
     if segments is None:
-        pytest.fail("pyqtgraph no longer paints this curve from _lineSegments: item_buffers must follow it")
+        pytest.fail("pyqtgraph paints this curve without _lineSegments: item_buffers must follow it")
     assert segments._capa * 32 > SMALL_BYTES
     curve.setData(np.array([-0.5, 0.5]), np.array([0.0, 0.0]))
     before = _painted(plot, qtbot)

@@ -69,7 +69,7 @@ def test_a_formula_law_matches_the_built_in_kernels_bit_for_bit():
 
 
 def test_two_laws_that_are_the_same_parameter_compile():
-    """Found by the soak: spring "k" and damping "k" loaded register k twice in one function (LLVM refused)."""
+    """Spring "k" and damping "k" load register k once per function (LLVM refuses a second definition)."""
     osc = Oscillator(m=2.0, k=3.0, spring="k", damping="k")
     assert osc.program.native is not None
     run = simulate(osc, 1.0, 0.0, 1.0, 0.001, "rk4")

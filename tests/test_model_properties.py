@@ -322,7 +322,7 @@ def test_simulate_many_refuses_invalid_boxes(box):
         simulate_many(Oscillator(), [0.0], [0.0], 1.0, 0.1, box=box)
 
 
-# Found by this file (TypeError instead of ValueError), fixed in the model: kept as regression tests.
+# Starts that are not numbers are a ValueError naming the argument, never a TypeError.
 NON_NUMERIC = [({}, "x0"), ([1j], "x0"), ([object()], "v0"), (1j, "v0")]
 
 
@@ -410,7 +410,7 @@ def test_phase_plane_helpers_refuse_invalid_input_with_value_error(data):
 
 
 # -- formula laws: fuzz the parser (runs once Oscillator has a ``spring`` formula) ----
-#: Every name the formula grammar may contain (issue 5): variables, parameters, constants, functions.
+#: Every name the formula grammar may contain: variables, parameters, constants, functions.
 FORMULA_NAMES = frozenset({
     "x", "v", "t", "m", "k", "b", "A", "omega", "pi", "e",
     "sin", "cos", "tan", "exp", "log", "sqrt", "abs", "sign", "tanh", "sinh", "cosh", "min", "max",
@@ -519,14 +519,14 @@ def test_formula_random_text_raises_only_value_error(canary, field_name, text):
     "sin(x, canary())", "max()", "", "   ", "x#__import__", "x # canary()", "x\\\n+ canary()", "(x\n+1)",
 ])
 def test_formula_injections_are_refused_or_harmless(canary, text):
-    """Each kind of injection from issue 5 is refused without being evaluated; x**9**9**9 does not hang."""
+    """Each kind of injection (calls, attributes, statements, huge powers) is refused without being evaluated."""
     for field_name in sorted(_formula_fields()):
         _check_formula(field_name, text, canary, run=True)
 
 
 @pytest.mark.parametrize("text", ["1if x else 2", "1and x", "2or x"])
 def test_formula_parser_is_silent(text):
-    """A refused formula is a ValueError only: no SyntaxWarning leaks to the terminal (found here, fixed)."""
+    """A refused formula is a ValueError only: no SyntaxWarning leaks to the terminal."""
     field_name = sorted(_formula_fields())[0]
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

@@ -248,7 +248,7 @@ class ParameterPanel(QWidget):
         """Write the state's values into every editor without re-emitting.
 
         Only the editors whose value moved since the last sync are touched: a drag
-        changes one field, and reading back every box and slider was most of the cost.
+        changes one field, and reading back every box and slider would be most of the cost.
         After a refused edit, ``_refused`` forgets what that editor was synced to, so
         the sync writes the value in use back into it.
         """

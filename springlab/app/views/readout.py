@@ -57,7 +57,7 @@ SEARCH_HALF_WIDTH = 10.0
 #: Most equilibria looked at, those nearest x₀ (a periodic law in a wide window has hundreds).
 SEARCH_COUNT = 64
 #: The stiffness is taken as zero when a slope over this many times the Jacobian's step differs by more
-#: than ``ZERO_STIFFNESS_SPREAD`` of it: all it measured was the curvature (a pure x³ spring gives ~1e-14).
+#: than ``ZERO_STIFFNESS_SPREAD`` of it: then all it measures is the curvature (a pure x³ spring gives ~1e-14).
 WIDE_STEP = 16.0
 ZERO_STIFFNESS_SPREAD = 0.01
 #: Kinds of equilibrium near which small motions stay small.
