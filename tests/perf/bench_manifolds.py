@@ -1,12 +1,12 @@
-"""Benchmark: saddle manifolds of a pendulum in a wide view, old path beside the budgeted layer.
+"""Benchmark: saddle manifolds of a pendulum in a wide view, every saddle traced beside the budgeted layer.
 
 Run:  python tests/perf/bench_manifolds.py   (offscreen; prints medians)
 
-The case the soak found: spring k*sin(x), b = 0, the view x in ±50 (16-18
+The case: spring k*sin(x), b = 0, the view x in ±50 (16-18
 saddles), T/dt at the interactive cap of 200,000 steps. Each figure is a pan
 to a slightly different range followed by a full repaint of the window.
 
-* old: what ``PhasePlot._draw_manifolds`` did before the budget: every saddle
+* old (the baseline, no budget): every saddle
   in view, four branches of T/dt rk4 steps each, drawn unthinned with a 2-px
   dash-dot pen. Run with a shorter T (``OLD_STEPS``) since the full one takes
   minutes; the figure printed is for that T.

@@ -1,4 +1,4 @@
-"""Benchmark: the GUI thread's longest stall per state change with every panel open (issue 8).
+"""Benchmark: the GUI thread's longest stall per state change with every panel open.
 
 Run:  python tests/perf/bench_panels.py [--changes N]   (offscreen; prints medians and worst)
 
@@ -15,17 +15,8 @@ and changes b repeatedly. For each change it measures
 "stall" is what a student feels: no input is handled during it. The
 promise is that it stays well under 250 ms. Not collected by pytest.
 
-Measured on the 2-core development machine, shared with other runs (stall
-median / worst in ms over 15 changes, two runs each)::
-
-    case                          before the panel work     after
-    linear, 200,000 steps          64 / 96,    68 / 101      37 / 49,   68 / 73
-    linear, T = 1400 s            374 / 401,  484 / 633     107 / 119, 180 / 192
-    Duffing, 200,000 steps        689 / 856,  554 / 730      47 / 78,   71 / 81
-    Duffing, T = 1400 s           567 / 1001, 575 / 1023    126 / 240, 261 / 313
-
-What is left at T = 1400 s is painting, mostly the phase plane's
-trajectory (about 93,000 samples kept by its thinning, three passes).
+At T = 1400 s most of the stall is painting, mostly the phase plane's
+trajectory (the samples its thinning keeps, in three passes).
 """
 
 from __future__ import annotations
