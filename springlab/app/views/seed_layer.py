@@ -4,8 +4,9 @@ Colours come from the theme's colour-blind-safe palette, where a style slot is
 the same colour family in every theme (so a seed keeps its family when the
 theme changes); once every colour is taken, styles repeat the colours with
 another dash pattern. The selected seed is drawn on top and bold, the others
-faded. All seeds but the selected one are one item (``CurveBundle``): with 20
-seeds a frame took a fifth to two fifths less than with a curve item each.
+faded. All seeds but the selected one are one item (``CurveBundle``): one paint
+call for all of them, where a curve item per seed pays pyqtgraph's data update,
+bounds, signals and the scene's paint of each item.
 """
 
 from __future__ import annotations
