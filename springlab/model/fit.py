@@ -29,7 +29,6 @@ from .oscillator import Oscillator
 from .recording import Measurement
 from .schemes import get_scheme
 from .simulate import Solution
-from .warm_start import wait_for_kernels
 from .work import checkpoint
 
 __all__ = ["Fit", "FitStep", "FitError", "fit", "MAX_ITERATIONS_PER_FREE"]
@@ -194,9 +193,6 @@ def fit(
         return r
 
     from scipy.optimize import least_squares  # loaded when a fit runs: it takes longer than the model's import
-
-    while not wait_for_kernels(0.05):  # hundreds of runs: worth the compiled kernels' load, Cancel meanwhile
-        checkpoint(0.0)
 
     start = np.array([values[name] for name in names])
     first, _, _ = evaluate(values)

@@ -25,7 +25,6 @@ sys.path.insert(0, str(ROOT))  # measure the checkout this file lives in
 
 from springlab.model import Measurement, Oscillator, exact_solution, fit, simulate  # noqa: E402
 from springlab.model.fit_model import grid_steps  # noqa: E402
-from springlab.model.warm_start import wait_for_kernels  # noqa: E402
 
 SAMPLES = 1000
 DURATION = 12.0
@@ -73,7 +72,6 @@ def main() -> None:
     wall, cpu = time.perf_counter(), time.process_time()
     fit(Oscillator(m=0.2, k=6.0), measurement, x_eq=0.0)
     first_wall, first_cpu = time.perf_counter() - wall, time.process_time() - cpu
-    wait_for_kernels()
     print(f"{SAMPLES} samples over {DURATION:g} s; medians of {REPEATS} fits, 51 simulates\n")
     print(f"{'first fit in the process (scipy, kernels)':<44} {first_wall * 1e3:8.1f} ms wall "
           f"{first_cpu * 1e3:8.1f} ms CPU")

@@ -46,8 +46,9 @@ def _child(policy: str, steps: int) -> dict:
 
     configure_pyqtgraph()
     app = QApplication.instance() or QApplication([])
-    from springlab.app import MainWindow
     from springlab.model.warm_start import wait_for_kernels
+
+    from springlab.app import MainWindow
 
     window = MainWindow()
     window.resize(1400, 900)
