@@ -11,6 +11,7 @@ from PySide6.QtWidgets import QApplication, QDoubleSpinBox, QPushButton
 from springlab.app.drawing.theme import DARK
 from springlab.app.views.animation_view import BLOCK_SIDE_LIMITS, COILS, WALL_X
 from springlab.app.views.comparison_panel import ERROR_FLOOR
+from springlab.app.views.energy_panel import TERMS
 from springlab.model import Oscillator, energy_budget, exact_solution, simulate
 from springlab.pg_setup import configure_pyqtgraph
 
@@ -291,8 +292,8 @@ def test_energy_panel_draws_the_model_budget_and_follows_the_cursor(qtbot, windo
     for key in ("kinetic", "potential", "total", "dissipated", "driving_work"):
         np.testing.assert_array_equal(demo.energy.curves[key].samples[1], getattr(expected, key))
     assert budget is not None
-    assert demo.energy.plot.getPlotItem().getAxis("left").labelText == "Energy E [J]"
-    assert len(demo.energy.legend.items) == 5
+    assert demo.energy.plot.getPlotItem().axis_titles.full("left") == "Energy E [J]"  # or "E [J]" on a short axis
+    assert demo.energy.legend.names() == [name for _key, name, _bar in TERMS]
     demo.clock.seek(4.2)
     i = index_at(window, 4.2)
     heights = demo.energy.bars.opts["height"]
@@ -502,13 +503,14 @@ def test_the_energy_panel_fits_its_legend_and_bars_in_a_narrow_or_a_wide_dock(qt
     plot, bars = panel.plot.geometry(), panel.bars_plot.geometry()
     assert (bars.left() >= plot.right()) == beside and (bars.top() >= plot.bottom()) == (not beside)
     view = panel.plot.getPlotItem().getViewBox().sceneBoundingRect()
+    whole = panel.plot.getPlotItem().sceneBoundingRect()
     legend = panel.legend.sceneBoundingRect()
-    assert view.left() <= legend.left() and legend.right() <= view.right() + 1, (legend, view)
+    assert legend.height() > 0 and whole.left() - 1 <= legend.left() and legend.right() <= whole.right() + 1
+    assert legend.bottom() <= view.top() + 1, (legend, view)  # above the curves: it covers none of them
     assert bars.right() <= panel.width() and bars.bottom() <= panel.height()
     box = panel.plot.getPlotItem().getViewBox()
-    lowest_legend_y = box.mapSceneToView(panel.legend.sceneBoundingRect()).boundingRect().top()  # y points up
     highest = max(float(np.max(curve.yData)) for curve in panel.curves.values() if curve.yData is not None)
-    assert highest < lowest_legend_y <= box.viewRange()[1][1]  # every curve under the legend
+    assert highest < box.viewRange()[1][1]  # every curve inside the view
 
 
 def test_the_energy_panel_shows_a_run_that_blew_up_to_the_largest_float(qtbot):

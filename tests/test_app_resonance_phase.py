@@ -76,7 +76,7 @@ def test_the_panels_sweeps_keep_their_amplitudes_with_the_phase():
 
 # -- the panel --------------------------------------------------------------------------------
 def legend_labels(panel) -> list[str]:
-    return [label.text for _sample, label in panel.legend.items]
+    return panel.legend.names()
 
 
 @pytest.fixture

@@ -151,7 +151,7 @@ def test_the_field_time_note_wraps_instead_of_widening_the_phase_area(qtbot, win
 
 # -- the resonance explorer --------------------------------------------------------
 def legend_labels(panel) -> list[str]:
-    return [label.text for _sample, label in panel.legend.items]
+    return panel.legend.names()
 
 
 def test_the_resonance_legend_lists_only_the_curves_drawn(qtbot, window):

@@ -199,8 +199,9 @@ def test_the_window_manager_sees_the_window_on_screen(probes) -> None:
 # -- the probe: runs in the subprocess, on the xcb platform ---------------------------------------
 def _probe(out: Path) -> None:
     import pyqtgraph as pg
+    import screen_checks  # beside this file, which runs as a script
     from PySide6.QtCore import QEventLoop, QPoint, QTimer
-    from PySide6.QtWidgets import QDockWidget, QGraphicsView
+    from PySide6.QtWidgets import QDockWidget, QGraphicsView, QWidget
 
     from springlab.app.shell.main_window import MainWindow, ensure_application
     from springlab.app.state.presets import PRESETS
@@ -244,6 +245,16 @@ def _probe(out: Path) -> None:
                                                                    view.height()]
         return found
 
+    def controls(window) -> dict[str, object]:
+        """The parameter sliders and boxes a lesson needs in view (wholly, without scrolling)."""
+        found = {}
+        for name in ("m", "k", "b", "A", "omega"):
+            for kind in ("slider", "param"):
+                widget = window.findChild(QWidget, f"{kind}_{name}")
+                if widget is not None:
+                    found[f"{kind}_{name}"] = widget
+        return found
+
     def x11(window) -> list[int]:
         info = subprocess.run(["xwininfo", "-id", str(int(window.winId()))], capture_output=True, text=True).stdout
         values = {}
@@ -256,7 +267,13 @@ def _probe(out: Path) -> None:
 
     def record(window, name: str) -> dict:
         shot = {"zoom": window.zoom, "window": rect(window.frameGeometry()), "client": rect(window.geometry()),
-                "font": window.font().pointSizeF(), "plots": plots(window)}
+                "font": window.font().pointSizeF(), "plots": plots(window),
+                "problems": screen_checks.problems(window), "legend_px": screen_checks.legend_text_px(window),
+                "controls": {name: screen_checks.on_screen(widget, window) and widget.visibleRegion().boundingRect()
+                             == widget.rect() for name, widget in controls(window).items()}}
+        table = window.seed_panel.table
+        if screen_checks.on_screen(table, window):
+            shot["seed_rows"] = screen_checks.seed_rows_in_view(table)
         if shutil.which("xwininfo"):
             shot["x11"] = x11(window)
         if shots == "all" or name.startswith("phase_plane"):

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 from gui import settle
 from PySide6.QtGui import QColor, QPalette
-from PySide6.QtWidgets import QApplication, QLineEdit
+from PySide6.QtWidgets import QApplication, QLineEdit, QStyle, QStyleOptionButton
 
+from springlab.app.drawing.indicator_style import ThemedStyle
 from springlab.app.drawing.plot_style import apply_font_size
 from springlab.app.drawing.theme import SEED_FAMILIES, THEMES
 from springlab.app.files.session_file import APP_LIMITS
@@ -18,7 +19,20 @@ from springlab.app.views.phase_panel import PhasePlot
 from springlab.app.views.seed_layer import seed_colour, seed_dash
 
 MIN_DELTA_E = 20.0
-MAX_HUE_SPREAD = 40.0
+#: Most a colour family's hue (CIELAB) may differ between two themes [°]: the orange seed stays orange.
+MAX_HUE_SPREAD = 10.0
+#: Least colour difference between two seeds as someone with each colour-vision deficiency sees them.
+MIN_CVD_DELTA_E = 10.0
+#: Least contrast ratio (WCAG 2) of text against its background in the projector theme, and of a check box's
+#: outline against the window in every theme.
+PROJECTOR_TEXT_CONTRAST = 7.0
+OUTLINE_CONTRAST = 3.0
+#: Machado, Oliveira & Fernandes (2009), severity 1, applied to linear sRGB.
+CVD = {
+    "protanopia": [[0.152286, 1.052583, -0.204868], [0.114503, 0.786281, 0.099216], [-0.003882, -0.048116, 1.051998]],
+    "deuteranopia": [[0.367322, 0.860646, -0.227968], [0.280085, 0.672501, 0.047413], [-0.011820, 0.042940, 0.968881]],
+    "tritanopia": [[1.255528, -0.076749, -0.178779], [-0.078411, 0.930809, 0.147602], [0.004733, 0.691367, 0.303900]],
+}
 
 
 def srgb_to_lab(colours: list[str]) -> np.ndarray:
@@ -37,6 +51,25 @@ def srgb_to_lab(colours: list[str]) -> np.ndarray:
 def delta_e(first: list[str], second: list[str]) -> np.ndarray:
     """CIE76 colour differences, ``first`` by ``second``."""
     return np.linalg.norm(srgb_to_lab(first)[:, None, :] - srgb_to_lab(second)[None, :, :], axis=2)
+
+
+def linear_rgb(colours: list[str]) -> np.ndarray:
+    rgb = np.array([[int(c[i:i + 2], 16) for i in (1, 3, 5)] for c in colours], dtype=float) / 255.0
+    return np.where(rgb <= 0.04045, rgb / 12.92, ((rgb + 0.055) / 1.055) ** 2.4)
+
+
+def contrast(first: str, second: str) -> float:
+    """WCAG 2 contrast ratio of two hex colours (1 to 21)."""
+    lum = linear_rgb([first, second]) @ np.array([0.2126, 0.7152, 0.0722])
+    high, low = max(lum), min(lum)
+    return float((high + 0.05) / (low + 0.05))
+
+
+def simulated(colours: list[str], matrix) -> list[str]:
+    """The colours as seen with a colour-vision deficiency (``matrix`` from ``CVD``), as hex."""
+    seen = np.clip(linear_rgb(colours) @ np.array(matrix).T, 0, 1)
+    srgb = np.where(seen <= 0.0031308, 12.92 * seen, 1.055 * seen ** (1 / 2.4) - 0.055)
+    return ["#" + "".join(f"{round(v * 255):02X}" for v in row) for row in srgb]
 
 
 def hue_angle(colour: str) -> float:
@@ -76,15 +109,74 @@ def test_every_seed_colour_is_far_from_everything_else(name):
     assert delta_e([theme.main_curve], [theme.foreground, theme.background]).min() >= MIN_DELTA_E
 
 
-def test_a_slot_keeps_its_colour_family_in_every_theme():
+def hue_spreads() -> dict[str, float]:
+    """The largest hue difference between two themes [°], for each seed family and the main curve."""
+    colours = {family: [theme.seed_colours[slot] for theme in THEMES.values()]
+               for slot, family in enumerate(SEED_FAMILIES)}
+    colours["main curve"] = [theme.main_curve for theme in THEMES.values()]
+    return {family: max(abs((hue_angle(a) - hue_angle(b) + 180) % 360 - 180)
+                        for a, b in itertools.combinations(found, 2)) for family, found in colours.items()}
+
+
+def test_a_slot_keeps_its_hue_in_every_theme():
     assert all(len(theme.seed_colours) == len(SEED_FAMILIES) for theme in THEMES.values())
-    for slot in range(len(SEED_FAMILIES)):
-        hues = [hue_angle(theme.seed_colours[slot]) for theme in THEMES.values()]
-        for first, second in itertools.combinations(hues, 2):
-            spread = abs((first - second + 180) % 360 - 180)
-            assert spread < MAX_HUE_SPREAD, (SEED_FAMILIES[slot], hues)
-    main_hues = [hue_angle(theme.main_curve) for theme in THEMES.values()]
-    assert max(main_hues) - min(main_hues) < MAX_HUE_SPREAD
+    spreads = hue_spreads()
+    assert all(spread <= MAX_HUE_SPREAD for spread in spreads.values()), spreads
+    # The projector's vermilion was Tol's red (42° against the light theme's 56°): it must not come back.
+    assert spreads["vermilion"] < 5.0, spreads
+
+
+def test_hue_angles_match_published_values():
+    # CIELAB hue of sRGB red and blue (Lindbloom): atan2(b*, a*).
+    assert hue_angle("#FF0000") == pytest.approx(40.0, abs=0.1)
+    assert hue_angle("#0000FF") == pytest.approx(306.3, abs=0.1)
+
+
+@pytest.mark.parametrize("name", list(THEMES))
+def test_the_seeds_stay_apart_with_every_colour_vision_deficiency(name):
+    seeds = list(THEMES[name].seed_colours)
+    for kind, matrix in CVD.items():
+        seen = simulated(seeds, matrix)
+        between = delta_e(seen, seen)
+        for i, j in itertools.combinations(range(len(seeds)), 2):
+            assert between[i, j] >= MIN_CVD_DELTA_E, (name, kind, seeds[i], seeds[j], between[i, j])
+
+
+def test_contrast_matches_published_values():
+    assert contrast("#000000", "#FFFFFF") == pytest.approx(21.0)
+    assert contrast("#777777", "#FFFFFF") == pytest.approx(4.48, abs=0.01)  # the WCAG threshold grey
+
+
+def text_pairs(theme) -> dict[str, tuple[str, str]]:
+    """Every text colour of ``theme`` with the background it is drawn on."""
+    w = theme.window
+    return {"plot text": (theme.foreground, theme.background), "window text": (w.window_text, w.window),
+            "editor text": (w.text, w.base), "alternate rows": (w.text, w.alternate_base),
+            "button text": (w.button_text, w.button), "selection": (w.highlighted_text, w.highlight),
+            "tooltip": (w.tooltip_text, w.tooltip_base), "placeholder": (w.placeholder, w.base),
+            "disabled on window": (w.disabled_text, w.window), "disabled on a button": (w.disabled_text, w.button),
+            "link": (w.link, w.base), "banner": (theme.banner, w.window), "banner on a plot": (theme.banner,
+                                                                                             theme.background)}
+
+
+def test_projector_text_has_at_least_7_to_1_contrast():
+    ratios = {what: contrast(*pair) for what, pair in text_pairs(THEMES["projector"]).items()}
+    assert all(ratio >= PROJECTOR_TEXT_CONTRAST for ratio in ratios.values()), ratios
+    assert min(contrast(seed, THEMES["projector"].background) for seed in THEMES["projector"].seed_colours) >= 3.0
+
+
+@pytest.mark.parametrize("name", list(THEMES))
+def test_check_box_outlines_stand_out_from_the_window(name):
+    theme = THEMES[name]
+    assert contrast(theme.indicator_outline, theme.window.window) >= OUTLINE_CONTRAST
+    assert contrast(theme.indicator_outline, theme.window.base) >= OUTLINE_CONTRAST
+
+
+def test_projector_is_visibly_unlike_light():
+    light, projector = THEMES["light"], THEMES["projector"]
+    assert projector.line_weight >= 2 * light.line_weight and projector.point_scale >= 1.3 * light.point_scale
+    assert contrast(projector.foreground, projector.background) > contrast(light.foreground, light.background)
+    assert projector.field_alpha > light.field_alpha
 
 
 @pytest.mark.parametrize("name", list(THEMES))
@@ -104,7 +196,8 @@ def test_the_theme_colours_the_whole_window(themed_window):
     for name in THEMES:
         window.set_theme(name)
         palette = QApplication.palette()
-        assert QApplication.style().name().lower() == "fusion"
+        style = QApplication.style()
+        assert isinstance(style, ThemedStyle) and style.baseStyle().name().lower() == "fusion"
         assert palette.color(QPalette.ColorRole.Window) == QColor(THEMES[name].window.window)
         assert palette.color(QPalette.ColorRole.ToolTipBase) == QColor(THEMES[name].window.tooltip_base)
         disabled = palette.color(QPalette.ColorGroup.Disabled, QPalette.ColorRole.Text)
@@ -225,3 +318,56 @@ def test_the_legend_sits_above_the_data_and_follows_theme_and_zoom(qtbot, themed
 def test_sessions_accept_every_theme():
     assert APP_LIMITS.themes == tuple(THEMES)
     assert "projector" in APP_LIMITS.themes
+
+
+def _indicator_contrast(box, colour: str) -> float:
+    """The highest contrast against ``colour`` of a pixel in the check box's indicator (a grab of the box)."""
+    option = QStyleOptionButton()
+    box.initStyleOption(option)
+    indicator = box.style().subElementRect(QStyle.SubElement.SE_CheckBoxIndicator, option, box)
+    assert indicator.width() >= 8, indicator
+    image = box.grab().toImage()
+    best = 1.0
+    for x in range(indicator.left(), indicator.right() + 1):
+        for y in range(indicator.top(), indicator.bottom() + 1):
+            best = max(best, contrast(QColor(image.pixel(x, y)).name(), colour))
+    return best
+
+
+@pytest.mark.parametrize("name", list(THEMES))
+def test_an_unchecked_check_box_is_visible_in_every_theme(qtbot, themed_window, name):
+    window = themed_window
+    window.set_theme(name)
+    box = window.phase_controls.manifold_box
+    box.setChecked(False)
+    settle(qtbot, window)
+    assert _indicator_contrast(box, THEMES[name].window.window) >= OUTLINE_CONTRAST
+
+
+def _ink(image, background: QColor) -> int:
+    """Pixels of ``image`` that differ clearly from ``background``."""
+    count = 0
+    for x in range(0, image.width(), 2):
+        for y in range(0, image.height(), 2):
+            pixel = QColor(image.pixel(x, y))
+            if abs(pixel.lightness() - background.lightness()) > 60:
+                count += 1
+    return count
+
+
+def test_projector_draws_heavier_curves_and_field_and_larger_points(qtbot, themed_window):
+    window = themed_window
+    plot = window.phase_plot
+    settle(qtbot, window)
+    ink = {}
+    for name in ("light", "projector"):
+        window.set_theme(name)
+        settle(qtbot, window)
+        qtbot.wait(50)
+        weight = THEMES[name].line_weight
+        assert plot.trajectory.weight == weight and plot.field.weight == weight
+        assert window.time_plot.curve.weight == weight
+        ink[name] = (_ink(plot.grab().toImage(), QColor(THEMES[name].background)),
+                     float(plot.start_marker.opts["size"]))
+    assert ink["projector"][0] > 1.4 * ink["light"][0], ink
+    assert ink["projector"][1] == pytest.approx(THEMES["projector"].point_scale * ink["light"][1]), ink

@@ -21,6 +21,8 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QRectF
 
+from springlab.app.drawing.line_passes import line_offsets, paint_bold
+
 __all__ = ["BoundedCurve", "finite_extent"]
 
 
@@ -32,12 +34,32 @@ class BoundedCurve(pg.PlotCurveItem):
     _extent: tuple[float, ...] | None = None
     #: Screen pixels the paint reaches past the samples beyond the pen's half width (shifted passes).
     extra_px: float = 0.0
+    #: The theme's line weight: above 1, the curve is painted in shifted one-pixel passes (``line_offsets``).
+    weight: float = 1.0
     #: (pen, shadow pen, their padding [px]): pyqtgraph's ``pixelPadding`` costs more than the rest of the bounds.
     _padding: tuple | None = None
 
     def __init__(self, *args, **kwargs) -> None:
         kwargs.setdefault("antialias", True)  # the item's own choice: the same look wherever the window is made
         super().__init__(*args, **kwargs)
+
+    def set_weight(self, weight: float) -> None:
+        """Paint heavier (``weight`` > 1) or plain; the bounds grow by the passes' reach."""
+        if weight != self.weight:
+            self.prepareGeometryChange()
+            self.weight = weight
+            if type(self).extra_px == BoundedCurve.extra_px:  # a plain class attribute, not a property
+                self.extra_px = 1.0 if weight > 1.0 else 0.0
+            self._boundingRect = None
+            self.update()
+
+    def paint(self, painter, option, widget) -> None:
+        if self.weight > 1.0:
+            view = self.getViewBox()
+            pixel = view.viewPixelSize() if isinstance(view, pg.ViewBox) else (0.0, 0.0)
+            paint_bold(self, painter, option, widget, pixel, line_offsets(False, self.weight))
+        else:
+            super().paint(painter, option, widget)
 
     def invalidateBounds(self) -> None:
         self._extent = None

@@ -22,7 +22,8 @@ from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QPainter, QPainterPath, QPen
 
 from springlab.app.drawing.bounded_curve import finite_extent
-from springlab.app.drawing.screen_curve import BOLD_OFFSETS, MAX_POINTS, screen_indices
+from springlab.app.drawing.line_passes import line_offsets
+from springlab.app.drawing.screen_curve import MAX_POINTS, screen_indices
 from springlab.app.drawing.view_scale import same_scale, scale_watch
 
 __all__ = ["Polyline", "CurveBundle", "HOVER_PX"]
@@ -75,6 +76,14 @@ class CurveBundle(pg.GraphicsObject):
         self._rect: QRectF | None = None
         self._antialias = antialias
         self.setVisible(False)  # nothing to draw yet; a visible empty item still costs a paint
+
+    #: The theme's line weight: above 1, each line is drawn one step heavier (``line_offsets``).
+    weight: float = 1.0
+
+    def set_weight(self, weight: float) -> None:
+        if weight != self.weight:
+            self.weight = weight
+            self._geometry_changed()
 
     @property
     def bold(self) -> bool:
@@ -148,7 +157,7 @@ class CurveBundle(pg.GraphicsObject):
             return QRectF()
         px, py = self._view.viewPixelSize() if self._view is not None else self._pixel
         widest = max((max(line.pen.widthF(), 1.0) for line in self.lines.values()), default=1.0)
-        pad = widest * 0.7072 + (1.0 if self._bold else 0.0)  # pyqtgraph's pen padding, and the bold passes
+        pad = widest * 0.7072 + (1.0 if self._bold or self.weight > 1.0 else 0.0)  # the pen's padding, the passes
         x0, x1, y0, y1 = self._extent
         rect = QRectF(x0 - pad * px, y0 - pad * py, x1 - x0 + 2 * pad * px, y1 - y0 + 2 * pad * py)
         return rect if all(map(math.isfinite, (rect.left(), rect.top(), rect.width(), rect.height()))) else QRectF()
@@ -157,7 +166,7 @@ class CurveBundle(pg.GraphicsObject):
         painter.setRenderHint(QPainter.RenderHint.Antialiasing, self._antialias)
         painter.setBrush(Qt.BrushStyle.NoBrush)
         px, py = self._pixel
-        offsets = BOLD_OFFSETS if self._bold else BOLD_OFFSETS[:1]
+        offsets = line_offsets(self._bold, self.weight)
         for line in self.lines.values():
             path = line.path
             if path is None:

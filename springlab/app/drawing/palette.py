@@ -1,4 +1,4 @@
-"""The whole window in a theme's colours: Qt's Fusion style with a QPalette per theme.
+"""The whole window in a theme's colours: Qt's Fusion style (``ThemedStyle``) with a QPalette per theme.
 
 Fusion draws every widget from the palette alone (the platform styles use
 their own colours for some), so one palette set on the application colours
@@ -11,11 +11,12 @@ from PySide6.QtCore import QCoreApplication, QEvent
 from PySide6.QtGui import QColor, QPalette
 from PySide6.QtWidgets import QApplication, QToolTip
 
+from springlab.app.drawing.indicator_style import BASE_STYLE, ThemedStyle
 from springlab.app.drawing.theme import Theme
 
 __all__ = ["window_palette", "apply_window_theme"]
 
-STYLE = "Fusion"
+STYLE = BASE_STYLE
 
 Role = QPalette.ColorRole
 Group = QPalette.ColorGroup
@@ -48,8 +49,11 @@ def apply_window_theme(theme: Theme, app: QApplication | None = None) -> None:
     app = app if app is not None else QApplication.instance()
     if app is None:
         return
-    if app.style().name().lower() != STYLE.lower():
-        app.setStyle(STYLE)  # before the palette: setting a style resets the palette to its own
+    style = app.style()
+    if not isinstance(style, ThemedStyle):
+        style = ThemedStyle()
+        app.setStyle(style)  # before the palette: setting a style resets the palette to its own
+    style.outline = QColor(theme.indicator_outline)
     palette = window_palette(theme)
     app.setPalette(palette)
     QToolTip.setPalette(palette)

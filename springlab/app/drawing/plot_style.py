@@ -9,6 +9,7 @@ from PySide6.QtCore import QObject
 from PySide6.QtGui import QFont
 
 from springlab.app.drawing.auto_range import stable_range
+from springlab.app.drawing.axis_titles import AxisTitles
 from springlab.app.drawing.theme import Theme
 
 __all__ = ["configure_plot", "label_axes", "apply_theme", "apply_font_size", "RangeKeeper", "PHASE_AXES", "ANGLE_AXES",
@@ -27,6 +28,7 @@ def configure_plot(plot: pg.PlotWidget, name: str, bottom: str, left: str) -> No
     item.getViewBox().disableAutoRange()
     for axis in ("bottom", "left"):
         item.getAxis(axis).enableAutoSIPrefix(False)
+    AxisTitles(item)
 
 
 #: Qt's largest widget size (QWIDGETSIZE_MAX, which PySide6 does not export): a maximum that does not limit.
@@ -57,10 +59,15 @@ def top_above_legend(plot: pg.PlotWidget, bottom: float, highest: float, gap_px:
 def label_axes(plot: pg.PlotWidget, bottom: str, left: str) -> None:
     """Set the axis labels if they differ (a label set again re-lays the plot out)."""
     item = plot.getPlotItem()
+    titles = getattr(item, "axis_titles", None)  # it may show a short form of the title set
+    changed = False
     for name, text in (("bottom", bottom), ("left", left)):
         axis = item.getAxis(name)
-        if axis.labelText != text:
+        if (titles.full(name) if titles is not None else axis.labelText) != text:
             axis.setLabel(text)
+            changed = True
+    if changed and titles is not None:
+        titles.fit()
 
 
 def apply_theme(plot: pg.PlotWidget, theme: Theme) -> None:
@@ -90,9 +97,12 @@ def apply_font_size(plot: pg.PlotWidget, point_size: float) -> None:
             axis.setWidth(int(point_size * 6.0))
         else:
             axis.setHeight(int(point_size * 4.0))
-    legend = getattr(plot, "overlay_legend", None)  # the phase plane's, read as far away as the axes
+    legend = getattr(plot, "overlay_legend", None)  # a legend in the title row, read as far away as the axes
     if legend is not None:
         legend.set_point_size(point_size)
+    titles = getattr(item, "axis_titles", None)
+    if titles is not None:
+        titles.fit()
 
 
 def _clip(bounds: tuple[float, float], cap: float) -> tuple[float, float]:

@@ -20,20 +20,17 @@ from __future__ import annotations
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import Qt
 
 from springlab.app.drawing.bounded_curve import BoundedCurve
+from springlab.app.drawing.line_passes import BOLD_OFFSETS, HEAVY_OFFSETS, line_offsets, paint_bold, strokes_one_path
 from springlab.app.drawing.polyline import column_extrema_indices, thin_indices
 from springlab.app.drawing.view_scale import same_scale, scale_watch
 
-__all__ = ["ScreenCurve", "MAX_POINTS", "BOLD_OFFSETS", "paint_bold", "screen_indices", "strokes_one_path"]
+__all__ = ["ScreenCurve", "MAX_POINTS", "BOLD_OFFSETS", "HEAVY_OFFSETS", "line_offsets", "paint_bold",
+           "screen_indices", "strokes_one_path"]
 
 #: Most samples one curve draws, unless told otherwise (about 3 ms a pass with Qt's raster engine).
 MAX_POINTS = 30_000
-
-#: Pixel offsets of the passes that make a bold line out of a one-pixel pen.
-BOLD_OFFSETS = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0))
-
 
 class ScreenCurve(BoundedCurve):
     """``PlotCurveItem`` fed with all samples; paints those >= ``min_px`` apart on screen.
@@ -61,8 +58,8 @@ class ScreenCurve(BoundedCurve):
 
     @property
     def extra_px(self) -> float:
-        """The bold passes reach one pixel past the samples: the bounds cover them."""
-        return 1.0 if self.bold else 0.0
+        """The bold or heavy passes reach one pixel past the samples: the bounds cover them."""
+        return 1.0 if self.bold or self.weight > 1.0 else 0.0
 
     def attach(self, view: pg.ViewBox) -> None:
         """Re-thin whenever ``view`` changes scale (``scale_watch``)."""
@@ -94,38 +91,10 @@ class ScreenCurve(BoundedCurve):
         return screen_indices(x, y, self._pixel, self.min_px, self.increasing, self.max_points)
 
     def paint(self, painter, option, widget) -> None:
-        if self.bold:
-            paint_bold(self, painter, option, widget, self._pixel)
+        if self.bold or self.weight > 1.0:
+            paint_bold(self, painter, option, widget, self._pixel, line_offsets(self.bold, self.weight))
         else:
-            super().paint(painter, option, widget)
-
-
-def paint_bold(item: pg.PlotCurveItem, painter, option, widget, pixel: tuple[float, float]) -> None:
-    """Paint ``item`` as a bold line: pyqtgraph's paint, then shifted by ``BOLD_OFFSETS`` (``pixel``: one pixel).
-
-    A shifted pass strokes the first pass's path again with the painter as it left it, where pyqtgraph's
-    paint would check its options, pens and widget again at more cost than the stroke; with a fill, a
-    shadow pen or line segments each pass is pyqtgraph's paint. ``path`` and ``_shouldUseDrawLineSegments``
-    are pyqtgraph internals: ``tests/test_bounded_curve.py`` fails if a release renames them.
-    """
-    px, py = pixel
-    pg.PlotCurveItem.paint(item, painter, option, widget)
-    one_path = strokes_one_path(item)
-    for dx, dy in BOLD_OFFSETS[1:]:
-        painter.translate(dx * px, dy * py)
-        if one_path:
-            painter.drawPath(item.path)
-        else:
-            pg.PlotCurveItem.paint(item, painter, option, widget)
-        painter.translate(-dx * px, -dy * py)
-
-
-def strokes_one_path(item: pg.PlotCurveItem) -> bool:
-    """Whether pyqtgraph's paint of ``item`` strokes ``item.path`` with its pen alone (no fill, shadow or segments)."""
-    opts = item.opts
-    pen = opts["pen"]
-    return (item.path is not None and opts["fillLevel"] is None and opts["shadowPen"] is None
-            and pen is not None and pen.style() != Qt.PenStyle.NoPen and not item._shouldUseDrawLineSegments(pen))
+            pg.PlotCurveItem.paint(self, painter, option, widget)
 
 
 def screen_indices(x: np.ndarray, y: np.ndarray, pixel: tuple[float, float], min_px: float,

@@ -59,6 +59,13 @@ class Theme:
     seed_colours: tuple[str, ...]
     banner: str
     window: WindowColours
+    #: Above 1, every curve and field segment is drawn one step heavier (``drawing.line_passes``).
+    line_weight: float = 1.0
+    #: Markers (starts, equilibria, time dots) this many times their size.
+    point_scale: float = 1.0
+    #: The outline of an unchecked check box or radio button (Fusion derives it from the window colour,
+    #: which on a dark window is black on black).
+    indicator_outline: str = "#7A7A7A"
 
     def __post_init__(self) -> None:
         if len(self.seed_colours) != len(SEED_FAMILIES):
@@ -101,27 +108,32 @@ DARK = Theme(
         tooltip_base="#2A2F35", tooltip_text="#E8E8E8", disabled_text="#7D838A", link="#77AADD",
         placeholder="#8E949B",
     ),
+    indicator_outline="#9AA1A9",
 )
 
-# A projector in a lit room washes out dark backgrounds and pale colours, so the projector theme
-# is black on white, with every seed colour at least 3:1 in contrast against the white.
+# A projector in a lit room washes out dark backgrounds, pale colours and thin lines, so the projector
+# theme is black on white, every text at least 7:1 in contrast against its background, every seed colour
+# at least 3:1 against the white, curves and field segments heavy and markers larger.
 PROJECTOR = Theme(
     name="projector",
     background="#FFFFFF",
     foreground="#000000",
-    field="#303030",
-    field_alpha=170,
-    main_curve="#004488",  # Tol high-contrast blue
-    # Tol vibrant red (a vermilion), Okabe-Ito bluish green, Tol bright purple; orange darkened to a
-    # brown; sky blue darkened; Tol muted olive and indigo; Tol green darkened.
-    seed_colours=("#CC3311", "#009E73", "#AA3377", "#694000", "#057F9C", "#999933", "#332288", "#237E12"),
-    banner="#B00020",
+    field="#1A1A1A",
+    field_alpha=210,
+    main_curve="#014F7D",  # Okabe-Ito blue darkened, at its hue
+    # The light theme's vermilion darkened at its hue; Okabe-Ito bluish green, Tol bright purple; orange
+    # darkened to a brown; sky blue darkened; Tol muted olive and indigo; Tol green darkened.
+    seed_colours=("#A94900", "#009E73", "#AA3377", "#694000", "#057F9C", "#999933", "#332288", "#237E12"),
+    banner="#A0001C",
     window=WindowColours(
         window="#FFFFFF", window_text="#000000", base="#FFFFFF", alternate_base="#F0F0F0", text="#000000",
-        button="#F0F0F0", button_text="#000000", highlight="#004488", highlighted_text="#FFFFFF",
-        tooltip_base="#FFFFFF", tooltip_text="#000000", disabled_text="#5E5E5E", link="#004488",
-        placeholder="#5E5E5E",
+        button="#F0F0F0", button_text="#000000", highlight="#014F7D", highlighted_text="#FFFFFF",
+        tooltip_base="#FFFFFF", tooltip_text="#000000", disabled_text="#4F4F4F", link="#014F7D",
+        placeholder="#4F4F4F",
     ),
+    line_weight=2.0,
+    point_scale=1.4,
+    indicator_outline="#000000",
 )
 
 THEMES: dict[str, Theme] = {LIGHT.name: LIGHT, DARK.name: DARK, PROJECTOR.name: PROJECTOR}

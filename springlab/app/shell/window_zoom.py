@@ -11,8 +11,10 @@ from __future__ import annotations
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QObject, QSize, Qt
 from PySide6.QtGui import QFont, QPen
-from PySide6.QtWidgets import QApplication, QMainWindow
+from PySide6.QtWidgets import QApplication, QMainWindow, QTabBar
 
+from springlab.app.drawing.bounded_curve import BoundedCurve
+from springlab.app.drawing.curve_bundle import CurveBundle
 from springlab.app.drawing.plot_style import QWIDGETSIZE_MAX, apply_font_size
 from springlab.app.shell.workspaces import (
     LEFT_MAX_SHARE,
@@ -83,7 +85,7 @@ class WindowZoom(QObject):
         slack = 12  # minimums that follow the zoom on a later layout pass (status lines, spin boxes)
         if need.width() > window.width() - slack or need.height() > window.height() - slack:
             return False
-        if scrolls_sideways(window):  # a control cut at the dock's edge
+        if scrolls_sideways(window) or elided_tabs(window):  # a control cut at the dock's edge, a tab's title
             return False
         if window.workspace is None:
             return True
@@ -189,7 +191,7 @@ class WindowZoom(QObject):
 
     # -- plot items -------------------------------------------------------
     def scale_plot_items(self) -> None:
-        """Pens, symbols and legends of every plot in the window at the presentation zoom.
+        """Pens, symbols and legends of every plot in the window at the presentation zoom and the theme's weight.
 
         Each item keeps the size its owner last gave it as its base, so a
         theme change or a restyle that sets a new pen is scaled from there.
@@ -198,23 +200,41 @@ class WindowZoom(QObject):
         """
         window = self._window
         zoom = self.shown or 1.0
-        if zoom == 1.0 and not self._items_scaled:
+        theme = window.theme
+        points = zoom * theme.point_scale
+        plain = zoom == 1.0 and points == 1.0 and theme.line_weight == 1.0
+        if plain and not self._items_scaled:
             return
-        self._items_scaled = zoom != 1.0
+        self._items_scaled = not plain
         skip = {id(getattr(window.phase_plot, "field", None))}
         for plot in window.findChildren(pg.PlotWidget):
             item = plot.getPlotItem()
             for child in item.items:
+                if isinstance(child, (BoundedCurve, CurveBundle)):
+                    child.set_weight(theme.line_weight)  # heavier in one-pixel passes: the field too
                 if id(child) not in skip:
-                    _scale_item(child, zoom)
+                    _scale_item(child, zoom, points)
             legend = item.legend
             owner = plot.parentWidget()
             if legend is not None and not hasattr(owner, "set_font_size"):  # such panels size their own legends
                 legend.setScale(zoom ** 0.5)  # a legend grows more slowly than the text: it must not cover curves
 
 
-def _scale_item(item, zoom: float) -> None:
-    """One plot item's pen width and symbol size at ``zoom`` times the base its owner set."""
+def elided_tabs(window: QMainWindow) -> list[str]:
+    """The titles of the tabs on screen narrower than their text (elided, or scrolled out of their bar)."""
+    found = []
+    for bar in window.findChildren(QTabBar):
+        if not bar.isVisible() or bar.visibleRegion().isEmpty():
+            continue
+        for index in range(bar.count()):
+            tab = bar.tabRect(index)
+            if tab.width() + 1 < bar.tabSizeHint(index).width() or not bar.rect().contains(tab):
+                found.append(bar.tabText(index))
+    return found
+
+
+def _scale_item(item, zoom: float, points: float) -> None:
+    """One plot item's pen width at ``zoom`` and symbol size at ``points`` times the base its owner set."""
     if isinstance(item, pg.PlotDataItem):
         pen = item.opts.get("pen")
         if pen is not None:
@@ -224,11 +244,11 @@ def _scale_item(item, zoom: float) -> None:
                 pen.setWidthF(width)
                 item.setPen(pen)
         if item.opts.get("symbol") is not None:
-            size = _based(item, "_zoom_symbol", float(item.opts.get("symbolSize", 10)), zoom)
+            size = _based(item, "_zoom_symbol", float(item.opts.get("symbolSize", 10)), points)
             if size is not None:
                 item.setSymbolSize(size)
     elif isinstance(item, pg.ScatterPlotItem):
-        size = _based(item, "_zoom_symbol", float(item.opts.get("size", 7)), zoom)
+        size = _based(item, "_zoom_symbol", float(item.opts.get("size", 7)), points)
         if size is not None:
             item.setSize(size)
     elif isinstance(item, pg.InfiniteLine):

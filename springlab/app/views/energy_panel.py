@@ -36,6 +36,7 @@ from springlab.app.drawing.plot_style import (
 )
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
+from springlab.app.views.phase_legend import LegendEntry, PhaseLegend
 from springlab.model import EnergyBudget, Oscillator, Solution, energy_budget
 
 __all__ = ["EnergyPanel", "TERMS", "style_legend", "energy_cost", "EnergyView", "energy_view"]
@@ -48,11 +49,8 @@ BARS_HEIGHT_SHARE = 0.35
 BARS_MIN_HEIGHT = 120
 #: The bar chart's y label, in full and short (for a plot too short to hold the full one).
 BARS_LABELS = ("Energy E [J]", "E [J]")
-#: Where the legend sits in the curves' plot, from its top left [px].
-LEGEND_OFFSET = (60, 4)
-
-#: Least and most of the curves' plot height kept above the data for the legend.
-LEGEND_SHARE = (0.15, 0.6)
+#: Least and most of the curves' plot height kept above the data (the legend is above the plot).
+LEGEND_SHARE = (0.05, 0.05)
 #: Room between the legend's bottom and the highest curve [px].
 LEGEND_GAP_PX = 6
 #: Cost per sample of a budget with formula laws, relative to the lesson's laws
@@ -147,9 +145,8 @@ class EnergyPanel(QWidget):
         configure_plot(self.plot, "energy_plot", "Time t [s]", "Energy E [J]")
         self.plot.setToolTip("Kinetic, potential and total energy of the main trajectory, and the work done by "
                              "damping and driving. Drag to pan, wheel to zoom.")
-        self.legend = self.plot.getPlotItem().addLegend(offset=LEGEND_OFFSET, labelTextSize="9pt", colCount=3)
-        self.legend.layout.setVerticalSpacing(0)  # one column of five rows in a narrow dock: as short as it reads
-        self.legend.layout.setContentsMargins(4, 2, 4, 2)
+        # In the plot's title row, wrapped to its width: it never covers a curve, and grows with the zoom.
+        self.legend = self.plot.overlay_legend = PhaseLegend(self.plot.getPlotItem())
         view = self.plot.getPlotItem().getViewBox()
         self.curves: dict[str, ScreenCurve] = {}
         for key, name, _ in TERMS:
@@ -198,7 +195,8 @@ class EnergyPanel(QWidget):
         for key, curve in self.curves.items():
             style = Qt.PenStyle.DashLine if key in ("dissipated", "driving_work") else Qt.PenStyle.SolidLine
             curve.setPen(pg.mkPen(colours[key], width=1, style=style))
-        style_legend(self.legend, theme)
+        self.legend.set_theme(theme)
+        self.legend.set_entries([LegendEntry(name, self.curves[key].opts["pen"]) for key, name, _ in TERMS])
         self.cursor.setPen(pg.mkPen(theme.foreground, width=2))
         self.zero_line.setPen(pg.mkPen(theme.foreground, width=1))
         self.bars.setOpts(brushes=[pg.mkBrush(colours[key]) for key, _, _ in TERMS],
@@ -208,12 +206,11 @@ class EnergyPanel(QWidget):
     def set_font_size(self, point_size: float) -> None:
         for plot in (self.plot, self.bars_plot):
             apply_font_size(plot, point_size)
-        self._fit_legend()
         self._fit_bars_label()
         self._show_fitted()
 
     def resizeEvent(self, event) -> None:
-        """The bars beside the curves in a wide panel, under them in a narrow one; the legend wraps to fit."""
+        """The bars beside the curves in a wide panel, under them in a narrow one."""
         super().resizeEvent(event)
         layout = self.layout()
         beside = self.width() >= BESIDE_MIN_WIDTH
@@ -229,7 +226,6 @@ class EnergyPanel(QWidget):
                 self.bars_plot.setMaximumWidth(QWIDGETSIZE_MAX)
         if not beside:
             self.bars_plot.setFixedHeight(int(max(BARS_HEIGHT_SHARE * self.height(), BARS_MIN_HEIGHT)))
-        self._fit_legend()
         self._fit_bars_label()
         self._show_fitted()
 
@@ -245,15 +241,6 @@ class EnergyPanel(QWidget):
         wide = drawn * metrics.horizontalAdvance(BARS_LABELS[0]) / max(metrics.horizontalAdvance(axis.labelText), 1)
         label_axes(self.bars_plot, "", BARS_LABELS[0] if wide <= item.getViewBox().height() else BARS_LABELS[1])
 
-    def _fit_legend(self) -> None:
-        """As many legend columns (at most three) as fit beside the legend's offset in the curves' plot."""
-        room = self.plot.width() - self.plot.getPlotItem().getAxis("left").width() - LEGEND_OFFSET[0] - 8
-        for columns in (3, 2, 1):
-            if self.legend.columnCount != columns:
-                self.legend.setColumnCount(columns)
-            self.legend.layout.activate()
-            if self.legend.layout.preferredWidth() <= room:
-                break
 
     @property
     def pending(self) -> bool:

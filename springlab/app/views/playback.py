@@ -14,7 +14,7 @@ import time
 from collections.abc import Callable
 
 import pyqtgraph as pg
-from PySide6.QtCore import QObject, Qt, QTimer, Signal
+from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QBrush, QColor, QPen, QPixmapCache
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -324,7 +324,7 @@ class PlaybackControls(QWidget):
         self.slider.valueChanged.connect(self._slider_moved)
         self.time_label = QLabel(self)
         self.time_label.setObjectName("playback_time")
-        self.time_label.setMinimumWidth(self.fontMetrics().horizontalAdvance("t = 000.00 s of 000.00 s"))
+        self._size_time_label()
         layout = QGridLayout(self)
         layout.setContentsMargins(4, 2, 4, 2)
         layout.addWidget(self.play_button, 0, 0)
@@ -343,6 +343,15 @@ class PlaybackControls(QWidget):
         clock.speedChanged.connect(self._show_speed)
         self._show_playing(clock.playing)
         self.show_time(clock.t)
+
+    def _size_time_label(self) -> None:
+        """The time label as wide as its longest text in the present font (the presentation zoom)."""
+        self.time_label.setMinimumWidth(self.fontMetrics().horizontalAdvance("t = 000.00 s of 000.00 s"))
+
+    def changeEvent(self, event) -> None:
+        super().changeEvent(event)
+        if event.type() == QEvent.Type.FontChange:
+            self._size_time_label()
 
     def _show_playing(self, playing: bool) -> None:
         pixmap = QStyle.StandardPixmap.SP_MediaPause if playing else QStyle.StandardPixmap.SP_MediaPlay

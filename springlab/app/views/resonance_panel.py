@@ -19,15 +19,18 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QSignalBlocker, Qt, QTimer
 from PySide6.QtGui import QFont, QFontMetrics, QTextOption
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QProgressBar, QPushButton, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QHBoxLayout, QProgressBar, QPushButton, QVBoxLayout, QWidget
 
 from springlab.app.compute.background import BackgroundRunner, JobContext
 from springlab.app.compute.panel_jobs import PENDING_OPACITY
+from springlab.app.drawing.axis_titles import AxisTitles
 from springlab.app.drawing.marked_curve import MarkedCurve
 from springlab.app.drawing.plot_style import apply_theme, configure_plot, top_above_legend
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.simulation import SimulationState
 from springlab.app.state.specs import SPECS
+from springlab.app.views.phase_legend import LegendEntry, PhaseLegend
+from springlab.app.views.status_label import StatusLabel
 from springlab.model import Oscillator, frequency_response
 
 __all__ = ["ResonancePanel", "Sweeps", "sweeps", "sweep_both_ways", "has_driving", "SWEEP_POINTS", "NO_DRIVING"]
@@ -53,8 +56,8 @@ PHASE_TICK_LINES = 7
 PHASE_PADDING = 0.1
 #: Room between the legend's bottom and the highest point of the curves [px].
 LEGEND_GAP_PX = 8
-#: Least and most of the amplitude plot's height kept above the curves for the legend.
-LEGEND_SHARE = (0.1, 0.45)
+#: Least and most of the amplitude plot's height kept above the curves (the legend is above the plot).
+LEGEND_SHARE = (0.05, 0.05)
 #: Pen widths of the closed-form curve and of the sweeps at zoom 1 [px].
 ANALYTIC_WIDTH = 3
 SWEEP_WIDTH = 2
@@ -154,7 +157,8 @@ class ResonancePanel(QWidget):
         configure_plot(self.plot, "resonance_plot", "Driving frequency ω [rad/s]", "Amplitude X [m]")
         self.plot.setToolTip("Steady-state amplitude (above) and phase lag (below) against driving frequency. "
                              "Drag the line to change ω.")
-        self.legend = self.plot.getPlotItem().addLegend(offset=(-10, 10))
+        # In the amplitude plot's title row: it never covers a curve or the ω line, and grows with the zoom.
+        self.legend = self.plot.overlay_legend = PhaseLegend(self.plot.getPlotItem())
         self.analytic = MarkedCurve()
         self.up = MarkedCurve(symbol="t1", symbolSize=6)
         self.down = MarkedCurve(symbol="t", symbolSize=6)
@@ -199,7 +203,7 @@ class ResonancePanel(QWidget):
         self.cancel_button.setToolTip("Stop the running sweep")
         self.cancel_button.setVisible(False)
         self.cancel_button.clicked.connect(self.cancel)
-        self.status = QLabel(self)
+        self.status = StatusLabel(self)
         self.status.setObjectName("resonance_status")
         # The status has a line of its own, the full width, so it wraps into a few lines rather than a
         # column of single words. Nothing below may resize the plot while a sweep starts or ends (a
@@ -238,6 +242,7 @@ class ResonancePanel(QWidget):
         self.phase_plot.setObjectName("resonance_phase_plot")
         self.phase_plot.setLabel("bottom", "Driving frequency ω [rad/s]")
         self.phase_plot.setLabel("left", "Lag φ [°]")  # short: the plot is a third of the height
+        AxisTitles(self.phase_plot)  # "φ [°]" where even that is longer than the axis
         self.phase_plot.showGrid(x=True, y=True, alpha=0.25)
         self.phase_plot.hideButtons()
         self.phase_plot.setMouseEnabled(x=True, y=False)
@@ -274,7 +279,9 @@ class ResonancePanel(QWidget):
         self.marker.setHoverPen(pg.mkPen(theme.banner, width=3))
         self.phase_marker.setHoverPen(pg.mkPen(theme.banner, width=3))
         self.hint.setColor(theme.foreground)
-        self.legend.setLabelTextColor(theme.foreground)
+        self.legend.set_theme(theme)
+        self._listed = None  # the samples take the new pens
+        self._sync_legend()
         for name in ("bottom", "left"):
             axis = self.phase_plot.getAxis(name)
             axis.setPen(theme.foreground)
@@ -467,10 +474,7 @@ class ResonancePanel(QWidget):
         if drawn == self._listed:
             return
         self._listed = drawn
-        self.legend.clear()
-        for curve in drawn:
-            self.legend.addItem(curve, self._names[curve])
-        self.legend.setVisible(bool(drawn))
+        self.legend.set_entries([LegendEntry(self._names[curve], pg.mkPen(curve.opts["pen"])) for curve in drawn])
 
     def _place_hint(self, *_args) -> None:
         """Keep the no-driving hint in the middle of the plot area, wrapped to its width."""

@@ -33,8 +33,8 @@ __all__ = ["SeedPanel"]
 COLUMNS = ("", "x₀ [m]", "v₀ [m/s]", "direction", "stopped")
 #: The column that says why each trajectory stopped.
 STOPPED_COLUMN = COLUMNS.index("stopped")
-#: Rows of the table always in view, at every zoom: past them the dock scrolls, not the table away.
-LEAST_ROWS = 1
+#: Rows of the table always in view, at every zoom (a class's three seeds): past them the table scrolls.
+LEAST_ROWS = 3
 
 
 def _swatch(colour: QColor) -> QIcon:
