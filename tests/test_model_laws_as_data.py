@@ -196,7 +196,7 @@ def test_a_thousand_new_laws_keep_memory_flat(tmp_path):
 def _numba_cache_of_kernels() -> str:
     from springlab import jit_cache
 
-    return jit_cache.choice().path or ""
+    return str(jit_cache.choose().path or "")
 
 
 def _files_under(folder: str) -> list[str]:
