@@ -3,7 +3,9 @@
 numba caches every ``cache=True`` function in ``NUMBA_CACHE_DIR`` if set, else
 next to its module (``__pycache__``), else in the user's cache directory; when
 none of them can be written (a read-only install on a machine whose home is
-read-only too) it raises ``RuntimeError`` when the kernels are defined.
+read-only too) ``cache=True`` would raise ``RuntimeError`` when the kernels
+are defined, so they are defined with ``cache=NUMBA_CAN_CACHE`` and then
+compile in each process instead.
 ``choose()`` finds the place numba will use, and, when there is none, a
 private per-user folder in the temporary directory; it changes nothing.
 SpringLab's own entry point (:mod:`springlab.__main__`) acts on that choice
@@ -20,7 +22,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["CacheChoice", "choose", "describe", "will_compile"]
+__all__ = ["CacheChoice", "choose", "describe", "will_compile", "NUMBA_CAN_CACHE", "numba_can_cache"]
 
 #: The package folders that hold ``cache=True`` functions.
 _PACKAGE = Path(__file__).resolve().parent
@@ -82,30 +84,46 @@ def _private_temporary_dir() -> tuple[Path | None, str]:
     return (None, problem) if problem else (path, "")
 
 
+def numba_can_cache() -> bool:
+    """True when numba's own rules find a writable cache folder (so ``cache=True`` kernels can be defined).
+
+    False on a read-only install whose home is read-only too: the kernels are
+    then compiled in each process instead of raising when they are defined.
+    """
+    return _numba_own_choice()[0] is not None
+
+
 def choose() -> CacheChoice:
     """Where compiled kernels can be cached in this environment, and why there if it is not numba's default.
 
     Creates the private temporary folder when it is the only choice (so it
     can be checked); sets nothing.
     """
+    own, problems = _numba_own_choice()
+    if own is not None:
+        return own
+    folder, why_not = _private_temporary_dir()
+    if folder is not None:
+        return CacheChoice("temporary", str(folder), "; ".join(problems))
+    return CacheChoice("none", None, "; ".join([*problems, why_not]))
+
+
+def _numba_own_choice() -> tuple[CacheChoice | None, list[str]]:
+    """The folder numba's own rules will cache in, or None and why each place cannot be written."""
     problems = []
     given = os.environ.get("NUMBA_CACHE_DIR")
     if given:
         problem = _problem(Path(given))
         if not problem:
-            return CacheChoice("NUMBA_CACHE_DIR", given)
+            return CacheChoice("NUMBA_CACHE_DIR", given), []
         problems.append(f"NUMBA_CACHE_DIR {problem}")
     in_tree = [_problem(folder / "__pycache__") for folder in _MODULE_DIRS]
     if not any(in_tree):
-        return CacheChoice("in-tree", str(_MODULE_DIRS[0] / "__pycache__"), "; ".join(problems))
+        return CacheChoice("in-tree", str(_MODULE_DIRS[0] / "__pycache__"), "; ".join(problems)), []
     user = _user_cache_dir()
     if not (user_problem := _problem(user)):
-        return CacheChoice("user", str(user), "; ".join([*problems, *filter(None, in_tree)]))
-    problems += [*filter(None, in_tree), user_problem]
-    folder, why_not = _private_temporary_dir()
-    if folder is not None:
-        return CacheChoice("temporary", str(folder), "; ".join(problems))
-    return CacheChoice("none", None, "; ".join([*problems, why_not]))
+        return CacheChoice("user", str(user), "; ".join([*problems, *filter(None, in_tree)])), []
+    return None, [*problems, *filter(None, in_tree), user_problem]
 
 
 def describe() -> str:
@@ -136,3 +154,6 @@ def will_compile(dispatcher: object) -> bool:
     except Exception:  # an unreadable index: numba compiles, as it would
         return True
 
+
+#: Read once, when the kernels' modules are first imported: ``njit(cache=NUMBA_CAN_CACHE)``.
+NUMBA_CAN_CACHE = numba_can_cache()

@@ -29,6 +29,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from springlab.jit_cache import NUMBA_CAN_CACHE
+
 from . import kernels
 from .checks import check_finite
 from .equilibria import _jacobians
@@ -171,7 +173,7 @@ def _run_jobs(jobs: list[Callable[[Callable[[float], None]], object]], total: fl
 
 
 # -- kernels -----------------------------------------------------------------------------------------------------
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, nogil=True, error_model="numpy")
 def _benettin(index, law, state, dt, every, r_from, r_to, d0, logs):
     """Records ``r_from`` to ``r_to`` of a trajectory and a companion ``d0`` away, renormalised after each.
 
@@ -209,7 +211,7 @@ def _benettin(index, law, state, dt, every, r_from, r_to, d0, logs):
     return r_to
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=NUMBA_CAN_CACHE, nogil=True)
 def _components(keys):
     """Rows of ``keys`` (cells visited by each trajectory) joined when they share a cell: a component per row.
 

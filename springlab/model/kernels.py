@@ -29,6 +29,8 @@ from llvmlite import ir
 from numba import njit, types
 from numba.extending import intrinsic, overload
 
+from springlab.jit_cache import NUMBA_CAN_CACHE
+
 from .registers import INV_M as _INV_M
 from .registers import OMEGA as _OMEGA
 from .registers import A as _A
@@ -110,7 +112,7 @@ def _forcing(t, s, c, law):
     return native
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, nogil=True, error_model="numpy")
 def evaluate(address, registers, a, b, c, out):
     """``out[p] = law(a[p], b[p], c[p], registers)`` for the native law function at ``address``.
 
@@ -122,7 +124,7 @@ def evaluate(address, registers, a, b, c, out):
         out[p] = _call_law(address, a[p], b[p], c[p], pointer)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, inline="always", error_model="numpy")
 def table_row(index, law, table, row, t, t1, dt, s, c, s1, c1, sin_half, cos_half):
     """F at the start (t), middle and end (t1) of one step into ``table[row]``, as scheme ``index`` uses them.
 
@@ -139,7 +141,7 @@ def table_row(index, law, table, row, t, t1, dt, s, c, s1, c1, sin_half, cos_hal
         table[row, 2] = forcing(t1, s1, c1, law) if index == 3 else f0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, error_model="numpy")
 def driving_table(index, law, t0, dt, i_from, i_to, table):
     """F at the start, middle and end of steps ``i_from`` to ``i_to``, into rows of ``table``.
 
@@ -167,14 +169,14 @@ def driving_table(index, law, t0, dt, i_from, i_to, table):
         c = c_next
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, inline="always", error_model="numpy")
 def euler_step(x, v, dt, f0, fh, f1, law):
     """Explicit Euler: both updates use the derivatives at the start."""
     a = acceleration(x, v, f0, law)
     return x + v * dt, v + a * dt
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, inline="always", error_model="numpy")
 def euler_cromer_step(x, v, dt, f0, fh, f1, law):
     """The lesson's ``euler_cromer``: an Euler step to a mid state, then the
     velocity is updated with the acceleration of that mid state at t_n."""
@@ -185,7 +187,7 @@ def euler_cromer_step(x, v, dt, f0, fh, f1, law):
     return x_mid, v + a_mid * dt
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, inline="always", error_model="numpy")
 def rk2_step(x, v, dt, f0, fh, f1, law):
     """Explicit midpoint rule (second-order Runge-Kutta)."""
     a1 = acceleration(x, v, f0, law)
@@ -195,7 +197,7 @@ def rk2_step(x, v, dt, f0, fh, f1, law):
     return x + dt * v_mid, v + dt * a2
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, inline="always", error_model="numpy")
 def rk4_step(x, v, dt, f0, fh, f1, law):
     """Classical fourth-order Runge-Kutta."""
     h = 0.5 * dt
@@ -214,7 +216,7 @@ def rk4_step(x, v, dt, f0, fh, f1, law):
     )
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, inline="always", error_model="numpy")
 def step(index, x, v, dt, f0, fh, f1, law):
     """Dispatch to the step of scheme number ``index`` (see ``schemes.SCHEMES``)."""
     if index == 0:
@@ -226,7 +228,7 @@ def step(index, x, v, dt, f0, fh, f1, law):
     return rk4_step(x, v, dt, f0, fh, f1, law)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, inline="always", error_model="numpy")
 def own_law(law):
     """A private copy of the law's registers, which a sweep writes: one per running loop."""
     return (law[0].copy(), law[1], law[2])
@@ -236,7 +238,7 @@ def own_law(law):
 BLOCK = 4096
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, nogil=True, error_model="numpy")
 def integrate(index, law, x0s, v0s, t0, dt, n, box, i_from, i_to, ts, xs, vs, counts, status):
     """Steps ``i_from`` to ``i_to`` (of ``n``) of every running (x0s[j], v0s[j]) into rows of ``xs``/``vs``.
 
@@ -284,7 +286,7 @@ def integrate(index, law, x0s, v0s, t0, dt, n, box, i_from, i_to, ts, xs, vs, co
                 status[j] = STATUS_COMPLETE
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, error_model="numpy")
 def period_table(index, law, dt, steps_per_period, table):
     """F at the start, middle and end of each step of one driving period, at t = (i mod steps)·dt."""
     w = law[0][_OMEGA]
@@ -296,7 +298,7 @@ def period_table(index, law, dt, steps_per_period, table):
                   cos_half)
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, nogil=True, error_model="numpy")
 def sweep(index, law, slot, values, steps, transient_periods, measure_periods, position, state, budget,
           amplitudes, finals):
     """Steady-state amplitude at each value of one register, continuing state from one value to the next.
@@ -368,7 +370,7 @@ def sweep(index, law, slot, values, steps, transient_periods, measure_periods, p
     return True
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, nogil=True, error_model="numpy")
 def strobe(index, law, xs, vs, status, t0, dt, every, r_from, r_to, skip, out_x, out_v):
     """Stroboscopic samples: every ``every`` steps, the state of each running trajectory.
 

@@ -15,10 +15,12 @@ import math
 import numpy as np
 from numba import njit
 
+from springlab.jit_cache import NUMBA_CAN_CACHE
+
 __all__ = ["field_segments", "grid_centres"]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=NUMBA_CAN_CACHE, error_model="numpy")
 def _segments(xs, ys, u, a, px, py, length_px, scaled, out_x, out_y):
     """Endpoints of segments centred on the grid (xs[i], ys[j]) along (u, a)[j, i] seen on screen.
 

@@ -15,10 +15,12 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from springlab.jit_cache import NUMBA_CAN_CACHE
+
 __all__ = ["thin_indices", "column_extrema_indices"]
 
 
-@njit(cache=True)
+@njit(cache=NUMBA_CAN_CACHE)
 def _greedy(x, y, inv_px, inv_py, min_px):
     n = x.shape[0]
     keep = np.empty(n, dtype=np.int64)
@@ -54,7 +56,7 @@ def _greedy(x, y, inv_px, inv_py, min_px):
     return keep[:count]
 
 
-@njit(cache=True)
+@njit(cache=NUMBA_CAN_CACHE)
 def _m4(t, y, inv_pt):
     n = t.shape[0]
     keep = np.empty(n, dtype=np.int64)
