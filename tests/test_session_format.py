@@ -135,14 +135,14 @@ def test_each_broken_file_gives_one_clear_error(name):
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_each_message_reads_well(name):
-    """Proofread: no doubled word, no number of dozens of digits, none of Python's own advice."""
+    """Proofread: no doubled word, no number longer than a float's every digit, none of Python's own advice."""
     with pytest.raises(SessionError) as caught:
         read_session(CORPUS / name, APP_LIMITS)
     message = str(caught.value)
     words = re.findall(r"[A-Za-z]+", re.sub(r'"[^"]*"', '""', message))  # the file's own text aside
     doubled = [a for a, b in itertools.pairwise(words) if a.lower() == b.lower() and len(a) > 1]
     assert not doubled, f"doubled word in {message!r}"
-    assert not re.search(r"\d{16,}", message.replace(",", "")), message
+    assert not re.search(r"\d{18,}", message.replace(",", "")), message  # a float's shortest form has <= 17
     assert "sys." not in message and "set_int_max_str_digits" not in message
 
 
