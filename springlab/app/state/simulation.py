@@ -95,6 +95,8 @@ class SimulationState(QObject):
         self._session = SessionState(preset.oscillator, preset.run, preset=preset.name)
         self._dropped: dict[str, float] = {}
         self._ids = itertools.count(1)
+        #: Incremented on every stored change: results say which state they were computed for.
+        self.version = 0
         self.undo_stack = QUndoStack(self)
         self.undo_stack.setUndoLimit(UNDO_LIMIT)
 
@@ -234,6 +236,7 @@ class SimulationState(QObject):
         value = from_session(session, self.new_seed_id)
         self._validated_run(value.run)
         before, self._session = self._session, value
+        self.version += 1
         self.restored.emit(value)  # the look and the views first, so the new motion is drawn into them
         self.changed.emit()
         self.edited.emit(changed_fields(before, value) | {"oscillator", "run"})
@@ -255,6 +258,8 @@ class SimulationState(QObject):
         """Make ``after`` the value; ``changed`` if the motion must be computed again, ``edited`` with the fields."""
         fields = changed_fields(self._session, after)
         self._session = after
+        if fields:
+            self.version += 1
         if always_changed or "oscillator" in fields or "run" in fields:
             self.changed.emit()
         if fields:

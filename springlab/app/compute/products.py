@@ -1,0 +1,65 @@
+"""What the window computes, declared once: each product is a pure function of the state fields it reads.
+
+A ``Product`` names the ``SessionState`` fields it reads (the engine
+recomputes it when one of them changes), how to compute it from the state
+value and the view's own input (a plot's visible region, a panel's grid),
+and where it runs: on the GUI thread when cheap, else in the engine's
+shared background pool. ``compute`` returns plain data (numpy arrays,
+frozen dataclasses), never a Qt object, so it may run in any thread.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Literal
+
+__all__ = ["Product", "product", "Progress", "Result", "INLINE_COST"]
+
+#: Reports the fraction done (0-1); raises the model's ``CancelledError`` once a newer request replaced this one.
+Progress = Callable[[float], None]
+#: Most work (in samples touched, weighted by the product) a product may do on the GUI thread:
+#: about 5 ms, so a change stays far inside the 250 ms redraw budget with every panel open.
+INLINE_COST = 50_000
+
+
+@dataclass(frozen=True, eq=False)
+class Product:
+    """One thing the window shows, declared as data: what it reads, how it is made, where it runs.
+
+    ``cost`` is "inline" (always on the GUI thread, before the change's
+    event-loop turn ends), "background" (always in the pool) or a function
+    ``(doc, view) -> float`` of the work in ``INLINE_COST`` units, so a
+    short run draws at once and a long one goes to the pool.
+    """
+
+    name: str
+    reads: tuple[str, ...]
+    compute: Callable[[Any, Any, Progress], object]
+    cost: Literal["inline", "background"] | Callable[[Any, Any], float] = "inline"
+
+    def runs_inline(self, doc: Any, view: Any) -> bool:
+        if self.cost == "inline":
+            return True
+        if self.cost == "background":
+            return False
+        return self.cost(doc, view) <= INLINE_COST
+
+
+def product(*, reads: tuple[str, ...], cost: Literal["inline", "background"] | Callable[[Any, Any], float]
+            = "inline", name: str | None = None) -> Callable[[Callable[[Any, Any, Progress], object]], Product]:
+    """Declare the decorated ``compute(doc, view, progress)`` as a ``Product`` named after it."""
+    def declare(compute: Callable[[Any, Any, Progress], object]) -> Product:
+        return Product(name or compute.__name__, tuple(reads), compute, cost)
+
+    return declare
+
+
+@dataclass(frozen=True, eq=False)
+class Result:
+    """A product's value and the state version (and view input) it was computed for."""
+
+    name: str
+    version: int
+    view: Any
+    value: Any
