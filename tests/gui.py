@@ -19,7 +19,7 @@ configure_pyqtgraph()  # the app's own drawing options (antialiasing), as in the
 
 def settle(qtbot, win, timeout: int = 5000) -> None:
     """Wait until the window has drawn every change asked of it."""
-    qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=timeout)
+    qtbot.waitUntil(lambda: not win.engine.busy, timeout=timeout)
 
 
 def shown_window(qtbot) -> MainWindow:

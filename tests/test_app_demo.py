@@ -28,7 +28,7 @@ def window(qtbot):
 
 def settle(qtbot, win) -> None:
     demo = win.demo  # long cases are computed in the panels' workers: wait for those too
-    qtbot.waitUntil(lambda: not (win.scheduler.pending or demo.comparison.pending or demo.energy.pending),
+    qtbot.waitUntil(lambda: not (win.engine.busy or demo.comparison.pending or demo.energy.pending),
                     timeout=10000)
 
 
@@ -408,12 +408,12 @@ def test_frames_move_items_and_never_simulate(qtbot, window, monkeypatch):
         original = module.simulate
         monkeypatch.setattr(module, "simulate", lambda *a, _f=original, **k: calls.append(1) or _f(*a, **k))
     show_dock(qtbot, window, window.demo.animation_dock)
-    frames = window.scheduler.frames
+    frames = window.engine.computed["frame"]
     clock = window.demo.clock
     clock.play()
     qtbot.waitUntil(lambda: clock.ticks >= 10, timeout=5000)
     clock.pause()
-    assert calls == [] and window.scheduler.frames == frames
+    assert calls == [] and window.engine.computed["frame"] == frames
 
 
 def test_the_docks_do_not_widen_the_window(qtbot, window):

@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 from springlab.app import MainWindow
-from springlab.app.compute.redraw import RedrawScheduler
 from springlab.app.drawing.polyline import _greedy, thin_indices
 from springlab.app.views.readout import describe
 from springlab.model import simulate
@@ -37,12 +36,12 @@ def assert_shows(win, expected) -> None:
 def test_the_window_paints_first_and_draws_the_curves_on_the_next_turn(qtbot):
     win = MainWindow(paint_first=True)
     qtbot.addWidget(win)
-    assert win.solution is None and win.scheduler.held and win.scheduler.frames == 0
+    assert win.solution is None and win.engine.held and win.engine.computed["frame"] == 0
     assert len(win.time_plot.curve.samples[0]) == 0
     assert win.readout.labels["omega0"].text() == describe(win.state.oscillator)["omega0"]  # needs no simulation
     with qtbot.waitSignal(win.first_drawn, timeout=10_000):
         win.show()
-    assert win.solution is not None and not win.scheduler.held and win.scheduler.frames == 1
+    assert win.solution is not None and not win.engine.held and win.engine.computed["frame"] == 1
     assert_shows(win, model_of(win))
 
 
@@ -51,11 +50,11 @@ def test_changes_before_the_first_paint_are_drawn_once_in_their_newest_state(qtb
     qtbot.addWidget(win)
     win.state.set_value("b", 0.5)
     win.state.set_value("k", 2.0)
-    assert win.solution is None and win.scheduler.frames == 0
+    assert win.solution is None and win.engine.computed["frame"] == 0
     win.show()
     qtbot.waitUntil(lambda: win.solution is not None, timeout=10_000)
     qtbot.wait(20)
-    assert win.scheduler.frames == 1
+    assert win.engine.computed["frame"] == 1
     assert (win.state.oscillator.b, win.state.oscillator.k) == (0.5, 2.0)
     assert_shows(win, model_of(win))
 
@@ -64,24 +63,8 @@ def test_flush_redraw_draws_a_held_window_that_never_painted(qtbot):
     win = MainWindow(paint_first=True)
     qtbot.addWidget(win)
     win.flush_redraw()
-    assert win.solution is not None and not win.scheduler.held
+    assert win.solution is not None and not win.engine.held
     assert_shows(win, model_of(win))
-
-
-def test_a_held_scheduler_draws_the_requests_as_one_on_release(qtbot):
-    draws = []
-    scheduler = RedrawScheduler(lambda: draws.append(1))
-    scheduler.hold()
-    for _ in range(3):
-        scheduler.request()
-    assert draws == [] and scheduler.pending
-    scheduler.release()
-    assert draws == [1]
-    scheduler.release()  # nothing owed: no draw
-    assert draws == [1]
-    qtbot.waitUntil(lambda: not scheduler.pending, timeout=1000)
-    scheduler.request()  # not held: at once, as before
-    assert draws == [1, 1]
 
 
 @pytest.mark.parametrize("n", [0, 1, 2])

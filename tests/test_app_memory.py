@@ -44,7 +44,7 @@ def test_the_window_releases_memory_only_after_a_quiet_spell_and_off_the_gui_thr
     qtbot.waitExposed(window)
     for b in np.linspace(0.1, 1.0, 10):  # a burst: each redraw starts the wait again (no timing assumed)
         window.state.update(b=float(b))
-        qtbot.waitUntil(lambda: not window.scheduler.pending, timeout=5000)
+        qtbot.waitUntil(lambda: not window.engine.busy, timeout=5000)
         assert trimmer.remaining_ms > 3000
         assert trimmer.releases == 0
     trimmer.set_idle_ms(100)

@@ -244,10 +244,10 @@ def test_a_frame_is_computed_from_the_state_value_alone(qtbot):
 
 def test_every_view_draws_the_same_published_frame(window, qtbot):
     frames = []
-    window.results.ready.connect(frames.append)
+    window.engine.ready.connect(lambda name, result: frames.append(result.value) if name == "frame" else None)
     window.seeds.add(0.5, 0.5)
     window.flush_redraw()
-    frame = window.results.frame
+    frame = window.frame
     assert frames and frames[-1] is frame
     assert window.solution is frame.solution
     assert set(frame.seed_runs) == {seed.id for seed in window.seeds}

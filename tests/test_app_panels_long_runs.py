@@ -321,7 +321,7 @@ def test_with_every_panel_open_a_change_at_the_step_cap_leaves_the_long_work_pen
     qtbot.waitUntil(lambda: all(demo.showing.values()), timeout=5000)
     demo.comparison.set_dt(0.001)
     window.state.update(A=0.5, omega=3.0, t_end=LONG.t_end, dt=LONG.dt)
-    qtbot.waitUntil(lambda: not (window.scheduler.pending or demo.energy.pending or demo.comparison.pending),
+    qtbot.waitUntil(lambda: not (window.engine.busy or demo.energy.pending or demo.comparison.pending),
                     timeout=30000)
     window.state.set_value("b", 0.25)
     assert window.state.steps == MAX_INTERACTIVE_STEPS and len(window.solution) == MAX_INTERACTIVE_STEPS + 1

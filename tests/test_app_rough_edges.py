@@ -116,7 +116,6 @@ def test_outgrown_needs_the_stop_point_inside_the_new_box():
 
 def test_an_escaped_seed_is_run_again_when_the_view_zooms_out(qtbot, window):
     seed, run = escaping_seed(qtbot, window)
-    rerun_when_view_grows(window.phase_plot, lambda: window.seed_runs, window.scheduler.request)
     (x0, x1), (y0, y1) = window.phase_plot.view_limits()
     stop_x, stop_v = run.escaped_at[0]
     assert not (escape_box((x0, x1), (y0, y1))[0] < stop_x < escape_box((x0, x1), (y0, y1))[1]

@@ -279,7 +279,7 @@ def settle(window, budget_s: float = 10.0) -> None:
     """Let the event loop deliver everything queued, including the coalesced redraw."""
     deadline = time.perf_counter() + budget_s
     QApplication.processEvents()
-    while window.scheduler.pending and time.perf_counter() < deadline:
+    while window.engine.busy and time.perf_counter() < deadline:
         QApplication.processEvents()
     QApplication.processEvents()
 
@@ -1066,7 +1066,7 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                     kernels_at_start = kernel_specialisations()
                     measured = True
                 action = student.next_action()
-                frames = window.scheduler.frames
+                frames = window.engine.computed["frame"]
                 began = time.perf_counter()
                 sampler.start_action()
                 description = action()
@@ -1082,8 +1082,8 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                 report.actions += 1
                 if elapsed_ms > report.worst_action_ms:
                     report.worst_action_ms, report.worst_action = elapsed_ms, line
-                if window.scheduler.frames != frames:
-                    report.redraws += window.scheduler.frames - frames
+                if window.engine.computed["frame"] != frames:
+                    report.redraws += window.engine.computed["frame"] - frames
                     if window.last_redraw_ms > report.worst_redraw_ms:
                         report.worst_redraw_ms, report.worst_redraw_action = window.last_redraw_ms, line
                     if window.last_redraw_ms > REDRAW_BUDGET_MS:

@@ -146,7 +146,7 @@ def test_run_settings_and_scheme(qtbot, window):
 
 def test_burst_of_slider_changes_ends_on_the_last_value(qtbot, window):
     slider = window.findChild(QSlider, "slider_b")
-    frames_before = window.scheduler.frames
+    frames_before = window.engine.computed["frame"]
     for position in range(1, 101):
         slider.setValue(position * 10)
     settle(qtbot, window)
@@ -154,13 +154,13 @@ def test_burst_of_slider_changes_ends_on_the_last_value(qtbot, window):
     assert window.state.oscillator.b == pytest.approx(last)
     assert_plots_show(window, expected_solution(window, b=last))
     # The first change drew at once; the other 99 coalesced into one frame.
-    assert window.scheduler.frames - frames_before <= 3
+    assert window.engine.computed["frame"] - frames_before <= 3
 
 
 def test_first_change_draws_at_once(window):
-    frames = window.scheduler.frames
+    frames = window.engine.computed["frame"]
     window.state.set_value("k", 2.0)
-    assert window.scheduler.frames == frames + 1
+    assert window.engine.computed["frame"] == frames + 1
     np.testing.assert_array_equal(window.time_plot.curve.samples[1], expected_solution(window).x)
 
 

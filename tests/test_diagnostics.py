@@ -66,7 +66,7 @@ def test_help_diagnostics_opens_a_non_modal_dialog_with_the_report(qtbot, window
     action.trigger()
     assert window.features["diagnostics"].dialog is dialog, "one dialog per window, raised again"
     window.state.set_value("b", 0.2)  # the window still answers while it is open
-    qtbot.waitUntil(lambda: not window.scheduler.pending, timeout=3000)
+    qtbot.waitUntil(lambda: not window.engine.busy, timeout=3000)
     assert window.state.oscillator.b == 0.2
 
 

@@ -205,7 +205,7 @@ def visible_boxes() -> list[QMessageBox]:
 
 def settle(qtbot, window) -> None:
     qtbot.wait(10)
-    qtbot.waitUntil(lambda: not window.scheduler.pending, timeout=3000)
+    qtbot.waitUntil(lambda: not window.engine.busy, timeout=3000)
 
 
 def snapshot(window):

@@ -28,7 +28,7 @@ configure_pyqtgraph()
 
 
 def settle(qtbot, win) -> None:
-    qtbot.waitUntil(lambda: not win.scheduler.pending, timeout=3000)
+    qtbot.waitUntil(lambda: not win.engine.busy, timeout=3000)
 
 
 def make_window(qtbot, answers=None):
@@ -172,7 +172,7 @@ def corpus_window(qapp, tmp_path_factory):
     assert win.sessions.save_to(folder / "good.springlab.json")
     win.seeds.add(0.75, 0.75)  # unsaved work on top
     win.seeds.select(win.seeds.seeds[0].id)
-    Bot.waitUntil(lambda: not win.scheduler.pending)
+    Bot.waitUntil(lambda: not win.engine.busy)
     yield win, Bot
     win.close()
 

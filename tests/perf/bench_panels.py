@@ -85,10 +85,14 @@ def panels_pending(window) -> bool | None:
     panels = (window, demo.energy, demo.comparison, window.panel("poincare"), window.panel("resonance"))
     states = []
     for panel in panels:
-        source = panel.scheduler if panel is window else panel
-        if not hasattr(source, "pending"):
+        if panel is window:
+            if not hasattr(window, "engine"):
+                return None
+            states.append(window.engine.busy)
+            continue
+        if not hasattr(panel, "pending"):
             return None
-        states.append(source.pending)
+        states.append(panel.pending)
     return any(states)
 
 

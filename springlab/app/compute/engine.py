@@ -20,6 +20,7 @@ first paint comes before its first simulation).
 from __future__ import annotations
 
 import logging
+import time
 from collections import Counter
 from collections.abc import Iterable
 from concurrent.futures import ThreadPoolExecutor
@@ -96,8 +97,8 @@ class Engine(QObject):
     def want(self, name: str, view: Any = None) -> None:
         """Keep ``name`` computed for the current state and ``view`` (a plain value) until ``drop``."""
         slot = self._slot(name)
-        if slot.wanted and _same(slot.view, view) and (slot.token is not None or not (slot.owed or slot.stale)):
-            return  # computing for this state and view already, or its result is current
+        if slot.wanted and _same(slot.view, view) and (slot.token is not None or slot.owed or not slot.stale):
+            return  # computing for this state and view already, asked for, or its result is current
         slot.wanted = True
         if not _same(slot.view, view):
             slot.view = view
@@ -129,6 +130,11 @@ class Engine(QObject):
     def result(self, name: str) -> Result | None:
         """The newest result handed out for ``name`` (possibly of an older state while a newer one computes)."""
         return self._slot(name).result
+
+    def last_seconds(self, name: str) -> float:
+        """How long the newest result of ``name`` took to compute (0 before the first)."""
+        result = self._slot(name).result
+        return result.seconds if result is not None else 0.0
 
     def is_pending(self, name: str) -> bool:
         return self._slot(name).pending
@@ -232,13 +238,14 @@ class Engine(QObject):
         version, request = self._state.version, slot.request
         if product.runs_inline(doc, view):
             self._set_pending(slot, False)
+            started = time.perf_counter()
             try:
                 value = product.compute(doc, view, _no_progress)
             except Exception as error:
                 log.exception("computing %s failed", product.name)
                 self.failed.emit(product.name, _message(error))
                 return
-            self._hand_out(slot, Result(product.name, version, view, value))
+            self._hand_out(slot, Result(product.name, version, view, value, time.perf_counter() - started))
             return
         token = CancelToken()
         slot.token = token
@@ -256,6 +263,7 @@ class Engine(QObject):
                 raise CancelledError("cancelled")
             self._progress.emit(product.name, request, float(fraction))
 
+        started = time.perf_counter()
         try:
             with cancellable(token, progress=progress):
                 value = product.compute(doc, view, progress)
@@ -267,7 +275,8 @@ class Engine(QObject):
                 self._finished.emit(product.name, request, None, _message(error))
             return
         if not token.cancelled:
-            self._finished.emit(product.name, request, Result(product.name, version, view, value), None)
+            result = Result(product.name, version, view, value, time.perf_counter() - started)
+            self._finished.emit(product.name, request, result, None)
 
     def _deliver(self, name: str, request: int, result: Result | None, error: str | None) -> None:
         slot = self._slots[name]

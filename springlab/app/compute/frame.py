@@ -1,12 +1,12 @@
-"""One state turned into what the window draws: the main run, the seeds' runs and what goes with them.
+"""One state turned into what the main plots draw: the main run, the seeds' runs and what goes with them.
 
-``compute_frame`` is the one compute path of a redraw: it reads only the
-``SessionState`` value (never a widget) and returns a ``Frame``, which
-``Results`` hands to every view that subscribes. The work is bounded (the
-state allows at most ``MAX_INTERACTIVE_STEPS`` per run and the seeds share
-``SEED_SAMPLE_BUDGET``), so a frame takes milliseconds on the GUI thread;
-the panels' long work (sweeps, sections, diagrams) goes to their own
-background workers through ``PanelJobs``, newest job winning.
+The ``frame`` product reads only the ``SessionState`` value (never a widget)
+and the escape box the seeds stop at, and returns a ``Frame`` that the
+plots, the seed table and the readout all draw. The main run and the seeds
+are one product: every view of them draws both, and the seeds' box falls
+back on the run's extent. The work is bounded (the state allows at most
+``MAX_INTERACTIVE_STEPS`` per run and the seeds share ``SEED_SAMPLE_BUDGET``),
+so a frame takes milliseconds and runs on the GUI thread.
 """
 
 from __future__ import annotations
@@ -17,14 +17,14 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
-from PySide6.QtCore import QObject, Signal
 
+from springlab.app.compute.products import product
 from springlab.app.compute.seed_runs import SeedRun, escape_box, run_seeds, seed_duration
 from springlab.app.drawing.auto_range import growth_cap
 from springlab.app.state.value import SessionState
 from springlab.model import Solution, simulate, steady_state_amplitude
 
-__all__ = ["Frame", "compute_frame", "field_time_of", "Results"]
+__all__ = ["Frame", "compute_frame", "field_time_of", "frame"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,21 +60,30 @@ def field_time_of(state: SessionState) -> float:
     return min(max(state.phase.field_time, 0.0), state.run.t_end)
 
 
-def compute_frame(state: SessionState) -> Frame:
-    """Simulate ``state``'s run and its seeds (``ValueError`` if the model refuses the run)."""
+def compute_frame(state: SessionState, box: tuple[float, float, float, float] | None = None) -> Frame:
+    """Simulate ``state``'s run and its seeds (``ValueError`` if the model refuses the run).
+
+    The seeds stop where they leave ``box`` (x_min, x_max, v_min, v_max): ten
+    times the phase plane's view; without one, ten times the run's extent.
+    """
     osc, run = state.oscillator, state.run
     solution = simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme)
     steady = steady_state_amplitude(osc) if osc.is_driven and osc.has_default_laws else None
     cap = growth_cap(run.x0, run.v0, steady)
-    runs = run_seeds(osc, state.seeds, run, _escape_box(state, solution, cap)) if state.seeds else {}
+    if state.seeds and box is None:
+        box = _extent_box(solution, cap)
+    runs = run_seeds(osc, state.seeds, run, box) if state.seeds else {}
     return Frame(state, solution, MappingProxyType(runs), seed_duration(state.seeds, run), field_time_of(state), cap)
 
 
-def _escape_box(state: SessionState, solution: Solution, cap: float) -> tuple[float, float, float, float]:
-    """Seeds stop ten times the phase plane's view away: the view the state records, else the run's extent."""
-    view = state.phase_view
-    if view is not None:
-        return escape_box(view.x, view.y)
+@product(reads=("oscillator", "run", "seeds"))
+def frame(doc: SessionState, box, progress) -> Frame:
+    """The main plots' frame; its view input is the seeds' escape box (None: from the run's extent)."""
+    return compute_frame(doc, box)
+
+
+def _extent_box(solution: Solution, cap: float) -> tuple[float, float, float, float]:
+    """Ten times the run's extent (each side within ``cap``), for seeds drawn before the plane has a view."""
     with np.errstate(all="ignore"):
         x, v = np.asarray(solution.x), np.asarray(solution.v)
         x, v = x[np.isfinite(x)], v[np.isfinite(v)]
@@ -82,17 +91,3 @@ def _escape_box(state: SessionState, solution: Solution, cap: float) -> tuple[fl
     reach_v = min(float(np.max(np.abs(v), initial=1.0)), cap)
     reach_x, reach_v = (r if math.isfinite(r) and r > 0 else 1.0 for r in (reach_x, reach_v))
     return escape_box((-reach_x, reach_x), (-reach_v, reach_v))
-
-
-class Results(QObject):
-    """The newest frame; ``ready`` hands each new one to the views that subscribe."""
-
-    ready = Signal(object)
-
-    def __init__(self, parent: QObject | None = None) -> None:
-        super().__init__(parent)
-        self.frame: Frame | None = None
-
-    def publish(self, frame: Frame) -> None:
-        self.frame = frame
-        self.ready.emit(frame)

@@ -57,9 +57,10 @@ def product(*, reads: tuple[str, ...], cost: Literal["inline", "background"] | C
 
 @dataclass(frozen=True, eq=False)
 class Result:
-    """A product's value and the state version (and view input) it was computed for."""
+    """A product's value, the state version (and view input) it was computed for, and what it took [s]."""
 
     name: str
     version: int
     view: Any
     value: Any
+    seconds: float = 0.0

@@ -1,8 +1,9 @@
 """The SpringLab main window: parameter panel, readout and the two live plots.
 
-The model computes, the views only draw: every accepted edit of the
-``SimulationState`` schedules one redraw, which runs ``simulate`` once and
-hands the ``Solution`` to the x(t) and phase-plane panels.
+The model computes, the views only draw: the window's ``Engine`` recomputes
+the products the shown views want when the ``SimulationState`` changes, and
+hands the main plots' ``Frame`` to the x(t) and phase-plane panels, the
+seed table and the readout.
 """
 
 from __future__ import annotations
@@ -29,11 +30,13 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from springlab.app.compute.frame import Results, compute_frame
+from springlab.app.compute.catalog import PRODUCTS
+from springlab.app.compute.engine import Engine
+from springlab.app.compute.frame import Frame
 from springlab.app.compute.gui_thread_gc import collect_in_gui_thread
 from springlab.app.compute.memory import IdleTrimmer, tune_allocator
-from springlab.app.compute.redraw import RedrawScheduler
-from springlab.app.compute.seed_runs import SeedRun, rerun_when_view_grows
+from springlab.app.compute.products import Result
+from springlab.app.compute.seed_runs import SeedRun, escape_box, rerun_when_view_grows
 from springlab.app.drawing.plot_style import QWIDGETSIZE_MAX, apply_font_size
 from springlab.app.drawing.theme import LIGHT, THEMES, Theme
 from springlab.app.shell.declared import Action, Menu, Panel
@@ -131,8 +134,8 @@ class MainWindow(QMainWindow):
         self.last_redraw_ms = 0.0
         self.seeds = SeedList(self.state, self)
 
-        #: The newest computed frame; every view that draws results subscribes to ``results.ready``.
-        self.results = Results(self)
+        #: Computes what the views show; views want products from it and draw its results.
+        self.engine = Engine(self.state, PRODUCTS, self)
         self.readout = Readout(self)
         self.banner = QLabel(self)
         self.banner.setObjectName("message_banner")
@@ -190,20 +193,18 @@ class MainWindow(QMainWindow):
         self.resizeDocks([self.parameter_dock, self.seed_dock], [600, 220], Qt.Orientation.Vertical)
 
         self._build_menus()
-        self.scheduler = RedrawScheduler(self.redraw, self)
-        for view in (self.phase_plot, self.time_plot, self.seed_panel, self.readout):
-            self.results.ready.connect(view.show_frame)
-        rerun_when_view_grows(self.phase_plot, lambda: self.seed_runs, self.scheduler.request)
+        self.engine.ready.connect(self._result_ready)
+        self.engine.failed.connect(self._compute_failed)
+        self.closing.connect(self.engine.shutdown)
+        rerun_when_view_grows(self.phase_plot, lambda: self.seed_runs, self._seeds_outgrown)
         tune_allocator()  # large arrays get pages of their own, so freeing them never leaves holes
         collect_in_gui_thread()  # a worker thread never destroys a Qt object caught in a cycle
         # Freed arrays, and the plots' oversized drawing buffers, go back to the system between bursts.
         self.memory = IdleTrimmer(self, views=lambda: self.findChildren(QGraphicsView))
         self.redrawn.connect(self.memory.poke)
-        self.state.changed.connect(self.scheduler.request)
         self.state.edited.connect(self._state_edited)
         self.state.restored.connect(self._show_restored)
         self.state.rejected.connect(self._show_rejection)
-        self.seeds.changed.connect(self.scheduler.request)
         self.seeds.rejected.connect(self._show_rejection)
         self.seeds.selected.connect(self._seed_selected)
         self.phase_plot.clicked.connect(self._phase_clicked)
@@ -419,15 +420,21 @@ class MainWindow(QMainWindow):
         return lazy
 
     @property
+    def frame(self) -> Frame | None:
+        """The newest frame the main plots draw (None before the first)."""
+        result = self.engine.result("frame")
+        return result.value if result is not None else None
+
+    @property
     def solution(self) -> Solution | None:
         """The main run of the newest frame (None before the first)."""
-        frame = self.results.frame
+        frame = self.frame
         return frame.solution if frame is not None else None
 
     @property
     def seed_runs(self) -> Mapping[int, SeedRun]:
         """The seeds' runs of the newest frame, by seed id."""
-        frame = self.results.frame
+        frame = self.frame
         return frame.seed_runs if frame is not None else {}
 
     @property
@@ -531,8 +538,8 @@ class MainWindow(QMainWindow):
         simulation, so it is filled in now.
         """
         self.readout.show_oscillator(self.state.oscillator, (self.state.run.x0, self.state.run.v0))
-        self.scheduler.hold()
-        self.scheduler.request()
+        self.engine.hold()
+        self.redraw()
         after_next_paint(self, self._first_draw)
 
     def _first_draw(self) -> None:
@@ -542,22 +549,40 @@ class MainWindow(QMainWindow):
         self.first_drawn.emit()
 
     def flush_redraw(self) -> None:
-        """Draw now if a draw is owed (also one held for the first paint): for code that needs the data."""
-        self.scheduler.release()
+        """Compute and draw now what is owed (also what was held for the first paint): for code that needs it."""
+        self.engine.release()
 
     def redraw(self) -> None:
-        """Compute the current state once (``compute_frame``) and publish the frame to every view."""
+        """Have the main plots' frame computed afresh for the current state (at once unless the engine waits)."""
+        self.engine.want("frame", self._seed_box())
+        self.engine.refresh("frame")
+
+    def _seed_box(self) -> tuple[float, float, float, float] | None:
+        """Where the seeds stop: ten times the phase plane's recorded view (None before it has one)."""
+        view = self.state.session.phase_view
+        return escape_box(view.x, view.y) if view is not None else None
+
+    def _seeds_outgrown(self) -> None:
+        """The view grew past where a seed was cut: run the seeds again in the new box."""
+        self.engine.want("frame", self.phase_plot.escape_box())
+
+    def _result_ready(self, name: str, result: Result) -> None:
+        if name == "frame":
+            self._show_frame(result.value)
+
+    def _compute_failed(self, name: str, message: str) -> None:
+        if name == "frame":  # the state validates, so this is a last guard
+            self._set_banner(message)
+
+    def _show_frame(self, frame: Frame) -> None:
+        """Draw a computed frame in the plots, the seed table and the readout."""
         started = time.perf_counter()
-        try:
-            frame = compute_frame(self.state.session)
-        except ValueError as error:  # the state validates, so this is a last guard
-            self._set_banner(str(error))
-            return
         osc, run = frame.state.oscillator, frame.state.run
         self.phase_controls.set_driving(osc.omega if osc.is_driven else 0.0, run.t_end)
-        self.results.publish(frame)  # the plots, the seed table and the readout draw it
+        for view in (self.phase_plot, self.time_plot, self.seed_panel, self.readout):
+            view.show_frame(frame)
         self._set_banner("\n".join(frame.messages))
-        self.last_redraw_ms = (time.perf_counter() - started) * 1e3
+        self.last_redraw_ms = self.engine.last_seconds("frame") * 1e3 + (time.perf_counter() - started) * 1e3
         self.redrawn.emit()
         preset = frame.state.preset
         steps = f"{len(frame.solution) - 1:,} steps of {SCHEMES[frame.solution.scheme].label}"
@@ -620,7 +645,7 @@ class MainWindow(QMainWindow):
     def reset_view(self) -> None:
         self.time_plot.ranges.reset()
         self.phase_plot.ranges.reset()
-        self.scheduler.request()
+        self.engine.refresh("frame")
 
     def step_zoom(self, steps: int) -> None:
         """Zoom ``steps`` presentation steps in (> 0) or out; a step in that the window cannot hold is undone.
