@@ -254,6 +254,7 @@ def test_nullclines_toggle(qtbot, window):
     xs, vs = window.phase_plot.nullcline_x.getData()
     assert len(xs) > 0 and np.allclose(vs, 0.0)
     window.phase_controls.nullcline_box.setChecked(False)
+    settle(qtbot, window)  # a second edit in the same event-loop turn is computed on the next
     assert window.phase_plot.nullcline_x.getData()[0].size == 0
 
 
@@ -308,11 +309,13 @@ def test_field_density_style_and_hiding(qtbot, window):
     window.phase_controls.density_box.setValue(40)
     assert field_endpoints(window)[0].shape[0] == 40 * 40
     window.phase_controls.style_box.setCurrentIndex(1)  # scaled by speed
+    settle(qtbot, window)  # a second edit in the same event-loop turn is computed on the next
     xs, ys = field_endpoints(window)
     px, py = pixel_size(window)
     lengths = np.hypot((xs[:, 1] - xs[:, 0]) / px, (ys[:, 1] - ys[:, 0]) / py)
     assert lengths.max() > 3 * np.median(lengths[lengths > 0]) or lengths.std() > 0.1 * lengths.mean()
     window.phase_controls.field_box.setChecked(False)
+    settle(qtbot, window)
     assert window.phase_plot.field.getData()[0].size == 0
 
 
@@ -325,6 +328,7 @@ def test_driven_field_time_control(qtbot, window):
     assert controls.time_slider.isEnabled()
     before = window.phase_plot.field.getData()[1].copy()
     controls.time_slider.setValue(250)
+    settle(qtbot, window)
     t = controls.field_time
     assert t == pytest.approx(window.state.run.t_end / 4)
     assert f"t = {t:.2f} s" in controls.time_label.text() and "ωt mod 2π" in controls.time_label.text()

@@ -108,12 +108,12 @@ def test_the_start_marker_follows_the_start_and_only_it(qtbot, window, monkeypat
 
 
 def test_a_redraw_that_moves_the_view_draws_the_field_and_equilibria_once(qtbot, window, monkeypatch):
-    import springlab.app.views.phase_panel as phase_panel
+    import springlab.app.compute.plane as plane
 
     fields, scans = [], []
-    field, scan = phase_panel.field_segments, phase_panel.find_equilibria
-    monkeypatch.setattr(phase_panel, "field_segments", lambda *a, **k: fields.append(1) or field(*a, **k))
-    monkeypatch.setattr(phase_panel, "find_equilibria", lambda *a, **k: scans.append(1) or scan(*a, **k))
+    field, scan = plane.field_segments, plane.find_equilibria
+    monkeypatch.setattr(plane, "field_segments", lambda *a, **k: fields.append(1) or field(*a, **k))
+    monkeypatch.setattr(plane, "find_equilibria", lambda *a, **k: scans.append(1) or scan(*a, **k))
     view = window.phase_plot.getPlotItem().getViewBox()
     before = view.viewRange()
     window.state.set_value("x0", 4.0)  # a wider trajectory: the view grows

@@ -1461,8 +1461,8 @@ def test_manifolds_of_many_saddles_stay_within_their_budget(qtbot, window):
     """The soak's freeze: a pendulum law in a wide view at the step cap traced 16 saddles x 4 branches x
     200,000 steps on every pan (193 s for one edit, 2.2 GB). Now the nearest saddles are traced, within a
     sample budget, and the plot says so."""
+    from springlab.app.compute.manifolds import MANIFOLD_SAMPLE_BUDGET, MAX_MANIFOLD_SADDLES
     from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
-    from springlab.app.views.manifold_layer import MANIFOLD_SAMPLE_BUDGET, MAX_MANIFOLD_SADDLES
 
     run = window.state.run
     window.state.update(spring="k*sin(x)", k=1.0, b=0.0, t_end=run.dt * MAX_INTERACTIVE_STEPS)

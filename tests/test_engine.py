@@ -85,6 +85,25 @@ def test_an_inline_product_is_computed_when_wanted_and_again_only_when_what_it_r
     assert seen.pending == []  # inline: never waiting
 
 
+@dataclasses.dataclass(frozen=True)
+class Part:
+    used: int = 0
+    unused: int = 0
+
+
+def test_a_product_reading_part_of_a_field_is_left_alone_when_another_part_changes(qtbot, state):
+    state.session = Doc(a=Part())
+    seen = []
+    engine, _ = make(state, Product("part", ("a.used",), lambda doc, view, progress: seen.append(doc.a.used)))
+    engine.want("part")
+    state.set(a=Part(0, 5))
+    settle(qtbot, engine)
+    assert seen == [0]
+    state.set(a=Part(3, 5))
+    settle(qtbot, engine)
+    assert seen == [0, 3]
+
+
 def test_a_new_view_input_recomputes_and_the_same_one_does_not(qtbot, state):
     calls.clear()
     engine, seen = make(state, doubled)

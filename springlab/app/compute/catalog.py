@@ -7,8 +7,9 @@ view, which the plane's layers after it are computed for.
 from __future__ import annotations
 
 from springlab.app.compute.frame import frame
+from springlab.app.compute.plane import equilibria, field, manifolds, nullclines
 from springlab.app.compute.products import Product
 
 __all__ = ["PRODUCTS"]
 
-PRODUCTS: tuple[Product, ...] = (frame,)
+PRODUCTS: tuple[Product, ...] = (frame, field, nullclines, equilibria, manifolds)

@@ -57,6 +57,7 @@ class _Slot:
         self.token: CancelToken | None = None  # of the request running in the pool
         self.pending = False
         self.result: Result | None = None
+        self.inputs: tuple | None = None  # the values read by the newest request
 
 
 class Engine(QObject):
@@ -204,10 +205,12 @@ class Engine(QObject):
     # -- computing ------------------------------------------------------------------
     def _edited(self, fields: frozenset[str]) -> None:
         touched = False
+        doc = self._state.session
         for slot in self._slots.values():
-            if not fields.isdisjoint(slot.product.reads):
-                self._invalidate(slot)
-                touched = touched or slot.wanted
+            if fields.isdisjoint(slot.product.roots) or slot.product.inputs(doc) == slot.inputs:
+                continue  # nothing it reads changed (a field beside the part it reads, say)
+            self._invalidate(slot)
+            touched = touched or slot.wanted
         if touched:
             self._request()
 
@@ -236,6 +239,7 @@ class Engine(QObject):
             return
         product, doc, view = slot.product, self._state.session, slot.view
         version, request = self._state.version, slot.request
+        slot.inputs = product.inputs(doc)
         if product.runs_inline(doc, view):
             self._set_pending(slot, False)
             started = time.perf_counter()

@@ -1,7 +1,8 @@
 """What the window computes, declared once: each product is a pure function of the state fields it reads.
 
-A ``Product`` names the ``SessionState`` fields it reads (the engine
-recomputes it when one of them changes), how to compute it from the state
+A ``Product`` names the ``SessionState`` fields it reads, dotted down to
+the part it uses ("run.t_end"; the engine recomputes it when one of them
+changes), how to compute it from the state
 value and the view's own input (a plot's visible region, a panel's grid),
 and where it runs: on the GUI thread when cheap, else in the engine's
 shared background pool. ``compute`` returns plain data (numpy arrays,
@@ -37,6 +38,21 @@ class Product:
     reads: tuple[str, ...]
     compute: Callable[[Any, Any, Progress], object]
     cost: Literal["inline", "background"] | Callable[[Any, Any], float] = "inline"
+
+    @property
+    def roots(self) -> frozenset[str]:
+        """The top-level state fields read: an edit of any other one leaves the product alone."""
+        return frozenset(path.split(".", 1)[0] for path in self.reads)
+
+    def inputs(self, doc: Any) -> tuple:
+        """The values read from ``doc``: equal inputs, equal product."""
+        values = []
+        for path in self.reads:
+            value = doc
+            for part in path.split("."):
+                value = getattr(value, part)
+            values.append(value)
+        return tuple(values)
 
     def runs_inline(self, doc: Any, view: Any) -> bool:
         if self.cost == "inline":

@@ -136,6 +136,7 @@ class MainWindow(QMainWindow):
 
         #: Computes what the views show; views want products from it and draw its results.
         self.engine = Engine(self.state, PRODUCTS, self)
+        self.engine.hold()  # the views want their products as they are built: compute once, at the end
         self.readout = Readout(self)
         self.banner = QLabel(self)
         self.banner.setObjectName("message_banner")
@@ -194,6 +195,7 @@ class MainWindow(QMainWindow):
 
         self._build_menus()
         self.engine.ready.connect(self._result_ready)
+        self.phase_plot.use_engine(self.engine)
         self.engine.failed.connect(self._compute_failed)
         self.closing.connect(self.engine.shutdown)
         rerun_when_view_grows(self.phase_plot, lambda: self.seed_runs, self._seeds_outgrown)
@@ -229,6 +231,7 @@ class MainWindow(QMainWindow):
             self._draw_after_first_paint()
         else:
             self.redraw()
+            self.engine.release()
 
     def _build_readout_dock(self) -> None:
         """The readout in a title-less dock across the top of the window, scrolling sideways if it must.
@@ -538,8 +541,7 @@ class MainWindow(QMainWindow):
         simulation, so it is filled in now.
         """
         self.readout.show_oscillator(self.state.oscillator, (self.state.run.x0, self.state.run.v0))
-        self.engine.hold()
-        self.redraw()
+        self.redraw()  # held until then
         after_next_paint(self, self._first_draw)
 
     def _first_draw(self) -> None:

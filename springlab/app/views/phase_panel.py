@@ -1,10 +1,11 @@
 """The phase plane: direction field, nullclines, equilibria and trajectories.
 
-The field is the oscillator's ``rhs`` on a grid over the visible region,
-evaluated whenever the view or the parameters change, and drawn as one item
-of segment pairs (``field_segments``), centred on grid points and of equal
-length on screen whatever the axis aspect (or scaled by speed). Clicks become plain floats and leave
-through the ``clicked`` signal; this panel never changes the seeds itself.
+The plane wants its layers (``field``, ``nullclines``, ``equilibria``,
+``manifolds``) from the engine for the region it shows (``PlaneView``), and
+draws what comes back: the field as one item of segment pairs, centred on
+grid points and of equal length on screen whatever the axis aspect (or
+scaled by speed). It never calls the model. Clicks become plain floats and
+leave through the ``clicked`` signal; this panel never changes the seeds itself.
 A legend above the plot names the nullclines, manifolds and equilibrium kinds
 drawn at the moment, and only those.
 """
@@ -19,9 +20,10 @@ from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor
 
 from springlab.app.compute.frame import Frame
+from springlab.app.compute.plane import MAX_EQUILIBRIA_SHOWN, Equilibria, FieldLines, PlaneView
+from springlab.app.compute.products import Result
 from springlab.app.compute.seed_runs import SeedRun, escape_box
 from springlab.app.drawing.bounded_curve import BoundedCurve
-from springlab.app.drawing.field_segments import field_segments, grid_centres
 from springlab.app.drawing.plot_style import (
     ANGLE_AXES,
     PHASE_AXES,
@@ -38,19 +40,12 @@ from springlab.app.views.manifold_layer import ManifoldLayer
 from springlab.app.views.pendulum_drawing import is_pendulum
 from springlab.app.views.phase_legend import LegendEntry, PhaseLegend
 from springlab.app.views.seed_layer import SeedLayer
-from springlab.model import (
-    Oscillator,
-    Solution,
-    find_equilibria,
-    nullcline_segments,
-)
+from springlab.model import Oscillator, Solution
 
-__all__ = ["PhasePlot", "field_segments", "FIELD_DENSITY_RANGE"]
+__all__ = ["PhasePlot", "FIELD_DENSITY_RANGE", "MAX_EQUILIBRIA_SHOWN", "LAYERS"]
 
-#: Segment length as a fraction of the smaller grid cell side on screen.
-SEGMENT_FRACTION = 0.7
-#: Most equilibria marked (those nearest the centre): a periodic law in a wide view has hundreds.
-MAX_EQUILIBRIA_SHOWN = 40
+#: The engine's products the plane draws, each for the region it shows.
+LAYERS = ("field", "nullclines", "equilibria", "manifolds")
 
 EQUILIBRIUM_SYMBOLS = {
     "stable node": ("o", True), "stable spiral": ("o", True), "centre": ("d", False),
@@ -90,11 +85,10 @@ class PhasePlot(pg.PlotWidget):
         self.field_time = 0.0
         self.equilibria: list = []
         self.equilibria_capped = False
-        self._drawn_for: tuple | None = None
-        self._grid_key: tuple | None = None
+        self._engine = None
+        self._plane: PlaneView | None = None  # the region the layers were last wanted for
         self._note_for: tuple | None = None  # the note's text, and the width and font it was wrapped in
         self._legend_for: tuple | None = None  # what the legend's entries were made from
-        self._grid: tuple[np.ndarray, np.ndarray, np.ndarray] = (np.empty(0), np.empty(0), np.empty((2, 0, 0)))
         self._oscillator: Oscillator | None = None
         self._solution: Solution | None = None
         self._runs: dict[int, SeedRun] = {}
@@ -202,26 +196,6 @@ class PhasePlot(pg.PlotWidget):
         return (x0, x1), (y0, y1)
 
     # -- options ------------------------------------------------------------
-    def set_field_options(self, *, visible: bool | None = None, density: int | None = None,
-                          scaled: bool | None = None) -> None:
-        if visible is not None:
-            self.field_visible = visible
-        if density is not None:
-            self.density = int(min(max(density, FIELD_DENSITY_RANGE[0]), FIELD_DENSITY_RANGE[1]))
-        if scaled is not None:
-            self.field_scaled = scaled
-        self._refresh_field()
-
-    def set_overlays(self, *, nullclines: bool | None = None, equilibria: bool | None = None,
-                     manifolds: bool | None = None) -> None:
-        if nullclines is not None:
-            self.show_nullclines = nullclines
-        if equilibria is not None:
-            self.show_equilibria = equilibria
-        if manifolds is not None:
-            self.show_manifolds = manifolds
-        self._refresh_view_dependent()
-
     def set_options(self, phase, field_time: float) -> None:
         """Show the phase-plane options of a ``PhaseOptions`` value, the field drawn at ``field_time``; draw once."""
         options = (bool(phase.field), bool(phase.scaled),
@@ -237,28 +211,43 @@ class PhasePlot(pg.PlotWidget):
         return (self.field_visible, self.field_scaled, self.density, self.show_nullclines, self.show_equilibria,
                 self.show_manifolds, self.field_time)
 
-    def set_field_time(self, t: float) -> None:
-        """Show the field (and the trajectories' dots) at time ``t`` of a driven system."""
-        self.field_time = float(t)
+    # -- drawing --------------------------------------------------------------
+    def use_engine(self, engine) -> None:
+        """Draw the layers ``engine`` computes; they are wanted for the region shown from now on."""
+        self._engine = engine
+        engine.ready.connect(self._layer_ready)
+        self._plane = None
         self._refresh_view_dependent()
 
-    # -- drawing --------------------------------------------------------------
+    def plane_view(self) -> PlaneView:
+        """The region shown: ranges and the view's size on screen."""
+        view = self.getPlotItem().getViewBox()
+        (x0, x1), (y0, y1) = view.viewRange()
+        return PlaneView((float(x0), float(x1)), (float(y0), float(y1)), float(view.width()), float(view.height()))
+
     def _refresh_view_dependent(self, *_args) -> None:
+        if self._engine is not None:
+            plane = self.plane_view()
+            if plane != self._plane:  # a range change and the new solution both ask: want once
+                self._plane = plane
+                for name in LAYERS:
+                    self._engine.want(name, plane)
         if self._oscillator is None:
             return
-        view = self.getPlotItem().getViewBox()
-        key = (self._oscillator, self._run_settings, self._solution, self.field_time, self.density,
-               self.field_visible, self.field_scaled, self.show_nullclines, self.show_equilibria,
-               self.show_manifolds, tuple(map(tuple, view.viewRange())), tuple(view.viewPixelSize()))
-        if key == self._drawn_for:  # a range change and the new solution both ask: draw once
-            return
-        self._drawn_for = key
-        self._refresh_field()
-        self._refresh_nullclines()
-        self._refresh_equilibria()
+        self._draw_equilibria()
         self._draw_time_dots()
         self._update_note()
         self._update_legend()
+
+    def _layer_ready(self, name: str, result: Result) -> None:
+        draw = {"field": self._draw_field, "nullclines": self._draw_nullclines,
+                "equilibria": self._show_equilibria, "manifolds": self.manifolds.show}.get(name)
+        if draw is None:
+            return
+        draw(result.value)
+        if self._oscillator is not None:
+            self._update_note()
+            self._update_legend()
 
     def _update_note(self) -> None:
         osc = self._oscillator
@@ -317,66 +306,33 @@ class PhasePlot(pg.PlotWidget):
         self.overlay_legend.set_entries(self.legend_entries())
 
     def _pixel(self) -> tuple[float, float] | None:
-        """Data size of one screen pixel along x and v, or None when the view has none to speak of.
+        """Data size of one screen pixel along x and v (None when the view has none to speak of)."""
+        return self.plane_view().pixel()
 
-        Computed from the range and the view's size: pyqtgraph's ``viewPixelSize`` goes through
-        the scene transform, which at a range of ±1e300 gives 1e-317 for x and 1e-297 for v.
-        """
-        view = self.getPlotItem().getViewBox()
-        (x0, x1), (y0, y1) = view.viewRange()
-        width, height = view.width(), view.height()
-        if width < 1 or height < 1:
-            return None
-        pixel = ((float(x1) - float(x0)) / width, (float(y1) - float(y0)) / height)  # floats: inf, no warning
-        return pixel if 0 < pixel[0] < math.inf and 0 < pixel[1] < math.inf else None
-
-    def _refresh_field(self) -> None:
-        pixel = self._pixel()
-        if self._oscillator is None or pixel is None or not self.field_visible:
-            self.field.setData([], [])
+    def _draw_field(self, lines: FieldLines) -> None:
+        if not len(lines.x):
+            if self.field.xData is not None and len(self.field.xData):
+                self.field.setData([], [])
             return
-        xlim, ylim = self.view_limits()
-        n = self.density
-        grid = self._field_grid(xlim, ylim, n)
-        with np.errstate(all="ignore"):
-            u, a = self._oscillator.rhs(grid[2], self.field_time)
-        length = SEGMENT_FRACTION * min((xlim[1] - xlim[0]) / n / pixel[0], (ylim[1] - ylim[0]) / n / pixel[1])
-        xs, ys = field_segments(grid[0], grid[1], u, a, pixel, length, self.field_scaled)
-        self.field.setData(xs, ys, connect="pairs", skipFiniteCheck=True)
+        self.field.setData(lines.x, lines.y, connect="pairs", skipFiniteCheck=True)
 
-    def _field_grid(self, xlim, ylim, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The field's grid (cell centres along x and v, and the stacked [X, Y] state): kept while the view stays."""
-        key = (xlim, ylim, n)
-        if self._grid_key != key:
-            xs, ys = grid_centres(*xlim, n), grid_centres(*ylim, n)
-            self._grid = (xs, ys, np.stack(np.meshgrid(xs, ys)))
-            self._grid_key = key
-        return self._grid
-
-    def _refresh_nullclines(self) -> None:
-        if not self.show_nullclines or self._oscillator is None:
+    def _draw_nullclines(self, segments: dict[str, FieldLines] | None) -> None:
+        if segments is None:
             for curve in (self.nullcline_x, self.nullcline_v):
                 if curve.xData is not None and len(curve.xData):
                     curve.setData([], [])
                 curve.setVisible(False)  # even empty, a visible curve costs its bounds and a paint each frame
             return
-        xlim, ylim = self.view_limits()
-        segments = nullcline_segments(self._oscillator, xlim, ylim, 120, self.field_time)
         for curve, axis in ((self.nullcline_x, "x"), (self.nullcline_v, "v")):
-            curve.setData(*segments[axis], connect="pairs")
-            curve.setVisible(bool(len(segments[axis][0])))
+            curve.setData(segments[axis].x, segments[axis].y, connect="pairs")
+            curve.setVisible(bool(len(segments[axis].x)))
         self.nullcline_x.setToolTip("x-nullcline: x′ = v = 0")
         self.nullcline_v.setToolTip("v-nullcline: v′ = 0 (the acceleration vanishes)")
 
-    def _refresh_equilibria(self) -> None:
-        if self._oscillator is None:
-            return
-        xlim, ylim = self.view_limits()
-        found = find_equilibria(self._oscillator, xlim, self.field_time, max_count=MAX_EQUILIBRIA_SHOWN)
-        self.equilibria_capped = len(found) == MAX_EQUILIBRIA_SHOWN
-        self.equilibria = [eq for eq in found if ylim[0] <= eq.v <= ylim[1]]
+    def _show_equilibria(self, found: Equilibria) -> None:
+        self.equilibria = list(found.found)
+        self.equilibria_capped = found.capped
         self._draw_equilibria()
-        self._draw_manifolds()
 
     def _draw_equilibria(self) -> None:
         shown = self.equilibria if self.show_equilibria else []
@@ -406,16 +362,6 @@ class PhasePlot(pg.PlotWidget):
             return (f"{data.description}, of the field frozen at t = {self.field_time:.2f} s: "
                     "it moves with the driving, not a fixed point of the motion")
         return data.description
-
-    def _draw_manifolds(self) -> None:
-        saddles = [eq for eq in self.equilibria if eq.kind == "saddle"]
-        if not self.show_manifolds or not saddles or self._run_settings is None:
-            self.manifolds.clear()
-            return
-        run = self._run_settings
-        xlim, ylim = self.view_limits()
-        self.manifolds.draw(self._oscillator, saddles, xlim=xlim, ylim=ylim, t_end=run.t_end, dt=run.dt,
-                            box=self.escape_box(), t=self.field_time)
 
     def _draw_time_dots(self) -> None:
         """A dot on every trajectory at ``field_time`` (driven systems only)."""
