@@ -20,10 +20,26 @@ from dataclasses import dataclass
 from typing import Any
 
 import springlab
+from springlab.document import (
+    BasinsSettings,
+    ComparisonSettings,
+    ConstantRange,
+    Display,
+    OrbitSettings,
+    PanelSettings,
+    PhaseOptions,
+    PlaybackSettings,
+    PoincareSettings,
+    RunRecord,
+    SeedRecord,
+    Session,
+    SpectrumSettings,
+    ViewRecord,
+)
 from springlab.model import SCHEMES, Oscillator
 from springlab.model.formula import check_constant_name
 from springlab.model.oscillator import MAX_CONSTANTS
-from springlab.model.run import RunSettings, format_figure
+from springlab.model.run import RunSettings
 from springlab.regular_files import open_regular
 
 __all__ = [
@@ -50,8 +66,9 @@ __all__ = [
 #: The value of the document's ``format`` key: says what the file is.
 FORMAT = "springlab-session"
 #: The format version this code writes; it reads exactly the versions in ``KNOWN_VERSIONS``.
-VERSION = 1
-KNOWN_VERSIONS = (1,)
+VERSION = 2
+#: Version 1 lacks the panels' settings, the constants' slider ranges and the workspace: they take defaults.
+KNOWN_VERSIONS = (1, 2)
 #: File name ending of a session.
 SUFFIX = ".springlab.json"
 #: Largest file loaded. 200 seeds take about 30 kB, so 1 MB is generous and a
@@ -61,6 +78,10 @@ MAX_FILE_BYTES = 1_000_000
 MAX_TEXT = 500
 #: Largest magnitude accepted for a view limit: beyond it pyqtgraph's ticks break down.
 MAX_VIEW = 1e12
+#: Largest magnitude accepted for a parameter, a law's constant, a start or a run's length: far
+#: above any spring-mass lesson, and far enough below the float range that what the views and the
+#: analysis compute from it (m·ω², k·x over the plot, a slider position) never overflows.
+MAX_MAGNITUDE = 1e12
 #: Largest seed style index (a palette slot; colours repeat with dashes beyond the palette).
 MAX_STYLE = 9999
 
@@ -84,65 +105,8 @@ class SessionLimits:
     density: tuple[int, int]
     zoom: tuple[float, float]
     max_steps: int
-
-
-@dataclass(frozen=True)
-class SeedRecord:
-    """A seeded initial condition and its palette slot (colour, then dash pattern)."""
-
-    x0: float
-    v0: float
-    direction: str = "forward"
-    style: int = 0
-    visible: bool = True
-
-
-#: The run of a session is the model's ``RunSettings``, validated by the same one rule for steps.
-RunRecord = RunSettings
-
-
-@dataclass(frozen=True)
-class ViewRecord:
-    """One plot's visible ranges; ``automatic`` means the app fits them to the data."""
-
-    x: tuple[float, float]
-    y: tuple[float, float]
-    automatic: bool = True
-
-
-@dataclass(frozen=True)
-class PhaseOptions:
-    """The phase plane's panel choices."""
-
-    field: bool = True
-    density: int = 25
-    scaled: bool = False
-    nullclines: bool = False
-    equilibria: bool = True
-    manifolds: bool = False
-    field_time: float = 0.0
-
-
-@dataclass(frozen=True)
-class Display:
-    """How the window looks: plot theme and presentation zoom."""
-
-    theme: str = "light"
-    zoom: float = 1.0
-
-
-@dataclass(frozen=True)
-class Session:
-    """Everything a session file holds, validated."""
-
-    oscillator: Oscillator
-    run: RunRecord
-    seeds: tuple[SeedRecord, ...] = ()
-    time_view: ViewRecord | None = None
-    phase_view: ViewRecord | None = None
-    phase: PhaseOptions = PhaseOptions()
-    display: Display = Display()
-    preset: str | None = None
+    #: The workspace keys a file may name; empty accepts any name.
+    workspaces: tuple[str, ...] = ()
 
 
 # -- writing ------------------------------------------------------------------
@@ -166,11 +130,22 @@ def to_dict(session: Session) -> dict[str, Any]:
         # Every dataclass field, so law fields added to Oscillator are saved with no edit here.
         "oscillator": {f.name: _plain(getattr(session.oscillator, f.name)) for f in dataclasses.fields(Oscillator)},
         "run": dataclasses.asdict(session.run),
-        "seeds": [dataclasses.asdict(seed) for seed in session.seeds],
+        "seeds": [{name: value for name, value in dataclasses.asdict(seed).items() if name != "id"}
+                  for seed in session.seeds],
         "view": views,
-        "phase_plane": dataclasses.asdict(session.phase),
+        # A field time past a run shortened since is drawn at the run's end, and saved so.
+        "phase_plane": dataclasses.asdict(dataclasses.replace(
+            session.phase, field_time=min(session.phase.field_time, session.run.t_end))),
         "display": dataclasses.asdict(session.display),
+        "panels": {f.name: _plain_panel(getattr(session.panels, f.name)) for f in dataclasses.fields(PanelSettings)},
+        "constant_ranges": {entry.name: [entry.low, entry.high] for entry in session.constant_ranges},
     }
+
+
+def _plain_panel(settings: object) -> dict[str, Any]:
+    """A panel's settings as JSON has them: pairs and tuples become lists."""
+    return {name: list(value) if isinstance(value, tuple) else value
+            for name, value in dataclasses.asdict(settings).items()}
 
 
 def _plain(value: object) -> object:
@@ -228,7 +203,8 @@ def _shown(value: object) -> str:
 
 
 def _number(value: object, path: str, *, positive: bool = False, low: float | None = None,
-            high: float | None = None) -> float:
+            high: float | None = None, bounded: bool = False) -> float:
+    """A finite float; ``bounded`` also refuses a magnitude over ``MAX_MAGNITUDE`` (what the app can show)."""
     allowed = "a finite number"
     if positive:
         allowed += " greater than 0"
@@ -244,7 +220,14 @@ def _number(value: object, path: str, *, positive: bool = False, low: float | No
         raise SessionError(path, f"must be {allowed}, got {_shown(value)}")
     if (low is not None and number < low) or (high is not None and number > high):
         raise SessionError(path, f"must be {allowed}, got {_shown(value)}")
+    if bounded and abs(number) > MAX_MAGNITUDE:
+        span = f"at most {_LIMIT}" if positive else f"from -{_LIMIT} to {_LIMIT}"
+        raise SessionError(path, f"must be {span} (larger values overflow the plots and the analysis), "
+                                 f"got {_shown(value)}")
     return number
+
+
+_LIMIT = f"{MAX_MAGNITUDE:.0e}".replace("e+", "e")
 
 
 def _integer(value: object, path: str, low: int, high: int) -> int:
@@ -271,7 +254,18 @@ def _text(value: object, path: str, choices: tuple[str, ...] | None = None) -> s
         raise SessionError(path, f"must be a string, got {_shown(value)}")
     if len(value) > MAX_TEXT:
         raise SessionError(path, f"must be at most {MAX_TEXT} characters, got {len(value):,}")
+    _check_encodable(value, path)
     return value
+
+
+def _check_encodable(text: str, path: str) -> None:
+    """Refuse a lone surrogate (``"\\ud800"`` is valid JSON): no UTF-8 file could ever hold it again."""
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError as error:
+        code = ord(text[error.start])
+        raise SessionError(path, f"holds an invalid character (a lone UTF-16 surrogate, U+{code:04X}, "
+                                 f"at position {error.start + 1}); text must be valid Unicode") from None
 
 
 def _object(value: object, path: str, required: tuple[str, ...], optional: tuple[str, ...] = ()) -> dict:
@@ -299,7 +293,7 @@ def _pair(value: object, path: str) -> tuple[float, float]:
     high = _number(value[1], f"{path}[1]", low=-MAX_VIEW, high=MAX_VIEW)
     if not low < high or not math.isfinite(high - low) or (high - low) <= 1e-12 * max(abs(low), abs(high)):
         raise SessionError(path, f"must have low < high (a range of non-zero width), "
-                                 f"got [{format_figure(low)}, {format_figure(high)}]")
+                                 f"got [{low!r}, {high!r}]")  # every digit: the ends may differ in the last
     return low, high
 
 
@@ -337,7 +331,7 @@ def _numbers_by_name(value: object, path: str) -> dict[str, float]:
             check_constant_name(name)
         except ValueError as error:
             raise SessionError(where, str(error).removeprefix("constants: ")) from None
-        numbers[name] = _number(number, where)
+        numbers[name] = _number(number, where, bounded=True)
     return numbers
 
 
@@ -366,7 +360,7 @@ def _oscillator(value: object, path: str, cls: type = Oscillator) -> Oscillator:
         elif kind == "mapping":
             values[field.name] = _numbers_by_name(raw, where)
         else:
-            values[field.name] = _number(raw, where)
+            values[field.name] = _number(raw, where, bounded=True)
     try:
         return cls(**values)
     except (ValueError, TypeError) as error:
@@ -380,10 +374,10 @@ def _oscillator(value: object, path: str, cls: type = Oscillator) -> Oscillator:
 
 def _run(value: object, path: str, limits: SessionLimits) -> RunRecord:
     obj = _object(value, path, ("x0", "v0", "t_end", "dt", "scheme"))
-    x0 = _number(obj["x0"], f"{path}.x0")
-    v0 = _number(obj["v0"], f"{path}.v0")
-    t_end = _number(obj["t_end"], f"{path}.t_end", positive=True)
-    dt = _number(obj["dt"], f"{path}.dt", positive=True)
+    x0 = _number(obj["x0"], f"{path}.x0", bounded=True)
+    v0 = _number(obj["v0"], f"{path}.v0", bounded=True)
+    t_end = _number(obj["t_end"], f"{path}.t_end", positive=True, bounded=True)
+    dt = _number(obj["dt"], f"{path}.dt", positive=True, bounded=True)
     scheme = _text(obj["scheme"], f"{path}.scheme", tuple(SCHEMES))
     try:
         run = RunSettings(x0, v0, t_end, dt, scheme)
@@ -403,8 +397,8 @@ def _seeds(value: object, path: str, limits: SessionLimits) -> tuple[SeedRecord,
         where = f"{path}[{index}]"
         obj = _object(item, where, ("x0", "v0"), ("direction", "style", "visible"))
         seeds.append(SeedRecord(
-            x0=_number(obj["x0"], f"{where}.x0"),
-            v0=_number(obj["v0"], f"{where}.v0"),
+            x0=_number(obj["x0"], f"{where}.x0", bounded=True),
+            v0=_number(obj["v0"], f"{where}.v0", bounded=True),
             direction=_text(obj.get("direction", "forward"), f"{where}.direction", limits.directions),
             style=_integer(obj.get("style", index), f"{where}.style", 0, MAX_STYLE),
             visible=_boolean(obj.get("visible", True), f"{where}.visible"),
@@ -435,12 +429,66 @@ def _phase(value: object, path: str, limits: SessionLimits, t_end: float) -> Pha
 
 
 def _display(value: object, path: str, limits: SessionLimits) -> Display:
-    obj = _object(value, path, (), ("theme", "zoom"))
+    obj = _object(value, path, (), ("theme", "zoom", "workspace"))
     low, high = limits.zoom
+    workspace = Display().workspace
+    if "workspace" in obj:
+        workspace = _text(obj["workspace"], f"{path}.workspace", limits.workspaces or None)
     return Display(
         theme=_text(obj.get("theme", limits.themes[0]), f"{path}.theme", limits.themes),
         zoom=_number(obj.get("zoom", 1.0), f"{path}.zoom", low=low, high=high),
+        workspace=workspace,
     )
+
+
+#: The settings class of each panel in the file's ``panels`` object.
+_PANEL_TYPES = {"poincare": PoincareSettings, "basins": BasinsSettings, "orbit": OrbitSettings,
+                "spectrum": SpectrumSettings, "comparison": ComparisonSettings, "playback": PlaybackSettings}
+
+
+def _panel_value(value: object, default: object, where: str) -> object:
+    """A file's value for a panel setting, shaped like the default: pairs and lists become tuples."""
+    if isinstance(value, list):
+        if len(value) > 64:
+            raise SessionError(where, f"must be a short list, got {len(value):,} items")
+        return tuple(_panel_value(item, None, f"{where}[{i}]") for i, item in enumerate(value))
+    if isinstance(value, int | float) and not isinstance(value, bool) and isinstance(default, float):
+        return float(value)
+    if value is not None and not isinstance(value, bool | int | float | str):
+        raise SessionError(where, f"must be a number, text, true/false or a list, got {_shown(value)}")
+    if isinstance(value, str):
+        return _text(value, where)
+    if isinstance(value, float) and not math.isfinite(value):
+        raise SessionError(where, f"must be a finite number, got {_shown(value)}")
+    return value
+
+
+def _panels(value: object, path: str) -> PanelSettings:
+    obj = _object(value, path, (), tuple(_PANEL_TYPES))
+    panels = {}
+    for name, cls in _PANEL_TYPES.items():
+        defaults = cls()
+        names = tuple(f.name for f in dataclasses.fields(cls))
+        settings = _object(obj.get(name, {}), _join(path, name), (), names)
+        values = {key: _panel_value(item, getattr(defaults, key), _join(_join(path, name), key))
+                  for key, item in settings.items()}
+        try:
+            panels[name] = cls(**values)
+        except (TypeError, ValueError) as error:
+            raise SessionError(_join(path, name), str(error)) from None
+    return PanelSettings(**panels)
+
+
+def _constant_ranges(value: object, path: str, oscillator: Oscillator) -> tuple[ConstantRange, ...]:
+    obj = _object(value, path, (), tuple(oscillator.constants))
+    ranges = []
+    for name, pair in obj.items():
+        low, high = _pair(pair, _join(path, name))
+        try:
+            ranges.append(ConstantRange(name, low, high))
+        except ValueError as error:
+            raise SessionError(_join(path, name), str(error)) from None
+    return tuple(ranges)
 
 
 def from_dict(document: object, limits: SessionLimits) -> Session:
@@ -454,10 +502,10 @@ def from_dict(document: object, limits: SessionLimits) -> Session:
         raise SessionError("format", f"must be {json.dumps(FORMAT)} (this is not a SpringLab session), "
                                      f"got {_shown(document['format'])}")
     top = _object(document, "", ("format", "version", "oscillator", "run"),
-                  ("app_version", "preset", "seeds", "view", "phase_plane", "display"))
+                  ("app_version", "preset", "seeds", "view", "phase_plane", "display", "panels", "constant_ranges"))
     version = top["version"]
     if isinstance(version, bool) or not isinstance(version, int) or version not in KNOWN_VERSIONS:
-        known = ", ".join(str(v) for v in KNOWN_VERSIONS)
+        known = " or ".join(str(v) for v in KNOWN_VERSIONS)
         newer = " (written by a newer SpringLab?)" if isinstance(version, int) and version > VERSION else ""
         raise SessionError("version", f"must be {known}{newer}, got {_shown(version)}")
     if "app_version" in top:
@@ -473,7 +521,9 @@ def from_dict(document: object, limits: SessionLimits) -> Session:
     phase_view = _view(views_obj["phase"], "view.phase") if "phase" in views_obj else None
     phase = _phase(top.get("phase_plane", {}), "phase_plane", limits, run.t_end)
     display = _display(top.get("display", {}), "display", limits)
-    return Session(oscillator, run, seeds, time_view, phase_view, phase, display, preset)
+    panels = _panels(top.get("panels", {}), "panels")
+    constant_ranges = _constant_ranges(top.get("constant_ranges", {}), "constant_ranges", oscillator)
+    return Session(oscillator, run, seeds, time_view, phase_view, phase, display, preset, panels, constant_ranges)
 
 
 # -- reading: bytes and files ---------------------------------------------------------

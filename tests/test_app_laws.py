@@ -12,6 +12,7 @@ from PySide6.QtGui import QMouseEvent
 from PySide6.QtWidgets import QApplication, QComboBox, QDoubleSpinBox, QLineEdit, QSlider
 
 from springlab.app.state.presets import find_preset
+from springlab.app.state.simulation import SimulationState
 from springlab.app.state.specs import SPECS
 from springlab.model import Oscillator, simulate, steady_state_amplitude
 from springlab.pg_setup import configure_pyqtgraph
@@ -123,8 +124,14 @@ def test_a_constant_slider_range_can_be_changed_and_a_typed_value_widens_it(qtbo
     window.findChild(QDoubleSpinBox, "param_A2").setValue(50.0)
     assert window.state.oscillator.constants["A2"] == 50.0
     assert panel.specs["A2"].slider_range[1] >= 50.0 and slider.value() < slider.maximum()
-    with pytest.raises(ValueError, match="low < high"):
-        panel.set_constant_range("A2", 3.0, 1.0)
+    refused: list[str] = []
+    window.state.rejected.connect(refused.append)
+    assert not panel.set_constant_range("A2", 3.0, 1.0)
+    assert "A2" in refused[0] and "smaller to a larger" in refused[0]
+    assert window.state.session.constant_range("A2") == (0.0, 2.0)  # the range in use is kept
+    again = SimulationState()
+    again.restore(window.state.session)  # the state keeps the chosen range: a session file does too
+    assert again.session.constant_range("A2") == (0.0, 2.0)
 
 
 def test_a_constant_may_not_shadow_a_name_with_a_meaning(qtbot, window):
@@ -285,7 +292,7 @@ def test_poincare_says_when_undriven(qtbot, window):
 
 
 def test_a_constant_row_that_the_laws_drop_edits_nothing_while_it_goes(qtbot, window):
-    """Found by the soak: a slider of a dropped constant still reported a move before it was deleted."""
+    """The slider and box of a constant the laws drop change nothing while they are being deleted."""
     assert window.apply_laws(spring="k*x + abc*x**3")
     slider = window.findChild(QSlider, "slider_abc")
     box = window.findChild(QDoubleSpinBox, "param_abc")
@@ -318,3 +325,23 @@ def test_a_law_error_takes_the_warning_colour_of_the_theme(qtbot, window):
     assert DARK.banner in window.law_panel.errors["spring"].styleSheet() and DARK.banner in field.styleSheet()
     window.set_theme("light")
     assert LIGHT.banner in window.law_panel.errors["spring"].styleSheet()
+
+
+@pytest.mark.parametrize("order", [("x/0", "1/(x-x)"), ("1/(x-x)", "x/0"), ("1/(x-x)", "k*x + 1/(x-x)")])
+def test_a_law_field_shows_the_reason_of_its_own_refusal(qtbot, window, order):
+    """Each refused formula shows its own reason, whether the parser or the model refused it."""
+    from PySide6.QtWidgets import QLabel
+
+    field = window.findChild(QLineEdit, "law_spring")
+    error = window.findChild(QLabel, "law_spring_error")
+    reasons = {"x/0": "division by zero in x/0", "1/(x-x)": "not finite anywhere",
+               "k*x + 1/(x-x)": "not finite anywhere"}
+    for text in order:
+        field.selectAll()
+        qtbot.keyClicks(field, text)
+        qtbot.keyClick(field, Qt.Key.Key_Return)
+        qtbot.waitUntil(lambda: error.isVisibleTo(window))
+        assert reasons[text] in error.text() and reasons[text] in field.toolTip(), (text, error.text())
+        assert window.state.oscillator.spring == "k*x"
+        other = next(r for t, r in reasons.items() if r != reasons[text])
+        assert other not in error.text()

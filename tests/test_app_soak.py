@@ -67,7 +67,7 @@ from PySide6.QtWidgets import (
 )
 
 from springlab.app import MainWindow
-from springlab.app.compute.memory import IDLE_MS
+from springlab.app.compute.memory import IDLE_MS, IdleTrimmer, release_when_idle
 from springlab.app.state.presets import PRESETS
 from springlab.app.state.seeds import MAX_SEEDS
 from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
@@ -81,7 +81,7 @@ SHORT_ACTIONS = int(os.environ.get("SPRINGLAB_SOAK_SHORT", "300"))
 LONG_ACTIONS = int(os.environ.get("SPRINGLAB_SOAK_ACTIONS", "5000"))
 #: Actions before the long soak's first memory measure (then every kernel is loaded and every panel shown once).
 LONG_WARM_UP = int(os.environ.get("SPRINGLAB_SOAK_WARM_UP", str(min(500, LONG_ACTIONS // 5))))
-#: The promise of issue 8: no redraw takes longer.
+#: No redraw within the limits takes longer (a perf test below).
 REDRAW_BUDGET_MS = 250.0
 #: Frames tracemalloc keeps per allocation: enough to name the SpringLab caller of a numpy allocation.
 TRACE_FRAMES = 4
@@ -111,10 +111,8 @@ SIZES = [(200, 150), (640, 480), (1024, 700), (1400, 860), (1920, 1080), (3000, 
 
 #: Exceptions from known bugs, each pinned by an xfail test: (message part, file part) -> the test's name.
 #: Counted and reported by the soak, not failed on, so the soak keeps finding new ones.
-KNOWN_BUGS: dict[tuple[str, str], str] = {}  # both found so far are fixed; their tests now pass
+KNOWN_BUGS: dict[tuple[str, str], str] = {}  # none open
 #: Widgets the soak leaves alone while a known freeze they trigger is open: objectName -> its xfail test.
-#: (Ticking Manifolds with a periodic law in a wide view froze the window for minutes and took 2 GB, until
-#: the manifold layer got its budget.)
 AVOIDED: dict[str, str] = {}
 #: SPRINGLAB_SOAK_KEEP_GOING=1: record every distinct error and Qt warning, fail only at the end (a survey).
 KEEP_GOING = os.environ.get("SPRINGLAB_SOAK_KEEP_GOING", "0") == "1"
@@ -835,7 +833,7 @@ def reset(window) -> None:
     if base is not None:  # the whole value the window started with: laws, run, seeds, phase options, look, views
         window.state.restore(base)
     window.seeds.clear()
-    window.seeds.undo_stack.clear()
+    window.seeds.history.clear()
     window.apply_preset(PRESETS[0])
     window.apply_zoom(1.0)
     if window.isFullScreen():
@@ -928,11 +926,12 @@ def measure(window) -> tuple[float, float]:
     wait_for_panels(window)
     gc.collect()
     QApplication.processEvents()
-    # What a window left alone for a few seconds does: give freed heap back to the system.
-    released = window.memory.releases
-    window.memory.poke()
+    # What the springlab command does for a window left alone for a few seconds: give freed heap back.
+    memory = window.findChild(IdleTrimmer) or release_when_idle(window)
+    released = memory.releases
+    memory.poke()
     deadline = time.perf_counter() + IDLE_MS / 1e3 + 5.0
-    while window.memory.releases == released and time.perf_counter() < deadline:
+    while memory.releases == released and time.perf_counter() < deadline:
         QTest.qWait(50)
     traced = tracemalloc.get_traced_memory()[0] / 2**20 if tracemalloc.is_tracing() else 0.0
     resident = rss_mb()
@@ -1255,9 +1254,7 @@ def _run_soak(qtbot, qtlog, window, actions: int, warm_up: int, capsys, trace: b
 def test_short_soak(qtbot, qtlog, window, capsys):
     """A few hundred random actions in the normal run: no exception, no Qt warning, still answering."""
     report = _run_soak(qtbot, qtlog, window, SHORT_ACTIONS, warm_up=SHORT_ACTIONS // 3, capsys=capsys, trace=False)
-    assert report.actions == SHORT_ACTIONS
-    assert report.tracemalloc_growth_mb < MEMORY_BUDGET_MB
-    assert report.rss_growth_mb < MEMORY_BUDGET_MB
+    assert report.actions == SHORT_ACTIONS  # memory is the long soak's to judge (-m soak)
 
 
 @pytest.mark.soak
@@ -1318,7 +1315,7 @@ def test_the_seed_limit_is_a_message_and_the_session_is_kept(qtbot, window):
     for i in range(MAX_SEEDS):
         window.seeds.add(0.001 * i, 0.0)
     settle(window)
-    before, undo_steps = window.seeds.seeds, window.seeds.undo_stack.count()
+    before, undo_steps = window.seeds.seeds, window.seeds.history.count()
     plot = window.phase_plot
     with qtbot.waitSignal(window.seeds.rejected, timeout=2000) as blocker:
         QTest.mouseClick(plot.viewport(), Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier,
@@ -1326,7 +1323,7 @@ def test_the_seed_limit_is_a_message_and_the_session_is_kept(qtbot, window):
     settle(window)
     assert f"at most {MAX_SEEDS} seeds" in blocker.args[0]
     assert f"at most {MAX_SEEDS} seeds" in window.banner.text() and window.banner.isVisible()
-    assert window.seeds.seeds == before and window.seeds.undo_stack.count() == undo_steps
+    assert window.seeds.seeds == before and window.seeds.history.count() == undo_steps
     assert window.seed_panel.table.rowCount() == MAX_SEEDS
 
 
@@ -1355,7 +1352,7 @@ def _fill_seeds(window, count: int, direction: str = "forward") -> None:
 
 
 def test_seeds_times_steps_beyond_the_sample_cap_still_draw(qtbot, window):
-    """Found by the soak: 100 seeds at 200,000 steps made run_seeds raise inside the redraw (fixed by a budget)."""
+    """100 seeds at 200,000 steps, more than one batch of the model holds, draw without an exception."""
     window.state.update(t_end=20.0, dt=0.0001)
     assert window.state.steps == MAX_INTERACTIVE_STEPS
     count = MAX_SAMPLES // (MAX_INTERACTIVE_STEPS + 1) + 1  # 100: one trajectory too many for one batch
@@ -1366,18 +1363,34 @@ def test_seeds_times_steps_beyond_the_sample_cap_still_draw(qtbot, window):
     assert len(window.seed_runs) == len(window.seeds) == count
 
 
-def test_no_redraw_within_the_limits_takes_more_than_250_ms(qtbot, window):
-    """80 seeds at 200,000 steps (each within its own limit) took 0.7 s per redraw before the seed budget."""
+def _redraw_eighty_seeds_at_the_step_limit(window) -> None:
     window.state.update(t_end=20.0, dt=0.0001)
     _fill_seeds(window, 80)
     settle(window)
     window.state.set_value("b", 0.31)
     settle(window)
+
+
+def test_eighty_seeds_at_the_step_limit_run_within_the_seeds_sample_budget(qtbot, window):
+    """80 seeds at 200,000 steps, each within its own limit: together they run for a shorter time, not T."""
+    from springlab.app.compute.seed_runs import SEED_SAMPLE_BUDGET
+
+    _redraw_eighty_seeds_at_the_step_limit(window)
+    runs = window.seed_runs.values()
+    assert len(runs) == 80
+    assert sum(len(run.t) for run in runs) <= SEED_SAMPLE_BUDGET
+    assert all(run.t[-1] < window.state.run.t_end for run in runs)
+
+
+@pytest.mark.perf
+def test_no_redraw_within_the_limits_takes_more_than_250_ms(qtbot, window):
+    """The seeds' sample budget keeps the redraw of 80 seeds at 200,000 steps within the redraw budget."""
+    _redraw_eighty_seeds_at_the_step_limit(window)
     assert window.last_redraw_ms <= REDRAW_BUDGET_MS
 
 
 def test_demo_loop_action_toggles_the_loop_box(qtbot, window):
-    """Found by the soak: Demo ▸ Loop called the box's setChecked with no argument (TypeError); fixed."""
+    """Demo ▸ Loop checks the playback's loop box, without an exception."""
     action = window.findChild(QAction, "action_loop")
     box = window.findChild(QCheckBox, "playback_loop")
     assert action is not None and box is not None, "Demo ▸ Loop and the playback's loop box are in the window"
@@ -1409,8 +1422,8 @@ def test_scheme_comparison_survives_a_reference_that_diverges_first(qtbot, windo
 
 
 def test_scheme_comparison_survives_an_exact_solution_that_overflows(qtbot, window):
-    """Found by the soak: negative damping made the exact solution overflow to NaN, and the error plot's
-    range NaN ("Cannot set range [nan, nan]"): the reference ends where it stops being a number."""
+    """Negative damping makes the exact solution overflow: the reference ends where it stops being a
+    number, so the error plot's range stays finite (pyqtgraph refuses "Cannot set range [nan, nan]")."""
     from springlab.app.views.comparison_panel import ComparisonPanel
     from springlab.model import Oscillator
 
@@ -1458,9 +1471,8 @@ def test_resonance_sweeps_that_all_diverge_draw_quietly(qtbot):
 
 
 def test_manifolds_of_many_saddles_stay_within_their_budget(qtbot, window):
-    """The soak's freeze: a pendulum law in a wide view at the step cap traced 16 saddles x 4 branches x
-    200,000 steps on every pan (193 s for one edit, 2.2 GB). Now the nearest saddles are traced, within a
-    sample budget, and the plot says so."""
+    """A pendulum law in a wide view at the step cap has 16 saddles (x 4 branches x 200,000 steps): only
+    the nearest saddles are traced, within a sample budget, and the plot says so."""
     from springlab.app.compute.manifolds import MANIFOLD_SAMPLE_BUDGET, MAX_MANIFOLD_SADDLES
     from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
 

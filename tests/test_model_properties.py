@@ -48,6 +48,7 @@ from springlab.model import (
 )
 from springlab.model.equilibria import KINDS
 from springlab.model.kernels import DIVERGENCE_BOUND
+from springlab.model.oscillator import MASS_RANGE, MAX_MAGNITUDE, MIN_MAGNITUDE
 
 SCALE = max(1, int(os.environ.get("SPRINGLAB_PROPERTY_SCALE", "1")))
 EXPLORE = bool(os.environ.get("SPRINGLAB_PROPERTY_RANDOM"))
@@ -82,9 +83,10 @@ MASSES = log_uniform(1e-6, 1e6)
 
 @st.composite
 def oscillators(draw, driven: bool = True, extreme: bool = False) -> Oscillator:
-    """Finite, valid parameters; ``extreme`` adds masses and forces near the ends of float64."""
-    masses = st.one_of(MASSES, st.sampled_from([1e-300, 1e300, 5e-324])) if extreme else MASSES
-    values = st.one_of(WIDE, signed(1e-300, 1e300)) if extreme else WIDE
+    """Finite, valid parameters; ``extreme`` adds masses and forces at the ends of the bounds the model allows."""
+    masses = st.one_of(MASSES, st.sampled_from(list(MASS_RANGE))) if extreme else MASSES
+    ends = st.sampled_from([0.0, MIN_MAGNITUDE, -MIN_MAGNITUDE, MAX_MAGNITUDE, -MAX_MAGNITUDE])
+    values = st.one_of(WIDE, ends) if extreme else WIDE
     amplitude = draw(values) if driven else 0.0
     omega = draw(values) if driven else 0.0
     return Oscillator(m=draw(masses), k=draw(values), b=draw(values), A=amplitude, omega=omega)
@@ -322,7 +324,7 @@ def test_simulate_many_refuses_invalid_boxes(box):
         simulate_many(Oscillator(), [0.0], [0.0], 1.0, 0.1, box=box)
 
 
-# Found by this file (TypeError instead of ValueError), fixed in the model: kept as regression tests.
+# Starts that are not numbers are a ValueError naming the argument, never a TypeError.
 NON_NUMERIC = [({}, "x0"), ([1j], "x0"), ([object()], "v0"), (1j, "v0")]
 
 
@@ -363,7 +365,7 @@ def test_direction_field_never_yields_nan(osc, xlim, ylim, n, t):
 
 @examples(100)
 @given(oscillators(extreme=True), limits(), signed(1e-300, 1e300))
-@example(Oscillator(omega=1e157), (-1.0, 1.0), 1e152)  # ω·t overflows to inf
+@example(Oscillator(omega=1e6), (-1.0, 1.0), 1e303)  # ω·t overflows to inf
 def test_find_equilibria_never_yields_nan(osc, xlim, t):
     equilibria = find_equilibria(osc, xlim, t, samples=401)
     xs = [eq.x for eq in equilibria]
@@ -410,7 +412,7 @@ def test_phase_plane_helpers_refuse_invalid_input_with_value_error(data):
 
 
 # -- formula laws: fuzz the parser (runs once Oscillator has a ``spring`` formula) ----
-#: Every name the formula grammar may contain (issue 5): variables, parameters, constants, functions.
+#: Every name the formula grammar may contain: variables, parameters, constants, functions.
 FORMULA_NAMES = frozenset({
     "x", "v", "t", "m", "k", "b", "A", "omega", "pi", "e",
     "sin", "cos", "tan", "exp", "log", "sqrt", "abs", "sign", "tanh", "sinh", "cosh", "min", "max",
@@ -519,14 +521,14 @@ def test_formula_random_text_raises_only_value_error(canary, field_name, text):
     "sin(x, canary())", "max()", "", "   ", "x#__import__", "x # canary()", "x\\\n+ canary()", "(x\n+1)",
 ])
 def test_formula_injections_are_refused_or_harmless(canary, text):
-    """Each kind of injection from issue 5 is refused without being evaluated; x**9**9**9 does not hang."""
+    """Each kind of injection (calls, attributes, statements, huge powers) is refused without being evaluated."""
     for field_name in sorted(_formula_fields()):
         _check_formula(field_name, text, canary, run=True)
 
 
 @pytest.mark.parametrize("text", ["1if x else 2", "1and x", "2or x"])
 def test_formula_parser_is_silent(text):
-    """A refused formula is a ValueError only: no SyntaxWarning leaks to the terminal (found here, fixed)."""
+    """A refused formula is a ValueError only: no SyntaxWarning leaks to the terminal."""
     field_name = sorted(_formula_fields())[0]
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

@@ -20,13 +20,23 @@ import numpy as np
 from . import kernels
 from .checks import check_finite
 from .formula import Formula, check_constant_name, parse_formula
-from .jit import compiled
-from .program import LawProgram, compile_laws
+from .program import LawLayout, LawProgram, lay_out_laws
 
-__all__ = ["Oscillator", "Constants", "check_finite", "MAX_CONSTANTS"]
+__all__ = ["Oscillator", "Constants", "check_finite", "MAX_CONSTANTS", "MAX_MAGNITUDE", "MIN_MAGNITUDE",
+           "MASS_RANGE"]
 
 #: Most named constants one oscillator's laws may declare.
 MAX_CONSTANTS = 16
+
+#: Largest |value| of k, b, A, ω and of a law's constant; with m in ``MASS_RANGE`` every product the model and
+#: the app form stays finite and far from overflow: ω² and k/m below 1e12, m·ω² and the step counts of a slider
+#: (a step of 0.001 over the whole range) below 1e18, and the energy of any state inside the kernels'
+#: divergence bound of 1e100 below 1e207.
+MAX_MAGNITUDE = 1e6
+#: Smallest |value| of a non-zero k or ω: the periods 2π/ω and 2π·√(m/|k|) stay below 1e13 s.
+MIN_MAGNITUDE = 1e-12
+#: The masses allowed [kg]: 1/m, k/m and b/m stay below 1e12.
+MASS_RANGE = (1e-6, 1e6)
 
 #: Relative tolerance under which a damping ratio counts as exactly critical.
 CRITICAL_TOLERANCE = 1e-9
@@ -57,7 +67,7 @@ class Constants(Mapping):
         items = []
         for name, value in values.items():
             check_constant_name(name)
-            items.append((name, check_finite(f"constants[{name!r}]", value)))
+            items.append((name, _check_magnitude(f"constants[{name!r}]", check_finite(f"constants[{name!r}]", value))))
         self._items = tuple(sorted(items))
 
     def __getitem__(self, name: str) -> float:
@@ -84,6 +94,29 @@ class Constants(Mapping):
         return repr(dict(self._items))
 
 
+def _power(value: float) -> str:
+    """A bound as a message shows it: 1e6, -1e6, 1e-12."""
+    mantissa, exponent = f"{value:.0e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def _check_mass(value: float) -> float:
+    low, high = MASS_RANGE
+    if not low <= value <= high:
+        raise ValueError(f"m must be between {_power(low)} and {_power(high)} kg; got {value!r}")
+    return value
+
+
+def _check_magnitude(name: str, value: float, *, small: bool = False) -> float:
+    """``value`` if its size is at most ``MAX_MAGNITUDE`` (and, with ``small``, 0 or at least ``MIN_MAGNITUDE``)."""
+    size = abs(value)
+    if size > MAX_MAGNITUDE or (small and 0.0 < size < MIN_MAGNITUDE):
+        allowed = (f"0 or between {_power(MIN_MAGNITUDE)} and {_power(MAX_MAGNITUDE)} in size (either sign)"
+                   if small else f"between {_power(-MAX_MAGNITUDE)} and {_power(MAX_MAGNITUDE)}")
+        raise ValueError(f"{name} must be {allowed}; got {value!r}")
+    return value
+
+
 @functools.lru_cache(maxsize=128)
 def _is_default_law(name: str, text: str) -> bool:
     return parse_formula(name, text).canonical() == parse_formula(name, LINEAR_LAWS[name]).canonical()
@@ -93,9 +126,12 @@ def _is_default_law(name: str, text: str) -> bool:
 class Oscillator:
     """A driven, damped spring-mass system, validated on construction.
 
-    Parameters are keyword arguments with SI units: ``m`` mass [kg] (> 0),
-    ``k`` spring constant [N/m], ``b`` damping coefficient [N·s/m], ``A``
-    driving amplitude [N] and ``omega`` driving frequency [rad/s]. ``k`` and
+    Parameters are keyword arguments with SI units: ``m`` mass [kg] (from
+    1e-6 to 1e6), ``k`` spring constant [N/m], ``b`` damping coefficient
+    [N·s/m], ``A`` driving amplitude [N] and ``omega`` driving frequency
+    [rad/s], each from −1e6 to 1e6 (a non-zero k or ω at least 1e-12 in
+    size), as is a law's constant: bounds under which no product of them
+    (ω², k/m, an energy, a slider's step count) can overflow. ``k`` and
     ``b`` may be zero or negative (an inverted spring, negative damping).
 
     The laws are formulas (see :mod:`springlab.model.formula`): ``spring`` is
@@ -119,7 +155,9 @@ class Oscillator:
 
     def __post_init__(self) -> None:
         for name in NUMBER_FIELDS:
-            object.__setattr__(self, name, check_finite(name, getattr(self, name), positive=name == "m"))
+            value = check_finite(name, getattr(self, name), positive=name == "m")
+            object.__setattr__(self, name, _check_mass(value) if name == "m" else
+                               _check_magnitude(name, value, small=name in ("k", "omega")))
         if not isinstance(self.constants, Mapping):
             raise ValueError(f"constants must be a mapping of names to numbers, e.g. {{'eps': 0.3}}; "
                              f"got {type(self.constants).__name__}")
@@ -150,37 +188,44 @@ class Oscillator:
     @property
     def kernels(self) -> ModuleType:
         """The compiled kernel module: one for every law, since laws reach it as data."""
-        return compiled(kernels)
+        return kernels
 
     def kernel(self, name: str) -> Callable[..., None]:
         """Compiled kernel ``name`` ("integrate", "sweep" or "strobe"), ready to call with ``kernel_parameters``."""
-        return getattr(compiled(kernels), name)
+        return getattr(kernels, name)
 
     @property
     def program(self) -> LawProgram:
         """The laws as a register program with native code, for the kernels; hold it while they run."""
-        return _program(self)
+        return self._layout.program()
 
-    def _values(self, **variables) -> dict[str, object]:
-        return {**self.constants, "m": self.m, "k": self.k, "b": self.b, "A": self.A, "omega": self.omega,
-                **variables}
+    @functools.cached_property
+    def _layout(self) -> LawLayout:
+        """The laws' code and registers, built once: an oscillator is immutable."""
+        return _layout(self)
 
     # -- dynamics ---------------------------------------------------------
-    # The three laws, elementwise. Everything else (rhs, energy, equilibria)
-    # goes through them.
+    # The three laws, elementwise, by the kernels' own interpreter of the laws' program. Everything else
+    # (rhs, field, energy, equilibria, nullclines) goes through them.
+    def _law_values(self, law: str, shape: tuple[int, ...], x: object = 0.0, v: object = 0.0,
+                    t: object = 0.0) -> float | np.ndarray:
+        columns = [np.ascontiguousarray(np.broadcast_to(value, shape), dtype=float).reshape(-1)
+                   for value in (x, v, t)]
+        return self.program.values(law, *columns).reshape(shape)[()]
+
     def driving_force(self, t: float | np.ndarray) -> float | np.ndarray:
         """The driving force F(t) [N], by default A·sin(ω·t)."""
         t = np.asarray(t, dtype=float)
         if self._is_default("forcing"):
             return self.A * np.sin(self.omega * t)
-        return np.broadcast_to(self.law("forcing").evaluate(self._values(t=t)), t.shape) + 0.0
+        return self._law_values("forcing", t.shape, t=t)
 
     def spring_force(self, x: float | np.ndarray) -> float | np.ndarray:
         """The restoring force k(x) [N], by default k·x (it acts as −k(x))."""
         x = np.asarray(x, dtype=float)
         if self._is_default("spring"):
             return self.k * x
-        return np.broadcast_to(self.law("spring").evaluate(self._values(x=x)), x.shape) + 0.0
+        return self._law_values("spring", x.shape, x=x)
 
     def damping_force(self, v: float | np.ndarray, x: float | np.ndarray = 0.0) -> float | np.ndarray:
         """The damping force b(v) [N], by default b·v (it acts as −b(v)); a law may also use x."""
@@ -189,7 +234,7 @@ class Oscillator:
             return self.b * v
         x = np.asarray(x, dtype=float)
         shape = np.broadcast_shapes(v.shape, x.shape)
-        return np.broadcast_to(self.law("damping").evaluate(self._values(v=v, x=x)), shape) + 0.0
+        return self._law_values("damping", shape, x=x, v=v)
 
     def potential_energy(self, x: float | np.ndarray) -> float | np.ndarray:
         """Spring potential energy ∫₀ˣ k(s) ds [J]: ½·k·x² for the linear spring,
@@ -229,9 +274,7 @@ class Oscillator:
     def kernel_parameters(self) -> tuple:
         """What the compiled kernels read: the laws' program with its registers set to this oscillator.
 
-        A formula law's native code lives as long as a ``LawProgram`` of it: for a call that another
-        thread may outlast, hold ``program = osc.program`` and pass ``program.kernel_data``, as
-        ``simulate`` does; the addresses in this tuple alone may be freed meanwhile.
+        ``(registers, code, info)``: data only, valid as long as it is held.
         """
         return self.program.kernel_data
 
@@ -313,10 +356,10 @@ class Oscillator:
         return "underdamped" if zeta < 1.0 else "overdamped"
 
 
-def _program(osc: Oscillator) -> LawProgram:
-    """Built per call (microseconds): the code is cached per law, only the registers are this oscillator's."""
+def _layout(osc: Oscillator) -> LawLayout:
+    """The code is cached per law text, only the registers are this oscillator's."""
     parameters = {name: getattr(osc, name) for name in NUMBER_FIELDS}
-    return compile_laws(osc.law("spring"), osc.law("damping"), osc.law("forcing"), parameters, osc.constants,
+    return lay_out_laws(osc.law("spring"), osc.law("damping"), osc.law("forcing"), parameters, osc.constants,
                         linear_restoring=osc.is_linear, sine_driving=osc._is_default("forcing"))
 
 

@@ -1,6 +1,6 @@
 """One state turned into what the main plots draw: the main run, the seeds' runs and what goes with them.
 
-The ``frame`` product reads only the ``SessionState`` value (never a widget)
+The ``frame`` product reads only the ``Session`` value (never a widget)
 and the escape box the seeds stop at, and returns a ``Frame`` that the
 plots, the seed table and the readout all draw. The main run and the seeds
 are one product: every view of them draws both, and the seeds' box falls
@@ -21,7 +21,7 @@ import numpy as np
 from springlab.app.compute.products import product
 from springlab.app.compute.seed_runs import SeedRun, escape_box, run_seeds, seed_duration
 from springlab.app.drawing.auto_range import growth_cap
-from springlab.app.state.value import SessionState
+from springlab.app.state.value import Session
 from springlab.model import Solution, simulate, steady_state_amplitude
 
 __all__ = ["Frame", "compute_frame", "field_time_of", "frame"]
@@ -31,7 +31,7 @@ __all__ = ["Frame", "compute_frame", "field_time_of", "frame"]
 class Frame:
     """The results of one state: every view draws from the same frame."""
 
-    state: SessionState
+    state: Session
     solution: Solution
     seed_runs: Mapping[int, SeedRun]
     #: The time the seeds reach (less than the run's T when their budget ran out).
@@ -53,14 +53,14 @@ class Frame:
         return tuple(found)
 
 
-def field_time_of(state: SessionState) -> float:
+def field_time_of(state: Session) -> float:
     """The time the field is drawn at: the state's, within the run; 0 for an undriven system."""
     if not state.oscillator.is_driven:
         return 0.0
     return min(max(state.phase.field_time, 0.0), state.run.t_end)
 
 
-def compute_frame(state: SessionState, box: tuple[float, float, float, float] | None = None) -> Frame:
+def compute_frame(state: Session, box: tuple[float, float, float, float] | None = None) -> Frame:
     """Simulate ``state``'s run and its seeds (``ValueError`` if the model refuses the run).
 
     The seeds stop where they leave ``box`` (x_min, x_max, v_min, v_max): ten
@@ -77,7 +77,7 @@ def compute_frame(state: SessionState, box: tuple[float, float, float, float] | 
 
 
 @product(reads=("oscillator", "run", "seeds"))
-def frame(doc: SessionState, box, progress) -> Frame:
+def frame(doc: Session, box, progress) -> Frame:
     """The main plots' frame; its view input is the seeds' escape box (None: from the run's extent)."""
     return compute_frame(doc, box)
 

@@ -21,7 +21,7 @@ from springlab.app.compute.products import product
 from springlab.app.compute.seed_runs import escape_box
 from springlab.app.drawing.field_segments import field_segments, grid_centres
 from springlab.app.state.limits import FIELD_DENSITY_RANGE
-from springlab.app.state.value import SessionState
+from springlab.app.state.value import Session
 from springlab.model import Equilibrium, find_equilibria, nullcline_segments
 
 __all__ = ["PlaneView", "FieldLines", "Equilibria", "field", "nullclines", "equilibria", "manifolds",
@@ -73,7 +73,7 @@ _EMPTY = FieldLines(np.empty(0), np.empty(0))
 _grids: dict[tuple, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
 
-def density_of(doc: SessionState) -> int:
+def density_of(doc: Session) -> int:
     return int(min(max(doc.phase.density, FIELD_DENSITY_RANGE[0]), FIELD_DENSITY_RANGE[1]))
 
 
@@ -90,7 +90,7 @@ def _grid(view: PlaneView, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 @product(reads=("oscillator", "phase.field", "phase.density", "phase.scaled", "phase.field_time", "run.t_end"))
-def field(doc: SessionState, view: PlaneView, progress) -> FieldLines:
+def field(doc: Session, view: PlaneView, progress) -> FieldLines:
     """The direction field at the field time: equal segments on screen, or scaled by speed."""
     pixel = view.pixel()
     if pixel is None or not doc.phase.field:
@@ -104,7 +104,7 @@ def field(doc: SessionState, view: PlaneView, progress) -> FieldLines:
 
 
 @product(reads=("oscillator", "phase.nullclines", "phase.field_time", "run.t_end"))
-def nullclines(doc: SessionState, view: PlaneView, progress) -> dict[str, FieldLines] | None:
+def nullclines(doc: Session, view: PlaneView, progress) -> dict[str, FieldLines] | None:
     """The x- and v-nullclines as segment pairs, or None when they are not shown."""
     if not doc.phase.nullclines:
         return None
@@ -112,20 +112,20 @@ def nullclines(doc: SessionState, view: PlaneView, progress) -> dict[str, FieldL
     return {axis: FieldLines(*segments[axis]) for axis in ("x", "v")}
 
 
-def _equilibria(doc: SessionState, view: PlaneView) -> Equilibria:
+def _equilibria(doc: Session, view: PlaneView) -> Equilibria:
     found = find_equilibria(doc.oscillator, view.x, field_time_of(doc), max_count=MAX_EQUILIBRIA_SHOWN)
     inside = tuple(eq for eq in found if view.y[0] <= eq.v <= view.y[1])
     return Equilibria(inside, len(found) == MAX_EQUILIBRIA_SHOWN)
 
 
 @product(reads=("oscillator", "phase.field_time", "run.t_end"))
-def equilibria(doc: SessionState, view: PlaneView, progress) -> Equilibria:
+def equilibria(doc: Session, view: PlaneView, progress) -> Equilibria:
     """The equilibria in view, classified (for the markers, and the saddles the manifolds start from)."""
     return _equilibria(doc, view)
 
 
 @product(reads=("oscillator", "phase.manifolds", "phase.field_time", "run.t_end", "run.dt"))
-def manifolds(doc: SessionState, view: PlaneView, progress) -> Manifolds:
+def manifolds(doc: Session, view: PlaneView, progress) -> Manifolds:
     """The saddles' stable and unstable manifolds, within their budget (empty when not shown)."""
     if not doc.phase.manifolds:
         return Manifolds()

@@ -1,6 +1,6 @@
 """What the window computes, declared once: each product is a pure function of the state fields it reads.
 
-A ``Product`` names the ``SessionState`` fields it reads, dotted down to
+A ``Product`` names the ``Session`` fields it reads, dotted down to
 the part it uses ("run.t_end"; the engine recomputes it when one of them
 changes), how to compute it from the state
 value and the view's own input (a plot's visible region, a panel's grid),

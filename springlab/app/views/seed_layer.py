@@ -4,8 +4,9 @@ Colours come from the theme's colour-blind-safe palette, where a style slot is
 the same colour family in every theme (so a seed keeps its family when the
 theme changes); once every colour is taken, styles repeat the colours with
 another dash pattern. The selected seed is drawn on top and bold, the others
-faded. All seeds but the selected one are one item (``CurveBundle``): with 20
-seeds a frame took a fifth to two fifths less than with a curve item each.
+faded. All seeds but the selected one are one item (``CurveBundle``): one paint
+call for all of them, where a curve item per seed pays pyqtgraph's data update,
+bounds, signals and the scene's paint of each item.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from PySide6.QtGui import QColor, QPen
 
 from springlab.app.compute.seed_runs import SeedRun
 from springlab.app.drawing.curve_bundle import CurveBundle, Polyline
+from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.seeds import Seed
 
@@ -62,7 +64,7 @@ class SeedLayer:
             bundle.setZValue(z)
             bundle.attach(view)
             plot.addItem(bundle)
-        self.starts = pg.ScatterPlotItem(size=11, symbol="o") if axes == "phase" else None
+        self.starts = Scatter(size=11, symbol="o") if axes == "phase" else None
         self._starts_key: tuple | None = None  # what the start markers show, and how
         if self.starts is not None:
             self.starts.setZValue(15)

@@ -48,7 +48,7 @@ EXPECTED = {
     "not_a_session.springlab.json": "format: is missing",
     "wrong_format.springlab.json": "format: must be \"springlab-session\"",
     "unknown_version.springlab.json": "version: must be 1",
-    "version_string.springlab.json": "version: must be 1, got \"1\"",
+    "version_string.springlab.json": "version: must be 1 or 2, got \"1\"",
     "mass_string.springlab.json": "oscillator.m: must be a finite number, got \"heavy\"",
     "negative_mass.springlab.json": "oscillator.m: must be a finite real number greater than 0",
     "unknown_field.springlab.json": "oscillator.mass: is not a field of oscillator",
@@ -86,6 +86,19 @@ EXPECTED = {
                               "dt = 1e-300 s is about 3.8e+301",
     "huge_integer.springlab.json": "oscillator.k: must be a finite number, got an integer with 5,000 digits, "
                                    "which is too large",
+    # Values that pass as finite numbers but overflow what is computed from them (m·ω², a slider position).
+    "omega_overflows.springlab.json": "oscillator.omega: must be from -1e12 to 1e12 (larger values overflow",
+    "k_overflows.springlab.json": "oscillator.k: must be from -1e12 to 1e12",
+    "b_overflows.springlab.json": "oscillator.b: must be from -1e12 to 1e12",
+    "amplitude_overflows.springlab.json": "oscillator.A: must be from -1e12 to 1e12",
+    "constant_overflows.springlab.json": "oscillator.constants.eps: must be from -1e12 to 1e12",
+    "start_overflows.springlab.json": "run.x0: must be from -1e12 to 1e12",
+    "seed_overflows.springlab.json": "seeds[1].v0: must be from -1e12 to 1e12",
+    "duration_overflows.springlab.json": "run.t_end: must be at most 1e12",
+    "lone_surrogate_preset.springlab.json": "preset: holds an invalid character (a lone UTF-16 surrogate, U+D800",
+    "lone_surrogate_law.springlab.json": "oscillator.spring: holds an invalid character",
+    "range_of_one_float_width.springlab.json": "view.time.y: must have low < high (a range of non-zero width), "
+                                               "got [1.0, 1.0000000000000002]",
 }
 
 
@@ -143,6 +156,20 @@ def main() -> None:
         "unterminated_string.springlab.json": text[: text.index('"preset"')] + '"preset": "Reso',
         "tiny_dt.springlab.json": changed(lambda d: d["run"].update(dt=1e-300)),
         "huge_integer.springlab.json": text.replace('"k": 1.0', '"k": 1' + "0" * 4999),
+        "omega_overflows.springlab.json": changed(lambda d: d["oscillator"].update(omega=1e155)),
+        "k_overflows.springlab.json": changed(lambda d: d["oscillator"].update(k=2e306)),
+        "b_overflows.springlab.json": changed(lambda d: d["oscillator"].update(b=1e306)),
+        "amplitude_overflows.springlab.json": changed(lambda d: d["oscillator"].update(A=1e308)),
+        "constant_overflows.springlab.json": changed(lambda d: d["oscillator"].update(
+            spring="k*x + eps*x**3", constants={"eps": 1e308})),
+        "start_overflows.springlab.json": changed(lambda d: d["run"].update(x0=-1e300)),
+        "seed_overflows.springlab.json": changed(lambda d: d["seeds"][1].update(v0=1e200)),
+        "duration_overflows.springlab.json": changed(lambda d: d["run"].update(t_end=1e300, dt=1e296)),
+        # JSON may spell a lone surrogate ("\ud800"); json.dumps writes it escaped, as a hostile file would.
+        "lone_surrogate_preset.springlab.json": text.replace('"preset": null', '"preset": "\\ud800"'),
+        "lone_surrogate_law.springlab.json": text.replace('"k": 1.0,', '"k": 1.0, "spring": "k*x\\udfff",'),
+        "range_of_one_float_width.springlab.json": changed(
+            lambda d: d["view"]["time"].update(y=[1.0, 1.0000000000000002])),
     }
     assert set(files) - {"valid.springlab.json"} == set(EXPECTED)
     (HERE / "expected.json").write_text(json.dumps(EXPECTED, indent=2, ensure_ascii=False) + "\n", "utf-8")

@@ -14,7 +14,8 @@ def _build(window):
     from springlab.app.views.spectrum_panel import SpectrumPanel
 
     panel = SpectrumPanel(window.state, window.theme, window)
-    window.results.ready.connect(lambda frame: panel.set_solution(frame.solution))
+    window.engine.ready.connect(lambda name, result: panel.set_solution(result.value.solution)
+                                if name == "frame" else None)
     panel.set_solution(window.solution)
     window.docks["spectrum"].visibilityChanged.connect(lambda shown: panel.refresh() if shown else panel.release())
     return panel
