@@ -12,7 +12,7 @@ from PySide6.QtWidgets import QDockWidget
 from springlab.app import MainWindow
 from springlab.pg_setup import configure_pyqtgraph
 
-__all__ = ["assert_painted_inside", "settle", "show_every_dock", "shown_plot", "shown_window"]
+__all__ = ["assert_painted_inside", "engine_over", "settle", "show_every_dock", "shown_plot", "shown_window"]
 
 configure_pyqtgraph()  # the app's own drawing options (antialiasing), as in the running app
 
@@ -20,6 +20,14 @@ configure_pyqtgraph()  # the app's own drawing options (antialiasing), as in the
 def settle(qtbot, win, timeout: int = 5000) -> None:
     """Wait until the window has drawn every change asked of it."""
     qtbot.waitUntil(lambda: not win.engine.busy, timeout=timeout)
+
+
+def engine_over(state):
+    """The window's engine (every product) over ``state``, for a panel tested on its own."""
+    from springlab.app.compute.catalog import PRODUCTS
+    from springlab.app.compute.engine import Engine
+
+    return Engine(state, PRODUCTS)
 
 
 def shown_window(qtbot) -> MainWindow:

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from gui import shown_window
+from gui import engine_over, shown_window
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication, QDoubleSpinBox, QPushButton
 
 from springlab.app.drawing.theme import DARK
+from springlab.app.state.simulation import SimulationState
 from springlab.app.views.animation_view import BLOCK_SIDE_LIMITS, COILS, WALL_X
 from springlab.app.views.comparison_panel import ERROR_FLOOR
 from springlab.model import Oscillator, energy_budget, exact_solution, simulate
@@ -401,7 +402,7 @@ def test_presentation_zoom_reaches_the_demo(window):
 
 def test_frames_move_items_and_never_simulate(qtbot, window, monkeypatch):
     import springlab.app.compute.comparison_runs as comparison_module
-    import springlab.app.compute.frame as frame_module
+    import springlab.app.compute.runs as frame_module
 
     calls = []
     for module in (frame_module, comparison_module):
@@ -490,13 +491,15 @@ def test_the_energy_panel_fits_its_legend_and_bars_in_a_narrow_or_a_wide_dock(qt
     from springlab.app.views.energy_panel import EnergyPanel
 
     holder = QWidget()
-    panel = EnergyPanel(LIGHT, holder)
+    state = SimulationState()
+    state.update(k=4.0, b=0.2, A=0.0, x0=1.0, v0=0.0, t_end=20.0, dt=0.01, scheme="rk4")
+    panel = EnergyPanel(LIGHT, engine_over(state), holder)
     panel.resize(*size)
     holder.resize(*size)
     qtbot.addWidget(holder)
     holder.show()
     qtbot.waitExposed(holder)
-    panel.show_solution(Oscillator(k=4.0, b=0.2), simulate(Oscillator(k=4.0, b=0.2), 1.0, 0.0, 20.0, 0.01, "rk4"))
+    panel.set_active(True)
     qtbot.waitUntil(lambda: not panel.pending, timeout=10_000)
     QApplication.processEvents()
     plot, bars = panel.plot.geometry(), panel.bars_plot.geometry()
@@ -520,17 +523,20 @@ def test_the_energy_panel_shows_a_run_that_blew_up_to_the_largest_float(qtbot):
     from springlab.app.views.energy_panel import EnergyPanel
 
     holder = QWidget()
-    panel = EnergyPanel(LIGHT, holder)
+    state = SimulationState()
+    state.update(m=0.01, k=140.0, b=3.0, A=0.0, omega=0.297, spring="k*x**3",
+                 x0=2.5, v0=1.23, t_end=3.141, dt=0.007539822368615503, scheme="euler")
+    panel = EnergyPanel(LIGHT, engine_over(state), holder)
     panel.resize(500, 400)
     holder.resize(500, 400)
     qtbot.addWidget(holder)
     holder.show()
     qtbot.waitExposed(holder)
-    osc = Oscillator(m=0.01, k=140.0, b=3.0, A=0.0, omega=0.297, spring="k*x**3")
-    solution = simulate(osc, 2.5, 1.23, 3.141, 0.007539822368615503, "euler")
+    osc, run = state.oscillator, state.run
+    solution = simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme)
     assert not solution.ok  # it diverged, and what it computed up to then is shown
     with qtbot.capture_exceptions() as exceptions:
-        panel.show_solution(osc, solution)
+        panel.set_active(True)
         qtbot.waitUntil(lambda: not panel.pending, timeout=10_000)
         QApplication.processEvents()
     assert exceptions == []

@@ -84,7 +84,7 @@ def test_the_comparison_panel_built_on_show_computes_the_current_case(qtbot, win
     show_tab(qtbot, window, demo.comparison_dock)
     panel = demo.comparison_dock.widget()
     assert isinstance(panel, ComparisonPanel) and panel is demo.comparison
-    qtbot.waitUntil(lambda: not panel.engine.busy and bool(panel.solutions), timeout=5000)
+    qtbot.waitUntil(lambda: not panel.pending and bool(panel.solutions), timeout=5000)
     assert panel.oscillator == window.state.oscillator and panel.active
     assert panel.dt_spin.property("space_plays")  # Space still plays and pauses from its spin box
 

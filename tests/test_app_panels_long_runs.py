@@ -16,19 +16,22 @@ import weakref
 
 import numpy as np
 import pytest
-from gui import show_every_dock
+from gui import engine_over, show_every_dock
 
 from springlab.app import MainWindow
 from springlab.app.compute import comparison_runs
+from springlab.app.compute import energy as compute_energy
 from springlab.app.compute.background import Cancelled
 from springlab.app.compute.comparison_runs import Case, comparison_cost
-from springlab.app.compute.panel_jobs import INLINE_COST, PENDING_OPACITY, PanelJobs
+from springlab.app.compute.energy import energy_cost
+from springlab.app.compute.panel_jobs import PENDING_OPACITY
+from springlab.app.compute.products import INLINE_COST
 from springlab.app.drawing.theme import LIGHT
 from springlab.app.state.presets import find_preset
 from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS, SimulationState
-from springlab.app.views import energy_panel, poincare_panel, resonance_panel
+from springlab.app.views import poincare_panel, resonance_panel
 from springlab.app.views.comparison_panel import ERROR_FLOOR, ComparisonPanel
-from springlab.app.views.energy_panel import EnergyPanel, energy_cost
+from springlab.app.views.energy_panel import EnergyPanel
 from springlab.app.views.poincare_panel import TRANSIENT_PERIODS, PoincarePanel, sections_of
 from springlab.app.views.resonance_panel import ResonancePanel, sweep_both_ways, sweep_omegas
 from springlab.model import Oscillator, RunSettings, energy_budget, exact_solution, poincare_section, simulate
@@ -69,36 +72,6 @@ def long_solution(osc: Oscillator, b: float | None = None):
     return osc, simulate(osc, LONG.x0, LONG.v0, LONG.t_end, LONG.dt, LONG.scheme)
 
 
-# -- the job runner -------------------------------------------------------------------------
-def test_small_jobs_run_at_once_and_big_ones_in_the_worker(qtbot):
-    jobs = PanelJobs("test")
-    delivered = []
-    jobs.done.connect(delivered.append)
-    assert jobs.submit(lambda context: ("small", in_worker()), cost=INLINE_COST) is False
-    assert delivered == [("small", False)] and not jobs.pending
-    assert jobs.submit(lambda context: ("big", in_worker()), cost=INLINE_COST + 1) is True
-    assert jobs.pending and len(delivered) == 1  # not before the event loop delivers it
-    qtbot.waitUntil(lambda: not jobs.pending, timeout=5000)
-    assert delivered[-1] == ("big", True)
-    jobs.shutdown()
-
-
-def test_only_the_newest_job_is_delivered(qtbot):
-    jobs = PanelJobs("test")
-    delivered = []
-    jobs.done.connect(delivered.append)
-    for n in range(5):  # a burst in one event-loop turn: the older results arrive stale
-        jobs.submit(lambda context, n=n: n, cost=INLINE_COST + 1)
-    qtbot.waitUntil(lambda: not jobs.pending, timeout=5000)
-    qtbot.wait(50)
-    assert delivered == [4]
-    jobs.submit(lambda context: "late", cost=INLINE_COST + 1)
-    jobs.submit(lambda context: "now", cost=0)  # an inline job supersedes the one in the worker
-    qtbot.wait(100)
-    assert delivered == [4, "now"] and not jobs.pending
-    jobs.shutdown()
-
-
 def shown(qtbot, panel, width: int, height: int):
     """``panel`` on screen at ``width`` × ``height``, closed with the test."""
     qtbot.addWidget(panel)
@@ -108,56 +81,62 @@ def shown(qtbot, panel, width: int, height: int):
 
 
 # -- energy -------------------------------------------------------------------------------------
-@pytest.fixture
-def energy(qtbot):
-    panel = shown(qtbot, EnergyPanel(LIGHT), 800, 300)
-    yield panel
-    panel.shutdown()
+def energy_panel_for(qtbot, osc: Oscillator, run: RunSettings = LONG) -> EnergyPanel:
+    """An energy panel on screen, wanting the budget of ``osc`` over ``run`` from an engine of its own."""
+    state = SimulationState()
+    state.update(**{name: getattr(osc, name) for name in ("m", "k", "b", "A", "omega", "spring")},
+                 x0=run.x0, v0=run.v0, t_end=run.t_end, dt=run.dt, scheme=run.scheme)
+    panel = shown(qtbot, EnergyPanel(LIGHT, engine_over(state)), 800, 300)
+    panel.state = state
+    return panel
+
+
+def current_budget(panel: EnergyPanel):
+    osc, run = panel.state.oscillator, panel.state.run
+    return energy_budget(osc, simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme))
 
 
 @pytest.mark.parametrize("osc", [DRIVEN, DUFFING], ids=["linear", "formula"])
-def test_a_long_energy_budget_is_computed_in_the_worker_and_drawn_when_ready(qtbot, energy, threads, osc):
-    threads["wrap"](energy_panel, "energy_budget")
-    osc, solution = long_solution(osc)
-    assert energy_cost(osc, len(solution)) > INLINE_COST
-    energy.show_solution(osc, solution)
+def test_a_long_energy_budget_is_computed_in_the_worker_and_drawn_when_ready(qtbot, threads, osc):
+    threads["wrap"](compute_energy, "energy_budget")
+    assert energy_cost(osc, LONG.steps + 1) > INLINE_COST
+    energy = energy_panel_for(qtbot, osc)
+    energy.set_active(True)
     assert energy.pending and energy.budget is None
     assert "Computing the energy of 200,001 samples" in energy.note.text() and energy.note.isVisible()
     qtbot.waitUntil(lambda: not energy.pending, timeout=20000)
     assert threads["energy_budget"] == [True]
-    expected = energy_budget(osc, solution)
+    expected = current_budget(energy)
     for key in ("kinetic", "potential", "total", "dissipated", "driving_work"):
         np.testing.assert_array_equal(energy.curves[key].samples[1], getattr(expected, key))
         assert energy.curves[key].opacity() == 1.0
     assert not energy.note.isVisible()
 
 
-def test_a_short_energy_budget_is_drawn_at_once(qtbot, energy, threads):
-    threads["wrap"](energy_panel, "energy_budget")
-    solution = simulate(DRIVEN, 1.0, 0.0, 10.0, 0.01, "rk4")
-    energy.show_solution(DRIVEN, solution)
+def test_a_short_energy_budget_is_drawn_at_once(qtbot, threads):
+    threads["wrap"](compute_energy, "energy_budget")
+    energy = energy_panel_for(qtbot, DRIVEN, RunSettings(1.0, 0.0, 10.0, 0.01, "rk4"))
+    energy.set_active(True)
     assert not energy.pending and threads["energy_budget"] == [False]
-    np.testing.assert_array_equal(energy.curves["total"].samples[1], energy_budget(DRIVEN, solution).total)
+    np.testing.assert_array_equal(energy.curves["total"].samples[1], current_budget(energy).total)
 
 
-def test_while_computing_the_old_energy_curves_are_faded_and_stale_results_dropped(qtbot, energy):
-    osc, first = long_solution(DRIVEN, b=0.1)
-    energy.show_solution(osc, first)
+def test_while_computing_the_old_energy_curves_are_faded_and_stale_results_dropped(qtbot):
+    energy = energy_panel_for(qtbot, dataclasses.replace(DRIVEN, b=0.1))
+    energy.set_active(True)
     qtbot.waitUntil(lambda: not energy.pending, timeout=20000)
     old = weakref.ref(energy.budget)
     drawn = []
-    energy.jobs.done.connect(lambda view: drawn.append(view.solution))
-    burst = [long_solution(DRIVEN, b=b) for b in (0.2, 0.3, 0.4)]
-    for osc, solution in burst:
-        energy.show_solution(osc, solution)
+    energy.product.ready.connect(lambda result: drawn.append(result.version))
+    for b in (0.2, 0.3, 0.4):
+        energy.state.set_value("b", b)
+        qtbot.wait(1)  # each edit on a turn of its own: each one supersedes the budget in the pool
     assert all(curve.opacity() == PENDING_OPACITY for curve in energy.curves.values())
     assert "previous run" in energy.note.text()
     qtbot.waitUntil(lambda: not energy.pending, timeout=20000)
     qtbot.wait(50)
-    osc, last = burst[-1]
-    assert drawn == [last]
-    np.testing.assert_array_equal(energy.budget.total, energy_budget(osc, last).total)
-    del burst, first
+    assert drawn == [energy.state.version] and energy.state.oscillator.b == 0.4  # only the newest drawn
+    np.testing.assert_array_equal(energy.budget.total, current_budget(energy).total)
     gc.collect()
     assert old() is None  # the panel keeps one budget, not one per run
 

@@ -6,10 +6,11 @@ view, which the plane's layers after it are computed for.
 
 from __future__ import annotations
 
+from springlab.app.compute.energy import energy
 from springlab.app.compute.frame import frame
 from springlab.app.compute.plane import equilibria, field, manifolds, nullclines
 from springlab.app.compute.products import Product
 
 __all__ = ["PRODUCTS"]
 
-PRODUCTS: tuple[Product, ...] = (frame, field, nullclines, equilibria, manifolds)
+PRODUCTS: tuple[Product, ...] = (frame, field, nullclines, equilibria, manifolds, energy)

@@ -128,6 +128,11 @@ class Engine(QObject):
         slot.stale = True
         self._stop(slot)
 
+    @property
+    def session(self) -> Any:
+        """The state value the engine computes for now."""
+        return self._state.session
+
     def result(self, name: str) -> Result | None:
         """The newest result handed out for ``name`` (possibly of an older state while a newer one computes)."""
         return self._slot(name).result

@@ -19,10 +19,11 @@ from types import MappingProxyType
 import numpy as np
 
 from springlab.app.compute.products import product
+from springlab.app.compute.runs import main_run
 from springlab.app.compute.seed_runs import SeedRun, escape_box, run_seeds, seed_duration
 from springlab.app.drawing.auto_range import growth_cap
 from springlab.app.state.value import Session
-from springlab.model import Solution, simulate, steady_state_amplitude
+from springlab.model import Solution, steady_state_amplitude
 
 __all__ = ["Frame", "compute_frame", "field_time_of", "frame"]
 
@@ -67,7 +68,7 @@ def compute_frame(state: Session, box: tuple[float, float, float, float] | None 
     times the phase plane's view; without one, ten times the run's extent.
     """
     osc, run = state.oscillator, state.run
-    solution = simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme)
+    solution = main_run(state)
     steady = steady_state_amplitude(osc) if osc.is_driven and osc.has_default_laws else None
     cap = growth_cap(run.x0, run.v0, steady)
     if state.seeds and box is None:

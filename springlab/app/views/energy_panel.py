@@ -5,17 +5,14 @@ draws them. The bars show the split at the playback cursor, as PhET's
 energy charts do: kinetic + potential = total, and what the damping has
 turned into heat and the driving has put in since t = 0.
 
-A long run's budget (formula laws: 24 law evaluations per sample for the
-potential, half a second at 200,000 samples) is computed off the GUI thread
-by ``PanelJobs``; meanwhile the previous curves stay faded under a
-"computing…" note, and the budget is drawn when it arrives, if it is still
-the current trajectory's.
+The budget is the engine's ``energy`` product, wanted while the panel is
+on screen. A long run's budget is computed off the GUI thread; meanwhile
+the previous curves stay faded under a "computing…" note.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import pyqtgraph as pg
@@ -23,8 +20,9 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QFontMetrics
 from PySide6.QtWidgets import QBoxLayout, QWidget
 
-from springlab.app.compute.background import JobContext
-from springlab.app.compute.panel_jobs import PENDING_OPACITY, PanelJobs
+from springlab.app.compute.energy import EnergyView
+from springlab.app.compute.engine import Engine
+from springlab.app.compute.products import Result
 from springlab.app.drawing.overlay_note import OverlayNote
 from springlab.app.drawing.plot_style import (
     QWIDGETSIZE_MAX,
@@ -36,9 +34,13 @@ from springlab.app.drawing.plot_style import (
 )
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
-from springlab.model import EnergyBudget, Oscillator, Solution, energy_budget
+from springlab.app.views.subscription import Subscription
+from springlab.model import EnergyBudget
 
-__all__ = ["EnergyPanel", "TERMS", "style_legend", "energy_cost", "EnergyView", "energy_view"]
+__all__ = ["EnergyPanel", "TERMS", "style_legend", "PENDING_OPACITY"]
+
+#: Opacity of what a panel keeps on screen while its replacement is computed: visibly not current.
+PENDING_OPACITY = 0.3
 
 #: The bar chart beside the curves, this wide [px], in a panel at least ``BESIDE_MIN_WIDTH`` wide;
 #: under them in a narrower one, with a share of its height (at least ``BARS_MIN_HEIGHT``).
@@ -55,10 +57,6 @@ LEGEND_OFFSET = (60, 4)
 LEGEND_SHARE = (0.15, 0.6)
 #: Room between the legend's bottom and the highest curve [px].
 LEGEND_GAP_PX = 6
-#: Cost per sample of a budget with formula laws, relative to the lesson's laws
-#: (the potential alone evaluates the spring law at 24 quadrature nodes).
-FORMULA_LAW_WEIGHT = 30
-
 #: (key, legend name, bar label) of each term, in drawing order.
 TERMS = (
     ("kinetic", "Kinetic K = ½mv²", "K"),
@@ -86,40 +84,6 @@ def style_legend(legend: pg.LegendItem, theme: Theme) -> None:
     legend.setPen(pg.mkPen(theme.foreground, width=0.5))
 
 
-def _term(budget: EnergyBudget, key: str) -> np.ndarray:
-    return getattr(budget, key)
-
-
-def energy_cost(osc: Oscillator, samples: int) -> int:
-    """Work of a budget over ``samples`` samples, in the units of ``PanelJobs`` (samples touched)."""
-    return samples * (1 if osc.has_default_laws else FORMULA_LAW_WEIGHT)
-
-
-@dataclass(frozen=True, eq=False)
-class EnergyView:
-    """What the panel draws for one trajectory: the budget, each term's array and the y range."""
-
-    solution: Solution
-    budget: EnergyBudget
-    terms: dict[str, np.ndarray]
-    low: float
-    high: float
-
-
-def energy_view(osc: Oscillator, solution: Solution, context: JobContext | None = None) -> EnergyView:
-    """The budget of ``solution`` and everything drawing it needs (runs in the worker for long runs)."""
-    budget = energy_budget(osc, solution)
-    if context is not None:
-        context.check()
-    terms = {key: _term(budget, key) for key, _, _ in TERMS}  # ``dissipated`` is made once, here
-    low, high = 0.0, 0.0
-    for values in terms.values():
-        finite = values[np.isfinite(values)]
-        low = min(low, float(np.min(finite, initial=0.0)))
-        high = max(high, float(np.max(finite, initial=0.0)))
-    return EnergyView(solution, budget, terms, low, high)
-
-
 def _padded(low: float, high: float, below: float, above: float) -> tuple[float, float]:
     """``low`` and ``high`` widened by these fractions of their span, where that stays a finite range.
 
@@ -135,13 +99,12 @@ def _padded(low: float, high: float, below: float, above: float) -> tuple[float,
 class EnergyPanel(QWidget):
     """Energy [J] against time for the main trajectory, and a bar chart of the split at the cursor."""
 
-    def __init__(self, theme: Theme, parent: QWidget | None = None) -> None:
+    def __init__(self, theme: Theme, engine: Engine, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.setObjectName("energy_panel")
         self.budget: EnergyBudget | None = None
         self.terms: dict[str, np.ndarray] = {}
         self.index = 0
-        self.wanted: Solution | None = None  # the trajectory the panel should show
         self._fitted: tuple[float, float] | None = None  # the energy axis' bottom and the highest term fitted
         self.plot = pg.PlotWidget(self)
         configure_plot(self.plot, "energy_plot", "Time t [s]", "Energy E [J]")
@@ -185,9 +148,10 @@ class EnergyPanel(QWidget):
         layout.addWidget(self.plot, 1)
         layout.addWidget(self.bars_plot)
         self.note = OverlayNote(self.plot, "energy_note")
-        self.jobs = PanelJobs("energy", self)
-        self.jobs.done.connect(self._draw)
-        self.jobs.failed.connect(self._failed)
+        self.product = Subscription(engine, "energy", self)
+        self.product.ready.connect(self._draw)
+        self.product.failed.connect(self._failed)
+        self.product.pending_changed.connect(self._show_pending)
         self.set_theme(theme)
 
     def set_theme(self, theme: Theme) -> None:
@@ -258,26 +222,30 @@ class EnergyPanel(QWidget):
     @property
     def pending(self) -> bool:
         """True while the budget of the current trajectory is being computed (the drawn one is older)."""
-        return self.jobs.pending
+        return self.product.pending
 
-    def show_solution(self, osc: Oscillator, solution: Solution) -> None:
-        """Draw the budget of ``solution`` (the model computes it): now for a short run, else when ready."""
-        self.wanted = solution
-        if self.jobs.submit(lambda context: energy_view(osc, solution, context), energy_cost(osc, len(solution))):
-            self._show_pending(len(solution))
+    def set_active(self, shown: bool) -> None:
+        """On screen the panel shows the current run's budget; behind another tab it lets go of it."""
+        if shown:
+            self.product.want()
+        elif self.product.wanted:
+            self.product.drop()
+            self.release()
 
-    def _show_pending(self, samples: int) -> None:
+    def _show_pending(self, waiting: bool) -> None:
+        if not waiting:
+            return  # the result (or a failure) says what comes next
         for item in (*self.curves.values(), self.bars, self.cursor):
             item.setOpacity(PENDING_OPACITY)
+        samples = self.product.engine.session.run.steps + 1
         shown = " (faded: the previous run)" if self.budget is not None else ""
         self.note.show_text(f"Computing the energy of {samples:,} samples…{shown}")
 
     def _failed(self, message: str) -> None:
         self.note.show_text(f"Energy failed: {message}")
 
-    def _draw(self, view: EnergyView) -> None:
-        if view.solution is not self.wanted:
-            return  # computed for an older trajectory
+    def _draw(self, result: Result) -> None:
+        view: EnergyView = result.value
         budget = view.budget
         self.budget, self.terms = budget, view.terms
         for key, curve in self.curves.items():
@@ -318,10 +286,9 @@ class EnergyPanel(QWidget):
         self.bars.setOpts(height=self.split(index))
 
     def release(self) -> None:
-        """Drop the drawn budget (a hidden panel's old run); ``show_solution`` draws the next one."""
-        self.jobs.cancel()
+        """Drop the drawn budget (a hidden panel's old run); the next one is drawn when the panel is shown."""
         self.note.show_text("")
-        self.budget, self.terms, self.wanted, self._fitted = None, {}, None, None
+        self.budget, self.terms, self._fitted = None, {}, None
         empty = np.empty(0)
         for curve in self.curves.values():
             curve.set_samples(empty, empty)
@@ -332,4 +299,4 @@ class EnergyPanel(QWidget):
         return np.array([float(self.terms[key][index]) for key, _, _ in TERMS])
 
     def shutdown(self) -> None:
-        self.jobs.shutdown()
+        self.product.drop()

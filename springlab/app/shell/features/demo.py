@@ -106,7 +106,7 @@ class ClassroomDemo(QObject):
         self.animation_dock.raise_()
         window.resizeDocks([self.animation_dock], [DOCK_HEIGHT], Qt.Orientation.Vertical)
 
-        self._stale = {"animation": True, "energy": True}
+        self._stale = {"animation": True}
         # Which docks are on screen, from visibilityChanged: isVisible() stays True for a dock
         # tabbed behind another.
         self.showing = {"animation": False, "energy": False, "comparison": False}
@@ -143,8 +143,9 @@ class ClassroomDemo(QObject):
     def _build_energy(self) -> EnergyPanel:
         from springlab.app.views.energy_panel import EnergyPanel
 
-        panel = EnergyPanel(self.theme)
+        panel = EnergyPanel(self.theme, self.window.engine)
         panel.set_font_size(self.window.font().pointSizeF())
+        panel.set_active(self.showing["energy"])
         return panel
 
     def _build_comparison(self) -> ComparisonPanel:
@@ -258,7 +259,7 @@ class ClassroomDemo(QObject):
             self.apply_theme(w.theme)
         self.clock.set_end(float(solution.t[-1]))
         self.controls.show_time(self.clock.t)  # the label and slider read the new duration
-        self._stale = {"animation": True, "energy": True}
+        self._stale = {"animation": True}
         self._update_panels()
         if self._comparison.is_built:  # else it reads the case when it is built
             self.comparison.set_case(w.state.oscillator, w.state.run)
@@ -280,9 +281,6 @@ class ClassroomDemo(QObject):
         if self._stale["animation"] and self.showing["animation"]:
             self.animation.set_system(w.state.oscillator, w.solution)
             self._stale["animation"] = False
-        if self._stale["energy"] and self.showing["energy"]:
-            self.energy.show_solution(w.state.oscillator, w.solution)
-            self._stale["energy"] = False
 
     def _shown(self, which: str, shown: bool) -> None:
         """A dock came to the front (it catches up) or went behind another (its panel lets go of its runs)."""
@@ -290,12 +288,12 @@ class ClassroomDemo(QObject):
         if which == "comparison":
             if shown or self._comparison.is_built:
                 self.comparison.set_active(shown)
-        elif shown and self.window.solution is not None:
+            return
+        if which == "energy" and (shown or self._energy.is_built):
+            self.energy.set_active(shown)
+        if shown and self.window.solution is not None:
             self._update_panels()
             self.show_time(self.clock.t)
-        elif not shown and which == "energy" and self._energy.is_built:
-            self.energy.release()
-            self._stale["energy"] = True
 
     def show_time(self, t: float) -> None:
         """One frame: move the cursors, the block and the bars to sample round(t/dt)."""
@@ -309,7 +307,7 @@ class ClassroomDemo(QObject):
         if not self._stale["animation"] and self.showing["animation"]:
             t_i = float(solution.t[i])
             self.animation.show_sample(t_i, float(solution.x[i]), float(driving_force(w.state.oscillator, t_i)))
-        if not self._stale["energy"] and self.showing["energy"]:
+        if self.showing["energy"] and self._energy.is_built:
             self.energy.show_index(i)
 
 
