@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import math
-import threading
 
 import numpy as np
 import pytest
+from gui import engine_over
 from PySide6.QtCore import QPointF, Qt
 from PySide6.QtWidgets import QTabBar
 
@@ -15,11 +15,8 @@ from springlab.app.shell.workspaces import by_key, main_view_is_largest
 from springlab.app.state.presets import find_preset
 from springlab.app.state.simulation import SimulationState
 from springlab.app.views.basins_panel import BasinsPanel, colour_table
-from springlab.app.views.compute_job import ComputeJob
-from springlab.app.views.compute_row import ComputeRow
 from springlab.app.views.orbit_diagram_panel import OrbitDiagramPanel
 from springlab.app.views.spectrum_panel import SpectrumPanel, verdict
-from springlab.model import simulate
 
 BUSY_TIMEOUT = 60_000  # ms: a bound for a failure, not a speed requirement
 
@@ -59,7 +56,7 @@ def small_orbit_diagram(panel, low="7", high="8", values=5, periods=8, transient
 
 # -- orbit diagram ---------------------------------------------------------------------------------------------
 def test_orbit_diagram_computes_and_draws_every_point(qtbot, ueda):
-    panel = shown(qtbot, OrbitDiagramPanel(ueda, LIGHT))
+    panel = shown(qtbot, OrbitDiagramPanel(engine_over(ueda), LIGHT))
     small_orbit_diagram(panel)
     assert panel.compute()
     assert panel.row.busy and panel.row.progress.isVisible() and panel.row.cancel.isVisible()
@@ -73,7 +70,7 @@ def test_orbit_diagram_computes_and_draws_every_point(qtbot, ueda):
 
 
 def test_a_click_on_the_orbit_diagram_sets_the_parameter_and_moves_the_line(qtbot, ueda):
-    panel = shown(qtbot, OrbitDiagramPanel(ueda, LIGHT))
+    panel = shown(qtbot, OrbitDiagramPanel(engine_over(ueda), LIGHT))
     small_orbit_diagram(panel)
     panel.compute()
     wait_idle(qtbot, panel.row)
@@ -87,7 +84,7 @@ def test_a_click_on_the_orbit_diagram_sets_the_parameter_and_moves_the_line(qtbo
 
 
 def test_the_diagram_is_faded_when_other_parameters_change_and_not_when_the_swept_one_does(qtbot, ueda):
-    panel = shown(qtbot, OrbitDiagramPanel(ueda, LIGHT))
+    panel = shown(qtbot, OrbitDiagramPanel(engine_over(ueda), LIGHT))
     small_orbit_diagram(panel)
     panel.compute()
     wait_idle(qtbot, panel.row)
@@ -98,7 +95,7 @@ def test_the_diagram_is_faded_when_other_parameters_change_and_not_when_the_swep
 
 
 def test_cancel_stops_the_orbit_diagram_and_a_newer_compute_wins(qtbot, ueda):
-    panel = shown(qtbot, OrbitDiagramPanel(ueda, LIGHT))
+    panel = shown(qtbot, OrbitDiagramPanel(engine_over(ueda), LIGHT))
     small_orbit_diagram(panel, values=1000, periods=200, transient=2000)  # minutes of work
     panel.compute()
     qtbot.waitUntil(lambda: panel.row.progress.value() > 0, timeout=BUSY_TIMEOUT)
@@ -117,19 +114,19 @@ def test_cancel_stops_the_orbit_diagram_and_a_newer_compute_wins(qtbot, ueda):
     ("inf", "8", "finite number"),
 ])
 def test_a_bad_range_is_refused_in_words(qtbot, ueda, low, high, words):
-    panel = shown(qtbot, OrbitDiagramPanel(ueda, LIGHT))
+    panel = shown(qtbot, OrbitDiagramPanel(engine_over(ueda), LIGHT))
     small_orbit_diagram(panel, low=low, high=high)
     assert not panel.compute()
     assert words in panel.status.text() and not panel.row.busy and panel.diagram is None
 
 
 def test_a_range_of_omega_must_stay_positive_and_the_system_driven(qtbot, ueda):
-    panel = shown(qtbot, OrbitDiagramPanel(ueda, LIGHT))
+    panel = shown(qtbot, OrbitDiagramPanel(engine_over(ueda), LIGHT))
     panel.parameter.setCurrentIndex(panel.parameter.findData("omega"))
     assert panel.low.text() == "0.75" and panel.high.text() == "1.25"  # ±25 % around ω = 1
     panel.low.setText("-1")
     assert not panel.compute() and "greater than 0" in panel.status.text()
-    undriven = OrbitDiagramPanel(SimulationState(find_preset("Damped")), LIGHT)
+    undriven = OrbitDiagramPanel(engine_over(SimulationState(find_preset("Damped"))), LIGHT)
     qtbot.addWidget(undriven)
     undriven.parameter.setCurrentIndex(undriven.parameter.findData("b"))
     assert not undriven.compute() and "driving force" in undriven.status.text()
@@ -138,7 +135,7 @@ def test_a_range_of_omega_must_stay_positive_and_the_system_driven(qtbot, ueda):
 def test_a_pendulum_diagram_is_folded_to_plus_minus_pi(qtbot):
     state = SimulationState(find_preset("Pendulum"))
     state.update(A=1.07, omega=2 / 3, b=0.5, forcing="A*cos(omega*t)")
-    panel = shown(qtbot, OrbitDiagramPanel(state, LIGHT))
+    panel = shown(qtbot, OrbitDiagramPanel(engine_over(state), LIGHT))
     small_orbit_diagram(panel, low="1.0", high="1.5", values=4, periods=20, transient=20)
     panel.compute()
     wait_idle(qtbot, panel.row)
@@ -150,7 +147,7 @@ def test_a_pendulum_diagram_is_folded_to_plus_minus_pi(qtbot):
 def test_constants_of_the_laws_can_be_swept(qtbot):
     state = SimulationState(find_preset("Duffing, period 1"))
     state.set_laws(spring="k*x + eps*x**3")
-    panel = shown(qtbot, OrbitDiagramPanel(state, LIGHT))
+    panel = shown(qtbot, OrbitDiagramPanel(engine_over(state), LIGHT))
     assert panel.parameter.findData("eps") >= 0
 
 
@@ -164,7 +161,7 @@ def double_well():
 
 def test_basins_of_the_double_well_are_drawn_with_their_equilibria(qtbot, double_well):
     seeds = []
-    panel = shown(qtbot, BasinsPanel(double_well, LIGHT, seed=lambda x, v: seeds.append((x, v)) or True))
+    panel = shown(qtbot, BasinsPanel(engine_over(double_well), LIGHT, seed=lambda x, v: seeds.append((x, v)) or True))
     for key, text in (("x_from", "-2"), ("x_to", "2"), ("v_from", "-2"), ("v_to", "2")):
         panel.edits[key].setText(text)
     panel.grid.setValue(16)
@@ -200,7 +197,7 @@ def test_a_click_on_the_basins_seeds_the_window_phase_plane(qtbot, window):
 
 
 def test_basins_refuse_a_bad_region_and_cancel(qtbot, double_well):
-    panel = shown(qtbot, BasinsPanel(double_well, LIGHT))
+    panel = shown(qtbot, BasinsPanel(engine_over(double_well), LIGHT))
     panel.edits["v_to"].setText("-3")
     assert not panel.compute() and "Range of v₀" in panel.status.text()
     panel.edits["v_to"].setText("2")
@@ -225,9 +222,8 @@ def test_basin_colours_put_undecided_first_in_grey():
 def test_the_spectrum_marks_omega_and_omega0_and_reads_the_driving_peak(qtbot):
     state = SimulationState(find_preset("Driven"))  # ω = 3, ω₀ = √(k/m) = 1
     state.update(t_end=200.0, dt=0.01, scheme="rk4")
-    panel = shown(qtbot, SpectrumPanel(state, LIGHT))
-    run = state.run
-    panel.set_solution(simulate(state.oscillator, run.x0, run.v0, run.t_end, run.dt, run.scheme))
+    panel = shown(qtbot, SpectrumPanel(engine_over(state), LIGHT))
+    qtbot.waitUntil(lambda: panel.result is not None, timeout=BUSY_TIMEOUT)  # the engine's, of the state's run
     assert panel.omega_line.isVisible() and panel.omega_line.value() == pytest.approx(3.0)
     assert panel.natural_line.isVisible() and panel.natural_line.value() == pytest.approx(1.0)
     assert "driving" in panel.omega_line.label.format and "natural" in panel.natural_line.label.format
@@ -241,9 +237,8 @@ def test_the_spectrum_marks_omega_and_omega0_and_reads_the_driving_peak(qtbot):
 
 def test_an_undriven_spectrum_has_no_omega_line(qtbot):
     state = SimulationState(find_preset("Phase plane, undamped"))
-    panel = shown(qtbot, SpectrumPanel(state, LIGHT))
-    run = state.run
-    panel.set_solution(simulate(state.oscillator, run.x0, run.v0, run.t_end, run.dt, run.scheme))
+    panel = shown(qtbot, SpectrumPanel(engine_over(state), LIGHT))
+    qtbot.waitUntil(lambda: panel.result is not None, timeout=BUSY_TIMEOUT)
     assert not panel.omega_line.isVisible() and panel.natural_line.value() == pytest.approx(1.0)
     assert "near the natural frequency" in panel.status.text()
 
@@ -251,7 +246,7 @@ def test_an_undriven_spectrum_has_no_omega_line(qtbot):
 @pytest.mark.parametrize(("preset", "words"), [("Driven", "settles"), ("Ueda, chaotic", "chaotic")])
 def test_the_lyapunov_exponent_is_told_with_its_unit_and_verdict(qtbot, preset, words):
     state = SimulationState(find_preset(preset))
-    panel = shown(qtbot, SpectrumPanel(state, LIGHT))
+    panel = shown(qtbot, SpectrumPanel(engine_over(state), LIGHT))
     assert panel.compute_lyapunov()
     wait_idle(qtbot, panel.row)
     text = panel.lyapunov_label.text()
@@ -263,7 +258,7 @@ def test_the_lyapunov_exponent_is_told_with_its_unit_and_verdict(qtbot, preset, 
 
 
 def test_the_lyapunov_computation_can_be_cancelled(qtbot, ueda):
-    panel = shown(qtbot, SpectrumPanel(ueda, LIGHT))
+    panel = shown(qtbot, SpectrumPanel(engine_over(ueda), LIGHT))
     panel.periods.setValue(100_000)
     panel.compute_lyapunov()
     panel.row.cancel.click()
@@ -279,50 +274,37 @@ def test_verdict_words():
     assert "diverged" in verdict(math.nan, math.nan, 1000.0)
 
 
-# -- the compute row's job ---------------------------------------------------------------------------------------
-def job_recording(qtbot):
-    """A ComputeJob on a row, with every start and outcome it reports kept in ``events``."""
-    row = ComputeRow("test", "Compute", "Compute")
-    qtbot.addWidget(row)
-    events = []
-    job = ComputeJob("test", row, row, start=lambda: events.append("start"),
-                     done=lambda key, result: events.append(("done", key, result)),
-                     failed=lambda message: events.append(("failed", message)),
-                     cancelled=lambda: events.append("cancelled"))
-    return job, row, events
+# -- settings in the state ---------------------------------------------------------------------------------------
+def test_the_panels_settings_are_the_states_and_a_session_keeps_them(qtbot, ueda):
+    engine = engine_over(ueda)
+    orbit = shown(qtbot, OrbitDiagramPanel(engine, LIGHT))
+    small_orbit_diagram(orbit, low="7.1", high="7.9", values=4, periods=3, transient=2)
+    orbit.compute()
+    settings = ueda.session.panels.orbit
+    assert (settings.values, settings.periods, settings.transient, settings.value_range) == (4, 3, 2, (7.1, 7.9))
+    spectrum = shown(qtbot, SpectrumPanel(engine, LIGHT))
+    spectrum.skip.setValue(20)
+    assert ueda.session.panels.spectrum.skip_percent == 20
+    ueda.set_panel("spectrum", lyapunov_periods=700)  # a session opened: the widgets show the state
+    assert spectrum.periods.value() == 700
+    assert not ueda.set_panel("spectrum", lyapunov_periods=5) and spectrum.periods.value() == 700  # refused
+    wait_idle(qtbot, orbit.row)
 
 
-def test_only_the_newest_job_reports_and_a_failure_names_its_error(qtbot):
-    job, row, events = job_recording(qtbot)
-    release = threading.Event()
-    job.submit(lambda: release.wait(BUSY_TIMEOUT / 1000) and "stale", "first")
-    job.submit(lambda: "fresh", "second")
-    release.set()
-    assert row.busy
-    wait_idle(qtbot, row)  # one worker: the first job's result, were it sent, would have come before
-    assert events == [("done", "second", "fresh")]
-
-    def refuse():
-        raise ValueError("no such orbit")
-
-    job.submit(refuse)
-    wait_idle(qtbot, row)
-    assert events[-1] == ("failed", "ValueError: no such orbit")
-
-
-def test_the_rows_buttons_start_and_cancel_through_the_job(qtbot):
-    job, row, events = job_recording(qtbot)
-    row.compute.click()
-    assert events == ["start"]
-    release = threading.Event()
-    job.submit(lambda: release.wait(BUSY_TIMEOUT / 1000) and "late", "cancelled one")
-    assert row.busy
-    row.cancel.click()
-    release.set()
-    assert not row.busy and events == ["start", "cancelled"]
-    job.submit(lambda: "next", "next one")
-    wait_idle(qtbot, row)  # the cancelled job's result, were it sent, would have come before
-    assert events == ["start", "cancelled", ("done", "next one", "next")]
+def test_a_hidden_side_panel_computes_nothing_and_lets_go_of_its_product(qtbot):
+    state = SimulationState(find_preset("Driven"))
+    engine = engine_over(state)
+    panel = shown(qtbot, SpectrumPanel(engine, LIGHT))
+    qtbot.waitUntil(lambda: panel.result is not None, timeout=BUSY_TIMEOUT)
+    panel.hide()
+    assert panel.result is None and engine.result("spectrum") is None and not engine.is_wanted("spectrum")
+    computed = engine.computed["spectrum"]
+    state.set_value("k", 4.0)
+    qtbot.wait(50)
+    assert engine.computed["spectrum"] == computed
+    panel.show()
+    qtbot.waitUntil(lambda: panel.result is not None, timeout=BUSY_TIMEOUT)
+    assert panel.natural_line.value() == pytest.approx(2.0)
 
 
 # -- in the window -----------------------------------------------------------------------------------------------
@@ -336,11 +318,11 @@ def test_the_docks_open_from_view_follow_the_theme_and_stop_on_close(qtbot, wind
         assert panel.plot.objectName() == f"{prefix}_plot" and panel.status.objectName() == f"{prefix}_status"
     window.set_theme("dark")
     assert window.panel("orbit_diagram").plot.backgroundBrush().color().name().upper() == DARK.background
-    assert window.panel("spectrum").result is not None  # it took the window's run
+    qtbot.waitUntil(lambda: window.panel("spectrum").result is not None, timeout=BUSY_TIMEOUT)  # the window's run
     window.panel("basins").grid.setValue(1000)
     window.panel("basins").compute()
     window.close()
-    assert not window.panel("basins").row.busy and window.panel("basins").job.runner._closed
+    assert not window.panel("basins").row.busy and window.engine._closed
 
 
 def test_the_chaos_workspace_keeps_the_poincare_section_in_front(qtbot, window):

@@ -1,9 +1,9 @@
-"""Long runs never block the GUI thread: each analysis panel computes them in its worker.
+"""Long runs never block the GUI thread: each analysis panel's product is computed in the engine's pool.
 
 Structural checks, no timings: a state change returns with the panel in a
 pending state (old curves faded, a note saying so), the model call ran in a
 worker thread, the data finally drawn equals what the model returns for the
-final parameters, and results of superseded jobs are never drawn. Timings
+final parameters, and results of superseded requests (older state versions) are never drawn. Timings
 are in tests/perf/bench_panels.py.
 """
 
@@ -19,22 +19,23 @@ import pytest
 from gui import engine_over, show_every_dock
 
 from springlab.app import MainWindow
-from springlab.app.compute import comparison_runs
+from springlab.app.compute import comparison_runs, maps
 from springlab.app.compute import energy as compute_energy
-from springlab.app.compute.background import Cancelled
+from springlab.app.compute import resonance as compute_resonance
 from springlab.app.compute.comparison_runs import Case, comparison_cost
 from springlab.app.compute.energy import energy_cost
-from springlab.app.compute.panel_jobs import PENDING_OPACITY
+from springlab.app.compute.maps import TRANSIENT_PERIODS, sections_of
 from springlab.app.compute.products import INLINE_COST
 from springlab.app.drawing.theme import LIGHT
 from springlab.app.state.presets import find_preset
 from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS, SimulationState
-from springlab.app.views import poincare_panel, resonance_panel
 from springlab.app.views.comparison_panel import ERROR_FLOOR, ComparisonPanel
 from springlab.app.views.energy_panel import EnergyPanel
-from springlab.app.views.poincare_panel import TRANSIENT_PERIODS, PoincarePanel, sections_of
+from springlab.app.views.poincare_panel import PoincarePanel
 from springlab.app.views.resonance_panel import ResonancePanel, sweep_both_ways, sweep_omegas
+from springlab.app.views.side_panel import PENDING_OPACITY
 from springlab.model import Oscillator, RunSettings, energy_budget, exact_solution, poincare_section, simulate
+from springlab.model.work import CancelledError
 from springlab.pg_setup import configure_pyqtgraph
 
 configure_pyqtgraph()
@@ -80,12 +81,17 @@ def shown(qtbot, panel, width: int, height: int):
     return panel
 
 
+def set_case(state: SimulationState, osc: Oscillator, run: RunSettings) -> None:
+    """Make ``osc`` and ``run`` the state's, in one edit."""
+    state.update(**{name: getattr(osc, name) for name in ("m", "k", "b", "A", "omega", "spring")},
+                 x0=run.x0, v0=run.v0, t_end=run.t_end, dt=run.dt, scheme=run.scheme)
+
+
 # -- energy -------------------------------------------------------------------------------------
 def energy_panel_for(qtbot, osc: Oscillator, run: RunSettings = LONG) -> EnergyPanel:
     """An energy panel on screen, wanting the budget of ``osc`` over ``run`` from an engine of its own."""
     state = SimulationState()
-    state.update(**{name: getattr(osc, name) for name in ("m", "k", "b", "A", "omega", "spring")},
-                 x0=run.x0, v0=run.v0, t_end=run.t_end, dt=run.dt, scheme=run.scheme)
+    set_case(state, osc, run)
     panel = shown(qtbot, EnergyPanel(LIGHT, engine_over(state)), 800, 300)
     panel.state = state
     return panel
@@ -144,12 +150,14 @@ def test_while_computing_the_old_energy_curves_are_faded_and_stale_results_dropp
 # -- schemes ------------------------------------------------------------------------------------
 @pytest.fixture
 def comparison(qtbot):
-    panel = shown(qtbot, ComparisonPanel(LIGHT), 900, 300)
+    state = SimulationState()
+    panel = shown(qtbot, ComparisonPanel(engine_over(state), LIGHT), 900, 300)
     for box in panel.checks.values():
         box.setChecked(True)
     panel.set_dt(0.001)
     panel.set_active(True)
-    qtbot.waitUntil(lambda: not panel.pending, timeout=5000)  # idle: the next case is taken at once
+    qtbot.waitUntil(lambda: not panel.pending, timeout=30000)
+    panel.state = state
     yield panel
     panel.shutdown()
 
@@ -157,10 +165,10 @@ def comparison(qtbot):
 @pytest.mark.parametrize("osc", [DRIVEN, DUFFING], ids=["exact", "rk4-reference"])
 def test_a_long_comparison_runs_in_the_worker_and_equals_the_model(qtbot, comparison, threads, osc):
     threads["wrap"](comparison_runs, "simulate")
-    run = dataclasses.replace(LONG, t_end=200.0)  # 200,000 steps at the panel's dt
+    run = dataclasses.replace(LONG, t_end=200.0, dt=0.01)  # 200,000 steps at the panel's dt
     case = Case(osc, run.x0, run.v0, run.t_end, comparison.dt, tuple(comparison.chosen))
     assert comparison_cost(case) > INLINE_COST
-    comparison.set_case(osc, run)
+    set_case(comparison.state, osc, run)
     assert comparison.pending and "Computing 4 scheme(s)" in comparison.pending_note.text()
     qtbot.waitUntil(lambda: not comparison.pending, timeout=30000)
     assert threads["simulate"] and all(threads["simulate"])
@@ -183,27 +191,29 @@ def test_a_long_comparison_runs_in_the_worker_and_equals_the_model(qtbot, compar
         assert comparison.note.text().startswith("No exact solution") and "dt/1." in comparison.note.text()
 
 
-def test_a_burst_of_cases_draws_only_the_last(qtbot, comparison):
-    run = dataclasses.replace(LONG, t_end=200.0)
+def test_a_burst_of_cases_draws_only_the_newest_state(qtbot, comparison):
+    run = dataclasses.replace(LONG, t_end=200.0, dt=0.01)
     delivered = []
-    comparison.jobs.done.connect(lambda result: delivered.append(result.case.oscillator.b))
+    comparison.product.ready.connect(lambda result: delivered.append((result.version, result.value.case)))
     for b in (0.1, 0.2, 0.3, 0.4):
-        comparison.set_case(dataclasses.replace(DRIVEN, b=b), run)
+        set_case(comparison.state, dataclasses.replace(DRIVEN, b=b), run)
+        qtbot.wait(1)  # each on a turn of its own: each request supersedes the one in the pool
     qtbot.waitUntil(lambda: not comparison.pending, timeout=30000)
     qtbot.wait(50)
-    assert delivered[-1] == 0.4 and comparison.shown.oscillator.b == 0.4
+    assert [version for version, _ in delivered] == [comparison.state.version]  # no older state drawn
+    assert delivered[-1][1].oscillator.b == 0.4 and comparison.shown.oscillator.b == 0.4
     expected = simulate(dataclasses.replace(DRIVEN, b=0.4), run.x0, run.v0, run.t_end, 0.001, "rk4")
     np.testing.assert_array_equal(comparison.solutions["rk4"].x, expected.x)
 
 
-def test_an_unchanged_case_is_not_recomputed(qtbot, comparison, threads):
-    run = RunSettings(x0=1.0, v0=0.0, t_end=2.0)
-    comparison.set_case(DRIVEN, run)
+def test_a_change_the_comparison_does_not_read_is_not_recomputed(qtbot, comparison, threads):
+    set_case(comparison.state, DRIVEN, RunSettings(x0=1.0, v0=0.0, t_end=2.0))
     qtbot.waitUntil(lambda: not comparison.pending, timeout=5000)
     threads["wrap"](comparison_runs, "simulate")
-    comparison.set_case(DRIVEN, dataclasses.replace(run, dt=0.5))  # the window's dt: not the panel's
+    comparison.state.update(dt=0.5)  # the window's dt: not the panel's
     qtbot.waitUntil(lambda: not comparison.pending, timeout=5000)
     assert "simulate" not in threads
+    assert comparison.state.session.panels.comparison.dt == 0.001  # the panel's own dt, in the state
 
 
 # -- Poincaré -----------------------------------------------------------------------------------
@@ -215,18 +225,19 @@ def state():
 
 @pytest.fixture
 def poincare(qtbot, state):
-    panel = shown(qtbot, PoincarePanel(state, LIGHT), 500, 400)
+    panel = shown(qtbot, PoincarePanel(engine_over(state), LIGHT), 500, 400)
     qtbot.waitExposed(panel)
-    qtbot.waitUntil(lambda: not panel.pending, timeout=30000)
+    qtbot.waitUntil(lambda: bool(panel.sections) and not panel.pending, timeout=30000)
     yield panel
     panel.shutdown()
 
 
 def test_the_poincare_section_is_computed_in_the_worker_orbit_by_orbit(qtbot, state, poincare, threads):
-    threads["wrap"](poincare_panel, "poincare_section")
-    poincare.starts.extend([(0.5, 0.5), (-1.0, 0.2)])
+    threads["wrap"](maps, "poincare_section")
+    for start in ((0.5, 0.5), (-1.0, 0.2)):
+        poincare.add_orbit(*start)
     state.set_value("b", 0.25)
-    assert poincare.pending
+    qtbot.waitUntil(lambda: poincare.pending, timeout=5000)
     qtbot.waitUntil(lambda: not poincare.pending, timeout=30000)
     assert threads["poincare_section"] == [True, True, True]  # one call per orbit, in the worker
     osc, run = state.oscillator, state.run
@@ -239,46 +250,52 @@ def test_the_poincare_section_is_computed_in_the_worker_orbit_by_orbit(qtbot, st
 
 
 def test_a_change_the_section_does_not_depend_on_leaves_it_alone(qtbot, state, poincare, threads):
-    threads["wrap"](poincare_panel, "poincare_section")
+    threads["wrap"](maps, "poincare_section")
     state.update(t_end=1400.0)
-    qtbot.waitUntil(lambda: not poincare.pending, timeout=5000)
-    assert "poincare_section" not in threads
+    qtbot.wait(20)
+    assert not poincare.pending and "poincare_section" not in threads
 
 
-def test_stale_sections_are_faded_then_dropped(qtbot, state, poincare):
+def test_a_section_for_an_old_state_version_is_never_shown(qtbot, state, poincare):
+    state.set_panel("poincare", periods=3000)  # long enough to be superseded while it runs
+    qtbot.waitUntil(lambda: not poincare.pending, timeout=60000)
     drawn = []
-    draw = poincare._draw
-    poincare._draw = lambda: (drawn.append(poincare.shown_key[0].b), draw())
+    poincare.product.ready.connect(lambda result: drawn.append(result.version))
     state.set_value("b", 0.21)
-    poincare._start()  # now, not after the settling delay: the job for b = 0.21 is in the worker
+    qtbot.waitUntil(lambda: poincare.pending, timeout=5000)  # the request for b = 0.21 is in the pool
     assert all(item.opacity() == PENDING_OPACITY for item in poincare.scatters)
     assert "faded" in poincare.status.text()
-    state.set_value("b", 0.22)
-    poincare._start()  # supersedes it before the event loop could deliver its result
-    qtbot.waitUntil(lambda: not poincare.pending, timeout=30000)
+    state.set_value("b", 0.22)  # supersedes it before the event loop could deliver its result
+    qtbot.waitUntil(lambda: not poincare.pending, timeout=60000)
     qtbot.wait(50)
-    assert drawn == [0.22] and poincare.shown_key[0].b == 0.22
+    assert drawn == [state.version] and state.oscillator.b == 0.22
     (want_x, _), = poincare_section(state.oscillator, [state.run.x0], [state.run.v0],
                                     periods=poincare.periods.value(), transient=TRANSIENT_PERIODS)
     np.testing.assert_array_equal(poincare.sections[0][0], want_x)
 
 
-def test_sections_stop_between_orbits_when_cancelled():
-    class Cancelling:
-        def check(self) -> None:
-            raise Cancelled
+def test_the_periods_are_the_states_and_recompute_the_section(qtbot, state, poincare):
+    poincare.periods.setValue(40)
+    assert state.session.panels.poincare.periods == 40
+    qtbot.waitUntil(lambda: not poincare.pending and len(poincare.sections[0][0]) == 41, timeout=30000)
 
-    with pytest.raises(Cancelled):
-        sections_of(DUFFING, [(1.0, 0.0), (0.5, 0.0)], 20, Cancelling())
+
+def test_sections_stop_between_orbits_when_cancelled():
+    def cancelled(fraction: float) -> None:
+        raise CancelledError("a newer request")
+
+    with pytest.raises(CancelledError):
+        sections_of(DUFFING, [(1.0, 0.0), (0.5, 0.0)], 20, cancelled)
 
 
 # -- resonance ----------------------------------------------------------------------------------
 def test_nonlinear_sweeps_fade_the_old_ones_and_run_in_the_worker(qtbot, threads):
-    threads["wrap"](resonance_panel, "frequency_response")
+    threads["wrap"](compute_resonance, "frequency_response")
     state = SimulationState(find_preset("Duffing, period 1"))
-    panel = shown(qtbot, ResonancePanel(state, LIGHT), 500, 400)
-    qtbot.waitUntil(lambda: not panel.pending, timeout=60000)
+    panel = shown(qtbot, ResonancePanel(engine_over(state), LIGHT), 500, 400)
+    qtbot.waitUntil(lambda: panel.up.xData is not None and not panel.pending, timeout=60000)
     state.set_value("b", 0.35)
+    qtbot.wait(1)
     assert panel.pending and panel.up.opacity() == PENDING_OPACITY and "faded" in panel.status.text()
     qtbot.waitUntil(lambda: not panel.pending, timeout=60000)
     assert threads["frequency_response"] and all(threads["frequency_response"])
@@ -286,6 +303,17 @@ def test_nonlinear_sweeps_fade_the_old_ones_and_run_in_the_worker(qtbot, threads
     np.testing.assert_array_equal(panel.up.getData()[1], up[np.isfinite(up)])
     np.testing.assert_array_equal(panel.down.getData()[1], down[np.isfinite(down)])
     assert panel.up.opacity() == 1.0
+    panel.shutdown()
+
+
+def test_dragging_omega_leaves_the_sweeps_alone(qtbot, threads):
+    state = SimulationState(find_preset("Duffing, period 1"))
+    panel = shown(qtbot, ResonancePanel(engine_over(state), LIGHT), 500, 400)
+    qtbot.waitUntil(lambda: panel.up.xData is not None and not panel.pending, timeout=60000)
+    threads["wrap"](compute_resonance, "frequency_response")
+    state.set_value("omega", 1.5)
+    qtbot.wait(20)
+    assert not panel.pending and "frequency_response" not in threads and panel.marker.value() == 1.5
     panel.shutdown()
 
 
@@ -311,40 +339,40 @@ def test_with_every_panel_open_a_change_at_the_step_cap_leaves_the_long_work_pen
     np.testing.assert_array_equal(demo.energy.curves["total"].samples[1], energy_budget(osc, window.solution).total)
     expected = simulate(osc, run.x0, run.v0, run.t_end, 0.001, "euler")
     np.testing.assert_array_equal(demo.comparison.solutions["euler"].x, expected.x)
-    assert window.panel("poincare").shown_key[0] == osc
+    assert window.engine.is_current("poincare") and window.engine.result("poincare").version == window.state.version
     window.close()
 
 
-def test_a_superseded_background_job_stops_inside_the_model(qtbot):
-    """The newest job wins, and the one it replaces stops at the model's next slice, not at its end."""
-    import threading
-    import time
+def test_a_newer_state_cancels_the_older_sweep_inside_the_model(qtbot, monkeypatch):
+    """The newest request wins, and the one it replaces stops at the model's next slice, not at its end."""
+    from springlab.app.compute import resonance
 
-    import numpy as np
-
-    from springlab.app.compute.background import BackgroundRunner
-    from springlab.model import Oscillator, frequency_response
-    from springlab.model.work import CancelledError
-
-    runner = BackgroundRunner("test")
-    duffing = Oscillator(k=1, b=0.1, A=0.3, omega=1.2, spring="k*x + 0.5*x**3")
+    state = SimulationState(find_preset("Duffing, period 1"))
+    engine = engine_over(state)
     started, ended = threading.Event(), []
+    original = resonance.frequency_response
 
-    def long_sweep(context):
-        started.set()
-        try:
-            frequency_response(duffing, np.linspace(0.5, 2.5, 4000), "up", steps_per_period=256,
-                               transient_periods=1000)
-        except BaseException as error:
-            ended.append(type(error))
-            raise
-        ended.append(None)
+    def long_response(osc, omegas, *args, **kwargs):
+        if osc.b == 0.2:  # the first state's sweep: made long, so the newer one must stop it
+            started.set()
+            try:
+                result = original(osc, np.linspace(0.5, 2.5, 4000), "up", steps_per_period=256,
+                                  transient_periods=1000)
+            except BaseException as error:
+                ended.append(type(error))
+                raise
+            ended.append(None)
+            return result
+        return original(osc, omegas, *args, **kwargs)
 
-    runner.submit(long_sweep)
-    assert started.wait(10)
-    time.sleep(0.3)
-    with qtbot.waitSignal(runner.finished, timeout=10000) as blocker:
-        runner.submit(lambda context: "newest")
-    assert blocker.args[1] == "newest"
+    monkeypatch.setattr(resonance, "frequency_response", long_response)
+    state.set_value("b", 0.2)
+    delivered = []
+    engine.ready.connect(lambda name, result: delivered.append(result))
+    engine.want("resonance")
+    assert started.wait(10) and engine.is_pending("resonance")
+    state.set_value("b", 0.3)
+    qtbot.waitUntil(lambda: bool(delivered), timeout=60000)
     assert ended == [CancelledError]  # stopped by the model's cancel check, not run to its end
-    runner.shutdown()
+    assert [result.version for result in delivered] == [state.version]
+    engine.shutdown()

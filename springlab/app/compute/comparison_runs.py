@@ -1,10 +1,11 @@
 """The scheme comparison's numbers: each chosen scheme, the reference and the errors.
 
-Plain model calls (``simulate``, ``exact_solution``) with no Qt, so the
-comparison panel can run them in its worker thread for a long run and only
-draw the result. For laws the exact solution does not cover, the error is
-measured against RK4 at a ten times smaller step (less when that would
-exceed the step cap), and a note says so.
+Plain model calls (``simulate``, ``exact_solution``) with no Qt: the
+``comparison`` product of the current state and ``panels.comparison``,
+computed in the engine's pool for a long run, drawn by the panel. For
+laws the exact solution does not cover, the error is measured against RK4
+at a ten times smaller step (less when that would exceed the step cap),
+and a note says so.
 """
 
 from __future__ import annotations
@@ -14,11 +15,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from springlab.app.compute.background import JobContext
+from springlab.app.compute.products import Progress, product
 from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
+from springlab.app.state.value import Session
 from springlab.model import SCHEMES, Oscillator, Solution, exact_solution, simulate
 
-__all__ = ["Case", "Comparison", "compare", "comparison_cost", "ERROR_FLOOR", "REFERENCE_REFINEMENT"]
+__all__ = ["Case", "Comparison", "case_of", "compare", "comparison", "comparison_cost", "ERROR_FLOOR",
+           "REFERENCE_REFINEMENT"]
 
 #: Errors are drawn no lower than this, so the log scale never meets log(0).
 ERROR_FLOOR = 1e-16
@@ -66,7 +69,7 @@ def _refinement(case: Case) -> int:
 
 
 def comparison_cost(case: Case) -> float:
-    """Work of ``compare(case)`` in simulated steps (the unit of ``PanelJobs``' inline budget)."""
+    """Work of ``compare(case)`` in simulated steps (the unit of the engine's inline budget)."""
     steps = case.steps
     if not (steps <= MAX_INTERACTIVE_STEPS) or case.dt > case.t_end:
         return 0.0  # refused with a note, nothing is computed
@@ -103,7 +106,7 @@ def _error_range(errors: dict[str, np.ndarray]) -> tuple[float, float] | None:
     return max(min(bottom, top - 1.0) - 0.5, math.log10(ERROR_FLOOR)), top
 
 
-def compare(case: Case, context: JobContext | None = None) -> Comparison:
+def compare(case: Case, progress: Progress | None = None) -> Comparison:
     """Run each scheme of ``case`` and the reference; the errors over the samples both have."""
     dt, t_end = case.dt, case.t_end
     notes: list[str] = []
@@ -114,15 +117,15 @@ def compare(case: Case, context: JobContext | None = None) -> Comparison:
     elif dt > t_end:
         notes.append(f"dt = {dt:g} s is longer than the duration T = {t_end:g} s.")
     else:
-        for name in case.schemes:
-            if context is not None:
-                context.check()
+        for number, name in enumerate(case.schemes):
+            if progress is not None:
+                progress(number / (len(case.schemes) + 1))
             solution = simulate(case.oscillator, case.x0, case.v0, t_end, dt, name)
             solutions[name] = solution
             if not solution.ok:
                 notes.append(f"{SCHEMES[name].label}: {solution.message}.")
-    if context is not None:
-        context.check()
+    if progress is not None:
+        progress(len(case.schemes) / (len(case.schemes) + 1))
     reference, kind = _reference(case, notes) if solutions or not notes else (None, "exact")
     errors: dict[str, np.ndarray] = {}
     for name, solution in solutions.items():
@@ -134,3 +137,16 @@ def compare(case: Case, context: JobContext | None = None) -> Comparison:
     if reference is not None and len(reference[1]):
         x_range = float(np.min(reference[1])), float(np.max(reference[1]))
     return Comparison(case, solutions, errors, reference, kind, tuple(notes), x_range, _error_range(errors))
+
+
+def case_of(doc: Session) -> Case:
+    """The case the state asks to compare: its oscillator and start, over its T, at the panel's dt and schemes."""
+    run, settings = doc.run, doc.panels.comparison
+    return Case(doc.oscillator, run.x0, run.v0, run.t_end, settings.dt, settings.schemes)
+
+
+@product(reads=("oscillator", "run.x0", "run.v0", "run.t_end", "panels.comparison"),
+         cost=lambda doc, view: comparison_cost(case_of(doc)))
+def comparison(doc: Session, view, progress: Progress) -> Comparison:
+    """Each chosen scheme against the reference, for the state's case."""
+    return compare(case_of(doc), progress)

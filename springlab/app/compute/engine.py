@@ -50,6 +50,7 @@ class _Slot:
     def __init__(self, product: Product) -> None:
         self.product = product
         self.wanted = False
+        self.once = False  # computed on request: no longer wanted once its result is handed out
         self.view: Any = None
         self.owed = False  # to be computed (or its result handed out again) at the next flush
         self.stale = True  # ``result`` is not (or no longer) for the current state and view
@@ -107,12 +108,32 @@ class Engine(QObject):
         slot.owed = True
         self._request()
 
-    def drop(self, name: str) -> None:
-        """Stop computing ``name``: its running request is cancelled, its last result kept for a later ``want``."""
+    def compute_once(self, name: str, view: Any = None) -> None:
+        """Compute ``name`` for the current state and ``view`` now (a Compute button), not again on later edits."""
         slot = self._slot(name)
-        slot.wanted = False
+        self._stop(slot)
+        slot.view = view
+        self._invalidate(slot)
+        slot.wanted = slot.once = slot.owed = True
+        self._set_pending(slot, True)  # from now: the result shown is not this request's
+        self._request()
+
+    def is_current(self, name: str) -> bool:
+        """True when the newest result of ``name`` was computed from what the state holds now."""
+        slot = self._slot(name)
+        return slot.result is not None and slot.product.inputs(self._state.session) == slot.result.inputs
+
+    def drop(self, name: str, *, forget: bool = False) -> None:
+        """Stop computing ``name``: its running request is cancelled, its last result kept for a later ``want``.
+
+        ``forget``: let go of the last result too (a closed panel holds nothing).
+        """
+        slot = self._slot(name)
+        slot.wanted = slot.once = False
         slot.owed = False
         self._stop(slot)
+        if forget:
+            slot.result, slot.stale = None, True
 
     def refresh(self, name: str) -> None:
         """Compute ``name`` afresh even though nothing it reads changed (a view asked for its range again)."""
@@ -126,7 +147,14 @@ class Engine(QObject):
         slot = self._slot(name)
         slot.owed = False
         slot.stale = True
+        if slot.once:
+            slot.wanted = slot.once = False
         self._stop(slot)
+
+    @property
+    def state(self) -> Any:
+        """The state the engine computes for (views read and write it; the engine only reads it)."""
+        return self._state
 
     @property
     def session(self) -> Any:
@@ -254,14 +282,15 @@ class Engine(QObject):
                 log.exception("computing %s failed", product.name)
                 self.failed.emit(product.name, _message(error))
                 return
-            self._hand_out(slot, Result(product.name, version, view, value, time.perf_counter() - started))
+            self._hand_out(slot, Result(product.name, version, view, value, time.perf_counter() - started,
+                                        slot.inputs))
             return
         token = CancelToken()
         slot.token = token
         self._set_pending(slot, True)
-        self._pool.submit(self._work, product, request, doc, view, version, token)
+        self._pool.submit(self._work, product, request, doc, view, version, slot.inputs, token)
 
-    def _work(self, product: Product, request: int, doc: Any, view: Any, version: int,
+    def _work(self, product: Product, request: int, doc: Any, view: Any, version: int, inputs: tuple,
               token: CancelToken) -> None:
         """In a worker thread: compute, then post the outcome to the GUI thread (dropped there if superseded)."""
         if token.cancelled:
@@ -284,7 +313,7 @@ class Engine(QObject):
                 self._finished.emit(product.name, request, None, _message(error))
             return
         if not token.cancelled:
-            result = Result(product.name, version, view, value, time.perf_counter() - started)
+            result = Result(product.name, version, view, value, time.perf_counter() - started, inputs)
             self._finished.emit(product.name, request, result, None)
 
     def _deliver(self, name: str, request: int, result: Result | None, error: str | None) -> None:
@@ -301,6 +330,8 @@ class Engine(QObject):
     def _hand_out(self, slot: _Slot, result: Result) -> None:
         slot.result = result
         slot.stale = False
+        if slot.once:
+            slot.wanted = slot.once = False
         self.computed[slot.product.name] += 1
         self.ready.emit(slot.product.name, result)
 

@@ -38,6 +38,9 @@ class Product:
     reads: tuple[str, ...]
     compute: Callable[[Any, Any, Progress], object]
     cost: Literal["inline", "background"] | Callable[[Any, Any], float] = "inline"
+    #: What of the fields read the product depends on, when less than their values (the resonance
+    #: curves read the oscillator but not its ω); by default the values at ``reads``.
+    key: Callable[[Any], tuple] | None = None
 
     @property
     def roots(self) -> frozenset[str]:
@@ -46,6 +49,8 @@ class Product:
 
     def inputs(self, doc: Any) -> tuple:
         """The values read from ``doc``: equal inputs, equal product."""
+        if self.key is not None:
+            return tuple(self.key(doc))
         values = []
         for path in self.reads:
             value = doc
@@ -63,10 +68,11 @@ class Product:
 
 
 def product(*, reads: tuple[str, ...], cost: Literal["inline", "background"] | Callable[[Any, Any], float]
-            = "inline", name: str | None = None) -> Callable[[Callable[[Any, Any, Progress], object]], Product]:
+            = "inline", name: str | None = None, key: Callable[[Any], tuple] | None = None,
+            ) -> Callable[[Callable[[Any, Any, Progress], object]], Product]:
     """Declare the decorated ``compute(doc, view, progress)`` as a ``Product`` named after it."""
     def declare(compute: Callable[[Any, Any, Progress], object]) -> Product:
-        return Product(name or compute.__name__, tuple(reads), compute, cost)
+        return Product(name or compute.__name__, tuple(reads), compute, cost, key)
 
     return declare
 
@@ -80,3 +86,5 @@ class Result:
     view: Any
     value: Any
     seconds: float = 0.0
+    #: The product's inputs from the state it was computed for (``Product.inputs``).
+    inputs: tuple = ()

@@ -7,7 +7,10 @@ in the background with progress and Cancel. Each attractor has a colour
 them. A click on the picture starts a seed there in the phase plane,
 through the ``seed(x, v)`` callable the window passes in (this panel
 knows no window), which returns something false when the seed is
-refused. When the oscillator changes, the picture is faded.
+refused. The grid and the region are ``panels.basins`` in the state (a
+session keeps them; a region of ``None`` follows the phase plane) and the
+picture is the engine's ``basins`` product. When the oscillator changes,
+the picture is faded.
 """
 
 from __future__ import annotations
@@ -17,23 +20,24 @@ from collections.abc import Callable
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QRectF, Qt
-from PySide6.QtWidgets import QGridLayout, QLabel, QLineEdit, QPushButton, QSpinBox, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QGridLayout, QLabel, QLineEdit, QPushButton, QSpinBox, QWidget
 
-from springlab.app.compute.panel_jobs import PENDING_OPACITY
+from springlab.app.compute.engine import Engine
+from springlab.app.compute.maps import angle_wrap
+from springlab.app.compute.products import Result
 from springlab.app.drawing.grid_image import GridImage
-from springlab.app.drawing.plot_style import apply_theme, configure_plot
 from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
-from springlab.app.state.simulation import SimulationState
-from springlab.app.views.compute_job import ComputeJob
-from springlab.app.views.compute_row import ComputeRow, angle_wrap, error_text, read_range, short_number
+from springlab.app.views.binding import autoconnect
+from springlab.app.views.compute_row import error_text, read_range, short_number
 from springlab.app.views.plot_clicks import ClickThrough, plot_clicks
+from springlab.app.views.side_panel import PENDING_OPACITY, SidePanel
 
 __all__ = ["BasinsPanel", "attractor_colours", "undecided_colour", "attractor_name", "colour_table"]
 
-#: Grid side offered first: 200 × 200 starts, a few seconds on two cores.
-DEFAULT_GRID = 200
 MAX_GRID = 1000
+#: The panel's controls and the state fields they edit (the region is written when Compute is pressed).
+BINDINGS = {"basins_grid": "panels.basins.grid"}
 
 Range = tuple[tuple[float, float], tuple[float, float]]
 
@@ -74,25 +78,18 @@ class AttractorPoints(ClickThrough, Scatter):
     """The attractors' marks; a click on them seeds an orbit, as on the picture."""
 
 
-class BasinsPanel(QWidget):
+class BasinsPanel(SidePanel):
     """Colour per attractor over a grid of starts; a click seeds the phase plane."""
 
-    def __init__(self, state: SimulationState, theme: Theme, parent: QWidget | None = None, *,
+    def __init__(self, engine: Engine, theme: Theme, parent: QWidget | None = None, *,
                  view_range: Callable[[], Range] | None = None,
                  seed: Callable[[float, float], object] | None = None) -> None:
-        super().__init__(parent)
-        self.setObjectName("basins_panel")
-        self._state = state
+        super().__init__(engine, theme, "basins", ("Position x₀ [m]", "Velocity v₀ [m/s]"),
+                         "Basins of attraction: each start (x₀, v₀) coloured by the attractor it ends on; "
+                         "grey: undecided. Click to start a seed there in the phase plane.", parent)
         self._view_range = view_range
         self._seed = seed
-        self.theme = theme
         self.result = None  # the Basins on screen
-        self.shown_key = None  # the oscillator it was computed for
-
-        self.plot = pg.PlotWidget(self)
-        configure_plot(self.plot, "basins_plot", "Position x₀ [m]", "Velocity v₀ [m/s]")
-        self.plot.setToolTip("Basins of attraction: each start (x₀, v₀) coloured by the attractor it ends on; "
-                             "grey: undecided. Click to start a seed there in the phase plane.")
         self.image = BasinPicture()
         self.image.setObjectName("basins_image")
         self.plot.addItem(self.image)
@@ -105,7 +102,6 @@ class BasinsPanel(QWidget):
         self.grid = QSpinBox(self)
         self.grid.setObjectName("basins_grid")
         self.grid.setRange(10, MAX_GRID)
-        self.grid.setValue(DEFAULT_GRID)
         self.grid.setSuffix(" per side")
         self.grid.setToolTip("Starts along each side of the grid: 200 means 200 × 200 starts")
         self.edits = {}
@@ -120,16 +116,14 @@ class BasinsPanel(QWidget):
         self.use_view.setToolTip("Take the region the phase plane shows now")
         self.use_view.setVisible(view_range is not None)
         self.use_view.clicked.connect(self.take_view)
-        self.row = ComputeRow("basins", "Compute", "Compute the basins (it runs in the background)", self)
-        self.job = ComputeJob("basins", self.row, self, start=self.compute, done=self._done, failed=self._failed,
-                              cancelled=self._cancelled)
+        self.product = self.subscribe("basins", self._done, self._failed)
+        self.compute_row(self.product, "Compute", "Compute the basins (it runs in the background)", self.compute,
+                         self._cancelled)
         self.legend = QLabel(self)
         self.legend.setObjectName("basins_legend")
         self.legend.setWordWrap(True)
         self.legend.setTextFormat(Qt.TextFormat.RichText)
-        self.status = QLabel("Set the grid and the region, then press Compute.", self)
-        self.status.setObjectName("basins_status")
-        self.status.setWordWrap(True)
+        self.status.setText("Set the grid and the region, then press Compute.")
 
         grid = QGridLayout()
         for row, column, text in ((0, 0, "x₀ from"), (0, 2, "to"), (1, 0, "v₀ from"), (1, 2, "to"),
@@ -143,22 +137,20 @@ class BasinsPanel(QWidget):
         grid.addWidget(self.use_view, 2, 2, 1, 2)
         grid.setColumnStretch(1, 1)
         grid.setColumnStretch(3, 1)
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.addWidget(self.plot, 1)
-        layout.addWidget(self.legend)
-        layout.addLayout(grid)
-        layout.addWidget(self.row)
-        layout.addWidget(self.status)
+        self.body.addWidget(self.legend)
+        self.body.addLayout(grid)
+        self.body.addWidget(self.row)
+        self.body.addWidget(self.status)
 
-        state.changed.connect(self._state_changed)
-        self.set_region(self.default_region())
+        self.bindings = autoconnect(self, self._state, BINDINGS)
+        self._state.edited.connect(self._edited)
+        settings = self._state.session.panels.basins
+        region = (settings.x_range, settings.v_range)
+        self.set_region(region if None not in region else self.default_region())
         self.set_theme(theme)
 
     # -- look ---------------------------------------------------------------
-    def set_theme(self, theme: Theme) -> None:
-        self.theme = theme
-        apply_theme(self.plot, theme)
+    def restyle(self) -> None:
         self._draw()
 
     # -- the region -------------------------------------------------------------
@@ -201,15 +193,10 @@ class BasinsPanel(QWidget):
             self.status.setText("A driven system's basins are those of the map once per driving period 2π/ω: "
                                 "set ω > 0 first.")
             return False
-        n = self.grid.value()
-        wrap = angle_wrap(osc)
-
-        def call():
-            from springlab.model import basins
-
-            return basins(osc, xlim, ylim, n, wrap=wrap)
-
-        self.job.submit(call, osc)
+        if not self._state.set_panel("basins", x_range=xlim, v_range=ylim):
+            return False
+        n = self._state.session.panels.basins.grid
+        self.engine.compute_once("basins", (xlim, ylim))
         self.image.setOpacity(PENDING_OPACITY if self.result is not None else 1.0)
         self.status.setText(f"Computing {n} × {n} starts…"
                             + (" (faded: the previous picture)" if self.result is not None else ""))
@@ -219,28 +206,30 @@ class BasinsPanel(QWidget):
         self._fade()
         self.status.setText("Cancelled: the picture on screen (if any) is the previous one.")
 
-    def _done(self, key, result) -> None:
-        self.shown_key, self.result = key, result
+    def _done(self, result: Result) -> None:
+        self.result = result.value
         self._draw()
         labels = self.result.labels
         found = len(self.result.attractors)
         undecided = float(np.mean(labels < 0)) * 100
         self.status.setText(f"{labels.shape[0]} × {labels.shape[1]} starts: {found} attractor(s), "
                             f"{undecided:.0f} % undecided. Click the picture to seed that start in the phase plane.")
-        self._state_changed()
+        self._edited(frozenset({"oscillator"}))
 
     def _failed(self, message: str) -> None:
         self._fade()
         self.status.setText(f"Could not compute the basins: {error_text(message)}")
 
-    def _state_changed(self) -> None:
+    def _edited(self, fields: frozenset[str]) -> None:
+        if "oscillator" not in fields:
+            return
         self._fade()
-        if self.result is not None and self.shown_key != self._state.oscillator and not self.row.busy:
+        if self.result is not None and not self.engine.is_current("basins") and not self.row.busy:
             self.status.setText("Faded: the oscillator changed since this picture was computed. "
                                 "Press Compute to redo it.")
 
     def _fade(self) -> None:
-        current = self.result is None or self.shown_key == self._state.oscillator
+        current = self.result is None or self.engine.is_current("basins")
         opacity = 1.0 if current else PENDING_OPACITY
         self.image.setOpacity(opacity)
         self.markers.setOpacity(opacity)
@@ -311,6 +300,3 @@ class BasinsPanel(QWidget):
             return False
         self.status.setText(f"Seed at (x₀, v₀) = ({short_number(x)}, {short_number(v)}) added to the phase plane.")
         return True
-
-    def shutdown(self) -> None:
-        self.job.shutdown()

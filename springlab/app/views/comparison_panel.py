@@ -4,11 +4,12 @@ The panel runs the current oscillator from the current (x0, v0) over the
 current duration T with each chosen scheme at its own time step dt, and
 draws x(t) of each beside its error |x − x_exact| on a log scale, so
 students see Euler's amplitude (its energy) grow where Euler-Cromer's stays
-bounded, and how each error shrinks with dt. The numbers come from
-``comparison_runs.compare`` (model calls only); a long comparison (up to
-four schemes and the exact solution at 200,000 steps) runs off the GUI
-thread, with the previous curves faded under a "computing…" note until the
-result for the current case arrives.
+bounded, and how each error shrinks with dt. The schemes and dt are
+``panels.comparison`` in the state; the numbers are the engine's
+``comparison`` product, followed while the panel is active. A long
+comparison (up to four schemes and the exact solution at 200,000 steps)
+runs in the pool, with the previous curves faded under a "computing…" note
+until the result for the current case arrives.
 """
 
 from __future__ import annotations
@@ -20,16 +21,20 @@ import pyqtgraph as pg
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QCheckBox, QDoubleSpinBox, QHBoxLayout, QLabel, QSlider, QVBoxLayout, QWidget
 
-from springlab.app.compute.comparison_runs import ERROR_FLOOR, Case, Comparison, compare, comparison_cost
-from springlab.app.compute.panel_jobs import PENDING_OPACITY, PanelJobs
-from springlab.app.compute.redraw import RedrawScheduler
+from springlab.app.compute.comparison_runs import ERROR_FLOOR, Case, Comparison, case_of
+from springlab.app.compute.engine import Engine
+from springlab.app.compute.products import Result
 from springlab.app.drawing.marked_curve import MarkedCurve
 from springlab.app.drawing.overlay_note import OverlayNote
 from springlab.app.drawing.plot_style import RangeKeeper, apply_font_size, apply_theme, configure_plot
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
+from springlab.app.views.binding import autoconnect
 from springlab.app.views.energy_panel import style_legend
-from springlab.model import SCHEMES, Oscillator, RunSettings, Solution
+from springlab.app.views.side_panel import PENDING_OPACITY
+from springlab.app.views.subscription import Subscription
+from springlab.document import COMPARISON_DT_RANGE, ComparisonSettings
+from springlab.model import SCHEMES, Oscillator, Solution
 
 __all__ = ["ComparisonPanel", "DT_RANGE", "ERROR_FLOOR", "DEFAULT_DT", "DEFAULT_SCHEMES"]
 
@@ -37,10 +42,10 @@ __all__ = ["ComparisonPanel", "DT_RANGE", "ERROR_FLOOR", "DEFAULT_DT", "DEFAULT_
 ERROR_PLOT_SPAN_S = 1e6
 
 #: Time steps the panel offers [s].
-DT_RANGE = (0.001, 0.5)
+DT_RANGE = COMPARISON_DT_RANGE
 #: The panel's own starting time step [s]: big enough for the schemes to differ visibly.
-DEFAULT_DT = 0.1
-DEFAULT_SCHEMES = ("euler", "euler-cromer")
+DEFAULT_DT = ComparisonSettings().dt
+DEFAULT_SCHEMES = ComparisonSettings().schemes
 SLIDER_STEPS = 400
 
 
@@ -62,18 +67,17 @@ def _colours(theme: Theme) -> dict[str, str]:
 class ComparisonPanel(QWidget):
     """Checkboxes for the schemes, a dt control, x(t) of each over the exact one, and the errors."""
 
-    def __init__(self, theme: Theme, parent: QWidget | None = None) -> None:
+    def __init__(self, engine: Engine, theme: Theme, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.setObjectName("comparison_panel")
-        self.oscillator: Oscillator | None = None
-        self.run: RunSettings | None = None
-        self.dirty = False
-        self.active = True  # drawn while on screen; the demo turns this off when its dock is hidden
+        self.engine = engine
+        self._state = engine.state
+        self.oscillator: Oscillator | None = None  # of the case shown
+        self.active = False  # computed while on screen; the demo turns this on when its dock is shown
         self.solutions: dict[str, Solution] = {}
         self.errors: dict[str, np.ndarray] = {}
         self.exact: tuple[np.ndarray, np.ndarray] | None = None
         self.reference_kind = "exact"
-        self.case: Case | None = None  # what the panel should show
         self.shown: Case | None = None  # what it shows
 
         self.checks: dict[str, QCheckBox] = {}
@@ -86,8 +90,7 @@ class ComparisonPanel(QWidget):
             box = QCheckBox(scheme.label, self)
             box.setObjectName(f"compare_{name}")
             box.setToolTip(scheme.description)
-            box.setChecked(name in DEFAULT_SCHEMES)
-            box.toggled.connect(self.request)
+            box.toggled.connect(self._schemes_chosen)
             controls.addWidget(box)
             self.checks[name] = box
         dt_label = QLabel("Time step dt", self)
@@ -108,8 +111,6 @@ class ComparisonPanel(QWidget):
         controls.addWidget(self.dt_slider)
         controls.addWidget(self.dt_spin)
         controls.addStretch(1)
-        self.dt_spin.setValue(DEFAULT_DT)
-        self.dt_slider.setValue(_slider_from_dt(DEFAULT_DT))
         self.dt_slider.valueChanged.connect(self._slider_moved)
         self.dt_spin.valueChanged.connect(self._spin_changed)
 
@@ -164,10 +165,13 @@ class ComparisonPanel(QWidget):
         layout.setSpacing(2)
         layout.addLayout(controls)
         layout.addLayout(right, 1)
-        self.scheduler = RedrawScheduler(self.recompute, self)
-        self.jobs = PanelJobs("schemes", self)
-        self.jobs.done.connect(self._show)
-        self.jobs.failed.connect(self._failed)
+        self.bindings = autoconnect(self, self._state, {"compare_dt": "panels.comparison.dt"})
+        self._state.edited.connect(self._edited)
+        self._show_settings()
+        self.product = Subscription(engine, "comparison", self)
+        self.product.ready.connect(self._show)
+        self.product.failed.connect(self._failed)
+        self.product.pending_changed.connect(self._pending)
         self.set_theme(theme)
 
     # -- options ------------------------------------------------------------
@@ -183,16 +187,29 @@ class ComparisonPanel(QWidget):
         self.dt_spin.setValue(dt)
 
     def _slider_moved(self, position: int) -> None:
-        self.dt_spin.blockSignals(True)
-        self.dt_spin.setValue(_dt_from_slider(position))
-        self.dt_spin.blockSignals(False)
-        self.request()
+        self.dt_spin.setValue(_dt_from_slider(position))  # the spin box is bound: it writes the state
 
     def _spin_changed(self, value: float) -> None:
         self.dt_slider.blockSignals(True)
         self.dt_slider.setValue(_slider_from_dt(value))
         self.dt_slider.blockSignals(False)
-        self.request()
+
+    def _schemes_chosen(self, *_args) -> None:
+        self._state.set_panel("comparison", schemes=tuple(self.chosen))
+
+    def _edited(self, fields: frozenset[str]) -> None:
+        if "panels" in fields:
+            self._show_settings()
+
+    def _show_settings(self) -> None:
+        """The state's schemes ticked and its dt on the slider (the spin box shows it through its binding)."""
+        settings = self._state.session.panels.comparison
+        for name, box in self.checks.items():
+            if box.isChecked() != (name in settings.schemes):
+                box.blockSignals(True)
+                box.setChecked(name in settings.schemes)
+                box.blockSignals(False)
+        self._spin_changed(settings.dt)
 
     def set_theme(self, theme: Theme) -> None:
         self.theme = theme
@@ -211,61 +228,39 @@ class ComparisonPanel(QWidget):
         for plot in (self.plot, self.error_plot):
             apply_font_size(plot, point_size)
 
-    # -- data in --------------------------------------------------------------
-    def set_case(self, osc: Oscillator, run: RunSettings) -> None:
-        """The main window's case; recomputed now if the panel is active, else when it is activated."""
-        self.oscillator, self.run = osc, run
-        self.request()
-
-    def request(self, *_args) -> None:
-        self.dirty = True
-        if self.active:
-            self.scheduler.request()
-
+    # -- computing ------------------------------------------------------------
     def set_active(self, active: bool) -> None:
-        """Compute only while shown: a hidden panel holds no runs and recomputes its case when shown.
+        """Compute only while shown: a hidden panel holds no runs and computes its case when shown.
 
         Four runs and their errors for a long case are megabytes, which a tab behind another would keep
         for the rest of the lesson; the lesson's cases recompute within the frame when the tab comes back.
         """
         self.active = active
-        if not active:
+        if active:
+            self.product.want()
+        else:
+            self.engine.drop("comparison", forget=True)
             self._release()
-        elif self.dirty:
-            self.scheduler.request()
 
     def _release(self) -> None:
-        self.jobs.cancel()
         self.pending_note.show_text("")
         self.solutions, self.errors, self.exact = {}, {}, None
-        self.shown = self.case = None
+        self.shown = self.oscillator = None
         empty = np.empty(0)
         for curve in (self.exact_curve, *self.curves.values()):
             curve.set_samples(empty, empty)
         for curve in self.error_curves.values():
             curve.setData(empty, empty)
-        self.dirty = True
 
-    # -- computing ------------------------------------------------------------
     @property
     def pending(self) -> bool:
-        """True while a recompute is scheduled or running: the curves on screen are not yet the case's."""
-        return self.scheduler.pending or self.jobs.pending
+        """True while the case is computing in the pool: the curves on screen are not yet the case's."""
+        return self.product.pending
 
-    def recompute(self) -> None:
-        """Run each chosen scheme and the reference (in the worker for a long run); draw x(t) and the errors."""
-        osc, run = self.oscillator, self.run
-        if osc is None or run is None:
+    def _pending(self, waiting: bool) -> None:
+        if not waiting:
             return
-        self.dirty = False
-        case = Case(osc, run.x0, run.v0, run.t_end, self.dt, tuple(self.chosen))
-        if case == (self.case if self.jobs.pending else self.shown):
-            return  # already computing it, or already on screen
-        self.case = case
-        if self.jobs.submit(lambda context: compare(case, context), comparison_cost(case)):
-            self._show_pending(case)
-
-    def _show_pending(self, case: Case) -> None:
+        case = case_of(self._state.session)
         for item in (self.exact_curve, *self.curves.values(), *self.error_curves.values()):
             item.setOpacity(PENDING_OPACITY)
         faded = " (faded: the previous case)" if self.shown is not None else ""
@@ -279,10 +274,9 @@ class ComparisonPanel(QWidget):
         self.note.setText(text)
         self.note.setVisible(bool(text))
 
-    def _show(self, result: Comparison) -> None:
-        if result.case != self.case:
-            return  # computed for an older case
-        self.shown = result.case
+    def _show(self, computed: Result) -> None:
+        result: Comparison = computed.value
+        self.shown, self.oscillator = result.case, result.case.oscillator
         self.solutions, self.errors = result.solutions, result.errors
         self.exact, self.reference_kind = result.reference, result.reference_kind
         self._set_note(" ".join(result.notes))
@@ -341,4 +335,4 @@ class ComparisonPanel(QWidget):
             self.error_plot.setYRange(bottom, top + 0.3, padding=0)
 
     def shutdown(self) -> None:
-        self.jobs.shutdown()
+        self.engine.drop("comparison", forget=True)

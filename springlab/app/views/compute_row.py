@@ -1,4 +1,4 @@
-"""What the chaos and spectrum panels share: a Compute / progress / Cancel row, typed ranges, angle wrapping.
+"""What the chaos and spectrum panels share: a Compute / progress / Cancel row and typed ranges.
 
 Their work (orbit diagrams, basins, Lyapunov exponents) takes seconds, so it
 starts only when asked, runs in the background, and shows its progress in a
@@ -10,12 +10,9 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from PySide6.QtWidgets import QHBoxLayout, QLineEdit, QProgressBar, QPushButton, QWidget
 
-from springlab.model import Oscillator
-
-__all__ = ["ComputeRow", "read_range", "angle_wrap", "error_text", "short_number"]
+__all__ = ["ComputeRow", "read_range", "error_text", "short_number"]
 
 
 class ComputeRow(QWidget):
@@ -71,29 +68,6 @@ def read_range(low: QLineEdit, high: QLineEdit, what: str) -> tuple[float, float
     if not numbers[0] < numbers[1]:
         raise ValueError(f"{what}: 'from' must be less than 'to' (got {numbers[0]:g} to {numbers[1]:g})")
     return numbers[0], numbers[1]
-
-
-def angle_wrap(osc: Oscillator) -> float | None:
-    """2π when the forces repeat every 2π in x (a pendulum: x is an angle), else None.
-
-    Points of a rotating pendulum are then folded into [−π, π) instead of
-    running off along x.
-    """
-    x = np.linspace(-2.9, 3.3, 7)
-    try:
-        with np.errstate(all="ignore"):
-            spring = np.asarray(osc.spring_force(x), dtype=float) * np.ones_like(x)
-            shifted = np.asarray(osc.spring_force(x + 2 * math.pi), dtype=float) * np.ones_like(x)
-            damping = np.asarray(osc.damping_force(0.7, x), dtype=float) * np.ones_like(x)
-            damping_shifted = np.asarray(osc.damping_force(0.7, x + 2 * math.pi), dtype=float) * np.ones_like(x)
-    except (ValueError, ArithmeticError):
-        return None
-    if not (np.isfinite(spring).all() and np.isfinite(shifted).all()):
-        return None
-    varies = np.ptp(spring) > 1e-9 * (1.0 + np.abs(spring).max())
-    repeats = np.allclose(spring, shifted, rtol=1e-9, atol=1e-12) and np.allclose(
-        damping, damping_shifted, rtol=1e-9, atol=1e-12, equal_nan=True)
-    return 2 * math.pi if varies and repeats else None
 
 
 def error_text(message: str) -> str:

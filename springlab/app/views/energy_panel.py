@@ -34,13 +34,11 @@ from springlab.app.drawing.plot_style import (
 )
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
+from springlab.app.views.side_panel import PENDING_OPACITY
 from springlab.app.views.subscription import Subscription
 from springlab.model import EnergyBudget
 
 __all__ = ["EnergyPanel", "TERMS", "style_legend", "PENDING_OPACITY"]
-
-#: Opacity of what a panel keeps on screen while its replacement is computed: visibly not current.
-PENDING_OPACITY = 0.3
 
 #: The bar chart beside the curves, this wide [px], in a panel at least ``BESIDE_MIN_WIDTH`` wide;
 #: under them in a narrower one, with a share of its height (at least ``BARS_MIN_HEIGHT``).

@@ -3,65 +3,44 @@
 The student picks the parameter (A, ω, b, k, m or a constant of the laws),
 its range and the resolution, and presses Compute: the diagram runs in the
 background with progress and Cancel, and a newer Compute replaces a running
-one. A click on the diagram sets the parameter to the value clicked, so the
-phase plane and the Poincaré section show that orbit; a vertical line marks
-the parameter's current value. When another parameter changes, the diagram
-on screen is faded: it belongs to the previous ones until computed again.
+one. The settings are ``panels.orbit`` in the state (a session keeps
+them) and the diagram is the engine's ``orbit_diagram`` product. A click on
+the diagram sets the parameter to the value clicked, so the phase plane and
+the Poincaré section show that orbit; a vertical line marks the parameter's
+current value. When another parameter changes, the diagram on screen is
+faded: it belongs to the previous ones until computed again.
 """
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtWidgets import (
-    QCheckBox,
-    QComboBox,
-    QGridLayout,
-    QLabel,
-    QLineEdit,
-    QSpinBox,
-    QVBoxLayout,
-    QWidget,
-)
+from PySide6.QtWidgets import QCheckBox, QComboBox, QGridLayout, QLabel, QLineEdit, QSpinBox, QWidget
 
-from springlab.app.compute.panel_jobs import PENDING_OPACITY
-from springlab.app.drawing.plot_style import apply_theme, configure_plot
+from springlab.app.compute.engine import Engine
+from springlab.app.compute.maps import (
+    BUILT_IN_PARAMETERS,
+    POSITIVE,
+    default_range,
+    orbit_range,
+    parameter_value,
+    with_parameter,
+)
+from springlab.app.compute.products import Result
 from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
-from springlab.app.state.simulation import SimulationState
 from springlab.app.state.specs import SPECS
-from springlab.app.views.compute_job import ComputeJob
-from springlab.app.views.compute_row import ComputeRow, angle_wrap, error_text, read_range, short_number
+from springlab.app.views.binding import autoconnect
+from springlab.app.views.compute_row import error_text, read_range, short_number
 from springlab.app.views.plot_clicks import ClickThrough, plot_clicks
-from springlab.model import Oscillator
+from springlab.app.views.side_panel import PENDING_OPACITY, SidePanel
 
 __all__ = ["OrbitDiagramPanel", "BUILT_IN_PARAMETERS", "default_range", "with_parameter"]
 
-#: The oscillator's own parameters an orbit diagram may sweep, in the order offered.
-BUILT_IN_PARAMETERS = ("A", "omega", "b", "k", "m")
-#: Parameters that must stay above zero over the whole range.
-POSITIVE = ("m", "omega")
-
-
-def with_parameter(osc: Oscillator, name: str, value: float) -> Oscillator:
-    """``osc`` with the parameter (or law constant) ``name`` set to ``value``."""
-    if name in BUILT_IN_PARAMETERS:
-        return dataclasses.replace(osc, **{name: value})
-    return dataclasses.replace(osc, constants={**osc.constants, name: value})
-
-
-def parameter_value(osc: Oscillator, name: str) -> float:
-    return float(getattr(osc, name)) if name in BUILT_IN_PARAMETERS else float(osc.constants[name])
-
-
-def default_range(name: str, value: float) -> tuple[float, float]:
-    """A range around the current value (±25 %), or from 0 to 1 when it is 0; positive where it must be."""
-    if value == 0.0:
-        return (0.01, 1.0) if name in POSITIVE else (0.0, 1.0)
-    half = 0.25 * abs(value)
-    return float(f"{value - half:.3g}"), float(f"{value + half:.3g}")
+#: The panel's controls and the state fields they edit (the range is written when Compute is pressed).
+BINDINGS = {"orbit_parameter": "panels.orbit.parameter", "orbit_values": "panels.orbit.values",
+            "orbit_periods": "panels.orbit.periods", "orbit_transient": "panels.orbit.transient",
+            "orbit_restart": "panels.orbit.restart"}
 
 
 def label_of(name: str) -> str:
@@ -74,22 +53,16 @@ class DiagramPoints(ClickThrough, Scatter):
     """The diagram's points; a click on them goes to the panel (it sets the parameter)."""
 
 
-class OrbitDiagramPanel(QWidget):
+class OrbitDiagramPanel(SidePanel):
     """Poincaré points against one parameter, computed on request; a click sets that parameter."""
 
-    def __init__(self, state: SimulationState, theme: Theme, parent: QWidget | None = None) -> None:
-        super().__init__(parent)
-        self.setObjectName("orbit_panel")
-        self._state = state
-        self.theme = theme
+    def __init__(self, engine: Engine, theme: Theme, parent: QWidget | None = None) -> None:
+        super().__init__(engine, theme, "orbit", (label_of("A"), "Position x at t = n·2π/ω [m]"),
+                         "Orbit diagram: the Poincaré points x after the transient at each value of the "
+                         "parameter. One point: period 1; two: period 2; a smear: chaos. "
+                         "Click to set the parameter to that value.", parent)
         self.diagram = None  # the OrbitDiagram on screen
-        self.shown_key: tuple | None = None  # what the diagram on screen depends on (see ``key``)
-
-        self.plot = pg.PlotWidget(self)
-        configure_plot(self.plot, "orbit_plot", label_of("A"), "Position x at t = n·2π/ω [m]")
-        self.plot.setToolTip("Orbit diagram: the Poincaré points x after the transient at each value of the "
-                             "parameter. One point: period 1; two: period 2; a smear: chaos. "
-                             "Click to set the parameter to that value.")
+        self._shown_range: tuple[float, float] | None = None  # the range last written into the edits
         self.points = DiagramPoints(size=2, pen=None)
         self.points.setObjectName("orbit_points")
         self.plot.addItem(self.points)
@@ -112,17 +85,14 @@ class OrbitDiagramPanel(QWidget):
         self.values = QSpinBox(self)
         self.values.setObjectName("orbit_values")
         self.values.setRange(2, 2000)
-        self.values.setValue(200)
         self.values.setToolTip("How many values of the parameter, evenly spaced from 'from' to 'to'")
         self.periods = QSpinBox(self)
         self.periods.setObjectName("orbit_periods")
         self.periods.setRange(1, 2000)
-        self.periods.setValue(100)
         self.periods.setToolTip("Poincaré points drawn at each value (one per driving period)")
         self.transient = QSpinBox(self)
         self.transient.setObjectName("orbit_transient")
         self.transient.setRange(0, 10_000)
-        self.transient.setValue(200)
         self.transient.setSuffix(" T")
         self.transient.setToolTip("Driving periods T = 2π/ω left out at each value before points are drawn "
                                   "(the transient)")
@@ -130,12 +100,10 @@ class OrbitDiagramPanel(QWidget):
         self.restart.setObjectName("orbit_restart")
         self.restart.setToolTip("Unticked, each value starts where the previous one ended, following one attractor "
                                 "(hysteresis shows). Ticked, every value starts from (x₀, v₀).")
-        self.row = ComputeRow("orbit", "Compute", "Compute the orbit diagram (it runs in the background)", self)
-        self.job = ComputeJob("orbit-diagram", self.row, self, start=self.compute, done=self._done,
-                              failed=self._failed, cancelled=self._cancelled)
-        self.status = QLabel("Choose a parameter and its range, then press Compute.", self)
-        self.status.setObjectName("orbit_status")
-        self.status.setWordWrap(True)
+        self.product = self.subscribe("orbit_diagram", self._done, self._failed)
+        self.compute_row(self.product, "Compute", "Compute the orbit diagram (it runs in the background)",
+                         self.compute, self._cancelled)
+        self.status.setText("Choose a parameter and its range, then press Compute.")
 
         self.parameter.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon)
         self.parameter.setMinimumContentsLength(5)
@@ -152,24 +120,20 @@ class OrbitDiagramPanel(QWidget):
         grid.addWidget(self.restart, 3, 2, 1, 2)
         grid.setColumnStretch(1, 1)
         grid.setColumnStretch(3, 1)
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.addWidget(self.plot, 1)
-        layout.addLayout(grid)
-        layout.addWidget(self.row)
-        layout.addWidget(self.status)
+        self.body.addLayout(grid)
+        self.body.addWidget(self.row)
+        self.body.addWidget(self.status)
 
-        self.parameter.currentIndexChanged.connect(self._parameter_chosen)
-        state.changed.connect(self._state_changed)
-        state.replaced.connect(self._replaced)
         self._fill_parameters()
-        self._parameter_chosen()
+        self.bindings = autoconnect(self, self._state, BINDINGS)
+        self.parameter.currentIndexChanged.connect(self._parameter_chosen)
+        self._state.edited.connect(self._edited)
+        self._show_settings()
         self.set_theme(theme)
 
     # -- look ---------------------------------------------------------------
-    def set_theme(self, theme: Theme) -> None:
-        self.theme = theme
-        apply_theme(self.plot, theme)
+    def restyle(self) -> None:
+        theme = self.theme
         self.points.setBrush(pg.mkBrush(theme.main_curve))
         self.marker.setPen(pg.mkPen(theme.banner, width=2))
         self.marker.label.setColor(theme.foreground)
@@ -178,54 +142,48 @@ class OrbitDiagramPanel(QWidget):
     @property
     def name(self) -> str:
         """The parameter chosen."""
-        return self.parameter.currentData() or "A"
+        return self._state.session.panels.orbit.parameter
 
     def _fill_parameters(self) -> None:
         names = [*BUILT_IN_PARAMETERS, *sorted(self._state.oscillator.constants)]
-        if [self.parameter.itemData(i) for i in range(self.parameter.count())] == names:
-            return
-        current = self.parameter.currentData()
-        self.parameter.blockSignals(True)
-        self.parameter.clear()
-        for name in names:
-            self.parameter.addItem(label_of(name) if name in SPECS else f"{name} (constant)", name)
-        index = self.parameter.findData(current)
-        self.parameter.setCurrentIndex(max(index, 0))
-        self.parameter.blockSignals(False)
-        if index < 0:
-            self._parameter_chosen()
+        if [self.parameter.itemData(i) for i in range(self.parameter.count())] != names:
+            self.parameter.blockSignals(True)
+            self.parameter.clear()
+            for name in names:
+                self.parameter.addItem(label_of(name) if name in SPECS else f"{name} (constant)", name)
+            self.parameter.setCurrentIndex(max(self.parameter.findData(self.name), 0))
+            self.parameter.blockSignals(False)
+        if self.name not in names:  # a constant of laws since replaced
+            self._state.set_panel("orbit", parameter="A", value_range=None)
 
     def _parameter_chosen(self, *_args) -> None:
-        """A new parameter: a range around its value, its name on the axis, its value marked."""
-        name = self.name
-        value = parameter_value(self._state.oscillator, name)
-        low, high = default_range(name, value)
-        self.low.setText(short_number(low))
-        self.high.setText(short_number(high))
-        self.plot.getPlotItem().setLabel("bottom", label_of(name), color=self.theme.foreground)
-        self._show_marker()
+        """The user chose a parameter: a range around its current value."""
+        self._state.set_panel("orbit", value_range=None)
 
-    def _replaced(self) -> None:
-        """A preset or a session: the range follows the new value of the parameter."""
-        self._fill_parameters()
-        self._parameter_chosen()
+    def _edited(self, fields: frozenset[str]) -> None:
+        if "oscillator" in fields:
+            self._fill_parameters()
+        if fields & {"oscillator", "run", "panels"}:
+            self._show_settings()
 
-    def _state_changed(self) -> None:
-        self._fill_parameters()
+    def _show_settings(self) -> None:
+        """The range the state holds (or the default around the value), the axis name and the marker."""
+        doc = self._state.session
+        if self.name in BUILT_IN_PARAMETERS or self.name in doc.oscillator.constants:
+            shown = orbit_range(doc)
+            if shown != self._shown_range:  # else the user's typing stays until Compute writes it
+                self._shown_range = shown
+                self.low.setText(short_number(shown[0]))
+                self.high.setText(short_number(shown[1]))
+        if self.diagram is None:
+            self.plot.getPlotItem().setLabel("bottom", label_of(self.name), color=self.theme.foreground)
         self._show_marker()
         if self.diagram is not None:
-            current = self.shown_key == self.key(self.diagram.parameter)
+            current = self.engine.is_current("orbit_diagram")
             self.points.setOpacity(1.0 if current else PENDING_OPACITY)
             if not current and not self.row.busy:
                 self.status.setText("Faded: other parameters or the start changed since this diagram was "
                                     "computed. Press Compute to redo it.")
-
-    def key(self, name: str | None = None) -> tuple:
-        """What a diagram of ``name`` depends on: every other parameter and the start (x₀, v₀)."""
-        name = name or self.name
-        osc = self._state.oscillator
-        run = self._state.run
-        return name, with_parameter(osc, name, 1.0), run.x0, run.v0
 
     def _show_marker(self) -> None:
         shown = self.diagram is not None and self.diagram.parameter == self.name
@@ -257,32 +215,23 @@ class OrbitDiagramPanel(QWidget):
         if name != "omega" and not osc.omega > 0:
             self.status.setText("The orbit diagram samples once per driving period 2π/ω: set ω > 0 first.")
             return False
-        run = self._state.run
-        values = np.linspace(low, high, self.values.value())
-        periods, transient, restart = self.periods.value(), self.transient.value(), self.restart.isChecked()
-        wrap = angle_wrap(osc)
-        key = self.key(name)
-
-        def call():
-            from springlab.model import orbit_diagram
-
-            return orbit_diagram(osc, name, values, x0=run.x0, v0=run.v0, transient=transient, periods=periods,
-                                 restart=restart, wrap=wrap)
-
-        self.job.submit(call, key)
+        if not self._state.set_panel("orbit", value_range=(low, high)):
+            return False
+        settings = self._state.session.panels.orbit
+        self.engine.compute_once("orbit_diagram")
         if self.diagram is not None:
             self.points.setOpacity(PENDING_OPACITY)
-        self.status.setText(f"Computing {len(values)} values × ({transient} + {periods}) periods…"
-                            + (" (faded: the previous diagram)" if self.diagram is not None else ""))
+        self.status.setText(f"Computing {settings.values} values × ({settings.transient} + {settings.periods}) "
+                            "periods…" + (" (faded: the previous diagram)" if self.diagram is not None else ""))
         return True
 
     def _cancelled(self) -> None:
         if self.diagram is not None:
-            self.points.setOpacity(1.0 if self.shown_key == self.key(self.diagram.parameter) else PENDING_OPACITY)
+            self.points.setOpacity(1.0 if self.engine.is_current("orbit_diagram") else PENDING_OPACITY)
         self.status.setText("Cancelled: the diagram on screen (if any) is the previous one.")
 
-    def _done(self, key: tuple, diagram) -> None:
-        self.diagram, self.shown_key = diagram, key
+    def _done(self, result: Result) -> None:
+        diagram = self.diagram = result.value
         self._draw()
         positions = diagram.points[:, :, 0]
         scale = float(np.abs(positions[np.isfinite(positions)]).max(initial=0.0))
@@ -294,7 +243,7 @@ class OrbitDiagramPanel(QWidget):
                 f"no short period (chaos or period > 32) at {chaotic}")
         text += f", ran away at {diverged}." if diverged else "."
         self.status.setText(text + " Click the diagram to see that orbit.")
-        self._state_changed()  # faded, with a note, if the parameters changed while it ran
+        self._show_settings()  # faded, with a note, if the parameters changed while it ran
 
     def _failed(self, message: str) -> None:
         self.status.setText(f"Could not compute the orbit diagram: {error_text(message)}")
@@ -340,11 +289,6 @@ class OrbitDiagramPanel(QWidget):
         if not self._state.set_value(name, value):
             self.status.setText(f"{name} = {value:g} was refused: see the message above the plots.")
             return False
-        if self.name != name:
-            self.parameter.setCurrentIndex(self.parameter.findData(name))
         self._show_marker()
         self.status.setText(f"{name} = {value:g}: the phase plane and the Poincaré section show this orbit.")
         return True
-
-    def shutdown(self) -> None:
-        self.job.shutdown()

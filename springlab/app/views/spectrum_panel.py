@@ -1,12 +1,14 @@
 """The spectrum of the current run's x(t) and, on request, its largest Lyapunov exponent.
 
-The spectrum follows every redraw (the window hands over its solution): the
-amplitude of each frequency in x(t) after the transient, with the driving
+The spectrum is the engine's ``spectrum`` product, followed while the panel
+is on screen (it reads the run the main plots draw): the amplitude of each
+frequency in x(t) after the transient, with the driving
 frequency ω and the natural frequency ω₀ = √(k/m) marked, and the highest
 peak read out. The Lyapunov exponent takes seconds, so it is computed when
 asked, in the background with progress and Cancel, and told in words:
 λ > 0 chaos, λ ≈ 0 periodic or quasi-periodic without decay, λ < 0 the
 motion settles. A result for parameters that changed since is marked so.
+The skipped share and λ's periods are ``panels.spectrum`` in the state.
 """
 
 from __future__ import annotations
@@ -15,21 +17,22 @@ import math
 
 import pyqtgraph as pg
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QGridLayout, QLabel, QSpinBox, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QGridLayout, QLabel, QSpinBox, QWidget
 
+from springlab.app.compute.engine import Engine
+from springlab.app.compute.products import Result
 from springlab.app.drawing.marked_curve import MarkedCurve
-from springlab.app.drawing.plot_style import apply_theme, configure_plot
 from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
-from springlab.app.state.simulation import SimulationState
-from springlab.app.views.compute_job import ComputeJob
-from springlab.app.views.compute_row import ComputeRow, error_text
-from springlab.model import spectrum
+from springlab.app.views.binding import autoconnect
+from springlab.app.views.compute_row import error_text
+from springlab.app.views.side_panel import SidePanel
 
 __all__ = ["SpectrumPanel", "verdict", "frequency_window"]
 
-#: Share of the run left out before the spectrum, by default: the transient.
-DEFAULT_SKIP_PERCENT = 50
+#: The panel's controls and the state fields they edit.
+BINDINGS = {"spectrum_skip": "panels.spectrum.skip_percent",
+            "spectrum_lyapunov_periods": "panels.spectrum.lyapunov_periods"}
 
 
 def frequency_window(marks: list[float], peak: float | None, nyquist: float) -> float:
@@ -52,23 +55,15 @@ def verdict(exponent: float, error: float, averaged: float) -> str:
     return "λ ≈ 0: periodic or quasi-periodic, without decay; nearby starts neither separate nor converge."
 
 
-class SpectrumPanel(QWidget):
+class SpectrumPanel(SidePanel):
     """Amplitude spectrum of x(t) with ω and ω₀ marked; the Lyapunov exponent on request."""
 
-    def __init__(self, state: SimulationState, theme: Theme, parent: QWidget | None = None) -> None:
-        super().__init__(parent)
-        self.setObjectName("spectrum_panel")
-        self._state = state
-        self.theme = theme
-        self.solution = None
+    def __init__(self, engine: Engine, theme: Theme, parent: QWidget | None = None) -> None:
+        super().__init__(engine, theme, "spectrum", ("Angular frequency ω [rad/s]", "Amplitude [m]"),
+                         "Amplitude spectrum of x(t) after the skipped transient: a sinusoid of amplitude X "
+                         "shows a peak of height X at its frequency.", parent)
         self.result = None  # the Spectrum on screen
         self.lyapunov = None  # the LyapunovExponent shown
-        self.lyapunov_key = None  # (oscillator, x0, v0) it was computed for
-
-        self.plot = pg.PlotWidget(self)
-        configure_plot(self.plot, "spectrum_plot", "Angular frequency ω [rad/s]", "Amplitude [m]")
-        self.plot.setToolTip("Amplitude spectrum of x(t) after the skipped transient: a sinusoid of amplitude X "
-                             "shows a peak of height X at its frequency.")
         self.curve = MarkedCurve()
         self.plot.addItem(self.curve)
         self.curve.setObjectName("spectrum_curve")
@@ -90,27 +85,22 @@ class SpectrumPanel(QWidget):
         self.skip = QSpinBox(self)
         self.skip.setObjectName("spectrum_skip")
         self.skip.setRange(0, 90)
-        self.skip.setValue(DEFAULT_SKIP_PERCENT)
         self.skip.setSuffix(" % of the run")
         self.skip.setToolTip("The first part of the run left out (the transient), so the spectrum shows the "
                              "motion that lasts")
-        self.skip.valueChanged.connect(self._draw)
-        self.status = QLabel(self)
-        self.status.setObjectName("spectrum_status")
-        self.status.setWordWrap(True)
 
         self.periods = QSpinBox(self)
         self.periods.setObjectName("spectrum_lyapunov_periods")
         self.periods.setRange(100, 100_000)
         self.periods.setSingleStep(500)
-        self.periods.setValue(2000)
         self.periods.setSuffix(" T")
         self.periods.setToolTip("Driving periods T = 2π/ω averaged over (after 100 periods of transient): "
                                 "longer is more accurate")
-        self.row = ComputeRow("spectrum_lyapunov", "Compute λ",
-                              "Compute the largest Lyapunov exponent of this motion (in the background)", self)
-        self.job = ComputeJob("lyapunov", self.row, self, start=self.compute_lyapunov, done=self._done,
-                              failed=self._failed, cancelled=self._cancelled)
+        self.subscribe("spectrum", self._draw, self._no_spectrum, follow=True)
+        self.lyapunov_product = self.subscribe("lyapunov", self._done, self._failed)
+        self.compute_row(self.lyapunov_product, "Compute λ",
+                         "Compute the largest Lyapunov exponent of this motion (in the background)",
+                         self.compute_lyapunov, self._cancelled)
         self.lyapunov_label = QLabel("Lyapunov exponent λ: press Compute λ.", self)
         self.lyapunov_label.setObjectName("spectrum_lyapunov")
         self.lyapunov_label.setWordWrap(True)
@@ -122,21 +112,19 @@ class SpectrumPanel(QWidget):
         grid.addWidget(QLabel("λ over", self), 1, 0)
         grid.addWidget(self.periods, 1, 1)
         grid.setColumnStretch(1, 1)
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.addWidget(self.plot, 1)
-        layout.addWidget(self.status)
-        layout.addLayout(grid)
-        layout.addWidget(self.row)
-        layout.addWidget(self.lyapunov_label)
+        self.body.addWidget(self.status)
+        self.body.addLayout(grid)
+        self.body.addWidget(self.row)
+        self.body.addWidget(self.lyapunov_label)
 
-        state.changed.connect(self._state_changed)
+        self.bindings = autoconnect(self, self._state, BINDINGS)
+        self._state.edited.connect(self._edited)
+        self.status.setText("No run yet.")
         self.set_theme(theme)
 
     # -- look ---------------------------------------------------------------
-    def set_theme(self, theme: Theme) -> None:
-        self.theme = theme
-        apply_theme(self.plot, theme)
+    def restyle(self) -> None:
+        theme = self.theme
         self.curve.setPen(pg.mkPen(theme.main_curve, width=2))
         self.peak_dot.setBrush(pg.mkBrush(theme.seed_colours[0]))
         self.peak_dot.setPen(pg.mkPen(theme.foreground))
@@ -146,40 +134,21 @@ class SpectrumPanel(QWidget):
         self.natural_line.label.setColor(theme.seed_colours[1])
 
     # -- the spectrum -------------------------------------------------------------
-    def set_solution(self, solution) -> None:
-        """The run just drawn; its spectrum is computed now if the panel is on screen, else by ``refresh``."""
-        self.solution = solution
-        if self.isVisible() and not self.visibleRegion().isEmpty():  # not a tab behind another
-            self._draw()
-
-    def refresh(self) -> None:
-        """Draw the spectrum of the last run handed over (when the panel comes to the front)."""
-        self._draw()
-
     def release(self) -> None:
-        """Drop the drawn spectrum (a tab behind another); ``refresh`` draws the current run's when shown."""
+        """Drop the drawn spectrum (hidden, or a tab behind another); the current run's is drawn when shown."""
         self.result = None
         self.curve.setData([], [])
         self.peak_dot.setData([], [])
 
-    def showEvent(self, event) -> None:
-        super().showEvent(event)
-        self._draw()
+    def _no_spectrum(self, message: str) -> None:
+        self.release()
+        self.status.setText(f"No spectrum for this run: {error_text(message)}.")
 
-    def _draw(self, *_args) -> None:
-        solution = self.solution
-        if solution is None:
-            self.status.setText("No run yet.")
+    def _draw(self, computed: Result) -> None:
+        if isinstance(computed.value, str):
+            self._no_spectrum(computed.value)
             return
-        duration = float(solution.t[-1] - solution.t[0]) if len(solution.t) > 1 else 0.0
-        try:
-            self.result = spectrum(solution, skip=duration * self.skip.value() / 100)
-        except ValueError as error:
-            self.result = None
-            self.curve.setData([], [])
-            self.peak_dot.setData([], [])
-            self.status.setText(f"No spectrum for this run: {error}.")
-            return
+        self.result = computed.value
         osc = self._state.oscillator
         omega = osc.omega if osc.is_driven and osc.omega > 0 else None
         natural = osc.natural_frequency
@@ -220,34 +189,22 @@ class SpectrumPanel(QWidget):
                 f"{height:.4g} m. Frequencies closer than {10 * self.result.resolution:.2g} rad/s merge.")
 
     # -- the Lyapunov exponent --------------------------------------------------------
-    def key(self) -> tuple:
-        run = self._state.run
-        return self._state.oscillator, run.x0, run.v0
-
     def compute_lyapunov(self) -> bool:
         """Start λ for the current oscillator and start; False (with the reason shown) if it cannot be."""
         osc = self._state.oscillator
         if osc.is_driven and not osc.omega > 0:
             self.lyapunov_label.setText("λ samples once per driving period 2π/ω: set ω > 0 first.")
             return False
-        run = self._state.run
-        periods = self.periods.value()
-        key = self.key()
-
-        def call():
-            from springlab.model import lyapunov_exponent
-
-            return lyapunov_exponent(osc, run.x0, run.v0, periods=periods)
-
-        self.job.submit(call, key)
+        periods = self._state.session.panels.spectrum.lyapunov_periods
+        self.engine.compute_once("lyapunov")
         self.lyapunov_label.setText(f"Computing λ over {periods} periods…")
         return True
 
     def _cancelled(self) -> None:
         self.lyapunov_label.setText("λ cancelled: press Compute λ to start again.")
 
-    def _done(self, key: tuple, result) -> None:
-        self.lyapunov_key, self.lyapunov = key, result
+    def _done(self, result: Result) -> None:
+        self.lyapunov = result.value
         self._show_lyapunov()
 
     def _show_lyapunov(self) -> None:
@@ -258,16 +215,13 @@ class SpectrumPanel(QWidget):
             text = f"Lyapunov exponent λ = {result.exponent:.3g} ± {result.error:.1g} 1/s: {words}"
         else:
             text = f"Lyapunov exponent: {words}"
-        if self.lyapunov_key != self.key():
+        if not self.engine.is_current("lyapunov"):
             text = f"For the previous parameters: {text} Press Compute λ for the current ones."
         self.lyapunov_label.setText(text)
 
     def _failed(self, message: str) -> None:
         self.lyapunov_label.setText(f"Could not compute λ: {error_text(message)}")
 
-    def _state_changed(self) -> None:
-        if self.lyapunov is not None and not self.row.busy:
+    def _edited(self, fields: frozenset[str]) -> None:
+        if self.lyapunov is not None and not self.row.busy and fields & {"oscillator", "run", "panels"}:
             self._show_lyapunov()
-
-    def shutdown(self) -> None:
-        self.job.shutdown()

@@ -18,7 +18,7 @@ def _build(window):
     def seed(x: float, v: float):
         return window.seeds.add(x, v, "forward")
 
-    return BasinsPanel(window.state, window.theme, window, view_range=view_range, seed=seed)
+    return BasinsPanel(window.engine, window.theme, window, view_range=view_range, seed=seed)
 
 
 PANELS = (Panel("basins", "Basins", _build, "&Basins of attraction", "Ctrl+Shift+B",

@@ -151,12 +151,9 @@ class ClassroomDemo(QObject):
     def _build_comparison(self) -> ComparisonPanel:
         from springlab.app.views.comparison_panel import ComparisonPanel
 
-        panel = ComparisonPanel(self.theme)
+        panel = ComparisonPanel(self.window.engine, self.theme)
         panel.set_font_size(self.window.font().pointSizeF())
         panel.set_active(self.showing["comparison"])
-        w = self.window
-        if w.solution is not None:
-            panel.set_case(w.state.oscillator, w.state.run)
         return panel
 
     def _build_tabs_when_idle(self) -> None:
@@ -261,8 +258,6 @@ class ClassroomDemo(QObject):
         self.controls.show_time(self.clock.t)  # the label and slider read the new duration
         self._stale = {"animation": True}
         self._update_panels()
-        if self._comparison.is_built:  # else it reads the case when it is built
-            self.comparison.set_case(w.state.oscillator, w.state.run)
         self._cache_plots(self.clock.playing)  # items made by this redraw too
         self.show_time(self.clock.t)
 

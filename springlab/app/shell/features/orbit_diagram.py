@@ -8,7 +8,7 @@ from springlab.app.shell.declared import Panel
 def _build(window):
     from springlab.app.views.orbit_diagram_panel import OrbitDiagramPanel
 
-    return OrbitDiagramPanel(window.state, window.theme, window)
+    return OrbitDiagramPanel(window.engine, window.theme, window)
 
 
 PANELS = (Panel("orbit_diagram", "Orbit diagram", _build, "&Orbit diagram", "Ctrl+Shift+O",

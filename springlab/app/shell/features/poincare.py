@@ -23,7 +23,7 @@ def _status_on_its_own_line(panel) -> None:
 def _build(window):
     from springlab.app.views.poincare_panel import PoincarePanel
 
-    panel = PoincarePanel(window.state, window.theme, window)
+    panel = PoincarePanel(window.engine, window.theme, window)
     _status_on_its_own_line(panel)
     return panel
 

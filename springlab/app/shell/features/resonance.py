@@ -18,7 +18,7 @@ def _legend_top_left(panel) -> None:
 def _build(window):
     from springlab.app.views.resonance_panel import ResonancePanel
 
-    panel = ResonancePanel(window.state, window.theme, window)
+    panel = ResonancePanel(window.engine, window.theme, window)
     _legend_top_left(panel)
     return panel
 
