@@ -1,9 +1,9 @@
-"""Long runs never block the GUI thread: each analysis panel computes them in its worker.
+"""Long runs never block the GUI thread: each analysis panel's product is computed in the engine's pool.
 
 Structural checks, no timings: a state change returns with the panel in a
 pending state (old curves faded, a note saying so), the model call ran in a
 worker thread, the data finally drawn equals what the model returns for the
-final parameters, and results of superseded jobs are never drawn. Timings
+final parameters, and results of superseded requests (older state versions) are never drawn. Timings
 are in tests/perf/bench_panels.py.
 """
 
@@ -16,22 +16,26 @@ import weakref
 
 import numpy as np
 import pytest
-from gui import show_every_dock
+from gui import engine_over, show_every_dock
 
 from springlab.app import MainWindow
-from springlab.app.compute import comparison_runs
-from springlab.app.compute.background import Cancelled
+from springlab.app.compute import comparison_runs, maps
+from springlab.app.compute import energy as compute_energy
+from springlab.app.compute import resonance as compute_resonance
 from springlab.app.compute.comparison_runs import Case, comparison_cost
-from springlab.app.compute.panel_jobs import INLINE_COST, PENDING_OPACITY, PanelJobs
+from springlab.app.compute.energy import energy_cost
+from springlab.app.compute.maps import TRANSIENT_PERIODS, sections_of
+from springlab.app.compute.products import INLINE_COST
 from springlab.app.drawing.theme import LIGHT
 from springlab.app.state.presets import find_preset
 from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS, SimulationState
-from springlab.app.views import energy_panel, poincare_panel, resonance_panel
 from springlab.app.views.comparison_panel import ERROR_FLOOR, ComparisonPanel
-from springlab.app.views.energy_panel import EnergyPanel, energy_cost
-from springlab.app.views.poincare_panel import TRANSIENT_PERIODS, PoincarePanel, sections_of
+from springlab.app.views.energy_panel import EnergyPanel
+from springlab.app.views.poincare_panel import PoincarePanel
 from springlab.app.views.resonance_panel import ResonancePanel, sweep_both_ways, sweep_omegas
+from springlab.app.views.side_panel import PENDING_OPACITY
 from springlab.model import Oscillator, RunSettings, energy_budget, exact_solution, poincare_section, simulate
+from springlab.model.work import CancelledError
 from springlab.pg_setup import configure_pyqtgraph
 
 configure_pyqtgraph()
@@ -69,36 +73,6 @@ def long_solution(osc: Oscillator, b: float | None = None):
     return osc, simulate(osc, LONG.x0, LONG.v0, LONG.t_end, LONG.dt, LONG.scheme)
 
 
-# -- the job runner -------------------------------------------------------------------------
-def test_small_jobs_run_at_once_and_big_ones_in_the_worker(qtbot):
-    jobs = PanelJobs("test")
-    delivered = []
-    jobs.done.connect(delivered.append)
-    assert jobs.submit(lambda context: ("small", in_worker()), cost=INLINE_COST) is False
-    assert delivered == [("small", False)] and not jobs.pending
-    assert jobs.submit(lambda context: ("big", in_worker()), cost=INLINE_COST + 1) is True
-    assert jobs.pending and len(delivered) == 1  # not before the event loop delivers it
-    qtbot.waitUntil(lambda: not jobs.pending, timeout=5000)
-    assert delivered[-1] == ("big", True)
-    jobs.shutdown()
-
-
-def test_only_the_newest_job_is_delivered(qtbot):
-    jobs = PanelJobs("test")
-    delivered = []
-    jobs.done.connect(delivered.append)
-    for n in range(5):  # a burst in one event-loop turn: the older results arrive stale
-        jobs.submit(lambda context, n=n: n, cost=INLINE_COST + 1)
-    qtbot.waitUntil(lambda: not jobs.pending, timeout=5000)
-    qtbot.wait(50)
-    assert delivered == [4]
-    jobs.submit(lambda context: "late", cost=INLINE_COST + 1)
-    jobs.submit(lambda context: "now", cost=0)  # an inline job supersedes the one in the worker
-    qtbot.wait(100)
-    assert delivered == [4, "now"] and not jobs.pending
-    jobs.shutdown()
-
-
 def shown(qtbot, panel, width: int, height: int):
     """``panel`` on screen at ``width`` × ``height``, closed with the test."""
     qtbot.addWidget(panel)
@@ -107,57 +81,68 @@ def shown(qtbot, panel, width: int, height: int):
     return panel
 
 
+def set_case(state: SimulationState, osc: Oscillator, run: RunSettings) -> None:
+    """Make ``osc`` and ``run`` the state's, in one edit."""
+    state.update(**{name: getattr(osc, name) for name in ("m", "k", "b", "A", "omega", "spring")},
+                 x0=run.x0, v0=run.v0, t_end=run.t_end, dt=run.dt, scheme=run.scheme)
+
+
 # -- energy -------------------------------------------------------------------------------------
-@pytest.fixture
-def energy(qtbot):
-    panel = shown(qtbot, EnergyPanel(LIGHT), 800, 300)
-    yield panel
-    panel.shutdown()
+def energy_panel_for(qtbot, osc: Oscillator, run: RunSettings = LONG) -> EnergyPanel:
+    """An energy panel on screen, wanting the budget of ``osc`` over ``run`` from an engine of its own."""
+    state = SimulationState()
+    set_case(state, osc, run)
+    panel = shown(qtbot, EnergyPanel(LIGHT, engine_over(state)), 800, 300)
+    panel.state = state
+    return panel
+
+
+def current_budget(panel: EnergyPanel):
+    osc, run = panel.state.oscillator, panel.state.run
+    return energy_budget(osc, simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme))
 
 
 @pytest.mark.parametrize("osc", [DRIVEN, DUFFING], ids=["linear", "formula"])
-def test_a_long_energy_budget_is_computed_in_the_worker_and_drawn_when_ready(qtbot, energy, threads, osc):
-    threads["wrap"](energy_panel, "energy_budget")
-    osc, solution = long_solution(osc)
-    assert energy_cost(osc, len(solution)) > INLINE_COST
-    energy.show_solution(osc, solution)
+def test_a_long_energy_budget_is_computed_in_the_worker_and_drawn_when_ready(qtbot, threads, osc):
+    threads["wrap"](compute_energy, "energy_budget")
+    assert energy_cost(osc, LONG.steps + 1) > INLINE_COST
+    energy = energy_panel_for(qtbot, osc)
+    energy.set_active(True)
     assert energy.pending and energy.budget is None
     assert "Computing the energy of 200,001 samples" in energy.note.text() and energy.note.isVisible()
     qtbot.waitUntil(lambda: not energy.pending, timeout=20000)
     assert threads["energy_budget"] == [True]
-    expected = energy_budget(osc, solution)
+    expected = current_budget(energy)
     for key in ("kinetic", "potential", "total", "dissipated", "driving_work"):
         np.testing.assert_array_equal(energy.curves[key].samples[1], getattr(expected, key))
         assert energy.curves[key].opacity() == 1.0
     assert not energy.note.isVisible()
 
 
-def test_a_short_energy_budget_is_drawn_at_once(qtbot, energy, threads):
-    threads["wrap"](energy_panel, "energy_budget")
-    solution = simulate(DRIVEN, 1.0, 0.0, 10.0, 0.01, "rk4")
-    energy.show_solution(DRIVEN, solution)
+def test_a_short_energy_budget_is_drawn_at_once(qtbot, threads):
+    threads["wrap"](compute_energy, "energy_budget")
+    energy = energy_panel_for(qtbot, DRIVEN, RunSettings(1.0, 0.0, 10.0, 0.01, "rk4"))
+    energy.set_active(True)
     assert not energy.pending and threads["energy_budget"] == [False]
-    np.testing.assert_array_equal(energy.curves["total"].samples[1], energy_budget(DRIVEN, solution).total)
+    np.testing.assert_array_equal(energy.curves["total"].samples[1], current_budget(energy).total)
 
 
-def test_while_computing_the_old_energy_curves_are_faded_and_stale_results_dropped(qtbot, energy):
-    osc, first = long_solution(DRIVEN, b=0.1)
-    energy.show_solution(osc, first)
+def test_while_computing_the_old_energy_curves_are_faded_and_stale_results_dropped(qtbot):
+    energy = energy_panel_for(qtbot, dataclasses.replace(DRIVEN, b=0.1))
+    energy.set_active(True)
     qtbot.waitUntil(lambda: not energy.pending, timeout=20000)
     old = weakref.ref(energy.budget)
     drawn = []
-    energy.jobs.done.connect(lambda view: drawn.append(view.solution))
-    burst = [long_solution(DRIVEN, b=b) for b in (0.2, 0.3, 0.4)]
-    for osc, solution in burst:
-        energy.show_solution(osc, solution)
+    energy.product.ready.connect(lambda result: drawn.append(result.version))
+    for b in (0.2, 0.3, 0.4):
+        energy.state.set_value("b", b)
+        qtbot.wait(1)  # each edit on a turn of its own: each one supersedes the budget in the pool
     assert all(curve.opacity() == PENDING_OPACITY for curve in energy.curves.values())
     assert "previous run" in energy.note.text()
     qtbot.waitUntil(lambda: not energy.pending, timeout=20000)
     qtbot.wait(50)
-    osc, last = burst[-1]
-    assert drawn == [last]
-    np.testing.assert_array_equal(energy.budget.total, energy_budget(osc, last).total)
-    del burst, first
+    assert drawn == [energy.state.version] and energy.state.oscillator.b == 0.4  # only the newest drawn
+    np.testing.assert_array_equal(energy.budget.total, current_budget(energy).total)
     gc.collect()
     assert old() is None  # the panel keeps one budget, not one per run
 
@@ -165,12 +150,14 @@ def test_while_computing_the_old_energy_curves_are_faded_and_stale_results_dropp
 # -- schemes ------------------------------------------------------------------------------------
 @pytest.fixture
 def comparison(qtbot):
-    panel = shown(qtbot, ComparisonPanel(LIGHT), 900, 300)
+    state = SimulationState()
+    panel = shown(qtbot, ComparisonPanel(engine_over(state), LIGHT), 900, 300)
     for box in panel.checks.values():
         box.setChecked(True)
     panel.set_dt(0.001)
     panel.set_active(True)
-    qtbot.waitUntil(lambda: not panel.pending, timeout=5000)  # idle: the next case is taken at once
+    qtbot.waitUntil(lambda: not panel.pending, timeout=30000)
+    panel.state = state
     yield panel
     panel.shutdown()
 
@@ -178,10 +165,10 @@ def comparison(qtbot):
 @pytest.mark.parametrize("osc", [DRIVEN, DUFFING], ids=["exact", "rk4-reference"])
 def test_a_long_comparison_runs_in_the_worker_and_equals_the_model(qtbot, comparison, threads, osc):
     threads["wrap"](comparison_runs, "simulate")
-    run = dataclasses.replace(LONG, t_end=200.0)  # 200,000 steps at the panel's dt
+    run = dataclasses.replace(LONG, t_end=200.0, dt=0.01)  # 200,000 steps at the panel's dt
     case = Case(osc, run.x0, run.v0, run.t_end, comparison.dt, tuple(comparison.chosen))
     assert comparison_cost(case) > INLINE_COST
-    comparison.set_case(osc, run)
+    set_case(comparison.state, osc, run)
     assert comparison.pending and "Computing 4 scheme(s)" in comparison.pending_note.text()
     qtbot.waitUntil(lambda: not comparison.pending, timeout=30000)
     assert threads["simulate"] and all(threads["simulate"])
@@ -204,27 +191,29 @@ def test_a_long_comparison_runs_in_the_worker_and_equals_the_model(qtbot, compar
         assert comparison.note.text().startswith("No exact solution") and "dt/1." in comparison.note.text()
 
 
-def test_a_burst_of_cases_draws_only_the_last(qtbot, comparison):
-    run = dataclasses.replace(LONG, t_end=200.0)
+def test_a_burst_of_cases_draws_only_the_newest_state(qtbot, comparison):
+    run = dataclasses.replace(LONG, t_end=200.0, dt=0.01)
     delivered = []
-    comparison.jobs.done.connect(lambda result: delivered.append(result.case.oscillator.b))
+    comparison.product.ready.connect(lambda result: delivered.append((result.version, result.value.case)))
     for b in (0.1, 0.2, 0.3, 0.4):
-        comparison.set_case(dataclasses.replace(DRIVEN, b=b), run)
+        set_case(comparison.state, dataclasses.replace(DRIVEN, b=b), run)
+        qtbot.wait(1)  # each on a turn of its own: each request supersedes the one in the pool
     qtbot.waitUntil(lambda: not comparison.pending, timeout=30000)
     qtbot.wait(50)
-    assert delivered[-1] == 0.4 and comparison.shown.oscillator.b == 0.4
+    assert [version for version, _ in delivered] == [comparison.state.version]  # no older state drawn
+    assert delivered[-1][1].oscillator.b == 0.4 and comparison.shown.oscillator.b == 0.4
     expected = simulate(dataclasses.replace(DRIVEN, b=0.4), run.x0, run.v0, run.t_end, 0.001, "rk4")
     np.testing.assert_array_equal(comparison.solutions["rk4"].x, expected.x)
 
 
-def test_an_unchanged_case_is_not_recomputed(qtbot, comparison, threads):
-    run = RunSettings(x0=1.0, v0=0.0, t_end=2.0)
-    comparison.set_case(DRIVEN, run)
+def test_a_change_the_comparison_does_not_read_is_not_recomputed(qtbot, comparison, threads):
+    set_case(comparison.state, DRIVEN, RunSettings(x0=1.0, v0=0.0, t_end=2.0))
     qtbot.waitUntil(lambda: not comparison.pending, timeout=5000)
     threads["wrap"](comparison_runs, "simulate")
-    comparison.set_case(DRIVEN, dataclasses.replace(run, dt=0.5))  # the window's dt: not the panel's
+    comparison.state.update(dt=0.5)  # the window's dt: not the panel's
     qtbot.waitUntil(lambda: not comparison.pending, timeout=5000)
     assert "simulate" not in threads
+    assert comparison.state.session.panels.comparison.dt == 0.001  # the panel's own dt, in the state
 
 
 # -- Poincaré -----------------------------------------------------------------------------------
@@ -236,18 +225,19 @@ def state():
 
 @pytest.fixture
 def poincare(qtbot, state):
-    panel = shown(qtbot, PoincarePanel(state, LIGHT), 500, 400)
+    panel = shown(qtbot, PoincarePanel(engine_over(state), LIGHT), 500, 400)
     qtbot.waitExposed(panel)
-    qtbot.waitUntil(lambda: not panel.pending, timeout=30000)
+    qtbot.waitUntil(lambda: bool(panel.sections) and not panel.pending, timeout=30000)
     yield panel
     panel.shutdown()
 
 
 def test_the_poincare_section_is_computed_in_the_worker_orbit_by_orbit(qtbot, state, poincare, threads):
-    threads["wrap"](poincare_panel, "poincare_section")
-    poincare.starts.extend([(0.5, 0.5), (-1.0, 0.2)])
+    threads["wrap"](maps, "poincare_section")
+    for start in ((0.5, 0.5), (-1.0, 0.2)):
+        poincare.add_orbit(*start)
     state.set_value("b", 0.25)
-    assert poincare.pending
+    qtbot.waitUntil(lambda: poincare.pending, timeout=5000)
     qtbot.waitUntil(lambda: not poincare.pending, timeout=30000)
     assert threads["poincare_section"] == [True, True, True]  # one call per orbit, in the worker
     osc, run = state.oscillator, state.run
@@ -260,46 +250,52 @@ def test_the_poincare_section_is_computed_in_the_worker_orbit_by_orbit(qtbot, st
 
 
 def test_a_change_the_section_does_not_depend_on_leaves_it_alone(qtbot, state, poincare, threads):
-    threads["wrap"](poincare_panel, "poincare_section")
+    threads["wrap"](maps, "poincare_section")
     state.update(t_end=1400.0)
-    qtbot.waitUntil(lambda: not poincare.pending, timeout=5000)
-    assert "poincare_section" not in threads
+    qtbot.wait(20)
+    assert not poincare.pending and "poincare_section" not in threads
 
 
-def test_stale_sections_are_faded_then_dropped(qtbot, state, poincare):
+def test_a_section_for_an_old_state_version_is_never_shown(qtbot, state, poincare):
+    state.set_panel("poincare", periods=3000)  # long enough to be superseded while it runs
+    qtbot.waitUntil(lambda: not poincare.pending, timeout=60000)
     drawn = []
-    draw = poincare._draw
-    poincare._draw = lambda: (drawn.append(poincare.shown_key[0].b), draw())
+    poincare.product.ready.connect(lambda result: drawn.append(result.version))
     state.set_value("b", 0.21)
-    poincare._start()  # now, not after the settling delay: the job for b = 0.21 is in the worker
+    qtbot.waitUntil(lambda: poincare.pending, timeout=5000)  # the request for b = 0.21 is in the pool
     assert all(item.opacity() == PENDING_OPACITY for item in poincare.scatters)
     assert "faded" in poincare.status.text()
-    state.set_value("b", 0.22)
-    poincare._start()  # supersedes it before the event loop could deliver its result
-    qtbot.waitUntil(lambda: not poincare.pending, timeout=30000)
+    state.set_value("b", 0.22)  # supersedes it before the event loop could deliver its result
+    qtbot.waitUntil(lambda: not poincare.pending, timeout=60000)
     qtbot.wait(50)
-    assert drawn == [0.22] and poincare.shown_key[0].b == 0.22
+    assert drawn == [state.version] and state.oscillator.b == 0.22
     (want_x, _), = poincare_section(state.oscillator, [state.run.x0], [state.run.v0],
                                     periods=poincare.periods.value(), transient=TRANSIENT_PERIODS)
     np.testing.assert_array_equal(poincare.sections[0][0], want_x)
 
 
-def test_sections_stop_between_orbits_when_cancelled():
-    class Cancelling:
-        def check(self) -> None:
-            raise Cancelled
+def test_the_periods_are_the_states_and_recompute_the_section(qtbot, state, poincare):
+    poincare.periods.setValue(40)
+    assert state.session.panels.poincare.periods == 40
+    qtbot.waitUntil(lambda: not poincare.pending and len(poincare.sections[0][0]) == 41, timeout=30000)
 
-    with pytest.raises(Cancelled):
-        sections_of(DUFFING, [(1.0, 0.0), (0.5, 0.0)], 20, Cancelling())
+
+def test_sections_stop_between_orbits_when_cancelled():
+    def cancelled(fraction: float) -> None:
+        raise CancelledError("a newer request")
+
+    with pytest.raises(CancelledError):
+        sections_of(DUFFING, [(1.0, 0.0), (0.5, 0.0)], 20, cancelled)
 
 
 # -- resonance ----------------------------------------------------------------------------------
 def test_nonlinear_sweeps_fade_the_old_ones_and_run_in_the_worker(qtbot, threads):
-    threads["wrap"](resonance_panel, "frequency_response")
+    threads["wrap"](compute_resonance, "frequency_response")
     state = SimulationState(find_preset("Duffing, period 1"))
-    panel = shown(qtbot, ResonancePanel(state, LIGHT), 500, 400)
-    qtbot.waitUntil(lambda: not panel.pending, timeout=60000)
+    panel = shown(qtbot, ResonancePanel(engine_over(state), LIGHT), 500, 400)
+    qtbot.waitUntil(lambda: panel.up.xData is not None and not panel.pending, timeout=60000)
     state.set_value("b", 0.35)
+    qtbot.wait(1)
     assert panel.pending and panel.up.opacity() == PENDING_OPACITY and "faded" in panel.status.text()
     qtbot.waitUntil(lambda: not panel.pending, timeout=60000)
     assert threads["frequency_response"] and all(threads["frequency_response"])
@@ -307,6 +303,17 @@ def test_nonlinear_sweeps_fade_the_old_ones_and_run_in_the_worker(qtbot, threads
     np.testing.assert_array_equal(panel.up.getData()[1], up[np.isfinite(up)])
     np.testing.assert_array_equal(panel.down.getData()[1], down[np.isfinite(down)])
     assert panel.up.opacity() == 1.0
+    panel.shutdown()
+
+
+def test_dragging_omega_leaves_the_sweeps_alone(qtbot, threads):
+    state = SimulationState(find_preset("Duffing, period 1"))
+    panel = shown(qtbot, ResonancePanel(engine_over(state), LIGHT), 500, 400)
+    qtbot.waitUntil(lambda: panel.up.xData is not None and not panel.pending, timeout=60000)
+    threads["wrap"](compute_resonance, "frequency_response")
+    state.set_value("omega", 1.5)
+    qtbot.wait(20)
+    assert not panel.pending and "frequency_response" not in threads and panel.marker.value() == 1.5
     panel.shutdown()
 
 
@@ -321,7 +328,7 @@ def test_with_every_panel_open_a_change_at_the_step_cap_leaves_the_long_work_pen
     qtbot.waitUntil(lambda: all(demo.showing.values()), timeout=5000)
     demo.comparison.set_dt(0.001)
     window.state.update(A=0.5, omega=3.0, t_end=LONG.t_end, dt=LONG.dt)
-    qtbot.waitUntil(lambda: not (window.scheduler.pending or demo.energy.pending or demo.comparison.pending),
+    qtbot.waitUntil(lambda: not (window.engine.busy or demo.energy.pending or demo.comparison.pending),
                     timeout=30000)
     window.state.set_value("b", 0.25)
     assert window.state.steps == MAX_INTERACTIVE_STEPS and len(window.solution) == MAX_INTERACTIVE_STEPS + 1
@@ -332,40 +339,40 @@ def test_with_every_panel_open_a_change_at_the_step_cap_leaves_the_long_work_pen
     np.testing.assert_array_equal(demo.energy.curves["total"].samples[1], energy_budget(osc, window.solution).total)
     expected = simulate(osc, run.x0, run.v0, run.t_end, 0.001, "euler")
     np.testing.assert_array_equal(demo.comparison.solutions["euler"].x, expected.x)
-    assert window.panel("poincare").shown_key[0] == osc
+    assert window.engine.is_current("poincare") and window.engine.result("poincare").version == window.state.version
     window.close()
 
 
-def test_a_superseded_background_job_stops_inside_the_model(qtbot):
-    """The newest job wins, and the one it replaces stops at the model's next slice, not at its end."""
-    import threading
-    import time
+def test_a_newer_state_cancels_the_older_sweep_inside_the_model(qtbot, monkeypatch):
+    """The newest request wins, and the one it replaces stops at the model's next slice, not at its end."""
+    from springlab.app.compute import resonance
 
-    import numpy as np
-
-    from springlab.app.compute.background import BackgroundRunner
-    from springlab.model import Oscillator, frequency_response
-    from springlab.model.work import CancelledError
-
-    runner = BackgroundRunner("test")
-    duffing = Oscillator(k=1, b=0.1, A=0.3, omega=1.2, spring="k*x + 0.5*x**3")
+    state = SimulationState(find_preset("Duffing, period 1"))
+    engine = engine_over(state)
     started, ended = threading.Event(), []
+    original = resonance.frequency_response
 
-    def long_sweep(context):
-        started.set()
-        try:
-            frequency_response(duffing, np.linspace(0.5, 2.5, 4000), "up", steps_per_period=256,
-                               transient_periods=1000)
-        except BaseException as error:
-            ended.append(type(error))
-            raise
-        ended.append(None)
+    def long_response(osc, omegas, *args, **kwargs):
+        if osc.b == 0.2:  # the first state's sweep: made long, so the newer one must stop it
+            started.set()
+            try:
+                result = original(osc, np.linspace(0.5, 2.5, 4000), "up", steps_per_period=256,
+                                  transient_periods=1000)
+            except BaseException as error:
+                ended.append(type(error))
+                raise
+            ended.append(None)
+            return result
+        return original(osc, omegas, *args, **kwargs)
 
-    runner.submit(long_sweep)
-    assert started.wait(10)
-    time.sleep(0.3)
-    with qtbot.waitSignal(runner.finished, timeout=10000) as blocker:
-        runner.submit(lambda context: "newest")
-    assert blocker.args[1] == "newest"
+    monkeypatch.setattr(resonance, "frequency_response", long_response)
+    state.set_value("b", 0.2)
+    delivered = []
+    engine.ready.connect(lambda name, result: delivered.append(result))
+    engine.want("resonance")
+    assert started.wait(10) and engine.is_pending("resonance")
+    state.set_value("b", 0.3)
+    qtbot.waitUntil(lambda: bool(delivered), timeout=60000)
     assert ended == [CancelledError]  # stopped by the model's cancel check, not run to its end
-    runner.shutdown()
+    assert [result.version for result in delivered] == [state.version]
+    engine.shutdown()
