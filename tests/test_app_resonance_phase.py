@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from gui import engine_over
 from PySide6.QtWidgets import QGraphicsView
 
 from springlab.app.drawing.theme import LIGHT
@@ -82,11 +83,12 @@ def legend_labels(panel) -> list[str]:
 @pytest.fixture
 def panel(qtbot):
     state = SimulationState(find_preset("Resonance"))
-    widget = ResonancePanel(state, LIGHT)
+    widget = ResonancePanel(engine_over(state), LIGHT)
     qtbot.addWidget(widget)
     widget.resize(520, 600)
     widget.show()
     qtbot.waitExposed(widget)
+    qtbot.waitUntil(lambda: points(widget.analytic_phase) > 0, timeout=10_000)
     yield widget
     widget.shutdown()
 
@@ -127,9 +129,10 @@ def test_the_legend_lists_only_the_curves_drawn(qtbot, panel):
     assert legend_labels(panel) == ["closed form (linear)"]
     assert points(panel.analytic_phase) and not points(panel.up_phase) and not points(panel.down_phase)
     panel._state.set_value("A", 0.0)
+    qtbot.waitUntil(lambda: panel.hint.isVisible(), timeout=10_000)
     assert legend_labels(panel) == [] and not any(points(c) for c in panel.phase_of.values())
     panel._state.apply_preset(find_preset("Duffing, hardening"))
-    qtbot.waitUntil(lambda: not panel.pending, timeout=120_000)
+    qtbot.waitUntil(lambda: points(panel.up) and not panel.pending, timeout=120_000)
     assert legend_labels(panel) == ["sweep up", "sweep down"]
     assert not points(panel.analytic_phase) and points(panel.up_phase) and points(panel.down_phase)
     for curve in (panel.up, panel.down):  # each sweep's phase in its colour

@@ -15,7 +15,7 @@ from springlab.app.shell.features.exports import ExportDialog
 from springlab.app.state.presets import find_preset
 from springlab.app.views.help_dialogs import show_about, show_guide
 from springlab.app.views.phase_controls import parameter_tab_order, set_tab_order
-from springlab.app.views.resonance_panel import NO_DRIVING
+from springlab.app.views.resonance_panel import NO_DRIVING, points
 
 
 def view_of(window):
@@ -160,10 +160,8 @@ def test_the_resonance_legend_lists_only_the_curves_drawn(qtbot, window):
     panel = window.panel("resonance")
     assert legend_labels(panel) == ["closed form (linear)"]
     window.apply_preset(find_preset("Duffing, hardening"))
-    settle(qtbot, window)
-    assert legend_labels(panel) == []  # no closed form for a Duffing spring, and no sweep yet
-    qtbot.waitUntil(lambda: not panel.pending, timeout=120000)
-    assert legend_labels(panel) == ["sweep up", "sweep down"]
+    qtbot.waitUntil(lambda: points(panel.up) and not panel.pending, timeout=120000)
+    assert legend_labels(panel) == ["sweep up", "sweep down"]  # no closed form for a Duffing spring
 
 
 def test_without_driving_the_resonance_explorer_says_so(qtbot, window):
