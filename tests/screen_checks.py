@@ -142,9 +142,11 @@ def _widget_problems(window: QWidget) -> list[str]:
                 tab, hint = widget.tabRect(index), widget.tabSizeHint(index)
                 if not widget.isTabVisible(index):
                     continue
-                if tab.width() + SLACK < hint.width() or not widget.rect().contains(tab):
-                    found.append(f"tab {widget.tabText(index)!r} is elided or cut: {tab.width()} px of "
-                                 f"{hint.width()}, bar {widget.width()} px")
+                upright = widget.shape() in (QTabBar.Shape.RoundedEast, QTabBar.Shape.RoundedWest)
+                along, need = (tab.height(), hint.height()) if upright else (tab.width(), hint.width())
+                if along + SLACK < need or not widget.rect().contains(tab):
+                    found.append(f"tab {widget.tabText(index)!r} is elided or cut: {along} px of "
+                                 f"{need}, bar {widget.width()}×{widget.height()} px")
     return found
 
 

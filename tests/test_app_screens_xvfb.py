@@ -39,9 +39,11 @@ WORKSPACE_KEYS = ("phase_plane", "resonance", "chaos", "classroom")
 #: The preset each workspace is shown with, so the screenshots show what the workspace is for.
 PRESET_OF = {"phase_plane": "Phase plane, damped", "resonance": "Duffing, hardening", "chaos": "Ueda, chaotic",
              "classroom": "Driven"}
-#: All five probes together, run at once: about 90 s on a quiet 2-core machine; the limit only catches a hang,
-#: so it leaves room for a loaded one (100 s timed out with two soaks running beside the suite).
-PROBE_TIMEOUT_S = 300
+#: Probes running at once (one per core of the 2-core machine the suite runs on).
+PARALLEL_PROBES = 2
+#: One probe takes about 60 s on a quiet 2-core machine; the limit only catches a hang, so it leaves room
+#: for a loaded one.
+PROBE_TIMEOUT_S = 400
 #: Where the screenshots go; SPRINGLAB_SCREENSHOTS chooses another folder.
 SHOTS_ENV = "SPRINGLAB_SCREENSHOTS"
 
@@ -90,7 +92,7 @@ class XScreen:
 
 @pytest.fixture(scope="module")
 def probes(tmp_path_factory) -> dict[str, dict]:
-    """The probe's JSON for every screen; the probes run side by side, each on its own X server."""
+    """The probe's JSON for every screen; two probes run at a time, each on its own X server."""
     missing = missing_tools()
     if missing:
         pytest.fail("These tests need an X server and a window manager; missing: " + ", ".join(missing)
@@ -98,37 +100,46 @@ def probes(tmp_path_factory) -> dict[str, dict]:
                     "libxcb-icccm4 libxcb-keysyms1 libxcb-cursor0 libxcb-xinerama0 libxcb-randr0 "
                     "libxcb-render-util0 libxcb-image0 libxcb-shape0 libxkbcommon-x11-0", pytrace=False)
     root = Path(os.environ.get(SHOTS_ENV) or tmp_path_factory.mktemp("screens"))
-    screens, running = [], []
+    screens, running, results = [], [], {}
+
+    def start(name: str, width: int, height: int, scale: int) -> None:
+        screen = XScreen(width, height)
+        screens.append(screen)
+        out = root / name
+        out.mkdir(parents=True, exist_ok=True)
+        env = {**screen.env, "QT_QPA_PLATFORM": "xcb", "QT_SCALE_FACTOR": str(scale),
+               "SPRINGLAB_PROBE_SHOTS": "phase_plane" if width > 1920 else "all",  # 4K shots are slow
+               "XDG_CONFIG_HOME": str(out / "config"), "PYTHONPATH": str(Path(__file__).parents[1])}
+        env.pop("QT_SCREEN_SCALE_FACTORS", None)
+        log = open(out / "probe.log", "w")  # noqa: SIM115  closed in finish or below
+        process = subprocess.Popen([sys.executable, __file__, "--probe", str(out)], env=env, stdout=log,
+                                   stderr=subprocess.STDOUT)
+        running.append((name, process, log, out, time.monotonic() + PROBE_TIMEOUT_S))
+
+    def finish() -> None:
+        name, process, log, out, deadline = running[0]
+        try:
+            code = process.wait(timeout=max(1.0, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+            code = "timeout"
+        log.close()
+        running.pop(0)
+        text = (out / "probe.log").read_text()
+        assert code == 0, f"{name}: the probe failed ({code}):\n{text[-3000:]}"
+        results[name] = json.loads((out / "geometry.json").read_text())
+
     try:
-        for name, width, height, scale in SCREENS:
-            screen = XScreen(width, height)
-            screens.append(screen)
-            out = root / name
-            out.mkdir(parents=True, exist_ok=True)
-            env = {**screen.env, "QT_QPA_PLATFORM": "xcb", "QT_SCALE_FACTOR": str(scale),
-                   "SPRINGLAB_PROBE_SHOTS": "phase_plane" if width > 1920 else "all",  # 4K shots are slow
-                   "XDG_CONFIG_HOME": str(out / "config"), "PYTHONPATH": str(Path(__file__).parents[1])}
-            env.pop("QT_SCREEN_SCALE_FACTORS", None)
-            log = open(out / "probe.log", "w")  # noqa: SIM115  closed below
-            process = subprocess.Popen([sys.executable, __file__, "--probe", str(out)], env=env, stdout=log,
-                                       stderr=subprocess.STDOUT)
-            running.append((name, process, log, out))
-        results = {}
-        deadline = time.monotonic() + PROBE_TIMEOUT_S
-        for name, process, log, out in running:
-            try:
-                code = process.wait(timeout=max(1.0, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
-                code = "timeout"
-            log.close()
-            text = (out / "probe.log").read_text()
-            assert code == 0, f"{name}: the probe failed ({code}):\n{text[-3000:]}"
-            results[name] = json.loads((out / "geometry.json").read_text())
+        for screen in SCREENS:
+            if len(running) >= PARALLEL_PROBES:
+                finish()
+            start(*screen)
+        while running:
+            finish()
         return results
     finally:
-        for _name, process, log, _out in running:
+        for _name, process, log, _out, _deadline in running:
             if process.poll() is None:
                 process.kill()
                 process.wait()
@@ -188,6 +199,34 @@ def test_zoom_never_resizes_the_window_and_ctrl_0_restores_it(probes, screen: st
         assert steps["reset"]["font"] == steps["zoom1"]["font"]
 
 
+@pytest.mark.parametrize("screen", [s[0] for s in SCREENS])
+def test_every_text_is_whole_at_zoom_1_and_at_the_largest_zoom(probes, screen: str) -> None:
+    found = []
+    for key in WORKSPACE_KEYS:
+        for zoom in ("zoom1", "max"):
+            shot = probes[screen]["workspaces"][key][zoom]
+            found.extend(f"{key} {zoom} (zoom {shot['zoom']:.2f}): {problem}" for problem in shot["problems"])
+    assert not found, f"{screen}:\n" + "\n".join(found)
+
+
+@pytest.mark.parametrize("screen", [s[0] for s in SCREENS])
+def test_the_seed_table_has_room_for_three_rows(probes, screen: str) -> None:
+    for key in WORKSPACE_KEYS:
+        for zoom in ("zoom1", "max"):
+            rows = probes[screen]["workspaces"][key][zoom].get("seed_rows")
+            assert rows is None or rows >= 3, f"{screen} {key} {zoom}: room for {rows:.1f} rows"
+
+
+@pytest.mark.parametrize("screen", [s[0] for s in SCREENS])
+def test_legend_text_grows_with_the_zoom(probes, screen: str) -> None:
+    for key in WORKSPACE_KEYS:
+        steps = probes[screen]["workspaces"][key]
+        before, after = steps["zoom1"]["legend_px"], steps["max"]["legend_px"]
+        assert before, f"{screen} {key}: no legend on screen"
+        for plot, px in before.items():
+            assert after.get(plot, 0) > px, f"{screen} {key}: {plot}'s legend text {px} px, zoomed {after.get(plot)}"
+
+
 def test_the_window_manager_sees_the_window_on_screen(probes) -> None:
     for screen, result in probes.items():
         width, height = result["physical_screen"]
@@ -219,7 +258,10 @@ def _probe(out: Path) -> None:
         return [r.x(), r.y(), r.width(), r.height()]
 
     def settle(window) -> None:
-        """Until the window's and plots' geometry stayed the same for 150 ms (at most 3 s)."""
+        """Until the engine drew what was asked and the geometry stayed the same for 150 ms (at most 3 s)."""
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and window.engine.busy:
+            wait(50)
         last, deadline = None, time.monotonic() + 3
         while time.monotonic() < deadline:
             wait(150)

@@ -45,6 +45,8 @@ class AxisTitles(QObject):
         self._shown: dict[str, str] = {}
         plot_item.axis_titles = self
         plot_item.getViewBox().sigResized.connect(self.fit)
+        for side in SIDES:  # a font change (the zoom) resizes the axis, not always the view
+            plot_item.getAxis(side).geometryChanged.connect(self.fit)
 
     def full(self, side: str) -> str:
         """The title the plot's owner set on ``side`` (shown in full or short)."""

@@ -13,6 +13,7 @@ from PySide6.QtCore import QEvent, QObject, QSize, Qt
 from PySide6.QtGui import QFont, QPen
 from PySide6.QtWidgets import QApplication, QMainWindow, QTabBar
 
+from springlab.app.drawing.axis_titles import title_length
 from springlab.app.drawing.bounded_curve import BoundedCurve
 from springlab.app.drawing.curve_bundle import CurveBundle
 from springlab.app.drawing.plot_style import QWIDGETSIZE_MAX, apply_font_size
@@ -85,7 +86,7 @@ class WindowZoom(QObject):
         slack = 12  # minimums that follow the zoom on a later layout pass (status lines, spin boxes)
         if need.width() > window.width() - slack or need.height() > window.height() - slack:
             return False
-        if scrolls_sideways(window) or elided_tabs(window):  # a control cut at the dock's edge, a tab's title
+        if scrolls_sideways(window) or elided_tabs(window) or long_titles(window):  # a control, tab or axis title cut
             return False
         if window.workspace is None:
             return True
@@ -227,10 +228,35 @@ def elided_tabs(window: QMainWindow) -> list[str]:
         if not bar.isVisible() or bar.visibleRegion().isEmpty():
             continue
         for index in range(bar.count()):
-            tab = bar.tabRect(index)
-            if tab.width() + 1 < bar.tabSizeHint(index).width() or not bar.rect().contains(tab):
+            tab, hint = bar.tabRect(index), bar.tabSizeHint(index)
+            short = tab.height() + 1 < hint.height() if _upright(bar) else tab.width() + 1 < hint.width()
+            if short or not bar.rect().contains(tab):
                 found.append(bar.tabText(index))
     return found
+
+
+def long_titles(window: QMainWindow) -> list[str]:
+    """The axis titles on screen longer than their axes (even in their short form)."""
+    found = []
+    for plot in window.findChildren(pg.PlotWidget):
+        if not plot.isVisible() or plot.viewport().visibleRegion().isEmpty():  # its viewport covers it
+            continue
+        for item in plot.scene().items():
+            if not isinstance(item, pg.PlotItem) or not item.isVisible():
+                continue
+            for side in ("left", "bottom"):
+                axis = item.getAxis(side)
+                if axis.isVisible() and axis.label.isVisible() and axis.labelText:
+                    length = axis.height() if side == "left" else axis.width()
+                    if title_length(axis, axis.labelText) > length + 1:
+                        found.append(axis.labelText)
+    return found
+
+
+def _upright(bar: QTabBar) -> bool:
+    """True for a bar of tabs down a side (East or West), whose titles run along its height."""
+    return bar.shape() in (QTabBar.Shape.RoundedEast, QTabBar.Shape.RoundedWest, QTabBar.Shape.TriangularEast,
+                           QTabBar.Shape.TriangularWest)
 
 
 def _scale_item(item, zoom: float, points: float) -> None:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from PySide6.QtCore import QMargins, QPoint, QRect, QSize, Qt, QTimer
 from PySide6.QtGui import QGuiApplication
-from PySide6.QtWidgets import QDockWidget, QGraphicsView, QMainWindow, QScrollArea, QWidget
+from PySide6.QtWidgets import QDockWidget, QGraphicsView, QMainWindow, QScrollArea, QTabBar, QTabWidget, QWidget
 
 __all__ = [
     "Workspace",
@@ -101,6 +101,8 @@ LEFT_WIDTH_RANGE = (250, 440)
 #: The left column's widest share of the window, so the plots keep most of it; past this it scrolls sideways,
 #: and ``MainWindow.zoom_fits`` refuses a zoom that makes it.
 LEFT_MAX_SHARE = 0.4
+#: The right column's widest share of the window, when its tabs' titles ask for more than its own share.
+RIGHT_MAX_SHARE = 0.55
 #: Frame margins assumed before the window manager has decorated the window (left, top, right, bottom).
 FRAME_GUESS = QMargins(4, 30, 4, 4)
 
@@ -128,9 +130,12 @@ def dock_widgets(window) -> dict[str, QDockWidget]:
 
 
 def main_view_is_largest(window, workspace: Workspace) -> bool:
-    """True if the workspace's main view is on screen and larger than every other plot in the window."""
-    views = {view.objectName(): view.width() * view.height()
-             for view in window.findChildren(QGraphicsView) if view.isVisible()}
+    """True if the workspace's main view is on screen and larger than every other plot in the window.
+
+    A view's size is its shorter side: a wide strip of x(t) shows less than a squarer view of the same area.
+    """
+    views = {view.objectName(): min(view.width(), view.height()) for view in window.findChildren(QGraphicsView)
+             if view.isVisible() and not view.viewport().visibleRegion().isEmpty()}  # not behind a dock tab
     main = views.pop(workspace.main, None)
     return main is not None and all(main >= other for other in views.values())
 
@@ -234,6 +239,8 @@ def apply_workspace(window, workspace: Workspace) -> None:
         corner = (Qt.DockWidgetArea.BottomDockWidgetArea if workspace.bottom_full_width
                   else Qt.DockWidgetArea.LeftDockWidgetArea)
         window.setCorner(Qt.Corner.BottomLeftCorner, corner)
+        # Tabs down the right side: a column of docks is taller than wide, so their titles fit whole there.
+        window.setTabPosition(Qt.DockWidgetArea.RightDockWidgetArea, QTabWidget.TabPosition.East)
         for key, dock in docks.items():
             if key not in named:
                 dock.hide()
@@ -276,11 +283,26 @@ def size_docks(window, workspace: Workspace) -> None:
         window.resizeDocks([left[0]], [round(width)], H)
         window.resizeDocks(left, _sizes(size.height(), workspace.left_shares[:len(left)]), V)
     if right:
-        window.resizeDocks([right[0]], [round(workspace.right_width * size.width())], H)
+        width = max(workspace.right_width * size.width(), tabs_width(window, right[0]))
+        window.resizeDocks([right[0]], [round(min(width, RIGHT_MAX_SHARE * size.width()))], H)
     if bottom:
         window.resizeDocks([bottom[0]], [round(workspace.bottom_height * size.height())], V)
         shares = workspace.bottom_shares[:len(bottom)] or (1.0,) * len(bottom)
         window.resizeDocks(bottom, _sizes(size.width(), shares), H)
+
+
+def tabs_width(window, dock: QDockWidget) -> int:
+    """The width the tab bar of ``dock``'s tab group needs to show every title whole (0 if it has none or
+    its tabs run down its side)."""
+    for bar in window.findChildren(QTabBar):
+        titles = [bar.tabText(index) for index in range(bar.count())]
+        if dock.windowTitle() in titles and bar.isVisible() and bar.shape() in _ACROSS:
+            return sum(bar.tabSizeHint(index).width() for index in range(bar.count())) + 8
+    return 0
+
+
+_ACROSS = (QTabBar.Shape.RoundedNorth, QTabBar.Shape.RoundedSouth, QTabBar.Shape.TriangularNorth,
+           QTabBar.Shape.TriangularSouth)
 
 
 def oscillator_rows_height(window) -> int:

@@ -133,8 +133,8 @@ class BasinsPanel(SidePanel):
         grid.addWidget(self.edits["x_to"], 0, 3)
         grid.addWidget(self.edits["v_from"], 1, 1)
         grid.addWidget(self.edits["v_to"], 1, 3)
-        grid.addWidget(self.grid, 2, 1)
-        grid.addWidget(self.use_view, 2, 2, 1, 2)
+        grid.addWidget(self.grid, 2, 1, 1, 3)
+        grid.addWidget(self.use_view, 3, 0, 1, 4)  # a row of its own: the dock stays narrow enough to tab
         grid.setColumnStretch(1, 1)
         grid.setColumnStretch(3, 1)
         self.body.addWidget(self.legend)

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtWidgets import QCheckBox, QComboBox, QGridLayout, QLabel, QLineEdit, QSpinBox, QWidget
+from PySide6.QtWidgets import QCheckBox, QComboBox, QGridLayout, QHBoxLayout, QLabel, QLineEdit, QSpinBox, QWidget
 
 from springlab.app.compute.engine import Engine
 from springlab.app.compute.maps import (
@@ -108,18 +108,21 @@ class OrbitDiagramPanel(SidePanel):
         self.parameter.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon)
         self.parameter.setMinimumContentsLength(5)
         grid = QGridLayout()
-        for row, column, text in ((0, 0, "Parameter"), (1, 0, "From"), (1, 2, "to"), (2, 0, "Values"),
-                                  (2, 2, "Points"), (3, 0, "Skip")):
+        for row, column, text in ((1, 0, "From"), (1, 2, "to"), (2, 0, "Values"), (2, 2, "Points"), (3, 0, "Skip")):
             grid.addWidget(QLabel(text, self), row, column)
-        grid.addWidget(self.parameter, 0, 1, 1, 3)
+        # The parameter on a row of its own: its long label does not widen the grid's first column.
+        choice = QHBoxLayout()
+        choice.addWidget(QLabel("Parameter", self))
+        choice.addWidget(self.parameter, 1)
         grid.addWidget(self.low, 1, 1)
         grid.addWidget(self.high, 1, 3)
         grid.addWidget(self.values, 2, 1)
         grid.addWidget(self.periods, 2, 3)
-        grid.addWidget(self.transient, 3, 1)
-        grid.addWidget(self.restart, 3, 2, 1, 2)
+        grid.addWidget(self.transient, 3, 1, 1, 3)
+        grid.addWidget(self.restart, 4, 0, 1, 4)  # a row of its own: the dock stays narrow enough to tab
         grid.setColumnStretch(1, 1)
         grid.setColumnStretch(3, 1)
+        self.body.addLayout(choice)
         self.body.addLayout(grid)
         self.body.addWidget(self.row)
         self.body.addWidget(self.status)

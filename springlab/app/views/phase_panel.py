@@ -276,7 +276,7 @@ class PhasePlot(pg.PlotWidget):
             self.field_note.setTextWidth(max(width, 80.0))
 
     def legend_entries(self) -> list[LegendEntry]:
-        """What the legend lists: the nullclines, manifolds and equilibrium kinds drawn now, in that order."""
+        """What the legend lists: the nullclines, manifolds, equilibrium kinds and trajectory drawn now, in order."""
         entries = []
         for curve, name in ((self.nullcline_x, "x-nullcline"), (self.nullcline_v, "v-nullcline")):
             if self.show_nullclines and curve.xData is not None and len(curve.xData):
@@ -294,13 +294,16 @@ class PhasePlot(pg.PlotWidget):
                     entries.append(LegendEntry(
                         name, pg.mkPen(self.theme.foreground, width=2.5), symbol,
                         pg.mkBrush(self.theme.foreground if filled else self.theme.background)))
+        if len(self.trajectory.samples[0]):
+            entries.append(LegendEntry("trajectory", self.trajectory.opts["pen"]))
         return entries
 
     def _update_legend(self) -> None:
         # What the entries are made of: the same key, the same entries (and no pens made for nothing).
         key = (self.theme, self.show_nullclines and (_count(self.nullcline_x.xData), _count(self.nullcline_v.xData)),
                self.show_manifolds and (len(self.manifolds.stable.samples[0]), len(self.manifolds.unstable.samples[0])),
-               self.show_equilibria and frozenset(eq.kind for eq in self.equilibria))
+               self.show_equilibria and frozenset(eq.kind for eq in self.equilibria),
+               len(self.trajectory.samples[0]) > 0)
         if key == self._legend_for:
             return
         self._legend_for = key
