@@ -39,6 +39,9 @@ WORKSPACE_KEYS = ("phase_plane", "resonance", "chaos", "classroom")
 #: The preset each workspace is shown with, so the screenshots show what the workspace is for.
 PRESET_OF = {"phase_plane": "Phase plane, damped", "resonance": "Duffing, hardening", "chaos": "Ueda, chaotic",
              "classroom": "Driven"}
+#: Workspaces of three columns or two rows that a screen under 1000 px high leaves at zoom 1: every text
+#: there is whole at zoom 1, and one step more would shrink a legend's text or outgrow a dock.
+CROWDED = ("chaos", "classroom")
 #: Probes running at once (one per core of the 2-core machine the suite runs on).
 PARALLEL_PROBES = 2
 #: One probe takes about 60 s on a quiet 2-core machine; the limit only catches a hang, so it leaves room
@@ -191,9 +194,11 @@ def test_the_phase_plane_workspace_gives_the_plane_the_room(probes, screen: str)
 
 @pytest.mark.parametrize("screen", [s[0] for s in SCREENS])
 def test_zoom_never_resizes_the_window_and_ctrl_0_restores_it(probes, screen: str) -> None:
+    small = probes[screen]["available"][3] < 1000
     for key in WORKSPACE_KEYS:
         steps = probes[screen]["workspaces"][key]
-        assert steps["max"]["zoom"] > 1.0, f"{screen} {key}: the zoom did not grow"
+        if not (small and key in CROWDED):
+            assert steps["max"]["zoom"] > 1.0, f"{screen} {key}: the zoom did not grow"
         assert steps["max"]["window"][2:] == steps["zoom1"]["window"][2:], f"{screen} {key}: {steps}"
         assert steps["reset"]["window"] == steps["zoom1"]["window"], f"{screen} {key}: {steps}"
         assert steps["reset"]["font"] == steps["zoom1"]["font"]
@@ -223,6 +228,8 @@ def test_legend_text_grows_with_the_zoom(probes, screen: str) -> None:
         steps = probes[screen]["workspaces"][key]
         before, after = steps["zoom1"]["legend_px"], steps["max"]["legend_px"]
         assert before, f"{screen} {key}: no legend on screen"
+        if steps["max"]["zoom"] == 1.0:
+            continue  # a crowded workspace on a small screen (see the zoom test)
         for plot, px in before.items():
             assert after.get(plot, 0) > px, f"{screen} {key}: {plot}'s legend text {px} px, zoomed {after.get(plot)}"
 

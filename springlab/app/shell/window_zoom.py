@@ -88,6 +88,8 @@ class WindowZoom(QObject):
             return False
         if scrolls_sideways(window) or elided_tabs(window) or long_titles(window):  # a control, tab or axis title cut
             return False
+        if any(legend.shrunk for legend in shown_legends(window)):  # its text would not grow with the zoom
+            return False
         if window.workspace is None:
             return True
         workspace = by_key(window.workspace)
@@ -251,6 +253,13 @@ def long_titles(window: QMainWindow) -> list[str]:
                     if title_length(axis, axis.labelText) > length + 1:
                         found.append(axis.labelText)
     return found
+
+
+def shown_legends(window: QMainWindow) -> list:
+    """The legends in the title rows of the plots on screen."""
+    return [plot.overlay_legend for plot in window.findChildren(pg.PlotWidget)
+            if getattr(plot, "overlay_legend", None) is not None and plot.isVisible()
+            and not plot.viewport().visibleRegion().isEmpty()]
 
 
 def _upright(bar: QTabBar) -> bool:

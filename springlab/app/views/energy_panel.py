@@ -51,15 +51,17 @@ BARS_MIN_HEIGHT = 120
 BARS_LABELS = ("Energy E [J]", "E [J]")
 #: Least and most of the curves' plot height kept above the data (the legend is above the plot).
 LEGEND_SHARE = (0.05, 0.05)
+#: Most of the curves' plot height the legend takes at its full size: five names in a narrow dock.
+LEGEND_MAX_SHARE = 0.35
 #: Room between the legend's bottom and the highest curve [px].
 LEGEND_GAP_PX = 6
 #: (key, legend name, bar label) of each term, in drawing order.
 TERMS = (
-    ("kinetic", "Kinetic K = ½mv²", "K"),
+    ("kinetic", "Kinetic K", "K"),
     ("potential", "Potential U", "U"),
     ("total", "Total E = K + U", "E"),
-    ("dissipated", "Lost to damping −W_b", "heat"),
-    ("driving_work", "Work by driving W_F", "W_F"),
+    ("dissipated", "Heat −W_b", "heat"),
+    ("driving_work", "Driving W_F", "W_F"),
 )
 
 
@@ -107,7 +109,7 @@ class EnergyPanel(QWidget):
         self.plot.setToolTip("Kinetic, potential and total energy of the main trajectory, and the work done by "
                              "damping and driving. Drag to pan, wheel to zoom.")
         # In the plot's title row, wrapped to its width: it never covers a curve, and grows with the zoom.
-        self.legend = self.plot.overlay_legend = PhaseLegend(self.plot.getPlotItem())
+        self.legend = self.plot.overlay_legend = PhaseLegend(self.plot.getPlotItem(), LEGEND_MAX_SHARE)
         view = self.plot.getPlotItem().getViewBox()
         self.curves: dict[str, ScreenCurve] = {}
         for key, name, _ in TERMS:

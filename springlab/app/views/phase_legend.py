@@ -40,9 +40,10 @@ class LegendEntry:
 class PhaseLegend(pg.GraphicsWidget):
     """Samples and names of what the phase plane draws, flowed left to right and wrapped."""
 
-    def __init__(self, plot_item: pg.PlotItem) -> None:
+    def __init__(self, plot_item: pg.PlotItem, max_share: float = MAX_HEIGHT_SHARE) -> None:
         super().__init__()
         self._plot_item = plot_item
+        self._max_share = max_share
         self.entries: tuple[LegendEntry, ...] = ()
         self._point_size = QFont().pointSizeF()
         self._font = QFont()
@@ -66,6 +67,11 @@ class PhaseLegend(pg.GraphicsWidget):
     def point_size(self) -> float:
         """The size of the text drawn (smaller than asked for when the plot has too little height)."""
         return self._font.pointSizeF()
+
+    @property
+    def shrunk(self) -> bool:
+        """True when the text is drawn smaller than the zoom asks, for want of the plot's height."""
+        return self.isVisible() and self._font.pointSizeF() < self._point_size - 0.01
 
     def names(self) -> list[str]:
         """The labels shown, in order."""
@@ -94,7 +100,7 @@ class PhaseLegend(pg.GraphicsWidget):
     # -- layout ---------------------------------------------------------------
     def _plot_resized(self) -> None:
         width = max(120.0, self._plot_item.width())
-        height = MAX_HEIGHT_SHARE * self._plot_item.height()
+        height = self._max_share * self._plot_item.height()
         if abs(width - self._max_width) >= 1 or abs(height - self._max_height) >= 1:
             self._max_width, self._max_height = width, height
             self._relayout()
