@@ -39,6 +39,7 @@ from springlab.app.shell.features import install_features
 from springlab.app.shell.history_actions import bind_checkable, history_actions
 from springlab.app.shell.lazy_panel import LazyPanel, after_next_paint
 from springlab.app.shell.side_dock import add_side_dock
+from springlab.app.shell.steady_status_bar import SteadyStatusBar
 from springlab.app.shell.window_theme import WindowTheme
 from springlab.app.shell.window_zoom import MIN_PLOT_SIDE, WindowZoom
 from springlab.app.shell.workspaces import (
@@ -152,6 +153,7 @@ class MainWindow(QMainWindow):
         layout.addWidget(self.banner)
         layout.addWidget(splitter, 1)
         self.setCentralWidget(central)
+        self.setStatusBar(SteadyStatusBar(self))  # there from the start: a first message moves nothing
 
         self.parameter_panel = ParameterPanel(self.state, self)
         self.law_panel = LawPanel(self.state, self.apply_laws, self.parameter_panel)
