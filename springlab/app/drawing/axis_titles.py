@@ -14,6 +14,7 @@ import re
 import pyqtgraph as pg
 from PySide6.QtCore import QObject
 from PySide6.QtGui import QFontMetricsF
+from shiboken6 import isValid
 
 __all__ = ["AxisTitles", "short_title", "title_length"]
 
@@ -53,8 +54,12 @@ class AxisTitles(QObject):
         return self._full.get(side, self._item.getAxis(side).labelText)
 
     def fit(self, *_args) -> None:
+        if not isValid(self._item):
+            return  # the plot is being deleted: its axes report their last geometry change
         for side in SIDES:
             axis = self._item.getAxis(side)
+            if not isValid(axis) or not isValid(axis.label):
+                continue
             text = axis.labelText
             if not text:
                 continue

@@ -74,6 +74,9 @@ def follow_zoom(panel: QWidget, point_size: float, zoom: float) -> None:
     status = getattr(panel, "status", None)
     if isinstance(status, QLabel):
         status.setMinimumWidth(status.fontMetrics().averageCharWidth() * STATUS_CHARS)
+    zoomed = getattr(panel, "after_zoom", None)  # plots of its own that follow the main plot's fonts
+    if callable(zoomed):
+        zoomed()
 
 
 def _opened(window, dock: QDockWidget) -> None:

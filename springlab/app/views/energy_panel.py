@@ -17,7 +17,7 @@ import math
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QFontMetrics
+from PySide6.QtGui import QFont, QFontMetrics
 from PySide6.QtWidgets import QBoxLayout, QWidget
 
 from springlab.app.compute.energy import EnergyView
@@ -134,7 +134,8 @@ class EnergyPanel(QWidget):
         axis = self.bars_plot.getPlotItem().getAxis("bottom")
         axis.setTicks([[(i, label) for i, (_, _, label) in enumerate(TERMS)]])
         self.bars_plot.setXRange(-0.6, len(TERMS) - 0.4, padding=0)
-        self.bars_plot.setFixedWidth(BARS_WIDTH)
+        self._bars_width = self._bars_width_at(QFont().pointSizeF())
+        self.bars_plot.setFixedWidth(self._bars_width)
         self.bars_plot.getPlotItem().getViewBox().sigResized.connect(self._fit_bars_label)
         curves_view = self.plot.getPlotItem().getViewBox()
         curves_view.sigResized.connect(self._show_fitted)
@@ -170,6 +171,9 @@ class EnergyPanel(QWidget):
     def set_font_size(self, point_size: float) -> None:
         for plot in (self.plot, self.bars_plot):
             apply_font_size(plot, point_size)
+        self._bars_width = self._bars_width_at(point_size)
+        if self.layout().direction() == QBoxLayout.Direction.LeftToRight:
+            self.bars_plot.setFixedWidth(self._bars_width)
         self._fit_bars_label()
         self._show_fitted()
 
@@ -177,14 +181,14 @@ class EnergyPanel(QWidget):
         """The bars beside the curves in a wide panel, under them in a narrow one."""
         super().resizeEvent(event)
         layout = self.layout()
-        beside = self.width() >= BESIDE_MIN_WIDTH
+        beside = self.width() >= BESIDE_MIN_WIDTH + self._bars_width - BARS_WIDTH  # the curves keep their room
         direction = QBoxLayout.Direction.LeftToRight if beside else QBoxLayout.Direction.TopToBottom
         if layout.direction() != direction:
             layout.setDirection(direction)
             if beside:
                 self.bars_plot.setMinimumHeight(0)
                 self.bars_plot.setMaximumHeight(QWIDGETSIZE_MAX)
-                self.bars_plot.setFixedWidth(BARS_WIDTH)
+                self.bars_plot.setFixedWidth(self._bars_width)
             else:
                 self.bars_plot.setMinimumWidth(0)
                 self.bars_plot.setMaximumWidth(QWIDGETSIZE_MAX)
@@ -192,6 +196,16 @@ class EnergyPanel(QWidget):
             self.bars_plot.setFixedHeight(int(max(BARS_HEIGHT_SHARE * self.height(), BARS_MIN_HEIGHT)))
         self._fit_bars_label()
         self._show_fitted()
+
+    def _bars_width_at(self, point_size: float) -> int:
+        """The bar chart's width beside the curves: each bar's label and a gap of a line's height, at least
+        ``BARS_WIDTH``."""
+        font = QFont()
+        font.setPointSizeF(point_size)
+        metrics = QFontMetrics(font)
+        slot = max(metrics.horizontalAdvance(label) for _, _, label in TERMS) + 1.5 * metrics.height()
+        axis = self.bars_plot.getPlotItem().getAxis("left").width()
+        return max(BARS_WIDTH, round(axis + (len(TERMS) + 0.2) * slot))
 
     def _fit_bars_label(self, *_args) -> None:
         """The bars' y label in full where their plot area is tall enough for it, else its short form.

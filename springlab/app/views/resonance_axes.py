@@ -70,6 +70,10 @@ class LagAxes:
         #: Each amplitude curve's phase curve, drawn in its colour.
         self.phase_of = {self.analytic: self.analytic_phase, self.up: self.up_phase, self.down: self.down_phase}
 
+    def after_zoom(self) -> None:
+        """The window zoomed the amplitude plot: the phase plot follows now, so the zoom sees its titles' room."""
+        self._match_amplitude_plot()
+
     def changeEvent(self, event) -> None:
         super().changeEvent(event)
         if event.type() == QEvent.Type.FontChange:
