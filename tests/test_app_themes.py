@@ -253,36 +253,37 @@ def test_the_legend_lists_exactly_what_is_drawn(qtbot, themed_window):
                        (controls.manifold_box, False)):
         box.setChecked(value)
     settle(qtbot, window)
-    assert legend.names() == [] and not legend.isVisible()
+    assert legend.names() == ["trajectory"] and legend.isVisible()  # the main curve, listed last
     controls.nullcline_box.setChecked(True)
     settle(qtbot, window)
-    assert legend.names() == ["x-nullcline", "v-nullcline"] and legend.isVisible()
+    assert legend.names() == ["x-nullcline", "v-nullcline", "trajectory"] and legend.isVisible()
     controls.equilibria_box.setChecked(True)
     settle(qtbot, window)
-    assert legend.names() == ["x-nullcline", "v-nullcline", "saddle"]
+    assert legend.names() == ["x-nullcline", "v-nullcline", "saddle", "trajectory"]
     controls.manifold_box.setChecked(True)
     settle(qtbot, window)
-    assert legend.names() == ["x-nullcline", "v-nullcline", "stable manifold", "unstable manifold", "saddle"]
+    assert legend.names() == ["x-nullcline", "v-nullcline", "stable manifold", "unstable manifold", "saddle",
+                              "trajectory"]
     controls.nullcline_box.setChecked(False)
     settle(qtbot, window)
-    assert legend.names() == ["stable manifold", "unstable manifold", "saddle"]
+    assert legend.names() == ["stable manifold", "unstable manifold", "saddle", "trajectory"]
     window.state.update(k=1.0, b=0.3)  # a stable spiral: no saddle, so no manifolds to draw
     settle(qtbot, window)
-    assert legend.names() == ["stable equilibrium"]
+    assert legend.names() == ["stable equilibrium", "trajectory"]
     window.state.update(b=0.0)
     settle(qtbot, window)
-    assert legend.names() == ["centre"]
+    assert legend.names() == ["centre", "trajectory"]
 
 
 def test_the_legend_sits_above_the_data_and_follows_theme_and_zoom(qtbot, themed_window):
     window = themed_window
     plot = window.phase_plot
-    window.state.update(k=-1.0, b=0.0)  # a saddle: all five kinds of entry at once
+    window.state.update(k=-1.0, b=0.0)  # a saddle: all six kinds of entry at once
     for box in (window.phase_controls.nullcline_box, window.phase_controls.equilibria_box,
                 window.phase_controls.manifold_box):
         box.setChecked(True)
     settle(qtbot, window)
-    assert len(plot.overlay_legend.names()) == 5
+    assert len(plot.overlay_legend.names()) == 6
     view, item = plot.getPlotItem().getViewBox(), plot.getPlotItem()
 
     def assert_outside_the_data() -> None:

@@ -31,9 +31,19 @@ def short_title(text: str) -> str | None:
 
 
 def title_length(axis: pg.AxisItem, text: str) -> float:
-    """How long ``text`` is drawn as ``axis``'s title [px, along the axis]."""
+    """How long ``text`` is drawn as ``axis``'s title [px, along the axis].
+
+    The title is drawn in its own (HTML) font size, which may differ from the label's font: the length
+    is the drawn title's, scaled by how much longer ``text`` is in the label's font.
+    """
+    metrics = QFontMetricsF(axis.label.font())
     margin = axis.label.document().documentMargin()
-    return QFontMetricsF(axis.label.font()).horizontalAdvance(text) + 2 * margin
+    shown = axis.labelText
+    drawn = axis.label.boundingRect().width()
+    if not shown or drawn <= 0:
+        return metrics.horizontalAdvance(text) + 2 * margin
+    scale = (drawn - 2 * margin) / max(metrics.horizontalAdvance(shown), 1.0)
+    return scale * metrics.horizontalAdvance(text) + 2 * margin
 
 
 class AxisTitles(QObject):
