@@ -91,7 +91,9 @@ def _clipped(widget: QWidget, window: QWidget) -> str | None:
         return None
     cut_height = clip.height() < whole.height()
     cut_width = clip.width() < whole.width()
-    if (cut_height and not _scrollable(widget, window, True)) or (cut_width and not _scrollable(widget, window, False)):
+    button = isinstance(widget, QPushButton)  # a button cut by its dock is a fault even where it scrolls
+    if button or (cut_height and not _scrollable(widget, window, True)) or \
+            (cut_width and not _scrollable(widget, window, False)):
         return f"shows {clip.width()}×{clip.height()} of {whole.width()}×{whole.height()} px"
     return None
 

@@ -277,6 +277,7 @@ def size_docks(window, workspace: Workspace) -> None:
     zoom = getattr(window, "zoom", 1.0)
     low, high = LEFT_WIDTH_RANGE
     reach_oscillator(window, workspace.reach_oscillator and bool(left))
+    whole_seed_panel(window)
     if left:
         width = min(max(workspace.left_width * size.width(), low * min(zoom, 1.5)), high * zoom)
         width = min(max(width, natural_width(left[0])), LEFT_MAX_SHARE * size.width())
@@ -321,6 +322,19 @@ def reach_oscillator(window, reach: bool) -> None:
     scroll = window.parameter_dock.widget()
     least = oscillator_rows_height(window) if reach else 0
     if least and scroll.horizontalScrollBar().maximum() > 0:
+        least += scroll.horizontalScrollBar().sizeHint().height()
+    if scroll.minimumHeight() != least:
+        scroll.setMinimumHeight(least)
+
+
+def whole_seed_panel(window) -> None:
+    """The seed dock as tall as its panel's minimum, so its buttons are never cut (the table scrolls instead)."""
+    scroll = window.seed_dock.widget()
+    content = scroll.widget() if isinstance(scroll, QScrollArea) else None
+    if content is None:
+        return
+    least = content.minimumSizeHint().height() + 2 * scroll.frameWidth()
+    if scroll.horizontalScrollBar().maximum() > 0:
         least += scroll.horizontalScrollBar().sizeHint().height()
     if scroll.minimumHeight() != least:
         scroll.setMinimumHeight(least)
