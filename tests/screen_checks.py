@@ -226,6 +226,8 @@ def _plot_problems(view: QGraphicsView) -> list[str]:
             if along > length + SLACK:
                 found.append(f"{where}: the {side} axis title {axis.labelText!r} is {along:.0f} px long, "
                              f"its axis {length:.0f} px")
+            if not plot_item.sceneBoundingRect().adjusted(-SLACK, -SLACK, SLACK, SLACK).contains(rect):
+                found.append(f"{where}: the {side} axis title {axis.labelText!r} runs out of its plot")
             labels.append((axis.labelText, rect))
         view_box = plot_item.getViewBox()
         box = view_box.sceneBoundingRect()

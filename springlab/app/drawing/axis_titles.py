@@ -84,3 +84,4 @@ class AxisTitles(QObject):
             self._shown[side] = want
             if want != text:
                 axis.setLabel(want)
+            axis.resizeEvent()  # the title centred again: pyqtgraph places it only when the axis is resized
