@@ -226,8 +226,12 @@ def _plot_problems(view: QGraphicsView) -> list[str]:
             if along > length + SLACK:
                 found.append(f"{where}: the {side} axis title {axis.labelText!r} is {along:.0f} px long, "
                              f"its axis {length:.0f} px")
-            if not plot_item.sceneBoundingRect().adjusted(-SLACK, -SLACK, SLACK, SLACK).contains(rect):
-                found.append(f"{where}: the {side} axis title {axis.labelText!r} runs out of its plot")
+            span = axis.sceneBoundingRect()  # across it, the grid lines widen it: only its length counts
+            off = rect.center().y() - span.center().y() if side in ("left", "right") else \
+                rect.center().x() - span.center().x()
+            if abs(off) > 3:
+                found.append(f"{where}: the {side} axis title {axis.labelText!r} is {off:.0f} px off its axis' "
+                             "middle (drawn past its end)")
             labels.append((axis.labelText, rect))
         view_box = plot_item.getViewBox()
         box = view_box.sceneBoundingRect()
