@@ -22,7 +22,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["CacheChoice", "choose", "describe", "will_compile", "NUMBA_CAN_CACHE", "numba_can_cache"]
+__all__ = ["CacheChoice", "choose", "describe", "will_compile", "numba_can_cache"]  # NUMBA_CAN_CACHE: on use
 
 #: The package folders that hold ``cache=True`` functions.
 _PACKAGE = Path(__file__).resolve().parent
@@ -155,5 +155,19 @@ def will_compile(dispatcher: object) -> bool:
         return True
 
 
-#: Read once, when the kernels' modules are first imported: ``njit(cache=NUMBA_CAN_CACHE)``.
-NUMBA_CAN_CACHE = numba_can_cache()
+_can_cache: bool | None = None
+
+
+def __getattr__(name: str) -> bool:
+    """``NUMBA_CAN_CACHE``: read once, when a kernels' module first imports it (``njit(cache=NUMBA_CAN_CACHE)``).
+
+    Computed on that first import rather than with this module, so that the
+    entry point can set ``NUMBA_CACHE_DIR`` after importing this module and
+    before the kernels are defined.
+    """
+    global _can_cache
+    if name != "NUMBA_CAN_CACHE":
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    if _can_cache is None:
+        _can_cache = numba_can_cache()
+    return _can_cache
