@@ -87,11 +87,13 @@ def compiled_count() -> int:
 def compile_native(key: tuple, restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray,
                    numbers: dict[int, float]) -> NativeLaw:
     """The native code of a law program (cached by ``key``, the program's identity)."""
-    with _LOCK:
-        law = _RECENT.get(key)
-        if law is not None:
+    law = _RECENT.get(key)  # one dict operation, atomic: a law in use is found without the lock
+    if law is not None:
+        try:
             _RECENT.move_to_end(key)
-            return law
+        except KeyError:  # evicted by another thread meanwhile: still valid, since it is held here
+            pass
+        return law
     law = NativeLaw(emit_ir(restoring, driving, outputs, numbers))
     with _LOCK:
         _COMPILED[0] += 1

@@ -54,7 +54,7 @@ _PHASOR = {"sin(omega * t)": S, "cos(omega * t)": C, "sin(t * omega)": S, "cos(t
 
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class LawProgram:
     """The three laws of an oscillator as a program, its registers set, and its native code.
 
@@ -74,11 +74,14 @@ class LawProgram:
     slots: Mapping[str, int]
     native: NativeLaw | None
 
-    @property
-    def kernel_data(self) -> tuple:
-        native = self.native
-        return (self.registers, None if self.mode & LINEAR_RESTORING else native.restoring,
-                None if self.mode & SINE_DRIVING else native.driving)
+    def __init__(self, registers: np.ndarray, restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray,
+                 mode: int, slots: Mapping[str, int], native: NativeLaw | None) -> None:
+        # Straight into the instance's dict, with the kernels' tuple: every simulate of a formula law builds one.
+        fields = self.__dict__
+        fields["registers"], fields["restoring"], fields["driving"] = registers, restoring, driving
+        fields["outputs"], fields["mode"], fields["slots"], fields["native"] = outputs, mode, slots, native
+        fields["kernel_data"] = (registers, None if mode & LINEAR_RESTORING else native.restoring,
+                                 None if mode & SINE_DRIVING else native.driving)
 
     def values(self, law: str, x: np.ndarray, v: np.ndarray, t: np.ndarray) -> np.ndarray:
         """Formula law ``law`` ("spring", "damping" or "forcing") at each point of 1-D float arrays of one
@@ -114,10 +117,15 @@ class LawLayout:
 
     def program(self) -> LawProgram:
         """The program, with native code for a formula law; hold it while the kernels run."""
-        native = None
-        if self.mode != LINEAR_RESTORING | SINE_DRIVING:
-            native = compile_native(self.key, self.restoring, self.driving, self.outputs, self.numbers)
+        if self.mode == LINEAR_RESTORING | SINE_DRIVING:
+            return self._lesson_program
+        native = compile_native(self.key, self.restoring, self.driving, self.outputs, self.numbers)
         return LawProgram(self.registers, self.restoring, self.driving, self.outputs, self.mode, self.slots, native)
+
+    @functools.cached_property
+    def _lesson_program(self) -> LawProgram:
+        """The lesson's laws need no native code: their one program is kept."""
+        return LawProgram(self.registers, self.restoring, self.driving, self.outputs, self.mode, self.slots, None)
 
 
 class _Builder:
@@ -226,8 +234,9 @@ def lay_out_laws(spring: Formula, damping: Formula, forcing: Formula, parameters
                  constants: Mapping[str, float], *, linear_restoring: bool = False,
                  sine_driving: bool = False) -> LawLayout:
     """The laws' code and registers without native code (see ``compile_laws`` for the arguments)."""
-    key = (spring, damping, forcing, tuple(sorted(constants)))
-    template, restoring, driving, outputs, slots, numbers = _code(*key)
+    names = tuple(sorted(constants))
+    template, restoring, driving, outputs, slots, numbers = _code(spring, damping, forcing, names)
+    key = (spring.text, damping.text, forcing.text, names)  # strings keep their hash: a cheap cache look-up
     registers = template.copy()
     for name, value in (*parameters.items(), *constants.items()):
         registers[slots[name]] = value

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import functools
 import math
+from math import isfinite
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -20,7 +21,8 @@ import numpy as np
 from . import kernels
 from .oscillator import Oscillator, check_finite
 from .run import step_count
-from .schemes import Scheme, get_scheme
+from .schemes import SCHEMES, Scheme, get_scheme
+from .trajectory_kernel import STATUS_CODES, integrate_one
 from .work import SLICE_STEPS, checkpoint
 
 __all__ = ["Solution", "simulate", "simulate_many", "MAX_STEPS", "MAX_SAMPLES"]
@@ -40,7 +42,7 @@ _STATUS_NAMES = {
 }
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class Solution:
     """A computed trajectory: samples t_i = t0 + i·dt with x and v at each.
 
@@ -55,6 +57,14 @@ class Solution:
     scheme: str
     status: str = COMPLETE
     message: str = ""
+
+    def __init__(self, t: np.ndarray, x: np.ndarray, v: np.ndarray, scheme: str, status: str = COMPLETE,
+                 message: str = "") -> None:
+        # Straight into the instance's dict (a frozen dataclass's own __init__ calls object.__setattr__ six
+        # times): every simulate builds one.
+        fields = self.__dict__
+        fields["t"], fields["x"], fields["v"] = t, x, v
+        fields["scheme"], fields["status"], fields["message"] = scheme, status, message
 
     @property
     def ok(self) -> bool:
@@ -257,6 +267,31 @@ def simulate(
     Raises ``ValueError`` naming the argument for non-finite input,
     t_end <= 0, dt <= 0, or more than ``MAX_STEPS`` steps.
     """
-    x0 = check_finite("x0", x0)
-    v0 = check_finite("v0", v0)
-    return simulate_many(osc, [x0], [v0], t_end, dt, scheme)[0]
+    # The checks of a call with float arguments inline (a loop's and a slider's call); any other call gets
+    # the full checks, with their messages. Both accept the same arguments and count the same steps.
+    if not (type(x0) is float and type(v0) is float and isfinite(x0) and isfinite(v0)):
+        x0, v0 = check_finite("x0", x0), check_finite("v0", v0)
+    if type(osc) is not Oscillator:
+        osc = _check_oscillator(osc)
+    scheme = (type(scheme) is str and SCHEMES.get(scheme)) or get_scheme(scheme)
+    if type(t_end) is float and type(dt) is float and dt > 0.0 and 1.0 <= t_end / dt <= MAX_STEPS:
+        n = round(t_end / dt)
+    else:
+        t_end, dt, n = _step_count(t_end, dt)
+    if n > SLICE_STEPS:  # a long run goes in slices, for Ctrl-C and Cancel
+        return simulate_many(osc, [x0], [v0], t_end, dt, scheme)[0]
+    program = osc.program  # held: its native code runs in the kernel
+    samples = np.empty((3, n + 1))  # t, x and v: one allocation
+    registers, restoring, driving = program.kernel_data
+    used, code = divmod(integrate_one(scheme.index, registers, restoring, driving, x0, v0, dt, n, samples),
+                        STATUS_CODES)
+    if used > n:  # every sample: the rows themselves (a slice of each costs as much again)
+        t, x, v = samples[0], samples[1], samples[2]
+    else:
+        t, x, v = samples[0, :used], samples[1, :used], samples[2, :used]
+    if code == kernels.STATUS_COMPLETE:
+        return Solution(t, x, v, scheme.name)
+    status = _STATUS_NAMES[code]
+    t_stop = float(samples[0, min(used, n)]) if status == DIVERGED else float(t[used - 1])
+    last = (float(t[used - 1]), float(x[used - 1]), float(v[used - 1]))
+    return Solution(t, x, v, scheme.name, status, _message(status, t_stop, scheme, osc, last, dt))
