@@ -277,7 +277,7 @@ def settle(window, budget_s: float = 10.0) -> None:
     """Let the event loop deliver everything queued, including the coalesced redraw."""
     deadline = time.perf_counter() + budget_s
     QApplication.processEvents()
-    while window.scheduler.pending and time.perf_counter() < deadline:
+    while window.engine.busy and time.perf_counter() < deadline:
         QApplication.processEvents()
     QApplication.processEvents()
 
@@ -1065,7 +1065,7 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                     kernels_at_start = kernel_specialisations()
                     measured = True
                 action = student.next_action()
-                frames = window.scheduler.frames
+                frames = window.engine.computed["frame"]
                 began = time.perf_counter()
                 sampler.start_action()
                 description = action()
@@ -1081,8 +1081,8 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                 report.actions += 1
                 if elapsed_ms > report.worst_action_ms:
                     report.worst_action_ms, report.worst_action = elapsed_ms, line
-                if window.scheduler.frames != frames:
-                    report.redraws += window.scheduler.frames - frames
+                if window.engine.computed["frame"] != frames:
+                    report.redraws += window.engine.computed["frame"] - frames
                     if window.last_redraw_ms > report.worst_redraw_ms:
                         report.worst_redraw_ms, report.worst_redraw_action = window.last_redraw_ms, line
                     if window.last_redraw_ms > REDRAW_BUDGET_MS:
@@ -1473,8 +1473,8 @@ def test_resonance_sweeps_that_all_diverge_draw_quietly(qtbot):
 def test_manifolds_of_many_saddles_stay_within_their_budget(qtbot, window):
     """A pendulum law in a wide view at the step cap has 16 saddles (x 4 branches x 200,000 steps): only
     the nearest saddles are traced, within a sample budget, and the plot says so."""
+    from springlab.app.compute.manifolds import MANIFOLD_SAMPLE_BUDGET, MAX_MANIFOLD_SADDLES
     from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
-    from springlab.app.views.manifold_layer import MANIFOLD_SAMPLE_BUDGET, MAX_MANIFOLD_SADDLES
 
     run = window.state.run
     window.state.update(spring="k*sin(x)", k=1.0, b=0.0, t_end=run.dt * MAX_INTERACTIVE_STEPS)
