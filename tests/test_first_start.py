@@ -71,9 +71,10 @@ def test_the_check_reads_the_cache_index(tmp_path):
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"))
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
     probe = ("from springlab.app.shell.features.first_start import kernels_will_compile\n"
-             "from springlab.model import Oscillator, simulate\n"
+             "from springlab.model import Oscillator, simulate, simulate_many\n"
              "before = kernels_will_compile()\n"
              "simulate(Oscillator(), 1.0, 0.0, 1.0, 0.01, 'rk4')\n"
+             "simulate_many(Oscillator(), [1.0, 0.5], [0.0, 0.0], 1.0, 0.01, 'rk4')\n"
              "print(before, kernels_will_compile())\n")
     first = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True, timeout=600)
     second = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True, timeout=600)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import os
 import subprocess
@@ -35,19 +36,22 @@ def test_after_the_first_call_every_call_runs_the_one_compiled_kernel():
         import numba
         from numba.core.registry import CPUDispatcher
         from springlab.model import Oscillator, kernels, simulate
+        from springlab.model.trajectory_kernel import integrate_one
         osc = Oscillator(k=1.0, b=0.3, A=0.5, omega=3.0)
         simulate(osc, 1.0, 0.0, 37.7, 37.7 / 5000)
-        after_first = [str(s) for s in kernels.integrate.signatures]
+        after_first = [str(s) for s in integrate_one.signatures]
         for i in range(100):
             simulate(osc, 1.0 + i, 0.5, 10.0, 0.002 * (1 + i % 3), ("rk4", "euler", "euler-cromer", "rk2")[i % 4])
         print(json.dumps({
-            "dispatcher": isinstance(kernels.integrate, CPUDispatcher),
-            "after_first": after_first, "after_100": [str(s) for s in kernels.integrate.signatures],
+            "dispatcher": isinstance(integrate_one, CPUDispatcher),
+            "after_first": after_first, "after_100": [str(s) for s in integrate_one.signatures],
+            "batch_loop": [str(s) for s in kernels.integrate.signatures],
             "plain_python_module": importlib.util.find_spec("springlab.model.warm_start") is not None,
         }))
     """)
     assert report["dispatcher"] and not report["plain_python_module"]
     assert len(report["after_first"]) == 1 and report["after_100"] == report["after_first"], report
+    assert report["batch_loop"] == [], report  # a run of one trajectory never takes the batch path
 
 
 def test_importing_the_model_changes_neither_numba_nor_the_environment():
@@ -114,3 +118,17 @@ def test_the_law_methods_read_the_kernels_own_code(kind):
 def test_an_empty_batch_is_an_empty_result():
     assert simulate_many(Oscillator(), [], [], t_end=10, dt=0.5) == []
     assert simulate_many(Oscillator(), np.array([]), np.array([]), t_end=10, dt=0.5, box=(-1, 1, -1, 1)) == []
+
+
+def test_a_law_let_go_by_the_cache_is_compiled_again_when_used():
+    """An oscillator finds its law's code through a weak reference; once the cache of recent laws has let
+    it go, the next call compiles it again and steps the same."""
+    osc = Oscillator(spring="k*x + 0.37*x**3 - 0.01*x**5")
+    first = simulate(osc, 1.0, 0.0, 1.0, 0.01)
+    native._RECENT.pop(osc._layout.key)  # as if newer laws had pushed it out (the second call puts it back)
+    gc.collect()
+    compiled = native.compiled_count()
+    again = simulate(osc, 1.0, 0.0, 1.0, 0.01)
+    assert native.compiled_count() == compiled + 1
+    np.testing.assert_array_equal(first.x, again.x)
+    np.testing.assert_array_equal(first.v, again.v)

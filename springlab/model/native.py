@@ -75,7 +75,7 @@ def _compiler_lock():
     return global_compiler_lock
 
 
-_RECENT: collections.OrderedDict[tuple, NativeLaw] = collections.OrderedDict()
+_RECENT: collections.OrderedDict[str, NativeLaw] = collections.OrderedDict()
 _COMPILED = [0]
 
 
@@ -84,15 +84,12 @@ def compiled_count() -> int:
     return _COMPILED[0]
 
 
-def compile_native(key: tuple, restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray,
+def compile_native(key: str, restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray,
                    numbers: dict[int, float]) -> NativeLaw:
-    """The native code of a law program (cached by ``key``, the program's identity)."""
-    law = _RECENT.get(key)  # one dict operation, atomic: a law in use is found without the lock
+    """The native code of a law program (cached by ``key``, the laws' text and constant names)."""
+    law = _RECENT.get(key)  # each dict operation is atomic: a law in use is found without the lock
     if law is not None:
-        try:
-            _RECENT.move_to_end(key)
-        except KeyError:  # evicted by another thread meanwhile: still valid, since it is held here
-            pass
+        _RECENT[key] = _RECENT.pop(key, law)  # the most recent now (back in, if another thread just evicted it)
         return law
     law = NativeLaw(emit_ir(restoring, driving, outputs, numbers))
     with _LOCK:

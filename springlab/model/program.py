@@ -24,8 +24,9 @@ from __future__ import annotations
 import ast
 import functools
 import math
+import weakref
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -54,7 +55,7 @@ _PHASOR = {"sin(omega * t)": S, "cos(omega * t)": C, "sin(t * omega)": S, "cos(t
 
 
 
-@dataclass(frozen=True, eq=False, init=False)
+@dataclass(frozen=True, eq=False)
 class LawProgram:
     """The three laws of an oscillator as a program, its registers set, and its native code.
 
@@ -74,14 +75,11 @@ class LawProgram:
     slots: Mapping[str, int]
     native: NativeLaw | None
 
-    def __init__(self, registers: np.ndarray, restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray,
-                 mode: int, slots: Mapping[str, int], native: NativeLaw | None) -> None:
-        # Straight into the instance's dict, with the kernels' tuple: every simulate of a formula law builds one.
-        fields = self.__dict__
-        fields["registers"], fields["restoring"], fields["driving"] = registers, restoring, driving
-        fields["outputs"], fields["mode"], fields["slots"], fields["native"] = outputs, mode, slots, native
-        fields["kernel_data"] = (registers, None if mode & LINEAR_RESTORING else native.restoring,
-                                 None if mode & SINE_DRIVING else native.driving)
+    @property
+    def kernel_data(self) -> tuple:
+        native = self.native
+        return (self.registers, None if self.mode & LINEAR_RESTORING else native.restoring,
+                None if self.mode & SINE_DRIVING else native.driving)
 
     def values(self, law: str, x: np.ndarray, v: np.ndarray, t: np.ndarray) -> np.ndarray:
         """Formula law ``law`` ("spring", "damping" or "forcing") at each point of 1-D float arrays of one
@@ -97,13 +95,18 @@ class LawProgram:
         return out
 
 
+def _gone() -> None:
+    """What a weak reference to code let go answers: the reference a layout starts with."""
+
+
 @dataclass(frozen=True, eq=False)
 class LawLayout:
     """What an oscillator's laws give the kernels apart from native code: built once per oscillator.
 
     ``program()`` attaches the native code, from the cache of recent laws
     (compiling it again only if it was let go), so an oscillator kept in an
-    undo history holds no native code of its own.
+    undo history holds no native code of its own; ``kernel_law()`` keeps a
+    weak reference to it, so the calls of a loop find it without a look-up.
     """
 
     registers: np.ndarray
@@ -112,15 +115,38 @@ class LawLayout:
     outputs: np.ndarray
     mode: int
     slots: Mapping[str, int]
-    key: tuple
+    key: str
     numbers: Mapping[int, float]
+    #: The kernels' law tuple of the lesson's laws, which need no native code; None for a formula law.
+    lesson_law: tuple | None = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        lesson = (self.registers, None, None) if self.mode == LINEAR_RESTORING | SINE_DRIVING else None
+        object.__setattr__(self, "lesson_law", lesson)
+        object.__setattr__(self, "_native", (_gone, None))
 
     def program(self) -> LawProgram:
         """The program, with native code for a formula law; hold it while the kernels run."""
-        if self.mode == LINEAR_RESTORING | SINE_DRIVING:
+        if self.lesson_law is not None:
             return self._lesson_program
         native = compile_native(self.key, self.restoring, self.driving, self.outputs, self.numbers)
         return LawProgram(self.registers, self.restoring, self.driving, self.outputs, self.mode, self.slots, native)
+
+    def kernel_law(self) -> tuple[NativeLaw | None, tuple]:
+        """(the native code to hold while the kernels run, the kernels' law tuple): ``program()`` without
+        the program, for the calls that need nothing else (a short ``simulate``)."""
+        lesson = self.lesson_law
+        if lesson is not None:
+            return None, lesson
+        reference, law = self._native  # one read: the reference and the addresses belong together
+        native = reference()
+        if native is None:  # first use, or let go by the cache of recent laws: from that cache, or compiled
+            native = compile_native(self.key, self.restoring, self.driving, self.outputs, self.numbers)
+            mode = self.mode
+            law = (self.registers, None if mode & LINEAR_RESTORING else native.restoring,
+                   None if mode & SINE_DRIVING else native.driving)
+            object.__setattr__(self, "_native", (weakref.ref(native), law))
+        return native, law
 
     @functools.cached_property
     def _lesson_program(self) -> LawProgram:
@@ -236,7 +262,8 @@ def lay_out_laws(spring: Formula, damping: Formula, forcing: Formula, parameters
     """The laws' code and registers without native code (see ``compile_laws`` for the arguments)."""
     names = tuple(sorted(constants))
     template, restoring, driving, outputs, slots, numbers = _code(spring, damping, forcing, names)
-    key = (spring.text, damping.text, forcing.text, names)  # strings keep their hash: a cheap cache look-up
+    # One string (a formula cannot hold a NUL): it keeps its hash, so the look-up of every call costs little.
+    key = "\0".join((spring.text, damping.text, forcing.text, *names))
     registers = template.copy()
     for name, value in (*parameters.items(), *constants.items()):
         registers[slots[name]] = value

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import functools
 import math
-from math import isfinite
 from collections.abc import Sequence
 from dataclasses import dataclass
+from math import isfinite
 
 import numpy as np
 
@@ -125,6 +125,9 @@ def _all_finite(values: np.ndarray) -> bool:
     return bool(np.isfinite(values).all())
 
 
+#: The schemes by name, as a plain dict: the look-up of every call.
+_SCHEMES = dict(SCHEMES)
+
 #: The box of a run without one (the kernels only read it).
 _NO_BOX = np.array([-math.inf, math.inf, -math.inf, math.inf])
 
@@ -225,7 +228,7 @@ def simulate_many(
     xs, vs, t = samples[:count], samples[count:2 * count], samples[2 * count]
     counts = np.zeros(count, dtype=np.int64)
     codes = np.full(count, kernels.STATUS_RUNNING, dtype=np.int64)
-    law = osc.program.kernel_data
+    held, law = osc._layout.kernel_law()  # held: its native code runs in the kernel
     integrate = kernels.integrate
     per_slice = max(kernels.ANCHOR, SLICE_STEPS // count // kernels.ANCHOR * kernels.ANCHOR)
     start = 0
@@ -248,6 +251,7 @@ def simulate_many(
             message = _message(status, t_stop, scheme, osc, (float(t[used - 1]), float(xs[j, used - 1]),
                                                              float(vs[j, used - 1])), signed_dt)
         solutions.append(Solution(t[:used], xs[j, :used], vs[j, :used], scheme.name, status, message))
+    del held
     return solutions
 
 
@@ -273,18 +277,18 @@ def simulate(
         x0, v0 = check_finite("x0", x0), check_finite("v0", v0)
     if type(osc) is not Oscillator:
         osc = _check_oscillator(osc)
-    scheme = (type(scheme) is str and SCHEMES.get(scheme)) or get_scheme(scheme)
+    scheme = (type(scheme) is str and _SCHEMES.get(scheme)) or get_scheme(scheme)
     if type(t_end) is float and type(dt) is float and dt > 0.0 and 1.0 <= t_end / dt <= MAX_STEPS:
         n = round(t_end / dt)
     else:
         t_end, dt, n = _step_count(t_end, dt)
     if n > SLICE_STEPS:  # a long run goes in slices, for Ctrl-C and Cancel
         return simulate_many(osc, [x0], [v0], t_end, dt, scheme)[0]
-    program = osc.program  # held: its native code runs in the kernel
+    held, (registers, restoring, driving) = osc._layout.kernel_law()  # held: its native code runs in the kernel
     samples = np.empty((3, n + 1))  # t, x and v: one allocation
-    registers, restoring, driving = program.kernel_data
     used, code = divmod(integrate_one(scheme.index, registers, restoring, driving, x0, v0, dt, n, samples),
                         STATUS_CODES)
+    del held
     if used > n:  # every sample: the rows themselves (a slice of each costs as much again)
         t, x, v = samples[0], samples[1], samples[2]
     else:

@@ -32,10 +32,14 @@ NOTE_TEXT = "Preparing the numerical kernels (first start only, a few seconds)â€
 
 
 def kernels_will_compile() -> bool:
-    """True when loading the model's kernels will compile them (their disk cache is empty)."""
-    from springlab.model import kernels
+    """True when loading the model's kernels will compile them (their disk cache is empty).
 
-    return jit_cache.will_compile(kernels.integrate)
+    Both trajectory loops are asked: each module's kernels are cached, and
+    made stale by a change of their source, on their own.
+    """
+    from springlab.model import kernels, trajectory_kernel
+
+    return any(jit_cache.will_compile(loop) for loop in (kernels.integrate, trajectory_kernel.integrate_one))
 
 
 class KernelLoader(QObject):
