@@ -28,7 +28,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from springlab.model import Oscillator, chaos, poincare_section
+from springlab.model import Oscillator, chaos, poincare_section, worker_threads
 from springlab.model.chaos import basins, lyapunov_exponent, orbit_diagram
 from springlab.model.work import CancelledError, CancelToken, cancellable
 
@@ -101,7 +101,7 @@ def test_threads_do_not_change_the_results(monkeypatch):
     values = np.linspace(1.0, 1.1, 9)
     together = orbit_diagram(PENDULUM, "A", values, transient=30, periods=20, restart=True)
     grid = basins(DRIVEN_WELL, (-2, 2), (-2, 2), 24, t_end=40 * TAU / 1.2)
-    monkeypatch.setattr(chaos, "WORKERS", 1)
+    monkeypatch.setattr(worker_threads, "WORKERS", 1)
     alone = orbit_diagram(PENDULUM, "A", values, transient=30, periods=20, restart=True)
     np.testing.assert_array_equal(together.points, alone.points)
     single = basins(DRIVEN_WELL, (-2, 2), (-2, 2), 24, t_end=40 * TAU / 1.2)

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-import springlab.model.chaos as chaos
+import springlab.model.attractor_labels as attractor_labels
 from springlab.model import Oscillator, frequency_response, steady_state_amplitude, steady_state_phase
 from springlab.model.chaos import basins, lyapunov_exponent
 from springlab.model.fft_length import smooth_length
@@ -69,13 +69,13 @@ def test_a_line_of_equilibria_costs_work_in_proportion_to_the_starts(monkeypatch
     hash each start is compared with the few orbits near it.
     """
     calls = []
-    same_orbit = chaos._same_orbit
+    same_orbit = attractor_labels.same_orbit
 
     def counted(*arguments):
         calls.append(1)
         return same_orbit(*arguments)
 
-    monkeypatch.setattr(chaos, "_same_orbit", counted)
+    monkeypatch.setattr(attractor_labels, "same_orbit", counted)
     n = 30
     result = basins(Oscillator(k=0, b=2.586), (-4, 4), (-3, 3), n)
     assert len(result.periods) == n * n and (result.labels >= 0).all()

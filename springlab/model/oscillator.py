@@ -17,7 +17,7 @@ from types import ModuleType
 
 import numpy as np
 
-from . import kernels
+from . import kernels, period_kernels
 from .checks import check_finite
 from .formula import Formula, check_constant_name, parse_formula
 from .program import LawLayout, LawProgram, lay_out_laws
@@ -192,7 +192,7 @@ class Oscillator:
 
     def kernel(self, name: str) -> Callable[..., None]:
         """Compiled kernel ``name`` ("integrate", "sweep" or "strobe"), ready to call with ``kernel_parameters``."""
-        return getattr(kernels, name)
+        return getattr(period_kernels if name in period_kernels.__all__ else kernels, name)
 
     @property
     def program(self) -> LawProgram:

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import kernels
+from . import kernels, period_kernels
 from .analysis import steady_state_amplitude
 from .oscillator import MAX_MAGNITUDE, MIN_MAGNITUDE, Oscillator, check_finite
 from .schemes import get_scheme
@@ -246,7 +246,7 @@ def run_sweep(osc: Oscillator, scheme_index: int, parameter: str, values: np.nda
         part = slice(int(first), int(last))
         values_part, steps_part = np.ascontiguousarray(values[part]), np.ascontiguousarray(steps[part])
         amplitudes_part, finals_part = np.empty(last - first), np.empty((last - first, 2))
-        while not kernels.sweep(scheme_index, program.kernel_data, program.slots[parameter],
+        while not period_kernels.sweep(scheme_index, program.kernel_data, program.slots[parameter],
                                 values_part, steps_part, int(settle[first]), measure_periods, position,
                                 state, SLICE_STEPS, amplitudes_part, finals_part):
             done += SLICE_STEPS
@@ -328,7 +328,7 @@ def stroboscope(osc: Oscillator, x0: Sequence[float] | np.ndarray, v0: Sequence[
     per_slice = max(1, SLICE_STEPS // max(1, count * every))
     total = skip + records
     for start in range(0, total, per_slice):
-        kernels.strobe(index, law, x0s, v0s, status, t0, dt, every, start, min(total, start + per_slice),
+        period_kernels.strobe(index, law, x0s, v0s, status, t0, dt, every, start, min(total, start + per_slice),
                                  skip, x_out, v_out)
         checkpoint(min(total, start + per_slice) / total)
     return x_out, v_out, status == kernels.STATUS_DIVERGED
