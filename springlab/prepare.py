@@ -31,7 +31,8 @@ _KINDS = ({"spring": "k*x + eps*x**3", "constants": {"eps": 0.2}},
 
 
 def _first_curves() -> None:
-    """What a window's first draw runs: the lesson's laws, seeds in a box, the field and curve thinning."""
+    """What a window's first draw runs: the lesson's laws, seeds in a box, the field and curve thinning; and
+    the evaluation of a formula law at many points, which the readout does on the GUI thread."""
     import numpy as np
 
     from springlab.app.drawing.field_segments import field_segments
@@ -39,6 +40,7 @@ def _first_curves() -> None:
     from springlab.model import Oscillator, simulate, simulate_many
 
     osc = Oscillator(b=0.1, A=0.5, omega=1.2)
+    Oscillator(**_KINDS[2]).rhs(np.array([[0.5, 1.0], [0.0, 0.2]]), 0.5)
     solution = simulate(osc, 1.0, 0.0, 1.0, 0.01)
     simulate_many(osc, [1.0, 0.5], [0.0, 0.5], 1.0, 0.01, box=(-5.0, 5.0, -5.0, 5.0))
     thin_indices(solution.t, solution.x, (0.01, 0.01))
@@ -49,12 +51,13 @@ def _first_curves() -> None:
 
 
 def _laws() -> None:
-    """Every integration kernel for each kind of law, and the laws' evaluation at many points."""
-    from springlab.model import Oscillator, direction_field, simulate
+    """Both integration loops for each kind of law, and the laws' evaluation at many points."""
+    from springlab.model import Oscillator, direction_field, simulate, simulate_many
 
     for kind in _KINDS:
         osc = Oscillator(b=0.1, A=0.5, omega=1.2, **kind)
         simulate(osc, 1.0, 0.0, 1.0, 0.01)
+        simulate_many(osc, [1.0, 0.5], [0.0, 0.5], 1.0, 0.01, box=(-5.0, 5.0, -5.0, 5.0))
         direction_field(osc, (-1.0, 1.0), (-1.0, 1.0), 3, t=0.5)
         osc.driving_force([0.0, 0.5])
 
