@@ -83,7 +83,7 @@ def test_oscillator_fields_missing_from_an_older_file_take_their_defaults():
 
 def test_text_fields_of_the_oscillator_are_checked_generically():
     """A law given as a string field is validated by type and length with no edit of the format code."""
-    from springlab.session import _oscillator
+    from springlab.session.sections import _oscillator
 
     @dataclasses.dataclass(frozen=True)
     class WithLaw:
