@@ -78,6 +78,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         status = cli_main(arguments, display_available=_display_available)
         sys.stdout.flush()  # here, where a closed pipe is caught below, not at exit
+        if "springlab.interrupt" in sys.modules:  # Ctrl-C stopped the command: no slow teardown
+            sys.modules["springlab.interrupt"].exit_now_if_interrupted(status)
         return status
     except KeyboardInterrupt:  # Ctrl-C before the application's own handler was installed
         print("springlab: interrupted", file=sys.stderr)

@@ -190,12 +190,22 @@ def _run_export(parser: argparse.ArgumentParser, args: argparse.Namespace) -> in
     from springlab import interrupt
 
     jobs: list = []  # the recording under way, for Ctrl-C to cancel
-    watch = interrupt.install(lambda _number: [job.cancel() for job in jobs])
+    watch = interrupt.install(lambda _number: _interrupt(jobs))
     try:
         status = _export_outputs(args, app, preset, session, jobs)
     finally:
         watch.uninstall()
     return status
+
+
+def _interrupt(jobs: list) -> None:
+    """Ctrl-C in the main thread: a recording under way is cancelled (it removes its file).
+
+    Other work (painting a large image in tiles, between outputs) stops at its next
+    ``interrupt.stop_if_interrupted`` with a ``KeyboardInterrupt``.
+    """
+    for job in jobs:
+        job.cancel()
 
 
 def _stopped() -> bool:
@@ -250,6 +260,8 @@ def _export_outputs(args: argparse.Namespace, app, preset, session, jobs: list) 
             except ValueError as error:  # what was asked cannot be recorded (e.g. longer than the run)
                 print(f"springlab: cannot record {args.animation}: {error}", file=sys.stderr)
                 return USAGE_ERROR
+    except KeyboardInterrupt:  # stop_if_interrupted: an unfinished file's temporary was removed on the way out
+        return _stop_status(written)
     except (OSError, ValueError) as error:
         if _stopped():  # the recording was cancelled by the interrupt
             return _stop_status(written)

@@ -21,7 +21,7 @@ import time
 from collections.abc import Callable, Iterator
 
 __all__ = ["GRACE_S", "Interrupts", "install", "temporary", "hold_temporary", "release_temporary", "interrupted",
-           "finished"]
+           "stop_if_interrupted", "exit_now_if_interrupted"]
 
 #: How long the program has to end by itself after a signal before the watcher ends it [s].
 GRACE_S = 0.4
@@ -31,6 +31,8 @@ SIGNALS = (signal.SIGINT, signal.SIGTERM)
 _temporaries: set[str] = set()
 _lock = threading.Lock()
 _active: Interrupts | None = None
+#: The signal that asked the program to stop (0: none), kept after the handlers are removed.
+_received = 0
 
 
 def hold_temporary(path: str | os.PathLike) -> None:
@@ -65,7 +67,17 @@ def _remove_temporaries() -> None:
 
 def interrupted() -> int:
     """The number of the signal that asked the program to stop, or 0."""
-    return _active.signal if _active is not None else 0
+    return _received
+
+
+def stop_if_interrupted() -> None:
+    """Raise ``KeyboardInterrupt`` if a signal asked the program to stop: for long loops outside Qt's slots.
+
+    The Python handler itself raises nothing, because it often runs inside a slot or a paint
+    (pyqtgraph's items paint in Python), where Qt would swallow the exception.
+    """
+    if _received:
+        raise KeyboardInterrupt
 
 
 class Interrupts:
@@ -96,9 +108,10 @@ class Interrupts:
 
     def _handle(self, number: int, _frame) -> None:
         """The Python handler, in the main thread: the first signal asks the program to stop."""
+        global _received
         if self.signal:
             return
-        self.signal = number
+        self.signal = _received = number
         self.on_interrupt(number)
 
     def _watch(self) -> None:
@@ -151,8 +164,18 @@ def install(on_interrupt: Callable[[int], None]) -> Interrupts:
     return _active
 
 
-def finished() -> None:
-    """The program is ending by itself: the watcher must not end it (call before cleanup on the way out)."""
-    if _active is not None:
-        _active._finished.set()
+def exit_now_if_interrupted(status: int) -> None:
+    """After a signal stopped the program (its files cleaned up), end the process now with ``status``.
+
+    What is left is tearing down Qt's objects and the worker threads, which took over a second
+    after a recording; Ctrl-C means now. Returns when no signal asked the program to stop.
+    """
+    if not _received:
+        return
+    import sys
+
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            stream.flush()
+    os._exit(status)
 

@@ -3,9 +3,10 @@
 One window takes a seeded random stream of user actions — slider drags to
 the ends (real mouse events) and ``setValue``, typed values and garbage into
 every spin box and formula field, clicks, drags and wheel turns on every plot,
-undo and redo, presets, schemes, phase-plane options, seed-table edits, play
-and pause, resizes — and after every action the test checks that no
-exception reached the event loop and Qt printed no warning. After a warm-up it
+undo and redo, presets, workspaces, themes, zoom, schemes, phase-plane options,
+seed-table edits, play and pause, Compute and Cancel in the panels shown,
+resizes — and after every action the test checks that no exception reached
+the event loop and Qt printed no warning. After a warm-up it
 measures memory (RSS for everything, and tracemalloc for Python and numpy
 when asked, each time after the window's idle release of freed heap) and at
 the end checks the window still answers.
@@ -102,7 +103,8 @@ FORMULAS = ["k*x", "k*x + 0.2*x**3", "k*sin(x)", "b*v*abs(v)", "b*sign(v)", "A*s
 SAFE_ACTIONS = ("action_undo", "action_redo", "action_clear_seeds", "action_delete_seed", "preset_",
                 "action_reset_view", "action_zoom_", "theme_", "action_full_screen", "action_play",
                 "action_pause", "action_restart", "action_faster", "action_slower", "action_loop",
-                "action_time_cursor", "action_show_", "action_diagnostics", "action_poincare", "action_resonance")
+                "action_time_cursor", "action_show_", "action_diagnostics", "action_poincare", "action_resonance",
+                "workspace_")
 #: Keys pressed on whatever has focus (no modifiers: no Quit, no file dialogs).
 KEYS = [Qt.Key.Key_Tab, Qt.Key.Key_Escape, Qt.Key.Key_Delete, Qt.Key.Key_Space, Qt.Key.Key_Up, Qt.Key.Key_Down,
         Qt.Key.Key_Left, Qt.Key.Key_Right, Qt.Key.Key_PageUp, Qt.Key.Key_PageDown, Qt.Key.Key_Home, Qt.Key.Key_End,
@@ -471,7 +473,7 @@ class Student:
             (self.right_click_plot, 1),
             (self.undo_redo, 8), (self.trigger_action, 8), (self.choose_in_combo, 6), (self.toggle_check_box, 5),
             (self.edit_seed_table, 5), (self.add_typed_seed, 2), (self.type_formula, 3), (self.resize, 3),
-            (self.press_key, 4), (self.play_pause, 3), (self.wait, 2),
+            (self.press_key, 4), (self.play_pause, 3), (self.wait, 2), (self.compute_panel, 2),
         ]
         self.functions = [action for action, _ in self.actions]
         self.weights = [weight for _, weight in self.actions]
@@ -736,6 +738,16 @@ class Student:
             target = self.window
         QTest.keyClick(target, key)
         return f"key {key.name} on {target.objectName() or type(target).__name__}"
+
+    def compute_panel(self) -> str:
+        """Compute, or Cancel, in a panel that is shown (orbit diagram, basins, Lyapunov exponent)."""
+        buttons = [button for button in self.window.findChildren(QAbstractButton)
+                   if button.objectName().endswith(("_compute", "_cancel")) and usable(button, self.window)]
+        if not buttons:
+            return "no panel to compute"
+        button = self.rng.choice(buttons)
+        QTest.mouseClick(button, Qt.MouseButton.LeftButton)
+        return f"click {button.objectName()}"
 
     def wait(self) -> str:
         ms = self.rng.choice([0, 10, 40])

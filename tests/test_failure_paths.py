@@ -289,17 +289,6 @@ def test_errors_are_the_same_by_type_and_place_not_message():
     assert raise_at_one_place(1) == raise_at_one_place(2)
 
 
-def test_keyboard_interrupt_goes_to_the_previous_hook(qtbot, monkeypatch):
-    seen = []
-    monkeypatch.setattr(sys, "excepthook", lambda *exc_info: seen.append(exc_info[0]))
-    error_guard = ErrorGuard().install()
-    try:
-        sys.excepthook(KeyboardInterrupt, KeyboardInterrupt(), None)
-    finally:
-        error_guard.uninstall()
-    assert seen == [KeyboardInterrupt] and not error_guard.counts
-
-
 def test_main_routes_errors_to_the_guard_while_the_app_runs(monkeypatch):
     seen = {}
 

@@ -142,7 +142,9 @@ def test_each_message_reads_well(name):
     words = re.findall(r"[A-Za-z]+", re.sub(r'"[^"]*"', '""', message))  # the file's own text aside
     doubled = [a for a, b in itertools.pairwise(words) if a.lower() == b.lower() and len(a) > 1]
     assert not doubled, f"doubled word in {message!r}"
-    assert not re.search(r"\d{16,}", message.replace(",", "")), message
+    # Dozens of digits only where they are what is wrong: ends of a range that differ in the last digit.
+    needed = name == "range_of_one_float_width.springlab.json"
+    assert needed or not re.search(r"\d{16,}", message.replace(",", "")), message
     assert "sys." not in message and "set_int_max_str_digits" not in message
 
 

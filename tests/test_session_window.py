@@ -216,6 +216,27 @@ def test_a_failed_save_keeps_the_old_file(qtbot, window, tmp_path, monkeypatch):
     assert window.sessions.dirty
 
 
+@pytest.mark.parametrize("step", ["create", "chmod", "replace"])
+def test_a_failed_write_names_the_users_file_not_the_temporary_one(tmp_path, monkeypatch, step):
+    """A read-only folder fails at creating the temporary file, a full disk at writing or renaming it: the error
+    names the file the user chose, and no temporary file is left."""
+    path = tmp_path / "new.png"
+    real = {"create": os.open, "chmod": os.chmod, "replace": os.replace}[step]
+
+    def failing(name, *args, **kwargs):
+        if str(name).endswith(".tmp"):
+            raise OSError(30, "Read-only file system", str(name))
+        return real(name, *args, **kwargs)
+
+    monkeypatch.setattr(os, {"create": "open", "chmod": "chmod", "replace": "replace"}[step], failing)
+    with pytest.raises(OSError) as caught:
+        session_io.atomic_write(path, b"picture")
+    monkeypatch.undo()
+    assert caught.value.filename == str(path), caught.value
+    assert caught.value.strerror == "Read-only file system" and ".tmp" not in str(caught.value)
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_a_write_that_fails_halfway_leaves_the_old_file(tmp_path, monkeypatch):
     path = tmp_path / "data.json"
     session_io.atomic_write(path, b"old contents")

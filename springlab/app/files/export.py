@@ -28,6 +28,7 @@ import springlab
 from springlab.app.compute.seed_runs import SeedRun, run_seeds
 from springlab.app.files.session_io import atomic_write
 from springlab.app.state.seeds import Seed
+from springlab.interrupt import stop_if_interrupted
 from springlab.model import SCHEMES, Oscillator, RunSettings, Solution, simulate
 
 __all__ = [
@@ -89,26 +90,54 @@ def render_image(widget: QWidget, width: int, height: int, scale: float | None =
         QApplication.sendPostedEvents(None, 0)  # let layouts settle before painting
     try:
         image = QImage(width, height, QImage.Format.Format_ARGB32_Premultiplied)
-        image.fill(_background(widget))
-        painter = QPainter(image)
-        try:
-            painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-            painter.setRenderHint(QPainter.RenderHint.TextAntialiasing, True)
-            painter.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform, True)
-            w, h = max(widget.width(), 1), max(widget.height(), 1)
-            fit = min(width / w, height / h)
-            painter.translate((width - w * fit) / 2, (height - h * fit) / 2)
-            painter.scale(fit, fit)
-            # QWidget.render, not QGraphicsView.render (which draws the scene alone); the view's
-            # paintEvent prepares the pyqtgraph scene as for the screen.
-            QWidget.render(widget, painter, QPoint(), QRegion(QRect(0, 0, w, h)),
-                           QWidget.RenderFlag.DrawWindowBackground | QWidget.RenderFlag.DrawChildren)
-        finally:
-            painter.end()
+        if width * height <= TILE_SIDE * TILE_SIDE:
+            _paint(widget, image, 0, 0, width, height)
+        else:
+            _paint_in_tiles(widget, image)
     finally:
         if resize and widget.size() != old_size:
             widget.resize(old_size)
     return image
+
+
+#: A large export is painted in tiles of at most this many pixels a side: Qt holds Python's lock for
+#: the whole of one paint, so Ctrl-C waits for the tile being painted (0.1 to 0.5 s for a 2048² tile).
+TILE_SIDE = 2048
+
+
+def _paint_in_tiles(widget: QWidget, image: QImage) -> None:
+    width, height = image.width(), image.height()
+    tile = QImage(min(width, TILE_SIDE), min(height, TILE_SIDE), QImage.Format.Format_ARGB32_Premultiplied)
+    target = QPainter(image)
+    try:
+        target.setCompositionMode(QPainter.CompositionMode.CompositionMode_Source)
+        for top in range(0, height, TILE_SIDE):
+            for left in range(0, width, TILE_SIDE):
+                stop_if_interrupted()
+                _paint(widget, tile, left, top, width, height)
+                target.drawImage(left, top, tile, 0, 0, min(TILE_SIDE, width - left), min(TILE_SIDE, height - top))
+    finally:
+        target.end()
+
+
+def _paint(widget: QWidget, image: QImage, left: int, top: int, width: int, height: int) -> None:
+    """Paint the part of the ``width`` × ``height`` picture of ``widget`` that starts at (left, top) into ``image``."""
+    image.fill(_background(widget))
+    painter = QPainter(image)
+    try:
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        painter.setRenderHint(QPainter.RenderHint.TextAntialiasing, True)
+        painter.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform, True)
+        w, h = max(widget.width(), 1), max(widget.height(), 1)
+        fit = min(width / w, height / h)
+        painter.translate((width - w * fit) / 2 - left, (height - h * fit) / 2 - top)
+        painter.scale(fit, fit)
+        # QWidget.render, not QGraphicsView.render (which draws the scene alone); the view's
+        # paintEvent prepares the pyqtgraph scene as for the screen.
+        QWidget.render(widget, painter, QPoint(), QRegion(QRect(0, 0, w, h)),
+                       QWidget.RenderFlag.DrawWindowBackground | QWidget.RenderFlag.DrawChildren)
+    finally:
+        painter.end()
 
 
 def png_bytes(image: QImage) -> bytes:
