@@ -85,7 +85,10 @@ def _escape_point(solution: Solution | None) -> tuple[tuple[float, float], ...]:
     return ((float(solution.x[-1]), float(solution.v[-1])),)
 
 
-def _reason(solution: Solution, run: RunSettings, label: str) -> str:
+def _reason(solution: Solution, run: RunSettings, label: str, asked: float, budget: int | None) -> str:
+    if solution.status == "complete" and run.t_end < asked:
+        return (f"{label}ran {run.t_end:g} s of T = {asked:g} s (all seeds together take at most "
+                f"{budget:,} samples)")
     if solution.status == "complete":
         return f"{label}ran the full duration T = {run.t_end:g} s"
     if solution.status == "escaped":
@@ -102,14 +105,18 @@ def seed_duration(seeds: Iterable[Seed], run: RunSettings, budget: int = SEED_SA
     return max(budget // runs - 1, 1) * run.dt
 
 
-def run_seeds(osc: Oscillator, seeds: Iterable[Seed], run: RunSettings, box) -> dict[int, SeedRun]:
+def run_seeds(osc: Oscillator, seeds: Iterable[Seed], run: RunSettings, box,
+              budget: int | None = SEED_SAMPLE_BUDGET) -> dict[int, SeedRun]:
     """Trajectories of the visible seeds, one compiled batch per direction.
 
-    All seeds together take at most ``SEED_SAMPLE_BUDGET`` samples: with very
-    many seeds and steps they run for ``seed_duration`` instead of T.
+    All seeds together take at most ``budget`` samples: with very many seeds
+    and steps they run for ``seed_duration`` instead of T (``None``: always T,
+    for a file that must hold every sample; the caller sizes the batch).
     """
     visible = [seed for seed in seeds if seed.visible]
-    run = dataclasses.replace(run, t_end=seed_duration(visible, run))
+    asked = run.t_end
+    if budget is not None:
+        run = dataclasses.replace(run, t_end=seed_duration(visible, run, budget))
     forward = [s for s in visible if s.direction in ("forward", "both")]
     backward = [s for s in visible if s.direction in ("backward", "both")]
     results: dict[int, dict[str, Solution]] = {s.id: {} for s in visible}
@@ -129,11 +136,12 @@ def run_seeds(osc: Oscillator, seeds: Iterable[Seed], run: RunSettings, box) -> 
             t = np.concatenate([back.t[::-1], fwd.t[1:]])
             x = np.concatenate([back.x[::-1], fwd.x[1:]])
             v = np.concatenate([back.v[::-1], fwd.v[1:]])
-            reason = f"{_reason(fwd, run, 'forward: ')}; {_reason(back, run, 'backward: ')}"
+            reason = (f"{_reason(fwd, run, 'forward: ', asked, budget)}; "
+                      f"{_reason(back, run, 'backward: ', asked, budget)}")
             runs[seed.id] = SeedRun(seed.id, t, x, v, len(back.t) - 1, reason, escaped)
         elif back is not None:
             runs[seed.id] = SeedRun(seed.id, back.t[::-1], back.x[::-1], back.v[::-1], len(back.t) - 1,
-                                    _reason(back, run, "backward: "), escaped)
+                                    _reason(back, run, "backward: ", asked, budget), escaped)
         else:
-            runs[seed.id] = SeedRun(seed.id, fwd.t, fwd.x, fwd.v, 0, _reason(fwd, run, ""), escaped)
+            runs[seed.id] = SeedRun(seed.id, fwd.t, fwd.x, fwd.v, 0, _reason(fwd, run, "", asked, budget), escaped)
     return runs
