@@ -15,9 +15,9 @@ from springlab.session.format import SessionError
 MAX_TEXT = 500
 #: Largest magnitude accepted for a view limit: beyond it pyqtgraph's ticks break down.
 MAX_VIEW = 1e12
-#: Largest magnitude accepted for a parameter, a law's constant, a start or a run's length: far
-#: above any spring-mass lesson, and far enough below the float range that what the views and the
-#: analysis compute from it (m·ω², k·x over the plot, a slider position) never overflows.
+#: Largest magnitude accepted for a start or a run's length: far above any spring-mass lesson, and
+#: far enough below the float range that what the views compute from it never overflows. A
+#: parameter or a law's constant takes the model's own bound (``springlab.model.oscillator``).
 MAX_MAGNITUDE = 1e12
 #: Largest seed style index (a palette slot; colours repeat with dashes beyond the palette).
 MAX_STYLE = 9999
@@ -67,8 +67,8 @@ def _shown(value: object) -> str:
 
 
 def _number(value: object, path: str, *, positive: bool = False, low: float | None = None,
-            high: float | None = None, bounded: bool = False) -> float:
-    """A finite float; ``bounded`` also refuses a magnitude over ``MAX_MAGNITUDE`` (what the app can show)."""
+            high: float | None = None, bound: float | None = None) -> float:
+    """A finite float; ``bound`` also refuses a larger magnitude (what the model and the views can take)."""
     allowed = "a finite number"
     if positive:
         allowed += " greater than 0"
@@ -84,14 +84,17 @@ def _number(value: object, path: str, *, positive: bool = False, low: float | No
         raise SessionError(path, f"must be {allowed}, got {_shown(value)}")
     if (low is not None and number < low) or (high is not None and number > high):
         raise SessionError(path, f"must be {allowed}, got {_shown(value)}")
-    if bounded and abs(number) > MAX_MAGNITUDE:
-        span = f"at most {_LIMIT}" if positive else f"from -{_LIMIT} to {_LIMIT}"
+    if bound is not None and abs(number) > bound:
+        limit = _power(bound)
+        span = f"at most {limit}" if positive else f"between -{limit} and {limit}"
         raise SessionError(path, f"must be {span} (larger values overflow the plots and the analysis), "
                                  f"got {_shown(value)}")
     return number
 
 
-_LIMIT = f"{MAX_MAGNITUDE:.0e}".replace("e+", "e")
+def _power(value: float) -> str:
+    """A bound as a message shows it: 1e6, 1e12."""
+    return f"{value:.0e}".replace("e+0", "e").replace("e+", "e")
 
 
 def _integer(value: object, path: str, low: int, high: int) -> int:

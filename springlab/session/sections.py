@@ -30,8 +30,10 @@ from springlab.document import (
 from springlab.model import SCHEMES, Oscillator
 from springlab.model.formula import check_constant_name
 from springlab.model.oscillator import MAX_CONSTANTS
+from springlab.model.oscillator import MAX_MAGNITUDE as PARAMETER_MAGNITUDE
 from springlab.model.run import RunSettings
 from springlab.session.checks import (
+    MAX_MAGNITUDE,
     MAX_STYLE,
     _boolean,
     _integer,
@@ -79,7 +81,7 @@ def _numbers_by_name(value: object, path: str) -> dict[str, float]:
             check_constant_name(name)
         except ValueError as error:
             raise SessionError(where, str(error).removeprefix("constants: ")) from None
-        numbers[name] = _number(number, where, bounded=True)
+        numbers[name] = _number(number, where, bound=PARAMETER_MAGNITUDE)
     return numbers
 
 
@@ -107,8 +109,8 @@ def _oscillator(value: object, path: str, cls: type = Oscillator) -> Oscillator:
             values[field.name] = _boolean(raw, where)
         elif kind == "mapping":
             values[field.name] = _numbers_by_name(raw, where)
-        else:
-            values[field.name] = _number(raw, where, bounded=True)
+        else:  # the mass has its own range, which the model names
+            values[field.name] = _number(raw, where, bound=None if field.name == "m" else PARAMETER_MAGNITUDE)
     try:
         return cls(**values)
     except (ValueError, TypeError) as error:
@@ -122,10 +124,10 @@ def _oscillator(value: object, path: str, cls: type = Oscillator) -> Oscillator:
 
 def _run(value: object, path: str, limits: SessionLimits) -> RunRecord:
     obj = _object(value, path, ("x0", "v0", "t_end", "dt", "scheme"))
-    x0 = _number(obj["x0"], f"{path}.x0", bounded=True)
-    v0 = _number(obj["v0"], f"{path}.v0", bounded=True)
-    t_end = _number(obj["t_end"], f"{path}.t_end", positive=True, bounded=True)
-    dt = _number(obj["dt"], f"{path}.dt", positive=True, bounded=True)
+    x0 = _number(obj["x0"], f"{path}.x0", bound=MAX_MAGNITUDE)
+    v0 = _number(obj["v0"], f"{path}.v0", bound=MAX_MAGNITUDE)
+    t_end = _number(obj["t_end"], f"{path}.t_end", positive=True, bound=MAX_MAGNITUDE)
+    dt = _number(obj["dt"], f"{path}.dt", positive=True, bound=MAX_MAGNITUDE)
     scheme = _text(obj["scheme"], f"{path}.scheme", tuple(SCHEMES))
     try:
         run = RunSettings(x0, v0, t_end, dt, scheme)
@@ -145,8 +147,8 @@ def _seeds(value: object, path: str, limits: SessionLimits) -> tuple[SeedRecord,
         where = f"{path}[{index}]"
         obj = _object(item, where, ("x0", "v0"), ("direction", "style", "visible"))
         seeds.append(SeedRecord(
-            x0=_number(obj["x0"], f"{where}.x0", bounded=True),
-            v0=_number(obj["v0"], f"{where}.v0", bounded=True),
+            x0=_number(obj["x0"], f"{where}.x0", bound=MAX_MAGNITUDE),
+            v0=_number(obj["v0"], f"{where}.v0", bound=MAX_MAGNITUDE),
             direction=_text(obj.get("direction", "forward"), f"{where}.direction", limits.directions),
             style=_integer(obj.get("style", index), f"{where}.style", 0, MAX_STYLE),
             visible=_boolean(obj.get("visible", True), f"{where}.visible"),
