@@ -7,15 +7,13 @@ readable on a slide (s grows with the size: 1920 × 1080 is laid out as
 1280 × 720). A window on screen is not resized; it is drawn at its own
 layout, scaled to fit, centred. Files are written atomically.
 
-The CSV holds t, x, v of the main trajectory and of every seed (hidden ones
-too), computed afresh with ``simulate`` and the seeds' runner, under comment
-lines (``#``) that record every ``Oscillator`` field and the run settings.
+The CSV (``trajectories_csv``) holds t, x, v of the main trajectory and of
+every seed (hidden ones too) over the full duration, under comment lines
+(``#``) that record every ``Oscillator`` field and the run settings.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import json
 import os
 from pathlib import Path
 
@@ -25,11 +23,9 @@ from PySide6.QtGui import QColor, QGuiApplication, QImage, QPainter, QRegion
 from PySide6.QtWidgets import QApplication, QWidget
 
 import springlab
-from springlab.app.compute.seed_runs import SeedRun, run_seeds
 from springlab.app.files.session_io import atomic_write
-from springlab.app.state.seeds import Seed
+from springlab.app.files.trajectories_csv import csv_text, save_csv, window_csv
 from springlab.interrupt import stop_if_interrupted
-from springlab.model import SCHEMES, Oscillator, RunSettings, Solution, simulate
 
 __all__ = [
     "SLIDE_SIZE",
@@ -192,67 +188,3 @@ def copy_image(widget: QWidget, factor: float = 2.0) -> QImage:
     image = render_image(widget, round(widget.width() * factor), round(widget.height() * factor), factor)
     QGuiApplication.clipboard().setImage(image)
     return image
-
-
-# -- CSV ------------------------------------------------------------------------
-def _value(value: object) -> str:
-    return json.dumps(value, ensure_ascii=False) if isinstance(value, str) else repr(value)
-
-
-def csv_text(oscillator: Oscillator, run: RunSettings, solution: Solution, seeds: tuple[Seed, ...] = (),
-             runs: dict[int, SeedRun] | None = None) -> str:
-    """CSV of every trajectory (long format: one row per sample) under a commented header.
-
-    Numbers are written with Python's shortest round-trip ``repr``, so reading the
-    file back gives exactly the arrays ``simulate`` returned.
-    """
-    runs = runs or {}
-    scheme = SCHEMES[run.scheme]
-    lines = [
-        f"# SpringLab {springlab.__version__}: trajectories of m·x″ = F(t) − b(v) − k(x)",
-        "# parameters and laws (every Oscillator field):",
-    ]
-    lines += [f"#   oscillator.{f.name} = {_value(getattr(oscillator, f.name))}"
-              for f in dataclasses.fields(oscillator) if f.name != "constants"]
-    lines += [f"#   oscillator.constants.{name} = {value!r}" for name, value in oscillator.constants.items()]
-    lines += [
-        "# run:",
-        f"#   run.scheme = {_value(run.scheme)} ({scheme.label}, order {scheme.order})",
-        f"#   run.dt = {run.dt!r} s",
-        f"#   run.t_end = {run.t_end!r} s ({round(run.t_end / run.dt):,} steps)",
-        f"#   run.x0 = {run.x0!r} m",
-        f"#   run.v0 = {run.v0!r} m/s",
-        "# trajectories:",
-        f"#   main: from (x0, v0) = ({run.x0!r}, {run.v0!r}), {solution.status}"
-        + (f": {solution.message}" if solution.message else ""),
-    ]
-    for number, seed in enumerate(seeds, start=1):
-        seed_run = runs.get(seed.id)
-        reason = seed_run.stop_reason if seed_run is not None else "not computed"
-        shown = "shown" if seed.visible else "hidden in the window"
-        lines.append(f"#   seed{number}: from ({seed.x0!r}, {seed.v0!r}), {seed.direction}, style {seed.style}, "
-                     f"{shown}: {reason}")
-    lines += ["# columns: trajectory, t [s], x [m], v [m/s]", "trajectory,t,x,v"]
-    rows = [f"main,{t!r},{x!r},{v!r}" for t, x, v in zip(solution.t.tolist(), solution.x.tolist(),
-                                                           solution.v.tolist(), strict=True)]
-    for number, seed in enumerate(seeds, start=1):
-        seed_run = runs.get(seed.id)
-        if seed_run is None:
-            continue
-        rows += [f"seed{number},{t!r},{x!r},{v!r}" for t, x, v in zip(seed_run.t.tolist(), seed_run.x.tolist(),
-                                                                      seed_run.v.tolist(), strict=True)]
-    return "\n".join(lines + rows) + "\n"
-
-
-def window_csv(window) -> str:
-    """The window's trajectories, recomputed from its state so the file matches the state exactly."""
-    osc, run = window.state.oscillator, window.state.run
-    solution = simulate(osc, run.x0, run.v0, run.t_end, run.dt, run.scheme)
-    seeds = window.seeds.seeds
-    runs = run_seeds(osc, [dataclasses.replace(s, visible=True) for s in seeds], run,
-                     window.phase_plot.escape_box()) if seeds else {}
-    return csv_text(osc, run, solution, seeds, runs)
-
-
-def save_csv(window, path: str | os.PathLike) -> None:
-    atomic_write(path, window_csv(window).encode("utf-8"))

@@ -71,8 +71,11 @@ def _new_file_mode() -> int:
     return 0o666 & ~umask
 
 
-def atomic_write(path: str | os.PathLike, data: bytes) -> None:
+def atomic_write(path: str | os.PathLike, data: bytes | Iterable[bytes]) -> None:
     """Replace ``path`` with ``data`` all at once: a crash leaves the old file or the new, never a mix.
+
+    ``data`` may come in pieces (a large export, formatted as it is written); an exception
+    while they are made, Ctrl-C among them, leaves the old file and no temporary one.
 
     ``NotRegularFileError`` (an ``OSError``) when ``path`` is a folder, a named pipe or a device.
     """
@@ -91,7 +94,8 @@ def atomic_write(path: str | os.PathLike, data: bytes) -> None:
     hold_temporary(temporary)
     try:
         with os.fdopen(handle, "wb") as stream:
-            stream.write(data)
+            for piece in (data,) if isinstance(data, bytes) else data:
+                stream.write(piece)
             stream.flush()
             os.fsync(stream.fileno())
         os.chmod(temporary, mode)
