@@ -209,6 +209,35 @@ def test_basins_refuse_a_bad_region_and_cancel(qtbot, double_well):
     assert panel.result is None
 
 
+@pytest.mark.parametrize(("low", "high", "words"), [
+    ("-1e308", "1e308", "within ±1e+12; got [-1e+308, 1e+308]"),
+    ("1", "1.0000000000000002", "wider than the rounding of its ends; got [1.0, 1.0000000000000002]"),
+])
+def test_basins_refuse_a_region_past_the_floats_in_words(qtbot, double_well, low, high, words):
+    """A range the grid cannot hold is refused in the panel's status, and nothing is left "Computing"."""
+    panel = shown(qtbot, BasinsPanel(engine_over(double_well), LIGHT))
+    panel.edits["x_from"].setText(low)
+    panel.edits["x_to"].setText(high)
+    assert not panel.compute()
+    assert not panel.row.busy and panel.status.text().startswith("Not computed: The basins x₀ range must")
+    assert words in panel.status.text()
+
+
+@pytest.mark.parametrize("region", [((-1e12, 1e12), (-1.0, 1.0)), ((1e-300, 2e-300), (-1e-300, 1e-300)),
+                                    ((1e11, 1e11 + 1.0), (-1e12, 1e12))])
+def test_basins_over_the_widest_and_narrowest_regions_draw_quietly(qtbot, qtlog, double_well, region):
+    panel = shown(qtbot, BasinsPanel(engine_over(double_well), LIGHT))
+    panel.set_region(region)
+    for key, value in zip(("x_from", "x_to", "v_from", "v_to"), (*region[0], *region[1]), strict=True):
+        panel.edits[key].setText(repr(value))
+    panel.grid.setValue(10)
+    assert panel.compute()
+    wait_idle(qtbot, panel.row)
+    assert panel.result is not None and panel.result.labels.shape == (10, 10), panel.status.text()
+    assert panel.status.text().startswith("10 × 10 starts")
+    assert not [record.message for record in qtlog.records if not record.ignored]
+
+
 def test_basin_colours_put_undecided_first_in_grey():
     table = colour_table(DARK, 3)
     assert table.shape == (4, 4)

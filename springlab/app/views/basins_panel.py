@@ -15,6 +15,7 @@ the picture is faded.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 
 import numpy as np
@@ -192,6 +193,11 @@ class BasinsPanel(SidePanel):
         if osc.is_driven and not osc.omega > 0:
             self.status.setText("A driven system's basins are those of the map once per driving period 2π/ω: "
                                 "set ω > 0 first.")
+            return False
+        try:  # the state's own check, so the reason shows here and not only in the window's banner
+            dataclasses.replace(self._state.session.panels.basins, x_range=xlim, v_range=ylim)
+        except ValueError as error:
+            self.status.setText(f"Not computed: {error}.")
             return False
         if not self._state.set_panel("basins", x_range=xlim, v_range=ylim):
             return False
