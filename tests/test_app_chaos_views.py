@@ -112,6 +112,9 @@ def test_cancel_stops_the_orbit_diagram_and_a_newer_compute_wins(qtbot, ueda):
     ("8", "7", "'from' must be less than 'to'"),
     ("", "8", "type a number"),
     ("inf", "8", "finite number"),
+    ("-1e308", "1e308", "Not computed: A must be between -1e6 and 1e6; got 1e+308"),
+    ("7", "2e6", "Not computed: A must be between -1e6 and 1e6; got 2000000.0"),
+    ("7", "7.000000000000001", "Not computed: The orbit diagram's range must be wider than the rounding"),
 ])
 def test_a_bad_range_is_refused_in_words(qtbot, ueda, low, high, words):
     panel = shown(qtbot, OrbitDiagramPanel(engine_over(ueda), LIGHT))

@@ -13,6 +13,8 @@ faded: it belongs to the previous ones until computed again.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtWidgets import QCheckBox, QComboBox, QGridLayout, QLabel, QLineEdit, QSpinBox, QWidget
@@ -208,12 +210,22 @@ class OrbitDiagramPanel(SidePanel):
                                 f"(got from {low:g}).")
             return False
         osc = self._state.oscillator
-        if not with_parameter(osc, name, high).is_driven and not with_parameter(osc, name, low).is_driven:
+        try:  # both ends must be oscillators the model takes (each parameter has its bounds)
+            driven = with_parameter(osc, name, high).is_driven or with_parameter(osc, name, low).is_driven
+        except ValueError as error:
+            self.status.setText(f"Not computed: {error}.")
+            return False
+        if not driven:
             self.status.setText("The orbit diagram samples once per driving period: it needs a driving force "
                                 "(A ≠ 0 and ω > 0) somewhere in the range.")
             return False
         if name != "omega" and not osc.omega > 0:
             self.status.setText("The orbit diagram samples once per driving period 2π/ω: set ω > 0 first.")
+            return False
+        try:  # the state's own check, so the reason shows here and not only in the window's banner
+            dataclasses.replace(self._state.session.panels.orbit, value_range=(low, high))
+        except ValueError as error:
+            self.status.setText(f"Not computed: {error}.")
             return False
         if not self._state.set_panel("orbit", value_range=(low, high)):
             return False
