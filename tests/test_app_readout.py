@@ -31,6 +31,17 @@ def test_zero_stiffness_is_recognised_whatever_the_damping(spring):
         assert found.oscillator is None and found.stable and found.x == pytest.approx(0.0, abs=1e-9)
 
 
+@pytest.mark.parametrize("damping", ["b*sign(v)", "b*v + 3*sign(v)"])
+def test_dry_friction_is_read_as_a_force_that_jumps_not_a_huge_damping(damping):
+    """Its slope at v = 0 is about b/1e-7, past the model's bounds: no linearisation, and no error."""
+    osc = Oscillator(m=1.0, k=1.0, b=0.3, damping=damping)
+    found = linearised(osc, (1.0, 0.0))
+    assert found.oscillator is None and found.x == pytest.approx(0.0, abs=1e-9)
+    assert "no linear part at x = 0 m: the force jumps there" in found.note
+    text = describe(osc, (1.0, 0.0))
+    assert text["omega0"] == "ω₀ = —" and "the force jumps there" in text["note"]
+
+
 def test_a_small_but_real_linear_term_is_kept():
     found = linearised(Oscillator(m=1.0, k=1e-4, b=0.0, spring="k*x + x**3"), (0.5, 0.0))
     assert found.oscillator is not None

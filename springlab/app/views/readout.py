@@ -148,7 +148,12 @@ def linearised(osc: Oscillator, state: tuple[float, float] = (0.0, 0.0)) -> Line
     if vanishes:
         prefix = "" if stable else "no stable equilibrium; "
         return Linearisation(eq.x, None, stable, f"{prefix}no linear restoring force at {where}")
-    linear = Oscillator(m=osc.m, k=k_eff, b=b_eff)
+    try:  # a force that jumps there (dry friction's b·sign(v)) has a slope past what the model takes
+        linear = Oscillator(m=osc.m, k=k_eff, b=b_eff)
+    except ValueError:
+        prefix = "" if stable else "no stable equilibrium; "
+        return Linearisation(eq.x, None, stable, f"{prefix}no linear part at {where}: the force jumps there "
+                                                 f"(slopes k = {k_eff:.3g}, b = {b_eff:.3g})")
     if stable:
         return Linearisation(eq.x, linear, True, f"nonlinear laws: linearised at {where}")
     return Linearisation(eq.x, linear, False, f"no stable equilibrium; linearised at the {eq.kind} at {where}")
