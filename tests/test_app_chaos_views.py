@@ -241,6 +241,22 @@ def test_basins_over_the_widest_and_narrowest_regions_draw_quietly(qtbot, qtlog,
     assert not [record.message for record in qtlog.records if not record.ignored]
 
 
+def test_the_largest_grid_the_panel_takes_is_within_the_models_work_bound(qtbot, double_well):
+    """The model refuses more than MAX_WORK_STEPS before it starts: that refusal would come at once."""
+    from springlab.app.views.basins_panel import MAX_GRID
+
+    panel = shown(qtbot, BasinsPanel(engine_over(double_well), LIGHT))
+    panel.grid.setValue(10_000)
+    assert panel.grid.value() == MAX_GRID
+    failures: list[str] = []
+    panel.product.failed.connect(failures.append)
+    assert panel.compute() and double_well.session.panels.basins.grid == MAX_GRID
+    qtbot.wait(1500)
+    assert failures == [] and panel.row.busy
+    panel.row.cancel.click()
+    assert not panel.row.busy
+
+
 def test_basin_colours_put_undecided_first_in_grey():
     table = colour_table(DARK, 3)
     assert table.shape == (4, 4)

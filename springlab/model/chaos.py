@@ -633,7 +633,8 @@ def basins(
     grid run in parallel threads.
 
     Work: at most n²·(t_end/T)·``steps_per_period`` scheme steps (refused
-    beyond ``MAX_WORK_STEPS``, a few minutes), and telling the attractors
+    beyond ``MAX_WORK_STEPS``, a few minutes: n = 559 at the default t_end
+    and steps), and telling the attractors
     apart costs about 50 µs of CPU per start however many there are (each
     is compared only with the attractors within a cell of it): even where
     every start has an attractor of its own (a line of equilibria, k = 0

@@ -36,7 +36,9 @@ from springlab.app.views.side_panel import PENDING_OPACITY, SidePanel
 
 __all__ = ["BasinsPanel", "attractor_colours", "undecided_colour", "attractor_name", "colour_table"]
 
-MAX_GRID = 1000
+#: Most starts per side: the model's work bound (``MAX_WORK_STEPS``) at its default 100 periods of 64 steps
+#: takes at most 559 (a session may hold up to the document's 1000; Compute uses what the box shows).
+MAX_GRID = 500
 #: The panel's controls and the state fields they edit (the region is written when Compute is pressed).
 BINDINGS = {"basins_grid": "panels.basins.grid"}
 
@@ -199,7 +201,7 @@ class BasinsPanel(SidePanel):
         except ValueError as error:
             self.status.setText(f"Not computed: {error}.")
             return False
-        if not self._state.set_panel("basins", x_range=xlim, v_range=ylim):
+        if not self._state.set_panel("basins", x_range=xlim, v_range=ylim, grid=self.grid.value()):
             return False
         n = self._state.session.panels.basins.grid
         self.engine.compute_once("basins", (xlim, ylim))
