@@ -97,12 +97,14 @@ TYPED = ["abc", "1e400", "", "-0", "nan", "1,5", "inf", "-inf", "1e-400", "0", "
 #: What students type as force laws: valid ones (few, so compiles are reused), typos and injections.
 FORMULAS = ["k*x", "k*x + 0.2*x**3", "k*sin(x)", "b*v*abs(v)", "b*sign(v)", "A*sin(omega*t)", "0", "x*", "sin(",
             "__import__('os')", "x.real", "lambda: 1", "x**9**9**9", "1e400", "", "abc", "k*x +", "b*v", "v",
-            "((x))", "max(x, 0)", "2x", "1if x else 2", "k*x - 0.5*x**3"]
+            "((x))", "max(x, 0)", "2x", "1if x else 2", "k*x - 0.5*x**3", "b*v+eps2*v**3", "-k*x + x**3",
+            "k*x + eps*x**3"]
 #: Window actions the soak may trigger (by objectName prefix): none opens a modal dialog or quits.
 SAFE_ACTIONS = ("action_undo", "action_redo", "action_clear_seeds", "action_delete_seed", "preset_",
                 "action_reset_view", "action_zoom_", "theme_", "action_full_screen", "action_play",
                 "action_pause", "action_restart", "action_faster", "action_slower", "action_loop",
-                "action_time_cursor", "action_show_", "action_diagnostics", "action_poincare", "action_resonance")
+                "action_time_cursor", "action_show_", "action_diagnostics", "action_poincare", "action_resonance",
+                "action_basins", "action_orbit_diagram", "action_spectrum", "workspace_")
 #: Keys pressed on whatever has focus (no modifiers: no Quit, no file dialogs).
 KEYS = [Qt.Key.Key_Tab, Qt.Key.Key_Escape, Qt.Key.Key_Delete, Qt.Key.Key_Space, Qt.Key.Key_Up, Qt.Key.Key_Down,
         Qt.Key.Key_Left, Qt.Key.Key_Right, Qt.Key.Key_PageUp, Qt.Key.Key_PageDown, Qt.Key.Key_Home, Qt.Key.Key_End,
@@ -471,7 +473,7 @@ class Student:
             (self.right_click_plot, 1),
             (self.undo_redo, 8), (self.trigger_action, 8), (self.choose_in_combo, 6), (self.toggle_check_box, 5),
             (self.edit_seed_table, 5), (self.add_typed_seed, 2), (self.type_formula, 3), (self.resize, 3),
-            (self.press_key, 4), (self.play_pause, 3), (self.wait, 2),
+            (self.press_key, 4), (self.play_pause, 3), (self.wait, 2), (self.compute_in_panel, 3),
         ]
         self.functions = [action for action, _ in self.actions]
         self.weights = [weight for _, weight in self.actions]
@@ -652,6 +654,16 @@ class Student:
             if dialog is not None:
                 dialog.close()
         return f"trigger {action.objectName()}"
+
+    def compute_in_panel(self) -> str:
+        """Compute or Cancel in a side panel shown (basins, orbit diagram, λ, scheme comparison)."""
+        buttons = [b for b in self.window.findChildren(QAbstractButton)
+                   if b.objectName().endswith(("_compute", "_cancel")) and usable(b, self.window)]
+        if not buttons:
+            return "no compute button"
+        button = self.rng.choice(buttons)
+        QTest.mouseClick(button, Qt.MouseButton.LeftButton)
+        return f"click {button.objectName()}"
 
     def play_pause(self) -> str:
         actions = [a for a in self.window.findChildren(QAction) if "play" in a.objectName()]

@@ -100,3 +100,16 @@ def test_the_steady_state_amplitude_never_overflows_however_fast_the_driving():
     expected = np.array([0.7 / w / w for w in omegas])
     np.testing.assert_allclose(amplitude, expected, rtol=1e-12, atol=1e-320)
     assert steady_state_amplitude(osc, 1.3) == pytest.approx(0.7 / math.hypot(4.0 - 1.69, 0.52), rel=1e-14)
+
+
+@pytest.mark.parametrize(("m", "k"), [(1.0, 1e4), (1e-6, 1e6), (1e6, 1e-12), (1.0, -1e6), (2.5, 1.0)])
+def test_the_resonance_panel_sweeps_only_frequencies_a_simulated_sweep_takes(m, k):
+    """A stiff spring needs ω above 64·ω₀/100000: the panel's sweep starts there, and ends by 1e6 rad/s."""
+    from springlab.app.compute.resonance import sweep_omegas
+    from springlab.model import lowest_simulated_omega
+
+    osc = Oscillator(m=m, k=k, b=0.3, A=0.5, omega=1.0, spring="k*x + 0.5*x**3")
+    omegas = sweep_omegas(osc)
+    assert omegas[0] >= lowest_simulated_omega(osc) and omegas[-1] <= MAX_MAGNITUDE and omegas[0] < omegas[-1]
+    response = frequency_response(osc, omegas[[0, -1]], method="simulate", transient_periods=1, measure_periods=1)
+    assert np.isfinite(response.amplitude).all()

@@ -27,7 +27,7 @@ from .measurement import (
 from .nullclines import nullcline_segments, nullclines
 from .oscillator import LINEAR_LAWS, Oscillator
 from .recording import Measurement, RecordingError
-from .response import FrequencyResponse, frequency_response, poincare_section
+from .response import FrequencyResponse, frequency_response, lowest_simulated_omega, poincare_section
 from .run import RunSettings, step_count
 from .schemes import SCHEMES, Scheme, get_scheme
 from .simulate import MAX_SAMPLES, MAX_STEPS, Solution, simulate, simulate_many
@@ -73,6 +73,7 @@ __all__ = [
     "pretty",
     "FrequencyResponse",
     "frequency_response",
+    "lowest_simulated_omega",
     "poincare_section",
     "Spectrum",
     "spectrum",

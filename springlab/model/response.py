@@ -16,7 +16,8 @@ from .schemes import get_scheme
 from .simulate import MAX_SAMPLES, simulate
 from .work import SLICE_STEPS, check_work, checkpoint
 
-__all__ = ["FrequencyResponse", "frequency_response", "measured_phases", "poincare_section", "MAX_SWEEP_POINTS"]
+__all__ = ["FrequencyResponse", "frequency_response", "lowest_simulated_omega", "measured_phases", "poincare_section",
+           "MAX_SWEEP_POINTS"]
 
 #: Most driving frequencies one sweep may visit.
 MAX_SWEEP_POINTS = 5000
@@ -56,14 +57,20 @@ class FrequencyResponse:
     phase: np.ndarray | None = None
 
 
-def _check_simulated_omegas(osc: Oscillator, values: np.ndarray, steps_per_period: int) -> np.ndarray:
-    """The steps per driving period at each frequency, or ``ValueError`` naming the frequencies allowed.
+def lowest_simulated_omega(osc: Oscillator, steps_per_period: int = 64) -> float:
+    """The lowest driving frequency [rad/s] a simulated sweep of ``osc`` takes at ``steps_per_period``.
 
     Whole steps per period keep the phase continuous; at low ω the step must still resolve the spring's
     own period 2π·√(m/|k|), so slow driving gets more steps per period, up to ``MAX_STEPS_PER_PERIOD``.
     """
     stiffness = math.sqrt(abs(osc.k) / osc.m) if osc.k else 0.0
-    low = max(MIN_MAGNITUDE, steps_per_period * stiffness / MAX_STEPS_PER_PERIOD)
+    return max(MIN_MAGNITUDE, steps_per_period * stiffness / MAX_STEPS_PER_PERIOD)
+
+
+def _check_simulated_omegas(osc: Oscillator, values: np.ndarray, steps_per_period: int) -> np.ndarray:
+    """The steps per driving period at each frequency, or ``ValueError`` naming the frequencies allowed."""
+    stiffness = math.sqrt(abs(osc.k) / osc.m) if osc.k else 0.0
+    low = lowest_simulated_omega(osc, steps_per_period)
     outside = values[(values < low) | (values > MAX_MAGNITUDE)]
     if outside.size:
         why = (f" (below that a driving period would need more than {MAX_STEPS_PER_PERIOD:,} steps to give the "

@@ -15,7 +15,8 @@ import numpy as np
 from springlab.app.compute.products import Progress, product
 from springlab.app.state.specs import SPECS
 from springlab.app.state.value import Session
-from springlab.model import Oscillator, frequency_response
+from springlab.model import Oscillator, frequency_response, lowest_simulated_omega
+from springlab.model.oscillator import MAX_MAGNITUDE
 
 __all__ = ["Sweeps", "Resonance", "sweeps", "sweep_both_ways", "sweep_omegas", "has_driving", "resonance",
            "SWEEP_POINTS", "CHUNK"]
@@ -43,10 +44,12 @@ def has_driving(osc: Oscillator) -> bool:
 
 
 def sweep_omegas(osc: Oscillator) -> np.ndarray:
-    """The frequencies swept: the ω slider's range, and past 2.5·ω₀ when that is higher."""
+    """The frequencies swept: the ω slider's range, and past 2.5·ω₀ when that is higher, from the lowest a
+    simulated sweep of this spring takes (a stiff one needs ω above 64·ω₀/100000) up to 1e6 rad/s."""
     low, high = SPECS["omega"].slider_range
     w0 = osc.natural_frequency or 0.0
-    return np.linspace(max(low, 0.02), max(high, 2.5 * w0), SWEEP_POINTS)
+    start = max(low, 0.02, lowest_simulated_omega(osc))
+    return np.linspace(start, min(max(high, 2.5 * w0, 2.0 * start), MAX_MAGNITUDE), SWEEP_POINTS)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
