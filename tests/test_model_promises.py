@@ -82,6 +82,42 @@ def test_a_line_of_equilibria_costs_work_in_proportion_to_the_starts(monkeypatch
     assert len(calls) < 10 * n * n
 
 
+def _double_well_ends(osc, result):
+    """The sign of x at result.t_end of every start, by scipy's DOP853 at rtol 1e-10."""
+    from scipy.integrate import solve_ivp
+
+    def rhs(t, y):
+        x, v = y[: y.size // 2], y[y.size // 2:]
+        return np.concatenate([v, -osc.b * v + x - x**3 + osc.A * np.sin(osc.omega * t)])
+
+    x, v = np.meshgrid(result.x, result.v)
+    end = solve_ivp(rhs, (0, result.t_end), np.concatenate([x.ravel(), v.ravel()]), method="DOP853",
+                    rtol=1e-10, atol=1e-12).y[: x.size, -1]
+    return np.sign(end).reshape(x.shape)
+
+
+def test_the_starts_not_marked_uncertain_agree_with_dop853():
+    """A chaotic attractor in each well: at 64 steps a period some starts end in the other well than DOP853's."""
+    from springlab.model import uncertain_starts
+
+    osc = Oscillator(k=1, b=0.3, A=0.3, omega=1.2, spring="-k*x + x**3")
+    result = basins(osc, (-2, 2), (-2, 2), 24, t_end=50 * 2 * math.pi / osc.omega)
+    assert result.periods.tolist() == [0, 0]
+    wells = np.array([np.sign(orbit[0, 0]) for orbit in result.orbits])
+    agree = wells[result.labels] == _double_well_ends(osc, result)
+    uncertain = uncertain_starts(osc, result)
+    assert uncertain.shape == result.labels.shape and 0 < uncertain.mean() < 0.2
+    assert agree[~uncertain].mean() >= 0.97 > agree.mean()
+
+
+def test_no_start_of_a_settled_periodic_picture_is_uncertain():
+    from springlab.model import uncertain_starts
+
+    result = basins(DOUBLE_WELL, (-2, 2), (-2, 2), 21)
+    uncertain = uncertain_starts(DOUBLE_WELL, result)
+    assert uncertain.mean() < 0.01
+
+
 # -- Lyapunov exponent -------------------------------------------------------------------------------------------
 @pytest.mark.parametrize(("m", "k", "b"), [(1.0, 4.0, 0.05), (1.0, 100.0, 0.1), (2.0, 3.0, 0.5), (0.1, 1.0, 0.05),
                                            (1.0, 0.01, 0.01)])

@@ -36,6 +36,7 @@ __all__ = [
     "orbit_diagram",
     "OrbitDiagram",
     "basins",
+    "uncertain_starts",
     "Basins",
     "lyapunov_exponent",
     "LyapunovExponent",
@@ -95,6 +96,7 @@ __all__ = [
 #: Names of modules that compile numba code of their own at import: loaded on first use.
 _ON_FIRST_USE = {name: "chaos" for name in ("Basins", "LyapunovExponent", "OrbitDiagram", "basins",
                                              "lyapunov_exponent", "orbit_diagram")}
+_ON_FIRST_USE["uncertain_starts"] = "basin_confirm"
 
 
 def __getattr__(name: str) -> object:

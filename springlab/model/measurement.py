@@ -166,7 +166,8 @@ class Spectrum:
         refined with its two neighbours against the window's own shape (the
         ratio of the neighbours fixes the offset, the window's transform
         there the height), so an isolated sinusoid of 6 cycles or more is
-        read to about 1e-5 of its frequency and amplitude (see ``spectrum``)
+        read to 1e-5 of its frequency and 3e-5 of its amplitude with 20 or
+        more samples per period, 1e-4 with 3 or more (see ``spectrum``),
         wherever it falls between bins.
         ``None`` when the range holds no bin or x(t) was constant.
         """
