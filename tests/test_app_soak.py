@@ -870,7 +870,15 @@ def load_every_kernel() -> None:
     runs (0.4 to 1 MB each, once per process); which of them a random warm-up
     happened to reach would otherwise count as growth in the memory figure.
     """
-    from springlab.model import Oscillator, frequency_response, poincare_section, simulate_many
+    from springlab.model import (
+        Oscillator,
+        basins,
+        frequency_response,
+        lyapunov_exponent,
+        orbit_diagram,
+        poincare_section,
+        simulate_many,
+    )
 
     for laws in LAW_KINDS:
         osc = Oscillator(A=1.0, omega=1.0, **laws)
@@ -878,6 +886,10 @@ def load_every_kernel() -> None:
             simulate_many(osc, [1.0, 0.5], [0.0, 0.1], 2.0, 0.01, scheme)
         poincare_section(osc, [1.0], [0.0], periods=20, transient=5)
         frequency_response(osc, np.linspace(0.5, 2.0, 3), "up")
+        frequency_response(osc, np.linspace(0.5, 2.0, 3), "up", method="simulate", with_phase=True)
+        orbit_diagram(osc, "A", [0.5, 1.0], transient=5, periods=20)
+        basins(osc, (-1, 1), (-1, 1), 4, t_end=20 * 2 * np.pi)
+        lyapunov_exponent(osc, 1.0, 0.0, periods=20, transient=5)
 
 
 def visit_every_panel(window) -> None:

@@ -37,9 +37,9 @@ from .registers import INV_M, OPCODE_NAMES, C, S, T, V, X
 __all__ = ["NativeLaw", "compile_native", "compiled_count", "describe", "CACHED_LAWS"]
 
 #: Compiled laws kept after their last user is gone, by their text: a sweep over a dozen laws, with undo and
-#: redo among them, never recompiles. Each engine holds about 0.8 MB (its own target machine), so the cache
-#: holds at most about 26 MB; a law compiles in about 2 ms.
-CACHED_LAWS = 32
+#: redo among them, never recompiles. Each engine holds about 0.75 MB (its own target machine), so the cache
+#: holds at most about 12 MB, within a long session's memory budget; a law compiles in about 2 ms.
+CACHED_LAWS = 16
 
 _LOCK = threading.Lock()
 _INTRINSIC = {"sqrt": "llvm.sqrt.f64", "sin": "llvm.sin.f64", "cos": "llvm.cos.f64", "exp": "llvm.exp.f64",
