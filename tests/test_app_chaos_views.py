@@ -355,6 +355,32 @@ def test_a_hidden_side_panel_computes_nothing_and_lets_go_of_its_product(qtbot):
     assert panel.natural_line.value() == pytest.approx(2.0)
 
 
+@pytest.mark.parametrize(("name", "held"), [("basins", "result"), ("orbit_diagram", "diagram"),
+                                           ("spectrum", "lyapunov")])
+def test_a_closed_dock_lets_go_of_what_it_computed_on_request(qtbot, window, name, held):
+    window.apply_preset(find_preset("Ueda, chaotic"))
+    window.workspace_actions["chaos"].trigger()
+    dock = window.docks[name]
+    dock.show()
+    dock.raise_()
+    panel = window.panel(name)
+    qtbot.waitExposed(panel)
+    if name == "basins":
+        panel.grid.setValue(10)
+        assert panel.compute()
+    elif name == "orbit_diagram":
+        small_orbit_diagram(panel)
+        assert panel.compute()
+    else:
+        window.state.set_panel("spectrum", lyapunov_periods=100)
+        assert panel.compute_lyapunov()
+    qtbot.waitUntil(lambda: getattr(panel, held) is not None, timeout=BUSY_TIMEOUT)
+    product = "lyapunov" if name == "spectrum" else name
+    assert window.engine.result(product) is not None
+    dock.close()
+    assert getattr(panel, held) is None and window.engine.result(product) is None
+
+
 # -- in the window -----------------------------------------------------------------------------------------------
 def test_the_docks_open_from_view_follow_the_theme_and_stop_on_close(qtbot, window):
     actions = {a.objectName(): a for a in window.findChildren(type(window.quit_action))}

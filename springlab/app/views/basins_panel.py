@@ -210,6 +210,15 @@ class BasinsPanel(SidePanel):
                             + (" (faded: the previous picture)" if self.result is not None else ""))
         return True
 
+    def close_down(self) -> None:
+        """Closed: the picture and its grid of labels go (a 500 × 500 one holds several MB)."""
+        self.engine.drop("basins", forget=True)
+        self.result = None
+        self.image.clear()
+        self.markers.setData([])
+        self._draw()
+        self.status.setText("Set the grid and the region, then press Compute.")
+
     def _cancelled(self) -> None:
         self._fade()
         self.status.setText("Cancelled: the picture on screen (if any) is the previous one.")

@@ -237,6 +237,13 @@ class OrbitDiagramPanel(SidePanel):
                             "periods…" + (" (faded: the previous diagram)" if self.diagram is not None else ""))
         return True
 
+    def close_down(self) -> None:
+        """Closed: the diagram and its points go (up to 20,000,000 of them)."""
+        self.engine.drop("orbit_diagram", forget=True)
+        self.diagram = None
+        self.points.setData([])
+        self.status.setText("Choose a parameter and its range, then press Compute.")
+
     def _cancelled(self) -> None:
         if self.diagram is not None:
             self.points.setOpacity(1.0 if self.engine.is_current("orbit_diagram") else PENDING_OPACITY)

@@ -101,9 +101,14 @@ class SidePanel(QWidget):
                 self.engine.drop(name, forget=True)
         if not shown:
             self.release()
+            if self._dock is not None and self._dock.isHidden():
+                self.close_down()
 
     def release(self) -> None:
         """Drop what the followed products drew (a subclass clears its items)."""
+
+    def close_down(self) -> None:
+        """The dock was closed (not tabbed behind): a subclass lets go of what it computed on request too."""
 
     # -- look and visibility -----------------------------------------------------------
     def set_theme(self, theme: Theme) -> None:

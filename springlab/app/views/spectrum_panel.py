@@ -219,6 +219,12 @@ class SpectrumPanel(SidePanel):
             text = f"For the previous parameters: {text} Press Compute λ for the current ones."
         self.lyapunov_label.setText(text)
 
+    def close_down(self) -> None:
+        """Closed: λ and its running estimate go."""
+        self.engine.drop("lyapunov", forget=True)
+        self.lyapunov = None
+        self.lyapunov_label.setText("Lyapunov exponent λ: press Compute λ.")
+
     def _failed(self, message: str) -> None:
         self.lyapunov_label.setText(f"Could not compute λ: {error_text(message)}")
 
