@@ -934,14 +934,12 @@ def wait_for_panels(window, timeout_s: float = 30.0) -> None:
 def measure(window) -> tuple[float, float]:
     """(tracemalloc current, RSS) [MB] in the base state after a full collection.
 
-    Every dock is shown while measuring: a hidden panel keeps the arrays of
-    the last case it computed until it is shown again, which is bounded
-    retention, not a leak, and would blur the comparison of two measurements.
+    The docks are as in the window's first layout: a closed panel holds
+    nothing, neither what it follows nor what it computed on request, so
+    what the soak's panels computed must be gone.
     """
     reset(window)
-    hidden = [dock for dock in window.findChildren(QDockWidget) if dock.isHidden()]
-    for dock in hidden:
-        dock.show()
+    hidden: list[QDockWidget] = []
     settle(window)
     QTest.qWait(50)
     settle(window)

@@ -303,3 +303,25 @@ def test_an_unknown_product_is_named_with_the_known_ones(state):
     engine, _ = make(state, doubled)
     with pytest.raises(KeyError, match=r"no product 'nope'.*doubled"):
         engine.want("nope")
+
+
+def test_a_refusal_in_words_is_no_error_in_the_log_and_a_bug_is(qtbot, state, caplog):
+    """A model's ValueError is the panel's message; any other exception is logged with its traceback."""
+    def refusing(doc, view, progress):
+        if doc.a < 0:
+            raise ValueError("a must not be negative")
+        if doc.a > 5:
+            raise ZeroDivisionError("a bug")
+        return doc.a
+
+    engine, seen = make(state, Product("refusing", ("a",), refusing, "background"))
+    engine.want("refusing")
+    settle(qtbot, engine)
+    with caplog.at_level("INFO", logger="springlab.app.compute.engine"):
+        state.set(a=-1)
+        settle(qtbot, engine)
+        assert seen.failed == [("refusing", "ValueError: a must not be negative")]
+        assert [record.levelname for record in caplog.records] == ["INFO"]
+        state.set(a=6)
+        settle(qtbot, engine)
+    assert caplog.records[-1].levelname == "ERROR" and caplog.records[-1].exc_info is not None

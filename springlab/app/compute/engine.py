@@ -279,7 +279,7 @@ class Engine(QObject):
             try:
                 value = product.compute(doc, view, _no_progress)
             except Exception as error:
-                log.exception("computing %s failed", product.name)
+                _log_failure(product.name, error)
                 self.failed.emit(product.name, _message(error))
                 return
             self._hand_out(slot, Result(product.name, version, view, value, time.perf_counter() - started,
@@ -308,7 +308,7 @@ class Engine(QObject):
         except CancelledError:
             return
         except Exception as error:  # reported to the GUI, never raised in the worker
-            log.exception("computing %s failed", product.name)
+            _log_failure(product.name, error)
             if not token.cancelled:
                 self._finished.emit(product.name, request, None, _message(error))
             return
@@ -354,6 +354,14 @@ class Engine(QObject):
 def _same(a: Any, b: Any) -> bool:
     """Equal view inputs (plain values: tuples, frozen dataclasses)."""
     return a is b or (type(a) is type(b) and bool(a == b))
+
+
+def _log_failure(name: str, error: Exception) -> None:
+    """A model's refusal in words (``ValueError``) is the panel's to show; anything else is a bug, logged."""
+    if isinstance(error, ValueError):
+        log.info("%s refused: %s", name, error)
+    else:
+        log.error("computing %s failed", name, exc_info=error)
 
 
 def _message(error: Exception) -> str:
