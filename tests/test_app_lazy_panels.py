@@ -111,6 +111,7 @@ def test_a_side_panel_is_built_on_show_with_the_current_theme_and_case(qtbot, wi
     panel = window.docks["resonance"].widget()
     assert isinstance(panel, ResonancePanel) and panel is window.panel("resonance")
     osc = window.state.oscillator
+    qtbot.waitUntil(lambda: panel.analytic.getData()[0] is not None, timeout=5000)  # the engine's closed form
     omegas, amplitude = panel.analytic.getData()
     np.testing.assert_allclose(amplitude, [steady_state_amplitude(dataclasses.replace(osc, omega=w)) for w in omegas])
     assert panel.plot.backgroundBrush().color().name().upper() == DARK.background.upper()
@@ -217,10 +218,9 @@ def test_the_resonance_legend_sits_above_every_curve_at_any_dock_size(qtbot, win
     for width in (340, 600):
         window.resizeDocks([dock], [width], Qt.Orientation.Horizontal)
         settle(qtbot, window)
-        assert item.legend.boundingRect().height() < 0.4 * view.height()  # a plot with room for its legend
-        legend = view.mapSceneToView(item.legend.sceneBoundingRect()).boundingRect()
-        bottom = min(legend.top(), legend.bottom())  # the y axis points up: the legend's lower edge
+        legend = panel.legend.sceneBoundingRect()
+        assert 0 < legend.height() < 0.4 * view.height()  # a plot with room for its legend
+        assert legend.bottom() <= view.sceneBoundingRect().top() + 1, (width, legend)  # above every curve
         drawn = [curve for curve in (panel.analytic, panel.up, panel.down) if curve.xData is not None]
         highest = max(float(np.nanmax(curve.yData)) for curve in drawn if len(curve.yData))
-        assert highest < bottom, (width, highest, legend)
         assert view.viewRange()[1][1] >= highest  # and the peak is on the plot

@@ -188,7 +188,8 @@ def test_the_plots_axes_are_in_radians_for_a_pendulum_and_in_metres_for_a_spring
 
     def labels():
         phase, time = window.phase_plot.getPlotItem(), window.time_plot.getPlotItem()
-        return (phase.getAxis("bottom").labelText, phase.getAxis("left").labelText, time.getAxis("left").labelText)
+        # the titles set, each shown in full or as its symbol and unit, whichever fits its axis
+        return (phase.axis_titles.full("bottom"), phase.axis_titles.full("left"), time.axis_titles.full("left"))
 
     assert labels() == ("Position x [m]", "Velocity v [m/s]", "Position x [m]")
     window.apply_preset(find_preset("Pendulum"))
