@@ -131,6 +131,11 @@ def test_columns_and_units_can_be_named_when_the_header_is_unclear(tmp_path):
     ("", "is empty: expected a header such as 't (s), x (m)'"),
     ("just words\nand more words\n", "has no row of numbers in its first 51 lines"),
     ("t (s),x (m)\n0,1\n1,2\n2,3\n", "a measurement needs at least 8 samples; got 3"),
+    # The first line refused is named, whichever column it is in.
+    ("t (s),x (m)\n0,0.1\n0.1,oops\nlater,0.3\n", "line 3: 'x (m)' holds 'oops'"),
+    ("t (s),x (m)\n0,0.1\nsoon,0.2\n0.2,oops\n", "line 3: 't (s)' holds 'soon'"),
+    # A quoted cell with a line break in it is one cell, refused whole.
+    ('t (s),x (m)\n0,0.1\n0.1,"0.2\n0.3"\n', "line 3: 'x (m)' holds '0.2\\n0.3'"),
 ])
 def test_refusals_name_the_line_and_what_was_expected(tmp_path, text, expected):
     with pytest.raises(RecordingError) as caught:

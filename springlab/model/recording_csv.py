@@ -48,6 +48,13 @@ _RUN_PREFIX = re.compile(r"^\s*(?:run\s*#?\s*\d+|latest|data\s*set\s*\d*)\s*:\s*
 _NAME_AND_UNIT = re.compile(r"^(?P<name>.*?)\s*[(\[]\s*(?P<unit>[^)\]]*?)\s*[)\]]\s*(?P<rest>.*)$")
 _NUMBER = re.compile(r"^[+-]?(\d+([.,]\d*)?|[.,]\d+)([eE][+-]?\d+)?$")
 _MISSING = {"", "nan", "-nan", "+nan", "na", "n/a", "-", "none", "null"}
+_MISSING_PATTERN = r"(?i:[+-]?nan|na|n/a|-|none|null)?"
+#: A line (one cell) that is neither a number nor a missing value: points only, or points and commas.
+_NOT_A_NUMBER = re.compile(rf"^(?!(?:[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?|{_MISSING_PATTERN})$).*$",
+                           re.MULTILINE)
+_NOT_A_NUMBER_COMMA = re.compile(rf"^(?!(?:[+-]?(?:\d+(?:[.,]\d*)?|[.,]\d+)(?:[eE][+-]?\d+)?|{_MISSING_PATTERN})$)"
+                                 r".*$", re.MULTILINE)
+_MISSING_LINE = re.compile(rf"^{_MISSING_PATTERN}$", re.MULTILINE)
 
 
 class RecordingError(ValueError):
@@ -315,24 +322,45 @@ def _factor(column: Column, given: str | None, units: dict[str, float], si: str,
     return units[key], ""
 
 
+def _column_text(cells: list[str], decimal_comma: bool) -> str:
+    """The cells one per line, a missing one as "nan", decimal commas as points; refused lines are kept as is."""
+    text = "\n".join(cells)
+    if decimal_comma:
+        text = text.replace(",", ".")
+    return _MISSING_LINE.sub("nan", text)
+
+
 def _numbers(rows: list[list[str]], first: int, time_column: Column, value_column: Column, decimal_comma: bool,
              name: str) -> tuple[np.ndarray, np.ndarray, int]:
-    times, values, skipped = [], [], 0
-    for line, row in enumerate(rows[first:], start=first + 1):
-        if not any(cell.strip() for cell in row):
-            continue
-        pair = []
-        for column in (time_column, value_column):
-            cell = row[column.index] if column.index < len(row) else ""
-            try:
-                pair.append(_number(cell, decimal_comma))
-            except ValueError:
-                example = "0,125" if decimal_comma else "0.125"
-                raise RecordingError(f"{name}, line {line}: '{column.label}' holds {cell.strip()[:30]!r}; "
-                                     f"expected a number such as {example}") from None
-        if pair[0] is None or pair[1] is None:
-            skipped += 1
-            continue
-        times.append(pair[0])
-        values.append(pair[1])
-    return np.array(times, dtype=float), np.array(values, dtype=float), skipped
+    """The two columns as floats, rows without a number in either dropped (and counted), blank rows ignored.
+
+    Each column is checked by one regular-expression scan over all its
+    cells and converted by numpy in one call, instead of a call per cell;
+    the first line refused is the one named, as a row-by-row reading would.
+    """
+    kept = [(line, row) for line, row in enumerate(rows[first:], start=first + 1) if "".join(row).strip()]
+    pattern = _NOT_A_NUMBER_COMMA if decimal_comma else _NOT_A_NUMBER
+    columns, refusals = [], []
+    for order, column in enumerate((time_column, value_column)):
+        i = column.index
+        # A quoted cell may hold a line break: kept on one line, it is refused whole.
+        cells = [row[i].strip().strip('"').strip().replace("\n", " ") if i < len(row) else "" for _, row in kept]
+        joined = "\n".join(cells)
+        bad = pattern.search(joined)
+        if bad is not None:
+            refusals.append((joined.count("\n", 0, bad.start()), order, column))
+        columns.append(cells)
+    if refusals:
+        k, _, column = min(refusals, key=lambda refusal: refusal[:2])  # the first line refused
+        line, row = kept[k]
+        example = "0,125" if decimal_comma else "0.125"
+        raise RecordingError(f"{name}, line {line}: '{column.label}' holds {row[column.index].strip()[:30]!r}; "
+                             f"expected a number such as {example}")
+    arrays = []
+    for cells in columns:
+        values = np.array(_column_text(cells, decimal_comma).split("\n"), dtype=float) if cells else np.empty(0)
+        values[np.isinf(values)] = np.nan  # past the float range: no number either
+        arrays.append(values)
+    t, values = arrays
+    missing = np.isnan(t) | np.isnan(values)
+    return t[~missing], values[~missing], int(np.count_nonzero(missing))
