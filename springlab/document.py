@@ -14,7 +14,7 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
-from springlab.model import SCHEMES, Oscillator
+from springlab.model import SCHEMES, Measurement, Oscillator
 from springlab.model.run import RunSettings
 
 __all__ = [
@@ -29,12 +29,15 @@ __all__ = [
     "SpectrumSettings",
     "ComparisonSettings",
     "PlaybackSettings",
+    "FitSettings",
     "PanelSettings",
     "ConstantRange",
     "Session",
     "DEFAULT_WORKSPACE",
     "MAX_BASINS_GRID",
     "COMPARISON_DT_RANGE",
+    "MAX_SESSION_SAMPLES",
+    "MAX_FIT_FREE",
 ]
 
 #: The workspace a new window opens in.
@@ -46,6 +49,10 @@ COMPARISON_DT_RANGE = (0.001, 0.5)
 #: Largest magnitude a constant slider's end may have, and the narrowest range it may cover.
 MAX_CONSTANT_RANGE = 1e6
 MIN_CONSTANT_WIDTH = 1e-3  # 1000 slider steps, each one the spin box can show
+#: Most samples of a measurement a session embeds: a phone at 100 Hz for a quarter of an hour.
+MAX_SESSION_SAMPLES = 100_000
+#: Most names a fit may free (every parameter, the state, the offsets and the laws' constants).
+MAX_FIT_FREE = 40
 
 
 def _whole(name: str, value: object, low: int, high: int) -> None:
@@ -211,6 +218,38 @@ class PlaybackSettings:
         _flag("Time cursor", self.time_cursor)
 
 
+def _real(name: str, value: object, *, low: float = -1e12, high: float = 1e12) -> None:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not (
+            math.isfinite(value) and low <= value <= high):
+        raise ValueError(f"{name} must be a finite number from {low:g} to {high:g}; got {value!r}")
+
+
+@dataclass(frozen=True)
+class FitSettings:
+    """The Fit panel: the quantities a fit frees, and how the measurement lines up with the model's run.
+
+    ``x_eq`` is where equilibrium sits in the sensor's coordinates (``None``:
+    read off the recording's tail) and ``t0`` the run's time at the first
+    measured sample: the points are drawn at (t0 + t − t₁, x − x_eq), and a
+    fit that does not free them holds them there. Names the current laws do
+    not have are kept and left out of a fit.
+    """
+
+    free: tuple[str, ...] = ("k", "b", "x0", "v0", "x_eq", "a_offset")
+    x_eq: float | None = None
+    t0: float = 0.0
+
+    def __post_init__(self) -> None:
+        if (not isinstance(self.free, tuple) or len(self.free) > MAX_FIT_FREE
+                or not all(isinstance(n, str) and n.isidentifier() and len(n) <= 40 for n in self.free)
+                or len(set(self.free)) != len(self.free)):
+            raise ValueError(f"The fit's free quantities must be at most {MAX_FIT_FREE} distinct names such as "
+                             f"('k', 'b'); got {self.free!r}")
+        if self.x_eq is not None:
+            _real("The measurement's equilibrium x_eq", self.x_eq)
+        _real("The measurement's start t0", self.t0, low=0.0)
+
+
 @dataclass(frozen=True)
 class PanelSettings:
     """Every side panel's own settings, so a session keeps them."""
@@ -221,6 +260,7 @@ class PanelSettings:
     spectrum: SpectrumSettings = SpectrumSettings()
     comparison: ComparisonSettings = ComparisonSettings()
     playback: PlaybackSettings = PlaybackSettings()
+    fit: FitSettings = FitSettings()
 
 
 @dataclass(frozen=True)
@@ -251,6 +291,18 @@ class Session:
     preset: str | None = None
     panels: PanelSettings = PanelSettings()
     constant_ranges: tuple[ConstantRange, ...] = ()
+    #: A recorded motion shown beside the model and fitted in the Fit panel, embedded in the file.
+    measurement: Measurement | None = None
+
+    def __post_init__(self) -> None:
+        if self.measurement is not None:
+            if not isinstance(self.measurement, Measurement):
+                raise ValueError(f"The measurement must be a Measurement; got {type(self.measurement).__name__}")
+            if len(self.measurement) > MAX_SESSION_SAMPLES:
+                name = self.measurement.source.partition(": ")[0] or "The measurement"
+                raise ValueError(f"{name} holds "
+                                 f"{len(self.measurement):,} samples; a session keeps at most "
+                                 f"{MAX_SESSION_SAMPLES:,}: export a shorter stretch or at a lower rate")
 
     def replace(self, **fields: object) -> Session:
         return dataclasses.replace(self, **fields)

@@ -15,16 +15,21 @@ import dataclasses
 import json
 import math
 import os
+import uuid
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 import springlab
 from springlab.document import (
+    MAX_SESSION_SAMPLES,
     BasinsSettings,
     ComparisonSettings,
     ConstantRange,
     Display,
+    FitSettings,
     OrbitSettings,
     PanelSettings,
     PhaseOptions,
@@ -36,7 +41,7 @@ from springlab.document import (
     SpectrumSettings,
     ViewRecord,
 )
-from springlab.model import SCHEMES, Oscillator
+from springlab.model import SCHEMES, Measurement, Oscillator, RecordingError
 from springlab.model.formula import check_constant_name
 from springlab.model.oscillator import MAX_CONSTANTS
 from springlab.model.run import RunSettings
@@ -66,14 +71,17 @@ __all__ = [
 #: The value of the document's ``format`` key: says what the file is.
 FORMAT = "springlab-session"
 #: The format version this code writes; it reads exactly the versions in ``KNOWN_VERSIONS``.
-VERSION = 2
-#: Version 1 lacks the panels' settings, the constants' slider ranges and the workspace: they take defaults.
-KNOWN_VERSIONS = (1, 2)
+VERSION = 3
+#: Version 1 lacks the panels' settings, the constants' slider ranges and the workspace; version 2 the
+#: measurement and the Fit panel's settings: they take defaults.
+KNOWN_VERSIONS = (1, 2, 3)
 #: File name ending of a session.
 SUFFIX = ".springlab.json"
-#: Largest file loaded. 200 seeds take about 30 kB, so 1 MB is generous and a
+#: Largest measurement embedded: its two arrays of up to ``MAX_SESSION_SAMPLES`` numbers, 25 bytes each.
+MAX_MEASUREMENT_BYTES = 2 * MAX_SESSION_SAMPLES * 25
+#: Largest file loaded. 200 seeds take about 30 kB, so 1 MB is generous for the rest, and a
 #: mistaken or hostile file (a data dump, a disk image) is refused before it is read.
-MAX_FILE_BYTES = 1_000_000
+MAX_FILE_BYTES = 1_000_000 + MAX_MEASUREMENT_BYTES
 #: Longest string field (a preset name, a law formula).
 MAX_TEXT = 500
 #: Largest magnitude accepted for a view limit: beyond it pyqtgraph's ticks break down.
@@ -139,7 +147,14 @@ def to_dict(session: Session) -> dict[str, Any]:
         "display": dataclasses.asdict(session.display),
         "panels": {f.name: _plain_panel(getattr(session.panels, f.name)) for f in dataclasses.fields(PanelSettings)},
         "constant_ranges": {entry.name: [entry.low, entry.high] for entry in session.constant_ranges},
+        **({"measurement": _measurement_dict(session.measurement)} if session.measurement is not None else {}),
     }
+
+
+def _measurement_dict(measurement: Measurement) -> dict[str, Any]:
+    """The recording as it was read: its times and values (SI) as arrays, where it came from, what was assumed."""
+    return {"quantity": measurement.quantity, "t": measurement.t.tolist(), "values": measurement.values.tolist(),
+            "source": measurement.source, "notes": list(measurement.notes), "skipped": measurement.skipped}
 
 
 def _plain_panel(settings: object) -> dict[str, Any]:
@@ -154,8 +169,22 @@ def _plain(value: object) -> object:
 
 
 def dumps(session: Session) -> str:
-    """Session as indented UTF-8-safe JSON text; floats written exactly (shortest round-trip repr)."""
-    return json.dumps(to_dict(session), indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+    """Session as indented UTF-8-safe JSON text; floats written exactly (shortest round-trip repr).
+
+    A measurement's arrays go on one line each: indented, every sample would take a line of its own.
+    """
+    document = to_dict(session)
+    arrays = {}
+    if "measurement" in document:
+        for key in ("t", "values"):
+            mark = f"springlab-array-{uuid.uuid4().hex}"
+            arrays[json.dumps(mark)] = json.dumps(document["measurement"][key], separators=(",", ":"),
+                                                  allow_nan=False)
+            document["measurement"][key] = mark
+    text = json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+    for mark, array in arrays.items():
+        text = text.replace(mark, array, 1)
+    return text
 
 
 # -- reading: value checks ------------------------------------------------------
@@ -443,7 +472,8 @@ def _display(value: object, path: str, limits: SessionLimits) -> Display:
 
 #: The settings class of each panel in the file's ``panels`` object.
 _PANEL_TYPES = {"poincare": PoincareSettings, "basins": BasinsSettings, "orbit": OrbitSettings,
-                "spectrum": SpectrumSettings, "comparison": ComparisonSettings, "playback": PlaybackSettings}
+                "spectrum": SpectrumSettings, "comparison": ComparisonSettings, "playback": PlaybackSettings,
+                "fit": FitSettings}
 
 
 def _panel_value(value: object, default: object, where: str) -> object:
@@ -491,6 +521,44 @@ def _constant_ranges(value: object, path: str, oscillator: Oscillator) -> tuple[
     return tuple(ranges)
 
 
+def _samples(value: object, path: str) -> np.ndarray:
+    """A list of finite numbers, at most ``MAX_SESSION_SAMPLES``, as a float array."""
+    if not isinstance(value, list):
+        raise SessionError(path, f"must be a list of numbers, got {_shown(value)}")
+    if len(value) > MAX_SESSION_SAMPLES:
+        raise SessionError(path, f"may hold at most {MAX_SESSION_SAMPLES:,} samples, got {len(value):,}")
+    for index, item in enumerate(value):
+        if isinstance(item, bool) or not isinstance(item, int | float) or (
+                isinstance(item, float) and not math.isfinite(item)):
+            raise SessionError(f"{path}[{index}]", f"must be a finite number, got {_shown(item)}")
+    try:
+        array = np.array(value, dtype=float)
+    except OverflowError:  # an integer past the float range
+        index = next(i for i, item in enumerate(value) if isinstance(item, int) and abs(item) > 1e308)
+        raise SessionError(f"{path}[{index}]", f"must be a finite number, got {_shown(value[index])}") from None
+    too_large = np.flatnonzero(np.abs(array) > MAX_MAGNITUDE)
+    if too_large.size:
+        raise SessionError(f"{path}[{too_large[0]}]", f"must be from -{_LIMIT} to {_LIMIT}, got "
+                                                      f"{_shown(value[too_large[0]])}")
+    return array
+
+
+def _measurement(value: object, path: str) -> Measurement:
+    obj = _object(value, path, ("quantity", "t", "values"), ("source", "notes", "skipped"))
+    quantity = _text(obj["quantity"], f"{path}.quantity", ("x", "a"))
+    t = _samples(obj["t"], f"{path}.t")
+    values = _samples(obj["values"], f"{path}.values")
+    notes = obj.get("notes", [])
+    if not isinstance(notes, list) or len(notes) > 64:
+        raise SessionError(f"{path}.notes", f"must be a short list of texts, got {_shown(notes)}")
+    try:
+        return Measurement(t, **{quantity: values}, source=_text(obj.get("source", ""), f"{path}.source"),
+                           notes=tuple(_text(note, f"{path}.notes[{i}]") for i, note in enumerate(notes)),
+                           skipped=_integer(obj.get("skipped", 0), f"{path}.skipped", 0, 10**9))
+    except RecordingError as error:
+        raise SessionError(path, str(error)) from None
+
+
 def from_dict(document: object, limits: SessionLimits) -> Session:
     """Validate a parsed JSON value completely and return the ``Session`` it describes."""
     if not isinstance(document, dict):
@@ -502,7 +570,8 @@ def from_dict(document: object, limits: SessionLimits) -> Session:
         raise SessionError("format", f"must be {json.dumps(FORMAT)} (this is not a SpringLab session), "
                                      f"got {_shown(document['format'])}")
     top = _object(document, "", ("format", "version", "oscillator", "run"),
-                  ("app_version", "preset", "seeds", "view", "phase_plane", "display", "panels", "constant_ranges"))
+                  ("app_version", "preset", "seeds", "view", "phase_plane", "display", "panels", "constant_ranges",
+                   "measurement"))
     version = top["version"]
     if isinstance(version, bool) or not isinstance(version, int) or version not in KNOWN_VERSIONS:
         known = " or ".join(str(v) for v in KNOWN_VERSIONS)
@@ -523,7 +592,12 @@ def from_dict(document: object, limits: SessionLimits) -> Session:
     display = _display(top.get("display", {}), "display", limits)
     panels = _panels(top.get("panels", {}), "panels")
     constant_ranges = _constant_ranges(top.get("constant_ranges", {}), "constant_ranges", oscillator)
-    return Session(oscillator, run, seeds, time_view, phase_view, phase, display, preset, panels, constant_ranges)
+    measurement = _measurement(top["measurement"], "measurement") if "measurement" in top else None
+    try:
+        return Session(oscillator, run, seeds, time_view, phase_view, phase, display, preset, panels,
+                       constant_ranges, measurement)
+    except ValueError as error:
+        raise SessionError("measurement", str(error)) from None
 
 
 # -- reading: bytes and files ---------------------------------------------------------

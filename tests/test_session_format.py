@@ -104,7 +104,7 @@ def test_a_file_larger_than_the_cap_is_refused_before_reading(tmp_path):
     path = tmp_path / "huge.springlab.json"
     seeds = ",".join('{"x0": 0.0, "v0": 0.0}' for _ in range(MAX_FILE_BYTES // 20))
     path.write_text('{"format": "springlab-session", "version": 1, "seeds": [' + seeds + "]}")
-    with pytest.raises(SessionError, match="may be at most 1,000,000"):
+    with pytest.raises(SessionError, match=f"may be at most {MAX_FILE_BYTES:,}"):
         read_session(path, APP_LIMITS)
 
 

@@ -20,6 +20,7 @@ from springlab.app.files import session_io
 from springlab.app.files.session_file import capture
 from springlab.app.state.presets import DEFAULT_PRESET, find_preset
 from springlab.pg_setup import configure_pyqtgraph
+from springlab.session import VERSION
 
 CORPUS = Path(__file__).parent / "data" / "broken_sessions"
 EXPECTED: dict[str, str] = json.loads((CORPUS / "expected.json").read_text("utf-8"))
@@ -113,7 +114,7 @@ def test_save_then_open_reproduces_the_session_exactly(qtbot, window, tmp_path):
     path = tmp_path / "demo.springlab.json"
     assert window.sessions.save_to(path)
     document = json.loads(path.read_text("utf-8"))
-    assert document["version"] == 2 and len(document["seeds"]) == 3
+    assert document["version"] == VERSION and len(document["seeds"]) == 3
 
     other = make_window(qtbot)
     assert other.sessions.open_path(path)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .recording_csv import RecordingError, read_table
+from .recording_csv import RecordingError, Table, read_table
 
 __all__ = ["Measurement", "RecordingError", "MAX_RECORDING_SAMPLES", "MIN_RECORDING_SAMPLES"]
 
@@ -112,7 +112,11 @@ class Measurement:
         ``RecordingError`` naming the line and what was expected.
         """
         table = read_table(path, time=time, value=value, time_unit=time_unit, value_unit=value_unit)
-        name = os.path.basename(os.fspath(path))
+        return cls.from_table(table, os.path.basename(os.fspath(path)))
+
+    @classmethod
+    def from_table(cls, table: Table, name: str) -> Measurement:
+        """The measurement of a table ``read_table`` read from the file ``name``; ``RecordingError`` names it."""
         source = f"{name}: '{table.time_label}' and '{table.value_label}'"
         try:
             return cls(table.t, **{table.quantity: table.values}, source=source, notes=table.notes,

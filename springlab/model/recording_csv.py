@@ -24,7 +24,7 @@ import numpy as np
 
 from ..regular_files import open_regular
 
-__all__ = ["RecordingError", "Table", "read_table", "parse_table", "MAX_CSV_BYTES", "TIME_UNITS",
+__all__ = ["RecordingError", "HeaderError", "Table", "read_table", "parse_table", "MAX_CSV_BYTES", "TIME_UNITS",
            "POSITION_UNITS", "ACCELERATION_UNITS"]
 
 #: Largest file read: a phone's accelerometer at 500 Hz for half an hour, with a few columns.
@@ -61,6 +61,17 @@ class RecordingError(ValueError):
     """A recording that cannot be read; ``str()`` is the whole sentence for the user."""
 
 
+class HeaderError(RecordingError):
+    """The header does not say which columns or units to read; naming them (``time``, ``value``, units) may.
+
+    ``columns`` are the header's labels, in order, for a choice by index.
+    """
+
+    def __init__(self, message: str, columns: tuple[str, ...] = ()) -> None:
+        super().__init__(message)
+        self.columns = columns
+
+
 @dataclass(frozen=True)
 class Column:
     """One header cell: its position, the name and unit it declares, and what it is taken to record."""
@@ -79,6 +90,10 @@ class Table:
     ``time_label`` and ``value_label`` are the header cells read; ``skipped``
     counts rows without a number in either column; ``notes`` says what was
     assumed (a unit not given, which of several columns was taken).
+    ``columns`` are all the header's labels, ``time_index`` and
+    ``value_index`` the two read, ``units`` theirs as read (``None``: not
+    given); ``unclear`` names what the header left to a guess ("time unit",
+    "value unit", "time column", "value column").
     """
 
     t: np.ndarray
@@ -88,6 +103,11 @@ class Table:
     value_label: str
     skipped: int
     notes: tuple[str, ...]
+    columns: tuple[str, ...] = ()
+    time_index: int = 0
+    value_index: int = 1
+    unclear: tuple[str, ...] = ()
+    units: tuple[str | None, str | None] = (None, None)
 
 
 def _column(index: int, label: str) -> Column:
@@ -201,17 +221,30 @@ def parse_table(text: str, *, name: str = "the table", time: str | int | None = 
                              "separated by commas, semicolons or tabs")
     header_rows = [row for row in rows[:first_data] if any(c.strip() for c in row)]
     columns = _header(header_rows, len(rows[first_data]))
-    time_column, value_column, notes = _choose(columns, rows, first_data, decimal_comma, time, value, name)
-    t_factor, t_note = _factor(time_column, time_unit, TIME_UNITS, "s", name)
-    units = ACCELERATION_UNITS if value_column.kind == "a" else POSITION_UNITS
-    v_factor, v_note = _factor(value_column, value_unit, units, "m/s^2" if value_column.kind == "a" else "m", name)
+    try:
+        time_column, value_column, notes = _choose(columns, rows, first_data, decimal_comma, time, value, name)
+        if value_unit is not None:  # a unit given says what the column records
+            kind = "a" if value_unit.replace(" ", "").lower() in ACCELERATION_UNITS else "x"
+            value_column = Column(value_column.index, value_column.label, value_column.name, value_column.unit, kind)
+        t_factor, t_note = _factor(time_column, time_unit, TIME_UNITS, "s", name)
+        units = ACCELERATION_UNITS if value_column.kind == "a" else POSITION_UNITS
+        v_factor, v_note = _factor(value_column, value_unit, units, "m/s^2" if value_column.kind == "a" else "m",
+                                   name)
+    except HeaderError as error:
+        raise HeaderError(str(error), tuple(c.label for c in columns)) from None
     notes += [note for note in (t_note, v_note) if note]
+    guessed = {"time unit": time_unit is None and time_column.unit is None,
+               "value unit": value_unit is None and value_column.unit is None,
+               "time column": time is None and (not time_column.name or sum(c.kind == "t" for c in columns) > 1),
+               "value column": value is None and not value_column.name}
     t, values, skipped = _numbers(rows, first_data, time_column, value_column, decimal_comma, name)
     if len(t) < 2:
         raise RecordingError(f"{name} has {len(t)} row{'s' if len(t) != 1 else ''} with numbers in both "
                              f"'{time_column.label}' and '{value_column.label}'; a motion needs many more")
     return Table(t * t_factor, values * v_factor, value_column.kind or "x", time_column.label, value_column.label,
-                 skipped, tuple(notes))
+                 skipped, tuple(notes), tuple(c.label for c in columns), time_column.index, value_column.index,
+                 tuple(what for what, unsure in guessed.items() if unsure),
+                 (time_unit or time_column.unit, value_unit or value_column.unit))
 
 
 def _header(header_rows: list[list[str]], width: int) -> list[Column]:
@@ -233,13 +266,13 @@ def _pick(columns: list[Column], wanted: str | int, role: str, name: str) -> Col
     if isinstance(wanted, int) and not isinstance(wanted, bool):
         if 0 <= wanted < len(columns):
             return columns[wanted]
-        raise RecordingError(f"{name} has {len(columns)} columns; the {role} column {wanted} is not one "
+        raise HeaderError(f"{name} has {len(columns)} columns; the {role} column {wanted} is not one "
                              f"(0 to {len(columns) - 1})")
     for column in columns:
         if column.label == wanted or column.name == str(wanted).strip().lower():
             return column
     labels = ", ".join(repr(c.label) for c in columns)
-    raise RecordingError(f"{name} has no column {wanted!r} for {role}; its columns are {labels}")
+    raise HeaderError(f"{name} has no column {wanted!r} for {role}; its columns are {labels}")
 
 
 def _spread(rows: list[list[str]], first: int, column: Column, decimal_comma: bool) -> float:
@@ -269,7 +302,7 @@ def _choose(columns: list[Column], rows: list[list[str]], first: int, decimal_co
     if time_column is None and not times:
         if any(c.name for c in columns):
             labels = ", ".join(repr(c.label) for c in columns)
-            raise RecordingError(f"{name}, line {first}: no column of the header is the time; expected one "
+            raise HeaderError(f"{name}, line {first}: no column of the header is the time; expected one "
                                  f"named like 't (s)' or 'Time (s)', got {labels}")
         time_column = columns[0]
         notes.append(f"the header names no columns: read '{time_column.label}' as the time")
@@ -305,7 +338,7 @@ def _motion(columns: list[Column], rows: list[list[str]], first: int, decimal_co
         notes.append(f"the header does not say which column is the motion: read '{unnamed[0].label}' as x")
         return Column(unnamed[0].index, unnamed[0].label, unnamed[0].name, unnamed[0].unit, "x")
     labels = ", ".join(repr(c.label) for c in columns)
-    raise RecordingError(f"{name}, line {first}: no column records the motion; expected a position such as "
+    raise HeaderError(f"{name}, line {first}: no column records the motion; expected a position such as "
                          f"'x (m)', 'Position (m)' or 'y (cm)', or an acceleration such as "
                          f"'Acceleration x (m/s^2)'; got {labels}")
 
@@ -317,7 +350,7 @@ def _factor(column: Column, given: str | None, units: dict[str, float], si: str,
     key = unit if unit in units else unit.lower()
     if key not in units:
         allowed = ", ".join(units)
-        raise RecordingError(f"{name}: the unit {unit!r} of '{column.label}' is not one SpringLab reads; "
+        raise HeaderError(f"{name}: the unit {unit!r} of '{column.label}' is not one SpringLab reads; "
                              f"expected one of {allowed}")
     return units[key], ""
 

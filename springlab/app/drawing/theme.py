@@ -13,7 +13,9 @@ published colour is too close to the background, the main curve or another
 seed. In every theme each seed colour is at least ΔE*ab 20 (CIE76) from every
 other seed colour, the main curve, the equilibrium markers (the foreground)
 and the background, and stays at least ΔE 10 from the others under simulated
-protanopia, deuteranopia and tritanopia (Machado et al. 2009).
+protanopia, deuteranopia and tritanopia (Machado et al. 2009). A recorded
+measurement is drawn in a magenta of its own, no seed's family, at least
+ΔE 40 from every colour above in its theme.
 """
 
 from __future__ import annotations
@@ -59,6 +61,8 @@ class Theme:
     seed_colours: tuple[str, ...]
     banner: str
     window: WindowColours
+    #: The points of a recorded measurement and the fit drawn through them.
+    measurement: str = "#CC00CC"
 
     def __post_init__(self) -> None:
         if len(self.seed_colours) != len(SEED_FAMILIES):
@@ -101,6 +105,7 @@ DARK = Theme(
         tooltip_base="#2A2F35", tooltip_text="#E8E8E8", disabled_text="#7D838A", link="#77AADD",
         placeholder="#8E949B",
     ),
+    measurement="#FF40FF",  # lightened for the dark background
 )
 
 # A projector in a lit room washes out dark backgrounds and pale colours, so the projector theme

@@ -225,6 +225,21 @@ class SimulationState:
         self._store(self._session.replace(constant_ranges=(*kept, entry)))
         return True
 
+    def set_measurement(self, measurement: object) -> bool:
+        """Show a recorded motion beside the model (``None``: none), lined up afresh; not an undo step.
+
+        Refused in words (a session keeps at most ``MAX_SESSION_SAMPLES``), the state as it was.
+        """
+        panels = self._session.panels
+        fit = dataclasses.replace(panels.fit, x_eq=None, t0=0.0)
+        try:
+            after = self._session.replace(measurement=measurement, panels=dataclasses.replace(panels, fit=fit))
+        except (TypeError, ValueError) as error:
+            self.rejected.emit(str(error))
+            return False
+        self._store(after)
+        return True
+
     def set(self, path: str, value: object) -> bool:
         """Set the field at a dotted path (what a widget bound by name writes); returns whether accepted."""
         section, _, name = path.rpartition(".")

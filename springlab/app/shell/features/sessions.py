@@ -36,7 +36,7 @@ from springlab.regular_files import NotRegularFileError, check_regular
 from springlab.session import SUFFIX, Session, SessionError, dumps
 
 #: The state's fields whose change is unsaved work.
-UNSAVED_FIELDS = frozenset({"oscillator", "run", "seeds", "phase"})
+UNSAVED_FIELDS = frozenset({"oscillator", "run", "seeds", "phase", "measurement"})
 
 __all__ = ["SessionController", "install", "AUTOSAVE_MS"]
 
