@@ -226,8 +226,9 @@ def _real(name: str, value: object, *, low: float = -1e12, high: float = 1e12) -
 
 @dataclass(frozen=True)
 class FitSettings:
-    """The Fit panel: the quantities a fit frees, and how the measurement lines up with the model's run.
+    """The Fit panel: the quantities a fit frees, its scheme, and how the measurement lines up with the run.
 
+    ``scheme`` integrates the model during a fit (one of ``SCHEMES``).
     ``x_eq`` is where equilibrium sits in the sensor's coordinates (``None``:
     read off the recording's tail) and ``t0`` the run's time at the first
     measured sample: the points are drawn at (t0 + t − t₁, x − x_eq), and a
@@ -236,6 +237,7 @@ class FitSettings:
     """
 
     free: tuple[str, ...] = ("k", "b", "x0", "v0", "x_eq", "a_offset")
+    scheme: str = "rk4"
     x_eq: float | None = None
     t0: float = 0.0
 
@@ -245,6 +247,8 @@ class FitSettings:
                 or len(set(self.free)) != len(self.free)):
             raise ValueError(f"The fit's free quantities must be at most {MAX_FIT_FREE} distinct names such as "
                              f"('k', 'b'); got {self.free!r}")
+        if self.scheme not in SCHEMES:
+            raise ValueError(f"The fit's scheme must be one of {', '.join(SCHEMES)}; got {self.scheme!r}")
         if self.x_eq is not None:
             _real("The measurement's equilibrium x_eq", self.x_eq)
         _real("The measurement's start t0", self.t0, low=0.0)

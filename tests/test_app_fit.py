@@ -20,9 +20,9 @@ from PySide6.QtWidgets import QApplication
 from test_app_themes import delta_e
 
 from springlab.app import MainWindow
+from springlab.app.compute import fitting as fitting_module
 from springlab.app.drawing.theme import THEMES
 from springlab.app.files import session_file
-from springlab.app.views import fit_panel as fit_panel_module
 from springlab.app.views.measurement_dialog import ColumnsDialog
 from springlab.model.work import CancelledError, checkpoint
 
@@ -155,7 +155,7 @@ def test_a_fit_of_the_sample_in_the_panel_recovers_its_parameters_within_errors(
         assert abs(result.values[name] - true) <= 2 * result.stderr[name], name
     rows = panel.table.row_texts()
     assert rows[0][0] == "k" and " ± " in rows[0][1] and rows[0][2] == "N/m"
-    residual_t, residuals = panel.plot.points.getData()
+    residual_t, residuals = panel.points.getData()
     assert float(residual_t[0]) == 0.0 and float(residual_t[-1]) == pytest.approx(14.97, abs=0.01)
     assert len(residuals) == 584 and float(np.sqrt(np.mean(residuals ** 2))) == pytest.approx(5e-4, rel=0.2)
     assert panel.apply_button.isEnabled() and "residual rms" in panel.status.text()
@@ -187,12 +187,13 @@ def test_cancel_stops_the_fit_inside_the_model_and_delivers_nothing(qtbot, windo
             stopped.set()
             raise
 
-    monkeypatch.setattr(fit_panel_module, "fit", slow_fit)
+    monkeypatch.setattr(fitting_module, "fit", slow_fit)
     assert window.features["fit"].import_path(SAMPLE)
     panel = window.panel("fit")
     before = window.state.session
     panel.row.compute.click()
-    assert running.wait(10) and panel.row.busy and panel.row.cancel.isVisible()
+    qtbot.waitUntil(running.is_set, timeout=10_000)  # the engine starts it at its next turn
+    assert panel.row.busy and panel.row.cancel.isVisible()
     panel.row.cancel.click()
     assert stopped.wait(10)
     qtbot.wait(50)
@@ -233,6 +234,7 @@ def test_a_session_keeps_the_measurement_and_the_fit_settings(qtbot, window, tmp
     qtbot.addWidget(other)
     other.sessions.show_error = lambda title, text: pytest.fail(text)
     assert other.sessions.open_path(path)
+    settle(qtbot, other)
     assert len(other.state.session.measurement) == 584
     assert other.features["fit"].layer.time_points.isVisible()
     assert not other.panel("fit").boxes["x_eq"].isChecked()

@@ -7,7 +7,9 @@ recording's tail), ``t0`` the run's time at the first sample. A recording
 holds no velocity and differences of noisy positions are mostly noise, so v
 is a Savitzky-Golay derivative (a cubic fitted over a sliding window of
 about a quarter of a period, ``scipy.signal.savgol_filter``) on a uniform
-grid laid over the recording, read back at the measured times.
+grid laid over the recording, read back at the measured times. The
+``measured`` product is those points for the state's measurement and
+alignment (``panels.fit.x_eq`` and ``t0``): a few milliseconds, inline.
 """
 
 from __future__ import annotations
@@ -17,10 +19,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from springlab.app.compute.products import Progress, product
+from springlab.app.state.value import Session
 from springlab.model import Measurement
 from springlab.model.fit_guess import read_recording
 
-__all__ = ["MeasuredPoints", "measured_points", "smoothed_velocity", "WINDOW_PER_PERIOD", "POLYORDER"]
+__all__ = ["MeasuredPoints", "measured", "measured_points", "smoothed_velocity", "WINDOW_PER_PERIOD", "POLYORDER"]
 
 #: The derivative's window, as a fraction of the recording's period.
 WINDOW_PER_PERIOD = 1 / 4
@@ -64,3 +68,10 @@ def measured_points(measurement: Measurement, x_eq: float | None, t0: float) -> 
     x = measurement.x - offset
     v = smoothed_velocity(measurement.t, measurement.x, period)
     return MeasuredPoints(t0 + (measurement.t - measurement.t[0]), x, v, float(offset))
+
+
+@product(reads=("measurement", "panels.fit.x_eq", "panels.fit.t0"))
+def measured(doc: Session, view, progress: Progress) -> MeasuredPoints | None:
+    """The state's measurement as the plots draw it; ``None`` without one or for an accelerometer's."""
+    settings = doc.panels.fit
+    return None if doc.measurement is None else measured_points(doc.measurement, settings.x_eq, settings.t0)

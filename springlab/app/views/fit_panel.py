@@ -2,105 +2,116 @@
 
 A check box per quantity the fit may free (m, k, b, A, ω, the laws'
 constants, x₀, v₀, the recording's equilibrium x_eq or, for an
-accelerometer, its zero a₀, and the start t₀); which are ticked is the
-state's ``panels.fit.free``. Fit runs ``springlab.model.fit`` in the
-background (``ComputeJob``: progress, Cancel, the newest job wins), so the
-window never waits for it. The result is a table of values with standard
-errors, the residuals against the run's time, and Apply, which sets the
-sliders and the start in one undo step. A fit the data cannot decide is
-refused in the panel's words and changes nothing.
+accelerometer, its zero a₀, and the start t₀) and the scheme the fit
+integrates with; both are the state's ``panels.fit``. Fit asks the engine
+for its ``model_fit`` product once: it runs in the engine's pool with
+progress and Cancel, so the window never waits for it. The result is a
+table of values with standard errors, the residuals against the run's time
+(the plot follows x(t)'s time axis), and Apply, which sets the sliders and
+the start in one undo step. A fit the data cannot decide is refused in the
+panel's words and changes nothing.
 """
 
 from __future__ import annotations
 
+import numpy as np
+import pyqtgraph as pg
 from PySide6.QtCore import Signal
-from PySide6.QtWidgets import QCheckBox, QGridLayout, QLabel, QPushButton, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QCheckBox, QComboBox, QGridLayout, QHBoxLayout, QLabel, QPushButton, QWidget
 
+from springlab.app.compute.engine import Engine
+from springlab.app.compute.fitting import free_names
+from springlab.app.compute.products import Result
+from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.fit_apply import apply_fit
-from springlab.app.state.simulation import SimulationState
-from springlab.app.views.compute_job import ComputeJob
-from springlab.app.views.compute_row import ComputeRow, error_text
-from springlab.app.views.fit_results import FitTable, ResidualPlot, symbol_of, unit_of
-from springlab.model import Fit, Measurement, fit
+from springlab.app.views.binding import autoconnect
+from springlab.app.views.compute_row import error_text
+from springlab.app.views.fit_results import FitTable, symbol_of, unit_of
+from springlab.app.views.side_panel import SidePanel
+from springlab.model import SCHEMES, Fit, Measurement
 from springlab.model.fit_checks import fittable_names
 from springlab.model.fit_model import QUANTITIES
 
-__all__ = ["FitPanel", "NO_MEASUREMENT"]
+__all__ = ["FitPanel", "NO_MEASUREMENT", "BINDINGS"]
 
 NO_MEASUREMENT = ("No measurement yet: File ▸ Import measurement… or drop a CSV file on the window "
                   "(a motion sensor's, a phone's or Tracker's export).")
 #: Check boxes per row of the free-quantity grid.
 BOXES_PER_ROW = 5
+#: The panel's controls bound to the state by name (the check boxes write ``panels.fit.free`` together).
+BINDINGS = {"fit_scheme": "panels.fit.scheme"}
 
 
-class FitPanel(QWidget):
-    """Free quantities, Fit / progress / Cancel, the values ± errors, the residuals and Apply."""
+class FitPanel(SidePanel):
+    """Free quantities and scheme, Fit / progress / Cancel, the values ± errors, the residuals and Apply."""
 
     #: The newest fit (or ``None`` once it no longer belongs to the measurement shown).
     fitted = Signal(object)
 
-    def __init__(self, state: SimulationState, theme: Theme, parent: QWidget | None = None) -> None:
-        super().__init__(parent)
-        self.setObjectName("fit_panel")
-        self._state = state
-        self.theme = theme
+    def __init__(self, engine: Engine, theme: Theme, parent: QWidget | None = None) -> None:
+        super().__init__(engine, theme, "fit", ("Time t [s]", "Residual [m]"),
+                         "Residuals: the measurement minus the fitted model, against x(t)'s time. Noise "
+                         "scatters evenly about zero; a pattern means the model lacks something.", parent)
         self.result: Fit | None = None
         self._fitted_measurement: Measurement | None = None
         self.boxes: dict[str, QCheckBox] = {}
+        self.points = Scatter(size=3, pen=None)
+        self.points.setObjectName("fit_residual_points")
+        self.plot.addItem(self.points)
+        self.zero = pg.InfiniteLine(pos=0.0, angle=0, movable=False)
+        self.plot.addItem(self.zero)
 
         self.source = QLabel(self)
         self.source.setObjectName("fit_source")
         self.source.setWordWrap(True)
         self.free_grid = QGridLayout()
-        self.row = ComputeRow("fit", "Fit", "Fit the model to the measurement (it runs in the background)", self)
-        self.job = ComputeJob("fit", self.row, self, start=self.start, done=self._done, failed=self._failed,
-                              cancelled=self._cancelled)
-        self.status = QLabel(self)
-        self.status.setObjectName("fit_status")
-        self.status.setWordWrap(True)
+        self.scheme = QComboBox(self)
+        self.scheme.setObjectName("fit_scheme")
+        self.scheme.setToolTip("The scheme that integrates the model during the fit")
+        for name, scheme in SCHEMES.items():
+            self.scheme.addItem(scheme.label, name)
+        self.product = self.subscribe("model_fit", self._done, self._failed)
+        self.compute_row(self.product, "Fit", "Fit the model to the measurement (it runs in the background)",
+                         self.start, self._cancelled)
         self.table = FitTable(self)
-        self.plot = ResidualPlot(theme, self)
         self.apply_button = QPushButton("Apply", self)
         self.apply_button.setObjectName("fit_apply")
         self.apply_button.setToolTip("Set the sliders and the start to the fitted values (one undo step)")
         self.apply_button.setEnabled(False)
         self.apply_button.clicked.connect(self.apply)
 
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.addWidget(self.source)
-        free_label = QLabel("Free (fitted); the others are held:", self)
-        layout.addWidget(free_label)
-        layout.addLayout(self.free_grid)
-        layout.addWidget(self.row)
-        layout.addWidget(self.status)
-        layout.addWidget(self.table, 1)
-        layout.addWidget(self.plot, 1)
-        layout.addWidget(self.apply_button)
+        scheme_row = QHBoxLayout()
+        scheme_row.addWidget(QLabel("Free (ticked) quantities are fitted; scheme", self))
+        scheme_row.addWidget(self.scheme)
+        scheme_row.addStretch(1)
+        self.body.insertWidget(0, self.source)
+        self.body.insertLayout(1, scheme_row)
+        self.body.insertLayout(2, self.free_grid)
+        self.body.insertWidget(3, self.row)
+        self.body.insertWidget(4, self.status)
+        self.body.insertWidget(5, self.table, 1)  # the table shares the height with the residuals below
+        self.body.addWidget(self.apply_button)
 
-        state.edited.connect(self._state_edited)
+        self.bindings = autoconnect(self, self._state, BINDINGS)
+        self._state.edited.connect(self._state_edited)
+        self.set_theme(theme)
         self._show_measurement()
 
     # -- look ---------------------------------------------------------------
-    def set_theme(self, theme: Theme) -> None:
-        self.theme = theme
-        self.plot.set_theme(theme)
-
-    def shutdown(self) -> None:
-        self.job.shutdown()
+    def restyle(self) -> None:
+        self.points.setBrush(pg.mkBrush(self.theme.measurement))
+        self.zero.setPen(pg.mkPen(self.theme.foreground, width=1))
 
     # -- the free quantities -------------------------------------------------------
     def names(self) -> tuple[str, ...]:
         """The quantities a fit of the current oscillator to the current measurement may free, in order."""
         measurement = self._state.session.measurement
-        quantity = measurement.quantity if measurement is not None else "x"
-        return fittable_names(self._state.oscillator, quantity)
+        return fittable_names(self._state.oscillator, measurement.quantity if measurement is not None else "x")
 
     def free(self) -> tuple[str, ...]:
         """The ticked quantities that this oscillator and measurement have."""
-        chosen = self._state.session.panels.fit.free
-        return tuple(name for name in self.names() if name in chosen)
+        return free_names(self._state.session)
 
     def _fill_boxes(self) -> None:
         names = self.names()
@@ -141,7 +152,8 @@ class FitPanel(QWidget):
         measurement = self._state.session.measurement
         self._fill_boxes()
         if measurement is not self._fitted_measurement:
-            self.job.runner.cancel()
+            if self.product.pending:
+                self.product.cancel()
             self.row.set_busy(False)
             self._show_result(None)
         if measurement is None:
@@ -156,32 +168,27 @@ class FitPanel(QWidget):
                             "cannot all be found.")
 
     # -- fitting ------------------------------------------------------------------
-    def start(self) -> None:
-        """Fit the model to the measurement in the background; refused in words when there is nothing to fit."""
-        measurement = self._state.session.measurement
-        if measurement is None:
+    def start(self) -> bool:
+        """Fit the model to the measurement in the background; False (said in the status) with nothing to fit."""
+        if self._state.session.measurement is None:
             self.status.setText(f"Not fitted: {NO_MEASUREMENT}")
-            return
-        settings = self._state.session.panels.fit
+            return False
         free = self.free()
-        osc = self._state.oscillator
-        x_eq = settings.x_eq if "x_eq" not in free and measurement.quantity == "x" else None
-        t0 = settings.t0 if "t0" not in free else 0.0
         self.status.setText(f"Fitting {', '.join(symbol_of(n) for n in free) or 'nothing'}…")
-        self.job.submit(lambda: fit(osc, measurement, free, x_eq=x_eq, t0=t0), key=measurement)
+        self.engine.compute_once("model_fit")
+        return True
 
-    def cancel(self) -> None:
-        self.job.cancel()
-
-    def _done(self, measurement: Measurement, result: Fit) -> None:
-        if measurement is not self._state.session.measurement:
+    def _done(self, result: Result) -> None:
+        measurement = self._state.session.measurement
+        fitted: Fit = result.value
+        if measurement is None or len(fitted.residuals) != len(measurement):
             return  # the fit of a measurement since replaced
         self._fitted_measurement = measurement
-        self._show_result(result)
+        self._show_result(fitted)
         unit = "m" if measurement.quantity == "x" else "m/s²"
-        converged = "" if result.converged else f" {result.message}."
-        self.status.setText(f"Fitted: residual rms {result.residual_rms:.3g} {unit} over {len(measurement):,} "
-                            f"samples ({result.evaluations} runs of the model).{converged} Apply sets the sliders.")
+        converged = "" if fitted.converged else f" {fitted.message}."
+        self.status.setText(f"Fitted: residual rms {fitted.residual_rms:.3g} {unit} over {len(measurement):,} "
+                            f"samples ({fitted.evaluations} runs of the model).{converged} Apply sets the sliders.")
 
     def _failed(self, message: str) -> None:
         self.status.setText(f"Not fitted: {error_text(message)}")
@@ -201,11 +208,16 @@ class FitPanel(QWidget):
     def _show_residuals(self) -> None:
         """The residuals at the times the points are drawn (the run's t0 at the first sample, then on)."""
         measurement = self._state.session.measurement
+        unit = "m" if measurement is None or measurement.quantity == "x" else "m/s²"
+        self.plot.getPlotItem().setLabel("left", f"Residual [{unit}]")
         if self.result is None or measurement is None:
-            self.plot.show_residuals(None, None)
+            self.points.setData([], [])
             return
         t = self._state.session.panels.fit.t0 + (measurement.t - measurement.t[0])
-        self.plot.show_residuals(t, self.result.residuals, "m" if measurement.quantity == "x" else "m/s²")
+        residuals = self.result.residuals
+        self.points.setData(t, residuals)
+        spread = float(np.max(np.abs(residuals))) * 1.1 or 1.0
+        self.plot.getPlotItem().getViewBox().setYRange(-spread, spread, padding=0)
 
     def apply(self) -> bool:
         """Set the sliders and the start to the fit (one undo step); False when there is none or it is refused."""

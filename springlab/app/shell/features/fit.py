@@ -4,7 +4,8 @@ File ▸ Import measurement… or a file dropped on the window reads a sensor's
 CSV (``springlab.model.recording_csv``); when its header leaves the columns
 or units to a guess, a small dialog asks. The measurement goes into the
 state (``SimulationState.set_measurement``), so a session saves it; its
-points are drawn over x(t) and in the phase plane (``MeasurementLayer``).
+points (the engine's ``measured`` product) are drawn over x(t) and in the
+phase plane (``MeasurementLayer``), with the Fit panel's newest fit.
 A file that cannot be read is refused in words, and the state is left as
 it was. A session file dropped on the window is opened as File ▸ Open would.
 The dialogs are callables (``ask_path``, ``ask_columns``, ``show_error``)
@@ -19,10 +20,11 @@ from pathlib import Path
 from PySide6.QtCore import QEvent, QObject
 from PySide6.QtWidgets import QFileDialog, QMessageBox
 
-from springlab.app.compute.measured_motion import measured_points
+from springlab.app.compute.products import Result
 from springlab.app.shell.declared import Action, Panel
 from springlab.app.views.measurement_dialog import ColumnChoice, ask_columns
 from springlab.app.views.measurement_layer import MeasurementLayer
+from springlab.app.views.subscription import Subscription
 from springlab.model import Fit, Measurement
 from springlab.model.recording_csv import HeaderError, RecordingError, Table, read_table
 from springlab.session import SUFFIX
@@ -48,10 +50,11 @@ class FitController(QObject):
         self.ask_columns = lambda name, columns, reason, guess: ask_columns(name, columns, reason, guess, window)
         self.show_error = lambda title, text: QMessageBox.warning(window, title, text)
         window.theme_changed.connect(self.layer.set_theme)
-        self.state.edited.connect(self._state_edited)
+        self.points = Subscription(window.engine, "measured", self)
+        self.points.ready.connect(self._points_ready)
+        self.points.want()  # cheap and inline: None while there is no measurement
         window.setAcceptDrops(True)
         window.installEventFilter(self)
-        self._draw()
 
     # -- importing ------------------------------------------------------------------
     def import_dialog(self) -> bool:
@@ -133,24 +136,20 @@ class FitController(QObject):
         return False
 
     # -- drawing ---------------------------------------------------------------------
-    def _state_edited(self, fields: frozenset[str]) -> None:
-        if fields & {"measurement", "panels"}:
-            self._draw()
+    def _points_ready(self, result: Result) -> None:
+        measurement = self.state.session.measurement
+        note = ("an accelerometer's recording: its fit and residuals are in the Fit panel"
+                if measurement is not None and result.value is None else "")
+        self.layer.show(result.value, note)
+        self._draw_fit()
 
     def show_fit(self, result: Fit | None) -> None:
-        """The Fit panel's newest fit, drawn through the points until Apply makes it the model's."""
+        """The Fit panel's newest fit, drawn through the points (dashed) over x(t)."""
         self.result = result
-        self._draw()
+        self._draw_fit()
 
-    def _draw(self) -> None:
-        session = self.state.session
-        measurement, settings = session.measurement, session.panels.fit
-        if measurement is None:
-            self.layer.show(None)
-            return
-        points = measured_points(measurement, settings.x_eq, settings.t0)
-        self.layer.show(points, "" if points is not None else
-                        "an accelerometer's recording: its fit and residuals are in the Fit panel")
+    def _draw_fit(self) -> None:
+        points = self.layer.points
         if points is not None and self.result is not None and len(self.result.solution.x) == len(points.t):
             self.layer.show_fit((points.t, self.result.solution.x - points.x_eq))
         else:
@@ -171,7 +170,7 @@ def _dropped_file(event) -> str | None:
 def _build(window):
     from springlab.app.views.fit_panel import FitPanel
 
-    panel = FitPanel(window.state, window.theme, window)
+    panel = FitPanel(window.engine, window.theme, window)
     panel.plot.setXLink(window.time_plot)  # the residuals under x(t)'s time axis
     controller = window.features["fit"]
     panel.fitted.connect(controller.show_fit)
