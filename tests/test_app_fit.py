@@ -77,6 +77,7 @@ def test_import_by_the_file_menu_draws_the_points_on_both_plots(qtbot, window):
     assert np.max(np.abs(v)) == pytest.approx(0.05 * 6.285, rel=0.05)  # the Savitzky-Golay velocity
     assert window.docks["fit"].isVisible()
     assert "584 positions" in window.panel("fit").source.text()
+    assert not controller.strip.shown  # no fit yet: x(t) keeps its whole height
     assert window.sessions.dirty
 
 
@@ -158,6 +159,9 @@ def test_a_fit_of_the_sample_in_the_panel_recovers_its_parameters_within_errors(
     residual_t, residuals = panel.points.getData()
     assert float(residual_t[0]) == 0.0 and float(residual_t[-1]) == pytest.approx(14.97, abs=0.01)
     assert len(residuals) == 584 and float(np.sqrt(np.mean(residuals ** 2))) == pytest.approx(5e-4, rel=0.2)
+    strip = window.features["fit"].strip  # the same residuals under x(t), on its time axis
+    assert strip.shown and strip.item.getViewBox().linkedView(0) is window.time_plot.getPlotItem().getViewBox()
+    np.testing.assert_array_equal(strip.points.getData()[1], residuals)
     assert panel.apply_button.isEnabled() and "residual rms" in panel.status.text()
     assert window.features["fit"].layer.fit_curve.isVisible()
 

@@ -27,7 +27,7 @@ from springlab.app.drawing.theme import Theme
 from springlab.app.state.fit_apply import apply_fit
 from springlab.app.views.binding import autoconnect
 from springlab.app.views.compute_row import error_text
-from springlab.app.views.fit_results import FitTable, symbol_of, unit_of
+from springlab.app.views.fit_results import FitTable, symbol_of
 from springlab.app.views.side_panel import SidePanel
 from springlab.model import SCHEMES, Fit, Measurement
 from springlab.model.fit_checks import fittable_names
@@ -81,16 +81,18 @@ class FitPanel(SidePanel):
         self.apply_button.setEnabled(False)
         self.apply_button.clicked.connect(self.apply)
 
+        ticked = QLabel("Tick the quantities to fit; the others are held:", self)
+        ticked.setWordWrap(True)
         scheme_row = QHBoxLayout()
-        scheme_row.addWidget(QLabel("Free (ticked) quantities are fitted; scheme", self))
+        scheme_row.addWidget(QLabel("Scheme", self))
         scheme_row.addWidget(self.scheme)
         scheme_row.addStretch(1)
-        self.body.insertWidget(0, self.source)
-        self.body.insertLayout(1, scheme_row)
-        self.body.insertLayout(2, self.free_grid)
-        self.body.insertWidget(3, self.row)
-        self.body.insertWidget(4, self.status)
-        self.body.insertWidget(5, self.table, 1)  # the table shares the height with the residuals below
+        for index, part in enumerate((self.source, ticked, self.free_grid, scheme_row, self.row, self.status)):
+            if isinstance(part, QWidget):
+                self.body.insertWidget(index, part)
+            else:
+                self.body.insertLayout(index, part)
+        self.body.insertWidget(6, self.table)
         self.body.addWidget(self.apply_button)
 
         self.bindings = autoconnect(self, self._state, BINDINGS)
@@ -162,8 +164,9 @@ class FitPanel(SidePanel):
             return
         what = "positions" if measurement.quantity == "x" else "accelerations"
         skipped = f", {measurement.skipped:,} rows without numbers skipped" if measurement.skipped else ""
-        self.source.setText(f"{measurement.source}: {len(measurement):,} {what} over {measurement.duration:.3g} s"
-                            f"{skipped}.")
+        name = measurement.source.partition(": ")[0] or "The measurement"
+        self.source.setText(f"{name}: {len(measurement):,} {what} over {measurement.duration:.3g} s{skipped}.")
+        self.source.setToolTip(measurement.source)
         self.status.setText("Tick what to fit, then press Fit. Weigh the mass: from free motion m, k and b "
                             "cannot all be found.")
 
@@ -187,8 +190,8 @@ class FitPanel(SidePanel):
         self._show_result(fitted)
         unit = "m" if measurement.quantity == "x" else "m/s²"
         converged = "" if fitted.converged else f" {fitted.message}."
-        self.status.setText(f"Fitted: residual rms {fitted.residual_rms:.3g} {unit} over {len(measurement):,} "
-                            f"samples ({fitted.evaluations} runs of the model).{converged} Apply sets the sliders.")
+        self.status.setText(f"Fitted: residual rms {fitted.residual_rms:.3g} {unit} ({fitted.evaluations} runs "
+                            f"of the model).{converged} Apply sets the sliders.")
 
     def _failed(self, message: str) -> None:
         self.status.setText(f"Not fitted: {error_text(message)}")
@@ -217,7 +220,7 @@ class FitPanel(SidePanel):
         residuals = self.result.residuals
         self.points.setData(t, residuals)
         spread = float(np.max(np.abs(residuals))) * 1.1 or 1.0
-        self.plot.getPlotItem().getViewBox().setYRange(-spread, spread, padding=0)
+        self.plot.getPlotItem().getViewBox().setRange(xRange=(float(t[0]), float(t[-1])), yRange=(-spread, spread))
 
     def apply(self) -> bool:
         """Set the sliders and the start to the fit (one undo step); False when there is none or it is refused."""
@@ -228,7 +231,6 @@ class FitPanel(SidePanel):
             self.status.setText("Not applied: the fitted values are outside what the sliders take; "
                                 "see the message above the plots.")
             return False
-        names = ", ".join(f"{symbol_of(n)} = {self.result.values[n]:.4g} {unit_of(n)}".rstrip()
-                          for n in self.result.free)
-        self.status.setText(f"Applied: {names}. Edit ▸ Undo takes it back.")
+        names = ", ".join(symbol_of(n) for n in self.result.free)
+        self.status.setText(f"Applied {names} to the sliders and the start. Edit ▸ Undo takes it back.")
         return True

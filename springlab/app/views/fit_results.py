@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 import re
 
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QTableWidget, QTableWidgetItem, QWidget
 
 from springlab.model import Fit
@@ -41,6 +42,10 @@ def plus_minus(value: float, error: float) -> str:
     return f"{value:.{digits}f} ± {error:.{digits}f}"
 
 
+#: Rows the table is tall enough for without scrolling.
+MAX_ROWS_SHOWN = 5
+
+
 class FitTable(QTableWidget):
     """One row per free quantity: its symbol, value ± standard error and unit."""
 
@@ -48,17 +53,24 @@ class FitTable(QTableWidget):
         super().__init__(0, 3, parent)
         self.setObjectName("fit_results")
         self.setHorizontalHeaderLabels(["", "value ± error", "unit"])
+        self.horizontalHeader().setVisible(False)  # the rows say what they are: room for one more
         self.verticalHeader().setVisible(False)
+        self.verticalHeader().setDefaultSectionSize(self.fontMetrics().height() + 6)
+        self.setWordWrap(False)
+        self.setTextElideMode(Qt.TextElideMode.ElideNone)
         self.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
         self.setSelectionMode(QAbstractItemView.SelectionMode.NoSelection)
         header = self.horizontalHeader()
         header.setSectionResizeMode(0, QHeaderView.ResizeMode.ResizeToContents)
-        header.setSectionResizeMode(1, QHeaderView.ResizeMode.Stretch)
-        header.setSectionResizeMode(2, QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(1, QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(2, QHeaderView.ResizeMode.Stretch)
         self.setToolTip("The fitted quantities with their standard errors (from the Jacobian at the solution)")
 
     def show_fit(self, result: Fit | None) -> None:
-        self.setRowCount(0 if result is None else len(result.free))
+        rows = 0 if result is None else len(result.free)
+        self.setRowCount(rows)
+        shown = min(max(rows, 1), MAX_ROWS_SHOWN)  # more rows scroll
+        self.setMinimumHeight(shown * self.verticalHeader().defaultSectionSize() + 2 * self.frameWidth())
         if result is None:
             return
         for row, name in enumerate(result.free):

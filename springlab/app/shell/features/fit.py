@@ -24,6 +24,7 @@ from springlab.app.compute.products import Result
 from springlab.app.shell.declared import Action, Panel
 from springlab.app.views.measurement_dialog import ColumnChoice, ask_columns
 from springlab.app.views.measurement_layer import MeasurementLayer
+from springlab.app.views.residual_strip import ResidualStrip
 from springlab.app.views.subscription import Subscription
 from springlab.model import Fit, Measurement
 from springlab.model.recording_csv import HeaderError, RecordingError, Table, read_table
@@ -49,7 +50,9 @@ class FitController(QObject):
         self.ask_path = self._dialog_path
         self.ask_columns = lambda name, columns, reason, guess: ask_columns(name, columns, reason, guess, window)
         self.show_error = lambda title, text: QMessageBox.warning(window, title, text)
-        window.theme_changed.connect(self.layer.set_theme)
+        self.strip = ResidualStrip(window.time_plot, window.theme)
+        for follower in (self.layer, self.strip):
+            window.theme_changed.connect(follower.set_theme)
         self.points = Subscription(window.engine, "measured", self)
         self.points.ready.connect(self._points_ready)
         self.points.want()  # cheap and inline: None while there is no measurement
@@ -144,16 +147,21 @@ class FitController(QObject):
         self._draw_fit()
 
     def show_fit(self, result: Fit | None) -> None:
-        """The Fit panel's newest fit, drawn through the points (dashed) over x(t)."""
+        """The Fit panel's newest fit: dashed through the points over x(t), its residuals in a strip below."""
         self.result = result
         self._draw_fit()
 
     def _draw_fit(self) -> None:
-        points = self.layer.points
-        if points is not None and self.result is not None and len(self.result.solution.x) == len(points.t):
-            self.layer.show_fit((points.t, self.result.solution.x - points.x_eq))
-        else:
+        """The fitted curve through the points and the residuals under x(t), at the times the points are drawn."""
+        points, result = self.layer.points, self.result
+        measurement = self.state.session.measurement
+        if result is None or measurement is None or len(result.residuals) != len(measurement):
             self.layer.show_fit(None)
+            self.strip.show(None, None)
+            return
+        t = self.state.session.panels.fit.t0 + (measurement.t - measurement.t[0])
+        self.strip.show(t, result.residuals, "m" if measurement.quantity == "x" else "m/s²")
+        self.layer.show_fit((points.t, result.solution.x - points.x_eq) if points is not None else None)
 
 
 def _dropped_file(event) -> str | None:
@@ -171,7 +179,6 @@ def _build(window):
     from springlab.app.views.fit_panel import FitPanel
 
     panel = FitPanel(window.engine, window.theme, window)
-    panel.plot.setXLink(window.time_plot)  # the residuals under x(t)'s time axis
     controller = window.features["fit"]
     panel.fitted.connect(controller.show_fit)
     return panel
