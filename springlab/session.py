@@ -574,7 +574,8 @@ def from_dict(document: object, limits: SessionLimits) -> Session:
                    "measurement"))
     version = top["version"]
     if isinstance(version, bool) or not isinstance(version, int) or version not in KNOWN_VERSIONS:
-        known = " or ".join(str(v) for v in KNOWN_VERSIONS)
+        *earlier, last = (str(v) for v in KNOWN_VERSIONS)
+        known = f"{', '.join(earlier)} or {last}" if earlier else last
         newer = " (written by a newer SpringLab?)" if isinstance(version, int) and version > VERSION else ""
         raise SessionError("version", f"must be {known}{newer}, got {_shown(version)}")
     if "app_version" in top:

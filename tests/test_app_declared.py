@@ -127,7 +127,7 @@ def test_an_action_asking_for_something_unknown_is_refused_in_words():
 
 def test_menus_read_in_order(window):
     names = [a.objectName() for a in window.menus["file"].actions() if a.objectName()]
-    assert names == ["action_new", "action_open", "action_save", "action_save_as", "action_export_image",
-                     "action_export_csv", "action_record_animation", "action_quit"]
+    assert names == ["action_new", "action_open", "action_save", "action_save_as", "action_import_measurement",
+                     "action_export_image", "action_export_csv", "action_record_animation", "action_quit"]
     help_names = [a.objectName() for a in window.menus["help"].actions()]
     assert help_names[:2] == ["action_guide", "action_about"]

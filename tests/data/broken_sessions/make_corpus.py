@@ -48,7 +48,7 @@ EXPECTED = {
     "not_a_session.springlab.json": "format: is missing",
     "wrong_format.springlab.json": "format: must be \"springlab-session\"",
     "unknown_version.springlab.json": "version: must be 1",
-    "version_string.springlab.json": "version: must be 1 or 2, got \"1\"",
+    "version_string.springlab.json": "version: must be 1, 2 or 3, got \"1\"",
     "mass_string.springlab.json": "oscillator.m: must be a finite number, got \"heavy\"",
     "negative_mass.springlab.json": "oscillator.m: must be a finite real number greater than 0",
     "unknown_field.springlab.json": "oscillator.mass: is not a field of oscillator",

@@ -505,7 +505,8 @@ def _fill_recent(menu: QMenu, controller: SessionController) -> None:
     clear.triggered.connect(lambda: controller.settings.remove(session_io.RECENT_KEY))
 
 
-_FIRST = ("export_image", "quit")  # the session commands come first in File, above the exports and Quit
+#: The session commands come first in File, above Import measurement, the exports and Quit.
+_FIRST = ("import_measurement", "export_image", "quit")
 
 ACTIONS = (
     Action("new", "&New session", lambda sessions: sessions.new_session(), "file", QKeySequence.StandardKey.New,
