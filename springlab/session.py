@@ -151,12 +151,6 @@ def to_dict(session: Session) -> dict[str, Any]:
     }
 
 
-def _measurement_dict(measurement: Measurement) -> dict[str, Any]:
-    """The recording as it was read: its times and values (SI) as arrays, where it came from, what was assumed."""
-    return {"quantity": measurement.quantity, "t": measurement.t.tolist(), "values": measurement.values.tolist(),
-            "source": measurement.source, "notes": list(measurement.notes), "skipped": measurement.skipped}
-
-
 def _plain_panel(settings: object) -> dict[str, Any]:
     """A panel's settings as JSON has them: pairs and tuples become lists."""
     return {name: list(value) if isinstance(value, tuple) else value
@@ -169,22 +163,8 @@ def _plain(value: object) -> object:
 
 
 def dumps(session: Session) -> str:
-    """Session as indented UTF-8-safe JSON text; floats written exactly (shortest round-trip repr).
-
-    A measurement's arrays go on one line each: indented, every sample would take a line of its own.
-    """
-    document = to_dict(session)
-    arrays = {}
-    if "measurement" in document:
-        for key in ("t", "values"):
-            mark = f"springlab-array-{uuid.uuid4().hex}"
-            arrays[json.dumps(mark)] = json.dumps(document["measurement"][key], separators=(",", ":"),
-                                                  allow_nan=False)
-            document["measurement"][key] = mark
-    text = json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
-    for mark, array in arrays.items():
-        text = text.replace(mark, array, 1)
-    return text
+    """Session as indented UTF-8-safe JSON text; floats written exactly (shortest round-trip repr)."""
+    return _measurement_arrays_on_one_line(to_dict(session))
 
 
 # -- reading: value checks ------------------------------------------------------
@@ -519,6 +499,28 @@ def _constant_ranges(value: object, path: str, oscillator: Oscillator) -> tuple[
         except ValueError as error:
             raise SessionError(_join(path, name), str(error)) from None
     return tuple(ranges)
+
+
+# -- the embedded measurement (version 3) -----------------------------------------
+def _measurement_dict(measurement: Measurement) -> dict[str, Any]:
+    """The recording as it was read: its times and values (SI) as arrays, where it came from, what was assumed."""
+    return {"quantity": measurement.quantity, "t": measurement.t.tolist(), "values": measurement.values.tolist(),
+            "source": measurement.source, "notes": list(measurement.notes), "skipped": measurement.skipped}
+
+
+def _measurement_arrays_on_one_line(document: dict[str, Any]) -> str:
+    """``document`` as indented JSON, a measurement's arrays one line each (else a line per sample)."""
+    arrays = {}
+    if "measurement" in document:
+        for key in ("t", "values"):
+            mark = f"springlab-array-{uuid.uuid4().hex}"
+            arrays[json.dumps(mark)] = json.dumps(document["measurement"][key], separators=(",", ":"),
+                                                  allow_nan=False)
+            document["measurement"][key] = mark
+    text = json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+    for mark, array in arrays.items():
+        text = text.replace(mark, array, 1)
+    return text
 
 
 def _samples(value: object, path: str) -> np.ndarray:
