@@ -9,14 +9,15 @@ are replaced by plain functions, so nothing modal waits.
 from __future__ import annotations
 
 import threading
+import warnings
 from importlib.resources import files
 
 import numpy as np
 import pytest
 from gui import settle
-from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
+from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt, QUrl
 from PySide6.QtGui import QDragEnterEvent, QDropEvent
-from PySide6.QtWidgets import QApplication
+from PySide6.QtWidgets import QApplication, QDoubleSpinBox
 from test_app_themes import delta_e
 
 from springlab.app import MainWindow
@@ -81,17 +82,34 @@ def test_import_by_the_file_menu_draws_the_points_on_both_plots(qtbot, window):
     assert window.sessions.dirty
 
 
-def test_import_by_dropping_a_file_on_the_window(qtbot, window):
+def drop_on(window, path) -> bool:
+    """Drag ``path`` over the window and drop it, as a file manager does; whether the drag was accepted."""
     mime = QMimeData()
-    mime.setUrls([QUrl.fromLocalFile(SAMPLE)])
-    enter = QDragEnterEvent(QPointF(200, 200).toPoint(), Qt.DropAction.CopyAction, mime,
-                            Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier)
+    mime.setUrls([QUrl.fromLocalFile(str(path))])
+    with warnings.catch_warnings():  # PySide6 marks the only constructor Qt has as deprecated
+        warnings.simplefilter("ignore", DeprecationWarning)
+        enter = QDragEnterEvent(QPoint(200, 200), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton,
+                                Qt.KeyboardModifier.NoModifier)
     QApplication.sendEvent(window, enter)
-    assert enter.isAccepted()
     drop = QDropEvent(QPointF(200, 200), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton,
                       Qt.KeyboardModifier.NoModifier)
     QApplication.sendEvent(window, drop)
+    return enter.isAccepted()
+
+
+def test_import_by_dropping_a_file_on_the_window(qtbot, window):
+    assert drop_on(window, SAMPLE)
     assert window.state.session.measurement is not None
+    assert len(window.state.session.measurement) == 584
+
+
+def test_a_session_file_dropped_on_the_window_is_opened(qtbot, window, tmp_path):
+    assert window.features["fit"].import_path(SAMPLE)
+    path = tmp_path / "lab.springlab.json"
+    assert window.sessions.save_to(path)
+    window.state.set_measurement(None)
+    window.sessions.maybe_discard = lambda: True  # the question of unsaved work, answered
+    assert drop_on(window, path)
     assert len(window.state.session.measurement) == 584
 
 
@@ -211,14 +229,15 @@ def test_apply_sets_the_sliders_as_one_undo_step(qtbot, window):
     state = window.state
     before = (state.oscillator, state.run)
     steps = state.history.index()
-    assert panel.apply()
+    panel.apply_button.click()
     result = panel.result
     assert state.oscillator.k == result.values["k"] and state.oscillator.b == result.values["b"]
     assert (state.run.x0, state.run.v0) == (result.x0, result.v0)
     assert state.session.panels.fit.x_eq == result.x_eq
     assert window.panel("fit").boxes["k"].isChecked()
+    assert window.parameter_panel.findChild(QDoubleSpinBox, "param_k").value() == pytest.approx(7.9, abs=0.01)
     assert state.history.index() == steps + 1 and "k" in state.history.undo_text()
-    state.history.undo()
+    window.action("undo").trigger()
     assert (state.oscillator, state.run) == before
 
 
