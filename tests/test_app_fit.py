@@ -173,7 +173,7 @@ def test_a_fit_of_the_sample_in_the_panel_recovers_its_parameters_within_errors(
     for name, true in TRUE.items():
         assert abs(result.values[name] - true) <= 2 * result.stderr[name], name
     rows = panel.table.row_texts()
-    assert rows[0][0] == "k" and " ± " in rows[0][1] and rows[0][2] == "N/m"
+    assert rows[0][0] == "k" and " ± " in rows[0][1] and rows[0][1].endswith(" N/m")
     residual_t, residuals = panel.points.getData()
     assert float(residual_t[0]) == 0.0 and float(residual_t[-1]) == pytest.approx(14.97, abs=0.01)
     assert len(residuals) == 584 and float(np.sqrt(np.mean(residuals ** 2))) == pytest.approx(5e-4, rel=0.2)
@@ -267,4 +267,5 @@ def test_a_session_keeps_the_measurement_and_the_fit_settings(qtbot, window, tmp
 def test_the_measurement_has_a_colour_of_its_own_in_every_theme(name):
     theme = THEMES[name]
     others = [*theme.seed_colours, theme.main_curve, theme.foreground, theme.background]
-    assert delta_e([theme.measurement], others).min() >= 20.0
+    assert delta_e([theme.measurement], others).min() >= 40.0
+    assert len({t.measurement for t in THEMES.values()}) == len(THEMES)  # each theme its own

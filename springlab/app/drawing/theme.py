@@ -14,8 +14,8 @@ seed. In every theme each seed colour is at least ΔE*ab 20 (CIE76) from every
 other seed colour, the main curve, the equilibrium markers (the foreground)
 and the background, and stays at least ΔE 10 from the others under simulated
 protanopia, deuteranopia and tritanopia (Machado et al. 2009). A recorded
-measurement is drawn in a magenta of its own, no seed's family, at least
-ΔE 40 from every colour above in its theme.
+measurement is drawn in a magenta of its own, no seed's family, a
+different one in each theme, at least ΔE 40 from every colour above in it.
 """
 
 from __future__ import annotations
@@ -61,8 +61,8 @@ class Theme:
     seed_colours: tuple[str, ...]
     banner: str
     window: WindowColours
-    #: The points of a recorded measurement and the fit drawn through them.
-    measurement: str = "#CC00CC"
+    #: The points of a recorded measurement, the fit drawn through them and its residuals.
+    measurement: str
 
     def __post_init__(self) -> None:
         if len(self.seed_colours) != len(SEED_FAMILIES):
@@ -86,6 +86,7 @@ LIGHT = Theme(
         tooltip_base="#FFFFF0", tooltip_text="#202020", disabled_text="#8C8C8C", link="#0072B2",
         placeholder="#6E6E6E",
     ),
+    measurement="#CC00CC",
 )
 
 DARK = Theme(
@@ -127,6 +128,7 @@ PROJECTOR = Theme(
         tooltip_base="#FFFFFF", tooltip_text="#000000", disabled_text="#5E5E5E", link="#004488",
         placeholder="#5E5E5E",
     ),
+    measurement="#B800B8",  # darker for the projector's white: over 5:1 against it
 )
 
 THEMES: dict[str, Theme] = {LIGHT.name: LIGHT, DARK.name: DARK, PROJECTOR.name: PROJECTOR}

@@ -47,23 +47,23 @@ MAX_ROWS_SHOWN = 5
 
 
 class FitTable(QTableWidget):
-    """One row per free quantity: its symbol, value ± standard error and unit."""
+    """One row per free quantity: its symbol, then its value ± standard error and unit."""
 
     def __init__(self, parent: QWidget | None = None) -> None:
-        super().__init__(0, 3, parent)
+        super().__init__(0, 2, parent)
         self.setObjectName("fit_results")
-        self.setHorizontalHeaderLabels(["", "value ± error", "unit"])
+        self.setHorizontalHeaderLabels(["", "value ± error"])
         self.horizontalHeader().setVisible(False)  # the rows say what they are: room for one more
         self.verticalHeader().setVisible(False)
         self.verticalHeader().setDefaultSectionSize(self.fontMetrics().height() + 6)
         self.setWordWrap(False)
         self.setTextElideMode(Qt.TextElideMode.ElideNone)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAsNeeded)
         self.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
         self.setSelectionMode(QAbstractItemView.SelectionMode.NoSelection)
         header = self.horizontalHeader()
         header.setSectionResizeMode(0, QHeaderView.ResizeMode.ResizeToContents)
-        header.setSectionResizeMode(1, QHeaderView.ResizeMode.ResizeToContents)
-        header.setSectionResizeMode(2, QHeaderView.ResizeMode.Stretch)
+        header.setStretchLastSection(True)
         self.setToolTip("The fitted quantities with their standard errors (from the Jacobian at the solution)")
 
     def show_fit(self, result: Fit | None) -> None:
@@ -74,12 +74,12 @@ class FitTable(QTableWidget):
         if result is None:
             return
         for row, name in enumerate(result.free):
-            for column, text in enumerate((symbol_of(name), plus_minus(result.values[name], result.stderr[name]),
-                                           unit_of(name))):
+            value = f"{plus_minus(result.values[name], result.stderr[name])} {unit_of(name)}".rstrip()
+            for column, text in enumerate((symbol_of(name), value)):
                 item = QTableWidgetItem(text)
                 item.setToolTip(QUANTITIES.get(name, f"{name}, a constant of the laws"))
                 self.setItem(row, column, item)
 
-    def row_texts(self) -> list[tuple[str, str, str]]:
+    def row_texts(self) -> list[tuple[str, str]]:
         """What the table shows, row by row (for tests and exports)."""
-        return [tuple(self.item(row, column).text() for column in range(3)) for row in range(self.rowCount())]
+        return [(self.item(row, 0).text(), self.item(row, 1).text()) for row in range(self.rowCount())]
