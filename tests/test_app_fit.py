@@ -113,6 +113,19 @@ def test_a_session_file_dropped_on_the_window_is_opened(qtbot, window, tmp_path)
     assert len(window.state.session.measurement) == 584
 
 
+def test_a_phone_accelerometer_draws_no_points_and_offers_its_zero(qtbot, window, tmp_path):
+    t = np.linspace(0.0, 10.0, 400)
+    a = 9.81 - 1.8 * np.cos(6.0 * t) * np.exp(-0.1 * t)
+    rows = "\n".join(f"{ti:.4f},{ai:.5f}" for ti, ai in zip(t, a, strict=True))
+    assert window.features["fit"].import_path(write(tmp_path, '"Time (s)","Acceleration x (m/s^2)"\n' + rows))
+    settle(qtbot, window)
+    assert window.state.session.measurement.quantity == "a"
+    assert not window.features["fit"].layer.time_points.isVisible()
+    panel = window.panel("fit")
+    assert "400 accelerations" in panel.source.text() and "No positions to draw" in panel.source.text()
+    assert "a_offset" in panel.boxes and "x_eq" not in panel.boxes and panel.boxes["a_offset"].isChecked()
+
+
 def test_an_unclear_header_asks_for_columns_and_units(qtbot, window, tmp_path):
     t = np.linspace(0.0, 4000.0, 81)  # ms
     rows = "\n".join(f"{a:g},{5 * np.cos(a / 300):.5f},{0.1 * a:g}" for a in t)

@@ -165,7 +165,10 @@ class FitPanel(SidePanel):
         what = "positions" if measurement.quantity == "x" else "accelerations"
         skipped = f", {measurement.skipped:,} rows without numbers skipped" if measurement.skipped else ""
         name = measurement.source.partition(": ")[0] or "The measurement"
-        self.source.setText(f"{name}: {len(measurement):,} {what} over {measurement.duration:.3g} s{skipped}.")
+        drawn = "" if measurement.quantity == "x" else (" No positions to draw over x(t): the fit and its "
+                                                        "residuals are here.")
+        self.source.setText(f"{name}: {len(measurement):,} {what} over {measurement.duration:.3g} s{skipped}."
+                            f"{drawn}")
         self.source.setToolTip(measurement.source)
         self.status.setText("Tick what to fit, then press Fit. Weigh the mass: from free motion m, k and b "
                             "cannot all be found.")

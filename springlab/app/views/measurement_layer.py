@@ -4,7 +4,7 @@ The points are the recording lined up with the model's run
 (``compute.measured_motion``), in the theme's measurement colour, which no
 seed uses; the fitted motion is a dashed line of the same colour over x(t)
 until Apply makes it the model's own. An accelerometer's recording has no x
-to draw: the layer then draws nothing and says so (``note``).
+to draw: the layer then draws nothing (the Fit panel says so).
 """
 
 from __future__ import annotations
@@ -41,7 +41,6 @@ class MeasurementLayer:
         time_plot.addItem(self.fit_curve)
         phase_plot.addItem(self.phase_points)
         self.points: MeasuredPoints | None = None
-        self.note = ""
         self.set_theme(theme)
 
     def set_theme(self, theme: Theme) -> None:
@@ -50,10 +49,9 @@ class MeasurementLayer:
         self.phase_points.setBrush(brush)
         self.fit_curve.setPen(pg.mkPen(theme.measurement, width=1.5, style=Qt.PenStyle.DashLine))
 
-    def show(self, points: MeasuredPoints | None, note: str = "") -> None:
-        """Draw ``points`` (``None``: no measurement, or none with an x to draw, as ``note`` says)."""
+    def show(self, points: MeasuredPoints | None) -> None:
+        """Draw ``points`` (``None``: no measurement, or an accelerometer's, with no x to draw)."""
         self.points = points
-        self.note = note
         for item in (self.time_points, self.phase_points):
             item.setVisible(points is not None)
         if points is None:

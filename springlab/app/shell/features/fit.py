@@ -140,10 +140,7 @@ class FitController(QObject):
 
     # -- drawing ---------------------------------------------------------------------
     def _points_ready(self, result: Result) -> None:
-        measurement = self.state.session.measurement
-        note = ("an accelerometer's recording: its fit and residuals are in the Fit panel"
-                if measurement is not None and result.value is None else "")
-        self.layer.show(result.value, note)
+        self.layer.show(result.value)
         self._draw_fit()
 
     def show_fit(self, result: Fit | None) -> None:
