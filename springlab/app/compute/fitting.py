@@ -10,12 +10,12 @@ progress bar and stop the fit on Cancel or when a newer request replaces it.
 
 from __future__ import annotations
 
-from springlab.app.compute.products import Progress, product
+from springlab.app.compute.products import Progress, Result, product
 from springlab.app.state.value import Session
-from springlab.model import Fit, fit
+from springlab.model import Fit, Measurement, fit
 from springlab.model.fit_checks import fittable_names
 
-__all__ = ["model_fit", "free_names", "fit_session"]
+__all__ = ["model_fit", "free_names", "fit_session", "measurement_of"]
 
 
 def free_names(doc: Session) -> tuple[str, ...]:
@@ -41,3 +41,8 @@ def fit_session(doc: Session) -> Fit:
 def model_fit(doc: Session, view, progress: Progress) -> Fit:
     """The fit of the state's settings; progress and cancellation through the model's checkpoints."""
     return fit_session(doc)
+
+
+def measurement_of(result: Result) -> Measurement | None:
+    """The measurement a ``model_fit`` result was fitted to (from the inputs it was computed for)."""
+    return result.inputs[model_fit.reads.index("measurement")]

@@ -20,7 +20,7 @@ from PySide6.QtCore import Signal
 from PySide6.QtWidgets import QCheckBox, QComboBox, QGridLayout, QHBoxLayout, QLabel, QPushButton, QWidget
 
 from springlab.app.compute.engine import Engine
-from springlab.app.compute.fitting import free_names
+from springlab.app.compute.fitting import free_names, measurement_of
 from springlab.app.compute.products import Result
 from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
@@ -187,7 +187,7 @@ class FitPanel(SidePanel):
     def _done(self, result: Result) -> None:
         measurement = self._state.session.measurement
         fitted: Fit = result.value
-        if measurement is None or len(fitted.residuals) != len(measurement):
+        if measurement is None or measurement_of(result) is not measurement:
             return  # the fit of a measurement since replaced
         self._fitted_measurement = measurement
         self._show_result(fitted)
