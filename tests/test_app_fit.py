@@ -229,6 +229,7 @@ def test_cancel_stops_the_fit_inside_the_model_and_delivers_nothing(qtbot, windo
     panel.row.compute.click()
     qtbot.waitUntil(running.is_set, timeout=10_000)  # the engine starts it at its next turn
     assert panel.row.busy and panel.row.cancel.isVisible()
+    qtbot.waitUntil(lambda: panel.row.progress.value() == 50, timeout=5000)  # the model's checkpoint(0.5)
     panel.row.cancel.click()
     assert stopped.wait(10)
     qtbot.wait(50)
