@@ -197,6 +197,20 @@ def test_a_fit_of_the_sample_in_the_panel_recovers_its_parameters_within_errors(
     assert window.features["fit"].layer.fit_curve.isVisible()
 
 
+def test_the_free_boxes_and_the_scheme_are_the_states_fit_settings(qtbot, window):
+    assert window.features["fit"].import_path(SAMPLE)
+    panel = window.panel("fit")
+    panel.boxes["m"].click()
+    panel.boxes["x_eq"].click()
+    panel.scheme.setCurrentIndex(panel.scheme.findData("euler-cromer"))
+    settings = window.state.session.panels.fit
+    assert "m" in settings.free and "x_eq" not in settings.free and settings.scheme == "euler-cromer"
+    assert panel.free() == ("m", "k", "b", "x0", "v0")
+    window.state.set_panel("fit", free=("k",), scheme="rk4")  # the state's change shows in the panel
+    assert [name for name, box in panel.boxes.items() if box.isChecked()] == ["k"]
+    assert panel.scheme.currentData() == "rk4"
+
+
 def test_a_fit_the_data_cannot_decide_is_refused_in_words_and_changes_nothing(qtbot, window):
     assert window.features["fit"].import_path(SAMPLE)
     window.state.set_panel("fit", free=("m", "k", "b", "x0", "v0", "x_eq"))
