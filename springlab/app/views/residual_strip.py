@@ -52,6 +52,19 @@ class ResidualStrip:
         axis.setTextPen(theme.foreground)
         axis.setLabel(axis.labelText, color=theme.foreground)
 
+    def match_time_plot(self) -> None:
+        """The left axis in x(t)'s fonts and width (the presentation zoom's), so both plots start at one x."""
+        main = self.time_plot.getPlotItem().getAxis("left")
+        axis = self.item.getAxis("left")
+        font = main.style.get("tickFont")
+        if font is not None:
+            axis.setStyle(tickFont=font, tickTextOffset=max(3, int(font.pointSizeF() / 3)))
+            axis.label.setFont(font)
+        axis.setLabel(axis.labelText)
+        width = getattr(main, "fixedWidth", None)
+        if width:
+            axis.setWidth(width)
+
     def show(self, t: np.ndarray | None, residuals: np.ndarray | None, unit: str = "m") -> None:
         """Draw the residuals at the times ``t`` under x(t); ``None`` takes the strip away."""
         if t is None or residuals is None:
@@ -74,7 +87,7 @@ class ResidualStrip:
             self._layout.setContentsMargins(0, 0, 0, 0)
             self.time_plot.setCentralItem(self._layout)
             self._layout.addItem(main, row=0, col=0)
-        self.item.getAxis("left").setStyle(tickFont=main.getAxis("left").style.get("tickFont"))
+        self.match_time_plot()
         self._layout.addItem(self.item, row=1, col=0)
         grid = self._layout.layout
         grid.setRowStretchFactor(0, round((1 - STRIP_SHARE) * 100))

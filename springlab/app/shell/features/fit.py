@@ -53,6 +53,7 @@ class FitController(QObject):
         self.strip = ResidualStrip(window.time_plot, window.theme)
         for follower in (self.layer, self.strip):
             window.theme_changed.connect(follower.set_theme)
+        window.zoomed.connect(lambda _zoom: self.strip.match_time_plot())
         self.points = Subscription(window.engine, "measured", self)
         self.points.ready.connect(self._points_ready)
         self.points.want()  # cheap and inline: None while there is no measurement
