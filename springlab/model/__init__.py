@@ -27,7 +27,7 @@ from .measurement import (
 from .nullclines import nullcline_segments, nullclines
 from .oscillator import LINEAR_LAWS, Oscillator
 from .recording import Measurement, RecordingError
-from .response import FrequencyResponse, frequency_response, poincare_section
+from .response import FrequencyResponse, frequency_response, lowest_simulated_omega, poincare_section
 from .run import RunSettings, step_count
 from .schemes import SCHEMES, Scheme, get_scheme
 from .simulate import MAX_SAMPLES, MAX_STEPS, Solution, simulate, simulate_many
@@ -36,6 +36,7 @@ __all__ = [
     "orbit_diagram",
     "OrbitDiagram",
     "basins",
+    "uncertain_starts",
     "Basins",
     "lyapunov_exponent",
     "LyapunovExponent",
@@ -73,6 +74,7 @@ __all__ = [
     "pretty",
     "FrequencyResponse",
     "frequency_response",
+    "lowest_simulated_omega",
     "poincare_section",
     "Spectrum",
     "spectrum",
@@ -94,6 +96,7 @@ __all__ = [
 #: Names of modules that compile numba code of their own at import: loaded on first use.
 _ON_FIRST_USE = {name: "chaos" for name in ("Basins", "LyapunovExponent", "OrbitDiagram", "basins",
                                              "lyapunov_exponent", "orbit_diagram")}
+_ON_FIRST_USE["uncertain_starts"] = "basin_confirm"
 
 
 def __getattr__(name: str) -> object:

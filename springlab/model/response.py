@@ -9,14 +9,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import kernels
+from . import kernels, period_kernels
 from .analysis import steady_state_amplitude
 from .oscillator import MAX_MAGNITUDE, MIN_MAGNITUDE, Oscillator, check_finite
 from .schemes import get_scheme
 from .simulate import MAX_SAMPLES, simulate
 from .work import SLICE_STEPS, check_work, checkpoint
 
-__all__ = ["FrequencyResponse", "frequency_response", "measured_phases", "poincare_section", "MAX_SWEEP_POINTS"]
+__all__ = ["FrequencyResponse", "frequency_response", "lowest_simulated_omega", "measured_phases", "poincare_section",
+           "MAX_SWEEP_POINTS"]
 
 #: Most driving frequencies one sweep may visit.
 MAX_SWEEP_POINTS = 5000
@@ -56,14 +57,20 @@ class FrequencyResponse:
     phase: np.ndarray | None = None
 
 
-def _check_simulated_omegas(osc: Oscillator, values: np.ndarray, steps_per_period: int) -> np.ndarray:
-    """The steps per driving period at each frequency, or ``ValueError`` naming the frequencies allowed.
+def lowest_simulated_omega(osc: Oscillator, steps_per_period: int = 64) -> float:
+    """The lowest driving frequency [rad/s] a simulated sweep of ``osc`` takes at ``steps_per_period``.
 
     Whole steps per period keep the phase continuous; at low ω the step must still resolve the spring's
     own period 2π·√(m/|k|), so slow driving gets more steps per period, up to ``MAX_STEPS_PER_PERIOD``.
     """
     stiffness = math.sqrt(abs(osc.k) / osc.m) if osc.k else 0.0
-    low = max(MIN_MAGNITUDE, steps_per_period * stiffness / MAX_STEPS_PER_PERIOD)
+    return max(MIN_MAGNITUDE, steps_per_period * stiffness / MAX_STEPS_PER_PERIOD)
+
+
+def _check_simulated_omegas(osc: Oscillator, values: np.ndarray, steps_per_period: int) -> np.ndarray:
+    """The steps per driving period at each frequency, or ``ValueError`` naming the frequencies allowed."""
+    stiffness = math.sqrt(abs(osc.k) / osc.m) if osc.k else 0.0
+    low = lowest_simulated_omega(osc, steps_per_period)
     outside = values[(values < low) | (values > MAX_MAGNITUDE)]
     if outside.size:
         why = (f" (below that a driving period would need more than {MAX_STEPS_PER_PERIOD:,} steps to give the "
@@ -246,7 +253,7 @@ def run_sweep(osc: Oscillator, scheme_index: int, parameter: str, values: np.nda
         part = slice(int(first), int(last))
         values_part, steps_part = np.ascontiguousarray(values[part]), np.ascontiguousarray(steps[part])
         amplitudes_part, finals_part = np.empty(last - first), np.empty((last - first, 2))
-        while not kernels.sweep(scheme_index, program.kernel_data, program.slots[parameter],
+        while not period_kernels.sweep(scheme_index, program.kernel_data, program.slots[parameter],
                                 values_part, steps_part, int(settle[first]), measure_periods, position,
                                 state, SLICE_STEPS, amplitudes_part, finals_part):
             done += SLICE_STEPS
@@ -328,7 +335,7 @@ def stroboscope(osc: Oscillator, x0: Sequence[float] | np.ndarray, v0: Sequence[
     per_slice = max(1, SLICE_STEPS // max(1, count * every))
     total = skip + records
     for start in range(0, total, per_slice):
-        kernels.strobe(index, law, x0s, v0s, status, t0, dt, every, start, min(total, start + per_slice),
+        period_kernels.strobe(index, law, x0s, v0s, status, t0, dt, every, start, min(total, start + per_slice),
                                  skip, x_out, v_out)
         checkpoint(min(total, start + per_slice) / total)
     return x_out, v_out, status == kernels.STATUS_DIVERGED
