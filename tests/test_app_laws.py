@@ -47,20 +47,24 @@ def drag(widget, start: QPoint, end: QPoint) -> None:
     send(QEvent.Type.MouseButtonRelease, end, left, none)
 
 
-def test_typing_validates_and_applies_a_formula(qtbot, window):
+def test_typing_previews_a_formula_and_enter_applies_it(qtbot, window):
     field = window.findChild(QLineEdit, "law_spring")
     before = window.state.oscillator
+    field.setFocus()
     field.selectAll()
-    qtbot.keyClicks(field, "k*x + 0.2*x**")  # incomplete: invalid while typing
-    assert field.property("invalid")
-    assert "Not applied" in window.law_panel.errors["spring"].text()
-    assert window.state.oscillator == before  # the last valid law stays
+    qtbot.keyClicks(field, "k*x + 0.2*x**")  # incomplete: said while typing, never applied
+    preview = window.law_panel.previews["spring"]
+    assert preview.text().startswith("✗ It cannot be read") and preview.property("warn")
+    assert not field.property("invalid")  # a draft is not marked as refused: nothing was committed
+    assert window.state.oscillator == before
     qtbot.keyClicks(field, "3")
-    assert not field.property("invalid")
-    qtbot.waitUntil(lambda: window.state.oscillator.spring == "k*x + 0.2*x**3", timeout=30000)
+    assert preview.text().startswith("✓ = k·x + 0.2·x³") and not preview.property("warn")
+    assert window.state.oscillator == before
+    qtbot.keyClick(field, Qt.Key.Key_Return)
+    assert window.state.oscillator.spring == "k*x + 0.2*x**3"
     settle(qtbot, window)
     assert plotted_equals(window, dataclasses.replace(before, spring="k*x + 0.2*x**3"))
-    assert window.law_panel.shown["spring"].text() == "= k·x + 0.2·x³"
+    assert preview.text() == "= k·x + 0.2·x³"
 
 
 def test_a_never_seen_formula_is_applied_at_once_on_enter_with_no_helper_and_no_file(qtbot, window, tmp_path,
@@ -79,8 +83,7 @@ def test_a_never_seen_formula_is_applied_at_once_on_enter_with_no_helper_and_no_
     assert window.state.oscillator.damping == "b*v + 0.0111*v**3 + 0.00123*v*abs(v)"  # applied now, not later
     settle(qtbot, window)
     assert plotted_equals(window, window.state.oscillator)
-    assert window.law_panel.shown["damping"].text().startswith("= b·v + 0.0111·v³")
-    assert "applying" not in window.law_panel.shown["damping"].text()
+    assert window.law_panel.previews["damping"].text().startswith("= b·v + 0.0111·v³")
     assert started == [] and list(tmp_path.iterdir()) == []
 
 
@@ -144,7 +147,7 @@ def test_a_constant_may_not_shadow_a_name_with_a_meaning(qtbot, window):
         if words is None:
             assert window.state.oscillator.constants == {"omega2": 1.0}
         else:
-            assert words in window.law_panel.errors["spring"].text()
+            assert words in window.law_panel.previews["spring"].text() and field.property("invalid")
 
 
 @pytest.mark.parametrize("text", ["x.__class__", "__import__('os')", "open('f')", "lambda: 1", "x[0]", "x^2"])
@@ -156,8 +159,9 @@ def test_injections_in_the_field_are_refused_without_a_crash(qtbot, window, text
     qtbot.keyClick(field, Qt.Key.Key_Return)
     qtbot.wait(50)
     assert field.property("invalid")
-    message = window.law_panel.errors["spring"].text()
-    assert message.startswith("Not applied: spring: ") and message.endswith("The last valid law stays in use.")
+    message = window.law_panel.previews["spring"].text()
+    assert message.startswith("Not applied: ") and message.endswith("The law in use stays k·x.")
+    assert "spring" in field.toolTip()  # the whole message, with what is allowed, is the field's tooltip
     assert not any(name in message for name in ("Attribute", "Subscript", "Lambda", "BinOp", "Call"))
     assert window.state.oscillator == before
 
@@ -168,7 +172,7 @@ def test_named_law_picker_fills_the_formula(qtbot, window):
     picker.activated.emit(picker.currentIndex())
     qtbot.waitUntil(lambda: window.state.oscillator.damping == "b*v*abs(v)", timeout=30000)
     assert window.findChild(QLineEdit, "law_damping").text() == "b*v*abs(v)"
-    assert window.law_panel.shown["damping"].text() == "= b·v·|v|"
+    assert window.law_panel.previews["damping"].text() == "= b·v·|v|"
     settle(qtbot, window)
     assert plotted_equals(window, window.state.oscillator)
 
@@ -307,24 +311,38 @@ def test_a_constant_row_that_the_laws_drop_edits_nothing_while_it_goes(qtbot, wi
 def test_a_preset_replaces_a_rejected_formula_even_with_the_same_law(qtbot, window):
     field = window.findChild(QLineEdit, "law_spring")
     field.selectAll()
-    qtbot.keyClicks(field, "k*x + ")  # half typed: refused, the law in use stays k*x
+    qtbot.keyClicks(field, "k*x + ")
+    qtbot.keyClick(field, Qt.Key.Key_Return)  # refused: the law in use stays k*x
     assert field.property("invalid")
     window.apply_preset(find_preset("Damped"))  # its spring is the same k*x
     assert field.text() == "k*x" and not field.property("invalid")
-    assert not window.law_panel.errors["spring"].isVisible()
+    assert window.law_panel.previews["spring"].text() == "= k·x"
 
 
-def test_a_law_error_takes_the_warning_colour_of_the_theme(qtbot, window):
+def test_a_law_error_takes_the_warning_colour_of_the_theme_and_keeps_the_zoomed_font(qtbot, window):
+    from PySide6.QtGui import QColor, QPalette
+
     from springlab.app.drawing.theme import DARK, LIGHT
 
     field = window.findChild(QLineEdit, "law_spring")
+    preview = window.law_panel.previews["spring"]
     field.selectAll()
     qtbot.keyClicks(field, "k*x^3")
-    assert LIGHT.banner in window.law_panel.errors["spring"].styleSheet()
+    qtbot.keyClick(field, Qt.Key.Key_Return)
+    ink = QPalette.ColorRole.WindowText
+
+    def tinted(theme) -> bool:
+        base, warning = field.palette().color(QPalette.ColorRole.Base), QColor(theme.banner)
+        plain = window.law_panel.fields["damping"].palette().color(QPalette.ColorRole.Base)
+        return base != plain and abs(base.redF() - warning.redF()) < abs(plain.redF() - warning.redF())
+
+    assert preview.palette().color(ink) == QColor(LIGHT.banner) and tinted(LIGHT)
     window.set_theme("dark")
-    assert DARK.banner in window.law_panel.errors["spring"].styleSheet() and DARK.banner in field.styleSheet()
+    assert preview.palette().color(ink) == QColor(DARK.banner) and tinted(DARK)
     window.set_theme("light")
-    assert LIGHT.banner in window.law_panel.errors["spring"].styleSheet()
+    assert preview.palette().color(ink) == QColor(LIGHT.banner)
+    window.apply_zoom(1.3)
+    assert preview.font().pointSizeF() == field.font().pointSizeF() == window.font().pointSizeF() > 11.0
 
 
 @pytest.mark.parametrize("order", [("x/0", "1/(x-x)"), ("1/(x-x)", "x/0"), ("1/(x-x)", "k*x + 1/(x-x)")])
@@ -333,14 +351,14 @@ def test_a_law_field_shows_the_reason_of_its_own_refusal(qtbot, window, order):
     from PySide6.QtWidgets import QLabel
 
     field = window.findChild(QLineEdit, "law_spring")
-    error = window.findChild(QLabel, "law_spring_error")
+    error = window.findChild(QLabel, "law_spring_math")
     reasons = {"x/0": "division by zero in x/0", "1/(x-x)": "not finite anywhere",
                "k*x + 1/(x-x)": "not finite anywhere"}
     for text in order:
         field.selectAll()
         qtbot.keyClicks(field, text)
         qtbot.keyClick(field, Qt.Key.Key_Return)
-        qtbot.waitUntil(lambda: error.isVisibleTo(window))
+        assert field.property("invalid") and field.text() == text
         assert reasons[text] in error.text() and reasons[text] in field.toolTip(), (text, error.text())
         assert window.state.oscillator.spring == "k*x"
         other = next(r for t, r in reasons.items() if r != reasons[text])

@@ -79,7 +79,8 @@ def test_a_law_error_clears_once_a_valid_law_is_typed_or_picked(qtbot, window):
         field.setFocus()
         field.selectAll()
         QTest.keyClicks(field, "k*x +")
-        assert panel.invalid["spring"] and panel.errors["spring"].isVisibleTo(panel)
+        QTest.keyClick(field, Qt.Key.Key_Return)
+        assert panel.invalid["spring"] and panel.previews["spring"].text().startswith("Not applied")
         if valid is None:
             picker = panel.pickers["spring"]
             picker.setCurrentIndex(0)
@@ -89,8 +90,8 @@ def test_a_law_error_clears_once_a_valid_law_is_typed_or_picked(qtbot, window):
             QTest.keyClicks(field, valid)
             QTest.keyClick(field, Qt.Key.Key_Return)
         settle(qtbot, window)
-        assert not panel.invalid["spring"] and not panel.errors["spring"].isVisibleTo(panel)
-        assert field.styleSheet() == "" and not window.banner.isVisible()
+        assert not panel.invalid["spring"] and not panel.previews["spring"].property("warn")
+        assert panel.previews["spring"].text().startswith("= ") and not window.banner.isVisible()
 
 
 # -- seeds cut at the escape box run on when the view grows ----------------------
