@@ -419,8 +419,9 @@ class MainWindow(QMainWindow):
         view.addAction(self.make_action("&Reset view", self.reset_view, "Ctrl+R",
                                     "Return both plots to automatic ranges", "action_reset_view"))
         view.addSeparator()
+        # Ctrl+= first: the menu shows the first key, the one pressed without Shift, as the docs write it.
         view.addAction(self.make_action("Zoom &in", lambda: self.step_zoom(+1),
-                                    [QKeySequence.StandardKey.ZoomIn, "Ctrl+="], "Larger text for the projector",
+                                    ["Ctrl+=", QKeySequence.StandardKey.ZoomIn], "Larger text for the projector",
                                     "action_zoom_in"))
         view.addAction(self.make_action("Zoom &out", lambda: self.step_zoom(-1),
                                     QKeySequence.StandardKey.ZoomOut, "Smaller text", "action_zoom_out"))

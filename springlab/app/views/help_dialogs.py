@@ -1,15 +1,18 @@
 """The in-app guide and the About box, and the app icon.
 
 The guide is written from the window itself wherever it can be: the controls'
-help comes from the parameter specs and the widgets' tooltips, and the
-keyboard shortcuts are read from the window's actions, so the guide stays true
-when a feature adds a command or a shortcut changes.
+help comes from the parameter specs and the widgets' tooltips, the keyboard
+shortcuts are read from the window's actions, and the workspaces' layouts come
+from their definitions (the window passes them in, as rows), so the guide
+stays true when a feature adds a command, a shortcut changes or a workspace
+is laid out anew.
 """
 
 from __future__ import annotations
 
 import html
 import platform
+from collections.abc import Sequence
 
 from PySide6.QtGui import QAction, QGuiApplication, QKeySequence
 from PySide6.QtWidgets import QDialog, QDialogButtonBox, QMenu, QMessageBox, QTextBrowser, QVBoxLayout, QWidget
@@ -64,14 +67,32 @@ def _row(*cells: str, header: bool = False) -> str:
     return "<tr>" + "".join(f"<{tag} align='left'>{cell}</{tag}>" for cell in cells) + "</tr>"
 
 
-def guide_html(window) -> str:
-    """The guide as HTML: controls, seeding, sessions and exports, and the current shortcuts."""
+def _key_of(window, name: str) -> str:
+    """The first shortcut of the window's action ``name`` as its menu shows it, or "" if it has none."""
+    action = window.findChild(QAction, name)
+    keys = _keys(action).split(", ")[0] if action is not None else ""
+    return f" ({html.escape(keys)})" if keys else ""
+
+
+def guide_html(window, workspaces: Sequence[tuple[str, str, str]] = ()) -> str:
+    """The guide as HTML: workspaces, controls, seeding, sessions and exports, and the current shortcuts.
+
+    ``workspaces``: (title, keys, layout as HTML) of each workspace, in the order of the View menu.
+    """
     e = html.escape
     parts = [
         "<h2>SpringLab guide</h2>",
         "<p>SpringLab integrates <i>m·x″ = F(t) − b(v) − k(x)</i> in time and shows the motion twice: "
-        "<b>x(t)</b> on the left, the <b>phase plane</b> (velocity v against position x) on the right, "
-        "with its direction field. Every change redraws at once.</p>",
+        "as <b>x(t)</b> and in the <b>phase plane</b> (velocity v against position x) with its direction "
+        "field. Every change redraws at once. Where each view goes is the workspace's choice.</p>",
+    ]
+    if workspaces:
+        parts += ["<h3>Workspaces</h3><p>The toolbar and View ▸ Workspace arrange the window for a lesson; "
+                  "each fits a 1024 × 768 projector.</p><table cellspacing='6'>",
+                  _row("Workspace", "Keys", "Layout", header=True)]
+        parts += [_row(f"<b>{e(title)}</b>", e(keys), layout) for title, keys, layout in workspaces]
+        parts.append("</table>")
+    parts += [
         "<h3>Parameters</h3><table cellspacing='6'>",
         _row("Control", "What it does", header=True),
     ]
@@ -102,10 +123,10 @@ def guide_html(window) -> str:
         "<li>Seeds follow the sliders: change a parameter and every trajectory is recomputed.</li>",
         "</ul>",
         "<h3>Undo, workspaces and instruments</h3><ul>",
-        "<li><b>Edit ▸ Undo</b> (Ctrl+Z) and <b>Redo</b> cover every parameter, law, run setting, preset and "
-        "seed, in one history; a slider drag is one step. The look (theme, zoom, ranges) is not undone.</li>",
-        "<li>The <b>workspace</b> buttons (F5–F8) arrange the window for the phase plane, resonance, chaos or "
-        "the classroom; each fits a 1024 × 768 projector.</li>",
+        f"<li><b>Edit ▸ Undo</b>{_key_of(window, 'action_undo')} and <b>Redo</b>{_key_of(window, 'action_redo')} "
+        "cover every parameter, law, run setting, preset and seed, in one history; a slider drag is one step "
+        "and a formula is one step when it is applied (Enter, leaving its field, or a named law). "
+        "The look (theme, zoom, ranges) is not undone.</li>",
         "<li>In the <b>animation</b>, drag the mass (or the pendulum's bob) to set x₀; Shift+drag sets v₀. "
         "<b>File ▸ Record animation</b> saves it (with the plots, if chosen) as MP4 or GIF.</li>",
         "<li><b>Measure</b> on x(t): click peaks to read the period, amplitude, logarithmic decrement and "
@@ -155,6 +176,8 @@ class GuideDialog(QDialog):
 
     def __init__(self, window) -> None:
         super().__init__(window)
+        #: (title, keys, layout) of each workspace, as ``guide_html`` takes them.
+        self.workspaces: Sequence[tuple[str, str, str]] = ()
         self.setObjectName("guide_dialog")
         self.setWindowTitle("SpringLab guide")
         self._window = window
@@ -169,14 +192,19 @@ class GuideDialog(QDialog):
         self.resize(760, 640)
 
     def refresh(self) -> None:
-        self.browser.setHtml(guide_html(self._window))
+        self.browser.setHtml(guide_html(self._window, self.workspaces))
 
 
-def show_guide(window) -> GuideDialog:
-    """Show the guide (one per window, rebuilt so its shortcut table is current) without blocking the window."""
+def show_guide(window, workspaces: Sequence[tuple[str, str, str]] | None = None) -> GuideDialog:
+    """Show the guide (one per window, rebuilt so its shortcut table is current) without blocking the window.
+
+    ``workspaces`` as for ``guide_html``; without them the dialog keeps those it was last given.
+    """
     dialog = window.findChild(GuideDialog, "guide_dialog")
     if dialog is None:
         dialog = GuideDialog(window)
+    if workspaces is not None:
+        dialog.workspaces = tuple(workspaces)
     dialog.refresh()
     dialog.show()
     if QGuiApplication.platformName() not in ("offscreen", "minimal"):  # no window stack: raise_() only warns

@@ -1,6 +1,8 @@
-"""Help ▸ Guide (F1), before About; the window's icon."""
+"""Help ▸ Guide (F1), before About, with the workspaces' layouts read from their definitions; the window's icon."""
 
 from __future__ import annotations
+
+import html
 
 from PySide6.QtGui import QKeySequence
 
@@ -11,9 +13,10 @@ __all__ = ["ACTIONS", "install"]
 
 
 def _show_guide(parent) -> None:
+    from springlab.app.shell.workspace_guide import workspace_rows
     from springlab.app.views.help_dialogs import show_guide  # imported when the guide is first opened
 
-    show_guide(parent)
+    show_guide(parent, workspace_rows(parent, mark=lambda name: f"<b>{html.escape(name)}</b>"))
 
 
 ACTIONS = (Action("guide", "SpringLab &guide", _show_guide, "help",
