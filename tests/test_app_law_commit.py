@@ -12,8 +12,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from gui import settle
-from PySide6.QtCore import QPoint, QRect, Qt
-from PySide6.QtWidgets import QComboBox, QDoubleSpinBox, QSlider
+from PySide6.QtCore import QEvent, QPoint, QRect, Qt
+from PySide6.QtGui import QFocusEvent
+from PySide6.QtWidgets import QApplication, QComboBox, QDoubleSpinBox, QSlider
 
 import springlab.app.shell.main_window as main_window_module
 import springlab.app.shell.workspaces as workspaces
@@ -108,19 +109,28 @@ def test_a_formula_typed_key_by_key_with_pauses_is_applied_once_on_enter(qtbot, 
     qtbot.waitUntil(lambda: win.findChild(QSlider, "slider_eps") is None)  # its row goes (deleted later)
 
 
-def test_leaving_the_field_commits_it(qtbot, classroom_window):
+def test_leaving_the_field_commits_it_and_the_window_losing_the_focus_does_not(qtbot, classroom_window):
     win = classroom_window
     field = win.law_panel.fields["damping"]
     field.setFocus()
     field.selectAll()
     count = win.state.history.count()
     qtbot.keyClicks(field, "b*v + 0.1*v**3")
-    assert win.state.oscillator.damping == "b*v"
-    win.law_panel.fields["forcing"].setFocus()  # as a click or Tab elsewhere moves the focus
+    # Another window or a popup takes the focus: the user has not left the field.
+    for reason in (Qt.FocusReason.ActiveWindowFocusReason, Qt.FocusReason.PopupFocusReason):
+        QApplication.sendEvent(field, QFocusEvent(QEvent.Type.FocusOut, reason))
+        assert win.state.oscillator.damping == "b*v" and win.state.history.count() == count
+    qtbot.keyClick(field, Qt.Key.Key_Tab)  # Tab to the next control leaves the field
     qtbot.waitUntil(lambda: not field.hasFocus())
     assert win.state.oscillator.damping == "b*v + 0.1*v**3"
     assert win.state.history.count() == count + 1
     assert win.law_panel.previews["damping"].text() == "= b·v + 0.1·v³"
+    field.setFocus()
+    field.selectAll()
+    qtbot.keyClicks(field, "b*v + 0.2*v**3")
+    win.law_panel.fields["forcing"].setFocus()  # a click in another field leaves it too
+    qtbot.waitUntil(lambda: not field.hasFocus())
+    assert win.state.oscillator.damping == "b*v + 0.2*v**3" and win.state.history.count() == count + 2
 
 
 def test_picking_from_the_law_list_commits_it_over_a_draft(qtbot, classroom_window):
@@ -186,19 +196,29 @@ def test_a_refused_commit_keeps_the_text_marked_with_its_own_reason(qtbot, class
         assert_untouched(win, before, text)
 
 
-def test_the_preview_keeps_its_room_at_a_larger_zoom(qtbot, classroom_window):
-    """At a presentation zoom the line grows with the text, and still nothing moves when it speaks."""
+def test_at_the_largest_zoom_the_preview_is_on_screen_and_keeps_its_room(qtbot, classroom_window):
+    """At the largest zoom a 1024 × 768 window allows, the line under a field that gets the focus is
+    scrolled into view with it, grows with the text, and nothing moves when it speaks."""
     win = classroom_window
-    win.apply_zoom(1.3)
+    while True:
+        zoom = win.zoom
+        win.step_zoom(+1)
+        qtbot.wait(20)
+        if win.zoom <= zoom:
+            break
     settle(qtbot, win)
-    qtbot.wait(20)
+    assert win.zoom > 1.0
     panel = win.law_panel
-    field, preview = panel.fields["forcing"], panel.previews["forcing"]
+    field, preview = panel.fields["spring"], panel.previews["spring"]
     assert preview.font().pointSizeF() == win.font().pointSizeF()
     field.setFocus()
+    viewport = win.parameter_dock.widget().viewport()
+    shown = QRect(preview.mapTo(viewport, QPoint(0, 0)), preview.size())
+    assert viewport.rect().contains(shown), (shown, viewport.rect())
     field.selectAll()
-    place = where(preview, win)
-    qtbot.keyClicks(field, "A*sin(omega*t) +")
+    place = (where(field, win), where(preview, win))
+    qtbot.keyClicks(field, "k*x +")
     qtbot.wait(20)
     assert preview.text() == RESERVED_TEXT
-    assert where(preview, win) == place and preview.heightForWidth(preview.width()) <= preview.height()
+    assert (where(field, win), where(preview, win)) == place
+    assert preview.heightForWidth(preview.width()) <= preview.height()

@@ -1,7 +1,9 @@
 """The widgets of one force law: its formula field and the line under it that previews the text.
 
 The field reports Escape (so the panel can put the running law back) and
-otherwise behaves as a ``QLineEdit``. The preview keeps room for its longest
+the focus moving to another widget of the window (so the panel can commit
+it); the window losing the focus, a popup, or the field being hidden (the
+window closing) is not leaving it. The preview keeps room for its longest
 usual message at its current width, so a message that appears while typing
 moves nothing around it.
 """
@@ -9,7 +11,7 @@ moves nothing around it.
 from __future__ import annotations
 
 from PySide6.QtCore import QEvent, QRect, Qt, Signal
-from PySide6.QtGui import QFontMetrics, QKeyEvent
+from PySide6.QtGui import QFocusEvent, QFontMetrics, QKeyEvent
 from PySide6.QtWidgets import QLabel, QLineEdit, QSizePolicy, QWidget
 
 __all__ = ["LawField", "LawPreview", "RESERVED_TEXT"]
@@ -19,9 +21,12 @@ RESERVED_TEXT = "✗ It cannot be read: check for a missing operator, number or 
 
 
 class LawField(QLineEdit):
-    """A formula field; ``escaped`` is emitted on Escape while its text differs from ``running``."""
+    """A formula field; ``escaped`` on Escape while its text differs from ``running``; ``left`` when the user
+    moves the focus from it to another widget of the window; ``entered`` when it gets the focus."""
 
     escaped = Signal()
+    left = Signal()
+    entered = Signal()
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -34,6 +39,16 @@ class LawField(QLineEdit):
             event.accept()
             return
         super().keyPressEvent(event)  # an Escape with nothing to undo goes on to the dialog or window
+
+    def focusInEvent(self, event: QFocusEvent) -> None:
+        super().focusInEvent(event)
+        self.entered.emit()
+
+    def focusOutEvent(self, event: QFocusEvent) -> None:
+        super().focusOutEvent(event)
+        elsewhere = event.reason() not in (Qt.FocusReason.ActiveWindowFocusReason, Qt.FocusReason.PopupFocusReason)
+        if elsewhere and self.isVisible():
+            self.left.emit()
 
 
 class LawPreview(QLabel):

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from PySide6.QtCore import QEvent, QSignalBlocker
 from PySide6.QtGui import QColor, QPalette
-from PySide6.QtWidgets import QComboBox, QGridLayout, QGroupBox, QLabel, QWidget
+from PySide6.QtWidgets import QComboBox, QGridLayout, QGroupBox, QLabel, QScrollArea, QWidget
 
 from springlab.app.drawing.theme import DARK, LIGHT
 from springlab.app.state.law_catalog import NAMED_LAWS, name_of
@@ -98,7 +98,9 @@ class LawPanel(QGroupBox):
                              "Enter or leaving the field applies it; Esc restores the law in use.")
             self._tips[law] = field.toolTip()
             field.textEdited.connect(lambda text, law=law: self._edited(law, text))
-            field.editingFinished.connect(lambda law=law: self.commit(law))  # Enter, and leaving the field
+            field.returnPressed.connect(lambda law=law: self.commit(law))
+            field.left.connect(lambda law=law: self.commit(law))
+            field.entered.connect(lambda law=law: self._bring_into_view(law))
             field.escaped.connect(lambda law=law: self.revert(law))
             preview = LawPreview(self)
             preview.setObjectName(f"law_{law}_math")
@@ -114,6 +116,16 @@ class LawPanel(QGroupBox):
         self.sync_from_state()
 
     # -- user input --------------------------------------------------------
+    def _bring_into_view(self, law: str) -> None:
+        """Scroll the side column, once as the field gets the focus, so the line under it shows too:
+        a message while typing then never needs a scroll that would move the field."""
+        widget = self.parentWidget()
+        while widget is not None and not isinstance(widget, QScrollArea):
+            widget = widget.parentWidget()
+        if widget is not None:
+            widget.ensureWidgetVisible(self.previews[law], 0, 0)
+            widget.ensureWidgetVisible(self.fields[law], 0, 0)
+
     def _picked(self, law: str, index: int) -> None:
         formula = self.pickers[law].itemData(index)
         if formula is None:  # "Custom": let the user type
