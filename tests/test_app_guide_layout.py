@@ -5,7 +5,9 @@ workspace is applied, its views are read off the screen in reading order
 (the top band left to right, each column top to bottom, then the bottom
 area), and the guide must name them in that order and call the largest the
 largest. Every key README.md and docs/ write is one the window's action has,
-and the key that action's menu entry shows is among those the file writes.
+and the key that action's menu entry shows is among those the file writes;
+the guide's keys table has a row for every command whose menu entry shows a
+key, with that key, and no row the menus lack.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from PySide6.QtWidgets import QGraphicsView, QTabBar
 
 from springlab.app.shell.workspace_guide import CENTRAL_NAMES
 from springlab.app.shell.workspaces import WORKSPACES, dock_widgets
-from springlab.app.views.help_dialogs import GuideDialog
+from springlab.app.views.help_dialogs import GuideDialog, shortcut_table
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
@@ -182,3 +184,27 @@ def test_the_view_menu_shows_ctrl_equals_for_zoom_in_as_the_docs_write_it(window
     assert QKeySequence(QKeySequence.StandardKey.ZoomIn) in zoom_in.shortcuts()  # Ctrl++ (the keypad) still zooms
     guide = (ROOT / "docs" / "guide.md").read_text(encoding="utf-8")
     assert "Ctrl+=" in guide and "Ctrl++" not in guide
+
+
+def keys_table(text: str) -> dict[tuple[str, str], list[str]]:
+    """The rows of a doc's ``## Keys`` table: (menu, command) to the keys written in backticks."""
+    section = text.partition("\n## Keys\n")[2].split("\n## ")[0]
+    rows = {}
+    for line in section.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if line.startswith("|") and len(cells) == 3 and "`" in cells[2]:
+            keys = re.findall(r"`([^`]+)`", cells[2])
+            rows[(cells[0], cells[1])] = [QKeySequence(k).toString(NATIVE) for k in keys]
+    return rows
+
+
+def test_the_guides_keys_table_names_the_key_each_menu_entry_shows_and_no_other(window):
+    table = keys_table((ROOT / "docs" / "guide.md").read_text(encoding="utf-8"))
+    assert len(table) >= 30
+    menus = {(menu, command.rstrip("…")): keys.split(", ") for menu, command, keys in shortcut_table(window)}
+    for (menu, command), keys in menus.items():
+        written = table.get((menu, command))
+        assert written, f"docs/guide.md's keys table has no row for {menu} ▸ {command} ({keys[0]})"
+        assert written[0] == keys[0], f"{menu} ▸ {command}: the table writes {written}, the menu shows {keys[0]}"
+        assert set(written) <= set(keys), f"{menu} ▸ {command}: the table writes {written}, the command has {keys}"
+    assert set(table) <= set(menus), f"rows for commands no menu has: {sorted(set(table) - set(menus))}"
