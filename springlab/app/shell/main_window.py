@@ -50,6 +50,7 @@ from springlab.app.shell.workspaces import (
     by_key,
     fit_to_screen,
     initial_geometry,
+    reach_oscillator,
 )
 from springlab.app.state.presets import PRESETS, Preset
 from springlab.app.state.seeds import SeedList
@@ -156,6 +157,7 @@ class MainWindow(QMainWindow):
         self.parameter_panel = ParameterPanel(self.state, self)
         self.law_panel = LawPanel(self.state, self.apply_laws, self.parameter_panel)
         self.parameter_panel.layout().insertWidget(2, self.law_panel)  # after the run settings
+        self.parameter_panel.rows_changed.connect(self._parameter_rows_changed)
         scroll = QScrollArea(self)
         scroll.setWidget(self.parameter_panel)
         scroll.setWidgetResizable(True)
@@ -560,6 +562,14 @@ class MainWindow(QMainWindow):
         """Switch to a preset: its parameters, laws and run settings, and a view fitted to it."""
         self.state.apply_preset(preset)
         self.reset_view()
+
+    def _parameter_rows_changed(self) -> None:
+        """A law's constant came or went: a workspace that shows the oscillator's rows keeps them all in view."""
+        def reach() -> None:
+            if self.workspace is not None and self._arranged:
+                reach_oscillator(self, by_key(self.workspace).reach_oscillator)
+
+        QTimer.singleShot(0, self, reach)  # once the new rows are laid out
 
     def apply_laws(self, **laws: str) -> bool:
         """Use new force laws at once, declaring the constants they name; False if refused."""

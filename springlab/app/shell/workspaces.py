@@ -14,9 +14,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from PySide6.QtCore import QMargins, QRect, QSize, Qt, QTimer
+from PySide6.QtCore import QMargins, QPoint, QRect, QSize, Qt, QTimer
 from PySide6.QtGui import QGuiApplication
-from PySide6.QtWidgets import QDockWidget, QGraphicsView, QMainWindow, QScrollArea
+from PySide6.QtWidgets import QDockWidget, QGraphicsView, QMainWindow, QScrollArea, QWidget
 
 __all__ = [
     "Workspace",
@@ -33,6 +33,7 @@ __all__ = [
     "fit_to_screen",
     "phase_plane_side",
     "size_docks",
+    "oscillator_rows_height",
 ]
 
 H = Qt.Orientation.Horizontal
@@ -68,6 +69,8 @@ class Workspace:
     bottom_height: float = 0.0
     #: The bottom area takes the bottom-left corner (spans under the left column too).
     bottom_full_width: bool = False
+    #: The left column shows the oscillator's rows (m, k, b, A, ω and the laws' constants) without scrolling.
+    reach_oscillator: bool = False
 
 
 WORKSPACES: tuple[Workspace, ...] = (
@@ -80,7 +83,7 @@ WORKSPACES: tuple[Workspace, ...] = (
               central=("time",), central_orientation=H, central_shares=(1.0,),
               left=("parameters",), left_width=0.25, right=("resonance",), right_width=0.45),
     Workspace("chaos", "Chaos", ("F7", "Alt+3"),
-              "The Poincaré section large, the phase plane beside it (View ▸ Parameters adds the sliders)",
+              "The Poincaré section large with A, ω, b and the laws' constants under it, the phase plane beside it",
               "poincare_plot",
               central=("phase",), central_orientation=H, central_shares=(1.0,),
               left=(), left_shares=(), left_width=0.0, right=("poincare",), right_width=0.55,
@@ -89,8 +92,8 @@ WORKSPACES: tuple[Workspace, ...] = (
               "The animated spring large with the energy, x(t) above them", "animation_view",
               central=("time",), central_orientation=H, central_shares=(1.0,),
               left=("parameters",), left_width=0.22,
-              bottom=("animation", "energy"), bottom_shares=(7.0, 5.0), bottom_height=0.62,
-              bottom_full_width=True),
+              bottom=("animation", "energy"), bottom_shares=(9.0, 5.0), bottom_height=0.62,
+              bottom_full_width=True, reach_oscillator=True),
 )
 DEFAULT_WORKSPACE = "phase_plane"
 #: Left column width limits [px at zoom 1]: readable sliders, and no wider than they need.
@@ -266,6 +269,7 @@ def size_docks(window, workspace: Workspace) -> None:
     size = window.size()
     zoom = getattr(window, "zoom", 1.0)
     low, high = LEFT_WIDTH_RANGE
+    reach_oscillator(window, workspace.reach_oscillator and bool(left))
     if left:
         width = min(max(workspace.left_width * size.width(), low * min(zoom, 1.5)), high * zoom)
         width = min(max(width, natural_width(left[0])), LEFT_MAX_SHARE * size.width())
@@ -277,6 +281,27 @@ def size_docks(window, workspace: Workspace) -> None:
         window.resizeDocks([bottom[0]], [round(workspace.bottom_height * size.height())], V)
         shares = workspace.bottom_shares[:len(bottom)] or (1.0,) * len(bottom)
         window.resizeDocks(bottom, _sizes(size.width(), shares), H)
+
+
+def oscillator_rows_height(window) -> int:
+    """The parameter panel's height down to the end of its oscillator group (m, k, b, A, ω, the constants)."""
+    panel = window.parameter_panel
+    last = panel.findChild(QWidget, "param_omega")
+    group = last.parentWidget() if last is not None else None
+    if group is None:
+        return 0
+    panel.layout().activate()
+    return group.mapTo(panel, QPoint(0, group.height())).y() + 4
+
+
+def reach_oscillator(window, reach: bool) -> None:
+    """The parameter dock at least as tall as the oscillator's rows (``reach``), or as small as its content allows."""
+    scroll = window.parameter_dock.widget()
+    least = oscillator_rows_height(window) if reach else 0
+    if least and scroll.horizontalScrollBar().maximum() > 0:
+        least += scroll.horizontalScrollBar().sizeHint().height()
+    if scroll.minimumHeight() != least:
+        scroll.setMinimumHeight(least)
 
 
 def natural_width(dock: QDockWidget) -> int:

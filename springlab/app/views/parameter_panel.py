@@ -4,12 +4,15 @@ Widgets are named after the state field they edit (``param_<name>``,
 ``slider_<name>``), also for the constants a formula names (``eps`` in
 ``k*x + eps*x**3``): their rows come and go with the laws. User edits go to the state; the state's ``changed`` comes
 back and is written into the widgets with their signals blocked, so a slider
-and its spin box never feed back into each other.
+and its spin box never feed back into each other. A row's unit is in its
+label, not repeated in its spin box, so the slider between them has room:
+the ω slider, on a scale finest at ω₀ (``omega_slider``), gives a lightly
+damped resonance peak some twenty pixels at 1024 × 768.
 """
 
 from __future__ import annotations
 
-from PySide6.QtCore import QEvent, QSignalBlocker, Qt
+from PySide6.QtCore import QEvent, QSignalBlocker, Qt, Signal
 from PySide6.QtWidgets import (
     QComboBox,
     QDoubleSpinBox,
@@ -24,6 +27,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from springlab.app.state.omega_slider import omega_slider_spec
 from springlab.app.state.simulation import SimulationState
 from springlab.app.state.specs import (
     CONSTANT_LIMITS,
@@ -39,16 +43,18 @@ from springlab.model import SCHEMES
 __all__ = ["ParameterPanel", "SLIDER_CHARS"]
 
 #: Least length of a parameter's slider, in average characters of the panel's font.
-SLIDER_CHARS = 7
+SLIDER_CHARS = 12
+#: Room between the oscillator's rows and around them [px].
+ROW_GAP = 4
 
 
-def _spin_box(spec: ParameterSpec, parent: QWidget) -> QDoubleSpinBox:
+def _spin_box(spec: ParameterSpec, parent: QWidget, *, suffix: bool = True) -> QDoubleSpinBox:
     box = QDoubleSpinBox(parent)
     box.setObjectName(f"param_{spec.name}")
     box.setRange(*spec.limits)
     box.setDecimals(spec.decimals)
     box.setSingleStep(spec.step * (10 if spec.decimals >= 3 else 1))
-    box.setSuffix(f" {spec.unit}" if spec.unit else "")
+    box.setSuffix(f" {spec.unit}" if spec.unit and suffix else "")
     box.setToolTip(spec.tooltip)
     box.setAccelerated(True)
     box.setKeyboardTracking(True)
@@ -59,7 +65,10 @@ def _spin_box(spec: ParameterSpec, parent: QWidget) -> QDoubleSpinBox:
 
 
 class ParameterPanel(QWidget):
-    """Editors for m, k, b, A, ω (slider + spin box) and x₀, v₀, T, dt, scheme."""
+    """Editors for m, k, b, A, ω (slider + spin box) and x₀, v₀, T, dt, scheme; ``rows_changed`` when a law's
+    constant gets or loses its row."""
+
+    rows_changed = Signal()
 
     def __init__(self, state: SimulationState, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -98,10 +107,18 @@ class ParameterPanel(QWidget):
 
     # -- construction -----------------------------------------------------
     def _build_oscillator_group(self) -> QGroupBox:
-        group = QGroupBox("Oscillator", self)
+        # Untitled (the dock's title names it) and tight: m, k, b, A and ω fit in a short band, as in Classroom.
+        group = QGroupBox("", self)
+        group.setObjectName("oscillator_group")
+        group.setAccessibleName("Oscillator")
         grid = QGridLayout(group)
         grid.setColumnStretch(1, 1)
+        margins = grid.contentsMargins()
+        grid.setContentsMargins(margins.left(), ROW_GAP, margins.right(), ROW_GAP)
+        grid.setVerticalSpacing(ROW_GAP)
         for row, spec in enumerate(OSCILLATOR_SPECS):
+            if spec.name == "omega":
+                spec = omega_slider_spec(self._state.oscillator.natural_frequency)
             self._add_row(grid, row, spec)
         self._grid = grid
         self._first_constant_row = len(OSCILLATOR_SPECS)
@@ -119,7 +136,7 @@ class ParameterPanel(QWidget):
         slider.setToolTip(spec.tooltip)
         slider.setAccessibleName(f"{spec.symbol} slider")
         slider.valueChanged.connect(lambda pos, name=spec.name: self._slider_moved(name, pos))
-        box = _spin_box(spec, parent)
+        box = _spin_box(spec, parent, suffix=False)
         box.valueChanged.connect(lambda value, name=spec.name: self._box_changed(name, value))
         box.editingFinished.connect(lambda name=spec.name: self._show_in_use(name))
         slider.sliderReleased.connect(lambda name=spec.name: self._show_in_use(name))
@@ -150,11 +167,15 @@ class ParameterPanel(QWidget):
         for row, (name, value) in enumerate(constants.items(), start=self._first_constant_row):
             spec = constant_spec(name, value, self._state.session.constant_range(name))
             label, slider, box = self._add_row(self._grid, row, spec)
+            # As wide as m's box: a constant may be typed up to ±10⁶, and a box sized for that would widen
+            # the column past the window's share for it (its value then scrolls inside the box).
+            box.setMaximumWidth(self.spin_boxes["m"].sizeHint().width())
             slider.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
             slider.customContextMenuRequested.connect(lambda _pos, name=name: self._ask_range(name))
             self._constant_rows[name] = (label, slider, box)
         self._size_sliders()
         set_tab_order(parameter_tab_order(self))
+        self.rows_changed.emit()
 
     def set_constant_range(self, name: str, low: float, high: float) -> bool:
         """Let constant ``name``'s slider cover low … high (the state keeps it); False, said in words, if refused."""
@@ -263,6 +284,15 @@ class ParameterPanel(QWidget):
         self._synced_run = None
         self.sync_from_state()
 
+    def _follow_natural_frequency(self) -> bool:
+        """Centre the ω slider's scale on the oscillator's ω₀; True if it moved (the slider is to be placed again)."""
+        spec = omega_slider_spec(self._state.oscillator.natural_frequency)
+        if spec == self.specs["omega"]:
+            return False
+        self.specs["omega"] = spec
+        self.sliders["omega"].setToolTip(spec.tooltip)
+        return True
+
     def sync_from_state(self) -> None:
         """Write the state's values into every editor without re-emitting.
 
@@ -276,6 +306,8 @@ class ParameterPanel(QWidget):
         values = {name: float(state.value(name)) for name in self.spin_boxes}
         synced = self._synced
         moved = [name for name, value in values.items() if synced.get(name) != value]
+        if self._follow_natural_frequency() and "omega" not in moved:
+            moved.append("omega")
         self._synced = values
         for name in moved:
             box, value = self.spin_boxes[name], values[name]

@@ -5,15 +5,20 @@ plot seeds another orbit, in its own colour, as on the phase plane. The
 section is the engine's ``poincare`` product (the oscillator, the start and
 ``panels.poincare.periods``; the clicked starts are the panel's input),
 computed in the pool one orbit at a time, a newer change cancelling between
-orbits; meanwhile the old points are faded. Changes the section does not
-depend on (the duration T, the time step) leave it alone.
+orbits; meanwhile the old points are faded. Spin boxes under the plot set
+A, ω, b and the laws' constants. Changes the section does not
+depend on (the duration T, the time step) leave it alone. Without driving
+the plot says what it needs and offers a chaotic example in one click; a
+section that settles on a point (period 1) is shown over a span of at
+least ``MIN_SPAN`` of its size, with tick labels, rather than magnified
+until rounding noise looks like a cloud.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import Qt
+from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import QHBoxLayout, QPushButton, QSpinBox, QWidget
 
 from springlab.app.compute.engine import Engine
@@ -22,14 +27,36 @@ from springlab.app.compute.products import Result
 from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
 from springlab.app.views.binding import autoconnect
+from springlab.app.views.parameter_strip import ParameterStrip
+from springlab.app.views.plot_hint import PlotHint
 from springlab.app.views.side_panel import PENDING_OPACITY, SidePanel
 
-__all__ = ["PoincarePanel", "MAX_ORBITS", "TRANSIENT_PERIODS", "sections_of"]
+__all__ = ["PoincarePanel", "MAX_ORBITS", "TRANSIENT_PERIODS", "sections_of", "NO_DRIVING", "least_span"]
 
 #: Most orbits of the map at once.
 MAX_ORBITS = 24
 #: The panel's controls and the state fields they edit.
 BINDINGS = {"poincare_periods": "panels.poincare.periods"}
+#: The parameters under the plot (and the laws' constants after them).
+STRIP = ("A", "omega", "b")
+#: What the plot says without driving.
+NO_DRIVING = ("No driving: the section samples (x,\u00a0v) once per driving period. "
+              "Set A\u00a0>\u00a00 and ω\u00a0>\u00a00, or start from a chaotic example.")
+#: Least span of each axis, as a share of the largest |x| or |v| of the points, and at least ``SPAN_FLOOR``.
+MIN_SPAN = 0.2
+SPAN_FLOOR = 0.01
+
+
+def least_span(sections: list[tuple[np.ndarray, np.ndarray]]) -> float:
+    """The smallest span either axis may show for ``sections``: a share of their size, so a fixed point
+    is drawn among readable ticks and the noise of its last digits stays a dot."""
+    size = 0.0
+    for xs, vs in sections:
+        for values in (xs, vs):
+            finite = np.abs(values[np.isfinite(values)])
+            if finite.size:
+                size = max(size, float(finite.max()))
+    return max(MIN_SPAN * size, SPAN_FLOOR)
 
 
 class SectionPoints(Scatter):
@@ -42,7 +69,9 @@ class SectionPoints(Scatter):
 
 
 class PoincarePanel(SidePanel):
-    """Stroboscopic samples of the main and the clicked orbits."""
+    """Stroboscopic samples of the main and the clicked orbits; ``example_requested`` by the hint's button."""
+
+    example_requested = Signal()
 
     def __init__(self, engine: Engine, theme: Theme, parent: QWidget | None = None) -> None:
         super().__init__(engine, theme, "poincare", ("Position x [m]", "Velocity v [m/s]"),
@@ -63,6 +92,9 @@ class PoincarePanel(SidePanel):
         clear.setObjectName("poincare_clear")
         clear.setToolTip("Keep only the main orbit")
         clear.clicked.connect(self.clear)
+        # What a chaos lesson turns, under the plot: the side column of sliders is not in the Chaos workspace.
+        self.parameters = ParameterStrip(self._state, STRIP, "poincare", columns=3, parent=self)
+        self.body.addWidget(self.parameters)
         row = QHBoxLayout()
         row.addWidget(self.periods)
         row.addWidget(clear)
@@ -71,9 +103,13 @@ class PoincarePanel(SidePanel):
         self.bindings = autoconnect(self, self._state, BINDINGS)
         self.product = self.subscribe("poincare", self._done, self._failed, follow=True)
         self.product.pending_changed.connect(self._pending)
+        self.hint = PlotHint(self.plot, "poincare_hint", NO_DRIVING, "Show a chaotic example (Ueda)",
+                             "The Ueda oscillator x″ + 0.05x′ + x³ = 7.5 cos t: a strange attractor")
+        self.hint.clicked.connect(self.example_requested)
         self.set_theme(theme)
 
     def restyle(self) -> None:
+        self.hint.set_theme(self.theme)
         self._draw()
 
     def colour(self, index: int) -> str:
@@ -111,6 +147,7 @@ class PoincarePanel(SidePanel):
                             + (" (faded: the previous section)" if self.sections else ""))
 
     def _done(self, result: Result) -> None:
+        self.hint.show_hint(result.value is None)
         if result.value is None:
             self.sections = []
             self._draw()
@@ -142,6 +179,8 @@ class PoincarePanel(SidePanel):
                 item.setData(xs, vs, brush=pg.mkBrush(self.colour(index)), size=5 if index == 0 else 4)
             else:
                 item.setData([], [])
+        span = least_span(self.sections)
+        self.plot.getPlotItem().getViewBox().setLimits(minXRange=span, minYRange=span)
 
     def _clicked(self, event) -> None:
         if event.button() != Qt.MouseButton.LeftButton:

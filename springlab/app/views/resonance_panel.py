@@ -48,6 +48,14 @@ NO_DRIVING = "No driving: set A > 0 to see the response"
 LEGEND_GAP_PX = 8
 #: Least and most of the amplitude plot's height kept above the curves for the legend.
 LEGEND_SHARE = (0.1, 0.45)
+#: Share of the ω range shown left of ω = 0: the ω line there is inside the plot, seen and grabbed.
+OMEGA_MARGIN = 0.03
+
+
+def omega_range(omegas: np.ndarray) -> tuple[float, float]:
+    """The ω axis for ``omegas``: from a little below 0 (or below the first, if lower) to the last."""
+    low, high = min(float(omegas[0]), 0.0), float(omegas[-1])
+    return low - OMEGA_MARGIN * (high - low), high
 
 
 def degrees(phase: np.ndarray) -> np.ndarray:
@@ -93,7 +101,8 @@ class ResonancePanel(LagAxes, SidePanel):
         view = self.plot.getPlotItem().getViewBox()
         view.sigResized.connect(self._show_fitted)
         view.sigRangeChangedManually.connect(self._forget_fit)
-        self.marker = pg.InfiniteLine(angle=90, movable=True, label="ω", labelOpts={"position": 0.92})
+        # The label names the value, in the theme's text colour on its background, in the panel's bold font.
+        self.marker = pg.InfiniteLine(angle=90, movable=True, label="ω = {value:.3g}", labelOpts={"position": 0.92})
         self.marker.setObjectName("resonance_marker")
         self.marker.setZValue(20)
         self.plot.addItem(self.marker)
@@ -141,6 +150,8 @@ class ResonancePanel(LagAxes, SidePanel):
         self.marker.setHoverPen(pg.mkPen(theme.banner, width=3))
         self.phase_marker.setHoverPen(pg.mkPen(theme.banner, width=3))
         self.hint.setColor(theme.foreground)
+        self.marker.label.setColor(theme.foreground)
+        self.marker.label.fill = pg.mkBrush(theme.background)
         self.legend.setLabelTextColor(theme.foreground)
         for name in ("bottom", "left"):
             axis = self.phase_plot.getAxis(name)
@@ -162,6 +173,9 @@ class ResonancePanel(LagAxes, SidePanel):
                 curve.setSymbolPen(pg.mkPen(colour))
         for marker in (self.marker, self.phase_marker):
             marker.setPen(pg.mkPen(theme.foreground, width=2 * zoom, style=Qt.PenStyle.DashLine))
+        font = QFont(self.font())
+        font.setBold(True)
+        self.marker.label.setFont(font)
 
     # -- following the state ---------------------------------------------------
     def showEvent(self, event) -> None:
@@ -178,6 +192,7 @@ class ResonancePanel(LagAxes, SidePanel):
         with QSignalBlocker(self.marker), QSignalBlocker(self.phase_marker):
             self.marker.setValue(omega)
             self.phase_marker.setValue(omega)
+        self.marker.label.valueChanged()  # the label follows the line's signal, blocked above
 
     def _clear(self, curves) -> None:
         for curve in curves:
@@ -207,7 +222,7 @@ class ResonancePanel(LagAxes, SidePanel):
             self.status.setText(f"{NO_DRIVING}.")
             self._fitted = None
             self._place_hint()
-            self.plot.setRange(xRange=tuple(float(w) for w in curves.omegas[[0, -1]]), yRange=(0.0, 1.0), padding=0)
+            self.plot.setRange(xRange=omega_range(curves.omegas), yRange=(0.0, 1.0), padding=0)
         elif curves.kind == "analytic":
             self.analytic.setData(curves.omegas, curves.amplitude, connect="finite")
             self.analytic_phase.setData(curves.omegas, degrees(curves.phase))
@@ -289,7 +304,7 @@ class ResonancePanel(LagAxes, SidePanel):
     def _fit(self, omegas: np.ndarray, amplitude: np.ndarray, lags: tuple[float, float] = (0.0, 180.0)) -> None:
         finite = amplitude[np.isfinite(amplitude)]
         top = float(np.max(finite)) if finite.size else 1.0
-        self._fitted = (float(omegas[0]), float(omegas[-1]), max(top, 1e-9))
+        self._fitted = (*omega_range(omegas), max(top, 1e-9))
         self._show_fitted()
         self._lags = lags
         self._phase_ticks()

@@ -5,6 +5,7 @@ from __future__ import annotations
 from PySide6.QtWidgets import QBoxLayout
 
 from springlab.app.shell.declared import Panel
+from springlab.app.state.presets import find_preset
 
 
 def _status_on_its_own_line(panel) -> None:
@@ -24,6 +25,7 @@ def _build(window):
     from springlab.app.views.poincare_panel import PoincarePanel
 
     panel = PoincarePanel(window.engine, window.theme, window)
+    panel.example_requested.connect(lambda: window.apply_preset(find_preset("Ueda, chaotic")))
     _status_on_its_own_line(panel)
     return panel
 
