@@ -13,7 +13,6 @@ from PySide6.QtWidgets import QApplication, QComboBox, QDoubleSpinBox, QLineEdit
 
 from springlab.app.state.presets import find_preset
 from springlab.app.state.simulation import SimulationState
-from springlab.app.state.specs import SPECS
 from springlab.model import Oscillator, simulate, steady_state_amplitude
 from springlab.pg_setup import configure_pyqtgraph
 
@@ -222,7 +221,7 @@ def test_dragging_the_marker_moves_the_omega_slider(qtbot, window):
     omega = window.state.oscillator.omega
     assert omega == pytest.approx(2.0, abs=0.05)
     slider = window.findChild(QSlider, "slider_omega")
-    assert slider.value() == SPECS["omega"].to_slider(omega)
+    assert slider.value() == window.parameter_panel.specs["omega"].to_slider(omega)
 
 
 def test_nonlinear_sweeps_run_in_the_background_and_show_hysteresis(qtbot, window):

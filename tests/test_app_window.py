@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from gui import settle
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QComboBox, QDoubleSpinBox, QSlider
+from PySide6.QtWidgets import QComboBox, QDoubleSpinBox, QLabel, QSlider
 
 from springlab.app.state.presets import PRESETS, find_preset
 from springlab.app.state.specs import SPECS
@@ -67,9 +67,11 @@ def test_layout_names_and_labels(window):
     assert phase_item.getAxis("bottom").labelText == "Position x [m]"
     assert phase_item.getAxis("left").labelText == "Velocity v [m/s]"
     units = {"m": "kg", "k": "N/m", "b": "N·s/m", "A": "N", "omega": "rad/s"}
+    labels = {label.buddy(): label.text() for label in window.parameter_panel.findChildren(QLabel)}
     for name, unit in units.items():
-        assert window.findChild(QDoubleSpinBox, f"param_{name}").suffix().strip() == unit
-        assert f"[{unit}]" in SPECS[name].label
+        box = window.findChild(QDoubleSpinBox, f"param_{name}")
+        assert labels[box] == SPECS[name].label and f"[{unit}]" in SPECS[name].label
+        assert box.suffix() == ""  # the row's label names the unit: the slider between them has the room
 
 
 def test_ranges_fit_the_lesson(window):
@@ -102,7 +104,7 @@ def test_spin_box_edits_redraw_to_the_model(qtbot, window, name, value):
     box.setValue(value)
     settle(qtbot, window)
     assert getattr(window.state.oscillator, name) == pytest.approx(value)
-    assert window.findChild(QSlider, f"slider_{name}").value() == SPECS[name].to_slider(value)
+    assert window.findChild(QSlider, f"slider_{name}").value() == window.parameter_panel.specs[name].to_slider(value)
     assert_plots_show(window, expected_solution(window, **{name: value}))
 
 
@@ -114,7 +116,7 @@ def test_slider_edits_redraw_to_the_model(qtbot, window, name):
     qtbot.keyClick(slider, Qt.Key.Key_PageUp)  # a real user input, not a setter
     assert slider.value() != start
     settle(qtbot, window)
-    value = SPECS[name].from_slider(slider.value())
+    value = window.parameter_panel.specs[name].from_slider(slider.value())
     assert getattr(window.state.oscillator, name) == pytest.approx(value)
     assert window.findChild(QDoubleSpinBox, f"param_{name}").value() == pytest.approx(value)
     assert_plots_show(window, expected_solution(window, **{name: value}))
