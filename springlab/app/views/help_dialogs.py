@@ -96,8 +96,9 @@ def guide_html(window, workspaces: Sequence[tuple[str, str, str]] = ()) -> str:
         "<h3>Parameters</h3><table cellspacing='6'>",
         _row("Control", "What it does", header=True),
     ]
+    shown = getattr(getattr(window, "parameter_panel", None), "specs", {})  # the ω slider's scale follows ω₀
     for spec in OSCILLATOR_SPECS + RUN_SPECS:
-        parts.append(_row(f"<b>{e(spec.label)}</b>", e(spec.tooltip)))
+        parts.append(_row(f"<b>{e(spec.label)}</b>", e(shown.get(spec.name, spec).tooltip)))
     schemes = "; ".join(f"<b>{e(s.label)}</b> (order {s.order}): {e(s.description)}" for s in SCHEMES.values())
     parts.append(_row("<b>Scheme</b>", schemes))
     parts.append("</table><p>Drag a slider or type in a box; the slider covers the usual range, "
