@@ -66,16 +66,29 @@ def inside(widget, outer) -> bool:
 def test_classroom_shows_m_k_b_a_and_omega_and_a_new_constant_without_scrolling(qtbot, win):
     switch(qtbot, win, "classroom")
     scroll = win.parameter_dock.widget()
-    assert scroll.verticalScrollBar().value() == 0
-    for name in OSCILLATOR:
-        for widget in (win.findChild(QSlider, f"slider_{name}"), win.findChild(QDoubleSpinBox, f"param_{name}")):
-            assert in_viewport(widget, scroll), (name, widget.objectName(), scroll.viewport().size())
+
+    def assert_rows_shown(names, step):
+        assert scroll.verticalScrollBar().value() == 0, step
+        for name in names:
+            for kind, prefix in ((QSlider, "slider"), (QDoubleSpinBox, "param")):
+                widget = win.findChild(kind, f"{prefix}_{name}")
+                assert in_viewport(widget, scroll), (step, widget.objectName(), scroll.viewport().size())
+
+    assert_rows_shown(OSCILLATOR, "zoom 1")
+    while True:  # and at the largest zoom the window allows
+        zoom = win.zoom
+        win.step_zoom(+1)
+        qtbot.wait(50)
+        if win.zoom <= zoom:
+            break
+    assert win.zoom > 1.0
+    assert_rows_shown(OSCILLATOR, f"zoom {win.zoom:.2f}")
+    win.apply_zoom(1.0)
+    qtbot.wait(50)
     assert win.apply_laws(spring="k*x + eps*x**3")
     qtbot.waitUntil(lambda: win.findChild(QSlider, "slider_eps") is not None)
     qtbot.wait(50)
-    assert scroll.verticalScrollBar().value() == 0
-    for name in (*OSCILLATOR, "eps"):
-        assert in_viewport(win.findChild(QSlider, f"slider_{name}"), scroll), name
+    assert_rows_shown((*OSCILLATOR, "eps"), "a constant added")
 
 
 def test_chaos_has_a_omega_b_and_each_law_constant_under_the_section(qtbot, win):
