@@ -17,8 +17,9 @@ from springlab.app.state.specs import SPECS, ParameterSpec
 
 __all__ = ["OmegaSliderSpec", "omega_slider_spec", "OMEGA_SLIDER_STEPS", "SHARPNESS"]
 
-#: Positions of the ω slider: a step of the keyboard's arrows is about 0.001·ω₀ near ω₀.
-OMEGA_SLIDER_STEPS = 2000
+#: Positions of the ω slider: a step of the keyboard's arrows is about 0.001·ω₀ near ω₀, the spin box's last digit
+#: at ω₀ = 1 (for a lower ω₀ neighbouring positions may show the same value).
+OMEGA_SLIDER_STEPS = 500
 #: How much finer than linear the scale is at ω₀ (sinh(a)/a), against coarser ends.
 SHARPNESS = 3.3
 #: ω₀ the scale centres on when √(k/m) is not a frequency (k ≤ 0, a mass-free limit, NaN).
