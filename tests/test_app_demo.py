@@ -12,7 +12,7 @@ from springlab.app.drawing.theme import DARK
 from springlab.app.state.simulation import SimulationState
 from springlab.app.views.animation_view import BLOCK_SIDE_LIMITS, COILS, WALL_X
 from springlab.app.views.comparison_panel import ERROR_FLOOR
-from springlab.model import Oscillator, energy_budget, exact_solution, simulate
+from springlab.model import energy_budget, exact_solution, simulate
 from springlab.pg_setup import configure_pyqtgraph
 
 configure_pyqtgraph()
@@ -384,9 +384,8 @@ def test_comparison_dt_is_live_and_follows_the_window(qtbot, window):
 
 def test_comparison_explains_when_there_is_no_exact_solution(qtbot, window):
     panel = window.demo.comparison
-    nonlinear = Oscillator(k=1.0, b=0.1, spring="k*x + 0.5*x**3")
     panel.set_active(True)
-    panel.set_case(nonlinear, window.state.run)
+    window.state.update(k=1.0, b=0.1, spring="k*x + 0.5*x**3")
     qtbot.waitUntil(lambda: not panel.pending, timeout=5000)
     assert "No exact solution" in panel.note.text() and panel.reference_kind.startswith("rk4")
     assert all(np.all(error >= ERROR_FLOOR) for error in panel.errors.values())

@@ -110,6 +110,7 @@ def test_a_side_panel_is_built_on_show_with_the_current_theme_and_case(qtbot, wi
     window.docks["resonance"].show()
     panel = window.docks["resonance"].widget()
     assert isinstance(panel, ResonancePanel) and panel is window.panel("resonance")
+    settle(qtbot, window)
     osc = window.state.oscillator
     omegas, amplitude = panel.analytic.getData()
     np.testing.assert_allclose(amplitude, [steady_state_amplitude(dataclasses.replace(osc, omega=w)) for w in omegas])

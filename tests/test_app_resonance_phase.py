@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from gui import engine_over
 from PySide6.QtWidgets import QGraphicsView
 
 from springlab.app.drawing.theme import LIGHT
@@ -82,7 +83,7 @@ def legend_labels(panel) -> list[str]:
 @pytest.fixture
 def panel(qtbot):
     state = SimulationState(find_preset("Resonance"))
-    widget = ResonancePanel(state, LIGHT)
+    widget = ResonancePanel(engine_over(state), LIGHT)
     qtbot.addWidget(widget)
     widget.resize(520, 600)
     widget.show()

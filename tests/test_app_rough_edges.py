@@ -160,7 +160,7 @@ def test_the_resonance_legend_lists_only_the_curves_drawn(qtbot, window):
     panel = window.panel("resonance")
     assert legend_labels(panel) == ["closed form (linear)"]
     window.apply_preset(find_preset("Duffing, hardening"))
-    settle(qtbot, window)
+    qtbot.waitUntil(lambda: panel.pending, timeout=10000)
     assert legend_labels(panel) == []  # no closed form for a Duffing spring, and no sweep yet
     qtbot.waitUntil(lambda: not panel.pending, timeout=120000)
     assert legend_labels(panel) == ["sweep up", "sweep down"]

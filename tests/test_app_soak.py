@@ -24,7 +24,6 @@ The limits (seeds, steps, redraw time) are tested through the GUI below.
 from __future__ import annotations
 
 import ctypes
-import dataclasses
 import functools
 import gc
 import os
@@ -45,6 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pyqtgraph as pg
 import pytest
+from gui import engine_over
 from PySide6.QtCore import QPoint, QPointF, QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QWheelEvent
 from PySide6.QtTest import QTest
@@ -1403,19 +1403,19 @@ def test_demo_loop_action_toggles_the_loop_box(qtbot, window):
 
 def test_scheme_comparison_survives_a_reference_that_diverges_first(qtbot, window):
     """Stiff damping written as a formula (no exact solution) at dt = 0.5: RK4 at dt/10 blows up before Euler."""
+    from springlab.app.state.simulation import SimulationState
     from springlab.app.views.comparison_panel import ComparisonPanel
-    from springlab.model import Oscillator
 
-    panel = ComparisonPanel(window.theme)
+    state = SimulationState()
+    panel = ComparisonPanel(engine_over(state), window.theme)
     qtbot.addWidget(panel)
     panel.set_dt(0.5)
     for name, box in panel.checks.items():
         box.setChecked(name in ("euler", "euler-cromer"))
     panel.set_active(True)
-    case = Oscillator(m=1.0, k=1.0, b=100.0, damping="b*v + 0*v")
     with qtbot.capture_exceptions() as exceptions:
-        panel.set_case(case, dataclasses.replace(window.state.run, x0=1.0, v0=0.0, t_end=60.0))
-        qtbot.wait(20)
+        state.update(m=1.0, k=1.0, b=100.0, A=0.0, damping="b*v + 0*v", x0=1.0, v0=0.0, t_end=60.0)
+        qtbot.waitUntil(lambda: not panel.pending and bool(panel.errors), timeout=10_000)
     if exceptions:
         raise exceptions[0][1]
     assert set(panel.errors) == {"euler", "euler-cromer"}
@@ -1424,15 +1424,15 @@ def test_scheme_comparison_survives_a_reference_that_diverges_first(qtbot, windo
 def test_scheme_comparison_survives_an_exact_solution_that_overflows(qtbot, window):
     """Negative damping makes the exact solution overflow: the reference ends where it stops being a
     number, so the error plot's range stays finite (pyqtgraph refuses "Cannot set range [nan, nan]")."""
+    from springlab.app.state.simulation import SimulationState
     from springlab.app.views.comparison_panel import ComparisonPanel
-    from springlab.model import Oscillator
 
-    panel = ComparisonPanel(window.theme)
+    state = SimulationState()
+    panel = ComparisonPanel(engine_over(state), window.theme)
     qtbot.addWidget(panel)
     panel.set_active(True)
     with qtbot.capture_exceptions() as exceptions:
-        panel.set_case(Oscillator(m=0.1, k=1.0, b=-5.0), dataclasses.replace(window.state.run, x0=1.0, v0=0.0,
-                                                                            t_end=1400.0))
+        state.update(m=0.1, k=1.0, b=-5.0, A=0.0, x0=1.0, v0=0.0, t_end=1400.0)
         qtbot.waitUntil(lambda: not panel.pending, timeout=10_000)
     if exceptions:
         raise exceptions[0][1]
@@ -1453,7 +1453,7 @@ def test_resonance_sweeps_that_all_diverge_draw_quietly(qtbot):
     from springlab.app.views.resonance_panel import ResonancePanel
 
     state = SimulationState()
-    panel = ResonancePanel(state, LIGHT)
+    panel = ResonancePanel(engine_over(state), LIGHT)
     qtbot.addWidget(panel)
     panel.resize(600, 400)
     panel.show()

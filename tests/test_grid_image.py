@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pyqtgraph as pg
 import pytest
+from gui import engine_over
 from PySide6.QtCore import QPointF
 from PySide6.QtGui import QColor
 
@@ -27,7 +28,7 @@ def test_the_basins_picture_colours_each_start_by_its_own_attractor(qtbot, monke
     monkeypatch.setitem(pg.CONFIG_OPTIONS, "imageAxisOrder", process_order)
     state = SimulationState(find_preset("Damped"))
     state.set_laws(spring="-k*x + x**3")
-    panel = BasinsPanel(state, LIGHT)
+    panel = BasinsPanel(engine_over(state), LIGHT)
     qtbot.addWidget(panel)
     panel.resize(520, 640)
     panel.show()

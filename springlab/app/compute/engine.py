@@ -256,6 +256,8 @@ class Engine(QObject):
             slot.token = None  # still pending: the newer request follows at the next flush
         if slot.wanted:
             slot.owed = True
+            if not self._closed and not slot.product.runs_inline(self._state.session, slot.view):
+                self._set_pending(slot, True)  # from the edit on, what is shown is not the current state's
 
     def _stop(self, slot: _Slot) -> None:
         slot.request += 1
