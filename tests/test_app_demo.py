@@ -386,7 +386,7 @@ def test_comparison_explains_when_there_is_no_exact_solution(qtbot, window):
     panel = window.demo.comparison
     panel.set_active(True)
     window.state.update(k=1.0, b=0.1, spring="k*x + 0.5*x**3")
-    qtbot.waitUntil(lambda: not panel.pending, timeout=5000)
+    settle(qtbot, window)
     assert "No exact solution" in panel.note.text() and panel.reference_kind.startswith("rk4")
     assert all(np.all(error >= ERROR_FLOOR) for error in panel.errors.values())
 

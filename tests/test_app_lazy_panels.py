@@ -211,8 +211,7 @@ def test_the_resonance_legend_sits_above_every_curve_at_any_dock_size(qtbot, win
     window.apply_workspace("resonance")
     dock = window.docks["resonance"]
     panel = window.panel("resonance")
-    qtbot.waitUntil(lambda: not panel.pending, timeout=120_000)
-    settle(qtbot, window)
+    settle(qtbot, window, timeout=120_000)  # the sweeps of a Duffing spring run in the pool
     item = panel.plot.getPlotItem()
     view = item.getViewBox()
     for width in (340, 600):
