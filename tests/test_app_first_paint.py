@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from springlab.app import MainWindow
+from springlab.app.compute.figures import describe
 from springlab.app.drawing.polyline import _greedy, thin_indices
-from springlab.app.views.readout import describe
 from springlab.model import simulate
 from springlab.pg_setup import configure_pyqtgraph
 

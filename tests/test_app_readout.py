@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import pytest
 
+from springlab.app.compute.figures import NOTE_TIP, describe, figures_of, linearised
 from springlab.app.state.presets import find_preset
-from springlab.app.views.readout import NOTE_TIP, Readout, describe, linearised
+from springlab.app.views.readout import Readout
 from springlab.model import Oscillator
 
 DOUBLE_WELL = Oscillator(m=1.0, k=-1.0, b=0.1, spring="k*x + x**3")  # wells at x = ±1, a saddle at 0
@@ -94,10 +95,10 @@ def test_linear_laws_are_read_as_before():
 def test_the_widget_linearises_at_the_state_it_is_given(qtbot):
     readout = Readout()
     qtbot.addWidget(readout)
-    readout.show_oscillator(DOUBLE_WELL, (-1.2, 0.0))
+    readout.show_figures(figures_of(DOUBLE_WELL, (-1.2, 0.0)))
     assert "x = -1 m" in readout.labels["note"].text()
     assert readout.labels["note"].toolTip() == NOTE_TIP
-    readout.show_oscillator(Oscillator(m=1.0, k=1.0, b=0.05, A=7.5, spring="k*x**3", forcing="A*cos(omega*t)"))
+    readout.show_figures(figures_of(Oscillator(m=1.0, k=1.0, b=0.05, A=7.5, spring="k*x**3", forcing="A*cos(omega*t)")))
     assert readout.labels["omega0"].text() == "ω₀ = —"
 
 
@@ -108,11 +109,11 @@ def test_the_resonance_badge_has_its_room_before_it_appears(qtbot):
     qtbot.waitExposed(readout)
     quiet = Oscillator(m=1.0, k=1.0, b=0.1, A=0.5, omega=3.0)
     resonant = Oscillator(m=1.0, k=1.0, b=0.1, A=0.5, omega=1.0)
-    readout.show_oscillator(resonant)  # the labels take the widths of both texts first
-    readout.show_oscillator(quiet)
+    readout.show_figures(figures_of(resonant))  # the labels take the widths of both texts first
+    readout.show_figures(figures_of(quiet))
     assert readout.badge.isHidden()
     before = (readout.sizeHint(), readout.minimumSizeHint(), readout.labels["quality"].geometry())
-    readout.show_oscillator(resonant)
+    readout.show_figures(figures_of(resonant))
     assert not readout.badge.isHidden()
     assert (readout.sizeHint(), readout.minimumSizeHint(), readout.labels["quality"].geometry()) == before
 
@@ -125,7 +126,7 @@ def test_the_figures_are_selectable_while_the_pointer_is_over_them(qtbot):
 
     readout = Readout()
     qtbot.addWidget(readout)
-    readout.show_oscillator(Oscillator(m=1.0, k=4.0, b=0.5))
+    readout.show_figures(figures_of(Oscillator(m=1.0, k=4.0, b=0.5)))
     readout.show()
     qtbot.waitExposed(readout)
     selectable = Qt.TextInteractionFlag.TextSelectableByMouse

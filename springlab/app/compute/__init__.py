@@ -1,1 +1,1 @@
-"""Turning state into results: the redraw scheduler, seed runs and background jobs."""
+"""Turning state into results: the engine and the products it computes, inline or in its one pool."""

@@ -2,7 +2,7 @@
 
 The ``frame`` product reads only the ``Session`` value (never a widget)
 and the escape box the seeds stop at, and returns a ``Frame`` that the
-plots, the seed table and the readout all draw. The main run and the seeds
+plots, the seed table and the readout (its ``figures``) all draw. The main run and the seeds
 are one product: every view of them draws both, and the seeds' box falls
 back on the run's extent. The work is bounded (the state allows at most
 ``MAX_INTERACTIVE_STEPS`` per run and the seeds share ``SEED_SAMPLE_BUDGET``),
@@ -18,6 +18,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from springlab.app.compute.figures import Figures, figures_of
 from springlab.app.compute.products import product
 from springlab.app.compute.runs import main_run
 from springlab.app.compute.seed_runs import SeedRun, escape_box, run_seeds, seed_duration
@@ -41,6 +42,8 @@ class Frame:
     field_time: float
     #: Half-size beyond which automatic ranges stop following a growing run.
     cap: float
+    #: What the readout says about the oscillator, linearised near the start.
+    figures: Figures
 
     @property
     def messages(self) -> tuple[str, ...]:
@@ -74,7 +77,8 @@ def compute_frame(state: Session, box: tuple[float, float, float, float] | None 
     if state.seeds and box is None:
         box = _extent_box(solution, cap)
     runs = run_seeds(osc, state.seeds, run, box) if state.seeds else {}
-    return Frame(state, solution, MappingProxyType(runs), seed_duration(state.seeds, run), field_time_of(state), cap)
+    return Frame(state, solution, MappingProxyType(runs), seed_duration(state.seeds, run), field_time_of(state), cap,
+                 figures_of(osc, (run.x0, run.v0)))
 
 
 @product(reads=("oscillator", "run", "seeds"))

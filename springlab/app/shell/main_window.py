@@ -30,6 +30,7 @@ from PySide6.QtWidgets import (
 
 from springlab.app.compute.catalog import PRODUCTS
 from springlab.app.compute.engine import Engine
+from springlab.app.compute.figures import figures_of
 from springlab.app.compute.frame import Frame
 from springlab.app.compute.products import Result
 from springlab.app.compute.seed_runs import SeedRun, escape_box, rerun_when_view_grows
@@ -468,7 +469,7 @@ class MainWindow(QMainWindow):
         thread; painting first shows the window without waiting for them. The readout needs no
         simulation, so it is filled in now.
         """
-        self.readout.show_oscillator(self.state.oscillator, (self.state.run.x0, self.state.run.v0))
+        self.readout.show_figures(figures_of(self.state.oscillator, (self.state.run.x0, self.state.run.v0)))
         self.redraw()  # held until then
         # The kernels load (with an empty cache: compile in a child process) while the window paints.
         first_start = self.features["first_start"]

@@ -45,8 +45,7 @@ from springlab.app.views.pendulum_drawing import (
 )
 from springlab.app.views.scene_items import Label as _Label
 from springlab.app.views.scene_items import cosmetic_pen as _pen
-from springlab.model import Oscillator
-from springlab.model.energy import driving_force
+from springlab.model.oscillator import Oscillator
 
 __all__ = ["AnimationView", "block_side", "COILS", "is_pendulum"]
 
@@ -309,7 +308,7 @@ class AnimationView(QGraphicsView):
                float(t[-1]) if len(t) else 0.0)
         if self._force_top is None or self._force_top[0] != key:
             with np.errstate(all="ignore"):
-                forces = np.abs(driving_force(osc, np.asarray(t)))
+                forces = np.abs(np.broadcast_to(osc.driving_force(np.asarray(t)), np.shape(t)))
             self._force_top = (key, float(np.max(forces[np.isfinite(forces)], initial=0.0)))
         return self._force_top[1]
 
@@ -539,7 +538,7 @@ class AnimationView(QGraphicsView):
         if drag.field == "x0":
             x0 = self.position_at(point)
             drag.position = x0
-            start_force = float(driving_force(self.oscillator, 0.0)) if self.oscillator is not None else 0.0
+            start_force = float(self.oscillator.driving_force(0.0)) if self.oscillator is not None else 0.0
             self.show_sample(0.0, x0, start_force)
             self._show_drag_label(f"x₀ = {x0:.2f} rad" if self.mode == "pendulum" else f"x₀ = {x0:.2f} m")
             self.state.update(x0=x0)

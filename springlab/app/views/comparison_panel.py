@@ -15,6 +15,7 @@ until the result for the current case arrives.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pyqtgraph as pg
@@ -34,7 +35,11 @@ from springlab.app.views.energy_panel import style_legend
 from springlab.app.views.side_panel import PENDING_OPACITY
 from springlab.app.views.subscription import Subscription
 from springlab.document import COMPARISON_DT_RANGE, ComparisonSettings
-from springlab.model import SCHEMES, Oscillator, Solution
+from springlab.model.oscillator import Oscillator
+from springlab.model.schemes import SCHEMES
+
+if TYPE_CHECKING:
+    from springlab.model.simulate import Solution
 
 __all__ = ["ComparisonPanel", "DT_RANGE", "ERROR_FLOOR", "DEFAULT_DT", "DEFAULT_SCHEMES"]
 

@@ -13,6 +13,7 @@ the previous curves stay faded under a "computing…" note.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pyqtgraph as pg
@@ -36,7 +37,9 @@ from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
 from springlab.app.views.side_panel import PENDING_OPACITY
 from springlab.app.views.subscription import Subscription
-from springlab.model import EnergyBudget
+
+if TYPE_CHECKING:
+    from springlab.model.energy import EnergyBudget
 
 __all__ = ["EnergyPanel", "TERMS", "style_legend", "PENDING_OPACITY"]
 

@@ -17,7 +17,7 @@ from PySide6.QtWidgets import QDialog, QDialogButtonBox, QMenu, QMessageBox, QTe
 import springlab
 from springlab.app.drawing.icon import app_icon
 from springlab.app.state.specs import OSCILLATOR_SPECS, RUN_SPECS
-from springlab.model import SCHEMES
+from springlab.model.schemes import SCHEMES
 
 __all__ = ["app_icon", "shortcut_table", "guide_html", "about_html", "GuideDialog", "show_guide", "show_about"]
 

@@ -16,8 +16,7 @@ from PySide6.QtWidgets import QComboBox, QGridLayout, QGroupBox, QLabel, QLineEd
 from springlab.app.drawing.theme import DARK, LIGHT
 from springlab.app.state.law_catalog import NAMED_LAWS, name_of
 from springlab.app.state.simulation import SimulationState
-from springlab.model import parse_formula, pretty
-from springlab.model.formula import LAW_VARIABLES
+from springlab.model.formula import LAW_VARIABLES, parse_formula, pretty
 
 __all__ = ["LawPanel", "APPLY_DELAY_MS"]
 

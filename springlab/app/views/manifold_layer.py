@@ -6,6 +6,8 @@ dashed wide pens over long paths are what made painting slow.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt
@@ -13,7 +15,10 @@ from PySide6.QtCore import Qt
 from springlab.app.compute.manifolds import Manifolds, joined
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
-from springlab.model import Equilibrium, Solution
+
+if TYPE_CHECKING:
+    from springlab.model.equilibria import Equilibrium
+    from springlab.model.simulate import Solution
 
 __all__ = ["ManifoldLayer"]
 

@@ -1,7 +1,7 @@
 """Measuring on the x(t) plot: click peaks to read period, amplitude and damping; split a linear motion.
 
-In measure mode a click near a maximum of x(t) snaps to it (the model's
-``peaks``, refined between samples) and marks it; with two or more marked,
+In measure mode a click near a maximum of x(t) snaps to it (``compute.peak_reading``,
+refined between samples) and marks it; with two or more marked,
 the first and last give the period and frequency, the amplitude, the
 logarithmic decrement δ and the damping ratio ζ it implies (the model's
 ``decrement``, over the periods between them). Escape, or leaving the mode,
@@ -16,6 +16,7 @@ so the plot keeps its size and its place in the window.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pyqtgraph as pg
@@ -23,19 +24,15 @@ from PySide6.QtCore import QObject, QPointF, Qt
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QLabel, QToolButton
 
+from springlab.app.compute.peak_reading import chosen, measure_between, peaks_of, split_of, splits
 from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
-from springlab.model import (
-    Oscillator,
-    PeakMeasurement,
-    Peaks,
-    Solution,
-    decrement,
-    has_linear_laws,
-    peaks,
-    transient_and_steady,
-)
+
+if TYPE_CHECKING:
+    from springlab.model.measurement import PeakMeasurement, Peaks
+    from springlab.model.oscillator import Oscillator
+    from springlab.model.simulate import Solution
 
 __all__ = ["MeasureTool", "SNAP_PIXELS", "readout_text"]
 
@@ -242,7 +239,7 @@ class MeasureTool(QObject):
 
     def _update_split_button(self) -> None:
         osc = self.oscillator
-        linear = osc is not None and has_linear_laws(osc) and osc.is_driven  # undriven, all is transient
+        linear = splits(osc)  # undriven, all is transient
         if not linear and self.split_button.isChecked():
             self.split_button.setChecked(False)
         if self.split_button.isHidden() == linear:  # shown or hidden now: the buttons move
@@ -252,10 +249,7 @@ class MeasureTool(QObject):
     def all_peaks(self) -> Peaks:
         """Every maximum of the shown x(t) (none without a solution), found once per solution."""
         if self._peaks is None:
-            if self.solution is None or len(self.solution.t) < 3:
-                self._peaks = Peaks(np.empty(0), np.empty(0), np.empty(0, dtype=np.int64))
-            else:
-                self._peaks = peaks(self.solution)
+            self._peaks = peaks_of(self.solution)
         return self._peaks
 
     # -- measuring -----------------------------------------------------------------
@@ -316,10 +310,7 @@ class MeasureTool(QObject):
         """Period, amplitude, δ and ζ from the first and last marked peaks (None with fewer than two)."""
         if len(self.picked) < 2:
             return None
-        found = self.all_peaks()
-        first, last = self.picked[0], self.picked[-1]
-        return decrement((float(found.t[first]), float(found.x[first])), (float(found.t[last]), float(found.x[last])),
-                         cycles=last - first)
+        return measure_between(self.all_peaks(), self.picked[0], self.picked[-1])
 
     def _show_marks(self) -> None:
         found = self.all_peaks() if self.picked else None
@@ -334,7 +325,7 @@ class MeasureTool(QObject):
         if not self.active:
             return
         found = self.all_peaks()
-        picked = Peaks(found.t[self.picked], found.x[self.picked])
+        picked = chosen(found, self.picked)
         driven = self.oscillator is not None and self.oscillator.is_driven
         self.readout.setText(readout_text(picked, self.measurement(), driven=driven) + (f"\n{note}" if note else ""))
         self.place()
@@ -355,15 +346,7 @@ class MeasureTool(QObject):
     # -- transient and steady state -------------------------------------------------
     def split(self) -> tuple[np.ndarray, np.ndarray] | None:
         """(x_transient, x_steady) at the solution's times, or None where the split does not apply."""
-        solution, osc = self.solution, self.oscillator
-        if solution is None or osc is None or not has_linear_laws(osc) or len(solution.t) == 0:
-            return None
-        if solution.t[0] != 0.0:
-            return None  # the closed form starts from (x0, v0) at t = 0
-        try:
-            return transient_and_steady(osc, float(solution.x[0]), float(solution.v[0]), solution.t)
-        except ValueError:
-            return None  # driven at resonance without damping: no steady state
+        return split_of(self.oscillator, self.solution)
 
     def _draw_split(self) -> None:
         parts = self.split() if self.split_button.isChecked() else None

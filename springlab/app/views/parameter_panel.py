@@ -34,7 +34,7 @@ from springlab.app.state.specs import (
 )
 from springlab.app.views.phase_controls import parameter_tab_order, set_tab_order
 from springlab.document import ConstantRange
-from springlab.model import SCHEMES
+from springlab.model.schemes import SCHEMES
 
 __all__ = ["ParameterPanel", "SLIDER_CHARS"]
 

@@ -28,8 +28,8 @@ from PySide6.QtWidgets import (
 
 from springlab.app.drawing.theme import Theme
 from springlab.app.views.scene_items import Label, cosmetic_pen
-from springlab.model import Oscillator
 from springlab.model.formula import parse_formula, pretty
+from springlab.model.oscillator import Oscillator
 
 __all__ = ["PendulumDrawing", "is_pendulum", "bob_radius", "PENDULUM_RECT", "ROD"]
 

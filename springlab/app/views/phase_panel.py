@@ -13,6 +13,7 @@ drawn at the moment, and only those.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pyqtgraph as pg
@@ -41,7 +42,10 @@ from springlab.app.views.manifold_layer import ManifoldLayer
 from springlab.app.views.pendulum_drawing import is_pendulum
 from springlab.app.views.phase_legend import LegendEntry, PhaseLegend
 from springlab.app.views.seed_layer import SeedLayer
-from springlab.model import Oscillator, Solution
+from springlab.model.oscillator import Oscillator
+
+if TYPE_CHECKING:
+    from springlab.model.simulate import Solution
 
 __all__ = ["PhasePlot", "FIELD_DENSITY_RANGE", "MAX_EQUILIBRIA_SHOWN", "LAYERS"]
 

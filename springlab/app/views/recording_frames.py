@@ -25,8 +25,7 @@ from springlab.app.drawing.theme import Theme
 from springlab.app.views.animation_view import AnimationView
 from springlab.app.views.playback import DOT_SIZE, cursor_points, sample_index
 from springlab.app.views.seed_layer import seed_colour
-from springlab.model import Oscillator
-from springlab.model.energy import driving_force
+from springlab.model.oscillator import Oscillator
 
 __all__ = ["FrameComposer", "frame_layout", "frame_scale"]
 
@@ -163,7 +162,7 @@ class FrameComposer:
             solution = self.solution
             i = sample_index(t, self.dt, len(solution.t))
             t_i = float(solution.t[i])
-            self.animation.show_sample(t_i, float(solution.x[i]), float(driving_force(self.oscillator, t_i)))
+            self.animation.show_sample(t_i, float(solution.x[i]), float(self.oscillator.driving_force(t_i)))
             # QWidget.render under the painter's scale, as for the plots: QGraphicsView.render would
             # scale the drawing but not its labels of a fixed pixel size.
             area = self.layout["animation"]

@@ -6,6 +6,8 @@ the peaks clicked, and splits a linear motion into transient and steady state.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent
@@ -26,7 +28,10 @@ from springlab.app.drawing.view_scale import scale_watch
 from springlab.app.views.measure_tool import MeasureTool
 from springlab.app.views.pendulum_drawing import is_pendulum
 from springlab.app.views.seed_layer import SeedLayer
-from springlab.model import Oscillator, Solution
+from springlab.model.oscillator import Oscillator
+
+if TYPE_CHECKING:
+    from springlab.model.simulate import Solution
 
 __all__ = ["TimePlot"]
 
