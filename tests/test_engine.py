@@ -7,7 +7,7 @@ import threading
 import time
 
 import pytest
-from PySide6.QtCore import QObject, Signal
+from PySide6.QtCore import QObject, Qt, Signal
 
 from springlab.app.compute.engine import Engine
 from springlab.app.compute.products import INLINE_COST, Product, product
@@ -202,22 +202,17 @@ def test_the_newest_request_wins_and_the_older_one_is_cancelled(qtbot, state):
 
 
 def test_a_result_computed_for_an_old_state_is_never_shown(qtbot, state):
-    """A computation that ignores cancellation and returns anyway: its result is dropped."""
-    returned = threading.Event()
-
-    def stubborn(doc, view, progress):
-        if doc.a == 0:
-            returned.set()
-        return doc.a
-
-    engine, seen = make(state, Product("stubborn", ("a",), stubborn, "background"))
+    """The worker has posted its result to the GUI thread when the state changes: its token was not yet
+    cancelled, so only the request it was computed for tells it from the newest one."""
+    posted = threading.Event()
+    engine, seen = make(state, Product("stubborn", ("a",), lambda doc, view, progress: doc.a, "background"))
+    engine._finished.connect(lambda *_outcome: posted.set(), Qt.ConnectionType.DirectConnection)
     engine.want("stubborn")
-    assert returned.wait(5)
-    time.sleep(0.05)  # its result is on its way to the GUI thread, which has not taken it yet
+    assert posted.wait(5)  # the result for a = 0 waits in the GUI thread's queue
     state.set(a=2)
     qtbot.waitUntil(lambda: bool(seen.ready), timeout=5000)
     settle(qtbot, engine)
-    assert seen.values("stubborn") == [2] and engine.result("stubborn").version == 1
+    assert seen.values("stubborn") == [2] and [result.version for _, result in seen.ready] == [1]
 
 
 def test_cancel_stops_the_model_call_and_nothing_is_shown_until_the_next_change(qtbot, state):
