@@ -32,8 +32,7 @@ from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
 from springlab.app.views.binding import autoconnect
 from springlab.app.views.energy_panel import style_legend
-from springlab.app.views.side_panel import PENDING_OPACITY
-from springlab.app.views.subscription import Subscription
+from springlab.app.views.side_panel import PENDING_OPACITY, SidePanel
 from springlab.document import COMPARISON_DT_RANGE, ComparisonSettings
 from springlab.model.oscillator import Oscillator
 from springlab.model.schemes import SCHEMES
@@ -69,16 +68,14 @@ def _colours(theme: Theme) -> dict[str, str]:
     return {"euler": palette[0], "euler-cromer": palette[1], "rk2": palette[2], "rk4": theme.main_curve}
 
 
-class ComparisonPanel(QWidget):
+class ComparisonPanel(SidePanel):
     """Checkboxes for the schemes, a dt control, x(t) of each over the exact one, and the errors."""
 
     def __init__(self, engine: Engine, theme: Theme, parent: QWidget | None = None) -> None:
-        super().__init__(parent)
-        self.setObjectName("comparison_panel")
-        self.engine = engine
-        self._state = engine.state
+        super().__init__(engine, theme, "comparison", ("Time t [s]", "Position x [m]"),
+                         "x(t) of each chosen scheme over the exact solution (dashed)", parent, status=False,
+                         by_visibility=False)
         self.oscillator: Oscillator | None = None  # of the case shown
-        self.active = False  # computed while on screen; the demo turns this on when its dock is shown
         self.solutions: dict[str, Solution] = {}
         self.errors: dict[str, np.ndarray] = {}
         self.exact: tuple[np.ndarray, np.ndarray] | None = None
@@ -123,9 +120,6 @@ class ComparisonPanel(QWidget):
         self.note.setObjectName("compare_note")
         self.note.setWordWrap(True)
 
-        self.plot = pg.PlotWidget(self)
-        configure_plot(self.plot, "comparison_plot", "Time t [s]", "Position x [m]")
-        self.plot.setToolTip("x(t) of each chosen scheme over the exact solution (dashed)")
         self.legend = self.plot.getPlotItem().addLegend(offset=(60, 4), labelTextSize="9pt", colCount=5)
         self.error_plot = pg.PlotWidget(self)
         configure_plot(self.error_plot, "comparison_error", "Time t [s]", "Error |Δx| [m]")
@@ -165,17 +159,16 @@ class ComparisonPanel(QWidget):
         right.setSpacing(2)
         right.addWidget(self.note)
         right.addLayout(plots, 1)
-        layout = QHBoxLayout(self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.setSpacing(2)
-        layout.addLayout(controls)
-        layout.addLayout(right, 1)
+        self.body.removeWidget(self.plot)
+        columns = QHBoxLayout()
+        columns.setSpacing(2)
+        columns.addLayout(controls)
+        columns.addLayout(right, 1)
+        self.body.addLayout(columns, 1)
         self.bindings = autoconnect(self, self._state, {"compare_dt": "panels.comparison.dt"})
         self._state.edited.connect(self._edited)
         self._show_settings()
-        self.product = Subscription(engine, "comparison", self)
-        self.product.ready.connect(self._show)
-        self.product.failed.connect(self._failed)
+        self.product = self.subscribe("comparison", self._show, self._failed, follow=True)
         self.product.pending_changed.connect(self._pending)
         self.set_theme(theme)
 
@@ -216,10 +209,9 @@ class ComparisonPanel(QWidget):
                 box.blockSignals(False)
         self._spin_changed(settings.dt)
 
-    def set_theme(self, theme: Theme) -> None:
-        self.theme = theme
-        for plot in (self.plot, self.error_plot):
-            apply_theme(plot, theme)
+    def restyle(self) -> None:
+        theme = self.theme
+        apply_theme(self.error_plot, theme)
         colours = _colours(theme)
         for name, curve in self.curves.items():
             curve.setPen(pg.mkPen(colours[name], width=1))
@@ -234,20 +226,9 @@ class ComparisonPanel(QWidget):
             apply_font_size(plot, point_size)
 
     # -- computing ------------------------------------------------------------
-    def set_active(self, active: bool) -> None:
-        """Compute only while shown: a hidden panel holds no runs and computes its case when shown.
-
-        Four runs and their errors for a long case are megabytes, which a tab behind another would keep
-        for the rest of the lesson; the lesson's cases recompute within the frame when the tab comes back.
-        """
-        self.active = active
-        if active:
-            self.product.want()
-        else:
-            self.engine.drop("comparison", forget=True)
-            self._release()
-
-    def _release(self) -> None:
+    def release(self) -> None:
+        """Let go of the runs drawn: four runs and their errors for a long case are megabytes, which a tab
+        behind another would keep for the rest of the lesson; the case recomputes when the tab comes back."""
         self.pending_note.show_text("")
         self.solutions, self.errors, self.exact = {}, {}, None
         self.shown = self.oscillator = None
@@ -338,6 +319,3 @@ class ComparisonPanel(QWidget):
         if result.error_range is not None:
             bottom, top = result.error_range
             self.error_plot.setYRange(bottom, top + 0.3, padding=0)
-
-    def shutdown(self) -> None:
-        self.engine.drop("comparison", forget=True)

@@ -1,7 +1,7 @@
 """Where the energy goes: K, U and E against time, the works of damping and driving, live bars.
 
-The numbers come from ``springlab.model.energy_budget``; this panel only
-draws them. The bars show the split at the playback cursor, as PhET's
+The numbers come from the model's energy budget (``compute/energy.py``);
+this panel only draws them. The bars show the split at the playback cursor, as PhET's
 energy charts do: kinetic + potential = total, and what the damping has
 turned into heat and the driving has put in since t = 0.
 
@@ -35,8 +35,7 @@ from springlab.app.drawing.plot_style import (
 )
 from springlab.app.drawing.screen_curve import ScreenCurve
 from springlab.app.drawing.theme import Theme
-from springlab.app.views.side_panel import PENDING_OPACITY
-from springlab.app.views.subscription import Subscription
+from springlab.app.views.side_panel import PENDING_OPACITY, SidePanel
 
 if TYPE_CHECKING:
     from springlab.model.energy import EnergyBudget
@@ -97,20 +96,18 @@ def _padded(low: float, high: float, below: float, above: float) -> tuple[float,
     return low, high
 
 
-class EnergyPanel(QWidget):
+class EnergyPanel(SidePanel):
     """Energy [J] against time for the main trajectory, and a bar chart of the split at the cursor."""
 
     def __init__(self, theme: Theme, engine: Engine, parent: QWidget | None = None) -> None:
-        super().__init__(parent)
-        self.setObjectName("energy_panel")
+        super().__init__(engine, theme, "energy", ("Time t [s]", "Energy E [J]"),
+                         "Kinetic, potential and total energy of the main trajectory, and the work done by "
+                         "damping and driving. Drag to pan, wheel to zoom.", parent, status=False,
+                         by_visibility=False)
         self.budget: EnergyBudget | None = None
         self.terms: dict[str, np.ndarray] = {}
         self.index = 0
         self._fitted: tuple[float, float] | None = None  # the energy axis' bottom and the highest term fitted
-        self.plot = pg.PlotWidget(self)
-        configure_plot(self.plot, "energy_plot", "Time t [s]", "Energy E [J]")
-        self.plot.setToolTip("Kinetic, potential and total energy of the main trajectory, and the work done by "
-                             "damping and driving. Drag to pan, wheel to zoom.")
         self.legend = self.plot.getPlotItem().addLegend(offset=LEGEND_OFFSET, labelTextSize="9pt", colCount=3)
         self.legend.layout.setVerticalSpacing(0)  # one column of five rows in a narrow dock: as short as it reads
         self.legend.layout.setContentsMargins(4, 2, 4, 2)
@@ -144,22 +141,20 @@ class EnergyPanel(QWidget):
         curves_view.sigResized.connect(self._show_fitted)
         curves_view.sigRangeChangedManually.connect(self._forget_fit)
 
-        layout = QBoxLayout(QBoxLayout.Direction.LeftToRight, self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.addWidget(self.plot, 1)
-        layout.addWidget(self.bars_plot)
+        self.body.removeWidget(self.plot)
+        self.split_layout = QBoxLayout(QBoxLayout.Direction.LeftToRight)
+        self.split_layout.addWidget(self.plot, 1)
+        self.split_layout.addWidget(self.bars_plot)
+        self.body.addLayout(self.split_layout, 1)
         self.note = OverlayNote(self.plot, "energy_note")
-        self.product = Subscription(engine, "energy", self)
-        self.product.ready.connect(self._draw)
-        self.product.failed.connect(self._failed)
+        self.product = self.subscribe("energy", self._draw, self._failed, follow=True)
         self.product.pending_changed.connect(self._show_pending)
         self.set_theme(theme)
 
-    def set_theme(self, theme: Theme) -> None:
-        self.theme = theme
+    def restyle(self) -> None:
+        theme = self.theme
         colours = _colours(theme)
-        for plot in (self.plot, self.bars_plot):
-            apply_theme(plot, theme)
+        apply_theme(self.bars_plot, theme)
         for key, curve in self.curves.items():
             style = Qt.PenStyle.DashLine if key in ("dissipated", "driving_work") else Qt.PenStyle.SolidLine
             curve.setPen(pg.mkPen(colours[key], width=1, style=style))
@@ -180,7 +175,7 @@ class EnergyPanel(QWidget):
     def resizeEvent(self, event) -> None:
         """The bars beside the curves in a wide panel, under them in a narrow one; the legend wraps to fit."""
         super().resizeEvent(event)
-        layout = self.layout()
+        layout = self.split_layout
         beside = self.width() >= BESIDE_MIN_WIDTH
         direction = QBoxLayout.Direction.LeftToRight if beside else QBoxLayout.Direction.TopToBottom
         if layout.direction() != direction:
@@ -225,20 +220,12 @@ class EnergyPanel(QWidget):
         """True while the budget of the current trajectory is being computed (the drawn one is older)."""
         return self.product.pending
 
-    def set_active(self, shown: bool) -> None:
-        """On screen the panel shows the current run's budget; behind another tab it lets go of it."""
-        if shown:
-            self.product.want()
-        elif self.product.wanted:
-            self.product.drop()
-            self.release()
-
     def _show_pending(self, waiting: bool) -> None:
         if not waiting:
             return  # the result (or a failure) says what comes next
         for item in (*self.curves.values(), self.bars, self.cursor):
             item.setOpacity(PENDING_OPACITY)
-        samples = self.product.engine.session.run.steps + 1
+        samples = self.engine.session.run.steps + 1
         shown = " (faded: the previous run)" if self.budget is not None else ""
         self.note.show_text(f"Computing the energy of {samples:,} samples…{shown}")
 

@@ -18,13 +18,25 @@ from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen
 
 from springlab.app.drawing.theme import Theme
 
-__all__ = ["LegendEntry", "PhaseLegend"]
+__all__ = ["LegendEntry", "PhaseLegend", "EQUILIBRIUM_SYMBOLS", "EQUILIBRIUM_NAMES", "equilibrium_entries"]
 
 #: Legend text size relative to the axes' text: readable at the presentation zoom, yet a small share of the plot.
 TEXT_SCALE = 0.9
 #: Most of the plot's height the legend takes; past it the text is made smaller (down to ``MIN_POINT_SIZE``).
 MAX_HEIGHT_SHARE = 0.25
 MIN_POINT_SIZE = 8.0
+
+EQUILIBRIUM_SYMBOLS = {
+    "stable node": ("o", True), "stable spiral": ("o", True), "centre": ("d", False),
+    "unstable node": ("o", False), "unstable spiral": ("o", False), "saddle": ("x", True),
+    "degenerate": ("s", False),
+}
+#: The legend's name for each kind of equilibrium: one name per marker symbol.
+EQUILIBRIUM_NAMES = {
+    "stable node": "stable equilibrium", "stable spiral": "stable equilibrium",
+    "unstable node": "unstable equilibrium", "unstable spiral": "unstable equilibrium", "centre": "centre",
+    "saddle": "saddle", "degenerate": "degenerate equilibrium",
+}
 
 
 @dataclass(frozen=True)
@@ -179,3 +191,15 @@ class PhaseLegend(pg.GraphicsWidget):
             painter.setPen(self.text_colour)
             text_rect = QRectF(place.x() + sample + pad, place.y(), self._max_width, line)
             painter.drawText(text_rect, int(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter), label)
+
+
+def equilibrium_entries(kinds: list[str], theme: Theme) -> list[LegendEntry]:
+    """One entry per marker drawn for equilibria of these ``kinds``, in a fixed order whatever the view holds."""
+    named = {EQUILIBRIUM_NAMES.get(kind, "degenerate equilibrium"): kind for kind in kinds}
+    entries = []
+    for name in dict.fromkeys(EQUILIBRIUM_NAMES.values()):
+        if name in named:
+            symbol, filled = EQUILIBRIUM_SYMBOLS.get(named[name], ("s", False))
+            entries.append(LegendEntry(name, pg.mkPen(theme.foreground, width=2.5), symbol,
+                                       pg.mkBrush(theme.foreground if filled else theme.background)))
+    return entries

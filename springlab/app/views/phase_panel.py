@@ -40,7 +40,7 @@ from springlab.app.drawing.view_scale import scale_watch
 from springlab.app.state.limits import FIELD_DENSITY_RANGE
 from springlab.app.views.manifold_layer import ManifoldLayer
 from springlab.app.views.pendulum_drawing import is_pendulum
-from springlab.app.views.phase_legend import LegendEntry, PhaseLegend
+from springlab.app.views.phase_legend import EQUILIBRIUM_SYMBOLS, LegendEntry, PhaseLegend, equilibrium_entries
 from springlab.app.views.seed_layer import SeedLayer
 from springlab.model.oscillator import Oscillator
 
@@ -51,19 +51,6 @@ __all__ = ["PhasePlot", "FIELD_DENSITY_RANGE", "MAX_EQUILIBRIA_SHOWN", "LAYERS"]
 
 #: The engine's products the plane draws, each for the region it shows.
 LAYERS = ("field", "nullclines", "equilibria", "manifolds")
-
-EQUILIBRIUM_SYMBOLS = {
-    "stable node": ("o", True), "stable spiral": ("o", True), "centre": ("d", False),
-    "unstable node": ("o", False), "unstable spiral": ("o", False), "saddle": ("x", True),
-    "degenerate": ("s", False),
-}
-#: The legend's name for each kind of equilibrium: one name per marker symbol.
-EQUILIBRIUM_NAMES = {
-    "stable node": "stable equilibrium", "stable spiral": "stable equilibrium",
-    "unstable node": "unstable equilibrium", "unstable spiral": "unstable equilibrium", "centre": "centre",
-    "saddle": "saddle", "degenerate": "degenerate equilibrium",
-}
-
 
 def _count(data: np.ndarray | None) -> int:
     return 0 if data is None else len(data)
@@ -291,13 +278,7 @@ class PhasePlot(pg.PlotWidget):
                 if len(curve.samples[0]):
                     entries.append(LegendEntry(name, curve.opts["pen"]))
         if self.show_equilibria:
-            kinds = {EQUILIBRIUM_NAMES.get(eq.kind, "degenerate equilibrium"): eq.kind for eq in self.equilibria}
-            for name in dict.fromkeys(EQUILIBRIUM_NAMES.values()):  # a fixed order, whatever the view holds
-                if name in kinds:
-                    symbol, filled = EQUILIBRIUM_SYMBOLS.get(kinds[name], ("s", False))
-                    entries.append(LegendEntry(
-                        name, pg.mkPen(self.theme.foreground, width=2.5), symbol,
-                        pg.mkBrush(self.theme.foreground if filled else self.theme.background)))
+            entries += equilibrium_entries([eq.kind for eq in self.equilibria], self.theme)
         return entries
 
     def _update_legend(self) -> None:

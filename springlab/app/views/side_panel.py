@@ -1,6 +1,7 @@
 """What every side panel is: a plot, a status line, controls bound to ``panels.*`` and products it shows.
 
-A side panel (resonance, Poincaré, basins, orbit diagram, spectrum) draws
+A side panel (resonance, Poincaré, basins, orbit diagram, spectrum, and the
+classroom's energy and scheme comparison) draws
 engine products and nothing else: it never calls the model. Products it
 ``follow``s are wanted while the panel is on screen and let go of (their
 result too) when it is hidden or tabbed behind another dock, so a hidden
@@ -30,10 +31,15 @@ PENDING_OPACITY = 0.3
 
 
 class SidePanel(QWidget):
-    """The skeleton: ``plot`` over the subclass's controls, an optional Compute row, then ``status``."""
+    """The skeleton: ``plot`` over the subclass's controls, an optional Compute row, then ``status``.
+
+    ``status=False``: the panel says what it computes in a note over its plot (the short bottom docks)
+    and has no status line. ``by_visibility=False``: whoever holds the panel says when it is on screen
+    (``set_active``), as the classroom feature does for the tabs it tracks itself.
+    """
 
     def __init__(self, engine: Engine, theme: Theme, prefix: str, labels: tuple[str, str], tip: str,
-                 parent: QWidget | None = None) -> None:
+                 parent: QWidget | None = None, *, status: bool = True, by_visibility: bool = True) -> None:
         super().__init__(parent)
         self.setObjectName(f"{prefix}_panel")
         self.engine = engine
@@ -41,14 +47,16 @@ class SidePanel(QWidget):
         self.theme = theme
         self.prefix = prefix
         self.active = False
+        self._by_visibility = by_visibility
         self._followed: dict[str, Subscription] = {}
         self._dock: QDockWidget | None = None
         self.plot = pg.PlotWidget(self)
         configure_plot(self.plot, f"{prefix}_plot", *labels)
         self.plot.setToolTip(tip)
-        self.status = QLabel(self)
-        self.status.setObjectName(f"{prefix}_status")
-        self.status.setWordWrap(True)
+        if status:
+            self.status = QLabel(self)
+            self.status.setObjectName(f"{prefix}_status")
+            self.status.setWordWrap(True)
         self.row: ComputeRow | None = None
         self.body = QVBoxLayout(self)
         self.body.setContentsMargins(0, 0, 0, 0)
@@ -116,6 +124,8 @@ class SidePanel(QWidget):
 
     def showEvent(self, event) -> None:
         super().showEvent(event)
+        if not self._by_visibility:
+            return
         dock = self.parentWidget()
         if isinstance(dock, QDockWidget) and dock is not self._dock:
             self._dock = dock  # a dock tabbed behind another stays visible: its visibilityChanged says so
@@ -124,7 +134,8 @@ class SidePanel(QWidget):
 
     def hideEvent(self, event) -> None:
         super().hideEvent(event)
-        self.set_active(False)
+        if self._by_visibility:
+            self.set_active(False)
 
     def shutdown(self) -> None:
         """The window closes: nothing more is wanted."""
