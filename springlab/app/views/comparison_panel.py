@@ -238,11 +238,6 @@ class ComparisonPanel(SidePanel):
         for curve in self.error_curves.values():
             curve.setData(empty, empty)
 
-    @property
-    def pending(self) -> bool:
-        """True while the case is computing in the pool: the curves on screen are not yet the case's."""
-        return self.product.pending
-
     def _pending(self, waiting: bool) -> None:
         if not waiting:
             return

@@ -215,11 +215,6 @@ class EnergyPanel(SidePanel):
             if self.legend.layout.preferredWidth() <= room:
                 break
 
-    @property
-    def pending(self) -> bool:
-        """True while the budget of the current trajectory is being computed (the drawn one is older)."""
-        return self.product.pending
-
     def _show_pending(self, waiting: bool) -> None:
         if not waiting:
             return  # the result (or a failure) says what comes next

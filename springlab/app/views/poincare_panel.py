@@ -96,11 +96,6 @@ class PoincarePanel(SidePanel):
         self.starts.clear()
         self.want("poincare")
 
-    @property
-    def pending(self) -> bool:
-        """True while a section is computing: the points on screen are not the current ones."""
-        return self.product.pending
-
     def _pending(self, waiting: bool) -> None:
         if not waiting:
             return

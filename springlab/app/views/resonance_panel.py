@@ -269,11 +269,6 @@ class ResonancePanel(LagAxes, SidePanel):
         for curve in (self.up, self.down, self.up_phase, self.down_phase):
             curve.setOpacity(PENDING_OPACITY if faded else 1.0)
 
-    @property
-    def pending(self) -> bool:
-        """True while a sweep is running: the sweeps on screen are not the current ones."""
-        return self.product.pending
-
     def _busy(self, busy: bool) -> None:
         self.progress.setVisible(busy)
         self.cancel_button.setVisible(busy)

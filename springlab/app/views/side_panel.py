@@ -49,6 +49,7 @@ class SidePanel(QWidget):
         self.active = False
         self._by_visibility = by_visibility
         self._followed: dict[str, Subscription] = {}
+        self._products: list[Subscription] = []
         self._dock: QDockWidget | None = None
         self.plot = pg.PlotWidget(self)
         configure_plot(self.plot, f"{prefix}_plot", *labels)
@@ -71,11 +72,17 @@ class SidePanel(QWidget):
                   *, follow: bool = False) -> Subscription:
         """Draw ``name``'s results with ``ready``; a followed product is wanted while the panel is shown."""
         product = Subscription(self.engine, name, self)
+        self._products.append(product)
         product.ready.connect(ready)
         product.failed.connect(failed)
         if follow:
             self._followed[name] = product
         return product
+
+    @property
+    def pending(self) -> bool:
+        """True while a product of the panel computes in the pool: what is on screen is not yet the current state's."""
+        return any(product.pending for product in self._products)
 
     def compute_row(self, product: Subscription, text: str, tip: str, start: Callable[[], object],
                     cancelled: Callable[[], object]) -> ComputeRow:
