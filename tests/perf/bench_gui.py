@@ -98,6 +98,17 @@ def _frame(app: QApplication, change, counter: PaintCounter, plots: int) -> floa
     return elapsed
 
 
+def _settle(app: QApplication, window, timeout_s: float = 60.0) -> None:
+    """Run the event loop until the window's first draw (held for its first paint and the kernels) is done."""
+    deadline = time.perf_counter() + timeout_s
+    while (window.solution is None or window.engine.held or window.engine.busy) and time.perf_counter() < deadline:
+        app.processEvents()
+        time.sleep(0.001)
+    if window.solution is None:
+        raise RuntimeError("the window never drew its first frame")
+    app.processEvents()
+
+
 def _median_ms(samples: list[float]) -> float:
     return statistics.median(samples) * 1e3
 
@@ -108,7 +119,7 @@ def bench_springlab(app: QApplication, workspace: str | None = None) -> tuple[fl
 
     window = MainWindow(workspace=workspace)
     window.show()
-    app.processEvents()
+    _settle(app, window)
     counter = PaintCounter([window.time_plot, window.phase_plot])
     samples = []
     for i in range(REPEATS):
