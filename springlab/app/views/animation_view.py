@@ -18,6 +18,7 @@ shows the initial state being set.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PySide6.QtCore import QRectF, Qt, Signal
@@ -61,7 +62,9 @@ from springlab.app.views.spring_geometry import (
     format_metres,
     spring_path,
 )
-from springlab.model.oscillator import Oscillator
+
+if TYPE_CHECKING:
+    from springlab.model.oscillator import Oscillator
 
 __all__ = ["AnimationView", "block_side", "is_pendulum", "BLOCK_SIDE_LIMITS", "COILS", "REACH", "WALL_X",
            "X_EQUILIBRIUM"]

@@ -34,10 +34,10 @@ from springlab.app.views.binding import autoconnect
 from springlab.app.views.energy_panel import style_legend
 from springlab.app.views.side_panel import PENDING_OPACITY, SidePanel
 from springlab.document import COMPARISON_DT_RANGE, ComparisonSettings
-from springlab.model.oscillator import Oscillator
 from springlab.model.schemes import SCHEMES
 
 if TYPE_CHECKING:
+    from springlab.model.oscillator import Oscillator
     from springlab.model.simulate import Solution
 
 __all__ = ["ComparisonPanel", "DT_RANGE", "ERROR_FLOOR", "DEFAULT_DT", "DEFAULT_SCHEMES"]

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
@@ -29,7 +30,9 @@ from PySide6.QtWidgets import (
 from springlab.app.drawing.theme import Theme
 from springlab.app.views.scene_items import Label, cosmetic_pen
 from springlab.model.formula import parse_formula, pretty
-from springlab.model.oscillator import Oscillator
+
+if TYPE_CHECKING:
+    from springlab.model.oscillator import Oscillator
 
 __all__ = ["PendulumDrawing", "is_pendulum", "bob_radius", "PENDULUM_RECT", "ROD"]
 

@@ -42,9 +42,9 @@ from springlab.app.views.manifold_layer import ManifoldLayer
 from springlab.app.views.pendulum_drawing import is_pendulum
 from springlab.app.views.phase_legend import EQUILIBRIUM_SYMBOLS, LegendEntry, PhaseLegend, equilibrium_entries
 from springlab.app.views.seed_layer import SeedLayer
-from springlab.model.oscillator import Oscillator
 
 if TYPE_CHECKING:
+    from springlab.model.oscillator import Oscillator
     from springlab.model.simulate import Solution
 
 __all__ = ["PhasePlot", "FIELD_DENSITY_RANGE", "MAX_EQUILIBRIA_SHOWN", "LAYERS"]

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import pyqtgraph as pg
 from PySide6.QtCore import QPoint, QPointF, QRect, QRectF, QSize, Qt
@@ -25,7 +26,9 @@ from springlab.app.drawing.theme import Theme
 from springlab.app.views.animation_view import AnimationView
 from springlab.app.views.playback import DOT_SIZE, cursor_points, sample_index
 from springlab.app.views.seed_layer import seed_colour
-from springlab.model.oscillator import Oscillator
+
+if TYPE_CHECKING:
+    from springlab.model.oscillator import Oscillator
 
 __all__ = ["FrameComposer", "frame_layout", "frame_scale"]
 

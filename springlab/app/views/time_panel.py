@@ -28,9 +28,9 @@ from springlab.app.drawing.view_scale import scale_watch
 from springlab.app.views.measure_tool import MeasureTool
 from springlab.app.views.pendulum_drawing import is_pendulum
 from springlab.app.views.seed_layer import SeedLayer
-from springlab.model.oscillator import Oscillator
 
 if TYPE_CHECKING:
+    from springlab.model.oscillator import Oscillator
     from springlab.model.simulate import Solution
 
 __all__ = ["TimePlot"]
