@@ -93,7 +93,7 @@ def energy_panel_for(qtbot, osc: Oscillator, run: RunSettings = LONG) -> EnergyP
     state = SimulationState()
     set_case(state, osc, run)
     panel = shown(qtbot, EnergyPanel(LIGHT, engine_over(state)), 800, 300)
-    panel.state = state
+    assert panel.state is state
     return panel
 
 
@@ -157,7 +157,7 @@ def comparison(qtbot):
     panel.set_dt(0.001)
     panel.set_active(True)
     qtbot.waitUntil(lambda: not panel.pending, timeout=30000)
-    panel.state = state
+    assert panel.state is state
     yield panel
     panel.shutdown()
 
