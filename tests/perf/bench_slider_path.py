@@ -29,27 +29,14 @@ from pathlib import Path
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
-from PySide6.QtCore import QEvent, QObject
 from PySide6.QtWidgets import QApplication, QSlider
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_gui import PaintCounter  # noqa: E402  (after the paths above)
+
 LAYERS = ("field", "nullclines", "equilibria")
-
-
-class Paints(QObject):
-    """Counts paint events of the plots' viewports."""
-
-    def __init__(self, plots) -> None:
-        super().__init__()
-        self.count = 0
-        for plot in plots:
-            plot.viewport().installEventFilter(self)
-
-    def eventFilter(self, obj, event) -> bool:
-        if event.type() == QEvent.Type.Paint:
-            self.count += 1
-        return False
 
 
 def main() -> None:
@@ -74,7 +61,7 @@ def main() -> None:
     state.changed.connect(lambda: stamps.setdefault("changed", time.perf_counter()))
     state.edited.connect(lambda _fields: stamps.setdefault("edited", time.perf_counter()), priority=100)
     window.redrawn.connect(lambda: stamps.setdefault("redrawn", time.perf_counter()))
-    paints = Paints([window.time_plot, window.phase_plot])
+    paints = PaintCounter([window.time_plot, window.phase_plot])
     rows: dict[str, list[float]] = {key: [] for key in ("widget_state", "state_engine", "frame", "layers",
                                                          "engine_rest", "view", "repaint", "total", "cpu_total")}
     start_position = slider.value()
