@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
@@ -28,8 +29,10 @@ from PySide6.QtWidgets import (
 
 from springlab.app.drawing.theme import Theme
 from springlab.app.views.scene_items import Label, cosmetic_pen
-from springlab.model import Oscillator
 from springlab.model.formula import parse_formula, pretty
+
+if TYPE_CHECKING:
+    from springlab.model.oscillator import Oscillator
 
 __all__ = ["PendulumDrawing", "is_pendulum", "bob_radius", "PENDULUM_RECT", "ROD"]
 
