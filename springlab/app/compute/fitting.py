@@ -14,16 +14,26 @@ from springlab.app.compute.products import Progress, Result, product
 from springlab.app.state.value import Session
 from springlab.model import Fit, Measurement, fit
 from springlab.model.fit_checks import fittable_names
+from springlab.model.fit_model import QUANTITIES
 
-__all__ = ["model_fit", "free_names", "fit_session", "measurement_of"]
+__all__ = ["model_fit", "free_names", "fit_session", "fittable", "described", "measurement_of"]
+
+
+def fittable(doc: Session) -> tuple[str, ...]:
+    """Every quantity a fit of this oscillator to this measurement (a position's without one) may free."""
+    measurement = doc.measurement
+    return fittable_names(doc.oscillator, measurement.quantity if measurement is not None else "x")
 
 
 def free_names(doc: Session) -> tuple[str, ...]:
     """The ticked quantities a fit of this oscillator to this measurement may free, in the panel's order."""
-    measurement = doc.measurement
-    quantity = measurement.quantity if measurement is not None else "x"
     chosen = doc.panels.fit.free
-    return tuple(name for name in fittable_names(doc.oscillator, quantity) if name in chosen)
+    return tuple(name for name in fittable(doc) if name in chosen)
+
+
+def described(name: str) -> str:
+    """What a free quantity is, with its unit in brackets ("spring constant k [N/m]"); a law's constant by name."""
+    return QUANTITIES.get(name, f"{name}, a constant of the laws")
 
 
 def fit_session(doc: Session) -> Fit:

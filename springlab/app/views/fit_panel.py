@@ -14,13 +14,15 @@ panel's words and changes nothing.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Signal
 from PySide6.QtWidgets import QCheckBox, QComboBox, QGridLayout, QHBoxLayout, QLabel, QPushButton, QWidget
 
 from springlab.app.compute.engine import Engine
-from springlab.app.compute.fitting import free_names, measurement_of
+from springlab.app.compute.fitting import described, fittable, free_names, measurement_of
 from springlab.app.compute.products import Result
 from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
@@ -29,9 +31,11 @@ from springlab.app.views.binding import autoconnect
 from springlab.app.views.compute_row import error_text
 from springlab.app.views.fit_results import FitTable, symbol_of
 from springlab.app.views.side_panel import SidePanel
-from springlab.model import SCHEMES, Fit, Measurement
-from springlab.model.fit_checks import fittable_names
-from springlab.model.fit_model import QUANTITIES
+from springlab.model.schemes import SCHEMES
+
+if TYPE_CHECKING:
+    from springlab.model.fit import Fit
+    from springlab.model.recording import Measurement
 
 __all__ = ["FitPanel", "NO_MEASUREMENT", "BINDINGS"]
 
@@ -108,8 +112,7 @@ class FitPanel(SidePanel):
     # -- the free quantities -------------------------------------------------------
     def names(self) -> tuple[str, ...]:
         """The quantities a fit of the current oscillator to the current measurement may free, in order."""
-        measurement = self._state.session.measurement
-        return fittable_names(self._state.oscillator, measurement.quantity if measurement is not None else "x")
+        return fittable(self._state.session)
 
     def free(self) -> tuple[str, ...]:
         """The ticked quantities that this oscillator and measurement have."""
@@ -125,7 +128,7 @@ class FitPanel(SidePanel):
             for index, name in enumerate(names):
                 box = QCheckBox(symbol_of(name), self)
                 box.setObjectName(f"fit_free_{name}")
-                box.setToolTip(QUANTITIES.get(name, f"{name}, a constant of the laws"))
+                box.setToolTip(described(name))
                 box.toggled.connect(lambda checked, n=name: self._toggled(n, checked))
                 self.free_grid.addWidget(box, index // BOXES_PER_ROW, index % BOXES_PER_ROW)
                 self.boxes[name] = box

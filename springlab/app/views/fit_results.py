@@ -8,12 +8,15 @@ from __future__ import annotations
 
 import math
 import re
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QTableWidget, QTableWidgetItem, QWidget
 
-from springlab.model import Fit
-from springlab.model.fit_model import QUANTITIES
+from springlab.app.compute.fitting import described
+
+if TYPE_CHECKING:
+    from springlab.model.fit import Fit
 
 __all__ = ["FitTable", "plus_minus", "symbol_of", "unit_of"]
 
@@ -27,8 +30,8 @@ def symbol_of(name: str) -> str:
 
 
 def unit_of(name: str) -> str:
-    """The unit in the quantity's description (``QUANTITIES``); a law's constant has none known."""
-    match = re.search(r"\[([^\]]+)\]", QUANTITIES.get(name, ""))
+    """The unit in the quantity's description (``described``); a law's constant has none known."""
+    match = re.search(r"\[([^\]]+)\]", described(name))
     return match.group(1) if match else ""
 
 
@@ -77,7 +80,7 @@ class FitTable(QTableWidget):
             value = f"{plus_minus(result.values[name], result.stderr[name])} {unit_of(name)}".rstrip()
             for column, text in enumerate((symbol_of(name), value)):
                 item = QTableWidgetItem(text)
-                item.setToolTip(QUANTITIES.get(name, f"{name}, a constant of the laws"))
+                item.setToolTip(described(name))
                 self.setItem(row, column, item)
 
     def row_texts(self) -> list[tuple[str, str]]:
