@@ -385,11 +385,9 @@ def test_comparison_dt_is_live_and_follows_the_window(qtbot, window):
 
 def test_comparison_explains_when_there_is_no_exact_solution(qtbot, window):
     panel = window.demo.comparison
-    window.state.update(k=1.0, b=0.1, m=1.0)
-    assert window.state.set_laws(spring="k*x + 0.5*x**3")
     panel.set_active(True)
-    qtbot.waitUntil(lambda: panel.shown is not None and panel.oscillator == window.state.oscillator
-                    and not panel.pending, timeout=10000)
+    window.state.update(k=1.0, b=0.1, spring="k*x + 0.5*x**3")
+    settle(qtbot, window)
     assert "No exact solution" in panel.note.text() and panel.reference_kind.startswith("rk4")
     assert all(np.all(error >= ERROR_FLOOR) for error in panel.errors.values())
 

@@ -13,7 +13,9 @@ published colour is too close to the background, the main curve or another
 seed. In every theme each seed colour is at least ΔE*ab 20 (CIE76) from every
 other seed colour, the main curve, the equilibrium markers (the foreground)
 and the background, and stays at least ΔE 10 from the others under simulated
-protanopia, deuteranopia and tritanopia (Machado et al. 2009).
+protanopia, deuteranopia and tritanopia (Machado et al. 2009). A recorded
+measurement is drawn in a magenta of its own, no seed's family, a
+different one in each theme, at least ΔE 40 from every colour above in it.
 """
 
 from __future__ import annotations
@@ -59,6 +61,8 @@ class Theme:
     seed_colours: tuple[str, ...]
     banner: str
     window: WindowColours
+    #: The points of a recorded measurement, the fit drawn through them and its residuals.
+    measurement: str
     #: Above 1, every curve and field segment is drawn one step heavier (``drawing.line_passes``).
     line_weight: float = 1.0
     #: Markers (starts, equilibria, time dots) this many times their size.
@@ -89,6 +93,7 @@ LIGHT = Theme(
         tooltip_base="#FFFFF0", tooltip_text="#202020", disabled_text="#8C8C8C", link="#0072B2",
         placeholder="#6E6E6E",
     ),
+    measurement="#CC00CC",
 )
 
 DARK = Theme(
@@ -108,6 +113,7 @@ DARK = Theme(
         tooltip_base="#2A2F35", tooltip_text="#E8E8E8", disabled_text="#7D838A", link="#77AADD",
         placeholder="#8E949B",
     ),
+    measurement="#FF40FF",  # lightened for the dark background
     indicator_outline="#9AA1A9",
 )
 
@@ -131,6 +137,7 @@ PROJECTOR = Theme(
         tooltip_base="#FFFFFF", tooltip_text="#000000", disabled_text="#4F4F4F", link="#014F7D",
         placeholder="#4F4F4F",
     ),
+    measurement="#B800B8",  # darker for the projector's white: over 5:1 against it
     line_weight=2.0,
     point_scale=1.4,
     indicator_outline="#000000",
