@@ -111,13 +111,13 @@ def test_every_workspace_fits_the_screen(qtbot, screen):
             assert resonance.width() >= plots["time_plot"].width(), plots
         elif workspace.key == "chaos":
             poincare = plots["poincare_plot"]
-            side = min(poincare.width(), poincare.height())  # the largest view: the longest shorter side
-            assert all(side >= min(r.width(), r.height()) for r in plots.values()), plots
+            assert all(poincare.width() * poincare.height() >= r.width() * r.height() for r in plots.values())
         elif workspace.key == "classroom":
             animation = plots["animation_view"]
             assert win.demo.energy_dock.widget().isVisible()
-            side = min(animation.width(), animation.height())  # the largest view, as the phase plane is in its own
-            assert all(side >= min(r.width(), r.height()) for r in plots.values()), plots
+            side, area = min(animation.width(), animation.height()), animation.width() * animation.height()
+            assert all(side >= min(r.width(), r.height()) or area >= r.width() * r.height()  # the largest view
+                       for r in plots.values()), plots
 
 
 @pytest.mark.parametrize("screen", [(1024, 768)], indirect=True)

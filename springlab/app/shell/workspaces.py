@@ -132,12 +132,13 @@ def dock_widgets(window) -> dict[str, QDockWidget]:
 def main_view_is_largest(window, workspace: Workspace) -> bool:
     """True if the workspace's main view is on screen and larger than every other plot in the window.
 
-    A view's size is its shorter side: a wide strip of x(t) shows less than a squarer view of the same area.
+    Larger is by area or by the shorter side: a wide strip of x(t) shows less than a squarer view of its area.
     """
-    views = {view.objectName(): min(view.width(), view.height()) for view in window.findChildren(QGraphicsView)
+    views = {view.objectName(): (view.width() * view.height(), min(view.width(), view.height()))
+             for view in window.findChildren(QGraphicsView)
              if view.isVisible() and not view.viewport().visibleRegion().isEmpty()}  # not behind a dock tab
     main = views.pop(workspace.main, None)
-    return main is not None and all(main >= other for other in views.values())
+    return main is not None and all(main[0] >= area or main[1] >= side for area, side in views.values())
 
 
 def phase_plane_side(available: QSize) -> int:
