@@ -10,11 +10,13 @@ being painted) or when it prints a line (the app, ready and edited).
 from __future__ import annotations
 
 import os
+import queue
 import re
 import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -36,7 +38,16 @@ def edit():
     windows[0].state.set_value("b", 0.123)
     QTimer.singleShot(300, lambda: print("ready", flush=True))
 
-QTimer.singleShot(500, edit)
+import springlab.cli as cli
+
+make_application = cli._application
+
+def application():
+    app = make_application()
+    QTimer.singleShot(500, edit)  # timers need the application's event loop, made here
+    return app
+
+cli._application = application
 from springlab.__main__ import main
 sys.exit(main(sys.argv[1:]))
 """
@@ -86,6 +97,8 @@ def run(arguments: list[str], trigger: tuple[str, object], *, app: bool = False,
         process = subprocess.Popen(command, cwd=out, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                    text=True)
         deadline = time.monotonic() + limit
+        lines: queue.Queue[str] = queue.Queue()  # read in a thread, so that a silent hang still meets the deadline
+        threading.Thread(target=lambda: [lines.put(line) for line in process.stdout], daemon=True).start()
         kind, what = trigger
         triggered = False
         try:
@@ -95,8 +108,10 @@ def run(arguments: list[str], trigger: tuple[str, object], *, app: bool = False,
                 elif kind == "rss":
                     triggered = _rss_mb(process.pid) > float(what)
                 elif kind == "line":
-                    line = process.stdout.readline()
-                    triggered = line.strip() == what
+                    try:
+                        triggered = lines.get(timeout=0.1).strip() == what
+                    except queue.Empty:
+                        continue
                 if triggered:
                     break
                 if kind != "line":

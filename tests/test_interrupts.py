@@ -68,14 +68,14 @@ def test_ctrl_c_raised_in_a_slot_quits_the_app_even_after_the_error_guard_took_o
         app = QApplication([])
         def broken():
             raise RuntimeError("boom in a slot")
-        def interrupted():
-            raise KeyboardInterrupt
         def alive():
             print("still running", flush=True)
+        def interrupted():
+            QTimer.singleShot(2000, alive)  # printed only if the interrupt was lost
+            QTimer.singleShot(3000, app.quit)
+            raise KeyboardInterrupt
         QTimer.singleShot(300, broken)
         QTimer.singleShot(900, interrupted)
-        QTimer.singleShot(3000, alive)
-        QTimer.singleShot(4000, app.quit)
         from springlab.__main__ import main
         status = main(["--preset", "damped"])
         print("exit", status, flush=True)
@@ -90,3 +90,14 @@ def test_ctrl_c_raised_in_a_slot_quits_the_app_even_after_the_error_guard_took_o
     assert result.stdout.split() == ["exit", "130"], result.stderr
     assert "RecursionError" not in result.stderr and "maximum recursion" not in result.stderr
     assert result.stderr.count("Unhandled error (the session continues): RuntimeError: boom in a slot") == 1
+
+
+def test_ctrl_c_in_a_slot_before_the_event_loop_runs_still_quits(qapp):
+    """A slot run by ``processEvents`` while the window is built: the exit waits for the loop to start."""
+    from PySide6.QtCore import QTimer
+
+    from springlab.app.shell.error_guard import stop_application
+
+    stop_application(KeyboardInterrupt, KeyboardInterrupt(), None)
+    QTimer.singleShot(2000, lambda: qapp.exit(7))  # what exec returns if the interrupt was lost
+    assert qapp.exec() == 130

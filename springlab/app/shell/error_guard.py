@@ -19,7 +19,7 @@ import traceback
 from collections import Counter
 from types import TracebackType
 
-from PySide6.QtCore import QObject, Qt, Signal
+from PySide6.QtCore import QObject, Qt, QThread, QTimer, Signal
 from PySide6.QtWidgets import QApplication, QMainWindow, QMessageBox, QWidget
 
 __all__ = ["ErrorGuard", "install_error_guard", "stop_application"]
@@ -168,7 +168,19 @@ def stop_application(exc_type: type[BaseException], exc: BaseException, tb: Trac
         code = exc.code if isinstance(exc, SystemExit) else 1
         status = code if isinstance(code, int) else (0 if code is None else 1)
     logger.info("%s in an event handler: quitting with status %d", exc_type.__name__, status)
-    app.exit(status)
+    exit_when_looping(app, status)
+
+
+def exit_when_looping(app: QApplication, status: int) -> None:
+    """``app.exit(status)`` now if an event loop runs, else as soon as one does.
+
+    ``exit`` does nothing outside ``exec``, and a slot can run there too: in
+    ``processEvents`` while the window is built, before the app's loop starts.
+    """
+    if QThread.currentThread().loopLevel() > 0:
+        app.exit(status)
+    else:
+        QTimer.singleShot(0, app, lambda: exit_when_looping(app, status))
 
 
 def install_error_guard(window: QWidget | None = None) -> ErrorGuard:
