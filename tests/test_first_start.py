@@ -80,3 +80,57 @@ def test_the_check_reads_the_cache_index(tmp_path):
     second = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True, timeout=600)
     assert first.stdout.split() == ["True", "False"], first.stderr
     assert second.stdout.split() == ["False", "False"], second.stderr
+
+
+def test_while_kernels_compile_elsewhere_a_product_waits_in_a_worker_with_moving_progress(qtbot):
+    """The engine's gate: an inline product goes to the pool while ``inline_allowed`` says no, waits there in
+    ``gate`` (its progress moving), and is computed once the gate opens."""
+    import dataclasses
+    import threading
+
+    from PySide6.QtCore import QObject, Signal
+
+    from springlab.app.compute.engine import Engine
+    from springlab.app.compute.products import product
+    from springlab.app.shell.features.first_start import KernelLoader
+
+    @dataclasses.dataclass(frozen=True)
+    class Doc:
+        a: int = 1
+
+    class State(QObject):
+        edited = Signal(object)
+        session, version = Doc(), 0
+
+    @product(reads=("a",))
+    def tripled(doc, view, progress):
+        return 3 * doc.a
+
+    engine = Engine(State(), [tripled])
+    loader = KernelLoader.__new__(KernelLoader)  # its waiting only: no thread, no child
+    loader._stages = [threading.Event()]
+    engine.inline_allowed = lambda name, doc: loader.stage_ready(0)
+    engine.gate = lambda name, doc, progress: loader.wait_for(0, progress)
+    ready, progress = [], []
+    engine.ready.connect(lambda name, result: ready.append(result.value))
+    engine.progressed.connect(lambda name, fraction: progress.append(fraction))
+    engine.want("tripled")
+    assert ready == [] and engine.is_pending("tripled")  # not computed on the GUI thread
+    qtbot.waitUntil(lambda: len(progress) >= 3, timeout=5000)
+    assert ready == [] and progress == sorted(progress) and 0.0 < progress[-1] < 1.0
+    loader._stages[0].set()
+    qtbot.waitUntil(lambda: ready == [3], timeout=5000)
+    engine.shutdown()
+
+
+def test_each_product_waits_for_the_stage_that_caches_its_kernels():
+    from types import SimpleNamespace
+
+    from springlab.app.shell.features.first_start import stage_of
+    from springlab.model import Oscillator
+
+    lesson = SimpleNamespace(oscillator=Oscillator(b=0.1, A=0.5, omega=1.2))
+    duffing = SimpleNamespace(oscillator=Oscillator(spring="k*x + x**3"))
+    assert stage_of("frame", lesson) == 0 and stage_of("field", lesson) == 0
+    assert stage_of("frame", duffing) == 1 and stage_of("equilibria", duffing) == 1
+    assert stage_of("resonance", lesson) == stage_of("basins", duffing) == 2

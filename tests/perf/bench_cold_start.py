@@ -19,8 +19,9 @@ gap over 200 ms is a stall, printed with the CPU time this process used in
 it (near zero: the machine ran others, not this process; large: this
 process held the GUI thread or the GIL). Every progress bar's values are
 sampled at each tick, to see that each one moves. Also times
-``springlab --prepare`` alone on an empty cache (the install's step).
-Medians over the runs, CPU beside wall. Targets: window with the note
+``springlab --prepare`` alone on an empty cache (the install's step), and
+each run starts again on the cache its first start filled, as a start after
+the install's ``--prepare`` does. Medians over the runs, CPU beside wall. Targets: window with the note
 within 1.5 s, curves within 3 s, no stall over 200 ms. Not collected by pytest.
 """
 
@@ -152,10 +153,14 @@ def _run(command: list[str], env: dict) -> tuple[str, float, float]:
     return result.stdout.strip().splitlines()[-1], wall, cpu
 
 
-def cold_start() -> tuple[dict, float]:
+def cold_then_warm() -> tuple[tuple[dict, float], tuple[dict, float]]:
+    """A start on an empty cache, then one on the cache it filled (as after the install's ``--prepare``)."""
     with tempfile.TemporaryDirectory(prefix="springlab-cold-") as folder:
-        line, _wall, cpu = _run([sys.executable, "-c", CHILD], _child_env(Path(folder) / "numba"))
-    return json.loads(line), cpu
+        starts = []
+        for _ in range(2):
+            line, _wall, cpu = _run([sys.executable, "-c", CHILD], _child_env(Path(folder) / "numba"))
+            starts.append((json.loads(line), cpu))
+    return starts[0], starts[1]
 
 
 def prepare_alone() -> tuple[float, float]:
@@ -176,14 +181,20 @@ def main() -> None:
         print(f"springlab --prepare on an empty cache, median of {args.runs}: {wall:.1f} s wall, {cpu:.1f} s CPU")
     if args.prepare_only:
         return
-    runs = [cold_start() for _ in range(args.runs)]
+    pairs = [cold_then_warm() for _ in range(args.runs)]
+    for title, runs in (("an empty cache", [cold for cold, _ in pairs]),
+                        ("the cache the first start filled (as after the install's --prepare)",
+                         [warm for _, warm in pairs])):
+        report(title, runs)
 
+
+def report(title: str, runs: list[tuple[dict, float]]) -> None:
     def median(key: str) -> float:
         return statistics.median(run["marks"][key] for run, _ in runs)
 
-    print(f"first start on an empty cache, medians of {args.runs} fresh processes (wall):")
+    print(f"first start on {title}, medians of {len(runs)} fresh processes (wall):")
     print(f"  window painted         {median('painted'):6.2f} s   note on it in "
-          f"{sum(run['marks']['note_on_first_paint'] for run, _ in runs)} of {args.runs} runs   target ≤ 1.5 s")
+          f"{sum(run['marks']['note_on_first_paint'] for run, _ in runs)} of {len(runs)} runs   target ≤ 1.5 s")
     print(f"  first curves           {median('curves'):6.2f} s   target ≤ 3 s")
     for name in ("Ueda preset", "Chaos workspace", "Duffing sweep", "typed law", "rest of the kernels"):
         print(f"  {name:<22} {median(name):6.2f} s to finish")

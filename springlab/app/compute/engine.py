@@ -22,13 +22,13 @@ from __future__ import annotations
 import logging
 import time
 from collections import Counter
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 from PySide6.QtCore import QObject, QTimer, Signal
 
-from springlab.app.compute.products import Product, Result
+from springlab.app.compute.products import Product, Progress, Result
 from springlab.model.work import CancelledError, CancelToken, cancellable
 
 __all__ = ["Engine", "POOL_WORKERS"]
@@ -87,6 +87,11 @@ class Engine(QObject):
         self._held = False
         #: Results computed so far, by product (a result handed out again is not counted).
         self.computed: Counter[str] = Counter()
+        #: While set, ``gate(name, session, progress)`` is called in the worker before a product computes, and
+        #: a product runs inline only if ``inline_allowed(name, session)``: the app's start waits there for
+        #: kernels that another process is compiling (``shell/features/first_start.py``).
+        self.gate: Callable[[str, Any, Progress], None] | None = None
+        self.inline_allowed: Callable[[str, Any], bool] | None = None
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
         self._timer.setInterval(0)
@@ -273,7 +278,8 @@ class Engine(QObject):
         product, doc, view = slot.product, self._state.session, slot.view
         version, request = self._state.version, slot.request
         slot.inputs = product.inputs(doc)
-        if product.runs_inline(doc, view):
+        allowed = self.inline_allowed
+        if product.runs_inline(doc, view) and (allowed is None or allowed(product.name, doc)):
             self._set_pending(slot, False)
             started = time.perf_counter()
             try:
@@ -304,6 +310,9 @@ class Engine(QObject):
         started = time.perf_counter()
         try:
             with cancellable(token, progress=progress):
+                gate = self.gate
+                if gate is not None:
+                    gate(product.name, doc, progress)
                 value = product.compute(doc, view, progress)
         except CancelledError:
             return

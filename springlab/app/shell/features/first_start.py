@@ -11,14 +11,20 @@ then the others, so that a later first use (a sweep, the Chaos workspace)
 loads nothing on the GUI thread. With the cache empty it first runs
 ``springlab --prepare`` in a child process, whose compiling never holds this
 process's interpreter, and a note over the plots says what is being
-prepared. The window draws its first curves through ``when_ready``.
+prepared; each stage the child reports is loaded here as soon as it is
+cached. Until then nothing that needs a kernel of a later stage runs on the
+GUI thread or compiles in this process: the engine's workers wait for the
+stage (``stage_of``), their progress bars moving as they wait. The window
+draws its first curves through ``when_ready``.
 """
 
 from __future__ import annotations
 
+import math
 import subprocess
 import sys
 import threading
+import time
 from collections.abc import Callable
 
 from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
@@ -26,7 +32,7 @@ from PySide6.QtWidgets import QLabel
 
 from springlab import jit_cache, prepare
 
-__all__ = ["install", "NOTE_TEXT", "kernels_will_compile", "KernelLoader"]
+__all__ = ["install", "NOTE_TEXT", "kernels_will_compile", "KernelLoader", "stage_of"]
 
 NOTE_TEXT = "Preparing the numerical kernels (first start only, a few seconds)…"
 
@@ -42,12 +48,31 @@ def kernels_will_compile() -> bool:
     return any(jit_cache.will_compile(loop) for loop in (kernels.integrate, trajectory_kernel.integrate_one))
 
 
+#: The products that run the main trajectory's kernels (and the laws' evaluation): ready with the first stage
+#: for the lesson's laws, with the second for formula laws; every other product waits for all stages.
+_RUN_PRODUCTS = frozenset({"frame", "field", "nullclines", "equilibria", "manifolds", "energy", "spectrum",
+                           "comparison"})
+
+
+def stage_of(product: str, session) -> int:
+    """The number of the preparation stage (``prepare.STAGES``) whose kernels ``product`` needs for ``session``."""
+    if product in _RUN_PRODUCTS:
+        return 0 if session.oscillator.has_default_laws else 1
+    return len(prepare.STAGES) - 1
+
+
+#: Seconds over which a wait's progress covers about two thirds of what is left: a bar that moves, slowing down.
+_WAIT_SCALE = 20.0
+
+
 class KernelLoader(QObject):
     """Loads the kernels once per process in a background thread; ``curves_ready`` when the first curves can draw.
 
     ``compiling`` says whether the cache was empty (the child process
-    compiles them); ``error`` holds the words of a failed preparation, after
-    which the kernels compile on first use, as numba does by itself.
+    compiles them, stage by stage, and each stage is loaded here as soon as
+    the child has cached it); ``error`` holds the words of a failed
+    preparation, after which the kernels compile on first use, as numba
+    does by itself.
     """
 
     curves_ready = Signal()
@@ -59,43 +84,54 @@ class KernelLoader(QObject):
         self.error = ""
         self.is_ready = False
         self.is_finished = False
+        self._stages = [threading.Event() for _ in prepare.STAGES]
         self._thread = threading.Thread(target=self._run, name="springlab-kernels", daemon=True)
         self._thread.start()
 
+    def stage_ready(self, number: int) -> bool:
+        """True once stage ``number``'s kernels are loaded in this process (or the preparation gave up)."""
+        return self._stages[number].is_set()
+
+    def wait_for(self, number: int, progress: Callable[[float], None]) -> None:
+        """Block (in a worker) until stage ``number`` is loaded, calling ``progress`` every 0.1 s with a
+        fraction that keeps moving (``progress`` raises to cancel the wait)."""
+        started = time.monotonic()
+        while not self._stages[number].wait(0.1):
+            progress(0.95 * (1.0 - math.exp(-(time.monotonic() - started) / _WAIT_SCALE)))
+
     def _run(self) -> None:
         try:
-            child = self._start_child() if self.compiling else None
-            stages = iter(prepare.STAGES)
-            next(stages)[1]()  # the first curves' kernels, from the cache
-            self._ready()
-            if child is not None:
-                self._wait_for(child)
-            for _name, stage in stages:
-                stage()
+            if self.compiling:
+                self._load_as_the_child_caches()
+            else:
+                for number, (_name, stage) in enumerate(prepare.STAGES):
+                    stage()
+                    self._stage_done(number)
         except Exception as error:  # the window still draws: the kernels then load on first use
             self.error = f"the kernels could not be prepared in advance: {error}"
-            self._ready()
+        for number in range(len(self._stages)):
+            self._stage_done(number)
         self.is_finished = True
         self.finished.emit()
 
-    def _ready(self) -> None:
-        if not self.is_ready:
+    def _stage_done(self, number: int) -> None:
+        self._stages[number].set()
+        if number == 0 and not self.is_ready:
             self.is_ready = True
             self.curves_ready.emit()
 
-    @staticmethod
-    def _start_child() -> subprocess.Popen:
-        """``springlab --prepare`` in a child process (its compiling never holds this process's interpreter),
-        returned once it has cached the first curves' kernels (or ended)."""
+    def _load_as_the_child_caches(self) -> None:
+        """``springlab --prepare`` in a child process (its compiling never holds this process's interpreter);
+        each stage it reports is loaded here from the cache it has just written."""
         child = subprocess.Popen([sys.executable, "-m", "springlab", "--prepare"], stdout=subprocess.PIPE,
                                  stderr=subprocess.PIPE, text=True)
+        names = [name for name, _stage in prepare.STAGES]
         for line in child.stdout:
-            if line.strip().startswith(prepare.FIRST_CURVES):
-                break
-        return child
-
-    @staticmethod
-    def _wait_for(child: subprocess.Popen) -> None:
+            words = line.strip()
+            for number, name in enumerate(names):
+                if words.startswith(name) and not self._stages[number].is_set():
+                    prepare.STAGES[number][1]()
+                    self._stage_done(number)
         _out, err = child.communicate()
         if child.returncode != 0:
             lines = err.strip().splitlines()
@@ -165,6 +201,12 @@ class FirstStart(QObject):
     def start(self) -> None:
         """Start loading the kernels (once per process); on a cold cache show the note at once."""
         kernels = loader()
+        if kernels.compiling and not kernels.is_finished:
+            # Nothing that needs a kernel still being compiled runs on the GUI thread, or compiles here: the
+            # engine's workers wait for the child process's stage, showing progress as they wait.
+            engine = self._window.engine
+            engine.inline_allowed = lambda name, session: kernels.stage_ready(stage_of(name, session))
+            engine.gate = lambda name, session, progress: kernels.wait_for(stage_of(name, session), progress)
         if kernels.compiling and not kernels.is_ready and self.note is None:
             self.note = FirstStartNote(self._window, NOTE_TEXT)
             self.note.destroyed.connect(self._note_gone)
