@@ -72,6 +72,7 @@ class FirstPaint(QObject):
     def eventFilter(self, obj, event):
         if obj is window and event.type() == QEvent.Type.Paint and "painted" not in marks:
             marks["painted"] = time.perf_counter() - start
+            marks["painted_cpu"] = time.process_time()
             note = window.features["first_start"].note
             marks["note_on_first_paint"] = note is not None and note.isVisible()
         return False
@@ -79,7 +80,8 @@ class FirstPaint(QObject):
 window = MainWindow(paint_first=True)
 painter = FirstPaint()
 window.installEventFilter(painter)
-window.first_drawn.connect(lambda: marks.setdefault("curves", time.perf_counter() - start))
+window.first_drawn.connect(lambda: (marks.setdefault("curves", time.perf_counter() - start),
+                                    marks.setdefault("curves_cpu", time.process_time())))
 timer = QTimer()
 timer.setInterval(10)
 timer.timeout.connect(tick)
@@ -193,9 +195,10 @@ def report(title: str, runs: list[tuple[dict, float]]) -> None:
         return statistics.median(run["marks"][key] for run, _ in runs)
 
     print(f"first start on {title}, medians of {len(runs)} fresh processes (wall):")
-    print(f"  window painted         {median('painted'):6.2f} s   note on it in "
+    print(f"  window painted         {median('painted'):6.2f} s ({median('painted_cpu'):.2f} s CPU)   note on it in "
           f"{sum(run['marks']['note_on_first_paint'] for run, _ in runs)} of {len(runs)} runs   target ≤ 1.5 s")
-    print(f"  first curves           {median('curves'):6.2f} s   target ≤ 3 s")
+    print(f"  first curves           {median('curves'):6.2f} s ({median('curves_cpu'):.2f} s CPU in the app)"
+          f"   target ≤ 3 s")
     for name in ("Ueda preset", "Chaos workspace", "Duffing sweep", "typed law", "rest of the kernels"):
         print(f"  {name:<22} {median(name):6.2f} s to finish")
     print(f"  everything             {median('all'):6.2f} s, {statistics.median(cpu for _, cpu in runs):.1f} s CPU "
