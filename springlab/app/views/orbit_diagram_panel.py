@@ -13,6 +13,8 @@ faded: it belongs to the previous ones until computed again.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtWidgets import QCheckBox, QComboBox, QGridLayout, QLabel, QLineEdit, QSpinBox, QWidget
@@ -208,12 +210,22 @@ class OrbitDiagramPanel(SidePanel):
                                 f"(got from {low:g}).")
             return False
         osc = self._state.oscillator
-        if not with_parameter(osc, name, high).is_driven and not with_parameter(osc, name, low).is_driven:
+        try:  # both ends must be oscillators the model takes (each parameter has its bounds)
+            driven = with_parameter(osc, name, high).is_driven or with_parameter(osc, name, low).is_driven
+        except ValueError as error:
+            self.status.setText(f"Not computed: {error}.")
+            return False
+        if not driven:
             self.status.setText("The orbit diagram samples once per driving period: it needs a driving force "
                                 "(A ≠ 0 and ω > 0) somewhere in the range.")
             return False
         if name != "omega" and not osc.omega > 0:
             self.status.setText("The orbit diagram samples once per driving period 2π/ω: set ω > 0 first.")
+            return False
+        try:  # the state's own check, so the reason shows here and not only in the window's banner
+            dataclasses.replace(self._state.session.panels.orbit, value_range=(low, high))
+        except ValueError as error:
+            self.status.setText(f"Not computed: {error}.")
             return False
         if not self._state.set_panel("orbit", value_range=(low, high)):
             return False
@@ -224,6 +236,13 @@ class OrbitDiagramPanel(SidePanel):
         self.status.setText(f"Computing {settings.values} values × ({settings.transient} + {settings.periods}) "
                             "periods…" + (" (faded: the previous diagram)" if self.diagram is not None else ""))
         return True
+
+    def close_down(self) -> None:
+        """Closed: the diagram and its points go (up to 20,000,000 of them)."""
+        self.engine.drop("orbit_diagram", forget=True)
+        self.diagram = None
+        self.points.setData([])
+        self.status.setText("Choose a parameter and its range, then press Compute.")
 
     def _cancelled(self) -> None:
         if self.diagram is not None:
