@@ -20,6 +20,7 @@ from springlab.model import Oscillator
 from springlab.regular_files import open_regular
 from springlab.session.checks import MAX_INTEGER_DIGITS, _HugeInteger, _NonFinite, _shown
 from springlab.session.format import FORMAT, MAX_FILE_BYTES, VERSION, SessionError, SessionLimits
+from springlab.session.measurement import measurement_dict, with_arrays_on_one_line
 from springlab.session.sections import from_dict
 
 __all__ = ["to_dict", "dumps", "loads", "read_session"]
@@ -54,6 +55,7 @@ def to_dict(session: Session) -> dict[str, Any]:
         "display": dataclasses.asdict(session.display),
         "panels": {f.name: _plain_panel(getattr(session.panels, f.name)) for f in dataclasses.fields(PanelSettings)},
         "constant_ranges": {entry.name: [entry.low, entry.high] for entry in session.constant_ranges},
+        **({"measurement": measurement_dict(session.measurement)} if session.measurement is not None else {}),
     }
 
 
@@ -70,7 +72,7 @@ def _plain(value: object) -> object:
 
 def dumps(session: Session) -> str:
     """Session as indented UTF-8-safe JSON text; floats written exactly (shortest round-trip repr)."""
-    return json.dumps(to_dict(session), indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+    return with_arrays_on_one_line(to_dict(session))
 
 
 # -- reading ------------------------------------------------------------------------

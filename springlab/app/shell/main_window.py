@@ -30,6 +30,7 @@ from PySide6.QtWidgets import (
 
 from springlab.app.compute.catalog import PRODUCTS
 from springlab.app.compute.engine import Engine
+from springlab.app.compute.figures import figures_of
 from springlab.app.compute.frame import Frame
 from springlab.app.compute.products import Result
 from springlab.app.compute.seed_runs import SeedRun, escape_box, rerun_when_view_grows
@@ -50,6 +51,7 @@ from springlab.app.shell.workspaces import (
     by_key,
     fit_to_screen,
     initial_geometry,
+    reach_oscillator,
 )
 from springlab.app.state.presets import PRESETS, Preset
 from springlab.app.state.seeds import SeedList
@@ -156,6 +158,7 @@ class MainWindow(QMainWindow):
         self.parameter_panel = ParameterPanel(self.state, self)
         self.law_panel = LawPanel(self.state, self.apply_laws, self.parameter_panel)
         self.parameter_panel.layout().insertWidget(2, self.law_panel)  # after the run settings
+        self.parameter_panel.rows_changed.connect(self._parameter_rows_changed)
         scroll = QScrollArea(self)
         scroll.setWidget(self.parameter_panel)
         scroll.setWidgetResizable(True)
@@ -429,8 +432,9 @@ class MainWindow(QMainWindow):
         view.addAction(self.make_action("&Reset view", self.reset_view, "Ctrl+R",
                                     "Return both plots to automatic ranges", "action_reset_view"))
         view.addSeparator()
+        # Ctrl+= first: the menu shows the first key, the one pressed without Shift, as the docs write it.
         view.addAction(self.make_action("Zoom &in", lambda: self.step_zoom(+1),
-                                    [QKeySequence.StandardKey.ZoomIn, "Ctrl+="], "Larger text for the projector",
+                                    ["Ctrl+=", QKeySequence.StandardKey.ZoomIn], "Larger text for the projector",
                                     "action_zoom_in"))
         view.addAction(self.make_action("Zoom &out", lambda: self.step_zoom(-1),
                                     QKeySequence.StandardKey.ZoomOut, "Smaller text", "action_zoom_out"))
@@ -468,7 +472,7 @@ class MainWindow(QMainWindow):
         thread; painting first shows the window without waiting for them. The readout needs no
         simulation, so it is filled in now.
         """
-        self.readout.show_oscillator(self.state.oscillator, (self.state.run.x0, self.state.run.v0))
+        self.readout.show_figures(figures_of(self.state.oscillator, (self.state.run.x0, self.state.run.v0)))
         self.redraw()  # held until then
         # The kernels load (with an empty cache: compile in a child process) while the window paints.
         first_start = self.features["first_start"]
@@ -559,6 +563,14 @@ class MainWindow(QMainWindow):
         """Switch to a preset: its parameters, laws and run settings, and a view fitted to it."""
         self.state.apply_preset(preset)
         self.reset_view()
+
+    def _parameter_rows_changed(self) -> None:
+        """A law's constant came or went: a workspace that shows the oscillator's rows keeps them all in view."""
+        def reach() -> None:
+            if self.workspace is not None and self._arranged:
+                reach_oscillator(self, by_key(self.workspace).reach_oscillator)
+
+        QTimer.singleShot(0, self, reach)  # once the new rows are laid out
 
     def apply_laws(self, **laws: str) -> bool:
         """Use new force laws at once, declaring the constants they name; False if refused."""
