@@ -181,9 +181,9 @@ class ParameterPanel(QWidget):
             slider.setValue(spec.to_slider(float(self._state.value(name))))
 
     def _ask_range(self, name: str) -> None:
-        low, high = self.specs[name].slider_range
+        old_low, old_high = self.specs[name].slider_range
         text, ok = QInputDialog.getText(self, f"Slider range of {name}", f"The slider of {name} covers (low, high):",
-                                        text=f"{low:g}, {high:g}")
+                                        text=f"{old_low:g}, {old_high:g}")
         if not ok:
             return
         try:
@@ -192,7 +192,8 @@ class ParameterPanel(QWidget):
         except ValueError as error:
             reason = str(error) if "range" in str(error) else f"type two numbers, low then high, e.g. -2, 2 " \
                                                                f"(got {text[:40]!r})"
-            QMessageBox.warning(self, "SpringLab", f"Not applied: {reason}.")
+            QMessageBox.warning(self, "SpringLab", f"Not applied: {reason}. The slider of {name} keeps its range "
+                                                   f"{old_low:g} … {old_high:g}.")
             return
         self.set_constant_range(name, low, high)
 
