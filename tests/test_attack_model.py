@@ -85,7 +85,8 @@ def test_a_session_with_an_overflowing_value_is_refused_naming_the_field():
     for field, value in (("omega", "1e155"), ("k", "2e306"), ("b", "1e306"), ("A", "1e308")):
         original = {"omega": '"omega": 1.0', "k": '"k": 1.0', "b": '"b": 0.1', "A": '"A": 0.5'}[field]
         assert original in text
-        with pytest.raises(SessionError, match=rf"oscillator\.{field}: must be .*between .*1e6"):
+        # The file's own bound (1e12, for every number) or the model's (1e6), whichever refuses first.
+        with pytest.raises(SessionError, match=rf"oscillator\.{field}: must be .*(between .*1e6|to 1e12)"):
             loads(text.replace(original, f'"{field}": {value}', 1), APP_LIMITS)
 
 
