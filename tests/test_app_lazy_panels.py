@@ -110,6 +110,7 @@ def test_a_side_panel_is_built_on_show_with_the_current_theme_and_case(qtbot, wi
     window.docks["resonance"].show()
     panel = window.docks["resonance"].widget()
     assert isinstance(panel, ResonancePanel) and panel is window.panel("resonance")
+    settle(qtbot, window)
     osc = window.state.oscillator
     omegas, amplitude = panel.analytic.getData()
     np.testing.assert_allclose(amplitude, [steady_state_amplitude(dataclasses.replace(osc, omega=w)) for w in omegas])
@@ -210,8 +211,7 @@ def test_the_resonance_legend_sits_above_every_curve_at_any_dock_size(qtbot, win
     window.apply_workspace("resonance")
     dock = window.docks["resonance"]
     panel = window.panel("resonance")
-    qtbot.waitUntil(lambda: not panel.pending, timeout=120_000)
-    settle(qtbot, window)
+    settle(qtbot, window, timeout=120_000)  # the sweeps of a Duffing spring run in the pool
     item = panel.plot.getPlotItem()
     view = item.getViewBox()
     for width in (340, 600):
