@@ -9,12 +9,15 @@ being painted) or when it prints a line (the app, ready and edited).
 
 from __future__ import annotations
 
+import json
 import os
+import queue
 import re
 import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,10 +27,13 @@ REPOSITORY = Path(__file__).resolve().parents[1]
 #: The app, started by its entry point, with one edit made so that there is unsaved work to keep.
 APP_READY = """
 import sys
-from PySide6.QtCore import QTimer
-from PySide6.QtWidgets import QApplication
+
+import springlab.cli
 
 def edit():
+    from PySide6.QtCore import QTimer
+    from PySide6.QtWidgets import QApplication
+
     app = QApplication.instance()
     windows = [w for w in app.topLevelWidgets() if hasattr(w, "sessions") and w.isVisible()]
     if not windows:
@@ -36,10 +42,31 @@ def edit():
     windows[0].state.set_value("b", 0.123)
     QTimer.singleShot(300, lambda: print("ready", flush=True))
 
-QTimer.singleShot(500, edit)
+def application():
+    # A timer set before the QApplication exists never fires: start it with the application.
+    from PySide6.QtCore import QTimer
+
+    app = make_application()
+    QTimer.singleShot(500, edit)
+    return app
+
+make_application, springlab.cli._application = springlab.cli._application, application
 from springlab.__main__ import main
 sys.exit(main(sys.argv[1:]))
 """
+
+
+def long_csv_session(folder: Path) -> Path:
+    """A session whose CSV is some 4 million rows: 200,000 steps for the main run and each of 20 seeds."""
+    document = json.loads((REPOSITORY / "tests" / "data" / "broken_sessions" / "valid.springlab.json")
+                          .read_text("utf-8"))
+    document["run"].update(t_end=2000.0, dt=0.01)
+    document["view"]["time"]["x"] = [0.0, 2000.0]
+    document["seeds"] = [{"x0": 0.1 * n, "v0": -0.5, "direction": "forward", "style": n, "visible": True}
+                         for n in range(20)]
+    path = folder / "long.springlab.json"
+    path.write_text(json.dumps(document), "utf-8")
+    return path
 
 
 @dataclass
@@ -88,6 +115,13 @@ def run(arguments: list[str], trigger: tuple[str, object], *, app: bool = False,
         deadline = time.monotonic() + limit
         kind, what = trigger
         triggered = False
+        # Both streams are read in threads: a line that never comes must not outlast ``limit``.
+        lines: queue.Queue[str] = queue.Queue()
+        errors: list[str] = []
+        readers = [threading.Thread(target=lambda: [lines.put(line) for line in process.stdout], daemon=True),
+                   threading.Thread(target=lambda: errors.extend(process.stderr), daemon=True)]
+        for reader in readers:
+            reader.start()
         try:
             while time.monotonic() < deadline and process.poll() is None:
                 if kind == "file":
@@ -95,8 +129,10 @@ def run(arguments: list[str], trigger: tuple[str, object], *, app: bool = False,
                 elif kind == "rss":
                     triggered = _rss_mb(process.pid) > float(what)
                 elif kind == "line":
-                    line = process.stdout.readline()
-                    triggered = line.strip() == what
+                    try:
+                        triggered = lines.get(timeout=0.1).strip() == what
+                    except queue.Empty:
+                        continue
                 if triggered:
                     break
                 if kind != "line":
@@ -109,11 +145,14 @@ def run(arguments: list[str], trigger: tuple[str, object], *, app: bool = False,
             else:
                 triggered = False
             try:
-                _, stderr = process.communicate(timeout=max(deadline - time.monotonic(), 1.0))
+                process.wait(timeout=max(deadline - time.monotonic(), 1.0))
             except subprocess.TimeoutExpired:
                 process.kill()
-                _, stderr = process.communicate()
+                process.wait()
             stopped = time.monotonic() - sent
+            for reader in readers:
+                reader.join(timeout=5.0)
+            stderr = "".join(errors)
         finally:
             if process.poll() is None:
                 process.kill()

@@ -52,6 +52,15 @@ def test_ctrl_c_stops_the_largest_png_while_it_is_painted():
     assert outcome.outputs == []
 
 
+def test_ctrl_c_stops_a_long_csv_while_its_rows_are_written(tmp_path):
+    session = interrupt_support.long_csv_session(tmp_path)
+    outcome = interrupt_support.run(["export", "--session", str(session), "--csv", "long.csv"],
+                                    ("file", r"^\.long[.]csv\..*\.tmp$"), delay=0.5, limit=LIMIT_S)
+    _stopped_cleanly(outcome)
+    assert outcome.outputs == [], "a CSV stopped by Ctrl-C must leave no file"
+    assert "interrupted; no file was half-written" in outcome.stderr
+
+
 def test_kill_int_quits_the_app_and_keeps_its_unsaved_work_for_the_next_start():
     outcome = interrupt_support.run(["--preset", "damped"], ("line", "ready"), app=True, limit=LIMIT_S)
     _stopped_cleanly(outcome)

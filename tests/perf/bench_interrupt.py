@@ -3,8 +3,8 @@
     python tests/perf/bench_interrupt.py            # each case 3 times
     python tests/perf/bench_interrupt.py --runs 5
 
-The cases are those of tests/test_interrupts.py (a recording with plots, a
-GIF, the largest PNG half painted, the app with unsaved work), run by
+The cases are those of tests/test_interrupts.py (a CSV of 4 million rows, a
+recording with plots, a GIF, the largest PNG half painted, the app with unsaved work), run by
 ``tests/interrupt_support.py``; it prints the median and the worst per case.
 """
 
@@ -12,8 +12,10 @@ from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import statistics
 import sys
+import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -22,7 +24,10 @@ sys.path.insert(0, str(ROOT / "tests"))
 import interrupt_support  # noqa: E402
 
 BUDGET_S = 1.0
+SESSIONS = Path(tempfile.mkdtemp(prefix="springlab-bench-"))
 CASES = {
+    "export --session long --csv": (["export", "--session", str(interrupt_support.long_csv_session(SESSIONS)),
+                                     "--csv", "long.csv"], ("file", r"^\.long[.]csv\..*\.tmp$"), False),
     "export --animation a.mp4 --with-plots": (["export", "--preset", "pendulum", "--animation", "a.mp4",
                                                "--with-plots"], ("file", r"^\.a[.]mp4\..*\.tmp$"), False),
     "export --animation a.gif": (["export", "--preset", "pendulum", "--animation", "a.gif"],
@@ -52,4 +57,7 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    finally:
+        shutil.rmtree(SESSIONS, ignore_errors=True)
