@@ -75,16 +75,18 @@ def test_ctrl_c_raised_in_a_slot_quits_the_app_even_after_the_error_guard_took_o
         from PySide6.QtWidgets import QApplication
         threading.Timer(120, lambda: os._exit(3)).start()  # never hang the test run
         app = QApplication([])
+        # Each step schedules the next when it runs: timers set at once would all be overdue after a
+        # slow start and fire in one pass, the last quit overriding the interrupt's status.
         def broken():
+            QTimer.singleShot(600, interrupted)
             raise RuntimeError("boom in a slot")
         def interrupted():
+            QTimer.singleShot(2000, alive)
             raise KeyboardInterrupt
         def alive():
             print("still running", flush=True)
+            QTimer.singleShot(1000, app.quit)
         QTimer.singleShot(300, broken)
-        QTimer.singleShot(900, interrupted)
-        QTimer.singleShot(3000, alive)
-        QTimer.singleShot(4000, app.quit)
         from springlab.__main__ import main
         status = main(["--preset", "damped"])
         print("exit", status, flush=True)
