@@ -65,17 +65,17 @@ def main(argv: list[str] | None = None) -> int:
     instead of letting Qt abort.
     """
     arguments = sys.argv[1:] if argv is None else argv
-    if "numba" not in sys.modules and not use_writable_numba_cache():
-        return 2
-    if arguments[:1] == ["--prepare"]:
-        from springlab.prepare import main as prepare_main
-
-        return prepare_main(arguments[1:])
-    from springlab.cli import main as cli_main
-
     previous_hook = sys.excepthook
     sys.excepthook = _guard_once_qt_runs
     try:
+        if "numba" not in sys.modules and not use_writable_numba_cache():
+            return 2
+        if arguments[:1] == ["--prepare"]:
+            from springlab.prepare import main as prepare_main
+
+            return prepare_main(arguments[1:])
+        from springlab.cli import main as cli_main
+
         status = cli_main(arguments, display_available=_display_available)
         sys.stdout.flush()  # here, where a closed pipe is caught below, not at exit
         if "springlab.interrupt" in sys.modules:  # Ctrl-C stopped the command: no slow teardown

@@ -61,6 +61,15 @@ def test_ctrl_c_stops_a_long_csv_while_its_rows_are_written(tmp_path):
     assert "interrupted; no file was half-written" in outcome.stderr
 
 
+@pytest.mark.parametrize("arguments", [["--prepare"], ["fit", "--sample", "--fix", "m=0.2"]],
+                         ids=["prepare", "fit"])
+def test_ctrl_c_while_a_command_without_a_window_starts_ends_it_in_words(arguments):
+    """SIGINT while the command imports and compiles: one line, status 130, no traceback."""
+    outcome = interrupt_support.run(arguments, ("rss", 120), limit=LIMIT_S)  # numba imported: main runs
+    _stopped_cleanly(outcome)
+    assert "springlab: interrupted" in outcome.stderr
+
+
 def test_kill_int_quits_the_app_and_keeps_its_unsaved_work_for_the_next_start():
     outcome = interrupt_support.run(["--preset", "damped"], ("line", "ready"), app=True, limit=LIMIT_S)
     _stopped_cleanly(outcome)
