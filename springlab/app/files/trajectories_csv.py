@@ -25,8 +25,8 @@ from springlab.model import SCHEMES, Oscillator, RunSettings, Solution, simulate
 
 __all__ = ["csv_text", "csv_chunks", "full_seed_runs", "window_csv", "save_csv"]
 
-#: Rows formatted per piece written (a few MB of text).
-ROWS_PER_CHUNK = 50_000
+#: Rows formatted per piece written (under a MB of text): Ctrl-C waits for one piece at most.
+ROWS_PER_CHUNK = 10_000
 
 
 def _value(value: object) -> str:
