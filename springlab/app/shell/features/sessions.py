@@ -27,12 +27,14 @@ from pathlib import Path
 
 from PySide6.QtCore import QEvent, QObject, QSettings, QTimer
 from PySide6.QtGui import QKeySequence
-from PySide6.QtWidgets import QFileDialog, QLabel, QMenu, QMessageBox
+from PySide6.QtWidgets import QLabel, QMenu
 
 from springlab.app.files import session_file, session_io
-from springlab.app.files.recovery import InstanceRecovery, find_orphans, legacy_orphan
+from springlab.app.files.recovery import InstanceRecovery
 from springlab.app.shell.declared import Action
-from springlab.regular_files import NotRegularFileError, check_regular
+from springlab.app.shell.features.session_dialogs import SessionDialogs, fill_recent
+from springlab.app.shell.features.session_start import SessionStart
+from springlab.regular_files import NotRegularFileError
 from springlab.session import SUFFIX, Session, SessionError, dumps
 
 #: The state's fields whose change is unsaved work.
@@ -42,12 +44,11 @@ __all__ = ["SessionController", "install", "AUTOSAVE_MS"]
 
 #: How often unsaved work is written to the recovery file.
 AUTOSAVE_MS = 5000
-FILE_FILTER = "SpringLab sessions (*.springlab.json);;JSON files (*.json);;All files (*)"
 
 logger = logging.getLogger(__name__)
 
 
-class SessionController(QObject):
+class SessionController(SessionStart, SessionDialogs, QObject):
     """The window's current document: its path, whether it has unsaved changes, and the file commands."""
 
     def __init__(self, window) -> None:
@@ -285,80 +286,6 @@ class SessionController(QObject):
         if self._recovery is not None:
             self._recovery.clear()
 
-    def offer_recovery(self) -> bool:
-        """Offer the autosaved work of windows that are gone (a crash, a kill); True if one was restored.
-
-        Work newer than its saved file is offered, newest first, one at a time: a
-        declined or outdated one is deleted, the first accepted one is restored here
-        (and the rest wait for the next start). Work of a window still running is
-        never touched.
-        """
-        orphans = find_orphans(self.recovery.directory, self.recovery.instance)
-        legacy = legacy_orphan(self.recovery.directory.parent,
-                               session_io.read_text(self.settings, session_io.LEGACY_SOURCE_KEY))
-        if legacy is not None:
-            orphans.append(legacy)
-        restored = False
-        for orphan in orphans:
-            if restored:
-                orphan.release()
-                continue
-            restored = self._offer(orphan)
-        if legacy is not None and not legacy.file.exists():
-            self.settings.remove(session_io.LEGACY_SOURCE_KEY)
-        return restored
-
-    def _offer(self, orphan) -> bool:
-        """Offer one orphan: unusable ones are set aside, ones whose work its file already holds are deleted."""
-        source = orphan.source
-        try:
-            session = session_file.load(orphan.file)
-        except (SessionError, OSError) as error:
-            self._set_aside(orphan, str(error))
-            return False
-        if source and self._file_holds(Path(source), session):
-            orphan.discard()  # the session file holds this very work: nothing is lost
-            return False
-        what = f"unsaved changes to {Path(source).name}" if source else "an unsaved session"
-        if not self.ask_restore(what):
-            orphan.discard()
-            return False
-        if not self._apply(session):
-            orphan.release()
-            return False
-        self.path = Path(source) if source else None
-        self._stamp = session_io.stamp_of(self.path) if self.path is not None else None
-        self.dirty = False
-        self.mark_dirty()  # recovered work is not saved yet
-        if self.autosave_now():  # the work is safe in this window's own file before the orphan goes
-            orphan.discard()
-        else:
-            orphan.release()
-        self._status("Recovered unsaved work")
-        return True
-
-    @staticmethod
-    def _file_holds(path: Path, session: Session) -> bool:
-        """True when the session file at ``path`` holds the same work as ``session`` (not merely a newer time).
-
-        Another window may have saved its own, different edits to that file after this
-        autosave: only the same content means the autosaved work is kept there.
-        """
-        try:
-            saved = session_file.load(path)
-        except (SessionError, OSError):
-            return False
-        return session_file.content_of(saved) == session_file.content_of(session)
-
-    def _set_aside(self, orphan, reason: str) -> None:
-        kept = orphan.set_aside()
-        where = (f"It was kept as {kept} and will not be offered again." if kept is not None
-                 else "It is left where it is.")
-        logger.warning("Unusable recovery file %s: %s", orphan.file, reason)
-        self.show_error("Cannot recover session", f"A recovery file left by a window that closed without saving "
-                                                  f"cannot be used: {reason}\n\n{where} "
-                                                  "SpringLab starts without it.")
-
     # -- start and close -----------------------------------------------------------
     def start(self, *, restore_last: bool = True) -> None:
         """What the running app adds: geometry and last session back, recovery offer, autosave, close prompt."""
@@ -383,38 +310,6 @@ class SessionController(QObject):
         self._at_start("Recovering unsaved work", self.offer_recovery)
         self.autosave_timer.start()
 
-    def _at_start(self, what: str, step: Callable[[], object]) -> None:
-        """Run one step of the start; whatever a previous run left that it trips on, the start goes on.
-
-        The steps refuse what they know in words already; this is for what they do not
-        foresee, so that no file or setting can make every start fail.
-        """
-        try:
-            step()
-        except Exception as error:
-            logger.exception("%s failed", what)
-            self.show_error("SpringLab", f"{what} failed: {error}\n\nSpringLab starts with the default session.")
-
-    def _open_last(self, last: str) -> None:
-        """Reopen the last session; one that is gone or not a regular file is only noted, never opened."""
-        try:
-            check_regular(last)
-        except FileNotFoundError:
-            self._status(f"Last session {last} is gone")
-            return
-        except OSError as error:
-            logger.warning("Settings %s: the last session %s: %s; not opened", self.settings.fileName(), last,
-                           error.strerror or error)
-            self._status(f"Last session not opened: {error.strerror or error}")
-            return
-        self.open_path(last)
-
-    def _remove_stale_temporaries(self) -> None:
-        """Delete what a crash during a save left beside the recovery files and the recent sessions."""
-        folders = [self.recovery.directory]
-        folders += [Path(path).parent for path in session_io.recent_files(self.settings)]
-        session_io.remove_stale_temporaries(folders)
-
     def eventFilter(self, watched: QObject, event: QEvent) -> bool:
         if watched is self.window and event.type() == QEvent.Type.Close and self.started:
             if not self.maybe_discard():
@@ -435,74 +330,12 @@ class SessionController(QObject):
         self.autosave_timer.stop()
         settings.sync()
 
-    # -- default dialogs (replaced in tests) ---------------------------------------
-    def _start_directory(self) -> str:
-        if self.path is not None:
-            return str(self.path.parent)
-        recent = session_io.recent_files(self.settings)
-        return str(Path(recent[0]).parent) if recent else str(Path.home())
-
-    def _dialog_open_path(self) -> str | None:
-        path, _ = QFileDialog.getOpenFileName(self.window, "Open session", self._start_directory(), FILE_FILTER)
-        return path or None
-
-    def _dialog_save_path(self, suggested: str) -> str | None:
-        path, _ = QFileDialog.getSaveFileName(self.window, "Save session", suggested, FILE_FILTER)
-        if not path:
-            return None
-        return path if path.endswith(".json") else path + SUFFIX
-
-    def _dialog_unsaved(self) -> str:
-        box = QMessageBox(QMessageBox.Icon.Warning, "Unsaved changes",
-                          "This session has unsaved changes.", parent=self.window)
-        box.setInformativeText("Save them first?")
-        box.setStandardButtons(QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Discard
-                               | QMessageBox.StandardButton.Cancel)
-        box.setDefaultButton(QMessageBox.StandardButton.Save)
-        answer = box.exec()
-        return {QMessageBox.StandardButton.Save: "save",
-                QMessageBox.StandardButton.Discard: "discard"}.get(QMessageBox.StandardButton(answer), "cancel")
-
-    def _dialog_restore(self, what: str) -> bool:
-        answer = QMessageBox.question(self.window, "Recover unsaved work",
-                                      f"SpringLab did not close properly. Restore {what}?")
-        return answer == QMessageBox.StandardButton.Yes
-
-    def _dialog_overwrite_changed(self, name: str) -> bool:
-        answer = QMessageBox.question(
-            self.window, "File changed on disk",
-            f"{name} was changed by another program since it was opened or saved here. "
-            "Save over it, replacing those changes?",
-            QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Cancel,
-            QMessageBox.StandardButton.Cancel)
-        return answer == QMessageBox.StandardButton.Save
-
-    def _dialog_error(self, title: str, text: str) -> None:
-        QMessageBox.warning(self.window, title, text)
-
-
 def _write_problem(error: OSError | UnicodeEncodeError) -> str:
     """Why a write failed, in words: the system's reason, or the text no UTF-8 file can hold."""
     if isinstance(error, UnicodeEncodeError):
         code = ord(error.object[error.start])
         return f"the session holds text that cannot be written as UTF-8 (character U+{code:04X})"
     return error.strerror or str(error)
-
-
-def _fill_recent(menu: QMenu, controller: SessionController) -> None:
-    menu.clear()
-    files = session_io.recent_files(controller.settings)
-    for number, path in enumerate(files, start=1):
-        action = menu.addAction(f"&{number} {Path(path).name}")
-        action.setToolTip(path)
-        action.setStatusTip(path)
-        action.triggered.connect(lambda _=False, p=path: controller.open_path(p, confirmed=False))
-    if not files:
-        menu.addAction("(no recent sessions)").setEnabled(False)
-    menu.addSeparator()
-    clear = menu.addAction("&Clear recent sessions")
-    clear.setEnabled(bool(files))
-    clear.triggered.connect(lambda: controller.settings.remove(session_io.RECENT_KEY))
 
 
 _FIRST = ("export_image", "quit")  # the session commands come first in File, above the exports and Quit
@@ -524,7 +357,7 @@ def install(window) -> SessionController:
     controller = SessionController(window)
     recent = QMenu("Open &Recent", window.menus["file"])
     recent.setObjectName("menu_recent")
-    recent.aboutToShow.connect(lambda: _fill_recent(recent, controller))
+    recent.aboutToShow.connect(lambda: fill_recent(recent, controller))
     window.menus["file"].insertMenu(window.action("save"), recent)
     controller.recent_menu = recent
     return controller
