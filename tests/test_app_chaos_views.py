@@ -112,6 +112,9 @@ def test_cancel_stops_the_orbit_diagram_and_a_newer_compute_wins(qtbot, ueda):
     ("8", "7", "'from' must be less than 'to'"),
     ("", "8", "type a number"),
     ("inf", "8", "finite number"),
+    ("-1e308", "1e308", "Not computed: A must be between -1e6 and 1e6; got 1e+308"),
+    ("7", "2e6", "Not computed: A must be between -1e6 and 1e6; got 2000000.0"),
+    ("7", "7.000000000000001", "Not computed: The orbit diagram's range must be wider than the rounding"),
 ])
 def test_a_bad_range_is_refused_in_words(qtbot, ueda, low, high, words):
     panel = shown(qtbot, OrbitDiagramPanel(engine_over(ueda), LIGHT))
@@ -207,6 +210,51 @@ def test_basins_refuse_a_bad_region_and_cancel(qtbot, double_well):
     assert not panel.row.busy and "Cancelled" in panel.status.text()
     qtbot.wait(200)
     assert panel.result is None
+
+
+@pytest.mark.parametrize(("low", "high", "words"), [
+    ("-1e308", "1e308", "within ±1e+12; got [-1e+308, 1e+308]"),
+    ("1", "1.0000000000000002", "wider than the rounding of its ends; got [1.0, 1.0000000000000002]"),
+])
+def test_basins_refuse_a_region_past_the_floats_in_words(qtbot, double_well, low, high, words):
+    """A range the grid cannot hold is refused in the panel's status, and nothing is left "Computing"."""
+    panel = shown(qtbot, BasinsPanel(engine_over(double_well), LIGHT))
+    panel.edits["x_from"].setText(low)
+    panel.edits["x_to"].setText(high)
+    assert not panel.compute()
+    assert not panel.row.busy and panel.status.text().startswith("Not computed: The basins x₀ range must")
+    assert words in panel.status.text()
+
+
+@pytest.mark.parametrize("region", [((-1e12, 1e12), (-1.0, 1.0)), ((1e-300, 2e-300), (-1e-300, 1e-300)),
+                                    ((1e11, 1e11 + 1.0), (-1e12, 1e12))])
+def test_basins_over_the_widest_and_narrowest_regions_draw_quietly(qtbot, qtlog, double_well, region):
+    panel = shown(qtbot, BasinsPanel(engine_over(double_well), LIGHT))
+    panel.set_region(region)
+    for key, value in zip(("x_from", "x_to", "v_from", "v_to"), (*region[0], *region[1]), strict=True):
+        panel.edits[key].setText(repr(value))
+    panel.grid.setValue(10)
+    assert panel.compute()
+    wait_idle(qtbot, panel.row)
+    assert panel.result is not None and panel.result.labels.shape == (10, 10), panel.status.text()
+    assert panel.status.text().startswith("10 × 10 starts")
+    assert not [record.message for record in qtlog.records if not record.ignored]
+
+
+def test_the_largest_grid_the_panel_takes_is_within_the_models_work_bound(qtbot, double_well):
+    """The model refuses more than MAX_WORK_STEPS before it starts: that refusal would come at once."""
+    from springlab.app.views.basins_panel import MAX_GRID
+
+    panel = shown(qtbot, BasinsPanel(engine_over(double_well), LIGHT))
+    panel.grid.setValue(10_000)
+    assert panel.grid.value() == MAX_GRID
+    failures: list[str] = []
+    panel.product.failed.connect(failures.append)
+    assert panel.compute() and double_well.session.panels.basins.grid == MAX_GRID
+    qtbot.wait(1500)
+    assert failures == [] and panel.row.busy
+    panel.row.cancel.click()
+    assert not panel.row.busy
 
 
 def test_basin_colours_put_undecided_first_in_grey():
@@ -305,6 +353,32 @@ def test_a_hidden_side_panel_computes_nothing_and_lets_go_of_its_product(qtbot):
     panel.show()
     qtbot.waitUntil(lambda: panel.result is not None, timeout=BUSY_TIMEOUT)
     assert panel.natural_line.value() == pytest.approx(2.0)
+
+
+@pytest.mark.parametrize(("name", "held"), [("basins", "result"), ("orbit_diagram", "diagram"),
+                                           ("spectrum", "lyapunov")])
+def test_a_closed_dock_lets_go_of_what_it_computed_on_request(qtbot, window, name, held):
+    window.apply_preset(find_preset("Ueda, chaotic"))
+    window.workspace_actions["chaos"].trigger()
+    dock = window.docks[name]
+    dock.show()
+    dock.raise_()
+    panel = window.panel(name)
+    qtbot.waitExposed(panel)
+    if name == "basins":
+        panel.grid.setValue(10)
+        assert panel.compute()
+    elif name == "orbit_diagram":
+        small_orbit_diagram(panel)
+        assert panel.compute()
+    else:
+        window.state.set_panel("spectrum", lyapunov_periods=100)
+        assert panel.compute_lyapunov()
+    qtbot.waitUntil(lambda: getattr(panel, held) is not None, timeout=BUSY_TIMEOUT)
+    product = "lyapunov" if name == "spectrum" else name
+    assert window.engine.result(product) is not None
+    dock.close()
+    assert getattr(panel, held) is None and window.engine.result(product) is None
 
 
 # -- in the window -----------------------------------------------------------------------------------------------

@@ -25,7 +25,6 @@ The limits (seeds, steps, redraw time) are tested through the GUI below.
 from __future__ import annotations
 
 import ctypes
-import dataclasses
 import functools
 import gc
 import os
@@ -46,6 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pyqtgraph as pg
 import pytest
+from gui import engine_over
 from PySide6.QtCore import QPoint, QPointF, QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QWheelEvent
 from PySide6.QtTest import QTest
@@ -98,13 +98,14 @@ TYPED = ["abc", "1e400", "", "-0", "nan", "1,5", "inf", "-inf", "1e-400", "0", "
 #: What students type as force laws: valid ones (few, so compiles are reused), typos and injections.
 FORMULAS = ["k*x", "k*x + 0.2*x**3", "k*sin(x)", "b*v*abs(v)", "b*sign(v)", "A*sin(omega*t)", "0", "x*", "sin(",
             "__import__('os')", "x.real", "lambda: 1", "x**9**9**9", "1e400", "", "abc", "k*x +", "b*v", "v",
-            "((x))", "max(x, 0)", "2x", "1if x else 2", "k*x - 0.5*x**3"]
+            "((x))", "max(x, 0)", "2x", "1if x else 2", "k*x - 0.5*x**3", "b*v+eps2*v**3", "-k*x + x**3",
+            "k*x + eps*x**3"]
 #: Window actions the soak may trigger (by objectName prefix): none opens a modal dialog or quits.
 SAFE_ACTIONS = ("action_undo", "action_redo", "action_clear_seeds", "action_delete_seed", "preset_",
                 "action_reset_view", "action_zoom_", "theme_", "action_full_screen", "action_play",
                 "action_pause", "action_restart", "action_faster", "action_slower", "action_loop",
                 "action_time_cursor", "action_show_", "action_diagnostics", "action_poincare", "action_resonance",
-                "workspace_")
+                "action_basins", "action_orbit_diagram", "action_spectrum", "workspace_")
 #: Keys pressed on whatever has focus (no modifiers: no Quit, no file dialogs).
 KEYS = [Qt.Key.Key_Tab, Qt.Key.Key_Escape, Qt.Key.Key_Delete, Qt.Key.Key_Space, Qt.Key.Key_Up, Qt.Key.Key_Down,
         Qt.Key.Key_Left, Qt.Key.Key_Right, Qt.Key.Key_PageUp, Qt.Key.Key_PageDown, Qt.Key.Key_Home, Qt.Key.Key_End,
@@ -473,7 +474,7 @@ class Student:
             (self.right_click_plot, 1),
             (self.undo_redo, 8), (self.trigger_action, 8), (self.choose_in_combo, 6), (self.toggle_check_box, 5),
             (self.edit_seed_table, 5), (self.add_typed_seed, 2), (self.type_formula, 3), (self.resize, 3),
-            (self.press_key, 4), (self.play_pause, 3), (self.wait, 2), (self.compute_panel, 2),
+            (self.press_key, 4), (self.play_pause, 3), (self.wait, 2), (self.compute_in_panel, 3),
         ]
         self.functions = [action for action, _ in self.actions]
         self.weights = [weight for _, weight in self.actions]
@@ -655,6 +656,16 @@ class Student:
                 dialog.close()
         return f"trigger {action.objectName()}"
 
+    def compute_in_panel(self) -> str:
+        """Compute or Cancel in a side panel shown (basins, orbit diagram, λ, scheme comparison)."""
+        buttons = [b for b in self.window.findChildren(QAbstractButton)
+                   if b.objectName().endswith(("_compute", "_cancel")) and usable(b, self.window)]
+        if not buttons:
+            return "no compute button"
+        button = self.rng.choice(buttons)
+        QTest.mouseClick(button, Qt.MouseButton.LeftButton)
+        return f"click {button.objectName()}"
+
     def play_pause(self) -> str:
         actions = [a for a in self.window.findChildren(QAction) if "play" in a.objectName()]
         if not actions:
@@ -738,16 +749,6 @@ class Student:
             target = self.window
         QTest.keyClick(target, key)
         return f"key {key.name} on {target.objectName() or type(target).__name__}"
-
-    def compute_panel(self) -> str:
-        """Compute, or Cancel, in a panel that is shown (orbit diagram, basins, Lyapunov exponent)."""
-        buttons = [button for button in self.window.findChildren(QAbstractButton)
-                   if button.objectName().endswith(("_compute", "_cancel")) and usable(button, self.window)]
-        if not buttons:
-            return "no panel to compute"
-        button = self.rng.choice(buttons)
-        QTest.mouseClick(button, Qt.MouseButton.LeftButton)
-        return f"click {button.objectName()}"
 
     def wait(self) -> str:
         ms = self.rng.choice([0, 10, 40])
@@ -870,7 +871,15 @@ def load_every_kernel() -> None:
     runs (0.4 to 1 MB each, once per process); which of them a random warm-up
     happened to reach would otherwise count as growth in the memory figure.
     """
-    from springlab.model import Oscillator, frequency_response, poincare_section, simulate_many
+    from springlab.model import (
+        Oscillator,
+        basins,
+        frequency_response,
+        lyapunov_exponent,
+        orbit_diagram,
+        poincare_section,
+        simulate_many,
+    )
 
     for laws in LAW_KINDS:
         osc = Oscillator(A=1.0, omega=1.0, **laws)
@@ -878,6 +887,10 @@ def load_every_kernel() -> None:
             simulate_many(osc, [1.0, 0.5], [0.0, 0.1], 2.0, 0.01, scheme)
         poincare_section(osc, [1.0], [0.0], periods=20, transient=5)
         frequency_response(osc, np.linspace(0.5, 2.0, 3), "up")
+        frequency_response(osc, np.linspace(0.5, 2.0, 3), "up", method="simulate", with_phase=True)
+        orbit_diagram(osc, "A", [0.5, 1.0], transient=5, periods=20)
+        basins(osc, (-1, 1), (-1, 1), 4, t_end=20 * 2 * np.pi)
+        lyapunov_exponent(osc, 1.0, 0.0, periods=20, transient=5)
 
 
 def visit_every_panel(window) -> None:
@@ -922,14 +935,12 @@ def wait_for_panels(window, timeout_s: float = 30.0) -> None:
 def measure(window) -> tuple[float, float]:
     """(tracemalloc current, RSS) [MB] in the base state after a full collection.
 
-    Every dock is shown while measuring: a hidden panel keeps the arrays of
-    the last case it computed until it is shown again, which is bounded
-    retention, not a leak, and would blur the comparison of two measurements.
+    The docks are as in the window's first layout: a closed panel holds
+    nothing, neither what it follows nor what it computed on request, so
+    what the soak's panels computed must be gone.
     """
     reset(window)
-    hidden = [dock for dock in window.findChildren(QDockWidget) if dock.isHidden()]
-    for dock in hidden:
-        dock.show()
+    hidden: list[QDockWidget] = []
     settle(window)
     QTest.qWait(50)
     settle(window)
@@ -1415,19 +1426,19 @@ def test_demo_loop_action_toggles_the_loop_box(qtbot, window):
 
 def test_scheme_comparison_survives_a_reference_that_diverges_first(qtbot, window):
     """Stiff damping written as a formula (no exact solution) at dt = 0.5: RK4 at dt/10 blows up before Euler."""
+    from springlab.app.state.simulation import SimulationState
     from springlab.app.views.comparison_panel import ComparisonPanel
-    from springlab.model import Oscillator
 
-    panel = ComparisonPanel(window.theme)
+    state = SimulationState()
+    panel = ComparisonPanel(engine_over(state), window.theme)
     qtbot.addWidget(panel)
     panel.set_dt(0.5)
     for name, box in panel.checks.items():
         box.setChecked(name in ("euler", "euler-cromer"))
     panel.set_active(True)
-    case = Oscillator(m=1.0, k=1.0, b=100.0, damping="b*v + 0*v")
     with qtbot.capture_exceptions() as exceptions:
-        panel.set_case(case, dataclasses.replace(window.state.run, x0=1.0, v0=0.0, t_end=60.0))
-        qtbot.wait(20)
+        state.update(m=1.0, k=1.0, b=100.0, A=0.0, damping="b*v + 0*v", x0=1.0, v0=0.0, t_end=60.0)
+        qtbot.waitUntil(lambda: not panel.pending and bool(panel.errors), timeout=10_000)
     if exceptions:
         raise exceptions[0][1]
     assert set(panel.errors) == {"euler", "euler-cromer"}
@@ -1436,15 +1447,15 @@ def test_scheme_comparison_survives_a_reference_that_diverges_first(qtbot, windo
 def test_scheme_comparison_survives_an_exact_solution_that_overflows(qtbot, window):
     """Negative damping makes the exact solution overflow: the reference ends where it stops being a
     number, so the error plot's range stays finite (pyqtgraph refuses "Cannot set range [nan, nan]")."""
+    from springlab.app.state.simulation import SimulationState
     from springlab.app.views.comparison_panel import ComparisonPanel
-    from springlab.model import Oscillator
 
-    panel = ComparisonPanel(window.theme)
+    state = SimulationState()
+    panel = ComparisonPanel(engine_over(state), window.theme)
     qtbot.addWidget(panel)
     panel.set_active(True)
     with qtbot.capture_exceptions() as exceptions:
-        panel.set_case(Oscillator(m=0.1, k=1.0, b=-5.0), dataclasses.replace(window.state.run, x0=1.0, v0=0.0,
-                                                                            t_end=1400.0))
+        state.update(m=0.1, k=1.0, b=-5.0, A=0.0, x0=1.0, v0=0.0, t_end=1400.0)
         qtbot.waitUntil(lambda: not panel.pending, timeout=10_000)
     if exceptions:
         raise exceptions[0][1]
@@ -1465,7 +1476,7 @@ def test_resonance_sweeps_that_all_diverge_draw_quietly(qtbot):
     from springlab.app.views.resonance_panel import ResonancePanel
 
     state = SimulationState()
-    panel = ResonancePanel(state, LIGHT)
+    panel = ResonancePanel(engine_over(state), LIGHT)
     qtbot.addWidget(panel)
     panel.resize(600, 400)
     panel.show()

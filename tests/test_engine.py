@@ -7,7 +7,7 @@ import threading
 import time
 
 import pytest
-from PySide6.QtCore import QObject, Signal
+from PySide6.QtCore import QObject, Qt, Signal
 
 from springlab.app.compute.engine import Engine
 from springlab.app.compute.products import INLINE_COST, Product, product
@@ -202,22 +202,17 @@ def test_the_newest_request_wins_and_the_older_one_is_cancelled(qtbot, state):
 
 
 def test_a_result_computed_for_an_old_state_is_never_shown(qtbot, state):
-    """A computation that ignores cancellation and returns anyway: its result is dropped."""
-    returned = threading.Event()
-
-    def stubborn(doc, view, progress):
-        if doc.a == 0:
-            returned.set()
-        return doc.a
-
-    engine, seen = make(state, Product("stubborn", ("a",), stubborn, "background"))
+    """The worker has posted its result to the GUI thread when the state changes: its token was not yet
+    cancelled, so only the request it was computed for tells it from the newest one."""
+    posted = threading.Event()
+    engine, seen = make(state, Product("stubborn", ("a",), lambda doc, view, progress: doc.a, "background"))
+    engine._finished.connect(lambda *_outcome: posted.set(), Qt.ConnectionType.DirectConnection)
     engine.want("stubborn")
-    assert returned.wait(5)
-    time.sleep(0.05)  # its result is on its way to the GUI thread, which has not taken it yet
+    assert posted.wait(5)  # the result for a = 0 waits in the GUI thread's queue
     state.set(a=2)
     qtbot.waitUntil(lambda: bool(seen.ready), timeout=5000)
     settle(qtbot, engine)
-    assert seen.values("stubborn") == [2] and engine.result("stubborn").version == 1
+    assert seen.values("stubborn") == [2] and [result.version for _, result in seen.ready] == [1]
 
 
 def test_cancel_stops_the_model_call_and_nothing_is_shown_until_the_next_change(qtbot, state):
@@ -303,3 +298,25 @@ def test_an_unknown_product_is_named_with_the_known_ones(state):
     engine, _ = make(state, doubled)
     with pytest.raises(KeyError, match=r"no product 'nope'.*doubled"):
         engine.want("nope")
+
+
+def test_a_refusal_in_words_is_no_error_in_the_log_and_a_bug_is(qtbot, state, caplog):
+    """A model's ValueError is the panel's message; any other exception is logged with its traceback."""
+    def refusing(doc, view, progress):
+        if doc.a < 0:
+            raise ValueError("a must not be negative")
+        if doc.a > 5:
+            raise ZeroDivisionError("a bug")
+        return doc.a
+
+    engine, seen = make(state, Product("refusing", ("a",), refusing, "background"))
+    engine.want("refusing")
+    settle(qtbot, engine)
+    with caplog.at_level("INFO", logger="springlab.app.compute.engine"):
+        state.set(a=-1)
+        settle(qtbot, engine)
+        assert seen.failed == [("refusing", "ValueError: a must not be negative")]
+        assert [record.levelname for record in caplog.records] == ["INFO"]
+        state.set(a=6)
+        settle(qtbot, engine)
+    assert caplog.records[-1].levelname == "ERROR" and caplog.records[-1].exc_info is not None

@@ -37,9 +37,9 @@ from .registers import INV_M, OPCODE_NAMES, C, S, T, V, X
 __all__ = ["NativeLaw", "compile_native", "compiled_count", "describe", "CACHED_LAWS"]
 
 #: Compiled laws kept after their last user is gone, by their text: a sweep over a dozen laws, with undo and
-#: redo among them, never recompiles. Each engine holds about 0.8 MB (its own target machine), so the cache
-#: holds at most about 26 MB; a law compiles in about 2 ms.
-CACHED_LAWS = 32
+#: redo among them, never recompiles. Each engine holds about 0.75 MB (its own target machine), so the cache
+#: holds at most about 12 MB, within a long session's memory budget; a law compiles in about 2 ms.
+CACHED_LAWS = 16
 
 _LOCK = threading.Lock()
 _INTRINSIC = {"sqrt": "llvm.sqrt.f64", "sin": "llvm.sin.f64", "cos": "llvm.cos.f64", "exp": "llvm.exp.f64",
@@ -75,7 +75,7 @@ def _compiler_lock():
     return global_compiler_lock
 
 
-_RECENT: collections.OrderedDict[tuple, NativeLaw] = collections.OrderedDict()
+_RECENT: collections.OrderedDict[str, NativeLaw] = collections.OrderedDict()
 _COMPILED = [0]
 
 
@@ -84,14 +84,13 @@ def compiled_count() -> int:
     return _COMPILED[0]
 
 
-def compile_native(key: tuple, restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray,
+def compile_native(key: str, restoring: np.ndarray, driving: np.ndarray, outputs: np.ndarray,
                    numbers: dict[int, float]) -> NativeLaw:
-    """The native code of a law program (cached by ``key``, the program's identity)."""
-    with _LOCK:
-        law = _RECENT.get(key)
-        if law is not None:
-            _RECENT.move_to_end(key)
-            return law
+    """The native code of a law program (cached by ``key``, the laws' text and constant names)."""
+    law = _RECENT.get(key)  # each dict operation is atomic: a law in use is found without the lock
+    if law is not None:
+        _RECENT[key] = _RECENT.pop(key, law)  # the most recent now (back in, if another thread just evicted it)
+        return law
     law = NativeLaw(emit_ir(restoring, driving, outputs, numbers))
     with _LOCK:
         _COMPILED[0] += 1

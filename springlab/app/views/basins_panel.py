@@ -15,6 +15,7 @@ the picture is faded.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 
 import numpy as np
@@ -35,7 +36,9 @@ from springlab.app.views.side_panel import PENDING_OPACITY, SidePanel
 
 __all__ = ["BasinsPanel", "attractor_colours", "undecided_colour", "attractor_name", "colour_table"]
 
-MAX_GRID = 1000
+#: Most starts per side: the model's work bound (``MAX_WORK_STEPS``) at its default 100 periods of 64 steps
+#: takes at most 559 (a session may hold up to the document's 1000; Compute uses what the box shows).
+MAX_GRID = 500
 #: The panel's controls and the state fields they edit (the region is written when Compute is pressed).
 BINDINGS = {"basins_grid": "panels.basins.grid"}
 
@@ -193,7 +196,12 @@ class BasinsPanel(SidePanel):
             self.status.setText("A driven system's basins are those of the map once per driving period 2π/ω: "
                                 "set ω > 0 first.")
             return False
-        if not self._state.set_panel("basins", x_range=xlim, v_range=ylim):
+        try:  # the state's own check, so the reason shows here and not only in the window's banner
+            dataclasses.replace(self._state.session.panels.basins, x_range=xlim, v_range=ylim)
+        except ValueError as error:
+            self.status.setText(f"Not computed: {error}.")
+            return False
+        if not self._state.set_panel("basins", x_range=xlim, v_range=ylim, grid=self.grid.value()):
             return False
         n = self._state.session.panels.basins.grid
         self.engine.compute_once("basins", (xlim, ylim))
@@ -201,6 +209,15 @@ class BasinsPanel(SidePanel):
         self.status.setText(f"Computing {n} × {n} starts…"
                             + (" (faded: the previous picture)" if self.result is not None else ""))
         return True
+
+    def close_down(self) -> None:
+        """Closed: the picture and its grid of labels go (a 500 × 500 one holds several MB)."""
+        self.engine.drop("basins", forget=True)
+        self.result = None
+        self.image.clear()
+        self.markers.setData([])
+        self._draw()
+        self.status.setText("Set the grid and the region, then press Compute.")
 
     def _cancelled(self) -> None:
         self._fade()
