@@ -52,6 +52,24 @@ def test_ctrl_c_stops_the_largest_png_while_it_is_painted():
     assert outcome.outputs == []
 
 
+def test_ctrl_c_stops_a_long_csv_while_its_rows_are_written(tmp_path):
+    session = interrupt_support.long_csv_session(tmp_path)
+    outcome = interrupt_support.run(["export", "--session", str(session), "--csv", "long.csv"],
+                                    ("file", r"^\.long[.]csv\..*\.tmp$"), delay=0.5, limit=LIMIT_S)
+    _stopped_cleanly(outcome)
+    assert outcome.outputs == [], "a CSV stopped by Ctrl-C must leave no file"
+    assert "interrupted; no file was half-written" in outcome.stderr
+
+
+@pytest.mark.parametrize("arguments", [["--prepare"], ["fit", "--sample", "--fix", "m=0.2"]],
+                         ids=["prepare", "fit"])
+def test_ctrl_c_while_a_command_without_a_window_starts_ends_it_in_words(arguments):
+    """SIGINT while the command imports and compiles: one line, status 130, no traceback."""
+    outcome = interrupt_support.run(arguments, ("rss", 120), limit=LIMIT_S)  # numba imported: main runs
+    _stopped_cleanly(outcome)
+    assert "springlab: interrupted" in outcome.stderr
+
+
 def test_kill_int_quits_the_app_and_keeps_its_unsaved_work_for_the_next_start():
     outcome = interrupt_support.run(["--preset", "damped"], ("line", "ready"), app=True, limit=LIMIT_S)
     _stopped_cleanly(outcome)
@@ -66,16 +84,18 @@ def test_ctrl_c_raised_in_a_slot_quits_the_app_even_after_the_error_guard_took_o
         from PySide6.QtWidgets import QApplication
         threading.Timer(120, lambda: os._exit(3)).start()  # never hang the test run
         app = QApplication([])
+        # Each step schedules the next when it runs: timers set at once would all be overdue after a
+        # slow start and fire in one pass, the last quit overriding the interrupt's status.
         def broken():
+            QTimer.singleShot(600, interrupted)
             raise RuntimeError("boom in a slot")
+        def interrupted():
+            QTimer.singleShot(2000, alive)
+            raise KeyboardInterrupt
         def alive():
             print("still running", flush=True)
-        def interrupted():
-            QTimer.singleShot(2000, alive)  # printed only if the interrupt was lost
-            QTimer.singleShot(3000, app.quit)
-            raise KeyboardInterrupt
+            QTimer.singleShot(1000, app.quit)
         QTimer.singleShot(300, broken)
-        QTimer.singleShot(900, interrupted)
         from springlab.__main__ import main
         status = main(["--preset", "damped"])
         print("exit", status, flush=True)
