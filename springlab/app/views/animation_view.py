@@ -20,8 +20,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from PySide6.QtCore import QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPainterPath, QPen
+from PySide6.QtCore import QRectF, Qt, Signal
+from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter
 from PySide6.QtWidgets import (
     QGraphicsItemGroup,
     QGraphicsPathItem,
@@ -34,38 +34,35 @@ from PySide6.QtWidgets import (
 from springlab.app.drawing.auto_range import nice_ceiling
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.simulation import SimulationState
-from springlab.app.state.specs import SPECS
-from springlab.app.views.pendulum_drawing import (
-    PENDULUM_RECT,
-    ROD,
-    PendulumDrawing,
-    arrow_path,
-    format_angle,
-    is_pendulum,
-)
+from springlab.app.views.dashpot import Dashpot
+from springlab.app.views.mass_drag import MassDragging
+from springlab.app.views.pendulum_drawing import PENDULUM_RECT, PendulumDrawing, format_angle, is_pendulum
 from springlab.app.views.scene_items import Label as _Label
 from springlab.app.views.scene_items import cosmetic_pen as _pen
+from springlab.app.views.spring_geometry import (
+    ARROW_MAX,
+    BLOCK_SIDE_LIMITS,
+    COILS,
+    REACH,
+    SCENE_RECT,
+    WALL_X,
+    X_EQUILIBRIUM,
+    YOKE,
+    block_side,
+    equilibrium_path,
+    floor_path,
+    force_arrow_path,
+    format_metres,
+    ruler_path,
+    spring_path,
+    wall_path,
+)
 from springlab.model import Oscillator
 from springlab.model.energy import driving_force
 
-__all__ = ["AnimationView", "block_side", "COILS", "is_pendulum"]
+__all__ = ["AnimationView", "block_side", "is_pendulum", "BLOCK_SIDE_LIMITS", "COILS", "REACH", "WALL_X",
+           "X_EQUILIBRIUM"]
 
-# Scene geometry, in scene units; y grows downward and the floor is y = 0.
-WALL_X = 0.0
-WALL_WIDTH = 26.0
-WALL_HEIGHT = 150.0
-X_EQUILIBRIUM = 420.0  # block centre at x = 0
-REACH = 100.0  # scene units for the largest |x| of the trajectory
-SPRING_Y = -42.0
-DAMPER_Y = -16.0
-YOKE = (-56.0, -4.0)  # the plate on the block's face that spring and dashpot hold
-COILS = 12  # zig-zag peaks of the spring, whatever its length
-COIL_AMPLITUDE = 10.0
-SPRING_LEAD = 14.0
-ARROW_MAX = 100.0  # arrow length at the largest |F|
-SCENE_RECT = QRectF(-40.0, -200.0, 660.0, 238.0)
-BLOCK_SIDE_AT_1KG = 60.0
-BLOCK_SIDE_LIMITS = (24.0, 130.0)
 TOOLTIPS = {
     "spring": "The spring-mass-damper moving with the main trajectory: Space plays and pauses",
     "pendulum": "The pendulum (the spring law is k·sin(x): x is the angle in radians): Space plays and pauses",
@@ -75,19 +72,7 @@ DRAG_TIP = ". Drag the mass to set x₀; Shift+drag sets v₀"
 LABEL_MARGIN = 6.0
 
 
-def block_side(m: float) -> float:
-    """Side of the drawn block for mass ``m`` [kg]: ∝ m^(1/3), so its area reads as mass."""
-    return float(min(max(BLOCK_SIDE_AT_1KG * m ** (1.0 / 3.0), BLOCK_SIDE_LIMITS[0]), BLOCK_SIDE_LIMITS[1]))
-
-
-def _format_metres(value: float) -> str:
-    if value == 0:
-        return "0"
-    text = f"{value:.3g}".replace("-", "−")
-    return f"{text} m"
-
-
-class AnimationView(QGraphicsView):
+class AnimationView(MassDragging, QGraphicsView):
     """The moving system. ``set_system`` on a new trajectory, ``show_sample`` on every frame.
 
     ``state``: where a drag of the mass writes x₀ or v₀; without it the mass cannot be dragged.
@@ -115,10 +100,6 @@ class AnimationView(QGraphicsView):
         self.oscillator: Oscillator | None = None
         self.side = block_side(1.0)
         self._sized_for: float | None = None  # the m the block is drawn for
-        self._damper_drawn_for: tuple[float, float] | None = None  # the dashpot's (height, block side)
-        self._damper_pens: tuple | None = None  # the dashpot's pen colour and style
-        self._damper_fluid: tuple[int, int] | None = None  # and its fluid's colour and alpha
-        self._fluid_brushes: dict[tuple[int, int], QBrush] = {}  # by colour and alpha: at most 111 per colour
         self.metres_per_reach = 1.0
         self.force_scale = 0.0
         self._force_top: tuple[tuple, float] | None = None  # (what the driving and the run were, largest |F|)
@@ -129,7 +110,6 @@ class AnimationView(QGraphicsView):
         self._drawn_sample: tuple | None = None  # what show_sample last drew the spring drawing for
         self.mode = "spring"
         self._ranges = (0.0, 0.0)  # the last trajectory's largest |x| and |v|, for the scales after a drag
-        self._drag: _Drag | None = None
         self.setMouseTracking(state is not None)
 
         self.wall = QGraphicsPathItem()
@@ -137,41 +117,29 @@ class AnimationView(QGraphicsView):
         self.equilibrium = QGraphicsPathItem()
         self.ruler = QGraphicsPathItem()
         self.spring = QGraphicsPathItem()
-        self.cylinder = QGraphicsPathItem()
-        self.fluid = QGraphicsRectItem()
         self.block = QGraphicsItemGroup()
         self.body = QGraphicsRectItem(self.block)
         self.yoke = QGraphicsRectItem(self.block)
-        self.piston = QGraphicsPathItem(self.block)
+        self.dashpot = Dashpot(scene, self.block)  # its piston rides on the block
+        self.cylinder, self.fluid = self.dashpot.cylinder, self.dashpot.fluid
         self.mass_label = _Label("", self.block, anchor=(0.5, 0.5))
         self.arrow = QGraphicsPathItem()
         self.force_label = _Label("", anchor=(0.5, 1.0))
         self.zero_label = _Label("x = 0", anchor=(0.5, 0.0))
         self.time_label = _Label("", anchor=(0.0, 0.0))
         self.tick_labels = [_Label("", anchor=(0.5, 0.0)) for _ in range(2)]
-        for item in (self.wall, self.floor, self.equilibrium, self.ruler, self.fluid, self.cylinder, self.spring,
-                     self.block, self.arrow, self.force_label, self.zero_label, self.time_label, *self.tick_labels):
+        for item in (self.wall, self.floor, self.equilibrium, self.ruler, self.spring, self.block, self.arrow,
+                     self.force_label, self.zero_label, self.time_label, *self.tick_labels):
             scene.addItem(item)
-        self.fluid.setZValue(1)
-        self.cylinder.setZValue(2)
         self.spring.setZValue(3)
         self.block.setZValue(5)
         self.arrow.setZValue(6)
         self.time_label.setPos(SCENE_RECT.left() + 8, SCENE_RECT.top() + 6)
         self.pendulum = PendulumDrawing(scene)
         self.spring_items = [self.wall, self.floor, self.equilibrium, self.ruler, self.fluid, self.cylinder,
-                             self.spring, self.block, self.arrow, self.force_label, self.zero_label,
-                             *self.tick_labels]
-        self.drag_arrow = QGraphicsPathItem()
-        self.drag_arrow.setZValue(40)
-        self.drag_arrow.setVisible(False)
-        self.drag_label = _Label("", anchor=(0.0, 0.0))
-        self.drag_label.setZValue(41)
-        self.drag_label.setVisible(False)
-        scene.addItem(self.drag_arrow)
-        scene.addItem(self.drag_label)
+                             self.spring, self.block, self.arrow, self.force_label, self.zero_label, *self.tick_labels]
+        self._add_drag_items(scene)
         self.spring.setToolTip("The spring: it pulls the mass back toward x = 0")
-        self.cylinder.setToolTip("The dashpot: its damping force opposes the velocity; larger for larger b")
         self.body.setToolTip("The mass m")
         self.arrow.setToolTip("The driving force F(t)")
         self._draw_fixed()
@@ -179,27 +147,12 @@ class AnimationView(QGraphicsView):
 
     # -- setup ------------------------------------------------------------
     def _draw_fixed(self) -> None:
-        wall = QPainterPath()
-        wall.addRect(QRectF(WALL_X - WALL_WIDTH, -WALL_HEIGHT, WALL_WIDTH, WALL_HEIGHT))
-        for y in np.arange(-WALL_HEIGHT + 14, 0, 18):  # hatching: a fixed support
-            wall.moveTo(WALL_X - WALL_WIDTH, y + 10)
-            wall.lineTo(WALL_X, y - 6)
-        self.wall.setPath(wall)
-        floor = QPainterPath()
-        floor.moveTo(WALL_X - WALL_WIDTH, 0)
-        floor.lineTo(SCENE_RECT.right() - 10, 0)
-        self.floor.setPath(floor)
-        marker = QPainterPath()
-        marker.moveTo(X_EQUILIBRIUM, 12)
-        marker.lineTo(X_EQUILIBRIUM, -WALL_HEIGHT)
-        self.equilibrium.setPath(marker)
+        self.wall.setPath(wall_path())
+        self.floor.setPath(floor_path())
+        self.equilibrium.setPath(equilibrium_path())
         self.equilibrium.setToolTip("Equilibrium: the spring is relaxed at x = 0")
         self.zero_label.setPos(X_EQUILIBRIUM, 14)
-        ruler = QPainterPath()
-        for k in (-2, -1, 1, 2):  # labelled at ±REACH, plain ticks half way
-            ruler.moveTo(X_EQUILIBRIUM + k * REACH / 2, 0)
-            ruler.lineTo(X_EQUILIBRIUM + k * REACH / 2, 9 if k % 2 == 0 else 5)
-        self.ruler.setPath(ruler)
+        self.ruler.setPath(ruler_path())
         for label, k in zip(self.tick_labels, (-1, 1), strict=True):
             label.setPos(X_EQUILIBRIUM + k * REACH, 14)
 
@@ -225,21 +178,16 @@ class AnimationView(QGraphicsView):
         self.yoke.setPen(_pen(fg, 1.5))
         light_block = block.lightnessF() > 0.55
         self._inside_text = QColor("#111111") if light_block else QColor("#FFFFFF")
-        damper = QColor(theme.seed_colours[1])
-        self._damper_colour = damper
+        self.dashpot.set_colour(QColor(theme.seed_colours[1]))
         arrow = QColor(theme.seed_colours[0])
         self.arrow.setPen(_pen(arrow, 3))
         self.arrow.setBrush(QBrush(arrow))
         self.force_label.setBrush(QBrush(arrow))
         for label in (self.zero_label, self.time_label, *self.tick_labels):
             label.setBrush(QBrush(fg))
-        self._style_damper()
         self._place_mass_label()
         self.pendulum.set_theme(theme)
-        drag = QColor(theme.seed_colours[2])
-        self.drag_arrow.setPen(_pen(drag, 3))
-        self.drag_arrow.setBrush(QBrush(drag))
-        self.drag_label.setBrush(QBrush(fg))
+        self._style_drag(theme)
 
     def setFont(self, font: QFont) -> None:
         super().setFont(font)
@@ -248,26 +196,6 @@ class AnimationView(QGraphicsView):
             label.setFont(font)
         self.pendulum.setFont(font)
         self.fit()
-
-    def _style_damper(self) -> None:
-        osc = self.oscillator
-        b = osc.b if osc is not None else 0.0
-        style = Qt.PenStyle.DashLine if b < 0 else Qt.PenStyle.SolidLine
-        pens = (self._damper_colour.rgba(), style)
-        if pens != self._damper_pens:  # the colour or the sign of b: most changes of b keep both
-            self._damper_pens = pens
-            self.cylinder.setPen(_pen(self._damper_colour, 2, style))
-            self.piston.setPen(_pen(self._damper_colour, 2.5, style))
-            self.fluid.setPen(QPen(Qt.PenStyle.NoPen))
-        key = (pens[0], int(50 + 110 * min(abs(b) / 3.0, 1.0)))  # a more viscous fluid for a larger |b|
-        if key != self._damper_fluid:
-            self._damper_fluid = key
-            brush = self._fluid_brushes.get(key)
-            if brush is None:  # a drag of b goes back and forth over the same few alphas
-                fluid = QColor(self._damper_colour)
-                fluid.setAlpha(key[1])
-                brush = self._fluid_brushes[key] = QBrush(fluid)
-            self.fluid.setBrush(brush)
 
     # -- data in ----------------------------------------------------------
     def set_system(self, osc: Oscillator, solution) -> None:
@@ -297,7 +225,7 @@ class AnimationView(QGraphicsView):
             self.yoke.setVisible(side < -YOKE[0] + 2)  # only where the block is shorter than the plate
             self.yoke.setToolTip("A rigid plate on the mass that the spring and the dashpot hold")
             self._place_mass_label()
-        self._draw_damper(osc.b, self.side)
+        self.dashpot.show(osc.b, self.side, self.mode == "spring")
         self.arrow.setVisible(self.force_scale > 0 and self.mode == "spring")
         self.force_label.setVisible(self.force_scale > 0 and self.mode == "spring")
 
@@ -321,7 +249,7 @@ class AnimationView(QGraphicsView):
         if metres != self.metres_per_reach or not self.tick_labels[0].text():
             self.metres_per_reach = metres
             for label, k in zip(self.tick_labels, (-1, 1), strict=True):
-                label.setText(_format_metres(k * metres))
+                label.setText(format_metres(k * metres))
 
     def _set_mode(self, mode: str) -> None:
         """Show the spring drawing or the pendulum, and fit the view to the one shown."""
@@ -352,42 +280,6 @@ class AnimationView(QGraphicsView):
         self.mass_label._realign()
         self.mass_label.setPos(0, -side / 2 if inside else self._top() - 4)
         self.mass_label.setBrush(QBrush(self._inside_text if inside else QColor(self.theme.foreground)))
-
-    def _draw_damper(self, b: float, side: float) -> None:
-        """Cylinder fixed to the wall, piston on the block; a thicker dashpot for a larger |b|."""
-        visible = b != 0 and self.mode == "spring"
-        for item in (self.cylinder, self.fluid, self.piston):
-            item.setVisible(visible)
-        if not visible:
-            return
-        self.cylinder.setToolTip(f"The dashpot, b = {b:g} N·s/m" + (" (negative: it pushes energy in)" if b < 0
-                                                                    else ""))
-        self._style_damper()
-        height = 8.0 + 14.0 * math.sqrt(min(abs(b) / 3.0, 1.0))
-        if self._damper_drawn_for == (height, side):
-            return
-        self._damper_drawn_for = (height, side)
-        shortest = X_EQUILIBRIUM - REACH - side / 2 - WALL_X  # spring length at the largest compression
-        start = WALL_X + 14.0
-        length = shortest - 40.0
-        rod = 0.5 * (2 * REACH + 32.0 + shortest - 20.0)  # keeps the piston inside over the whole stroke
-        top, bottom = DAMPER_Y - height / 2, DAMPER_Y + height / 2
-        cylinder = QPainterPath()
-        cylinder.moveTo(WALL_X, DAMPER_Y)
-        cylinder.lineTo(start, DAMPER_Y)
-        cylinder.moveTo(start + length, top)
-        cylinder.lineTo(start, top)
-        cylinder.lineTo(start, bottom)
-        cylinder.lineTo(start + length, bottom)
-        self.cylinder.setPath(cylinder)
-        self.fluid.setRect(QRectF(start, top, length, height))
-        piston = QPainterPath()  # in block coordinates: the face is at −side/2
-        face = -side / 2
-        piston.moveTo(face, DAMPER_Y)
-        piston.lineTo(face - rod, DAMPER_Y)
-        piston.moveTo(face - rod, top + 3)
-        piston.lineTo(face - rod, bottom - 3)
-        self.piston.setPath(piston)
 
     def _top(self) -> float:
         """Scene y of the top of the block and its plate."""
@@ -423,152 +315,12 @@ class AnimationView(QGraphicsView):
         self.time_label.setText(f"t = {t:.2f} s")
         centre = self.scene_x(x)
         self.block.setPos(centre, 0.0)
-        self.spring.setPath(self._spring_path(WALL_X, centre - self.side / 2))
+        self.spring.setPath(spring_path(WALL_X, centre - self.side / 2))
         if self.force_scale > 0:
             top = self._top() - (0.0 if self.side >= 56 else 20.0)  # above the mass label of a small block
-            self.arrow.setPath(self._arrow_path(centre, top - 14.0, force * self.force_scale))
+            self.arrow.setPath(force_arrow_path(centre, top - 14.0, force * self.force_scale))
             self.force_label.setText(f"F = {force:.2f} N".replace("-", "−"))
             self.force_label.setPos(centre, top - 22.0)
-
-    @staticmethod
-    def _spring_path(start: float, end: float) -> QPainterPath:
-        """A zig-zag of ``COILS`` peaks between straight leads: its pitch stretches with the length."""
-        path = QPainterPath(QPointF(start, SPRING_Y))
-        lead = min(SPRING_LEAD, 0.15 * (end - start))
-        a, b = start + lead, end - lead
-        path.lineTo(a, SPRING_Y)
-        pitch = (b - a) / (2 * COILS)
-        for i in range(2 * COILS):
-            sign = -1.0 if i % 2 == 0 else 1.0
-            path.lineTo(a + (i + 0.5) * pitch, SPRING_Y + sign * COIL_AMPLITUDE)
-        path.lineTo(b, SPRING_Y)
-        path.lineTo(end, SPRING_Y)
-        return path
-
-    @staticmethod
-    def _arrow_path(x: float, y: float, length: float) -> QPainterPath:
-        path = QPainterPath()
-        if abs(length) < 1.0:
-            return path
-        head = math.copysign(min(12.0, abs(length)), length)
-        tip = x + length
-        path.moveTo(x, y)
-        path.lineTo(tip - head, y)
-        path.moveTo(tip, y)
-        path.lineTo(tip - head, y - 6)
-        path.lineTo(tip - head, y + 6)
-        path.closeSubpath()
-        return path
-
-    # -- dragging the mass --------------------------------------------------
-    def mass_at(self, point: QPointF, slack: float = 6.0) -> bool:
-        """Whether scene ``point`` is on the mass (the block or the bob)."""
-        if self.mode == "pendulum":
-            return self.pendulum.hits_bob(point, slack)
-        return self.block.sceneBoundingRect().adjusted(-slack, -slack, slack, slack).contains(point)
-
-    def position_at(self, point: QPointF) -> float:
-        """The x₀ a drop at scene ``point`` means: metres on the drawn scale, or the pendulum's angle."""
-        if self.mode == "pendulum":
-            value = PendulumDrawing.angle_at(point)
-        else:
-            offset = min(max(point.x() - X_EQUILIBRIUM, -1.05 * REACH), 1.05 * REACH)
-            value = offset / REACH * self.metres_per_reach
-        return _on_grid("x0", value)
-
-    def velocity_at(self, point: QPointF) -> float:
-        """The v₀ a Shift+drag to scene ``point`` means: the drag along the path, on the velocity scale.
-
-        A drag of the drawing's reach (the metre scale's length, or the pendulum's rod) is the
-        trajectory's largest speed, rounded up to a round number.
-        """
-        if self.mode == "pendulum":
-            along, reach = self.pendulum.tangential_offset(point), ROD
-        else:
-            along, reach = point.x() - self.block.pos().x(), REACH
-        along = min(max(along, -1.5 * reach), 1.5 * reach)
-        return _on_grid("v0", along / reach * self.velocity_per_reach)
-
-    def mousePressEvent(self, event) -> None:
-        point = self.mapToScene(event.position().toPoint())
-        if (self.state is None or event.button() != Qt.MouseButton.LeftButton or self.oscillator is None
-                or not self.mass_at(point)):
-            super().mousePressEvent(event)
-            return
-        shift = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
-        self._drag = _Drag("v0" if shift else "x0", self.x)
-        self.grabbed.emit()
-        self.viewport().setCursor(Qt.CursorShape.ClosedHandCursor)
-        self._drag_to(point)
-        event.accept()
-
-    def mouseMoveEvent(self, event) -> None:
-        point = self.mapToScene(event.position().toPoint())
-        if self._drag is not None:
-            self._drag_to(point)
-            event.accept()
-            return
-        if self.state is not None:
-            hover = self.oscillator is not None and self.mass_at(point)
-            self.viewport().setCursor(Qt.CursorShape.OpenHandCursor if hover else Qt.CursorShape.ArrowCursor)
-        super().mouseMoveEvent(event)
-
-    def mouseReleaseEvent(self, event) -> None:
-        if self._drag is None:
-            super().mouseReleaseEvent(event)
-            return
-        self._drag_to(self.mapToScene(event.position().toPoint()))
-        self.end_drag()
-        event.accept()
-
-    def end_drag(self) -> None:
-        """Finish a drag: hide its arrow and let the scales follow the trajectory again."""
-        if self._drag is None:
-            return
-        self._drag = None
-        self.drag_arrow.setVisible(False)
-        self.drag_label.setVisible(False)
-        self.viewport().setCursor(Qt.CursorShape.OpenHandCursor)
-        self._set_scales()
-        self.show_sample(self.t, self.x, self.force)
-
-    def _drag_to(self, point: QPointF) -> None:
-        drag = self._drag
-        if drag is None or self.state is None:
-            return
-        if drag.field == "x0":
-            x0 = self.position_at(point)
-            drag.position = x0
-            start_force = float(driving_force(self.oscillator, 0.0)) if self.oscillator is not None else 0.0
-            self.show_sample(0.0, x0, start_force)
-            self._show_drag_label(f"x₀ = {x0:.2f} rad" if self.mode == "pendulum" else f"x₀ = {x0:.2f} m")
-            self.state.update(x0=x0)
-            return
-        v0 = self.velocity_at(point)
-        unit = "rad/s" if self.mode == "pendulum" else "m/s"
-        reach = ROD if self.mode == "pendulum" else REACH
-        length = v0 / self.velocity_per_reach * reach if self.velocity_per_reach > 0 else 0.0
-        if self.mode == "pendulum":
-            start, direction = self.pendulum.bob_centre, self.pendulum.tangent()
-        else:
-            face = self.block.pos().x() + math.copysign(self.side / 2, v0)  # from the face it pushes
-            start, direction = QPointF(face, -self.side / 2), QPointF(1.0, 0.0)
-        self.drag_arrow.setPath(arrow_path(start, direction, length))
-        self.drag_arrow.setVisible(True)
-        self._show_drag_label(f"v₀ = {v0:.2f} {unit}")
-        self.state.update(v0=v0)
-
-    def _show_drag_label(self, text: str) -> None:
-        """The value being set, in the corner: under the pendulum's readouts, or beside the time above the spring."""
-        metrics = QFontMetricsF(self.time_label.font())
-        pixel = 1.0 / max(self.transform().m11(), 1e-9)
-        if self.mode == "pendulum":
-            offset = QPointF(0.0, (1 + len(self.pendulum.readouts)) * metrics.height() * pixel)
-        else:
-            offset = QPointF((self.time_label.boundingRect().width() + 2 * metrics.height()) * pixel, 0.0)
-        self.drag_label.setText(text.replace("-", "−"))
-        self.drag_label.setPos(self.time_label.pos() + offset)
-        self.drag_label.setVisible(True)
 
     # -- fit ----------------------------------------------------------------
     def fit(self) -> None:
@@ -615,21 +367,3 @@ class AnimationView(QGraphicsView):
     def showEvent(self, event) -> None:
         super().showEvent(event)
         self.fit()
-
-
-class _Drag:
-    """A drag of the mass in progress: which initial value it sets (``x0`` or ``v0``), and the x₀ shown."""
-
-    __slots__ = ("field", "position")
-
-    def __init__(self, field: str, position: float) -> None:
-        self.field, self.position = field, position
-
-
-def _on_grid(name: str, value: float) -> float:
-    """``value`` rounded to the spin box's step of ``name`` and kept within its limits."""
-    spec = SPECS[name]
-    low, high = spec.limits
-    if not math.isfinite(value):
-        return 0.0
-    return round(round(min(max(value, low), high) / spec.step) * spec.step, spec.decimals)

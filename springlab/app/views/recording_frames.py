@@ -23,7 +23,8 @@ from PySide6.QtWidgets import QApplication, QWidget
 
 from springlab.app.drawing.theme import Theme
 from springlab.app.views.animation_view import AnimationView
-from springlab.app.views.playback import DOT_SIZE, cursor_points, sample_index
+from springlab.app.views.playback import sample_index
+from springlab.app.views.playback_cursors import DOT_SIZE, cursor_points
 from springlab.app.views.seed_layer import seed_colour
 from springlab.model import Oscillator
 from springlab.model.energy import driving_force

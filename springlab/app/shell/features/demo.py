@@ -25,13 +25,10 @@ from springlab.app.shell.declared import Action, Menu
 from springlab.app.shell.lazy_panel import after_next_paint
 from springlab.app.views.animation_view import AnimationView
 from springlab.app.views.binding import bind
-from springlab.app.views.playback import (
-    PlaybackClock,
-    PlaybackControls,
-    PlaybackCursors,
-    cache_plot_items,
-    sample_index,
-)
+from springlab.app.views.playback import PlaybackClock, sample_index
+from springlab.app.views.playback_controls import PlaybackControls
+from springlab.app.views.playback_cursors import PlaybackCursors
+from springlab.app.views.plot_caching import cache_plot_items
 from springlab.model.energy import driving_force
 
 if TYPE_CHECKING:
