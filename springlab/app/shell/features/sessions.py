@@ -10,12 +10,9 @@ last session and geometry, autosave, the prompt on close) starts only with
 ``start()``, which the application's ``main`` calls: a window built in a test
 or a script never reads or writes them.
 
-Each window autosaves to a recovery file of its own, under a lock
-(``springlab.app.files.recovery``), so two windows never overwrite or delete each
-other's work, and a start offers back only the work of windows that are gone.
-Saving over the open file asks first when another program changed it since it
-was opened or saved. A failed autosave shows a banner that stays until a save
-succeeds.
+Autosave and recovery are in ``springlab.app.shell.session_recovery``, the
+default dialogs in ``session_dialogs``. Saving over the open file asks first
+when another program changed it since it was opened or saved.
 """
 
 from __future__ import annotations
@@ -27,11 +24,12 @@ from pathlib import Path
 
 from PySide6.QtCore import QEvent, QObject, QSettings, QTimer
 from PySide6.QtGui import QKeySequence
-from PySide6.QtWidgets import QFileDialog, QLabel, QMenu, QMessageBox
+from PySide6.QtWidgets import QMenu
 
 from springlab.app.files import session_file, session_io
-from springlab.app.files.recovery import InstanceRecovery, find_orphans, legacy_orphan
+from springlab.app.shell import session_dialogs as dialogs
 from springlab.app.shell.declared import Action
+from springlab.app.shell.session_recovery import AutosaveRecovery, autosave_banner, write_problem
 from springlab.regular_files import NotRegularFileError, check_regular
 from springlab.session import SUFFIX, Session, SessionError, dumps
 
@@ -42,12 +40,11 @@ __all__ = ["SessionController", "install", "AUTOSAVE_MS"]
 
 #: How often unsaved work is written to the recovery file.
 AUTOSAVE_MS = 5000
-FILE_FILTER = "SpringLab sessions (*.springlab.json);;JSON files (*.json);;All files (*)"
 
 logger = logging.getLogger(__name__)
 
 
-class SessionController(QObject):
+class SessionController(AutosaveRecovery, QObject):
     """The window's current document: its path, whether it has unsaved changes, and the file commands."""
 
     def __init__(self, window) -> None:
@@ -63,23 +60,17 @@ class SessionController(QObject):
         self._generation = 0
         self._autosaved = 0
         self._fresh: Session = session_file.capture(window)
-        self._recovery: InstanceRecovery | None = None
         self._stamp: session_io.FileStamp | None = None
-        self.autosave_banner = QLabel(window)
-        self.autosave_banner.setObjectName("autosave_banner")
-        self.autosave_banner.setWordWrap(True)
-        self.autosave_banner.setVisible(False)
-        self.autosave_banner.setStyleSheet("QLabel { background: #b3261e; color: white; font-weight: bold;"
-                                           " padding: 4px 8px; }")
+        self.autosave_banner = autosave_banner(window)
         central = window.centralWidget()
         if central is not None and central.layout() is not None:
             central.layout().insertWidget(0, self.autosave_banner)
-        self.ask_open_path: Callable[[], str | None] = self._dialog_open_path
-        self.ask_save_path: Callable[[str], str | None] = self._dialog_save_path
-        self.ask_unsaved: Callable[[], str] = self._dialog_unsaved
-        self.ask_restore: Callable[[str], bool] = self._dialog_restore
-        self.ask_overwrite_changed: Callable[[str], bool] = self._dialog_overwrite_changed
-        self.show_error: Callable[[str, str], None] = self._dialog_error
+        self.ask_open_path: Callable[[], str | None] = lambda: dialogs.ask_open_path(window, self._start_directory())
+        self.ask_save_path: Callable[[str], str | None] = lambda suggested: dialogs.ask_save_path(window, suggested)
+        self.ask_unsaved: Callable[[], str] = lambda: dialogs.ask_unsaved(window)
+        self.ask_restore: Callable[[str], bool] = lambda what: dialogs.ask_restore(window, what)
+        self.ask_overwrite_changed: Callable[[str], bool] = lambda name: dialogs.ask_overwrite_changed(window, name)
+        self.show_error: Callable[[str, str], None] = lambda title, text: dialogs.show_error(window, title, text)
         self.autosave_timer = QTimer(self)
         self.autosave_timer.setInterval(AUTOSAVE_MS)
         self.autosave_timer.timeout.connect(self.autosave_now)
@@ -96,17 +87,6 @@ class SessionController(QObject):
     @settings.setter
     def settings(self, settings: QSettings) -> None:
         self._settings = settings
-
-    @property
-    def recovery(self) -> InstanceRecovery:
-        """This window's recovery file and lock (made on first use, in the settings' folder)."""
-        if self._recovery is None:
-            self._recovery = InstanceRecovery(session_io.recovery_dir(self.settings))
-        return self._recovery
-
-    @property
-    def recovery_file(self) -> Path:
-        return self.recovery.file
 
     # -- the dirty flag and title ---------------------------------------------
     def _state_edited(self, fields: frozenset[str]) -> None:
@@ -239,7 +219,7 @@ class SessionController(QObject):
             data = dumps(session_file.capture(self.window)).encode("utf-8")
             session_io.atomic_write(path, data)
         except (OSError, UnicodeEncodeError) as error:
-            self.show_error("Cannot save session", f"{path}: {_write_problem(error)}\n\n"
+            self.show_error("Cannot save session", f"{path}: {write_problem(error)}\n\n"
                                                    "Nothing was overwritten.")
             return False
         self.path = path.resolve()
@@ -250,114 +230,6 @@ class SessionController(QObject):
         self.clear_recovery()
         self._status(f"Saved {self.path.name}")
         return True
-
-    # -- autosave and recovery ---------------------------------------------------
-    def autosave_now(self) -> bool:
-        """Write unsaved work to the recovery file (atomically) if it changed since the last autosave."""
-        if not self.dirty or self._autosaved == self._generation:
-            return False
-        recovery = self.recovery
-        try:
-            recovery.claim()
-            session_io.save_session(session_file.capture(self.window), recovery.file)
-            recovery.write_source(str(self.path) if self.path else "")
-        except (OSError, UnicodeEncodeError) as error:
-            self._set_autosave_problem(_write_problem(error))
-            return False
-        self._set_autosave_problem("")
-        self._autosaved = self._generation
-        return True
-
-    def _set_autosave_problem(self, reason: str) -> None:
-        """Show (or, with "", hide) the banner that says unsaved work is not being autosaved."""
-        banner = self.autosave_banner
-        if reason:
-            banner.setText(f"Autosave failed: {reason}. Unsaved changes are not protected against a crash "
-                           "until a save succeeds: use File ▸ Save As… to keep them somewhere writable.")
-        banner.setVisible(bool(reason))
-
-    @property
-    def autosave_failing(self) -> bool:
-        return not self.autosave_banner.isHidden()
-
-    def clear_recovery(self) -> None:
-        """Delete this window's recovery file (never another window's) and let go of its lock."""
-        if self._recovery is not None:
-            self._recovery.clear()
-
-    def offer_recovery(self) -> bool:
-        """Offer the autosaved work of windows that are gone (a crash, a kill); True if one was restored.
-
-        Work newer than its saved file is offered, newest first, one at a time: a
-        declined or outdated one is deleted, the first accepted one is restored here
-        (and the rest wait for the next start). Work of a window still running is
-        never touched.
-        """
-        orphans = find_orphans(self.recovery.directory, self.recovery.instance)
-        legacy = legacy_orphan(self.recovery.directory.parent,
-                               session_io.read_text(self.settings, session_io.LEGACY_SOURCE_KEY))
-        if legacy is not None:
-            orphans.append(legacy)
-        restored = False
-        for orphan in orphans:
-            if restored:
-                orphan.release()
-                continue
-            restored = self._offer(orphan)
-        if legacy is not None and not legacy.file.exists():
-            self.settings.remove(session_io.LEGACY_SOURCE_KEY)
-        return restored
-
-    def _offer(self, orphan) -> bool:
-        """Offer one orphan: unusable ones are set aside, ones whose work its file already holds are deleted."""
-        source = orphan.source
-        try:
-            session = session_file.load(orphan.file)
-        except (SessionError, OSError) as error:
-            self._set_aside(orphan, str(error))
-            return False
-        if source and self._file_holds(Path(source), session):
-            orphan.discard()  # the session file holds this very work: nothing is lost
-            return False
-        what = f"unsaved changes to {Path(source).name}" if source else "an unsaved session"
-        if not self.ask_restore(what):
-            orphan.discard()
-            return False
-        if not self._apply(session):
-            orphan.release()
-            return False
-        self.path = Path(source) if source else None
-        self._stamp = session_io.stamp_of(self.path) if self.path is not None else None
-        self.dirty = False
-        self.mark_dirty()  # recovered work is not saved yet
-        if self.autosave_now():  # the work is safe in this window's own file before the orphan goes
-            orphan.discard()
-        else:
-            orphan.release()
-        self._status("Recovered unsaved work")
-        return True
-
-    @staticmethod
-    def _file_holds(path: Path, session: Session) -> bool:
-        """True when the session file at ``path`` holds the same work as ``session`` (not merely a newer time).
-
-        Another window may have saved its own, different edits to that file after this
-        autosave: only the same content means the autosaved work is kept there.
-        """
-        try:
-            saved = session_file.load(path)
-        except (SessionError, OSError):
-            return False
-        return session_file.content_of(saved) == session_file.content_of(session)
-
-    def _set_aside(self, orphan, reason: str) -> None:
-        kept = orphan.set_aside()
-        where = (f"It was kept as {kept} and will not be offered again." if kept is not None
-                 else "It is left where it is.")
-        logger.warning("Unusable recovery file %s: %s", orphan.file, reason)
-        self.show_error("Cannot recover session", f"A recovery file left by a window that closed without saving "
-                                                  f"cannot be used: {reason}\n\n{where} "
-                                                  "SpringLab starts without it.")
 
     # -- start and close -----------------------------------------------------------
     def start(self, *, restore_last: bool = True) -> None:
@@ -435,59 +307,12 @@ class SessionController(QObject):
         self.autosave_timer.stop()
         settings.sync()
 
-    # -- default dialogs (replaced in tests) ---------------------------------------
     def _start_directory(self) -> str:
+        """Where the Open dialog starts: beside the open file, else the newest recent one, else home."""
         if self.path is not None:
             return str(self.path.parent)
         recent = session_io.recent_files(self.settings)
         return str(Path(recent[0]).parent) if recent else str(Path.home())
-
-    def _dialog_open_path(self) -> str | None:
-        path, _ = QFileDialog.getOpenFileName(self.window, "Open session", self._start_directory(), FILE_FILTER)
-        return path or None
-
-    def _dialog_save_path(self, suggested: str) -> str | None:
-        path, _ = QFileDialog.getSaveFileName(self.window, "Save session", suggested, FILE_FILTER)
-        if not path:
-            return None
-        return path if path.endswith(".json") else path + SUFFIX
-
-    def _dialog_unsaved(self) -> str:
-        box = QMessageBox(QMessageBox.Icon.Warning, "Unsaved changes",
-                          "This session has unsaved changes.", parent=self.window)
-        box.setInformativeText("Save them first?")
-        box.setStandardButtons(QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Discard
-                               | QMessageBox.StandardButton.Cancel)
-        box.setDefaultButton(QMessageBox.StandardButton.Save)
-        answer = box.exec()
-        return {QMessageBox.StandardButton.Save: "save",
-                QMessageBox.StandardButton.Discard: "discard"}.get(QMessageBox.StandardButton(answer), "cancel")
-
-    def _dialog_restore(self, what: str) -> bool:
-        answer = QMessageBox.question(self.window, "Recover unsaved work",
-                                      f"SpringLab did not close properly. Restore {what}?")
-        return answer == QMessageBox.StandardButton.Yes
-
-    def _dialog_overwrite_changed(self, name: str) -> bool:
-        answer = QMessageBox.question(
-            self.window, "File changed on disk",
-            f"{name} was changed by another program since it was opened or saved here. "
-            "Save over it, replacing those changes?",
-            QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Cancel,
-            QMessageBox.StandardButton.Cancel)
-        return answer == QMessageBox.StandardButton.Save
-
-    def _dialog_error(self, title: str, text: str) -> None:
-        QMessageBox.warning(self.window, title, text)
-
-
-def _write_problem(error: OSError | UnicodeEncodeError) -> str:
-    """Why a write failed, in words: the system's reason, or the text no UTF-8 file can hold."""
-    if isinstance(error, UnicodeEncodeError):
-        code = ord(error.object[error.start])
-        return f"the session holds text that cannot be written as UTF-8 (character U+{code:04X})"
-    return error.strerror or str(error)
-
 
 def _fill_recent(menu: QMenu, controller: SessionController) -> None:
     menu.clear()
