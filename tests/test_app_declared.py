@@ -53,8 +53,9 @@ def test_every_declared_menu_panel_and_action_is_in_the_window(window):
             assert isinstance(panel, Panel)
             dock = window.docks[panel.name]
             assert isinstance(dock, QDockWidget) and dock.objectName() == f"{panel.name}_dock"
-            toggle = window.action(panel.name)
+            toggle = window.action(panel.toggle)
             assert toggle.shortcut() == QKeySequence(panel.shortcut) and toggle in window.menus["view"].actions()
+            assert panel.menu is None or toggle in window.menus[panel.menu].actions()
             declared += 1
         for action in getattr(module, "ACTIONS", ()):
             assert isinstance(action, Action)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from gui import shown_window
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QApplication, QDoubleSpinBox, QPushButton
+from PySide6.QtWidgets import QApplication, QDoubleSpinBox, QLineEdit, QPushButton
 
 from springlab.app.drawing.theme import DARK
 from springlab.app.views.animation_view import BLOCK_SIDE_LIMITS, COILS, WALL_X
@@ -194,6 +194,30 @@ def test_space_plays_and_never_clicks_a_focused_button(qtbot, window):
     qtbot.keyClick(spin, Qt.Key.Key_Space)
     assert not window.demo.clock.playing and window.state.oscillator.m == 1.0
     assert window.demo.controls.play_button.focusPolicy() == Qt.FocusPolicy.NoFocus
+
+
+def test_space_types_in_a_text_field_and_brackets_reach_the_speed_from_a_spin_box(qtbot, window):
+    window.activateWindow()
+    qtbot.waitUntil(lambda: QApplication.activeWindow() is window, timeout=3000)
+    clock = window.demo.clock
+    field = window.findChild(QLineEdit, "law_spring")
+    field.setFocus()
+    qtbot.waitUntil(field.hasFocus, timeout=3000)
+    field.setCursorPosition(len(field.text()))
+    before = field.text()
+    qtbot.keyClick(field, Qt.Key.Key_Space)
+    assert field.text() == before + " " and not clock.playing
+    spin = window.findChild(QDoubleSpinBox, "param_k")
+    spin.setFocus()
+    qtbot.waitUntil(spin.hasFocus, timeout=3000)
+    speed, k = clock.speed, window.state.oscillator.k
+    qtbot.keyClicks(spin, "]")
+    assert clock.speed > speed and window.state.oscillator.k == k
+    qtbot.keyClick(spin, Qt.Key.Key_Space)
+    assert clock.playing
+    clock.pause()
+    qtbot.keyClick(spin, Qt.Key.Key_Up)  # keys that edit a number still edit it
+    assert window.state.oscillator.k > k and not clock.playing
 
 
 def test_the_time_cursor_can_be_hidden(window):

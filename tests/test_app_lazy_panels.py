@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from gui import settle
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QDockWidget, QLabel, QWidget
+from PySide6.QtWidgets import QApplication, QDockWidget, QLabel, QWidget
 
 from springlab.app import MainWindow
 from springlab.app.drawing.theme import DARK
@@ -86,7 +86,14 @@ def test_the_comparison_panel_built_on_show_computes_the_current_case(qtbot, win
     assert isinstance(panel, ComparisonPanel) and panel is demo.comparison
     qtbot.waitUntil(lambda: not panel.scheduler.pending and bool(panel.solutions), timeout=5000)
     assert panel.oscillator == window.state.oscillator and panel.active
-    assert panel.dt_spin.property("space_plays")  # Space still plays and pauses from its spin box
+    window.activateWindow()  # Space still plays and pauses from a spin box of a panel built later
+    qtbot.waitUntil(lambda: QApplication.activeWindow() is window, timeout=3000)
+    panel.dt_spin.setFocus()
+    qtbot.waitUntil(panel.dt_spin.hasFocus, timeout=3000)
+    dt = panel.dt_spin.value()
+    qtbot.keyClick(panel.dt_spin, Qt.Key.Key_Space)
+    assert demo.clock.playing and panel.dt_spin.value() == dt
+    demo.clock.pause()
 
 
 def test_reading_a_panel_builds_it_hidden_and_showing_keeps_it(qtbot):

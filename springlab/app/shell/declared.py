@@ -22,7 +22,6 @@ from __future__ import annotations
 import inspect
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
 
 from PySide6.QtGui import QKeySequence
 from PySide6.QtWidgets import QWidget
@@ -31,6 +30,8 @@ __all__ = ["Menu", "Panel", "Action", "MENUS", "inject"]
 
 #: The window's top-level menus, by key, in the order of the menu bar.
 MENUS = ("file", "edit", "presets", "view", "help")
+#: Where a declared panel's dock goes.
+PANEL_AREAS = ("right", "bottom")
 
 
 @dataclass(frozen=True)
@@ -43,19 +44,38 @@ class Menu:
 
 @dataclass(frozen=True)
 class Panel:
-    """A dock on the right, tabbed with the other side panels and hidden until opened from View.
+    """A dock the window assembles; the dock is ``<name>_dock``.
 
-    ``build(window)`` makes the panel when the dock is first shown or
-    ``window.panel(name)`` first asks for it. The dock is ``<name>_dock``,
-    its View toggle ``action_<name>``.
+    ``area`` says where: ``"right"``, a side panel tabbed with the others and
+    hidden until opened from View (its toggle ``action_<name>``, see
+    ``side_dock``); ``"bottom"``, a panel tabbed with the other bottom docks
+    and shown, the first in front (its toggle ``action_show_<name>_dock`` in
+    View and in ``menu``, see ``bottom_dock``). The panel is built when the
+    dock is first shown or ``window.panel(name)`` first asks for it, or, if
+    not ``lazy``, as soon as every feature is installed. A bottom panel's
+    ``build`` is given what its parameters name (see ``inject``); a side
+    panel's is given the window.
     """
 
     name: str
     title: str
-    build: Callable[[Any], QWidget]
-    action_text: str
-    shortcut: str
-    tip: str
+    build: Callable[..., QWidget]
+    action_text: str = ""
+    shortcut: str = ""
+    tip: str = ""
+    area: str = "right"
+    #: A menu (by key) that lists the dock's toggle besides View.
+    menu: str | None = None
+    lazy: bool = True
+
+    @property
+    def toggle(self) -> str:
+        """The name of the dock's View toggle, as ``window.action`` takes it (without ``action_``)."""
+        return self.name if self.area == "right" else f"show_{self.name}_dock"
+
+    def __post_init__(self) -> None:
+        if self.area not in PANEL_AREAS:
+            raise ValueError(f"panel {self.name!r}: area {self.area!r} is not one of {', '.join(PANEL_AREAS)}")
 
 
 @dataclass(frozen=True)

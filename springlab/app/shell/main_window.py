@@ -31,10 +31,12 @@ from springlab.app.compute.frame import Results, compute_frame
 from springlab.app.compute.redraw import RedrawScheduler
 from springlab.app.compute.seed_runs import SeedRun, rerun_when_view_grows
 from springlab.app.drawing.theme import LIGHT, THEMES, Theme
+from springlab.app.shell.bottom_dock import add_bottom_dock
 from springlab.app.shell.declared import Action, Menu, Panel, inject
 from springlab.app.shell.features import install_features
 from springlab.app.shell.history_actions import bind_checkable, history_actions
 from springlab.app.shell.lazy_panel import LazyPanel, after_next_paint
+from springlab.app.shell.shortcut_keys import ShortcutKeys
 from springlab.app.shell.side_dock import add_side_dock
 from springlab.app.shell.window_theme import WindowTheme
 from springlab.app.shell.window_zoom import MIN_PLOT_SIDE, WindowZoom
@@ -197,6 +199,7 @@ class MainWindow(QMainWindow):
         self.theme_control.show(self.theme_control.theme)
         splitter.setSizes([1000, 1000])
         install_features(self)
+        self.shortcut_keys = ShortcutKeys(self)  # Space, [ and ] reach the shortcuts from a focused spin box
         self._build_workspace_actions()
         self.setMinimumSize(MIN_WINDOW)
         self._raise_docks_when_opened()
@@ -295,8 +298,10 @@ class MainWindow(QMainWindow):
 
     # -- declared panels and actions -------------------------------------------
     def add_panel(self, panel: Panel) -> QDockWidget:
-        """Dock a declared panel on the right, hidden, built when first shown (see ``side_dock``)."""
-        dock = add_side_dock(self, panel, self.build_on_show)
+        """Dock a declared panel, built when first shown: on the right, hidden (``side_dock``), or at the bottom
+        (``bottom_dock``)."""
+        add = add_bottom_dock if panel.area == "bottom" else add_side_dock
+        dock = add(self, panel, self.build_on_show)
         self.docks[panel.name] = dock
         return dock
 

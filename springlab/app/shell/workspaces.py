@@ -112,16 +112,7 @@ def by_key(key: str) -> Workspace:
 
 def dock_widgets(window) -> dict[str, QDockWidget]:
     """The window's docks that workspaces arrange, by key (docks of features that are absent are left out)."""
-    demo = window.features.get("demo")
-    found = {
-        "parameters": window.parameter_dock,
-        "seeds": window.seed_dock,
-        **window.docks,
-        "animation": getattr(demo, "animation_dock", None),
-        "energy": getattr(demo, "energy_dock", None),
-        "schemes": getattr(demo, "comparison_dock", None),
-    }
-    return {key: dock for key, dock in found.items() if dock is not None}
+    return {"parameters": window.parameter_dock, "seeds": window.seed_dock, **window.docks}
 
 
 def main_view_is_largest(window, workspace: Workspace) -> bool:

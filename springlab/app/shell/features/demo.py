@@ -17,11 +17,11 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from PySide6.QtCore import QEvent, QObject, Qt, QTimer
-from PySide6.QtWidgets import QAbstractSpinBox, QDockWidget, QHBoxLayout, QWidget
+from PySide6.QtCore import QObject, Qt
+from PySide6.QtWidgets import QHBoxLayout, QWidget
 
 from springlab.app.drawing.theme import Theme
-from springlab.app.shell.declared import Action, Menu
+from springlab.app.shell.declared import Action, Menu, Panel
 from springlab.app.shell.lazy_panel import after_next_paint
 from springlab.app.views.animation_view import AnimationView
 from springlab.app.views.binding import bind
@@ -43,33 +43,6 @@ SPEED_STEPS = (0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0)
 DOCK_HEIGHT = 280
 
 
-class _SpaceToShortcut(QObject):
-    """Lets Space reach the window's play/pause shortcut from a focused spin box.
-
-    A spin box claims every printable key (a ShortcutOverride), though a space
-    can never be part of a number; refusing that claim for a plain Space makes
-    Space play and pause wherever the focus is, except in text fields.
-    """
-
-    def eventFilter(self, obj: QObject, event: QEvent) -> bool:
-        if (event.type() == QEvent.Type.ShortcutOverride and event.key() == Qt.Key.Key_Space
-                and event.modifiers() == Qt.KeyboardModifier.NoModifier):
-            event.ignore()
-            return True
-        return False
-
-
-def _dock(window, title: str, name: str, widget: QWidget | None = None) -> QDockWidget:
-    dock = QDockWidget(title, window)
-    dock.setObjectName(name)
-    if widget is not None:
-        dock.setWidget(widget)
-    dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
-                     | QDockWidget.DockWidgetFeature.DockWidgetFloatable
-                     | QDockWidget.DockWidgetFeature.DockWidgetClosable)
-    return dock
-
-
 class ClassroomDemo(QObject):
     """Owns the clock, the cursors and the three docks, and keeps them on the window's solution."""
 
@@ -83,7 +56,7 @@ class ClassroomDemo(QObject):
         self.animation = AnimationView(self.theme, window.state)
         self.animation.grabbed.connect(self._mass_grabbed)
         self.controls = PlaybackControls(self.clock)
-        animation_area = QWidget()
+        self.animation_area = animation_area = QWidget()
         animation_area.setObjectName("animation_area")
         layout = QHBoxLayout(animation_area)
         layout.setContentsMargins(2, 2, 2, 2)
@@ -91,27 +64,17 @@ class ClassroomDemo(QObject):
         layout.addWidget(self.animation, 1)
         layout.addWidget(self.controls)
 
-        self.animation_dock = _dock(window, "Animation", "animation_dock", animation_area)
-        self.energy_dock = _dock(window, "Energy", "energy_dock")
-        self.comparison_dock = _dock(window, "Schemes", "comparison_dock")
-        self._energy = window.build_on_show(self.energy_dock, self._build_energy)
-        self._comparison = window.build_on_show(self.comparison_dock, self._build_comparison)
-        window.setCorner(Qt.Corner.BottomLeftCorner, Qt.DockWidgetArea.LeftDockWidgetArea)
-        window.addDockWidget(Qt.DockWidgetArea.BottomDockWidgetArea, self.animation_dock)
-        window.tabifyDockWidget(self.animation_dock, self.energy_dock)
-        window.tabifyDockWidget(self.energy_dock, self.comparison_dock)
-        self.animation_dock.raise_()
+        self.animation_dock = window.docks["animation"]
+        self.energy_dock = window.docks["energy"]
+        self.comparison_dock = window.docks["comparison"]
+        self._built: dict[str, QWidget] = {}  # the tabbed panels built so far, by name
         window.resizeDocks([self.animation_dock], [DOCK_HEIGHT], Qt.Orientation.Vertical)
 
         self._stale = {"animation": True, "energy": True}
         # Which docks are on screen, from visibilityChanged: isVisible() stays True for a dock
         # tabbed behind another.
         self.showing = {"animation": False, "energy": False, "comparison": False}
-        self._build_actions()
-        self._space_filter = _SpaceToShortcut(self)
-        self._watch_spin_boxes()
-        QTimer.singleShot(0, self._watch_spin_boxes)  # also those of features installed after this one
-        window.panel_built.connect(lambda _panel: self._watch_spin_boxes())  # and of panels built later
+        self._bind_actions()
         self._follow_window()
 
         window.redrawn.connect(self.refresh)
@@ -131,20 +94,23 @@ class ClassroomDemo(QObject):
     # -- the panels built on demand ---------------------------------------------
     @property
     def energy(self) -> EnergyPanel:
-        return self._energy.get()
+        return self.window.panel("energy")
 
     @property
     def comparison(self) -> ComparisonPanel:
-        return self._comparison.get()
+        return self.window.panel("comparison")
 
-    def _build_energy(self) -> EnergyPanel:
+    def build_energy(self) -> EnergyPanel:
+        """The Energy dock's panel (``PANELS``), in the window's theme and font."""
         from springlab.app.views.energy_panel import EnergyPanel
 
         panel = EnergyPanel(self.theme)
         panel.set_font_size(self.window.font().pointSizeF())
+        self._built["energy"] = panel
         return panel
 
-    def _build_comparison(self) -> ComparisonPanel:
+    def build_comparison(self) -> ComparisonPanel:
+        """The Schemes dock's panel (``PANELS``), on the window's case, working only while shown."""
         from springlab.app.views.comparison_panel import ComparisonPanel
 
         panel = ComparisonPanel(self.theme)
@@ -153,6 +119,7 @@ class ClassroomDemo(QObject):
         w = self.window
         if w.solution is not None:
             panel.set_case(w.state.oscillator, w.state.run)
+        self._built["comparison"] = panel
         return panel
 
     def _build_tabs_when_idle(self) -> None:
@@ -161,29 +128,22 @@ class ClassroomDemo(QObject):
         Behind their tab they cost the first frame nothing, and raising the tab later is instant.
         """
         self.window.redrawn.disconnect(self._build_tabs_when_idle)
-        after_next_paint(self.window, lambda: (self._energy.get(), self._comparison.get()))
+        after_next_paint(self.window, lambda: (self.energy, self.comparison))
 
     def _built_panels(self) -> list:
-        return [lazy.get() for lazy in (self._energy, self._comparison) if lazy.is_built]
+        return list(self._built.values())
 
     # -- window hooks ---------------------------------------------------------
-    def _build_actions(self) -> None:
-        """Bind the declared Demo actions to the controls, and list the demo's docks in Demo and View."""
+    def _bind_actions(self) -> None:
+        """The declared Demo actions, and the Loop box bound to the same state flag as Demo ▸ Loop."""
         w = self.window
         self.menu = w.menus["demo"]
         self.play_action = w.action("play_pause")
         self.loop_action = w.action("loop")
         self.cursor_action = w.action("time_cursor")
-        bind(self.controls.loop, w.state, "panels.playback.loop")  # the same flag as Demo ▸ Loop
+        bind(self.controls.loop, w.state, "panels.playback.loop")
         w.state.edited.connect(lambda fields: self._follow_playback() if "panels" in fields else None)
         self._follow_playback()
-        view = w.menus["view"]
-        view.insertSeparator(w.panels_separator)
-        for dock in (self.animation_dock, self.energy_dock, self.comparison_dock):
-            toggle = dock.toggleViewAction()
-            toggle.setObjectName(f"action_show_{dock.objectName()}")
-            self.menu.addAction(toggle)
-            view.insertAction(w.panels_separator, toggle)
 
     def _follow_playback(self) -> None:
         """The state's playback settings: the clock loops, the cursors show, as it says."""
@@ -196,12 +156,6 @@ class ClassroomDemo(QObject):
         """The playback time as a line on x(t) and dots on the phase plane, or not."""
         self.cursors.set_visible(on)
         self.show_time(self.clock.t)
-
-    def _watch_spin_boxes(self) -> None:
-        for box in self.window.findChildren(QAbstractSpinBox):
-            if not box.property("space_plays"):
-                box.installEventFilter(self._space_filter)
-                box.setProperty("space_plays", True)
 
     def _follow_window(self) -> None:
         """The window's theme, presentation zoom and closing, from its signals."""
@@ -257,7 +211,7 @@ class ClassroomDemo(QObject):
         self.controls.show_time(self.clock.t)  # the label and slider read the new duration
         self._stale = {"animation": True, "energy": True}
         self._update_panels()
-        if self._comparison.is_built:  # else it reads the case when it is built
+        if "comparison" in self._built:  # else it reads the case when it is built
             self.comparison.set_case(w.state.oscillator, w.state.run)
         self._cache_plots(self.clock.playing)  # items made by this redraw too
         self.show_time(self.clock.t)
@@ -285,12 +239,12 @@ class ClassroomDemo(QObject):
         """A dock came to the front (it catches up) or went behind another (its panel lets go of its runs)."""
         self.showing[which] = shown
         if which == "comparison":
-            if shown or self._comparison.is_built:
+            if shown or "comparison" in self._built:
                 self.comparison.set_active(shown)
         elif shown and self.window.solution is not None:
             self._update_panels()
             self.show_time(self.clock.t)
-        elif not shown and which == "energy" and self._energy.is_built:
+        elif not shown and which == "energy" and "energy" in self._built:
             self.energy.release()
             self._stale["energy"] = True
 
@@ -311,6 +265,12 @@ class ClassroomDemo(QObject):
 
 
 MENUS = (Menu("demo", "&Demo"),)
+
+PANELS = (
+    Panel("animation", "Animation", lambda demo: demo.animation_area, area="bottom", menu="demo", lazy=False),
+    Panel("energy", "Energy", lambda demo: demo.build_energy(), area="bottom", menu="demo"),
+    Panel("comparison", "Schemes", lambda demo: demo.build_comparison(), area="bottom", menu="demo"),
+)
 
 ACTIONS = (
     Action("play_pause", "&Play / pause", lambda demo: demo.clock.toggle(), "demo", "Space",
