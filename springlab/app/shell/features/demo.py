@@ -70,7 +70,7 @@ class ClassroomDemo(QObject):
         self._built: dict[str, QWidget] = {}  # the tabbed panels built so far, by name
         window.resizeDocks([self.animation_dock], [DOCK_HEIGHT], Qt.Orientation.Vertical)
 
-        self._stale = {"animation": True, "energy": True}
+        self._stale = {"animation": True}
         # Which docks are on screen, from visibilityChanged: isVisible() stays True for a dock
         # tabbed behind another.
         self.showing = {"animation": False, "energy": False, "comparison": False}
@@ -104,8 +104,9 @@ class ClassroomDemo(QObject):
         """The Energy dock's panel (``PANELS``), in the window's theme and font."""
         from springlab.app.views.energy_panel import EnergyPanel
 
-        panel = EnergyPanel(self.theme)
+        panel = EnergyPanel(self.theme, self.window.engine)
         panel.set_font_size(self.window.font().pointSizeF())
+        panel.set_active(self.showing["energy"])
         self._built["energy"] = panel
         return panel
 
@@ -113,12 +114,9 @@ class ClassroomDemo(QObject):
         """The Schemes dock's panel (``PANELS``), on the window's case, working only while shown."""
         from springlab.app.views.comparison_panel import ComparisonPanel
 
-        panel = ComparisonPanel(self.theme)
+        panel = ComparisonPanel(self.window.engine, self.theme)
         panel.set_font_size(self.window.font().pointSizeF())
         panel.set_active(self.showing["comparison"])
-        w = self.window
-        if w.solution is not None:
-            panel.set_case(w.state.oscillator, w.state.run)
         self._built["comparison"] = panel
         return panel
 
@@ -209,10 +207,8 @@ class ClassroomDemo(QObject):
             self.apply_theme(w.theme)
         self.clock.set_end(float(solution.t[-1]))
         self.controls.show_time(self.clock.t)  # the label and slider read the new duration
-        self._stale = {"animation": True, "energy": True}
+        self._stale = {"animation": True}
         self._update_panels()
-        if "comparison" in self._built:  # else it reads the case when it is built
-            self.comparison.set_case(w.state.oscillator, w.state.run)
         self._cache_plots(self.clock.playing)  # items made by this redraw too
         self.show_time(self.clock.t)
 
@@ -231,9 +227,6 @@ class ClassroomDemo(QObject):
         if self._stale["animation"] and self.showing["animation"]:
             self.animation.set_system(w.state.oscillator, w.solution)
             self._stale["animation"] = False
-        if self._stale["energy"] and self.showing["energy"]:
-            self.energy.show_solution(w.state.oscillator, w.solution)
-            self._stale["energy"] = False
 
     def _shown(self, which: str, shown: bool) -> None:
         """A dock came to the front (it catches up) or went behind another (its panel lets go of its runs)."""
@@ -241,12 +234,12 @@ class ClassroomDemo(QObject):
         if which == "comparison":
             if shown or "comparison" in self._built:
                 self.comparison.set_active(shown)
-        elif shown and self.window.solution is not None:
+            return
+        if which == "energy" and (shown or "energy" in self._built):
+            self.energy.set_active(shown)
+        if shown and self.window.solution is not None:
             self._update_panels()
             self.show_time(self.clock.t)
-        elif not shown and which == "energy" and "energy" in self._built:
-            self.energy.release()
-            self._stale["energy"] = True
 
     def show_time(self, t: float) -> None:
         """One frame: move the cursors, the block and the bars to sample round(t/dt)."""
@@ -260,7 +253,7 @@ class ClassroomDemo(QObject):
         if not self._stale["animation"] and self.showing["animation"]:
             t_i = float(solution.t[i])
             self.animation.show_sample(t_i, float(solution.x[i]), float(driving_force(w.state.oscillator, t_i)))
-        if not self._stale["energy"] and self.showing["energy"]:
+        if self.showing["energy"] and "energy" in self._built:
             self.energy.show_index(i)
 
 
