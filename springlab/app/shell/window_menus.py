@@ -1,0 +1,136 @@
+"""The window's menus: the core entries, and the declared menus and actions features add.
+
+File ▸ Quit, Edit (undo, redo, the seeds), Presets, View (reset, zoom, full
+screen, theme, the docks' toggles) and Help ▸ About are the window's own; a
+feature's ``Menu`` goes before Help and each ``Action`` into its menu before
+the first entry it names (``springlab.app.shell.declared``). Every action is
+the window's, so its shortcut works wherever the focus is in the window.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+from PySide6.QtWidgets import QMainWindow, QMenu
+
+from springlab.app.drawing.theme import THEMES
+from springlab.app.shell.declared import Action, Menu, inject
+from springlab.app.shell.history_actions import bind_checkable, history_actions
+from springlab.app.state.presets import PRESETS
+
+__all__ = ["make_action", "build_menus", "add_menu", "add_declared_menu", "add_declared_action"]
+
+
+def make_action(window: QMainWindow, text: str, slot, shortcut=None, tip: str = "", name: str = "") -> QAction:
+    """A window-wide action with shortcut(s), tooltip, status tip and objectName."""
+    action = QAction(text, window)
+    if shortcut is not None:
+        shortcuts = shortcut if isinstance(shortcut, list) else [shortcut]
+        action.setShortcuts([QKeySequence(s) for s in shortcuts])
+    action.setStatusTip(tip)
+    action.setToolTip(tip or text)
+    if name:
+        action.setObjectName(name)
+    action.triggered.connect(slot)
+    window.addAction(action)
+    return action
+
+
+def build_menus(window: QMainWindow) -> dict[str, QAction]:
+    """The core menus, kept as ``window.menus`` by key; returns the theme actions, by theme name.
+
+    Also keeps ``window.quit_action`` and ``window.panels_separator``, the View
+    separator that the side panels' toggles follow (and the bottom panels'
+    precede).
+    """
+    w, bar = window, window.menuBar()
+    file_menu = bar.addMenu("&File")
+    w.quit_action = make_action(w, "&Quit", w.close, "Ctrl+Q", "Close SpringLab", "action_quit")
+    file_menu.addAction(w.quit_action)
+
+    edit = bar.addMenu("&Edit")
+    for action in history_actions(w.state.history, w):
+        w.addAction(action)
+        edit.addAction(action)
+    edit.addSeparator()
+    edit.addAction(make_action(w, "&Clear seeds", w.seeds.clear, "Ctrl+Shift+Delete",
+                               "Remove every seeded trajectory (undoable)", "action_clear_seeds"))
+    edit.addAction(make_action(w, "&Delete seed", w.seed_panel.delete_selected, None,
+                               "Delete the selected seed", "action_delete_seed"))
+
+    presets = bar.addMenu("&Presets")
+    for number, preset in enumerate(PRESETS, start=1):
+        presets.addAction(make_action(w, preset.name, lambda _=False, p=preset: w.apply_preset(p), f"Ctrl+{number}",
+                                      preset.description, f"preset_{number}"))
+
+    view = bar.addMenu("&View")
+    view.addAction(make_action(w, "&Reset view", w.reset_view, "Ctrl+R", "Return both plots to automatic ranges",
+                               "action_reset_view"))
+    view.addSeparator()
+    view.addAction(make_action(w, "Zoom &in", lambda: w.step_zoom(+1), [QKeySequence.StandardKey.ZoomIn, "Ctrl+="],
+                               "Larger text for the projector", "action_zoom_in"))
+    view.addAction(make_action(w, "Zoom &out", lambda: w.step_zoom(-1), QKeySequence.StandardKey.ZoomOut,
+                               "Smaller text", "action_zoom_out"))
+    view.addAction(make_action(w, "&Actual size", lambda: w.apply_zoom(1.0), "Ctrl+0", "Text at its normal size",
+                               "action_zoom_reset"))
+    view.addSeparator()
+    view.addAction(make_action(w, "&Full screen", w.toggle_full_screen, "F11", "Toggle full screen",
+                               "action_full_screen"))
+    themes = view.addMenu("&Theme")
+    group = QActionGroup(w)
+    theme_actions: dict[str, QAction] = {}
+    for name in THEMES:
+        action = make_action(w, name.capitalize(), lambda _=False, n=name: w.set_theme(n),
+                             tip=f"{name.capitalize()} plot background", name=f"theme_{name}")
+        action.setCheckable(True)
+        action.setChecked(name == w.state.display.theme)
+        group.addAction(action)
+        themes.addAction(action)
+        theme_actions[name] = action
+    view.addAction(w.parameter_dock.toggleViewAction())
+    view.addAction(w.seed_dock.toggleViewAction())
+    w.panels_separator = view.addSeparator()
+
+    help_menu = bar.addMenu("&Help")
+    w.menus = {"file": file_menu, "edit": edit, "presets": presets, "view": view, "help": help_menu}
+    help_menu.addAction(make_action(w, "&About SpringLab", w.show_about, tip="Version and credits",
+                                    name="action_about"))
+    return theme_actions
+
+
+def add_menu(window: QMainWindow, title: str) -> QMenu:
+    """A new top-level menu, placed before Help."""
+    menu = window.menuBar().addMenu(title)
+    window.menuBar().insertMenu(window.menus["help"].menuAction(), menu)
+    return menu
+
+
+def add_declared_menu(window: QMainWindow, declared: Menu) -> QMenu:
+    """A declared top-level menu, before Help."""
+    menu = add_menu(window, declared.title)
+    menu.setObjectName(f"menu_{declared.key}")
+    window.menus[declared.key] = menu
+    return menu
+
+
+def add_declared_action(window: QMainWindow, declared: Action) -> QAction:
+    """Put a declared action in its menu, before the first entry it names that exists, with its shortcut(s).
+
+    A checkable action's check is the state's flag (``bind_checkable``); the
+    others call their callback with what it names (``window.providers()``).
+    """
+    shortcuts = list(declared.shortcut) if isinstance(declared.shortcut, tuple) else [declared.shortcut]
+    shortcuts = [s for s in shortcuts if s] or None
+    name = f"action_{declared.name}"
+    if declared.checkable:
+        action = make_action(window, declared.text, lambda _=False: None, shortcuts, declared.tip, name)
+        bind_checkable(action, window.state, declared.state_field)
+    else:
+        action = make_action(window, declared.text, lambda _=False, d=declared: inject(d.trigger, window.providers()),
+                             shortcuts, declared.tip, name)
+    menu = window.menus[declared.menu]
+    names = {a.objectName(): a for a in menu.actions()}
+    anchor = next((names[f"action_{name}"] for name in declared.before if f"action_{name}" in names), None)
+    menu.insertAction(anchor, action)
+    if declared.separator_after:
+        menu.insertSeparator(anchor)
+    return action
