@@ -15,7 +15,7 @@ from gui import settle
 from PySide6.QtCore import QPoint, QRect
 from PySide6.QtWidgets import QApplication, QDockWidget, QGraphicsView, QScrollArea, QTabBar
 
-import springlab.app.shell.main_window as main_window_module
+import springlab.app.shell.window_layout as window_layout
 import springlab.app.shell.workspaces as workspaces
 from springlab.app import MainWindow
 from springlab.app.shell.workspaces import WORKSPACES, initial_geometry, phase_plane_side
@@ -30,7 +30,7 @@ def screen(monkeypatch, request):
     """A fake available geometry of the given size, for the window and the workspaces."""
     width, height = request.param
     area = QRect(0, 0, width, height)
-    for module in (main_window_module, workspaces):
+    for module in (window_layout, workspaces):
         monkeypatch.setattr(module, "available_geometry", lambda _window, area=area: QRect(area))
     return area
 

@@ -104,9 +104,10 @@ class WindowFrames(QObject):
         w = self._window
         started = time.perf_counter()
         osc, run = frame.state.oscillator, frame.state.run
-        w.phase_controls.set_driving(osc.omega if osc.is_driven else 0.0, run.t_end)
-        for view in (w.phase_plot, w.time_plot, w.seed_panel, w.readout):
-            view.show_frame(frame)
+        with w.state.drawing():  # a view that writes the state while drawing raises ``DrawWriteError``
+            w.phase_controls.set_driving(osc.omega if osc.is_driven else 0.0, run.t_end)
+            for view in (w.phase_plot, w.time_plot, w.seed_panel, w.readout):
+                view.show_frame(frame)
         self.set_banner("\n".join(frame.messages))
         self.last_redraw_ms = w.engine.last_seconds("frame") * 1e3 + (time.perf_counter() - started) * 1e3
         w.redrawn.emit()

@@ -14,17 +14,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from PySide6.QtCore import QMargins, QObject, QRect, QSize, Qt, QTimer
-from PySide6.QtGui import QActionGroup, QGuiApplication
-from PySide6.QtWidgets import QDockWidget, QGraphicsView, QMainWindow, QScrollArea, QToolBar
+from PySide6.QtCore import QMargins, QRect, QSize, Qt, QTimer
+from PySide6.QtGui import QGuiApplication
+from PySide6.QtWidgets import QDockWidget, QGraphicsView, QMainWindow, QScrollArea
 
 __all__ = [
     "Workspace",
-    "WindowWorkspaces",
-    "WORKSPACE_KEY",
     "WORKSPACES",
     "DEFAULT_WORKSPACE",
     "apply_workspace",
+    "by_key",
     "dock_widgets",
     "initial_geometry",
     "LEFT_MAX_SHARE",
@@ -100,8 +99,6 @@ LEFT_WIDTH_RANGE = (250, 440)
 #: The left column's widest share of the window, so the plots keep most of it; past this it scrolls sideways,
 #: and ``MainWindow.zoom_fits`` refuses a zoom that makes it.
 LEFT_MAX_SHARE = 0.4
-#: The settings key of the workspace the window shows, so that the app reopens in it.
-WORKSPACE_KEY = "window/workspace"
 #: Frame margins assumed before the window manager has decorated the window (left, top, right, bottom).
 FRAME_GUESS = QMargins(4, 30, 4, 4)
 
@@ -304,59 +301,3 @@ def _arrange_central(window, workspace: Workspace) -> None:
     order = sorted(views, key=lambda key: splitter.indexOf(views[key]))
     splitter.setSizes([sizes.get(key, 0) for key in order])
 
-
-class WindowWorkspaces(QObject):
-    """A window's workspaces: a toolbar and View ▸ Workspace entries (F5-F8, Alt+1-4), and ``apply``.
-
-    The workspace shown is the state's ``display.workspace``; ``arranged`` says
-    whether the window is arranged as one at all (a bare window keeps the
-    docks where the features put them). The running app remembers the last
-    one in its settings (``saved``).
-    """
-
-    def __init__(self, window) -> None:
-        super().__init__(window)
-        self._window = window
-        self.arranged = False
-        self.toolbar = toolbar = QToolBar("Workspaces", window)
-        toolbar.setObjectName("workspace_toolbar")
-        toolbar.setMovable(False)
-        toolbar.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
-        window.addToolBar(Qt.ToolBarArea.TopToolBarArea, toolbar)
-        view = window.menus["view"]
-        menu = view.addMenu("&Workspace")
-        view.insertMenu(view.actions()[0], menu)
-        group = QActionGroup(window)
-        self.actions = {}
-        for workspace in WORKSPACES:
-            action = window.make_action(workspace.title, lambda _=False, k=workspace.key: window.apply_workspace(k),
-                                        list(workspace.shortcuts), workspace.tip, f"workspace_{workspace.key}")
-            action.setCheckable(True)
-            group.addAction(action)
-            menu.addAction(action)
-            toolbar.addAction(action)
-            self.actions[workspace.key] = action
-
-    def apply(self, key: str | Workspace) -> None:
-        """Arrange the window as a workspace, fitted to its screen, and remember it (in the state, the settings)."""
-        workspace = key if isinstance(key, Workspace) else by_key(key)
-        window = self._window
-        self.arranged = True
-        window.state.set_display(workspace=workspace.key)
-        apply_workspace(window, workspace)
-        self.actions[workspace.key].setChecked(True)
-        settings = self._started_settings()
-        if settings is not None:
-            settings.setValue(WORKSPACE_KEY, workspace.key)
-        window.workspace_changed.emit(workspace.key)
-
-    def saved(self) -> str | None:
-        """The workspace the running app last showed, from its settings (never in a bare window)."""
-        settings = self._started_settings()
-        saved = settings.value(WORKSPACE_KEY) if settings is not None else None
-        return saved if isinstance(saved, str) and saved in {w.key for w in WORKSPACES} else None
-
-    def _started_settings(self):
-        """The user's settings once the running app has started the sessions (never in a bare window)."""
-        sessions = self._window.features.get("sessions")
-        return sessions.settings if sessions is not None and getattr(sessions, "started", False) else None
