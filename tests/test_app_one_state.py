@@ -20,6 +20,7 @@ from springlab.app.state import simulation
 from springlab.app.state.presets import find_preset
 from springlab.app.state.simulation import SimulationState
 from springlab.app.state.value import Seed, Session, changed_fields
+from springlab.document import ViewRecord
 
 
 @pytest.fixture
@@ -228,7 +229,9 @@ def test_a_session_round_trips_through_its_file_with_every_setting(qtbot):
     assert state.set_panel("poincare", periods=250)
     assert state.set_panel("spectrum", skip_percent=20, lyapunov_periods=500)
     assert state.set_panel("comparison", schemes=("rk4",), dt=0.05)
-    state.set_display(workspace="chaos", zoom=1.2)
+    state.set_display(workspace="chaos", zoom=1.2, theme="projector")
+    state.set_view("time", ViewRecord((0.0, 5.0), (-1.0, 1.0), False))
+    state.set_view("phase", ViewRecord((-3.0, 4.0), (-2.0, 2.5), False))
     state.set_seeds((Seed(0.5, 0.0, id=7),), "Add seed")
     again = loads(dumps(state.session), APP_LIMITS)
     assert again == state.session  # the seed's id is no part of the value

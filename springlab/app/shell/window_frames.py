@@ -93,13 +93,13 @@ class WindowFrames(QObject):
 
     def _result_ready(self, name: str, result: Result) -> None:
         if name == "frame":
-            self._show_frame(result.value)
+            self.show_frame(result.value)
 
     def _compute_failed(self, name: str, message: str) -> None:
         if name == "frame":  # the state validates, so this is a last guard
             self.set_banner(message)
 
-    def _show_frame(self, frame: Frame) -> None:
+    def show_frame(self, frame: Frame) -> None:
         """Draw a computed frame in the plots, the seed table and the readout."""
         w = self._window
         started = time.perf_counter()

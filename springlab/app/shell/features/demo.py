@@ -248,13 +248,14 @@ class ClassroomDemo(QObject):
         if solution is None:
             return
         dt = w.state.run.dt
-        self.cursors.show(t, solution, w.seed_runs, w.seeds.seeds, dt)
-        i = sample_index(t, dt, len(solution.t))
-        if not self._stale["animation"] and self.showing["animation"]:
-            t_i = float(solution.t[i])
-            self.animation.show_sample(t_i, float(solution.x[i]), float(driving_force(w.state.oscillator, t_i)))
-        if self.showing["energy"] and "energy" in self._built:
-            self.energy.show_index(i)
+        with w.state.drawing():  # a frame only reads the state
+            self.cursors.show(t, solution, w.seed_runs, w.seeds.seeds, dt)
+            i = sample_index(t, dt, len(solution.t))
+            if not self._stale["animation"] and self.showing["animation"]:
+                t_i = float(solution.t[i])
+                self.animation.show_sample(t_i, float(solution.x[i]), float(driving_force(w.state.oscillator, t_i)))
+            if self.showing["energy"] and "energy" in self._built:
+                self.energy.show_index(i)
 
 
 MENUS = (Menu("demo", "&Demo"),)
