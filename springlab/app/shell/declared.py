@@ -1,20 +1,22 @@
 """Panels and actions declared as data; the window assembles them.
 
 A feature module (``springlab.app.shell.features``) says what it adds with
-``MENUS``, ``PANELS`` and ``ACTIONS`` and, for behaviour that needs the window, an
-``install(window)`` that returns the feature's controller (or ``None``). The
-window builds each declared panel in a dock when the dock is first shown,
-puts each action in its menu with its shortcut, and keeps the controllers in
+``MENUS``, ``PANELS`` and ``ACTIONS`` and, for behaviour that needs more, an
+``install`` that returns the feature's controller (or ``None``). The window
+builds each declared panel in a dock when the dock is first shown, puts each
+action in its menu with its shortcut, and keeps the controllers in
 ``window.features``; no feature sets attributes on the window or replaces
 its methods.
 
-An action's callback names what it needs by its parameters, and the window
-passes just that (``inject``): ``state`` (the one state), ``seeds``, a
-feature's controller by the feature's name (``demo``, ``exports``,
-``sessions``…), or ``parent`` (the window, as a dialog's parent). A
-checkable action names a true/false state field (``state_field``): its check
-is read from the state and toggling it writes the state, so the action
-holds no truth of its own.
+Callbacks, panel builds and ``install`` name what they need by their
+parameters, and the window passes just that (``inject``): ``state`` (the one
+state), ``seeds``, ``engine``, ``theme`` (the current one), the window's
+parts ``frames``, ``zoom`` and ``workspaces``, a feature's controller by the
+feature's name (``demo``, ``exports``, ``sessions``…), or ``parent`` (the
+window as a widget: a dialog's parent, its title and geometry). A checkable
+action names a true/false state field (``state_field``): its check is read
+from the state and toggling it writes the state, so the action holds no
+truth of its own.
 """
 
 from __future__ import annotations
@@ -52,9 +54,8 @@ class Panel:
     and shown, the first in front (its toggle ``action_show_<name>_dock`` in
     View and in ``menu``, see ``bottom_dock``). The panel is built when the
     dock is first shown or ``window.panel(name)`` first asks for it, or, if
-    not ``lazy``, as soon as every feature is installed. A bottom panel's
-    ``build`` is given what its parameters name (see ``inject``); a side
-    panel's is given the window.
+    not ``lazy``, as soon as every feature is installed. ``build`` is given
+    what its parameters name (see ``inject``), never the window.
     """
 
     name: str
@@ -106,8 +107,12 @@ class Action:
 
 
 def inject(callback: Callable[..., object], providers: Mapping[str, object]) -> object:
-    """Call ``callback`` with the providers its parameters name; a name no provider has is a ``LookupError``."""
-    names = list(inspect.signature(callback).parameters)
+    """Call ``callback`` with the providers its parameters name; a name no provider has is a ``LookupError``.
+
+    A parameter with a default keeps it (a callback made in a loop binds its item that way).
+    """
+    parameters = inspect.signature(callback).parameters.values()
+    names = [p.name for p in parameters if p.default is inspect.Parameter.empty]
     missing = [name for name in names if name not in providers]
     if missing:
         raise LookupError(f"{getattr(callback, '__qualname__', callback)} asks for {', '.join(missing)}; "

@@ -161,8 +161,14 @@ class MainWindow(QMainWindow):
         return window_menus.make_action(self, text, slot, shortcut, tip, name)
 
     def providers(self) -> dict[str, object]:
-        """What a declared action or panel may ask for by name (``declared.inject``)."""
-        return {"state": self.state, "seeds": self.seeds, "engine": self.engine, "parent": self, **self.features}
+        """What a declared action, panel or feature may ask for by name (``declared.inject``).
+
+        ``theme`` is the current ``Theme``; ``frames``, ``zoom`` and ``workspaces`` are the window's parts
+        (``WindowFrames``, ``WindowZoom``, ``WindowWorkspaces``); ``parent`` is the window, as a dialog's parent.
+        """
+        return {"state": self.state, "seeds": self.seeds, "engine": self.engine, "theme": self.theme,
+                "frames": self.frames, "zoom": self.zoom_control, "workspaces": self.workspaces, "parent": self,
+                **self.features}
 
     def action(self, name: str) -> QAction:
         """The window's action ``action_<name>`` (``KeyError`` if there is none)."""
@@ -232,8 +238,7 @@ class MainWindow(QMainWindow):
     # -- commands ---------------------------------------------------------
     def apply_preset(self, preset: Preset) -> None:
         """Switch to a preset: its parameters, laws and run settings, and a view fitted to it."""
-        self.state.apply_preset(preset)
-        self.reset_view()
+        window_menus.apply_preset(self.state, self.frames, preset)
 
     def apply_laws(self, **laws: str) -> bool:
         """Use new force laws at once, declaring the constants they name; False if refused."""
@@ -241,11 +246,7 @@ class MainWindow(QMainWindow):
 
     def reset_view(self) -> None:
         """Both plots back to ranges that follow the data."""
-        self.time_plot.ranges.reset()
-        self.phase_plot.ranges.reset()
-        for which in ("time", "phase"):
-            self.state.set_view(which, None)
-        self.engine.refresh("frame")
+        self.frames.reset_views()
 
     def closeEvent(self, event) -> None:
         super().closeEvent(event)

@@ -12,7 +12,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QDockWidget, QLabel, QWidget
 
 from springlab.app.drawing.plot_style import apply_font_size
-from springlab.app.shell.declared import Panel
+from springlab.app.shell.declared import Panel, inject
 
 __all__ = ["add_side_dock", "DOCK_WIDTH"]
 
@@ -37,7 +37,7 @@ def add_side_dock(window, panel: Panel, build_on_show: Callable[[QDockWidget, Ca
     """
     dock = QDockWidget(panel.title, window)
     dock.setObjectName(f"{panel.name}_dock")
-    lazy = build_on_show(dock, lambda: panel.build(window))
+    lazy = build_on_show(dock, lambda: inject(panel.build, window.providers()))
     lazy.built.connect(lambda built: _follow_window(window, built))
     window.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock)
     others = [d for d in window.findChildren(QDockWidget) if d is not dock and d.property("side_dock")]

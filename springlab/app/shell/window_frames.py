@@ -50,7 +50,13 @@ class WindowFrames(QObject):
 
     # -- the engine's frames ----------------------------------------------------
     @property
+    def plots(self) -> tuple:
+        """The x(t) and phase plots the frames are drawn in."""
+        return self._window.time_plot, self._window.phase_plot
+
+    @property
     def frame(self) -> Frame | None:
+        """The newest frame the main plots draw (None before the first)."""
         result = self._window.engine.result("frame")
         return result.value if result is not None else None
 
@@ -144,6 +150,21 @@ class WindowFrames(QObject):
         _apply_view(w.phase_plot, session.phase_view)
         w.seeds.select(None)
         self.state_edited(frozenset({"phase"}))
+
+    def reset_views(self) -> None:
+        """Both plots back to ranges that follow the data, in the state and on screen, fitted afresh."""
+        w = self._window
+        w.time_plot.ranges.reset()
+        w.phase_plot.ranges.reset()
+        for which in ("time", "phase"):
+            w.state.set_view(which, None)
+        w.engine.refresh("frame")
+
+    def view_range(self, which: str) -> tuple[tuple[float, float], tuple[float, float]]:
+        """The visible (x, y) ranges of the ``"time"`` or ``"phase"`` plot."""
+        plot = {"time": self._window.time_plot, "phase": self._window.phase_plot}[which]
+        (x0, x1), (y0, y1) = plot.getPlotItem().getViewBox().viewRange()
+        return (float(x0), float(x1)), (float(y0), float(y1))
 
     def set_banner(self, text: str) -> None:
         self._window.banner.setText(text)

@@ -88,6 +88,11 @@ class SeedList:
         self._push(f"Delete seed at ({seed.x0:.3g}, {seed.v0:.3g})",
                    tuple(s for s in self._seeds if s.id != seed_id))
 
+    def remove_selected(self) -> None:
+        """Remove the selected seed (one undo step); nothing when none is selected."""
+        if self.selected_id is not None:
+            self.remove(self.selected_id)
+
     def clear(self) -> None:
         if self._seeds:
             self._push("Clear seeds", ())

@@ -4,7 +4,8 @@ Every module in this package is assembled into each ``MainWindow``, in name
 order, after the core panels and menus exist: its ``MENUS`` go before Help,
 its ``ACTIONS`` become menu entries with shortcuts, its ``PANELS`` docks
 built on first show (see ``springlab.app.shell.declared``), and its
-``install(window)``, if any, returns the feature's controller, kept in
+``install``, if any, given what its parameters name (``declared.inject``), returns the
+feature's controller, kept in
 ``window.features[<module name>]``. Once every feature is installed, the
 panels declared not ``lazy`` are built. The core window needs no edit to
 gain a feature.
@@ -14,6 +15,8 @@ from __future__ import annotations
 
 import importlib
 import pkgutil
+
+from springlab.app.shell.declared import inject
 
 __all__ = ["install_features"]
 
@@ -31,7 +34,7 @@ def install_features(window) -> None:
             if not panel.lazy:
                 eager.append(panel.name)
         install = getattr(module, "install", None)
-        controller = install(window) if install is not None else None
+        controller = inject(install, window.providers()) if install is not None else None
         if controller is not None:
             window.features[info.name] = controller
     for name in eager:  # their builds may ask for any feature's controller

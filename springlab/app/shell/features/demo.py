@@ -32,6 +32,9 @@ from springlab.app.views.plot_caching import cache_plot_items
 from springlab.model.energy import driving_force
 
 if TYPE_CHECKING:
+    from springlab.app.compute.engine import Engine
+    from springlab.app.state.seeds import SeedList
+    from springlab.app.state.simulation import SimulationState
     from springlab.app.views.comparison_panel import ComparisonPanel
     from springlab.app.views.energy_panel import EnergyPanel
 
@@ -46,14 +49,16 @@ DOCK_HEIGHT = 280
 class ClassroomDemo(QObject):
     """Owns the clock, the cursors and the three docks, and keeps them on the window's solution."""
 
-    def __init__(self, window) -> None:
-        super().__init__(window)
-        self.window = window
-        self.theme: Theme = window.theme
+    def __init__(self, parent, state: SimulationState, engine: Engine, seeds: SeedList, frames, theme: Theme) -> None:
+        super().__init__(parent)
+        #: The window as a host: its docks, menus, font and signals.
+        self.window = parent
+        self.state, self.engine, self.seeds, self.frames = state, engine, seeds, frames
+        self.theme: Theme = theme
         self.clock = PlaybackClock(self)
-        self.cursors = PlaybackCursors(window.time_plot, window.phase_plot, self.theme)
+        self.cursors = PlaybackCursors(*frames.plots, self.theme)
 
-        self.animation = AnimationView(self.theme, window.state)
+        self.animation = AnimationView(self.theme, state)
         self.animation.grabbed.connect(self._mass_grabbed)
         self.controls = PlaybackControls(self.clock)
         self.animation_area = animation_area = QWidget()
@@ -64,6 +69,7 @@ class ClassroomDemo(QObject):
         layout.addWidget(self.animation, 1)
         layout.addWidget(self.controls)
 
+        window = parent
         self.animation_dock = window.docks["animation"]
         self.energy_dock = window.docks["energy"]
         self.comparison_dock = window.docks["comparison"]
@@ -82,7 +88,7 @@ class ClassroomDemo(QObject):
         self.clock.timeChanged.connect(self.show_time)
         self._plots_cached = False  # whether the plots' items are cached as pixmaps (while playing)
         self.clock.playingChanged.connect(self._cache_plots)
-        for plot in (window.time_plot, window.phase_plot):
+        for plot in frames.plots:
             # A zoom or resize while playing changes each cached item's size in pixels: decide again, before
             # Qt paints, which items still fit a pixmap (one zoomed far in would get a null one).
             plot.getPlotItem().getViewBox().sigTransformChanged.connect(self._view_changed)
@@ -104,7 +110,7 @@ class ClassroomDemo(QObject):
         """The Energy dock's panel (``PANELS``), in the window's theme and font."""
         from springlab.app.views.energy_panel import EnergyPanel
 
-        panel = EnergyPanel(self.theme, self.window.engine)
+        panel = EnergyPanel(self.theme, self.engine)
         panel.set_font_size(self.window.font().pointSizeF())
         panel.set_active(self.showing["energy"])
         self._built["energy"] = panel
@@ -114,7 +120,7 @@ class ClassroomDemo(QObject):
         """The Schemes dock's panel (``PANELS``), on the window's case, working only while shown."""
         from springlab.app.views.comparison_panel import ComparisonPanel
 
-        panel = ComparisonPanel(self.window.engine, self.theme)
+        panel = ComparisonPanel(self.engine, self.theme)
         panel.set_font_size(self.window.font().pointSizeF())
         panel.set_active(self.showing["comparison"])
         self._built["comparison"] = panel
@@ -139,13 +145,13 @@ class ClassroomDemo(QObject):
         self.play_action = w.action("play_pause")
         self.loop_action = w.action("loop")
         self.cursor_action = w.action("time_cursor")
-        bind(self.controls.loop, w.state, "panels.playback.loop")
-        w.state.edited.connect(lambda fields: self._follow_playback() if "panels" in fields else None)
+        bind(self.controls.loop, self.state, "panels.playback.loop")
+        self.state.edited.connect(lambda fields: self._follow_playback() if "panels" in fields else None)
         self._follow_playback()
 
     def _follow_playback(self) -> None:
         """The state's playback settings: the clock loops, the cursors show, as it says."""
-        settings = self.window.state.session.panels.playback
+        settings = self.state.session.panels.playback
         self.clock.loop = settings.loop
         if self.cursors.visible != settings.time_cursor:
             self.show_cursors(settings.time_cursor)
@@ -158,7 +164,7 @@ class ClassroomDemo(QObject):
     def _follow_window(self) -> None:
         """The window's theme, presentation zoom and closing, from its signals."""
         w = self.window
-        w.theme_changed.connect(lambda _theme: self.apply_theme(w.theme))
+        w.theme_changed.connect(self.apply_theme)
         w.zoomed.connect(lambda _zoom: self.apply_zoom())
         w.closing.connect(self.clock.pause)
         w.closing.connect(self._shut_down_panels)
@@ -199,12 +205,9 @@ class ClassroomDemo(QObject):
     # -- following the window -------------------------------------------------
     def refresh(self) -> None:
         """After a redraw: re-read the solution; the clock keeps its time."""
-        w = self.window
-        solution = w.solution
+        solution = self._solution()
         if solution is None:
             return
-        if w.theme is not self.theme:
-            self.apply_theme(w.theme)
         self.clock.set_end(float(solution.t[-1]))
         self.controls.show_time(self.clock.t)  # the label and slider read the new duration
         self._stale = {"animation": True}
@@ -219,13 +222,12 @@ class ClassroomDemo(QObject):
     def _cache_plots(self, playing: bool) -> None:
         if not playing and not self._plots_cached:
             return  # nothing cached since the last pause: new items are made uncached
-        cache_plot_items((self.window.time_plot, self.window.phase_plot), playing, self.cursors.items)
+        cache_plot_items(self.frames.plots, playing, self.cursors.items)
         self._plots_cached = playing
 
     def _update_panels(self) -> None:
-        w = self.window
         if self._stale["animation"] and self.showing["animation"]:
-            self.animation.set_system(w.state.oscillator, w.solution)
+            self.animation.set_system(self.state.oscillator, self._solution())
             self._stale["animation"] = False
 
     def _shown(self, which: str, shown: bool) -> None:
@@ -237,23 +239,27 @@ class ClassroomDemo(QObject):
             return
         if which == "energy" and (shown or "energy" in self._built):
             self.energy.set_active(shown)
-        if shown and self.window.solution is not None:
+        if shown and self._solution() is not None:
             self._update_panels()
             self.show_time(self.clock.t)
 
+    def _solution(self):
+        frame = self.frames.frame
+        return frame.solution if frame is not None else None
+
     def show_time(self, t: float) -> None:
         """One frame: move the cursors, the block and the bars to sample round(t/dt)."""
-        w = self.window
-        solution = w.solution
-        if solution is None:
+        frame = self.frames.frame
+        if frame is None:
             return
-        dt = w.state.run.dt
-        with w.state.drawing():  # a frame only reads the state
-            self.cursors.show(t, solution, w.seed_runs, w.seeds.seeds, dt)
+        solution, state = frame.solution, self.state
+        dt = state.run.dt
+        with state.drawing():  # a frame only reads the state
+            self.cursors.show(t, solution, frame.seed_runs, self.seeds.seeds, dt)
             i = sample_index(t, dt, len(solution.t))
             if not self._stale["animation"] and self.showing["animation"]:
                 t_i = float(solution.t[i])
-                self.animation.show_sample(t_i, float(solution.x[i]), float(driving_force(w.state.oscillator, t_i)))
+                self.animation.show_sample(t_i, float(solution.x[i]), float(driving_force(state.oscillator, t_i)))
             if self.showing["energy"] and "energy" in self._built:
                 self.energy.show_index(i)
 
@@ -281,6 +287,6 @@ ACTIONS = (
 )
 
 
-def install(window) -> ClassroomDemo:
-    """The classroom demo of ``window``; the window keeps it as ``window.demo``."""
-    return ClassroomDemo(window)
+def install(parent, state: SimulationState, engine: Engine, seeds: SeedList, frames, theme: Theme) -> ClassroomDemo:
+    """The classroom demo; the window keeps it as ``window.demo``."""
+    return ClassroomDemo(parent, state, engine, seeds, frames, theme)

@@ -48,5 +48,5 @@ ACTIONS = (Action("diagnostics", "&Diagnostics…", show_diagnostics, "help",
                   tip="Versions of Python, Qt and the libraries, to copy into a bug report"),)
 
 
-def install(window) -> Diagnostics:
-    return Diagnostics(window)
+def install(parent) -> Diagnostics:
+    return Diagnostics(parent)

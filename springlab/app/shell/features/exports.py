@@ -30,11 +30,13 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from springlab.app.drawing.theme import THEMES
 from springlab.app.shell.declared import Action
 from springlab.app.views.record_dialog import RecordDialog, RecordRequest
 
 if TYPE_CHECKING:
     from springlab.app.files.recording import RecordingJob
+    from springlab.app.state.simulation import SimulationState
 
 __all__ = ["ImageRequest", "ExportCommands", "ExportDialog", "RecordRequest", "install", "SIZE_CHOICES"]
 
@@ -120,9 +122,11 @@ class ExportDialog(QDialog):
 class ExportCommands(QObject):
     """The export commands of one window."""
 
-    def __init__(self, window) -> None:
+    def __init__(self, window, state: SimulationState, frames) -> None:
         super().__init__(window)
+        #: The window as a host: the image of it all, its status line, the dialogs' parent.
         self.window = window
+        self.state, self.frames = state, frames
         self.last_directory = str(Path.home())
         self.ask_image_options: Callable[[], ImageRequest | None] = self._dialog_options
         self.ask_record_options: Callable[[float], RecordRequest | None] = self._record_options
@@ -132,7 +136,8 @@ class ExportCommands(QObject):
         self.show_error: Callable[[str, str], None] = lambda title, text: QMessageBox.warning(window, title, text)
 
     def target(self, name: str) -> QWidget:
-        return {"window": self.window, "time": self.window.time_plot, "phase": self.window.phase_plot}[name]
+        time_plot, phase_plot = self.frames.plots
+        return {"window": self.window, "time": time_plot, "phase": phase_plot}[name]
 
     def export_image(self, request: ImageRequest, path: str | os.PathLike) -> bool:
         """Write the requested image to ``path`` (PNG or SVG by ``request.kind``)."""
@@ -175,17 +180,18 @@ class ExportCommands(QObject):
         from springlab.app.files.video_file import video_settings
         from springlab.app.views.recording_frames import FrameComposer
 
-        w = self.window
-        w.flush_redraw()
-        run = w.state.run
+        self.window.flush_redraw()
+        state, frame = self.state, self.frames.frame
+        run = state.run
         settings = video_settings(path, request.size, request.fps, request.duration, longest=run.t_end)
-        if w.solution is None:
+        if frame is None:
             raise ValueError("there is no trajectory to record")
-        demo = getattr(w, "demo", None)
+        demo = self.window.features.get("demo")
         hidden = demo.cursors.items if demo is not None else ()
-        plots = (w.time_plot, w.phase_plot) if request.with_plots else None
-        composer = FrameComposer(settings.size, w.theme, w.font(), w.state.oscillator, w.solution, run.dt,
-                                 plots=plots, hidden=hidden, seed_runs=w.seed_runs, seeds=w.seeds.seeds)
+        plots = self.frames.plots if request.with_plots else None
+        composer = FrameComposer(settings.size, THEMES[state.display.theme], self.window.font(), state.oscillator,
+                                 frame.solution, run.dt, plots=plots, hidden=hidden, seed_runs=frame.seed_runs,
+                                 seeds=state.seeds)
         job = RecordingJob(settings, composer.frame, self)
         for signal in (job.finished, job.failed, job.cancelled):
             signal.connect(lambda *_: composer.close())
@@ -244,7 +250,7 @@ class ExportCommands(QObject):
 
     def record_dialog(self) -> bool:
         """File ▸ Record animation…: ask what and where, then record."""
-        request = self.ask_record_options(self.window.state.run.t_end)
+        request = self.ask_record_options(self.state.run.t_end)
         if request is None:
             return False
         suggested = Path(self.last_directory) / f"springlab-animation.{request.kind}"
@@ -298,7 +304,7 @@ ACTIONS = (
 )
 
 
-def install(window) -> ExportCommands:
+def install(parent, state: SimulationState, frames) -> ExportCommands:
     """The export and copy commands behind ``ACTIONS``; the window keeps them as ``window.exports``."""
-    window.menus["edit"].insertSeparator(window.action("copy_phase"))
-    return ExportCommands(window)
+    parent.menus["edit"].insertSeparator(parent.action("copy_phase"))
+    return ExportCommands(parent, state, frames)

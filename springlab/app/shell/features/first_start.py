@@ -190,5 +190,5 @@ class FirstStart(QObject):
         self.note = None
 
 
-def install(window) -> FirstStart:
-    return FirstStart(window)
+def install(parent) -> FirstStart:
+    return FirstStart(parent)

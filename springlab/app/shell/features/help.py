@@ -21,5 +21,5 @@ ACTIONS = (Action("guide", "SpringLab &guide", _show_guide, "help",
                   "What each control does, how to seed trajectories, and the shortcuts", before=("about",)),)
 
 
-def install(window) -> None:
-    window.setWindowIcon(app_icon())
+def install(parent) -> None:
+    parent.setWindowIcon(app_icon())

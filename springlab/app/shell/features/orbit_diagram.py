@@ -5,10 +5,10 @@ from __future__ import annotations
 from springlab.app.shell.declared import Panel
 
 
-def _build(window):
+def _build(engine, theme, parent):
     from springlab.app.views.orbit_diagram_panel import OrbitDiagramPanel
 
-    return OrbitDiagramPanel(window.engine, window.theme, window)
+    return OrbitDiagramPanel(engine, theme, parent)
 
 
 PANELS = (Panel("orbit_diagram", "Orbit diagram", _build, "&Orbit diagram", "Ctrl+Shift+O",

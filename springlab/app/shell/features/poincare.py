@@ -20,10 +20,10 @@ def _status_on_its_own_line(panel) -> None:
             return
 
 
-def _build(window):
+def _build(engine, theme, parent):
     from springlab.app.views.poincare_panel import PoincarePanel
 
-    panel = PoincarePanel(window.engine, window.theme, window)
+    panel = PoincarePanel(engine, theme, parent)
     _status_on_its_own_line(panel)
     return panel
 

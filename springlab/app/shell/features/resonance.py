@@ -15,10 +15,10 @@ def _legend_top_left(panel) -> None:
         legend.anchor(itemPos=(0, 0), parentPos=(0, 0), offset=(10, 10))
 
 
-def _build(window):
+def _build(engine, theme, parent):
     from springlab.app.views.resonance_panel import ResonancePanel
 
-    panel = ResonancePanel(window.engine, window.theme, window)
+    panel = ResonancePanel(engine, theme, parent)
     _legend_top_left(panel)
     return panel
 

@@ -344,12 +344,12 @@ ACTIONS = (
 )
 
 
-def install(window) -> SessionController:
+def install(parent) -> SessionController:
     """The sessions controller behind ``ACTIONS`` and File ▸ Open Recent; the window keeps it as ``window.sessions``."""
-    controller = SessionController(window)
-    recent = QMenu("Open &Recent", window.menus["file"])
+    controller = SessionController(parent)
+    recent = QMenu("Open &Recent", parent.menus["file"])
     recent.setObjectName("menu_recent")
     recent.aboutToShow.connect(lambda: _fill_recent(recent, controller))
-    window.menus["file"].insertMenu(window.action("save"), recent)
+    parent.menus["file"].insertMenu(parent.action("save"), recent)
     controller.recent_menu = recent
     return controller

@@ -9,10 +9,10 @@ from __future__ import annotations
 from springlab.app.shell.declared import Panel
 
 
-def _build(window):
+def _build(engine, theme, parent):
     from springlab.app.views.spectrum_panel import SpectrumPanel
 
-    return SpectrumPanel(window.engine, window.theme, window)
+    return SpectrumPanel(engine, theme, parent)
 
 
 PANELS = (Panel("spectrum", "Spectrum, λ", _build, "&Spectrum and Lyapunov exponent", "Ctrl+Shift+F",
