@@ -8,8 +8,11 @@ the state, and none of them is an undo step. Every frame is drawn inside
 
 from __future__ import annotations
 
+import inspect
+
 import pytest
 from gui import settle
+from PySide6.QtGui import QAction
 
 from springlab.app.state.simulation import DrawWriteError, SimulationState
 from springlab.app.state.value import Seed
@@ -108,3 +111,49 @@ def test_the_state_and_its_undo_run_without_qt():
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "[]"
+
+
+def test_the_theme_entries_are_checked_from_the_state(window, qtbot):
+    window.state.set_display(theme="dark")  # a script, an opened session: not the menu
+    checked = [name for name, action in window.theme_control.actions.items() if action.isChecked()]
+    assert checked == ["dark"] and window.theme.name == "dark"
+    window.findChild(QAction, "theme_projector").trigger()
+    assert window.state.display.theme == "projector"
+
+
+def test_an_arranged_window_follows_the_states_workspace(qtbot):
+    from springlab.app import MainWindow
+
+    win = MainWindow(workspace="phase_plane")
+    qtbot.addWidget(win)
+    arranged: list[str] = []
+    win.workspace_changed.connect(arranged.append)
+    win.state.set_display(workspace="chaos")
+    assert arranged == ["chaos"] and win.workspace == "chaos"
+    assert [key for key, action in win.workspace_actions.items() if action.isChecked()] == ["chaos"]
+    win.workspace_actions["classroom"].trigger()
+    assert win.state.display.workspace == "classroom" and arranged == ["chaos", "classroom"]
+
+
+def test_a_bare_window_checks_no_workspace_and_keeps_its_docks(qtbot):
+    from springlab.app import MainWindow
+
+    win = MainWindow()
+    qtbot.addWidget(win)
+    win.state.set_display(workspace="chaos")
+    assert win.workspace is None
+    assert not any(action.isChecked() for action in win.workspace_actions.values())
+
+
+def test_the_core_entries_are_given_the_state_the_seeds_or_a_window_part(window, qtbot):
+    from springlab.app.shell.window_menus import CORE_ACTIONS
+
+    for declared in CORE_ACTIONS.values():
+        names = set(inspect.signature(declared.trigger).parameters)
+        assert names <= {"state", "seeds", "frames", "zoom", "parent"}, declared.name
+    window.seeds.add(0.5, 0.0)
+    window.seeds.select(window.seeds.seeds[0].id)
+    window.action("delete_seed").trigger()
+    assert not window.seeds.seeds and window.state.history.undo_text().startswith("Delete seed")
+    window.action("delete_seed").trigger()  # nothing selected: nothing happens
+    assert window.state.history.undo_text().startswith("Delete seed")

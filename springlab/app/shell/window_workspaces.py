@@ -1,8 +1,9 @@
 """The workspaces of a window: a toolbar and View ▸ Workspace entries, and arranging the window as one.
 
-The workspace shown is the state's ``display.workspace``: the entries' check
-marks are read from it, so an opened session or a script that names another
-workspace moves the marks too. The running app remembers the last workspace
+The workspace shown is the state's ``display.workspace``: once the window is
+arranged as a workspace, it follows the state, and the entries' check marks
+are read from it, so an opened session or a script that names another
+workspace arranges the window and moves the marks the way a menu does. The running app remembers the last workspace
 in its settings, so that it reopens in it.
 """
 
@@ -33,6 +34,7 @@ class WindowWorkspaces(QObject):
         super().__init__(window)
         self._window = window
         self.arranged = False
+        self._applied: str | None = None  # the workspace the docks were last arranged as
         self.toolbar = toolbar = QToolBar("Workspaces", window)
         toolbar.setObjectName("workspace_toolbar")
         toolbar.setMovable(False)
@@ -64,6 +66,7 @@ class WindowWorkspaces(QObject):
         workspace = key if isinstance(key, Workspace) else by_key(key)
         window = self._window
         self.arranged = True
+        self._applied = workspace.key
         window.state.set_display(workspace=workspace.key)
         apply_workspace(window, workspace)
         self._show_check()
@@ -79,7 +82,11 @@ class WindowWorkspaces(QObject):
         return saved if isinstance(saved, str) and saved in {w.key for w in WORKSPACES} else None
 
     def _state_edited(self, fields: frozenset[str]) -> None:
-        if "display" in fields:
+        if "display" not in fields:
+            return
+        if self.arranged and self.current != self._applied:
+            self.apply(self.current)
+        else:
             self._show_check()
 
     def _show_check(self) -> None:
