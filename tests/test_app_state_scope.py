@@ -157,3 +157,14 @@ def test_the_core_entries_are_given_the_state_the_seeds_or_a_window_part(window,
     assert not window.seeds.seeds and window.state.history.undo_text().startswith("Delete seed")
     window.action("delete_seed").trigger()  # nothing selected: nothing happens
     assert window.state.history.undo_text().startswith("Delete seed")
+
+
+def test_every_dock_of_the_window_is_a_declared_panel(window, qtbot):
+    """The window's own docks are declared as the features' are; no dock is made outside a declaration."""
+    from PySide6.QtWidgets import QDockWidget
+
+    from springlab.app.shell.window_layout import CORE_PANELS
+
+    declared = {f"{panel.name}_dock" for panel in CORE_PANELS} | {f"{name}_dock" for name in window.docks}
+    assert {dock.objectName() for dock in window.findChildren(QDockWidget)} == declared
+    assert {"parameter_dock", "seed_dock", "readout_dock", "animation_dock", "energy_dock"} <= declared

@@ -33,7 +33,7 @@ __all__ = ["Menu", "Panel", "Action", "MENUS", "inject"]
 #: The window's top-level menus, by key, in the order of the menu bar.
 MENUS = ("file", "edit", "presets", "view", "help")
 #: Where a declared panel's dock goes.
-PANEL_AREAS = ("right", "bottom")
+PANEL_AREAS = ("right", "bottom", "left", "top")
 
 
 @dataclass(frozen=True)
@@ -55,7 +55,9 @@ class Panel:
     View and in ``menu``, see ``bottom_dock``). The panel is built when the
     dock is first shown or ``window.panel(name)`` first asks for it, or, if
     not ``lazy``, as soon as every feature is installed. ``build`` is given
-    what its parameters name (see ``inject``), never the window.
+    what its parameters name (see ``inject``), never the window. ``"left"``
+    and ``"top"`` are the window's own docks (``window_layout.CORE_PANELS``:
+    the parameters, the seeds, the readout), built with the window from it.
     """
 
     name: str

@@ -23,7 +23,7 @@ from springlab.app.compute.engine import Engine
 from springlab.app.compute.frame import Frame
 from springlab.app.compute.seed_runs import SeedRun
 from springlab.app.drawing.theme import Theme
-from springlab.app.shell import window_menus
+from springlab.app.shell import window_layout, window_menus
 from springlab.app.shell.bottom_dock import add_bottom_dock
 from springlab.app.shell.declared import Action, Menu, Panel
 from springlab.app.shell.features import install_features
@@ -31,7 +31,7 @@ from springlab.app.shell.lazy_panel import LazyPanel
 from springlab.app.shell.shortcut_keys import ShortcutKeys
 from springlab.app.shell.side_dock import add_side_dock
 from springlab.app.shell.window_frames import WindowFrames
-from springlab.app.shell.window_layout import MIN_WINDOW, FirstShowFit, build_layout
+from springlab.app.shell.window_layout import MIN_WINDOW
 from springlab.app.shell.window_theme import WindowTheme
 from springlab.app.shell.window_workspaces import WORKSPACE_KEY, WindowWorkspaces
 from springlab.app.shell.window_zoom import WindowZoom
@@ -88,7 +88,7 @@ class MainWindow(QMainWindow):
         self.engine = Engine(self.state, PRODUCTS, self)
         self.engine.hold()  # the views want their products as they are built: compute once, at the end
 
-        build_layout(self)
+        window_layout.build_layout(self)
         theme_actions = window_menus.build_menus(self)
         self.workspaces = WindowWorkspaces(self)
         self.frames = WindowFrames(self)
@@ -101,8 +101,8 @@ class MainWindow(QMainWindow):
         install_features(self)
         self.shortcut_keys = ShortcutKeys(self)  # Space, [ and ] reach the shortcuts from a focused spin box
         self.setMinimumSize(MIN_WINDOW)
-        self._raise_docks_when_opened()
-        FirstShowFit(self, self.workspaces.saved)
+        window_layout.raise_docks_when_opened(self)
+        window_layout.FirstShowFit(self, self.workspaces.saved)
         for signal in (self.redrawn, self.theme_changed, self.panel_built):
             signal.connect(lambda *_: self.scale_plot_items())
         if workspace is None and paint_first:
@@ -114,11 +114,6 @@ class MainWindow(QMainWindow):
         else:
             self.redraw()
             self.engine.release()
-
-    def _raise_docks_when_opened(self) -> None:
-        """A dock opened from a menu comes to the front, also when it is tabbed behind another."""
-        for dock in self.findChildren(QDockWidget):
-            dock.toggleViewAction().triggered.connect(lambda shown, d=dock: d.raise_() if shown else None)
 
     # -- workspaces --------------------------------------------------------------
     @property
@@ -137,10 +132,13 @@ class MainWindow(QMainWindow):
 
     # -- declared panels and actions -------------------------------------------
     def add_panel(self, panel: Panel) -> QDockWidget:
-        """Dock a declared panel, built when first shown: on the right, hidden (``side_dock``), or at the bottom
-        (``bottom_dock``)."""
-        add = add_bottom_dock if panel.area == "bottom" else add_side_dock
-        dock = add(self, panel, self.build_on_show)
+        """Dock a declared panel: built when first shown on the right, hidden (``side_dock``), or at the bottom
+        (``bottom_dock``); built now on the left or at the top (``window_layout.add_core_dock``)."""
+        if panel.area in ("left", "top"):
+            dock = window_layout.add_core_dock(self, panel)
+        else:
+            add = add_bottom_dock if panel.area == "bottom" else add_side_dock
+            dock = add(self, panel, self.build_on_show)
         self.docks[panel.name] = dock
         return dock
 

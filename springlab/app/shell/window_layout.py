@@ -24,6 +24,7 @@ from PySide6.QtWidgets import (
 )
 
 from springlab.app.drawing.theme import LIGHT
+from springlab.app.shell.declared import Panel
 from springlab.app.shell.window_zoom import MIN_PLOT_SIDE
 from springlab.app.shell.workspaces import available_geometry, fit_to_screen, initial_geometry
 from springlab.app.views.law_panel import LawPanel
@@ -34,7 +35,8 @@ from springlab.app.views.readout import Readout
 from springlab.app.views.seed_panel import SeedPanel
 from springlab.app.views.time_panel import TimePlot
 
-__all__ = ["build_layout", "FirstShowFit", "scrolling", "MIN_WINDOW"]
+__all__ = ["build_layout", "CORE_PANELS", "add_core_dock", "FirstShowFit", "raise_docks_when_opened", "scrolling",
+           "MIN_WINDOW"]
 
 #: Smallest window the user may make; the layout never raises it, so the window never resizes itself.
 MIN_WINDOW = QSize(480, 360)
@@ -76,49 +78,69 @@ def build_layout(window: QMainWindow) -> None:
     central = QWidget(window)
     layout = QVBoxLayout(central)
     layout.setContentsMargins(4, 4, 4, 4)
-    _build_readout_dock(window)
     layout.addWidget(banner)
     layout.addWidget(splitter, 1)
     window.setCentralWidget(central)
-
-    window.parameter_panel = ParameterPanel(state, window)
-    window.law_panel = LawPanel(state, window.apply_laws, window.parameter_panel)
-    window.parameter_panel.layout().insertWidget(2, window.law_panel)  # after the run settings
-    window.parameter_dock = _dock(window, "Parameters", "parameter_dock", scrolling(window.parameter_panel, window))
-    window.seed_panel = SeedPanel(window.seeds, LIGHT, window)
-    window.seed_dock = _dock(window, "Seeds", "seed_dock", scrolling(window.seed_panel, window))
+    window.readout_dock, window.parameter_dock, window.seed_dock = (add_core_dock(window, p) for p in CORE_PANELS)
     window.splitDockWidget(window.parameter_dock, window.seed_dock, Qt.Orientation.Vertical)
     window.resizeDocks([window.parameter_dock, window.seed_dock], [600, 220], Qt.Orientation.Vertical)
     window.setGeometry(initial_geometry(available_geometry(window)))
 
 
-def _dock(window: QMainWindow, title: str, name: str, widget: QWidget) -> QDockWidget:
-    """A left-hand dock that can move and float but not close (View lists it to hide and show it)."""
-    dock = QDockWidget(title, window)
-    dock.setObjectName(name)
-    dock.setWidget(widget)
-    dock.setFeatures(_MOVABLE)
-    window.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, dock)
-    return dock
-
-
-def _build_readout_dock(window: QMainWindow) -> None:
-    """The readout in a title-less dock across the top of the window, scrolling sideways if it must.
-
-    Across the whole width it fits a 1024-px screen; in its scroll area a
-    readout wider than the window never makes the window wider.
-    """
+def _readout_area(window: QMainWindow) -> QWidget:
+    """The readout, scrolling sideways: across the whole width it fits a 1024-px screen, and wider it never
+    makes the window wider."""
     scroll = scrolling(window.readout, window, vertical=False)
     scroll.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
     window.readout_scroll = scroll
-    dock = QDockWidget("Readout", window)
-    dock.setObjectName("readout_dock")
-    dock.setTitleBarWidget(QWidget(dock))
-    dock.setFeatures(QDockWidget.DockWidgetFeature.NoDockWidgetFeatures)
-    dock.setAllowedAreas(Qt.DockWidgetArea.TopDockWidgetArea)
-    dock.setWidget(scroll)
-    window.readout_dock = dock
-    window.addDockWidget(Qt.DockWidgetArea.TopDockWidgetArea, dock)
+    return scroll
+
+
+def _parameter_area(window: QMainWindow) -> QWidget:
+    """The parameters, laws and run settings (``parameter_panel`` with its ``law_panel``), scrolling."""
+    state = window.state
+    window.parameter_panel = ParameterPanel(state, window)
+    window.law_panel = LawPanel(state, window.apply_laws, window.parameter_panel)
+    window.parameter_panel.layout().insertWidget(2, window.law_panel)  # after the run settings
+    return scrolling(window.parameter_panel, window)
+
+
+def _seed_area(window: QMainWindow) -> QWidget:
+    """The seed table (``seed_panel``), scrolling."""
+    window.seed_panel = SeedPanel(window.seeds, LIGHT, window)
+    return scrolling(window.seed_panel, window)
+
+
+#: The window's own docks, declared as the features' panels are: the readout across the top, then the
+#: parameters above the seeds on the left. Their builds make the window's core parts, so they take the window.
+CORE_PANELS = (
+    Panel("readout", "Readout", _readout_area, area="top", lazy=False),
+    Panel("parameter", "Parameters", _parameter_area, area="left", lazy=False),
+    Panel("seed", "Seeds", _seed_area, area="left", lazy=False),
+)
+
+
+def add_core_dock(window: QMainWindow, panel: Panel) -> QDockWidget:
+    """Dock a core panel, built now: on the left, movable and floatable but not closable (View lists it to
+    hide and show it); at the top, title-less and fixed."""
+    dock = QDockWidget(panel.title, window)
+    dock.setObjectName(f"{panel.name}_dock")
+    dock.setWidget(panel.build(window))
+    if panel.area == "top":
+        dock.setTitleBarWidget(QWidget(dock))
+        dock.setFeatures(QDockWidget.DockWidgetFeature.NoDockWidgetFeatures)
+        dock.setAllowedAreas(Qt.DockWidgetArea.TopDockWidgetArea)
+        window.addDockWidget(Qt.DockWidgetArea.TopDockWidgetArea, dock)
+    else:
+        dock.setFeatures(_MOVABLE)
+        window.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, dock)
+    return dock
+
+
+def raise_docks_when_opened(window: QMainWindow) -> None:
+    """A dock opened from a menu comes to the front, also when it is tabbed behind another."""
+    for dock in window.findChildren(QDockWidget):
+        dock.toggleViewAction().triggered.connect(lambda shown, d=dock: d.raise_() if shown else None)
 
 
 def scrolling(widget: QWidget, parent: QWidget, *, vertical: bool = True) -> QScrollArea:
