@@ -168,3 +168,15 @@ def test_every_dock_of_the_window_is_a_declared_panel(window, qtbot):
     declared = {f"{panel.name}_dock" for panel in CORE_PANELS} | {f"{name}_dock" for name in window.docks}
     assert {dock.objectName() for dock in window.findChildren(QDockWidget)} == declared
     assert {"parameter_dock", "seed_dock", "readout_dock", "animation_dock", "energy_dock"} <= declared
+
+
+def test_the_plots_show_the_views_the_state_holds(window, qtbot):
+    """A script that sets a view moves the plot; setting it back to automatic fits the plot to its data."""
+    window.state.set_view("phase", PHASE_VIEW)
+    (x0, x1), (y0, y1) = window.phase_plot.getPlotItem().getViewBox().viewRange()
+    assert (x0, x1) == pytest.approx(PHASE_VIEW.x) and (y0, y1) == pytest.approx(PHASE_VIEW.y)
+    assert not window.phase_plot.ranges.automatic
+    window.state.set_view("phase", None)
+    assert window.phase_plot.ranges.automatic
+    settle(qtbot, window)
+    assert window.phase_plot.getPlotItem().getViewBox().viewRange()[0] != pytest.approx(PHASE_VIEW.x)

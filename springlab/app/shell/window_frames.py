@@ -133,9 +133,15 @@ class WindowFrames(QObject):
         w.scale_plot_items()
 
     def state_edited(self, fields: frozenset[str]) -> None:
-        """What the window shows of the state besides the motion: the phase-plane options."""
+        """What the window shows of the state besides the motion: the plots' ranges, the phase-plane options."""
+        w = self._window
+        refit = False
+        for which, plot in (("time", w.time_plot), ("phase", w.phase_plot)):
+            if f"{which}_view" in fields:
+                refit |= _follow_view(plot, getattr(w.state.session, f"{which}_view"))
+        if refit:
+            w.engine.refresh("frame")
         if "phase" in fields:
-            w = self._window
             w.phase_controls.sync()
             field_time = w.phase_controls.field_time
             w.phase_plot.set_options(w.state.phase, field_time)
@@ -179,6 +185,19 @@ def _view_of(plot) -> ViewRecord:
     """A plot's visible ranges, and whether they follow the data."""
     (x0, x1), (y0, y1) = plot.getPlotItem().getViewBox().viewRange()
     return ViewRecord((float(x0), float(x1)), (float(y0), float(y1)), bool(plot.ranges.automatic))
+
+
+def _follow_view(plot, view: ViewRecord | None) -> bool:
+    """Show the state's ``view`` unless the plot shows it already; True if the plot must be fitted to its data."""
+    if view is None or view.automatic:
+        if plot.ranges.automatic:
+            return False
+        plot.ranges.reset()
+        return True
+    shown = _view_of(plot)
+    if shown.automatic or shown.x != view.x or shown.y != view.y:
+        _apply_view(plot, view)
+    return False
 
 
 def _apply_view(plot, view: ViewRecord | None) -> None:
