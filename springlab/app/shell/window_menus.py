@@ -38,7 +38,8 @@ def make_action(window: QMainWindow, text: str, slot, shortcut=None, tip: str = 
     return action
 
 
-#: The window's own entries: each callback is given what it names (``declared.inject``), never the window's parts.
+#: The window's own entries. Each callback is given what it names (``declared.inject``): the state, the seeds, a
+#: window part, or the window as ``parent`` for what only the window does (close, full screen, a dialog).
 CORE_ACTIONS = {action.name: action for action in (
     Action("quit", "&Quit", lambda parent: parent.close(), "file", "Ctrl+Q", "Close SpringLab"),
     Action("clear_seeds", "&Clear seeds", lambda seeds: seeds.clear(), "edit", "Ctrl+Shift+Delete",
