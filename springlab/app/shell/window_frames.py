@@ -15,6 +15,7 @@ import time
 
 from PySide6.QtCore import QObject
 
+from springlab.app.compute.figures import figures_of
 from springlab.app.compute.frame import Frame
 from springlab.app.compute.products import Result
 from springlab.app.compute.seed_runs import escape_box, rerun_when_view_grows
@@ -74,7 +75,7 @@ class WindowFrames(QObject):
         simulation, so it is filled in now.
         """
         w = self._window
-        w.readout.show_oscillator(w.state.oscillator, (w.state.run.x0, w.state.run.v0))
+        w.readout.show_figures(figures_of(w.state.oscillator, (w.state.run.x0, w.state.run.v0)))
         self.redraw()  # held until then
         # The kernels load (with an empty cache: compile in a child process) while the window paints.
         first_start = w.features["first_start"]

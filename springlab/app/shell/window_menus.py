@@ -48,7 +48,8 @@ CORE_ACTIONS = {action.name: action for action in (
            "Delete the selected seed"),
     Action("reset_view", "&Reset view", lambda frames: frames.reset_views(), "view", "Ctrl+R",
            "Return both plots to automatic ranges"),
-    Action("zoom_in", "Zoom &in", lambda zoom: zoom.step(+1), "view", (QKeySequence.StandardKey.ZoomIn, "Ctrl+="),
+    # Ctrl+= first: the menu shows the first key, the one pressed without Shift, as the docs write it.
+    Action("zoom_in", "Zoom &in", lambda zoom: zoom.step(+1), "view", ("Ctrl+=", QKeySequence.StandardKey.ZoomIn),
            "Larger text for the projector"),
     Action("zoom_out", "Zoom &out", lambda zoom: zoom.step(-1), "view", QKeySequence.StandardKey.ZoomOut,
            "Smaller text"),

@@ -9,12 +9,12 @@ in its settings, so that it reopens in it.
 
 from __future__ import annotations
 
-from PySide6.QtCore import QObject, Qt
+from PySide6.QtCore import QObject, Qt, QTimer
 from PySide6.QtGui import QAction, QActionGroup
 from PySide6.QtWidgets import QMainWindow, QToolBar
 
 from springlab.app.shell.window_menus import make_action
-from springlab.app.shell.workspaces import WORKSPACES, Workspace, apply_workspace, by_key
+from springlab.app.shell.workspaces import WORKSPACES, Workspace, apply_workspace, by_key, reach_oscillator
 
 __all__ = ["WindowWorkspaces", "WORKSPACE_KEY"]
 
@@ -55,6 +55,7 @@ class WindowWorkspaces(QObject):
             toolbar.addAction(action)
             self.actions[workspace.key] = action
         window.state.edited.connect(self._state_edited)
+        window.parameter_panel.rows_changed.connect(self._parameter_rows_changed)
 
     @property
     def current(self) -> str | None:
@@ -80,6 +81,14 @@ class WindowWorkspaces(QObject):
         settings = self._started_settings()
         saved = settings.value(WORKSPACE_KEY) if settings is not None else None
         return saved if isinstance(saved, str) and saved in {w.key for w in WORKSPACES} else None
+
+    def _parameter_rows_changed(self) -> None:
+        """A law's constant came or went: a workspace that shows the oscillator's rows keeps them all in view."""
+        def reach() -> None:
+            if self.current is not None:
+                reach_oscillator(self._window, by_key(self.current).reach_oscillator)
+
+        QTimer.singleShot(0, self, reach)  # once the new rows are laid out
 
     def _state_edited(self, fields: frozenset[str]) -> None:
         if "display" not in fields:

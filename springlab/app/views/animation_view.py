@@ -18,10 +18,11 @@ shows the initial state being set.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PySide6.QtCore import QRectF, Qt, Signal
-from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter
+from PySide6.QtGui import QBrush, QColor, QFont, QPainter, QPainterPath, QPen
 from PySide6.QtWidgets import (
     QGraphicsItemGroup,
     QGraphicsPathItem,
@@ -34,45 +35,41 @@ from PySide6.QtWidgets import (
 from springlab.app.drawing.auto_range import nice_ceiling
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.simulation import SimulationState
-from springlab.app.views.dashpot import Dashpot
-from springlab.app.views.mass_drag import MassDragging
-from springlab.app.views.pendulum_drawing import PENDULUM_RECT, PendulumDrawing, format_angle, is_pendulum
+from springlab.app.views.mass_drag import MassDrag, _Drag
+from springlab.app.views.pendulum_drawing import (
+    PENDULUM_RECT,
+    PendulumDrawing,
+    is_pendulum,
+)
 from springlab.app.views.scene_items import Label as _Label
 from springlab.app.views.scene_items import cosmetic_pen as _pen
 from springlab.app.views.spring_geometry import (
     ARROW_MAX,
     BLOCK_SIDE_LIMITS,
     COILS,
+    DRAG_TIP,
     REACH,
     SCENE_RECT,
+    TOOLTIPS,
+    WALL_HEIGHT,
+    WALL_WIDTH,
     WALL_X,
     X_EQUILIBRIUM,
     YOKE,
     block_side,
-    equilibrium_path,
-    floor_path,
+    damper_paths,
     force_arrow_path,
     format_metres,
-    ruler_path,
     spring_path,
-    wall_path,
 )
-from springlab.model import Oscillator
-from springlab.model.energy import driving_force
+
+if TYPE_CHECKING:
+    from springlab.model.oscillator import Oscillator
 
 __all__ = ["AnimationView", "block_side", "is_pendulum", "BLOCK_SIDE_LIMITS", "COILS", "REACH", "WALL_X",
            "X_EQUILIBRIUM"]
 
-TOOLTIPS = {
-    "spring": "The spring-mass-damper moving with the main trajectory: Space plays and pauses",
-    "pendulum": "The pendulum (the spring law is k·sin(x): x is the angle in radians): Space plays and pauses",
-}
-DRAG_TIP = ". Drag the mass to set x₀; Shift+drag sets v₀"
-#: Space around text in the view's corner [px].
-LABEL_MARGIN = 6.0
-
-
-class AnimationView(MassDragging, QGraphicsView):
+class AnimationView(MassDrag, QGraphicsView):
     """The moving system. ``set_system`` on a new trajectory, ``show_sample`` on every frame.
 
     ``state``: where a drag of the mass writes x₀ or v₀; without it the mass cannot be dragged.
@@ -100,6 +97,10 @@ class AnimationView(MassDragging, QGraphicsView):
         self.oscillator: Oscillator | None = None
         self.side = block_side(1.0)
         self._sized_for: float | None = None  # the m the block is drawn for
+        self._damper_drawn_for: tuple[float, float] | None = None  # the dashpot's (height, block side)
+        self._damper_pens: tuple | None = None  # the dashpot's pen colour and style
+        self._damper_fluid: tuple[int, int] | None = None  # and its fluid's colour and alpha
+        self._fluid_brushes: dict[tuple[int, int], QBrush] = {}  # by colour and alpha: at most 111 per colour
         self.metres_per_reach = 1.0
         self.force_scale = 0.0
         self._force_top: tuple[tuple, float] | None = None  # (what the driving and the run were, largest |F|)
@@ -110,6 +111,7 @@ class AnimationView(MassDragging, QGraphicsView):
         self._drawn_sample: tuple | None = None  # what show_sample last drew the spring drawing for
         self.mode = "spring"
         self._ranges = (0.0, 0.0)  # the last trajectory's largest |x| and |v|, for the scales after a drag
+        self._drag: _Drag | None = None
         self.setMouseTracking(state is not None)
 
         self.wall = QGraphicsPathItem()
@@ -117,29 +119,41 @@ class AnimationView(MassDragging, QGraphicsView):
         self.equilibrium = QGraphicsPathItem()
         self.ruler = QGraphicsPathItem()
         self.spring = QGraphicsPathItem()
+        self.cylinder = QGraphicsPathItem()
+        self.fluid = QGraphicsRectItem()
         self.block = QGraphicsItemGroup()
         self.body = QGraphicsRectItem(self.block)
         self.yoke = QGraphicsRectItem(self.block)
-        self.dashpot = Dashpot(scene, self.block)  # its piston rides on the block
-        self.cylinder, self.fluid = self.dashpot.cylinder, self.dashpot.fluid
+        self.piston = QGraphicsPathItem(self.block)
         self.mass_label = _Label("", self.block, anchor=(0.5, 0.5))
         self.arrow = QGraphicsPathItem()
         self.force_label = _Label("", anchor=(0.5, 1.0))
         self.zero_label = _Label("x = 0", anchor=(0.5, 0.0))
         self.time_label = _Label("", anchor=(0.0, 0.0))
         self.tick_labels = [_Label("", anchor=(0.5, 0.0)) for _ in range(2)]
-        for item in (self.wall, self.floor, self.equilibrium, self.ruler, self.spring, self.block, self.arrow,
-                     self.force_label, self.zero_label, self.time_label, *self.tick_labels):
+        for item in (self.wall, self.floor, self.equilibrium, self.ruler, self.fluid, self.cylinder, self.spring,
+                     self.block, self.arrow, self.force_label, self.zero_label, self.time_label, *self.tick_labels):
             scene.addItem(item)
+        self.fluid.setZValue(1)
+        self.cylinder.setZValue(2)
         self.spring.setZValue(3)
         self.block.setZValue(5)
         self.arrow.setZValue(6)
         self.time_label.setPos(SCENE_RECT.left() + 8, SCENE_RECT.top() + 6)
         self.pendulum = PendulumDrawing(scene)
         self.spring_items = [self.wall, self.floor, self.equilibrium, self.ruler, self.fluid, self.cylinder,
-                             self.spring, self.block, self.arrow, self.force_label, self.zero_label, *self.tick_labels]
-        self._add_drag_items(scene)
+                             self.spring, self.block, self.arrow, self.force_label, self.zero_label,
+                             *self.tick_labels]
+        self.drag_arrow = QGraphicsPathItem()
+        self.drag_arrow.setZValue(40)
+        self.drag_arrow.setVisible(False)
+        self.drag_label = _Label("", anchor=(0.0, 0.0))
+        self.drag_label.setZValue(41)
+        self.drag_label.setVisible(False)
+        scene.addItem(self.drag_arrow)
+        scene.addItem(self.drag_label)
         self.spring.setToolTip("The spring: it pulls the mass back toward x = 0")
+        self.cylinder.setToolTip("The dashpot: its damping force opposes the velocity; larger for larger b")
         self.body.setToolTip("The mass m")
         self.arrow.setToolTip("The driving force F(t)")
         self._draw_fixed()
@@ -147,12 +161,27 @@ class AnimationView(MassDragging, QGraphicsView):
 
     # -- setup ------------------------------------------------------------
     def _draw_fixed(self) -> None:
-        self.wall.setPath(wall_path())
-        self.floor.setPath(floor_path())
-        self.equilibrium.setPath(equilibrium_path())
+        wall = QPainterPath()
+        wall.addRect(QRectF(WALL_X - WALL_WIDTH, -WALL_HEIGHT, WALL_WIDTH, WALL_HEIGHT))
+        for y in np.arange(-WALL_HEIGHT + 14, 0, 18):  # hatching: a fixed support
+            wall.moveTo(WALL_X - WALL_WIDTH, y + 10)
+            wall.lineTo(WALL_X, y - 6)
+        self.wall.setPath(wall)
+        floor = QPainterPath()
+        floor.moveTo(WALL_X - WALL_WIDTH, 0)
+        floor.lineTo(SCENE_RECT.right() - 10, 0)
+        self.floor.setPath(floor)
+        marker = QPainterPath()
+        marker.moveTo(X_EQUILIBRIUM, 12)
+        marker.lineTo(X_EQUILIBRIUM, -WALL_HEIGHT)
+        self.equilibrium.setPath(marker)
         self.equilibrium.setToolTip("Equilibrium: the spring is relaxed at x = 0")
         self.zero_label.setPos(X_EQUILIBRIUM, 14)
-        self.ruler.setPath(ruler_path())
+        ruler = QPainterPath()
+        for k in (-2, -1, 1, 2):  # labelled at ±REACH, plain ticks half way
+            ruler.moveTo(X_EQUILIBRIUM + k * REACH / 2, 0)
+            ruler.lineTo(X_EQUILIBRIUM + k * REACH / 2, 9 if k % 2 == 0 else 5)
+        self.ruler.setPath(ruler)
         for label, k in zip(self.tick_labels, (-1, 1), strict=True):
             label.setPos(X_EQUILIBRIUM + k * REACH, 14)
 
@@ -178,16 +207,21 @@ class AnimationView(MassDragging, QGraphicsView):
         self.yoke.setPen(_pen(fg, 1.5))
         light_block = block.lightnessF() > 0.55
         self._inside_text = QColor("#111111") if light_block else QColor("#FFFFFF")
-        self.dashpot.set_colour(QColor(theme.seed_colours[1]))
+        damper = QColor(theme.seed_colours[1])
+        self._damper_colour = damper
         arrow = QColor(theme.seed_colours[0])
         self.arrow.setPen(_pen(arrow, 3))
         self.arrow.setBrush(QBrush(arrow))
         self.force_label.setBrush(QBrush(arrow))
         for label in (self.zero_label, self.time_label, *self.tick_labels):
             label.setBrush(QBrush(fg))
+        self._style_damper()
         self._place_mass_label()
         self.pendulum.set_theme(theme)
-        self._style_drag(theme)
+        drag = QColor(theme.seed_colours[2])
+        self.drag_arrow.setPen(_pen(drag, 3))
+        self.drag_arrow.setBrush(QBrush(drag))
+        self.drag_label.setBrush(QBrush(fg))
 
     def setFont(self, font: QFont) -> None:
         super().setFont(font)
@@ -196,6 +230,26 @@ class AnimationView(MassDragging, QGraphicsView):
             label.setFont(font)
         self.pendulum.setFont(font)
         self.fit()
+
+    def _style_damper(self) -> None:
+        osc = self.oscillator
+        b = osc.b if osc is not None else 0.0
+        style = Qt.PenStyle.DashLine if b < 0 else Qt.PenStyle.SolidLine
+        pens = (self._damper_colour.rgba(), style)
+        if pens != self._damper_pens:  # the colour or the sign of b: most changes of b keep both
+            self._damper_pens = pens
+            self.cylinder.setPen(_pen(self._damper_colour, 2, style))
+            self.piston.setPen(_pen(self._damper_colour, 2.5, style))
+            self.fluid.setPen(QPen(Qt.PenStyle.NoPen))
+        key = (pens[0], int(50 + 110 * min(abs(b) / 3.0, 1.0)))  # a more viscous fluid for a larger |b|
+        if key != self._damper_fluid:
+            self._damper_fluid = key
+            brush = self._fluid_brushes.get(key)
+            if brush is None:  # a drag of b goes back and forth over the same few alphas
+                fluid = QColor(self._damper_colour)
+                fluid.setAlpha(key[1])
+                brush = self._fluid_brushes[key] = QBrush(fluid)
+            self.fluid.setBrush(brush)
 
     # -- data in ----------------------------------------------------------
     def set_system(self, osc: Oscillator, solution) -> None:
@@ -225,7 +279,7 @@ class AnimationView(MassDragging, QGraphicsView):
             self.yoke.setVisible(side < -YOKE[0] + 2)  # only where the block is shorter than the plate
             self.yoke.setToolTip("A rigid plate on the mass that the spring and the dashpot hold")
             self._place_mass_label()
-        self.dashpot.show(osc.b, self.side, self.mode == "spring")
+        self._draw_damper(osc.b, self.side)
         self.arrow.setVisible(self.force_scale > 0 and self.mode == "spring")
         self.force_label.setVisible(self.force_scale > 0 and self.mode == "spring")
 
@@ -237,7 +291,7 @@ class AnimationView(MassDragging, QGraphicsView):
                float(t[-1]) if len(t) else 0.0)
         if self._force_top is None or self._force_top[0] != key:
             with np.errstate(all="ignore"):
-                forces = np.abs(driving_force(osc, np.asarray(t)))
+                forces = np.abs(np.broadcast_to(osc.driving_force(np.asarray(t)), np.shape(t)))
             self._force_top = (key, float(np.max(forces[np.isfinite(forces)], initial=0.0)))
         return self._force_top[1]
 
@@ -281,6 +335,25 @@ class AnimationView(MassDragging, QGraphicsView):
         self.mass_label.setPos(0, -side / 2 if inside else self._top() - 4)
         self.mass_label.setBrush(QBrush(self._inside_text if inside else QColor(self.theme.foreground)))
 
+    def _draw_damper(self, b: float, side: float) -> None:
+        """Cylinder fixed to the wall, piston on the block; a thicker dashpot for a larger |b|."""
+        visible = b != 0 and self.mode == "spring"
+        for item in (self.cylinder, self.fluid, self.piston):
+            item.setVisible(visible)
+        if not visible:
+            return
+        self.cylinder.setToolTip(f"The dashpot, b = {b:g} N·s/m" + (" (negative: it pushes energy in)" if b < 0
+                                                                    else ""))
+        self._style_damper()
+        height = 8.0 + 14.0 * math.sqrt(min(abs(b) / 3.0, 1.0))
+        if self._damper_drawn_for == (height, side):
+            return
+        self._damper_drawn_for = (height, side)
+        cylinder, fluid, piston = damper_paths(height, side)
+        self.cylinder.setPath(cylinder)
+        self.fluid.setRect(fluid)
+        self.piston.setPath(piston)
+
     def _top(self) -> float:
         """Scene y of the top of the block and its plate."""
         return min(-self.side, YOKE[0]) if self.yoke.isVisible() else -self.side
@@ -321,49 +394,3 @@ class AnimationView(MassDragging, QGraphicsView):
             self.arrow.setPath(force_arrow_path(centre, top - 14.0, force * self.force_scale))
             self.force_label.setText(f"F = {force:.2f} N".replace("-", "−"))
             self.force_label.setPos(centre, top - 22.0)
-
-    # -- fit ----------------------------------------------------------------
-    def fit(self) -> None:
-        """Fit the drawing to the view, keeping its proportions.
-
-        The pendulum's readouts (time, angle, law) are text of a fixed pixel size: they get a band
-        of their own beside the circle in a wide view, or above it in a tall one, whichever leaves
-        the circle larger, and stand in the view's top left corner.
-        """
-        if self.mode == "spring":
-            self.fitInView(SCENE_RECT, Qt.AspectRatioMode.KeepAspectRatio)
-            return
-        labels = [self.time_label, *self.pendulum.readouts]
-        metrics = QFontMetricsF(self.time_label.font())
-        line = metrics.height()
-        widest = max([metrics.horizontalAdvance(format_angle(-12.34))]
-                     + [label.boundingRect().width() for label in labels])
-        band_width = widest + 2 * LABEL_MARGIN
-        band_height = line * (len(labels) + 1) + 2 * LABEL_MARGIN  # and a line for a drag's value
-        viewport = self.viewport()
-        width, height = max(viewport.width(), 1), max(viewport.height(), 1)
-        wide, high = PENDULUM_RECT.width(), PENDULUM_RECT.height()
-        beside = min((width - band_width) / wide, height / high)
-        above = min(width / wide, (height - band_height) / high)
-        scale = max(beside, above, 1e-3)
-        rect = QRectF(PENDULUM_RECT)
-        if beside >= above:
-            rect.setLeft(rect.left() - band_width / scale)
-        else:
-            rect.setTop(rect.top() - band_height / scale)
-        self.scene().setSceneRect(rect)
-        self.fitInView(rect, Qt.AspectRatioMode.KeepAspectRatio)
-        corner = self.mapToScene(0, 0)
-        pixel = 1.0 / max(self.transform().m11(), 1e-9)
-        y = corner.y() + LABEL_MARGIN * pixel
-        for label in labels:
-            label.setPos(corner.x() + LABEL_MARGIN * pixel, y)
-            y += line * pixel
-
-    def resizeEvent(self, event) -> None:
-        super().resizeEvent(event)
-        self.fit()
-
-    def showEvent(self, event) -> None:
-        super().showEvent(event)
-        self.fit()

@@ -1,50 +1,26 @@
-"""Dragging the drawn mass to set the initial state: x₀ by a drag, v₀ by a Shift+drag.
+"""What the user does with the animation: drag the mass to set x₀ (Shift: v₀), and the fit to the view.
 
-A mixin of ``AnimationView``: a press on the mass starts a drag (``grabbed``
-asks the owner to stop playback at t = 0), every move writes the value the
-pointer means into the state, on the spin box's grid and within its limits,
-and the release lets the drawing's scales follow the new trajectory again.
+A mixin of ``AnimationView``: the drag writes the initial value through the
+window's state, rounded to the parameter's step, and shows it in the corner
+while the drawing holds the initial state.
 """
 
 from __future__ import annotations
 
 import math
 
-from PySide6.QtCore import QPointF, Qt
-from PySide6.QtGui import QBrush, QColor, QFontMetricsF
-from PySide6.QtWidgets import QGraphicsPathItem, QGraphicsScene
+from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtGui import QFontMetricsF
 
-from springlab.app.drawing.theme import Theme
 from springlab.app.state.specs import SPECS
-from springlab.app.views.pendulum_drawing import ROD, PendulumDrawing, arrow_path
-from springlab.app.views.scene_items import Label, cosmetic_pen
-from springlab.app.views.spring_geometry import REACH, X_EQUILIBRIUM
-from springlab.model.energy import driving_force
+from springlab.app.views.pendulum_drawing import PENDULUM_RECT, ROD, PendulumDrawing, arrow_path, format_angle
+from springlab.app.views.spring_geometry import LABEL_MARGIN, REACH, SCENE_RECT, X_EQUILIBRIUM
 
-__all__ = ["MassDragging"]
+__all__ = ["MassDrag"]
 
 
-class MassDragging:
-    """Mouse handling of a view that draws the mass; the view holds ``state``, ``mode``, the items and scales."""
-
-    _drag: _Drag | None = None
-
-    def _add_drag_items(self, scene: QGraphicsScene) -> None:
-        """The arrow and the label a drag shows, hidden until one starts."""
-        self.drag_arrow = QGraphicsPathItem()
-        self.drag_arrow.setZValue(40)
-        self.drag_arrow.setVisible(False)
-        self.drag_label = Label("", anchor=(0.0, 0.0))
-        self.drag_label.setZValue(41)
-        self.drag_label.setVisible(False)
-        scene.addItem(self.drag_arrow)
-        scene.addItem(self.drag_label)
-
-    def _style_drag(self, theme: Theme) -> None:
-        drag = QColor(theme.seed_colours[2])
-        self.drag_arrow.setPen(cosmetic_pen(drag, 3))
-        self.drag_arrow.setBrush(QBrush(drag))
-        self.drag_label.setBrush(QBrush(QColor(theme.foreground)))
+class MassDrag:
+    """Dragging the mass and fitting the drawing, for an ``AnimationView``."""
 
     def mass_at(self, point: QPointF, slack: float = 6.0) -> bool:
         """Whether scene ``point`` is on the mass (the block or the bob)."""
@@ -124,7 +100,7 @@ class MassDragging:
         if drag.field == "x0":
             x0 = self.position_at(point)
             drag.position = x0
-            start_force = float(driving_force(self.oscillator, 0.0)) if self.oscillator is not None else 0.0
+            start_force = float(self.oscillator.driving_force(0.0)) if self.oscillator is not None else 0.0
             self.show_sample(0.0, x0, start_force)
             self._show_drag_label(f"x₀ = {x0:.2f} rad" if self.mode == "pendulum" else f"x₀ = {x0:.2f} m")
             self.state.update(x0=x0)
@@ -154,6 +130,52 @@ class MassDragging:
         self.drag_label.setText(text.replace("-", "−"))
         self.drag_label.setPos(self.time_label.pos() + offset)
         self.drag_label.setVisible(True)
+
+    # -- fit ----------------------------------------------------------------
+    def fit(self) -> None:
+        """Fit the drawing to the view, keeping its proportions.
+
+        The pendulum's readouts (time, angle, law) are text of a fixed pixel size: they get a band
+        of their own beside the circle in a wide view, or above it in a tall one, whichever leaves
+        the circle larger, and stand in the view's top left corner.
+        """
+        if self.mode == "spring":
+            self.fitInView(SCENE_RECT, Qt.AspectRatioMode.KeepAspectRatio)
+            return
+        labels = [self.time_label, *self.pendulum.readouts]
+        metrics = QFontMetricsF(self.time_label.font())
+        line = metrics.height()
+        widest = max([metrics.horizontalAdvance(format_angle(-12.34))]
+                     + [label.boundingRect().width() for label in labels])
+        band_width = widest + 2 * LABEL_MARGIN
+        band_height = line * (len(labels) + 1) + 2 * LABEL_MARGIN  # and a line for a drag's value
+        viewport = self.viewport()
+        width, height = max(viewport.width(), 1), max(viewport.height(), 1)
+        wide, high = PENDULUM_RECT.width(), PENDULUM_RECT.height()
+        beside = min((width - band_width) / wide, height / high)
+        above = min(width / wide, (height - band_height) / high)
+        scale = max(beside, above, 1e-3)
+        rect = QRectF(PENDULUM_RECT)
+        if beside >= above:
+            rect.setLeft(rect.left() - band_width / scale)
+        else:
+            rect.setTop(rect.top() - band_height / scale)
+        self.scene().setSceneRect(rect)
+        self.fitInView(rect, Qt.AspectRatioMode.KeepAspectRatio)
+        corner = self.mapToScene(0, 0)
+        pixel = 1.0 / max(self.transform().m11(), 1e-9)
+        y = corner.y() + LABEL_MARGIN * pixel
+        for label in labels:
+            label.setPos(corner.x() + LABEL_MARGIN * pixel, y)
+            y += line * pixel
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        self.fit()
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        self.fit()
 
 
 class _Drag:

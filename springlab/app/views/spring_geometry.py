@@ -1,20 +1,19 @@
-"""The geometry of the drawn spring-mass-damper: scene sizes and the paths of its parts.
+"""Where the spring-mass-damper's parts stand in the animation's scene, and the paths that draw them.
 
-Scene units, y growing downward, the floor at y = 0 and the block's centre at
-``X_EQUILIBRIUM`` for x = 0. Pure functions of numbers: ``AnimationView``
-puts the paths into its items and moves them.
+Scene units; y grows downward and the floor is y = 0. The block centre is
+at ``X_EQUILIBRIUM`` for x = 0 and ``REACH`` units stand for the largest
+|x| of the trajectory.
 """
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
 from PySide6.QtCore import QPointF, QRectF
 from PySide6.QtGui import QPainterPath
 
-__all__ = ["block_side", "format_metres", "spring_path", "force_arrow_path", "wall_path", "floor_path",
-           "equilibrium_path", "ruler_path", "damper_parts", "damper_height"]
+__all__ = ["block_side", "damper_paths", "format_metres", "spring_path", "force_arrow_path", "COILS", "REACH", "WALL_X",
+           "X_EQUILIBRIUM", "BLOCK_SIDE_LIMITS", "SCENE_RECT"]
 
 WALL_X = 0.0
 WALL_WIDTH = 26.0
@@ -31,6 +30,13 @@ ARROW_MAX = 100.0  # arrow length at the largest |F|
 SCENE_RECT = QRectF(-40.0, -200.0, 660.0, 238.0)
 BLOCK_SIDE_AT_1KG = 60.0
 BLOCK_SIDE_LIMITS = (24.0, 130.0)
+TOOLTIPS = {
+    "spring": "The spring-mass-damper moving with the main trajectory: Space plays and pauses",
+    "pendulum": "The pendulum (the spring law is k·sin(x): x is the angle in radians): Space plays and pauses",
+}
+DRAG_TIP = ". Drag the mass to set x₀; Shift+drag sets v₀"
+#: Space around text in the view's corner [px].
+LABEL_MARGIN = 6.0
 
 
 def block_side(m: float) -> float:
@@ -39,45 +45,10 @@ def block_side(m: float) -> float:
 
 
 def format_metres(value: float) -> str:
-    """A tick label of the metre scale: ``0``, or three significant digits and the unit."""
     if value == 0:
         return "0"
     text = f"{value:.3g}".replace("-", "−")
     return f"{text} m"
-
-
-def wall_path() -> QPainterPath:
-    """The fixed support: a hatched block left of ``WALL_X``."""
-    wall = QPainterPath()
-    wall.addRect(QRectF(WALL_X - WALL_WIDTH, -WALL_HEIGHT, WALL_WIDTH, WALL_HEIGHT))
-    for y in np.arange(-WALL_HEIGHT + 14, 0, 18):
-        wall.moveTo(WALL_X - WALL_WIDTH, y + 10)
-        wall.lineTo(WALL_X, y - 6)
-    return wall
-
-
-def floor_path() -> QPainterPath:
-    floor = QPainterPath()
-    floor.moveTo(WALL_X - WALL_WIDTH, 0)
-    floor.lineTo(SCENE_RECT.right() - 10, 0)
-    return floor
-
-
-def equilibrium_path() -> QPainterPath:
-    """The vertical marker at x = 0."""
-    marker = QPainterPath()
-    marker.moveTo(X_EQUILIBRIUM, 12)
-    marker.lineTo(X_EQUILIBRIUM, -WALL_HEIGHT)
-    return marker
-
-
-def ruler_path() -> QPainterPath:
-    """Ticks of the metre scale: long at ±``REACH`` (labelled there), short half way."""
-    ruler = QPainterPath()
-    for k in (-2, -1, 1, 2):
-        ruler.moveTo(X_EQUILIBRIUM + k * REACH / 2, 0)
-        ruler.lineTo(X_EQUILIBRIUM + k * REACH / 2, 9 if k % 2 == 0 else 5)
-    return ruler
 
 
 def spring_path(start: float, end: float) -> QPainterPath:
@@ -94,9 +65,8 @@ def spring_path(start: float, end: float) -> QPainterPath:
     path.lineTo(end, SPRING_Y)
     return path
 
-
 def force_arrow_path(x: float, y: float, length: float) -> QPainterPath:
-    """A horizontal arrow from (x, y), ``length`` long (its sign the direction); empty under a unit."""
+    """A horizontal arrow from (x, y), ``length`` long (none under a unit): the driving force."""
     path = QPainterPath()
     if abs(length) < 1.0:
         return path
@@ -111,17 +81,9 @@ def force_arrow_path(x: float, y: float, length: float) -> QPainterPath:
     return path
 
 
-def damper_height(b: float) -> float:
-    """The dashpot's height: thicker for a larger |b|, up to |b| = 3."""
-    return 8.0 + 14.0 * math.sqrt(min(abs(b) / 3.0, 1.0))
-
-
-def damper_parts(height: float, side: float) -> tuple[QPainterPath, QRectF, QPainterPath]:
-    """The dashpot for a block of ``side``: the cylinder fixed to the wall, its fluid, and the piston.
-
-    The piston is in the block's coordinates (its face at −side/2) and long
-    enough to stay inside the cylinder over the whole stroke.
-    """
+def damper_paths(height: float, side: float) -> tuple[QPainterPath, QRectF, QPainterPath]:
+    """The dashpot ``height`` high beside a block of ``side``: its cylinder, its fluid, and its piston
+    (in the block's coordinates, the block's face at −side/2), inside the cylinder over the whole stroke."""
     shortest = X_EQUILIBRIUM - REACH - side / 2 - WALL_X  # spring length at the largest compression
     start = WALL_X + 14.0
     length = shortest - 40.0

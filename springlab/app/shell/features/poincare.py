@@ -5,6 +5,8 @@ from __future__ import annotations
 from PySide6.QtWidgets import QBoxLayout
 
 from springlab.app.shell.declared import Panel
+from springlab.app.shell.window_menus import apply_preset
+from springlab.app.state.presets import find_preset
 
 
 def _status_on_its_own_line(panel) -> None:
@@ -20,10 +22,11 @@ def _status_on_its_own_line(panel) -> None:
             return
 
 
-def _build(engine, theme, parent):
+def _build(engine, theme, state, frames, parent):
     from springlab.app.views.poincare_panel import PoincarePanel
 
     panel = PoincarePanel(engine, theme, parent)
+    panel.example_requested.connect(lambda: apply_preset(state, frames, find_preset("Ueda, chaotic")))
     _status_on_its_own_line(panel)
     return panel
 
