@@ -19,7 +19,7 @@ from PySide6.QtCore import QPoint, QPointF, QRect, QRectF, Qt
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QDoubleSpinBox, QSlider, QStyle, QStyleOptionSlider
 
-import springlab.app.shell.main_window as main_window_module
+import springlab.app.shell.window_layout as window_layout
 import springlab.app.shell.workspaces as workspaces
 from springlab.app import MainWindow
 from springlab.app.views.poincare_panel import least_span
@@ -31,7 +31,7 @@ OSCILLATOR = ("m", "k", "b", "A", "omega")
 def screen(monkeypatch):
     """A 1024 × 768 screen for the window and its workspaces (offscreen, the screen is faked)."""
     area = QRect(0, 0, 1024, 768)
-    for module in (main_window_module, workspaces):
+    for module in (window_layout, workspaces):
         monkeypatch.setattr(module, "available_geometry", lambda _window, area=area: QRect(area))
     return area
 
