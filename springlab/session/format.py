@@ -8,19 +8,24 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from springlab.document import MAX_SESSION_SAMPLES
+
 __all__ = ["FORMAT", "VERSION", "KNOWN_VERSIONS", "SUFFIX", "MAX_FILE_BYTES", "SessionError", "SessionLimits"]
 
 #: The value of the document's ``format`` key: says what the file is.
 FORMAT = "springlab-session"
 #: The format version this code writes; it reads exactly the versions in ``KNOWN_VERSIONS``.
-VERSION = 2
-#: Version 1 lacks the panels' settings, the constants' slider ranges and the workspace: they take defaults.
-KNOWN_VERSIONS = (1, 2)
+VERSION = 3
+#: Version 1 lacks the panels' settings, the constants' slider ranges and the workspace; version 2 the
+#: measurement and the Fit panel's settings: they take defaults.
+KNOWN_VERSIONS = (1, 2, 3)
 #: File name ending of a session.
 SUFFIX = ".springlab.json"
-#: Largest file loaded. 200 seeds take about 30 kB, so 1 MB is generous and a
+#: Largest measurement embedded: its two arrays of up to ``MAX_SESSION_SAMPLES`` numbers, 25 bytes each.
+MAX_MEASUREMENT_BYTES = 2 * MAX_SESSION_SAMPLES * 25
+#: Largest file loaded. 200 seeds take about 30 kB, so 1 MB is generous for the rest, and a
 #: mistaken or hostile file (a data dump, a disk image) is refused before it is read.
-MAX_FILE_BYTES = 1_000_000
+MAX_FILE_BYTES = 1_000_000 + MAX_MEASUREMENT_BYTES
 
 
 class SessionError(ValueError):

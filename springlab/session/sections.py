@@ -16,6 +16,7 @@ from springlab.document import (
     ComparisonSettings,
     ConstantRange,
     Display,
+    FitSettings,
     OrbitSettings,
     PanelSettings,
     PhaseOptions,
@@ -45,6 +46,7 @@ from springlab.session.checks import (
     _text,
 )
 from springlab.session.format import FORMAT, KNOWN_VERSIONS, VERSION, SessionError, SessionLimits
+from springlab.session.measurement import measurement_of
 
 __all__ = ["from_dict"]
 
@@ -193,7 +195,8 @@ def _display(value: object, path: str, limits: SessionLimits) -> Display:
 
 #: The settings class of each panel in the file's ``panels`` object.
 _PANEL_TYPES = {"poincare": PoincareSettings, "basins": BasinsSettings, "orbit": OrbitSettings,
-                "spectrum": SpectrumSettings, "comparison": ComparisonSettings, "playback": PlaybackSettings}
+                "spectrum": SpectrumSettings, "comparison": ComparisonSettings, "playback": PlaybackSettings,
+                "fit": FitSettings}
 
 
 def _panel_value(value: object, default: object, where: str) -> object:
@@ -252,10 +255,12 @@ def from_dict(document: object, limits: SessionLimits) -> Session:
         raise SessionError("format", f"must be {json.dumps(FORMAT)} (this is not a SpringLab session), "
                                      f"got {_shown(document['format'])}")
     top = _object(document, "", ("format", "version", "oscillator", "run"),
-                  ("app_version", "preset", "seeds", "view", "phase_plane", "display", "panels", "constant_ranges"))
+                  ("app_version", "preset", "seeds", "view", "phase_plane", "display", "panels", "constant_ranges",
+                   "measurement"))
     version = top["version"]
     if isinstance(version, bool) or not isinstance(version, int) or version not in KNOWN_VERSIONS:
-        known = " or ".join(str(v) for v in KNOWN_VERSIONS)
+        *earlier, last = (str(v) for v in KNOWN_VERSIONS)
+        known = f"{', '.join(earlier)} or {last}" if earlier else last
         newer = " (written by a newer SpringLab?)" if isinstance(version, int) and version > VERSION else ""
         raise SessionError("version", f"must be {known}{newer}, got {_shown(version)}")
     if "app_version" in top:
@@ -273,4 +278,9 @@ def from_dict(document: object, limits: SessionLimits) -> Session:
     display = _display(top.get("display", {}), "display", limits)
     panels = _panels(top.get("panels", {}), "panels")
     constant_ranges = _constant_ranges(top.get("constant_ranges", {}), "constant_ranges", oscillator)
-    return Session(oscillator, run, seeds, time_view, phase_view, phase, display, preset, panels, constant_ranges)
+    measurement = measurement_of(top["measurement"], "measurement") if "measurement" in top else None
+    try:
+        return Session(oscillator, run, seeds, time_view, phase_view, phase, display, preset, panels,
+                       constant_ranges, measurement)
+    except ValueError as error:  # a measurement longer than a session keeps
+        raise SessionError("measurement", str(error)) from None
