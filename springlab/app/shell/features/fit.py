@@ -41,20 +41,22 @@ _UNCLEAR = {"time unit": "the time's unit", "value unit": "the motion's unit",
 class FitController(QObject):
     """Imports measurements into the state, draws them, and links the Fit panel to the plots."""
 
-    def __init__(self, window) -> None:
+    def __init__(self, window, state, engine, frames, theme) -> None:
         super().__init__(window)
+        #: The window as a host: its docks, status line, drops and signals.
         self.window = window
-        self.state = window.state
-        self.layer = MeasurementLayer(window.time_plot, window.phase_plot, window.theme)
+        self.state = state
+        time_plot, phase_plot = frames.plots
+        self.layer = MeasurementLayer(time_plot, phase_plot, theme)
         self.result: Fit | None = None
         self.ask_path = self._dialog_path
         self.ask_columns = lambda name, columns, reason, guess: ask_columns(name, columns, reason, guess, window)
         self.show_error = lambda title, text: QMessageBox.warning(window, title, text)
-        self.strip = ResidualStrip(window.time_plot, window.theme)
+        self.strip = ResidualStrip(time_plot, theme)
         for follower in (self.layer, self.strip):
             window.theme_changed.connect(follower.set_theme)
         window.zoomed.connect(lambda _zoom: self.strip.match_time_plot())
-        self.points = Subscription(window.engine, "measured", self)
+        self.points = Subscription(engine, "measured", self)
         self.points.ready.connect(self._points_ready)
         self.points.want()  # cheap and inline: None while there is no measurement
         window.setAcceptDrops(True)
@@ -173,12 +175,11 @@ def _dropped_file(event) -> str | None:
     return None
 
 
-def _build(window):
+def _build(engine, theme, fit, parent):
     from springlab.app.views.fit_panel import FitPanel
 
-    panel = FitPanel(window.engine, window.theme, window)
-    controller = window.features["fit"]
-    panel.fitted.connect(controller.show_fit)
+    panel = FitPanel(engine, theme, parent)
+    panel.fitted.connect(fit.show_fit)
     return panel
 
 
@@ -192,5 +193,5 @@ ACTIONS = (
 )
 
 
-def install(window) -> FitController:
-    return FitController(window)
+def install(parent, state, engine, frames, theme) -> FitController:
+    return FitController(parent, state, engine, frames, theme)
