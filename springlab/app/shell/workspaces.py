@@ -23,6 +23,7 @@ __all__ = [
     "WORKSPACES",
     "DEFAULT_WORKSPACE",
     "apply_workspace",
+    "by_key",
     "dock_widgets",
     "initial_geometry",
     "LEFT_MAX_SHARE",
@@ -115,16 +116,7 @@ def by_key(key: str) -> Workspace:
 
 def dock_widgets(window) -> dict[str, QDockWidget]:
     """The window's docks that workspaces arrange, by key (docks of features that are absent are left out)."""
-    demo = window.features.get("demo")
-    found = {
-        "parameters": window.parameter_dock,
-        "seeds": window.seed_dock,
-        **window.docks,
-        "animation": getattr(demo, "animation_dock", None),
-        "energy": getattr(demo, "energy_dock", None),
-        "schemes": getattr(demo, "comparison_dock", None),
-    }
-    return {key: dock for key, dock in found.items() if dock is not None}
+    return {"parameters": window.parameter_dock, "seeds": window.seed_dock, **window.docks}
 
 
 def main_view_is_largest(window, workspace: Workspace) -> bool:
@@ -333,3 +325,4 @@ def _arrange_central(window, workspace: Workspace) -> None:
     sizes = dict(zip(workspace.central, _sizes(total, workspace.central_shares), strict=True))
     order = sorted(views, key=lambda key: splitter.indexOf(views[key]))
     splitter.setSizes([sizes.get(key, 0) for key in order])
+

@@ -17,24 +17,24 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from PySide6.QtCore import QEvent, QObject, Qt, QTimer
-from PySide6.QtWidgets import QAbstractSpinBox, QDockWidget, QHBoxLayout, QWidget
+from PySide6.QtCore import QObject, Qt
+from PySide6.QtWidgets import QHBoxLayout, QWidget
 
 from springlab.app.drawing.theme import Theme
-from springlab.app.shell.declared import Action, Menu
+from springlab.app.shell.declared import Action, Menu, Panel
 from springlab.app.shell.lazy_panel import after_next_paint
 from springlab.app.views.animation_view import AnimationView
 from springlab.app.views.binding import bind
-from springlab.app.views.playback import (
-    PlaybackClock,
-    PlaybackControls,
-    PlaybackCursors,
-    cache_plot_items,
-    sample_index,
-)
+from springlab.app.views.playback import PlaybackClock, sample_index
+from springlab.app.views.playback_controls import PlaybackControls
+from springlab.app.views.playback_cursors import PlaybackCursors
+from springlab.app.views.plot_caching import cache_plot_items
 from springlab.model.energy import driving_force
 
 if TYPE_CHECKING:
+    from springlab.app.compute.engine import Engine
+    from springlab.app.state.seeds import SeedList
+    from springlab.app.state.simulation import SimulationState
     from springlab.app.views.comparison_panel import ComparisonPanel
     from springlab.app.views.energy_panel import EnergyPanel
 
@@ -46,47 +46,22 @@ SPEED_STEPS = (0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0)
 DOCK_HEIGHT = 280
 
 
-class _SpaceToShortcut(QObject):
-    """Lets Space reach the window's play/pause shortcut from a focused spin box.
-
-    A spin box claims every printable key (a ShortcutOverride), though a space
-    can never be part of a number; refusing that claim for a plain Space makes
-    Space play and pause wherever the focus is, except in text fields.
-    """
-
-    def eventFilter(self, obj: QObject, event: QEvent) -> bool:
-        if (event.type() == QEvent.Type.ShortcutOverride and event.key() == Qt.Key.Key_Space
-                and event.modifiers() == Qt.KeyboardModifier.NoModifier):
-            event.ignore()
-            return True
-        return False
-
-
-def _dock(window, title: str, name: str, widget: QWidget | None = None) -> QDockWidget:
-    dock = QDockWidget(title, window)
-    dock.setObjectName(name)
-    if widget is not None:
-        dock.setWidget(widget)
-    dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
-                     | QDockWidget.DockWidgetFeature.DockWidgetFloatable
-                     | QDockWidget.DockWidgetFeature.DockWidgetClosable)
-    return dock
-
-
 class ClassroomDemo(QObject):
     """Owns the clock, the cursors and the three docks, and keeps them on the window's solution."""
 
-    def __init__(self, window) -> None:
-        super().__init__(window)
-        self.window = window
-        self.theme: Theme = window.theme
+    def __init__(self, parent, state: SimulationState, engine: Engine, seeds: SeedList, frames, theme: Theme) -> None:
+        super().__init__(parent)
+        #: The window as a host: its docks, menus, font and signals.
+        self.window = parent
+        self.state, self.engine, self.seeds, self.frames = state, engine, seeds, frames
+        self.theme: Theme = theme
         self.clock = PlaybackClock(self)
-        self.cursors = PlaybackCursors(window.time_plot, window.phase_plot, self.theme)
+        self.cursors = PlaybackCursors(*frames.plots, self.theme)
 
-        self.animation = AnimationView(self.theme, window.state)
+        self.animation = AnimationView(self.theme, state)
         self.animation.grabbed.connect(self._mass_grabbed)
         self.controls = PlaybackControls(self.clock)
-        animation_area = QWidget()
+        self.animation_area = animation_area = QWidget()
         animation_area.setObjectName("animation_area")
         layout = QHBoxLayout(animation_area)
         layout.setContentsMargins(2, 2, 2, 2)
@@ -94,27 +69,18 @@ class ClassroomDemo(QObject):
         layout.addWidget(self.animation, 1)
         layout.addWidget(self.controls)
 
-        self.animation_dock = _dock(window, "Animation", "animation_dock", animation_area)
-        self.energy_dock = _dock(window, "Energy", "energy_dock")
-        self.comparison_dock = _dock(window, "Schemes", "comparison_dock")
-        self._energy = window.build_on_show(self.energy_dock, self._build_energy)
-        self._comparison = window.build_on_show(self.comparison_dock, self._build_comparison)
-        window.setCorner(Qt.Corner.BottomLeftCorner, Qt.DockWidgetArea.LeftDockWidgetArea)
-        window.addDockWidget(Qt.DockWidgetArea.BottomDockWidgetArea, self.animation_dock)
-        window.tabifyDockWidget(self.animation_dock, self.energy_dock)
-        window.tabifyDockWidget(self.energy_dock, self.comparison_dock)
-        self.animation_dock.raise_()
+        window = parent
+        self.animation_dock = window.docks["animation"]
+        self.energy_dock = window.docks["energy"]
+        self.comparison_dock = window.docks["comparison"]
+        self._built: dict[str, QWidget] = {}  # the tabbed panels built so far, by name
         window.resizeDocks([self.animation_dock], [DOCK_HEIGHT], Qt.Orientation.Vertical)
 
         self._stale = {"animation": True}
         # Which docks are on screen, from visibilityChanged: isVisible() stays True for a dock
         # tabbed behind another.
         self.showing = {"animation": False, "energy": False, "comparison": False}
-        self._build_actions()
-        self._space_filter = _SpaceToShortcut(self)
-        self._watch_spin_boxes()
-        QTimer.singleShot(0, self._watch_spin_boxes)  # also those of features installed after this one
-        window.panel_built.connect(lambda _panel: self._watch_spin_boxes())  # and of panels built later
+        self._bind_actions()
         self._follow_window()
 
         window.redrawn.connect(self.refresh)
@@ -122,7 +88,7 @@ class ClassroomDemo(QObject):
         self.clock.timeChanged.connect(self.show_time)
         self._plots_cached = False  # whether the plots' items are cached as pixmaps (while playing)
         self.clock.playingChanged.connect(self._cache_plots)
-        for plot in (window.time_plot, window.phase_plot):
+        for plot in frames.plots:
             # A zoom or resize while playing changes each cached item's size in pixels: decide again, before
             # Qt paints, which items still fit a pixmap (one zoomed far in would get a null one).
             plot.getPlotItem().getViewBox().sigTransformChanged.connect(self._view_changed)
@@ -134,26 +100,30 @@ class ClassroomDemo(QObject):
     # -- the panels built on demand ---------------------------------------------
     @property
     def energy(self) -> EnergyPanel:
-        return self._energy.get()
+        return self.window.panel("energy")
 
     @property
     def comparison(self) -> ComparisonPanel:
-        return self._comparison.get()
+        return self.window.panel("comparison")
 
-    def _build_energy(self) -> EnergyPanel:
+    def build_energy(self) -> EnergyPanel:
+        """The Energy dock's panel (``PANELS``), in the window's theme and font."""
         from springlab.app.views.energy_panel import EnergyPanel
 
-        panel = EnergyPanel(self.theme, self.window.engine)
+        panel = EnergyPanel(self.theme, self.engine)
         panel.set_font_size(self.window.font().pointSizeF())
         panel.set_active(self.showing["energy"])
+        self._built["energy"] = panel
         return panel
 
-    def _build_comparison(self) -> ComparisonPanel:
+    def build_comparison(self) -> ComparisonPanel:
+        """The Schemes dock's panel (``PANELS``), on the window's case, working only while shown."""
         from springlab.app.views.comparison_panel import ComparisonPanel
 
-        panel = ComparisonPanel(self.window.engine, self.theme)
+        panel = ComparisonPanel(self.engine, self.theme)
         panel.set_font_size(self.window.font().pointSizeF())
         panel.set_active(self.showing["comparison"])
+        self._built["comparison"] = panel
         return panel
 
     def _build_tabs_when_idle(self) -> None:
@@ -162,33 +132,26 @@ class ClassroomDemo(QObject):
         Behind their tab they cost the first frame nothing, and raising the tab later is instant.
         """
         self.window.redrawn.disconnect(self._build_tabs_when_idle)
-        after_next_paint(self.window, lambda: (self._energy.get(), self._comparison.get()))
+        after_next_paint(self.window, lambda: (self.energy, self.comparison))
 
     def _built_panels(self) -> list:
-        return [lazy.get() for lazy in (self._energy, self._comparison) if lazy.is_built]
+        return list(self._built.values())
 
     # -- window hooks ---------------------------------------------------------
-    def _build_actions(self) -> None:
-        """Bind the declared Demo actions to the controls, and list the demo's docks in Demo and View."""
+    def _bind_actions(self) -> None:
+        """The declared Demo actions, and the Loop box bound to the same state flag as Demo ▸ Loop."""
         w = self.window
         self.menu = w.menus["demo"]
         self.play_action = w.action("play_pause")
         self.loop_action = w.action("loop")
         self.cursor_action = w.action("time_cursor")
-        bind(self.controls.loop, w.state, "panels.playback.loop")  # the same flag as Demo ▸ Loop
-        w.state.edited.connect(lambda fields: self._follow_playback() if "panels" in fields else None)
+        bind(self.controls.loop, self.state, "panels.playback.loop")
+        self.state.edited.connect(lambda fields: self._follow_playback() if "panels" in fields else None)
         self._follow_playback()
-        view = w.menus["view"]
-        view.insertSeparator(w.panels_separator)
-        for dock in (self.animation_dock, self.energy_dock, self.comparison_dock):
-            toggle = dock.toggleViewAction()
-            toggle.setObjectName(f"action_show_{dock.objectName()}")
-            self.menu.addAction(toggle)
-            view.insertAction(w.panels_separator, toggle)
 
     def _follow_playback(self) -> None:
         """The state's playback settings: the clock loops, the cursors show, as it says."""
-        settings = self.window.state.session.panels.playback
+        settings = self.state.session.panels.playback
         self.clock.loop = settings.loop
         if self.cursors.visible != settings.time_cursor:
             self.show_cursors(settings.time_cursor)
@@ -198,16 +161,10 @@ class ClassroomDemo(QObject):
         self.cursors.set_visible(on)
         self.show_time(self.clock.t)
 
-    def _watch_spin_boxes(self) -> None:
-        for box in self.window.findChildren(QAbstractSpinBox):
-            if not box.property("space_plays"):
-                box.installEventFilter(self._space_filter)
-                box.setProperty("space_plays", True)
-
     def _follow_window(self) -> None:
         """The window's theme, presentation zoom and closing, from its signals."""
         w = self.window
-        w.theme_changed.connect(lambda _theme: self.apply_theme(w.theme))
+        w.theme_changed.connect(self.apply_theme)
         w.zoomed.connect(lambda _zoom: self.apply_zoom())
         w.closing.connect(self.clock.pause)
         w.closing.connect(self._shut_down_panels)
@@ -248,12 +205,9 @@ class ClassroomDemo(QObject):
     # -- following the window -------------------------------------------------
     def refresh(self) -> None:
         """After a redraw: re-read the solution; the clock keeps its time."""
-        w = self.window
-        solution = w.solution
+        solution = self._solution()
         if solution is None:
             return
-        if w.theme is not self.theme:
-            self.apply_theme(w.theme)
         self.clock.set_end(float(solution.t[-1]))
         self.controls.show_time(self.clock.t)  # the label and slider read the new duration
         self._stale = {"animation": True}
@@ -268,45 +222,55 @@ class ClassroomDemo(QObject):
     def _cache_plots(self, playing: bool) -> None:
         if not playing and not self._plots_cached:
             return  # nothing cached since the last pause: new items are made uncached
-        cache_plot_items((self.window.time_plot, self.window.phase_plot), playing, self.cursors.items)
+        cache_plot_items(self.frames.plots, playing, self.cursors.items)
         self._plots_cached = playing
 
     def _update_panels(self) -> None:
-        w = self.window
         if self._stale["animation"] and self.showing["animation"]:
-            self.animation.set_system(w.state.oscillator, w.solution)
+            self.animation.set_system(self.state.oscillator, self._solution())
             self._stale["animation"] = False
 
     def _shown(self, which: str, shown: bool) -> None:
         """A dock came to the front (it catches up) or went behind another (its panel lets go of its runs)."""
         self.showing[which] = shown
         if which == "comparison":
-            if shown or self._comparison.is_built:
+            if shown or "comparison" in self._built:
                 self.comparison.set_active(shown)
             return
-        if which == "energy" and (shown or self._energy.is_built):
+        if which == "energy" and (shown or "energy" in self._built):
             self.energy.set_active(shown)
-        if shown and self.window.solution is not None:
+        if shown and self._solution() is not None:
             self._update_panels()
             self.show_time(self.clock.t)
 
+    def _solution(self):
+        frame = self.frames.frame
+        return frame.solution if frame is not None else None
+
     def show_time(self, t: float) -> None:
         """One frame: move the cursors, the block and the bars to sample round(t/dt)."""
-        w = self.window
-        solution = w.solution
-        if solution is None:
+        frame = self.frames.frame
+        if frame is None:
             return
-        dt = w.state.run.dt
-        self.cursors.show(t, solution, w.seed_runs, w.seeds.seeds, dt)
-        i = sample_index(t, dt, len(solution.t))
-        if not self._stale["animation"] and self.showing["animation"]:
-            t_i = float(solution.t[i])
-            self.animation.show_sample(t_i, float(solution.x[i]), float(driving_force(w.state.oscillator, t_i)))
-        if self.showing["energy"] and self._energy.is_built:
-            self.energy.show_index(i)
+        solution, state = frame.solution, self.state
+        dt = state.run.dt
+        with state.drawing():  # a frame only reads the state
+            self.cursors.show(t, solution, frame.seed_runs, self.seeds.seeds, dt)
+            i = sample_index(t, dt, len(solution.t))
+            if not self._stale["animation"] and self.showing["animation"]:
+                t_i = float(solution.t[i])
+                self.animation.show_sample(t_i, float(solution.x[i]), float(driving_force(state.oscillator, t_i)))
+            if self.showing["energy"] and "energy" in self._built:
+                self.energy.show_index(i)
 
 
 MENUS = (Menu("demo", "&Demo"),)
+
+PANELS = (
+    Panel("animation", "Animation", lambda demo: demo.animation_area, area="bottom", menu="demo", lazy=False),
+    Panel("energy", "Energy", lambda demo: demo.build_energy(), area="bottom", menu="demo"),
+    Panel("comparison", "Schemes", lambda demo: demo.build_comparison(), area="bottom", menu="demo"),
+)
 
 ACTIONS = (
     Action("play_pause", "&Play / pause", lambda demo: demo.clock.toggle(), "demo", "Space",
@@ -323,6 +287,6 @@ ACTIONS = (
 )
 
 
-def install(window) -> ClassroomDemo:
-    """The classroom demo of ``window``; the window keeps it as ``window.demo``."""
-    return ClassroomDemo(window)
+def install(parent, state: SimulationState, engine: Engine, seeds: SeedList, frames, theme: Theme) -> ClassroomDemo:
+    """The classroom demo; the window keeps it as ``window.demo``."""
+    return ClassroomDemo(parent, state, engine, seeds, frames, theme)
