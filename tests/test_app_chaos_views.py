@@ -11,7 +11,7 @@ from PySide6.QtCore import QPointF, QRect, Qt
 from PySide6.QtWidgets import QTabBar
 
 from springlab.app.drawing.theme import DARK, LIGHT
-from springlab.app.shell import main_window as main_window_module
+from springlab.app.shell import window_layout
 from springlab.app.shell import workspaces
 from springlab.app.shell.workspaces import by_key, main_view_is_largest
 from springlab.app.state.presets import find_preset
@@ -403,7 +403,7 @@ def test_the_docks_open_from_view_follow_the_theme_and_stop_on_close(qtbot, wind
 
 def test_the_chaos_workspace_keeps_the_poincare_section_in_front(qtbot, window, monkeypatch):
     area = QRect(0, 0, 1024, 768)  # the smallest screen the workspaces are made for (offscreen's is 800 × 600)
-    for module in (main_window_module, workspaces):
+    for module in (window_layout, workspaces):
         monkeypatch.setattr(module, "available_geometry", lambda _window: QRect(area))
     window.setGeometry(4, 30, 1016, 734)
     window.workspace_actions["chaos"].trigger()
