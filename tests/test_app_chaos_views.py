@@ -11,8 +11,7 @@ from PySide6.QtCore import QPointF, QRect, Qt
 from PySide6.QtWidgets import QTabBar
 
 from springlab.app.drawing.theme import DARK, LIGHT
-from springlab.app.shell import window_layout
-from springlab.app.shell import workspaces
+from springlab.app.shell import window_layout, workspaces
 from springlab.app.shell.workspaces import by_key, main_view_is_largest
 from springlab.app.state.presets import find_preset
 from springlab.app.state.simulation import SimulationState
