@@ -59,3 +59,26 @@ def settings_dir(tmp_path):
     QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(folder))
     yield folder
     QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(tmp_path / "after"))
+
+
+@pytest.fixture(autouse=True)
+def _delete_closed_main_windows():
+    """Delete the main windows a test closed (pytest-qt closes them; it does not delete them).
+
+    A closed window stays alive while its own signals hold callbacks that name it, and
+    hundreds of them slow every later window down. Runs after pytest-qt's teardown.
+    """
+    yield
+    import sys
+
+    module = sys.modules.get("springlab.app.shell.main_window")
+    if module is None:
+        return
+    from PySide6.QtCore import QCoreApplication, QEvent
+    from PySide6.QtWidgets import QApplication
+
+    closed = [w for w in QApplication.topLevelWidgets() if isinstance(w, module.MainWindow) and not w.isVisible()]
+    for window in closed:
+        window.deleteLater()
+    if closed:
+        QCoreApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)

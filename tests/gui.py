@@ -17,8 +17,8 @@ __all__ = ["assert_painted_inside", "engine_over", "settle", "show_every_dock", 
 configure_pyqtgraph()  # the app's own drawing options (antialiasing), as in the running app
 
 
-def settle(qtbot, win, timeout: int = 5000) -> None:
-    """Wait until the window has drawn every change asked of it."""
+def settle(qtbot, win, timeout: int = 30_000) -> None:
+    """Wait until the window has drawn every change asked of it (a loaded machine may take seconds)."""
     qtbot.waitUntil(lambda: not win.engine.busy, timeout=timeout)
 
 

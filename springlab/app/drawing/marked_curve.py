@@ -30,3 +30,4 @@ class MarkedCurve(pg.PlotDataItem):
         self.scatter.sigClicked.connect(self.scatterClicked)
         self.scatter.sigHovered.connect(self.sigPointsHovered)
         self.setData(*args, **kwargs)
+        self.curve.opts["antialias"] = self.opts["antialias"]  # also before any data reaches the curve

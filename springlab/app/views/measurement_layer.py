@@ -14,6 +14,7 @@ import pyqtgraph as pg
 from PySide6.QtCore import Qt
 
 from springlab.app.compute.measured_motion import MeasuredPoints
+from springlab.app.drawing.bounded_curve import BoundedCurve
 from springlab.app.drawing.scatter import Scatter
 from springlab.app.drawing.theme import Theme
 
@@ -31,7 +32,7 @@ class MeasurementLayer:
         self.time_points.setObjectName("measurement_time_points")
         self.phase_points = Scatter(size=POINT_SIZE, pen=None)
         self.phase_points.setObjectName("measurement_phase_points")
-        self.fit_curve = pg.PlotCurveItem()
+        self.fit_curve = BoundedCurve()
         self.fit_curve.setObjectName("measurement_fit_curve")
         for item in (self.time_points, self.phase_points, self.fit_curve):
             item.setZValue(5)  # under the model's curve, which a good fit threads through them
