@@ -112,12 +112,22 @@ def test_ctrl_c_raised_in_a_slot_quits_the_app_even_after_the_error_guard_took_o
     assert result.stderr.count("Unhandled error (the session continues): RuntimeError: boom in a slot") == 1
 
 
-def test_ctrl_c_in_a_slot_before_the_event_loop_runs_still_quits(qapp):
-    """A slot run by ``processEvents`` while the window is built: the exit waits for the loop to start."""
-    from PySide6.QtCore import QTimer
+def test_ctrl_c_in_a_slot_before_the_event_loop_runs_still_quits(tmp_path):
+    """A slot run by ``processEvents`` while the window is built: the exit waits for the loop to start.
 
-    from springlab.app.shell.error_guard import stop_application
-
-    stop_application(KeyboardInterrupt, KeyboardInterrupt(), None)
-    QTimer.singleShot(2000, lambda: qapp.exit(7))  # what exec returns if the interrupt was lost
-    assert qapp.exec() == 130
+    In a process of its own: ``QCoreApplication.exit`` leaves every later event loop of its process ended.
+    """
+    code = """
+        from PySide6.QtCore import QTimer
+        from PySide6.QtWidgets import QApplication
+        from springlab.app.shell.error_guard import stop_application
+        app = QApplication([])
+        stop_application(KeyboardInterrupt, KeyboardInterrupt(), None)
+        QTimer.singleShot(5000, lambda: app.exit(7))  # what exec returns if the interrupt was lost
+        print("exit", app.exec(), flush=True)
+    """
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("PYTEST_", "SPRINGLAB_"))}
+    env.update(QT_QPA_PLATFORM="offscreen", PYTHONPATH=str(REPOSITORY), HOME=str(tmp_path))
+    result = subprocess.run([sys.executable, "-c", textwrap.dedent(code)], cwd=tmp_path, env=env,
+                            capture_output=True, text=True, timeout=120, check=False)
+    assert result.stdout.split() == ["exit", "130"], result.stderr
