@@ -118,7 +118,7 @@ def _application():
     from springlab.app.drawing.icon import app_icon
 
     app.setWindowIcon(app_icon())
-    from springlab.app.compute.gui_thread_gc import collect_in_gui_thread
+    from springlab.process_policy.gui_thread_gc import collect_in_gui_thread
 
     collect_in_gui_thread()  # this process's policy: no worker thread ever destroys a Qt object caught in a cycle
     return app
@@ -130,7 +130,7 @@ def _run_app(session_path: str | None, preset) -> int:
     from springlab.app import MainWindow
 
     window = MainWindow(paint_first=True)  # shown before the first simulation; the curves follow at once
-    from springlab.app.compute.memory import release_when_idle
+    from springlab.process_policy.idle_memory import release_when_idle
 
     release_when_idle(window)  # this process's policy: freed heap goes back to the system between bursts
     sessions = window.sessions

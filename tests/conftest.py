@@ -19,7 +19,7 @@ def _gui_thread_collector(qapp):
     kernels' load, say) could destroy the closed plots of an earlier one, and
     deadlock with the GUI thread.
     """
-    from springlab.app.compute.gui_thread_gc import collect_in_gui_thread, release_gui_thread_collection
+    from springlab.process_policy.gui_thread_gc import collect_in_gui_thread, release_gui_thread_collection
 
     collect_in_gui_thread()
     yield
@@ -32,7 +32,7 @@ def _collection_between_tests(_gui_thread_collector):
 
     The collector is looked up each time: a test may release it and have a window install another.
     """
-    from springlab.app.compute.gui_thread_gc import collect_in_gui_thread
+    from springlab.process_policy.gui_thread_gc import collect_in_gui_thread
 
     yield
     collect_in_gui_thread().check()

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from springlab.app import MainWindow
-from springlab.app.compute.memory import IdleTrimmer, release_free_memory, release_when_idle
+from springlab.process_policy.idle_memory import IdleTrimmer, release_free_memory, release_when_idle
 
 
 def rss_mb() -> float:
@@ -30,7 +30,7 @@ def test_release_returns_freed_heap_to_the_system():
 def test_the_window_releases_memory_only_after_a_quiet_spell_and_off_the_gui_thread(qtbot, monkeypatch):
     import threading
 
-    from springlab.app.compute import memory
+    from springlab.process_policy import idle_memory as memory
 
     threads: list[str] = []
     real = memory.release_free_memory
@@ -59,7 +59,7 @@ def test_the_window_releases_memory_only_after_a_quiet_spell_and_off_the_gui_thr
 def test_an_idle_release_empties_qts_pixmap_cache_except_while_playback_uses_it(qtbot):
     from PySide6.QtGui import QPixmap, QPixmapCache
 
-    from springlab.app.compute.memory import PIXMAP_CACHE_DEFAULT_KB
+    from springlab.process_policy.idle_memory import PIXMAP_CACHE_DEFAULT_KB
 
     trimmer = IdleTrimmer(idle_ms=10)
     pixmap = QPixmap(64, 64)

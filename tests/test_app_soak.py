@@ -68,12 +68,12 @@ from PySide6.QtWidgets import (
 )
 
 from springlab.app import MainWindow
-from springlab.app.compute.memory import IDLE_MS, IdleTrimmer, release_when_idle
 from springlab.app.state.presets import PRESETS
 from springlab.app.state.seeds import MAX_SEEDS
 from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
 from springlab.model import MAX_SAMPLES, simulate
 from springlab.pg_setup import configure_pyqtgraph
+from springlab.process_policy.idle_memory import IDLE_MS, IdleTrimmer, release_when_idle
 
 configure_pyqtgraph()
 

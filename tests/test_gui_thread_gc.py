@@ -8,7 +8,7 @@ import weakref
 
 from PySide6.QtCore import QCoreApplication, QObject
 
-from springlab.app.compute.gui_thread_gc import (
+from springlab.process_policy.gui_thread_gc import (
     GuiThreadCollector,
     collect_in_gui_thread,
     release_gui_thread_collection,

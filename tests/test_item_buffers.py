@@ -85,7 +85,7 @@ def test_small_buffers_and_items_that_use_theirs_are_left_alone(plot, qtbot):
 
 def test_the_command_line_s_idle_release_shrinks_them(qtbot, window):
     """The springlab command's idle release (memory.release_when_idle) shrinks what the window's plots hold."""
-    from springlab.app.compute.memory import release_when_idle
+    from springlab.process_policy.idle_memory import release_when_idle
 
     trimmer = release_when_idle(window)
     scatter = window.phase_plot.start_marker

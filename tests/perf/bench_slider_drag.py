@@ -13,7 +13,7 @@ timer's largest gap) and the time spent in cyclic collections
 
 * ``cpython``: CPython's own automatic collection, nothing set.
 * ``gui-timer``: automatic collection off, CPython's generational rule run
-  from a 250-ms GUI-thread timer (``compute.gui_thread_gc``).
+  from a 250-ms GUI-thread timer (``process_policy.gui_thread_gc``).
 
 Prints the median over the runs of each figure, the policies side by side.
 Not collected by pytest (the name does not start with ``test_``).
@@ -56,7 +56,7 @@ def _child(policy: str, steps: int) -> dict:
     app.processEvents()
     wait_for_kernels(300)
     if policy == "gui-timer":
-        from springlab.app.compute.gui_thread_gc import collect_in_gui_thread
+        from springlab.process_policy.gui_thread_gc import collect_in_gui_thread
 
         collect_in_gui_thread()
     for dock in window.docks.values():  # every panel built and computed once, as in a lesson

@@ -10,7 +10,7 @@ with ``addPoints``, peaks under that trim's thresholds, atlases and curves'
 segments stay at their high-water mark. ``release_item_buffers`` drops what
 an item holds beyond twice what it draws now; its next paint allocates only
 what it needs. The ``springlab`` command's idle release calls it
-(``compute.memory``).
+(``process_policy.idle_memory``).
 
 These are pyqtgraph internals (``PrimitiveArray``, ``_pixmapFragments``,
 ``_lineSegments`` and ``_lineSegmentsRendered``, ``_maybeRebuildAtlas``):

@@ -1,0 +1,7 @@
+"""Process-wide policies of the ``springlab`` command: only its entry point installs them.
+
+Collecting cycles in the GUI thread (``gui_thread_gc``) and handing freed heap
+back to the system when idle (``idle_memory``) change the whole process, so a
+window built in a notebook or another program never installs them; the
+command line (``springlab.cli``) and the test session do.
+"""
