@@ -67,19 +67,24 @@ def main(argv: list[str] | None = None) -> int:
     arguments = sys.argv[1:] if argv is None else argv
     previous_hook = sys.excepthook
     sys.excepthook = _guard_once_qt_runs
+    from springlab import interrupt
+
+    interrupt.install_for_commands()
     try:
         if "numba" not in sys.modules and not use_writable_numba_cache():
             return 2
         if arguments[:1] == ["--prepare"]:
             from springlab.prepare import main as prepare_main
 
-            return prepare_main(arguments[1:])
-        from springlab.cli import main as cli_main
+            status = prepare_main(arguments[1:])
+        else:
+            from springlab.cli import main as cli_main
 
-        status = cli_main(arguments, display_available=_display_available)
+            status = cli_main(arguments, display_available=_display_available)
         sys.stdout.flush()  # here, where a closed pipe is caught below, not at exit
-        if "springlab.interrupt" in sys.modules:  # Ctrl-C stopped the command: no slow teardown
-            sys.modules["springlab.interrupt"].exit_now_if_interrupted(status)
+        if interrupt.interrupted() and status == 0:  # a signal arrived as the command finished
+            raise KeyboardInterrupt
+        interrupt.exit_now_if_interrupted(status)  # Ctrl-C stopped the command: no slow teardown
         return status
     except KeyboardInterrupt:  # Ctrl-C before the application's own handler was installed
         print("springlab: interrupted", file=sys.stderr)

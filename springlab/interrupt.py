@@ -20,8 +20,8 @@ import threading
 import time
 from collections.abc import Callable, Iterator
 
-__all__ = ["GRACE_S", "Interrupts", "install", "temporary", "hold_temporary", "release_temporary", "interrupted",
-           "stop_if_interrupted", "exit_now_if_interrupted"]
+__all__ = ["GRACE_S", "Interrupts", "install", "install_for_commands", "temporary", "hold_temporary",
+           "release_temporary", "interrupted", "stop_if_interrupted", "exit_now_if_interrupted"]
 
 #: How long the program has to end by itself after a signal before the watcher ends it [s].
 GRACE_S = 0.4
@@ -162,6 +162,47 @@ def install(on_interrupt: Callable[[int], None]) -> Interrupts:
         _active.uninstall()
     _active = Interrupts(on_interrupt)
     return _active
+
+
+def _raise_interrupt(number: int, _frame) -> None:
+    """The handler of a program without an event loop: remember the signal, then stop what runs."""
+    global _received
+    _received = _received or number
+    raise KeyboardInterrupt
+
+
+def _keep_interrupts_raised_in_callbacks(unraisable) -> None:
+    """``sys.unraisablehook``: an interrupt raised inside a C callback is signalled again, not lost.
+
+    ctypes cannot pass an exception out of a callback (llvmlite calls Python back
+    while numba loads compiled code), so it reports it here and carries on; signalling
+    again lets the handler run at the next line of Python outside the callback.
+    """
+    if isinstance(unraisable.exc_value, KeyboardInterrupt) and _received:
+        if hasattr(signal, "setitimer"):  # a timer's signal, so that the handler runs after this hook, not in it
+            signal.setitimer(signal.ITIMER_REAL, 0.001)
+        return
+    _previous_unraisablehook(unraisable)
+
+
+_previous_unraisablehook = None
+
+
+def install_for_commands() -> None:
+    """Ctrl-C raises ``KeyboardInterrupt`` in a command without an event loop, even inside a callback.
+
+    The entry point's policy for commands (``--prepare``, ``fit``, an export
+    before its ``QApplication``); ``install`` replaces it while an event loop runs.
+    """
+    import sys
+
+    global _previous_unraisablehook
+    signal.signal(signal.SIGINT, _raise_interrupt)
+    if hasattr(signal, "SIGALRM"):
+        signal.signal(signal.SIGALRM, _raise_interrupt)
+    if sys.unraisablehook is not _keep_interrupts_raised_in_callbacks:
+        _previous_unraisablehook = sys.unraisablehook
+        sys.unraisablehook = _keep_interrupts_raised_in_callbacks
 
 
 def exit_now_if_interrupted(status: int) -> None:

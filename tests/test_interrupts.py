@@ -131,3 +131,33 @@ def test_ctrl_c_in_a_slot_before_the_event_loop_runs_still_quits(tmp_path):
     result = subprocess.run([sys.executable, "-c", textwrap.dedent(code)], cwd=tmp_path, env=env,
                             capture_output=True, text=True, timeout=120, check=False)
     assert result.stdout.split() == ["exit", "130"], result.stderr
+
+
+def test_ctrl_c_that_lands_in_a_c_callback_still_stops_a_command():
+    """numba's loader calls Python back from C (ctypes), where an exception cannot pass: the interrupt comes back."""
+    script = textwrap.dedent("""
+        import ctypes, os, signal, sys, time
+        from springlab import interrupt
+
+        interrupt.install_for_commands()
+        seen_in_callback = []
+
+        @ctypes.CFUNCTYPE(None)
+        def callback():
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(1000):  # the handler runs here, inside the callback, and its exception is lost
+                pass
+            seen_in_callback.append(True)
+
+        try:
+            callback()
+            time.sleep(2.0)  # numba goes on loading; the interrupt must reach it within a second
+        except KeyboardInterrupt:
+            print("stopped" if not seen_in_callback else "stopped after the callback")
+            sys.exit(0)
+        print("carried on")
+    """)
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60,
+                          cwd=REPOSITORY)
+    assert done.stdout.strip() == "stopped", done.stdout + done.stderr
+    assert "Traceback" not in done.stderr and "Exception ignored" not in done.stderr, done.stderr
