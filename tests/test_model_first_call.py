@@ -132,3 +132,21 @@ def test_a_law_let_go_by_the_cache_is_compiled_again_when_used():
     assert native.compiled_count() == compiled + 1
     np.testing.assert_array_equal(first.x, again.x)
     np.testing.assert_array_equal(first.v, again.v)
+
+
+def test_every_use_of_a_formula_law_runs_the_one_evaluate_specialisation():
+    """The field on a grid, one point, equilibria, energy and the forces with scalars or broadcast arrays all
+    call ``kernels.evaluate`` with the argument types ``springlab --prepare`` compiles it for: none compiles
+    another specialisation (a read-only view would, on the GUI thread, on the first Ueda preset)."""
+    from springlab.model import find_equilibria, kernels
+
+    osc = Oscillator(spring="k*x**3", forcing="A*cos(omega*t)", damping="b*v + 0.01*x", A=7.5, omega=1.0)
+    osc.rhs(np.array([[0.5, 1.0], [0.0, 0.2]]), 0.5)  # what the first-curves stage of --prepare runs
+    osc.rhs(np.zeros((2, 4, 5)), 0.3)
+    osc.rhs(np.array([0.5, 0.1]), 0.0)
+    find_equilibria(osc, (-3.0, 3.0))
+    osc.potential_energy(np.linspace(0.0, 1.0, 5))
+    osc.damping_force(np.ones(3), 1.0)
+    osc.driving_force(np.ones(4))
+    osc.spring_force(np.broadcast_to(np.arange(3.0), (2, 3)))
+    assert len(kernels.evaluate.signatures) == 1, kernels.evaluate.signatures

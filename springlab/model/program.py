@@ -84,6 +84,7 @@ class LawProgram:
     def values(self, law: str, x: np.ndarray, v: np.ndarray, t: np.ndarray) -> np.ndarray:
         """Formula law ``law`` ("spring", "damping" or "forcing") at each point of 1-D float arrays of one
         length, by its native code (the code the kernels step with); the lesson's laws need no program."""
+        x, v, t = _writable(x), _writable(v), _writable(t)
         out = np.empty(len(x))
         native = self.native
         if law == "forcing":
@@ -93,6 +94,12 @@ class LawProgram:
             address = native.spring if law == "spring" else native.damping
             kernels.evaluate(address, self.registers, x, v, np.zeros_like(x), out)
         return out
+
+
+def _writable(column: np.ndarray) -> np.ndarray:
+    """``column``, copied if read-only (a broadcast view): ``kernels.evaluate`` then always gets the argument types
+    ``springlab --prepare`` compiled it for, and never compiles another specialisation on first use."""
+    return column if column.flags.writeable else column.copy()
 
 
 def _gone() -> None:
