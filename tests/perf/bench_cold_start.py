@@ -1,6 +1,6 @@
 """The first start on an empty compiled-code cache, end to end, and the GUI thread's stalls meanwhile.
 
-Run: python tests/perf/bench_cold_start.py [--runs 3] [--prepare-only | --start-only]
+Run: python tests/perf/bench_cold_start.py [--runs 3] [--prepare-only | --start-only | --after-prepare]
 
 Each run is a fresh process of the app (``MainWindow(paint_first=True)``, as
 ``springlab`` starts it, offscreen) with its own empty ``NUMBA_CACHE_DIR``,
@@ -14,15 +14,21 @@ wall from the first line of the process:
   workspace (its sweep) and a typed formula law committed with Enter, each
   given up to 60 s to finish; then the wait for every kernel.
 
-A 10-ms timer on the GUI thread records every gap between its ticks: a
-gap over 200 ms is a stall, printed with the CPU time this process used in
-it (near zero: the machine ran others, not this process; large: this
-process held the GUI thread or the GIL). Every progress bar's values are
-sampled at each tick, to see that each one moves. Also times
-``springlab --prepare`` alone on an empty cache (the install's step), and
-each run starts again on the cache its first start filled, as a start after
-the install's ``--prepare`` does. Medians over the runs, CPU beside wall. Targets: window with the note
-within 1.5 s, curves within 3 s, no stall over 200 ms. Not collected by pytest.
+A 10-ms timer on the GUI thread records, from the window's ``show()`` on
+(its construction before that is in "window painted"), every gap between
+its ticks: a gap over 200 ms is a stall, printed with the CPU time this
+process used in it and the part of it the GUI thread used (process CPU
+beside little GUI-thread CPU: another thread held the GIL or the machine ran
+others; GUI-thread CPU near the gap: our own work on the GUI thread). The
+longest GUI-thread CPU in one gap of each phase is printed beside the 200 ms
+target. Every progress bar's values are sampled at each tick, to see that
+each one moves. Also times ``springlab --prepare`` alone on an empty cache
+(the install's step) and starts once on the cache it filled, as after the
+README's install; each run also starts again on the cache its first start
+filled. ``--after-prepare``: one ``--prepare`` and ``--runs`` starts on its
+cache, the quick check of the stalls of a start after the install. Medians
+over the runs, CPU beside wall. Targets: window with the note within 1.5 s,
+curves within 3 s, no stall over 200 ms. Not collected by pytest.
 """
 
 from __future__ import annotations
@@ -56,14 +62,14 @@ marks = {}
 phase = ["start"]
 stalls = []
 bars = {}
-last = [time.perf_counter(), time.process_time()]
+last = [time.perf_counter(), time.process_time(), time.thread_time()]
 
 def tick():
-    now, cpu = time.perf_counter(), time.process_time()
+    now, cpu, gui = time.perf_counter(), time.process_time(), time.thread_time()
     gap = now - last[0]
-    if gap > 0.2:
-        stalls.append((phase[0], round(gap, 3), round(cpu - last[1], 3)))
-    last[0], last[1] = now, cpu
+    if gap > 0.1:
+        stalls.append((phase[0], round(gap, 3), round(cpu - last[1], 3), round(gui - last[2], 3)))
+    last[0], last[1], last[2] = now, cpu, gui
     for bar in window.findChildren(QProgressBar):
         if bar.isVisible():
             bars.setdefault(bar.objectName() or "progress", set()).add(bar.value())
@@ -86,6 +92,7 @@ timer = QTimer()
 timer.setInterval(10)
 timer.timeout.connect(tick)
 timer.start()
+last[0], last[1], last[2] = time.perf_counter(), time.process_time(), time.thread_time()
 window.show()
 
 def run_until(done, limit):
@@ -156,19 +163,25 @@ def _run(command: list[str], env: dict) -> tuple[str, float, float]:
 
 
 def cold_then_warm() -> tuple[tuple[dict, float], tuple[dict, float]]:
-    """A start on an empty cache, then one on the cache it filled (as after the install's ``--prepare``)."""
+    """A start on an empty cache, then one on the cache it filled."""
     with tempfile.TemporaryDirectory(prefix="springlab-cold-") as folder:
         starts = []
         for _ in range(2):
-            line, _wall, cpu = _run([sys.executable, "-c", CHILD], _child_env(Path(folder) / "numba"))
-            starts.append((json.loads(line), cpu))
+            starts.append(_start(Path(folder) / "numba"))
     return starts[0], starts[1]
 
 
-def prepare_alone() -> tuple[float, float]:
+def _start(cache: Path) -> tuple[dict, float]:
+    line, _wall, cpu = _run([sys.executable, "-c", CHILD], _child_env(cache))
+    return json.loads(line), cpu
+
+
+def prepare_then_start(starts: int = 1) -> tuple[float, float, list[tuple[dict, float]]]:
+    """``springlab --prepare`` on an empty cache (wall, CPU), then ``starts`` app starts on the cache it filled."""
     with tempfile.TemporaryDirectory(prefix="springlab-prepare-") as folder:
-        _line, wall, cpu = _run([sys.executable, "-m", "springlab", "--prepare"], _child_env(Path(folder) / "numba"))
-    return wall, cpu
+        cache = Path(folder) / "numba"
+        _line, wall, cpu = _run([sys.executable, "-m", "springlab", "--prepare"], _child_env(cache))
+        return wall, cpu, [_start(cache) for _ in range(starts)]
 
 
 def main() -> None:
@@ -176,18 +189,31 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--prepare-only", action="store_true")
     parser.add_argument("--start-only", action="store_true")
+    parser.add_argument("--after-prepare", action="store_true",
+                        help="one --prepare, then --runs starts on its cache (the stalls after the install)")
     args = parser.parse_args()
+    if args.after_prepare:
+        wall, cpu, starts = prepare_then_start(args.runs)
+        print(f"springlab --prepare on an empty cache: {wall:.1f} s wall, {cpu:.1f} s CPU")
+        report("the cache springlab --prepare filled (as after the README's install)", starts)
+        return
+    prepared = []
     if not args.start_only:
-        prepares = [prepare_alone() for _ in range(args.runs)]
-        wall, cpu = statistics.median(w for w, _ in prepares), statistics.median(c for _, c in prepares)
+        prepares = [prepare_then_start(0 if args.prepare_only else 1) for _ in range(args.runs)]
+        wall, cpu = statistics.median(w for w, _, _ in prepares), statistics.median(c for _, c, _ in prepares)
         print(f"springlab --prepare on an empty cache, median of {args.runs}: {wall:.1f} s wall, {cpu:.1f} s CPU")
+        prepared = [start for _, _, starts in prepares for start in starts]
     if args.prepare_only:
         return
     pairs = [cold_then_warm() for _ in range(args.runs)]
     for title, runs in (("an empty cache", [cold for cold, _ in pairs]),
-                        ("the cache the first start filled (as after the install's --prepare)",
-                         [warm for _, warm in pairs])):
-        report(title, runs)
+                        ("the cache the first start filled", [warm for _, warm in pairs]),
+                        ("the cache springlab --prepare filled (as after the README's install)", prepared)):
+        if runs:
+            report(title, runs)
+
+
+PHASES = ("to first curves", "Ueda preset", "Chaos workspace", "Duffing sweep", "typed law", "rest of the kernels")
 
 
 def report(title: str, runs: list[tuple[dict, float]]) -> None:
@@ -199,17 +225,23 @@ def report(title: str, runs: list[tuple[dict, float]]) -> None:
           f"{sum(run['marks']['note_on_first_paint'] for run, _ in runs)} of {len(runs)} runs   target ≤ 1.5 s")
     print(f"  first curves           {median('curves'):6.2f} s ({median('curves_cpu'):.2f} s CPU in the app)"
           f"   target ≤ 3 s")
-    for name in ("Ueda preset", "Chaos workspace", "Duffing sweep", "typed law", "rest of the kernels"):
+    for name in PHASES[1:]:
         print(f"  {name:<22} {median(name):6.2f} s to finish")
     print(f"  everything             {median('all'):6.2f} s, {statistics.median(cpu for _, cpu in runs):.1f} s CPU "
           f"(the app and its --prepare child)")
+    print("  longest GUI-thread CPU in one gap, median over the runs (target < 0.20 s):")
+    for name in PHASES:
+        longest = [max((gap[3] for gap in run["stalls"] if gap[0] == name), default=0.0) for run, _ in runs]
+        print(f"      {name:<22} {statistics.median(longest):.3f} s (runs: {', '.join(f'{v:.3f}' for v in longest)})")
     for number, (run, _) in enumerate(runs, start=1):
-        own = [stall for stall in run["stalls"] if stall[2] >= 0.1]
-        print(f"  run {number}: {len(run['stalls'])} gaps over 200 ms, {len(own)} with ≥ 0.1 s of this process's "
-              f"CPU in them; longest {max((s[1] for s in run['stalls']), default=0.0):.2f} s"
+        stalls = [gap for gap in run["stalls"] if gap[1] > 0.2]
+        own = [stall for stall in stalls if stall[3] >= 0.1]
+        print(f"  run {number}: {len(stalls)} gaps over 200 ms, {len(own)} with ≥ 0.1 s of GUI-thread CPU in them; "
+              f"longest {max((s[1] for s in stalls), default=0.0):.2f} s"
               + (f"; error: {run['error']}" if run["error"] else ""))
-        for stall in sorted(run["stalls"], key=lambda s: -s[1])[:5]:
-            print(f"      {stall[1]:.2f} s during {stall[0]} ({stall[2]:.2f} s CPU)")
+        for stall in sorted(stalls, key=lambda s: -s[1])[:5]:
+            print(f"      {stall[1]:.2f} s during {stall[0]} ({stall[2]:.2f} s CPU, "
+                  f"{stall[3]:.2f} s of it the GUI thread's)")
         print("      progress bars seen: " + ", ".join(f"{name} {len(values)} values" for name, values
                                                        in run["bars"].items()))
 
