@@ -28,6 +28,7 @@ from springlab.app.shell.bottom_dock import add_bottom_dock
 from springlab.app.shell.declared import Action, Menu, Panel
 from springlab.app.shell.features import install_features
 from springlab.app.shell.lazy_panel import LazyPanel
+from springlab.app.shell.panels_ahead import PanelsAhead
 from springlab.app.shell.shortcut_keys import ShortcutKeys
 from springlab.app.shell.side_dock import add_side_dock
 from springlab.app.shell.window_frames import WindowFrames
@@ -80,6 +81,8 @@ class MainWindow(QMainWindow):
         #: Docks of the declared panels, by name.
         self.docks: dict[str, QDockWidget] = {}
         self._lazy_panels: dict[str, LazyPanel] = {}
+        #: Builds panels of docks not shown yet ahead of need, one per event-loop turn.
+        self.panels_ahead = PanelsAhead(self, self._lazy_panels)
         self.setWindowTitle("SpringLab")
         self.setObjectName("main_window")
         self.state = state if state is not None else SimulationState()
@@ -111,6 +114,8 @@ class MainWindow(QMainWindow):
             self.apply_workspace(workspace)
         if paint_first:
             self.frames.draw_after_first_paint()
+            # Once the first curves are on screen, the hidden panels are built ahead of need, one per turn.
+            self.first_drawn.connect(lambda: self.panels_ahead.build())
         else:
             self.redraw()
             self.engine.release()

@@ -129,10 +129,11 @@ class ClassroomDemo(QObject):
     def _build_tabs_when_idle(self) -> None:
         """Once, after the first redraw: build the tabbed panels when that redraw has been painted.
 
-        Behind their tab they cost the first frame nothing, and raising the tab later is instant.
+        Behind their tab they cost the first frame nothing, and raising the tab later is instant. Each is built
+        on a turn of its own (the window's ``panels_ahead``), so that events are handled between two builds.
         """
         self.window.redrawn.disconnect(self._build_tabs_when_idle)
-        after_next_paint(self.window, lambda: (self.energy, self.comparison))
+        after_next_paint(self.window, lambda: self.window.panels_ahead.build(("energy", "comparison")))
 
     def _built_panels(self) -> list:
         return list(self._built.values())
