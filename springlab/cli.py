@@ -145,6 +145,9 @@ def _run_app(session_path: str | None, preset) -> int:
         return app.exec()
     finally:
         watch.uninstall()
+        from springlab.app.shell.features.first_start import stop_loading
+
+        stop_loading()  # the process never exits inside the loading of compiled code
 
 
 def _quit_on_signal(app, number: int) -> None:

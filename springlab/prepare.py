@@ -8,7 +8,8 @@ window, sweep or typed law ever waits for a compile. The install runs it;
 the app runs it in a child process on a start that finds the cache empty
 (:mod:`springlab.app.shell.features.first_start`). It prints one line per
 group, the first of which (``FIRST_CURVES``) is all a window's first
-curves need.
+curves need (the main run and its drawing; the field and the seeds follow
+with the second).
 """
 
 from __future__ import annotations
@@ -19,10 +20,14 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 
-__all__ = ["STAGES", "FIRST_CURVES", "prepare", "main"]
+__all__ = ["STAGES", "FIRST_CURVES", "FIELD_AND_SEEDS", "FORMULA_LAWS", "prepare", "main"]
 
-#: The line printed once the kernels of the lesson's laws and of drawing curves are cached.
+#: The line printed once the kernels of the lesson's main run and of drawing curves are cached.
 FIRST_CURVES = "first curves"
+#: The line printed once the kernels of the field and of the seeds' runs are cached too.
+FIELD_AND_SEEDS = "field and seeds"
+#: The line printed once every kind of formula law runs and draws without compiling.
+FORMULA_LAWS = "formula laws"
 
 #: A formula law of each kind the kernels are compiled for (the lesson's laws are the fourth).
 _KINDS = ({"spring": "k*x + eps*x**3", "constants": {"eps": 0.2}},
@@ -31,20 +36,28 @@ _KINDS = ({"spring": "k*x + eps*x**3", "constants": {"eps": 0.2}},
 
 
 def _first_curves() -> None:
-    """What a window's first draw runs: the lesson's laws, seeds in a box, the field and curve thinning; and
-    the evaluation of a formula law at many points, which the readout does on the GUI thread."""
+    """What a window's first curves need: the main run of the lesson's laws and curve thinning; and the
+    evaluation of a formula law at many points, which the readout does on the GUI thread."""
+    import numpy as np
+
+    from springlab.app.drawing.polyline import column_extrema_indices, thin_indices
+    from springlab.model import Oscillator, simulate
+
+    Oscillator(**_KINDS[2]).rhs(np.array([[0.5, 1.0], [0.0, 0.2]]), 0.5)
+    solution = simulate(Oscillator(b=0.1, A=0.5, omega=1.2), 1.0, 0.0, 1.0, 0.01)
+    thin_indices(solution.t, solution.x, (0.01, 0.01))
+    column_extrema_indices(solution.t, solution.x, 0.01)
+
+
+def _field_and_seeds() -> None:
+    """The rest of a window's first draw, for the lesson's laws: the field, and seeds in a box (the batch loop,
+    which also runs very long runs and the saddles' manifolds)."""
     import numpy as np
 
     from springlab.app.drawing.field_segments import field_segments
-    from springlab.app.drawing.polyline import column_extrema_indices, thin_indices
-    from springlab.model import Oscillator, simulate, simulate_many
+    from springlab.model import Oscillator, simulate_many
 
-    osc = Oscillator(b=0.1, A=0.5, omega=1.2)
-    Oscillator(**_KINDS[2]).rhs(np.array([[0.5, 1.0], [0.0, 0.2]]), 0.5)
-    solution = simulate(osc, 1.0, 0.0, 1.0, 0.01)
-    simulate_many(osc, [1.0, 0.5], [0.0, 0.5], 1.0, 0.01, box=(-5.0, 5.0, -5.0, 5.0))
-    thin_indices(solution.t, solution.x, (0.01, 0.01))
-    column_extrema_indices(solution.t, solution.x, 0.01)
+    simulate_many(Oscillator(b=0.1, A=0.5, omega=1.2), [1.0, 0.5], [0.0, 0.5], 1.0, 0.01, box=(-5.0, 5.0, -5.0, 5.0))
     grid = np.ones((2, 2))
     for scaled in (False, True):
         field_segments(np.ones(2), np.ones(2), grid, grid, (0.1, 0.1), 10.0, scaled)
@@ -82,9 +95,11 @@ def _analysis() -> None:
         lyapunov_exponent(osc, 1.0, 0.0, periods=10, transient=1, steps_per_period=16)
 
 
-#: The groups in the order they run: the first is what a window's first curves need.
+#: The groups in the order they run: the first is what a window's first curves need, the second the rest of its
+#: first draw.
 STAGES: tuple[tuple[str, Callable[[], None]], ...] = (
-    (FIRST_CURVES, _first_curves), ("formula laws", _laws), ("sweeps and chaos", _analysis))
+    (FIRST_CURVES, _first_curves), (FIELD_AND_SEEDS, _field_and_seeds), (FORMULA_LAWS, _laws),
+    ("sweeps and chaos", _analysis))
 
 
 def prepare(report: Callable[[str], None] = print) -> float:

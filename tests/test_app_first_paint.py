@@ -83,7 +83,7 @@ FIRST_PAINT = textwrap.dedent("""
     app = QApplication([])
     from springlab.app import MainWindow
     from springlab.app.shell.features import first_start
-    from springlab.model import kernels
+    from springlab.model import trajectory_kernel
     window = MainWindow(paint_first=True)
     threads = [t.name for t in threading.enumerate()]
     at_first_draw = []
@@ -94,7 +94,9 @@ FIRST_PAINT = textwrap.dedent("""
         app.processEvents()
         time.sleep(0.005)
     print(json.dumps({"loader": "springlab-kernels" in threads, "ready_at_first_draw": at_first_draw,
-                      "compiled": bool(kernels.integrate.signatures), "drawn": window.solution is not None}))
+                      "compiled": bool(trajectory_kernel.integrate_one.signatures),
+                      "drawn": window.solution is not None}))
+    first_start.stop_loading()  # as the command does before it exits: never inside the loading of a kernel
 """)
 
 

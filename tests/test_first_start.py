@@ -128,9 +128,46 @@ def test_each_product_waits_for_the_stage_that_caches_its_kernels():
 
     from springlab.app.shell.features.first_start import stage_of
     from springlab.model import Oscillator
+    from springlab.model.work import SLICE_STEPS
+    from springlab.prepare import FIELD_AND_SEEDS, FIRST_CURVES, FORMULA_LAWS, STAGES
 
-    lesson = SimpleNamespace(oscillator=Oscillator(b=0.1, A=0.5, omega=1.2))
-    duffing = SimpleNamespace(oscillator=Oscillator(spring="k*x + x**3"))
-    assert stage_of("frame", lesson) == 0 and stage_of("field", lesson) == 0
-    assert stage_of("frame", duffing) == 1 and stage_of("equilibria", duffing) == 1
-    assert stage_of("resonance", lesson) == stage_of("basins", duffing) == 2
+    run, long_run = SimpleNamespace(steps=5000), SimpleNamespace(steps=SLICE_STEPS + 1)
+    lesson = SimpleNamespace(oscillator=Oscillator(b=0.1, A=0.5, omega=1.2), seeds=(), run=run)
+    seeded = SimpleNamespace(oscillator=lesson.oscillator, seeds=("a seed",), run=run)
+    long = SimpleNamespace(oscillator=lesson.oscillator, seeds=(), run=long_run)
+    duffing = SimpleNamespace(oscillator=Oscillator(spring="k*x + x**3"), seeds=(), run=run)
+    assert [name for name, _stage in STAGES] == [FIRST_CURVES, FIELD_AND_SEEDS, FORMULA_LAWS, "sweeps and chaos"]
+    assert stage_of("frame", lesson) == 0  # the first curves: the main run only
+    assert stage_of("field", lesson) == stage_of("equilibria", lesson) == 1
+    assert stage_of("frame", seeded) == stage_of("frame", long) == 1  # the batch loop
+    assert stage_of("frame", duffing) == stage_of("equilibria", duffing) == 2
+    assert stage_of("resonance", lesson) == stage_of("basins", duffing) == 3
+
+
+def test_stop_waits_for_the_stage_being_loaded_then_loads_and_signals_nothing_more(monkeypatch, qtbot):
+    """What the command does before it exits: a process never exits inside the loading of a kernel."""
+    import threading
+    import time
+
+    from springlab import prepare
+    from springlab.app.shell.features import first_start
+
+    started, loaded = threading.Event(), []
+
+    def slow() -> None:
+        started.set()
+        time.sleep(0.3)
+        loaded.append("first")
+
+    monkeypatch.setattr(prepare, "STAGES", (("first", slow), ("second", lambda: loaded.append("second"))))
+    monkeypatch.setattr(first_start, "kernels_will_compile", lambda: False)
+    kernels = first_start.KernelLoader()
+    signals = []
+    kernels.finished.connect(lambda: signals.append("finished"))
+    assert started.wait(10)
+    kernels.stop()
+    assert loaded == ["first"]  # the stage being loaded ended before stop returned
+    kernels._thread.join(10)
+    assert loaded == ["first"] and kernels.is_finished and kernels.stage_ready(1)  # a waiting worker goes on
+    qtbot.wait(50)
+    assert signals == []

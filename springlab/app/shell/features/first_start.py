@@ -12,10 +12,12 @@ loads nothing on the GUI thread. With the cache empty it first runs
 ``springlab --prepare`` in a child process, whose compiling never holds this
 process's interpreter, and a note over the plots says what is being
 prepared; each stage the child reports is loaded here as soon as it is
-cached. Until then nothing that needs a kernel of a later stage runs on the
-GUI thread or compiles in this process: the engine's workers wait for the
-stage (``stage_of``), their progress bars moving as they wait. The window
-draws its first curves through ``when_ready``.
+cached. Until every stage is loaded (on a filled cache as well) nothing
+that needs a kernel of a later stage runs on the GUI thread or compiles in
+this process: the engine's workers wait for the stage (``stage_of``), their
+progress bars moving as they wait. The window draws its first curves
+through ``when_ready``, once the first stage is loaded (the main run and its
+drawing); the field and the seeds follow with the second.
 """
 
 from __future__ import annotations
@@ -31,8 +33,9 @@ from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from PySide6.QtWidgets import QLabel
 
 from springlab import jit_cache, prepare
+from springlab.model.work import SLICE_STEPS
 
-__all__ = ["install", "NOTE_TEXT", "kernels_will_compile", "KernelLoader", "stage_of"]
+__all__ = ["install", "NOTE_TEXT", "kernels_will_compile", "KernelLoader", "stage_of", "stop_loading"]
 
 NOTE_TEXT = "Preparing the numerical kernels (first start only, a few seconds)…"
 
@@ -48,21 +51,32 @@ def kernels_will_compile() -> bool:
     return any(jit_cache.will_compile(loop) for loop in (kernels.integrate, trajectory_kernel.integrate_one))
 
 
-#: The products that run the main trajectory's kernels (and the laws' evaluation): ready with the first stage
-#: for the lesson's laws, with the second for formula laws; every other product waits for all stages.
+#: The products that run the main trajectory's kernels (and the laws' evaluation): ready with the first stages
+#: for the lesson's laws, with the formula laws' stage for formula laws; every other product waits for all stages.
 _RUN_PRODUCTS = frozenset({"frame", "field", "nullclines", "equilibria", "manifolds", "energy", "spectrum",
                            "comparison"})
+_STAGE = {name: number for number, (name, _stage) in enumerate(prepare.STAGES)}
 
 
 def stage_of(product: str, session) -> int:
-    """The number of the preparation stage (``prepare.STAGES``) whose kernels ``product`` needs for ``session``."""
-    if product in _RUN_PRODUCTS:
-        return 0 if session.oscillator.has_default_laws else 1
-    return len(prepare.STAGES) - 1
+    """The number of the preparation stage (``prepare.STAGES``) whose kernels ``product`` needs for ``session``.
+
+    The main run of the lesson's laws without seeds (the first curves) needs the first stage only; the field,
+    the seeds and the rest of the plane need the second.
+    """
+    if product not in _RUN_PRODUCTS:
+        return len(prepare.STAGES) - 1
+    if not session.oscillator.has_default_laws:
+        return _STAGE[prepare.FORMULA_LAWS]
+    if product == "frame" and not session.seeds and session.run.steps <= SLICE_STEPS:
+        return _STAGE[prepare.FIRST_CURVES]  # one short run: ``simulate``'s own loop, never the batch loop
+    return _STAGE[prepare.FIELD_AND_SEEDS]
 
 
 #: Seconds over which a wait's progress covers about two thirds of what is left: a bar that moves, slowing down.
 _WAIT_SCALE = 20.0
+#: Longest wait at exit for a stage being loaded (a stage loads in about a second from a filled cache).
+STOP_SECONDS = 10.0
 
 
 class KernelLoader(QObject):
@@ -85,6 +99,8 @@ class KernelLoader(QObject):
         self.is_ready = False
         self.is_finished = False
         self._stages = [threading.Event() for _ in prepare.STAGES]
+        self._stopping = False
+        self._loading = threading.Lock()  # held while a stage loads
         self._thread = threading.Thread(target=self._run, name="springlab-kernels", daemon=True)
         self._thread.start()
 
@@ -99,20 +115,45 @@ class KernelLoader(QObject):
         while not self._stages[number].wait(0.1):
             progress(0.95 * (1.0 - math.exp(-(time.monotonic() - started) / _WAIT_SCALE)))
 
+    def stop(self, timeout: float = STOP_SECONDS) -> None:
+        """Load no more stages (the process is about to exit), waiting up to ``timeout`` for one being loaded.
+
+        A process that exits while this thread is inside numba's loading of compiled code can crash as it
+        tears down; waiting for a child's next stage is harmless, and the child goes on filling the cache.
+        """
+        self._stopping = True
+        if self._loading.acquire(timeout=timeout):
+            self._loading.release()
+
+    def _load(self, number: int) -> bool:
+        """Load stage ``number`` here; False once ``stop`` was called."""
+        with self._loading:
+            if self._stopping:
+                return False
+            prepare.STAGES[number][1]()
+            self._stage_done(number)
+        return True
+
     def _run(self) -> None:
         try:
             if self.compiling:
                 self._load_as_the_child_caches()
             else:
-                for number, (_name, stage) in enumerate(prepare.STAGES):
-                    stage()
-                    self._stage_done(number)
+                for number in range(len(prepare.STAGES)):
+                    if not self._load(number):
+                        break
         except Exception as error:  # the window still draws: the kernels then load on first use
             self.error = f"the kernels could not be prepared in advance: {error}"
-        for number in range(len(self._stages)):
-            self._stage_done(number)
-        self.is_finished = True
-        self.finished.emit()
+        with self._loading:  # no signal once ``stop`` has returned: Qt may be tearing down
+            if self._stopping:
+                for stage in self._stages:
+                    stage.set()  # a worker still waiting goes on
+                self.is_finished = True
+                return
+            for number in range(len(self._stages)):
+                self._stage_done(number)
+            self.is_finished = True
+            self.finished.emit()
 
     def _stage_done(self, number: int) -> None:
         self._stages[number].set()
@@ -130,8 +171,7 @@ class KernelLoader(QObject):
             words = line.strip()
             for number, name in enumerate(names):
                 if words.startswith(name) and not self._stages[number].is_set():
-                    prepare.STAGES[number][1]()
-                    self._stage_done(number)
+                    self._load(number)
         _out, err = child.communicate()
         if child.returncode != 0:
             lines = err.strip().splitlines()
@@ -148,6 +188,14 @@ def loader() -> KernelLoader:
         if not _LOADER:
             _LOADER.append(KernelLoader())
         return _LOADER[0]
+
+
+def stop_loading() -> None:
+    """Before the process exits: the loader (if one started) loads nothing more and ends the stage it loads."""
+    with _LOCK:
+        started = list(_LOADER)
+    for kernels in started:
+        kernels.stop()
 
 
 class FirstStartNote(QLabel):
@@ -201,9 +249,9 @@ class FirstStart(QObject):
     def start(self) -> None:
         """Start loading the kernels (once per process); on a cold cache show the note at once."""
         kernels = loader()
-        if kernels.compiling and not kernels.is_finished:
-            # Nothing that needs a kernel still being compiled runs on the GUI thread, or compiles here: the
-            # engine's workers wait for the child process's stage, showing progress as they wait.
+        if not kernels.is_finished:
+            # Nothing that needs a kernel not loaded yet runs on the GUI thread (there it would load, or compile,
+            # in one event): the engine's workers wait for its stage, showing progress as they wait.
             engine = self._window.engine
             engine.inline_allowed = lambda name, session: kernels.stage_ready(stage_of(name, session))
             engine.gate = lambda name, session, progress: kernels.wait_for(stage_of(name, session), progress)
