@@ -67,3 +67,15 @@ def test_the_started_app_builds_every_panel_after_its_first_curves_and_computes_
     assert not panels_products & set(win.engine.computed), win.engine.computed  # hidden: built, but idle
     win.apply_workspace("chaos")
     qtbot.waitUntil(lambda: win.engine.computed["poincare"] >= 1, timeout=60_000)  # a shown panel computes
+
+
+def test_a_closed_window_builds_nothing_more_ahead(qtbot):
+    host = QWidget()
+    qtbot.addWidget(host)
+    calls: list[str] = []
+    ahead = PanelsAhead(host, lazy_panels(host, ["a", "b"], calls), interval_ms=20)
+    ahead.build()
+    qtbot.waitUntil(lambda: calls == ["a"], timeout=2000)
+    ahead.stop()
+    qtbot.wait(100)
+    assert calls == ["a"]

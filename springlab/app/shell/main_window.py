@@ -83,6 +83,7 @@ class MainWindow(QMainWindow):
         self._lazy_panels: dict[str, LazyPanel] = {}
         #: Builds panels of docks not shown yet ahead of need, one per event-loop turn.
         self.panels_ahead = PanelsAhead(self, self._lazy_panels)
+        self.closing.connect(self.panels_ahead.stop)
         self.setWindowTitle("SpringLab")
         self.setObjectName("main_window")
         self.state = state if state is not None else SimulationState()

@@ -73,6 +73,11 @@ class PanelsAhead(QObject):
         if self._queue and not self._timer.isActive():
             self._start_timer()
 
+    def stop(self) -> None:
+        """Build nothing more (the window closes); a panel asked for later is still built then."""
+        self._queue.clear()
+        self._timer.stop()
+
     def _start_timer(self) -> None:
         self._due = time.monotonic() + self._timer.interval() / 1000
         self._timer.start()
