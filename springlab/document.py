@@ -126,11 +126,17 @@ class PhaseOptions:
 
 @dataclass(frozen=True)
 class Display:
-    """How the window looks: plot theme, presentation zoom and the workspace it is arranged as."""
+    """How the window looks: plot theme, presentation zoom, the workspace it is arranged as and its open docks.
+
+    ``docks`` names the docks that are open (``None``: as the workspace arranges them). It is the
+    window's layout, which the app keeps with the window's geometry in its settings, not in a session
+    file: a session opened on another screen is arranged as its workspace.
+    """
 
     theme: str = "light"
     zoom: float = 1.0
     workspace: str = DEFAULT_WORKSPACE
+    docks: tuple[str, ...] | None = None
 
 
 @dataclass(frozen=True)

@@ -215,7 +215,7 @@ def test_a_panel_that_opens_comes_to_the_front_and_leaves_the_window_alone(qtbot
             action.trigger()  # close it first, to open it
         action.trigger()
         qtbot.wait(20)
-        dock = next(d for d in win.findChildren(QDockWidget) if d.toggleViewAction() is action)
+        dock = action.parent()  # a dock's View entry is its child
         assert dock.widget().isVisible(), f"{name}: opened behind another tab"
         assert win.size() == size, name
     status = win.panel("poincare").status

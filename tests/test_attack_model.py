@@ -32,7 +32,8 @@ def test_a_value_that_would_overflow_downstream_is_refused_in_words(fields, mess
         Oscillator(**fields)
 
 
-@pytest.mark.parametrize(("what", "call", "message"), CORPUS.REFUSED_CALLS, ids=lambda case: str(case)[:40])
+@pytest.mark.parametrize(("what", "call", "message"), CORPUS.REFUSED_CALLS,
+                         ids=[case[0] for case in CORPUS.REFUSED_CALLS])
 def test_a_call_outside_the_range_is_refused_naming_what_is_allowed(what, call, message):
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # a RuntimeWarning on the way is a failure too

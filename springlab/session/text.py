@@ -52,7 +52,8 @@ def to_dict(session: Session) -> dict[str, Any]:
         # A field time past a run shortened since is drawn at the run's end, and saved so.
         "phase_plane": dataclasses.asdict(dataclasses.replace(
             session.phase, field_time=min(session.phase.field_time, session.run.t_end))),
-        "display": dataclasses.asdict(session.display),
+        # Which docks are open is the window's layout, kept with its geometry in the app's settings.
+        "display": {key: value for key, value in dataclasses.asdict(session.display).items() if key != "docks"},
         "panels": {f.name: _plain_panel(getattr(session.panels, f.name)) for f in dataclasses.fields(PanelSettings)},
         "constant_ranges": {entry.name: [entry.low, entry.high] for entry in session.constant_ranges},
         **({"measurement": measurement_dict(session.measurement)} if session.measurement is not None else {}),

@@ -14,6 +14,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QDockWidget, QWidget
 
 from springlab.app.shell.declared import Panel, inject
+from springlab.app.shell.dock_toggles import dock_toggle
 
 __all__ = ["add_bottom_dock"]
 
@@ -40,7 +41,7 @@ def add_bottom_dock(window, panel: Panel, build_on_show: Callable[[QDockWidget, 
         window.tabifyDockWidget(others[-1], dock)
         others[0].raise_()  # the first bottom panel stays in front
     dock.setProperty("bottom_dock", len(others) + 1)  # its place among the bottom docks
-    toggle = dock.toggleViewAction()
+    toggle = dock_toggle(window.state, dock, panel.name)
     toggle.setObjectName(f"action_{panel.toggle}")
     if panel.action_text:
         toggle.setText(panel.action_text)

@@ -26,6 +26,7 @@ from springlab.app.drawing.theme import Theme
 from springlab.app.shell import window_layout, window_menus
 from springlab.app.shell.bottom_dock import add_bottom_dock
 from springlab.app.shell.declared import Action, Menu, Panel
+from springlab.app.shell.dock_toggles import keep_open_docks
 from springlab.app.shell.features import install_features
 from springlab.app.shell.lazy_panel import LazyPanel
 from springlab.app.shell.shortcut_keys import ShortcutKeys
@@ -35,7 +36,7 @@ from springlab.app.shell.window_layout import MIN_WINDOW
 from springlab.app.shell.window_theme import WindowTheme
 from springlab.app.shell.window_workspaces import WORKSPACE_KEY, WindowWorkspaces
 from springlab.app.shell.window_zoom import WindowZoom
-from springlab.app.shell.workspaces import DEFAULT_WORKSPACE, Workspace
+from springlab.app.shell.workspaces import DEFAULT_WORKSPACE, Workspace, dock_widgets
 from springlab.app.state.presets import Preset
 from springlab.app.state.seeds import SeedList
 from springlab.app.state.simulation import SimulationState
@@ -101,7 +102,7 @@ class MainWindow(QMainWindow):
         install_features(self)
         self.shortcut_keys = ShortcutKeys(self)  # Space, [ and ] reach the shortcuts from a focused spin box
         self.setMinimumSize(MIN_WINDOW)
-        window_layout.raise_docks_when_opened(self)
+        keep_open_docks(self.state, dock_widgets(self), self.workspace_changed)
         window_layout.FirstShowFit(self, self.workspaces.saved)
         for signal in (self.redrawn, self.theme_changed, self.panel_built):
             signal.connect(lambda *_: self.scale_plot_items())

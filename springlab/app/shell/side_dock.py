@@ -13,6 +13,7 @@ from PySide6.QtWidgets import QDockWidget, QLabel, QWidget
 
 from springlab.app.drawing.plot_style import apply_font_size
 from springlab.app.shell.declared import Panel, inject
+from springlab.app.shell.dock_toggles import dock_toggle
 
 __all__ = ["add_side_dock", "DOCK_WIDTH"]
 
@@ -45,7 +46,7 @@ def add_side_dock(window, panel: Panel, build_on_show: Callable[[QDockWidget, Ca
         window.tabifyDockWidget(others[-1], dock)
     dock.setProperty("side_dock", True)
     dock.hide()  # the default window stays uncluttered
-    action = dock.toggleViewAction()
+    action = dock_toggle(window.state, dock, panel.name)
     action.setText(panel.action_text)
     action.setShortcut(panel.shortcut)
     action.setObjectName(f"action_{panel.name}")

@@ -36,7 +36,7 @@ from springlab.app.views.readout import Readout
 from springlab.app.views.seed_panel import SeedPanel
 from springlab.app.views.time_panel import TimePlot
 
-__all__ = ["build_layout", "CORE_PANELS", "add_core_dock", "FirstShowFit", "raise_docks_when_opened", "scrolling",
+__all__ = ["build_layout", "CORE_PANELS", "add_core_dock", "FirstShowFit", "scrolling",
            "MIN_WINDOW"]
 
 #: Smallest window the user may make; the layout never raises it, so the window never resizes itself.
@@ -137,12 +137,6 @@ def add_core_dock(window: QMainWindow, panel: Panel) -> QDockWidget:
         dock.setFeatures(_MOVABLE)
         window.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, dock)
     return dock
-
-
-def raise_docks_when_opened(window: QMainWindow) -> None:
-    """A dock opened from a menu comes to the front, also when it is tabbed behind another."""
-    for dock in window.findChildren(QDockWidget):
-        dock.toggleViewAction().triggered.connect(lambda shown, d=dock: d.raise_() if shown else None)
 
 
 def scrolling(widget: QWidget, parent: QWidget, *, vertical: bool = True) -> QScrollArea:

@@ -16,6 +16,7 @@ from PySide6.QtWidgets import QMainWindow, QMenu
 
 from springlab.app.drawing.theme import THEMES
 from springlab.app.shell.declared import Action, Menu, inject
+from springlab.app.shell.dock_toggles import dock_toggle
 from springlab.app.shell.history_actions import bind_checkable, history_actions
 from springlab.app.state.presets import PRESETS, Preset
 
@@ -109,8 +110,8 @@ def build_menus(window: QMainWindow) -> dict[str, QAction]:
         group.addAction(action)
         themes.addAction(action)
         theme_actions[name] = action
-    view.addAction(w.parameter_dock.toggleViewAction())
-    view.addAction(w.seed_dock.toggleViewAction())
+    view.addAction(dock_toggle(w.state, w.parameter_dock, "parameters"))
+    view.addAction(dock_toggle(w.state, w.seed_dock, "seeds"))
     w.panels_separator = view.addSeparator()
 
     help_menu = bar.addMenu("&Help")

@@ -257,6 +257,11 @@ class SimulationState:
             return self.set_panel(section.removeprefix("panels."), **{name: value})
         raise KeyError(f"no settable field {path!r}")
 
+    @property
+    def is_drawing(self) -> bool:
+        """Whether a view is drawing the state now, when nothing may write it."""
+        return self._drawing > 0
+
     def drawing(self) -> _Drawing:
         """A context in which the views draw: any write of the state inside it is a bug and raises."""
         return _Drawing(self)
