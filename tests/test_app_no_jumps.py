@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import pytest
 from gui import settle, shown_window
-from PySide6.QtCore import QPoint
+from PySide6.QtCore import QEvent, QObject, QPoint
 from PySide6.QtWidgets import QStatusBar, QWidget
 
 from springlab.app import MainWindow
@@ -93,3 +93,27 @@ def test_the_first_switch_to_a_workspace_keeps_the_window_and_lays_out_once(qtbo
     window.workspace_actions["phase_plane"].trigger()
     wait_layout(qtbot, window)
     assert window.geometry() == where
+
+
+def test_the_first_message_of_a_start_moves_nothing(qtbot):
+    """As the app starts: the window paints, then draws and says so in the status bar; nothing moves then."""
+    win = MainWindow(paint_first=True)
+    qtbot.addWidget(win)
+    painted: list[dict] = []
+
+    class FirstPaint(QObject):
+        def eventFilter(self, watched, event):
+            if event.type() == QEvent.Type.Paint and not painted:
+                painted.append(layout_of(win))  # as the user first sees the window
+            return False
+
+    spy = FirstPaint(win)
+    win.installEventFilter(spy)
+    drawn = []
+    win.first_drawn.connect(lambda: drawn.append(True))
+    win.show()
+    qtbot.waitUntil(lambda: bool(drawn), timeout=60_000)
+    wait_layout(qtbot, win)
+    assert win.statusBar().currentMessage(), "the first draw says what it drew"
+    changed = {key: rects for key, rects in moved(painted[0], layout_of(win)).items() if None not in rects}
+    assert changed == {}

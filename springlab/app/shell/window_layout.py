@@ -19,13 +19,13 @@ from PySide6.QtWidgets import (
     QScrollArea,
     QSizePolicy,
     QSplitter,
+    QStatusBar,
     QVBoxLayout,
     QWidget,
 )
 
 from springlab.app.drawing.theme import LIGHT
 from springlab.app.shell.declared import Panel
-from springlab.app.shell.steady_status_bar import SteadyStatusBar
 from springlab.app.shell.window_zoom import MIN_PLOT_SIDE
 from springlab.app.shell.workspaces import available_geometry, fit_to_screen, initial_geometry
 from springlab.app.views.law_panel import LawPanel
@@ -82,7 +82,8 @@ def build_layout(window: QMainWindow) -> None:
     layout.addWidget(banner)
     layout.addWidget(splitter, 1)
     window.setCentralWidget(central)
-    window.setStatusBar(SteadyStatusBar(window))  # there from the start: a first message moves nothing
+    # There from the start: ``statusBar()`` would make it at the first message, pushing the plots up a line.
+    window.setStatusBar(QStatusBar(window))
     window.readout_dock, window.parameter_dock, window.seed_dock = (add_core_dock(window, p) for p in CORE_PANELS)
     window.splitDockWidget(window.parameter_dock, window.seed_dock, Qt.Orientation.Vertical)
     window.resizeDocks([window.parameter_dock, window.seed_dock], [600, 220], Qt.Orientation.Vertical)
