@@ -80,3 +80,18 @@ def test_a_restored_value_that_names_docks_opens_those(qtbot):
     window.state.restore(dataclasses.replace(session, display=dataclasses.replace(session.display, docks=named)))
     assert window.state.display.docks == ("basins", "poincare", "resonance") == _on_screen(window)
     _checks_agree(window)
+
+
+def test_the_entry_s_shortcut_opens_and_closes_the_dock(qtbot):
+    from PySide6.QtCore import Qt
+
+    window = shown_window(qtbot)
+    window.activateWindow()
+    window.phase_plot.setFocus()
+    keys = Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier
+    qtbot.keyClick(window.phase_plot, Qt.Key.Key_P, keys)
+    qtbot.waitUntil(lambda: "poincare" in window.state.display.docks)
+    assert window.docks["poincare"].isVisible() and window.action("poincare").isChecked()
+    qtbot.keyClick(window.phase_plot, Qt.Key.Key_P, keys)
+    qtbot.waitUntil(lambda: "poincare" not in window.state.display.docks)
+    assert window.docks["poincare"].isHidden()
