@@ -55,9 +55,11 @@ def test_a_bare_window_builds_no_hidden_panel_ahead(qtbot):
 def test_the_started_app_builds_every_panel_after_its_first_curves_and_computes_nothing_for_them(qtbot):
     win = MainWindow(paint_first=True)
     qtbot.addWidget(win)
+    built_at_first_curves = []
+    win.first_drawn.connect(lambda: built_at_first_curves.append(win._lazy_panels["resonance"].is_built))
     with qtbot.waitSignal(win.first_drawn, timeout=300_000):
         win.show()
-    assert not win._lazy_panels["resonance"].is_built  # the first curves never wait for a panel
+    assert built_at_first_curves == [False]  # the first curves never wait for a panel
     qtbot.waitUntil(lambda: all(lazy.is_built for lazy in win._lazy_panels.values()), timeout=10_000)
     qtbot.wait(100)
     for name, dock in win.docks.items():
