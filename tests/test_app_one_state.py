@@ -209,7 +209,9 @@ def test_opening_replaces_the_whole_value_and_starts_a_fresh_history(window, qtb
     session_file.apply(window, document)
     shown = window.state.to_session()
     assert session_file.content_of(shown) == session_file.content_of(document)
-    assert shown.display == document.display and shown.preset == document.preset
+    # The open docks are the window's layout, written back once the opened session is arranged.
+    assert dataclasses.replace(shown.display, docks=None) == document.display and shown.preset == document.preset
+    assert shown.display.docks is not None
     assert window.state.history.count() == 0
     assert window.phase_controls.density_box.value() == 33 and window.phase_controls.nullcline_box.isChecked()
     assert window.theme.name == "dark"
