@@ -57,3 +57,32 @@ def test_a_long_run_in_a_worker_survives_new_laws_compiled_beside_it(call):
     assert done.returncode == 0, (done.returncode, done.stderr[-2000:])
     compiled = int(done.stdout.split()[-1])
     assert compiled >= 3, "the worker finished before the cache let go of its law: the case proves nothing"
+
+
+def test_laws_share_a_jit_session_which_closes_with_its_last_law(monkeypatch):
+    """One JIT session (about 0.8 MB) holds up to LAWS_PER_SESSION laws; a full one goes with its last law,
+    and a kept law of a full session is linked again into the current one, so it does not hold the old open."""
+    import gc
+    import weakref
+
+    from springlab.model import Oscillator, native
+
+    def law(number: int) -> native.NativeLaw:
+        return Oscillator(spring=f"k*x + {number}.125*x**3").program.native
+
+    monkeypatch.setattr(native, "_current", [])  # the next law opens a fresh session
+    first = law(0)
+    session = weakref.ref(first.session)
+    same = [law(n) for n in range(1, 8)]
+    assert all(other.session is first.session for other in same)
+    for number in range(native.LAWS_PER_SESSION - len(same) - 1):  # fills the session, law 0 in use all along
+        assert law(0) is first, "a law kept in the current session is compiled once"
+        law(1000 + number)
+    assert session().linked == native.LAWS_PER_SESSION
+    law(2000)
+    again = law(0)
+    assert again is not first and again.session is not session(), "law 0 is linked again into the fresh session"
+    del first, same
+    gc.collect()
+    assert session() is None, "the full session outlived its last law"
+    assert law(0) is again

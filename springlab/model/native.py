@@ -15,10 +15,15 @@ functions per oscillator's laws, all ``double f(double, double, double, double* 
   b(v, x) alone, for ``kernels.evaluate`` (the field, energy, equilibria).
 
 Parameters and named constants are loaded from ``reg``, so moving a slider
-never recompiles. A compiled law lives in its own execution engine, freed
-when the last program using it is gone; a cache keyed by the laws' text
-keeps the recent ones, so laws used in turn compile once and memory stays
-bounded however many laws are tried.
+never recompiles. A compiled law is a library of an ORC JIT session, its
+code unloaded when the last program using it is gone; a cache keyed by the
+laws' text keeps the recent ones, so laws used in turn compile once. A
+session costs about 0.8 MB (its target machine and linker), and keeps some
+10 KB of bookkeeping per library linked into it until it closes, so laws
+share a session up to ``LAWS_PER_SESSION`` and then a fresh one starts; the
+old one closes with its last law. Memory stays bounded (about 2.5 MB)
+however many laws are tried; an execution engine per law would hold 0.75 MB
+for each law kept.
 """
 
 from __future__ import annotations
@@ -37,9 +42,11 @@ from .registers import INV_M, OPCODE_NAMES, C, S, T, V, X
 __all__ = ["NativeLaw", "compile_native", "compiled_count", "describe", "CACHED_LAWS"]
 
 #: Compiled laws kept after their last user is gone, by their text: a sweep over a dozen laws, with undo and
-#: redo among them, never recompiles. Each engine holds about 0.75 MB (its own target machine), so the cache
-#: holds at most about 12 MB, within a long session's memory budget; a law compiles in about 2 ms.
+#: redo among them, never recompiles. Each holds some 10 KB of code and linker state; a law compiles in a few ms.
 CACHED_LAWS = 16
+#: Laws linked into one JIT session before a fresh session takes the next ones.
+LAWS_PER_SESSION = 64
+_FUNCTIONS = ("restoring", "driving", "spring", "damping")
 
 _LOCK = threading.Lock()
 _INTRINSIC = {"sqrt": "llvm.sqrt.f64", "sin": "llvm.sin.f64", "cos": "llvm.cos.f64", "exp": "llvm.exp.f64",
@@ -54,20 +61,52 @@ def _target():
     return llvm.Target.from_default_triple()
 
 
+class _Session:
+    """One ORC JIT and the number of laws linked into it; it closes when the last law holding it is gone."""
+
+    def __init__(self) -> None:
+        # The JIT owns its target machine, so each session gets its own.
+        self.jit = llvm.create_lljit_compiler(_target().create_target_machine(opt=2, jit=True))
+        self.linked = 0
+
+
+_current: list[_Session] = []  # the session new laws are linked into (empty before the first law)
+
+
+def _open_session() -> _Session:
+    """The session for the next law (call with the compiler lock held): a fresh one once the current is full.
+
+    The laws kept from the full one leave the cache then (one used again is linked into the fresh
+    session), so the full session closes once the programs still running its laws are gone.
+    """
+    if not _current or _current[0].linked >= LAWS_PER_SESSION:
+        _RECENT.clear()
+        _current[:] = [_Session()]
+    return _current[0]
+
+
 class NativeLaw:
-    """The machine code of one law program: its two function addresses, valid while this object lives."""
+    """The machine code of one law program: its four function addresses, valid while this object lives."""
 
     def __init__(self, ir_text: str) -> None:
         with _compiler_lock():
-            module = llvm.parse_assembly(ir_text)
-            module.verify()
-            # The engine owns its target machine, so each engine gets its own.
-            self._engine = llvm.create_mcjit_compiler(module, _target().create_target_machine(opt=2, jit=True))
-            self._engine.finalize_object()
-            self.restoring = self._engine.get_function_address("restoring")
-            self.driving = self._engine.get_function_address("driving")
-            self.spring = self._engine.get_function_address("spring")
-            self.damping = self._engine.get_function_address("damping")
+            session = _open_session()
+            session.linked += 1
+            builder = llvm.JITLibraryBuilder().add_ir(ir_text).add_current_process()  # libm's tan, sinh, ...
+            for name in _FUNCTIONS:
+                builder.export_symbol(name)
+            self._tracker = builder.link(session.jit, f"law{session.linked}")
+        self.session = session  # the JIT stays open while its code may run
+        self.restoring = self._tracker["restoring"]
+        self.driving = self._tracker["driving"]
+        self.spring = self._tracker["spring"]
+        self.damping = self._tracker["damping"]
+
+    def __del__(self) -> None:
+        # The library is unloaded before this law lets go of its session, which may close the JIT.
+        tracker = self.__dict__.pop("_tracker", None)
+        if tracker is not None:
+            tracker.close()
 
 
 def _compiler_lock():
@@ -88,7 +127,7 @@ def compile_native(key: str, restoring: np.ndarray, driving: np.ndarray, outputs
                    numbers: dict[int, float]) -> NativeLaw:
     """The native code of a law program (cached by ``key``, the laws' text and constant names)."""
     law = _RECENT.get(key)  # each dict operation is atomic: a law in use is found without the lock
-    if law is not None:
+    if law is not None and _current and law.session is _current[0]:
         _RECENT[key] = _RECENT.pop(key, law)  # the most recent now (back in, if another thread just evicted it)
         return law
     law = NativeLaw(emit_ir(restoring, driving, outputs, numbers))
@@ -105,7 +144,7 @@ def describe() -> str:
     import llvmlite
 
     return (f"to machine code in this process by llvmlite {llvmlite.__version__} "
-            f"({len(_RECENT)} of the last {CACHED_LAWS} laws kept)")
+            f"({len(_RECENT)} of the last {CACHED_LAWS} laws kept, up to {LAWS_PER_SESSION} per JIT session)")
 
 
 # -- IR emission -----------------------------------------------------------------------
