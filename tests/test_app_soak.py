@@ -29,6 +29,7 @@ import functools
 import gc
 import os
 import random
+import re
 import subprocess
 import sys
 import tempfile
@@ -266,14 +267,72 @@ def memory_breakdown() -> dict[str, float]:
                 if "-" in head[0] and len(head[0]) > 8 and not head[0].endswith(":"):
                     fields = line.split()
                     name = fields[5] if len(fields) > 5 else ""
+                    start = int(head[0].split("-")[0], 16)
                     kind = ("heap" if name == "[heap]" else "stack" if name.startswith("[stack") else
-                            "anon" if not name or name.startswith("[anon") else
-                            "file_rw" if "w" in fields[1] else "file_ro")
+                            "file_rw" if name and not name.startswith("[anon") and "w" in fields[1] else
+                            "file_ro" if name and not name.startswith("[anon") else
+                            "anon_x" if "x" in fields[1] else  # machine code compiled in this process
+                            "arena" if start % ARENA_ALIGNMENT == 0 else "anon")  # malloc's thread arenas
+                    parts["mappings"] = parts.get("mappings", 0.0) + 1
                 elif head[0] == "Rss:":
                     parts[kind] = parts.get(kind, 0.0) + int(head[1].split()[0]) / 1024
     except OSError:
         pass
+    try:
+        with open("/proc/self/status") as status:
+            parts["threads"] = float(next(line.split()[1] for line in status if line.startswith("Threads:")))
+    except (OSError, StopIteration):
+        pass
     return parts
+
+
+#: glibc's thread arenas are mappings aligned to their largest size (64 MiB on 64-bit): how they are told apart.
+ARENA_ALIGNMENT = 64 * 2**20
+
+
+def mappings_rss() -> dict[int, tuple[str, float]]:
+    """Every mapping's start address -> (its name and permissions, resident KiB); empty off Linux."""
+    found: dict[int, tuple[str, float]] = {}
+    start, label = 0, ""
+    try:
+        with open("/proc/self/smaps") as smaps:
+            for line in smaps:
+                head = line.split(None, 1)
+                if "-" in head[0] and len(head[0]) > 8 and not head[0].endswith(":"):
+                    fields = line.split()
+                    low, high = (int(part, 16) for part in head[0].split("-"))
+                    start = low
+                    label = f"{fields[1]} {fields[5] if len(fields) > 5 else 'anon'} {(high - low) >> 20} MiB"
+                elif head[0] == "Rss:":
+                    found[start] = (label, float(head[1].split()[0]))
+    except OSError:
+        pass
+    return found
+
+
+def grown_mappings(before: dict[int, tuple[str, float]], count: int = 6) -> str:
+    """The mappings whose resident size grew most since ``before``, each as its name and growth [MB]."""
+    now = mappings_rss()
+    growth = sorted(((rss - before.get(start, ("", 0.0))[1], start, label) for start, (label, rss) in now.items()),
+                    reverse=True)[:count]
+    return ", ".join(f"{label} at {start:#x} {kib / 1024:+.1f}" for kib, start, label in growth)
+
+
+def malloc_heaps() -> str:
+    """glibc's malloc_info, per arena: the bytes it has from the system and its free bytes in bins [MB]."""
+    libc = ctypes.CDLL("libc.so.6")
+    libc.fopen.restype = ctypes.c_void_p
+    with tempfile.NamedTemporaryFile(suffix=".xml") as out:
+        handle = libc.fopen(out.name.encode(), b"w")
+        libc.malloc_info(0, ctypes.c_void_p(handle))
+        libc.fclose(ctypes.c_void_p(handle))
+        text = out.read().decode()
+    heaps = []
+    for number, body in re.findall(r'<heap nr="(\d+)">(.*?)</heap>', text, re.S):
+        system = re.search(r'<system type="current" size="(\d+)"', body)
+        rest = re.search(r'<total type="rest" count="\d+" size="(\d+)"', body)
+        heaps.append(f"#{number} {int(system[1]) / 2**20:.1f}/{int(rest[1]) / 2**20:.1f}")
+    return "arenas (system/free in bins MB): " + " ".join(heaps)
 
 
 def settle(window, budget_s: float = 10.0) -> None:
@@ -1080,6 +1139,7 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                         traced_start = tracemalloc.get_traced_memory()[0] / 2**20
                     report.rss_start_mb = rss_start
                     breakdown_start = memory_breakdown() if BREAKDOWN else {}
+                    mappings_start = mappings_rss() if BREAKDOWN else {}
                     types_start = Counter(type(o).__name__ for o in gc.get_objects()) if BREAKDOWN else Counter()
                     modules_start = set(sys.modules)
                     widgets_start = {id(w) for w in window.findChildren(QWidget)} if BREAKDOWN else set()
@@ -1175,6 +1235,8 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                     now = memory_breakdown()
                     report.rss_probes.append((actions, rss_end - rss_start, "end; " + " ".join(
                         f"{key} {now[key] - breakdown_start.get(key, 0.0):+.1f}" for key in now)))
+                    report.rss_probes.append((actions, 0.0, "mappings grown most: " + grown_mappings(mappings_start)))
+                    report.rss_probes.append((actions, 0.0, malloc_heaps()))
                     types = Counter(type(o).__name__ for o in gc.get_objects())
                     types.subtract(types_start)
                     report.rss_probes.append((actions, 0.0, "objects gained: " + ", ".join(
