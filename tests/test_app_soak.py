@@ -261,21 +261,26 @@ def memory_breakdown() -> dict[str, float]:
     parts["python_blocks_k"] = sys.getallocatedblocks() / 1e3
     try:
         with open("/proc/self/smaps") as smaps:
-            kind = "anon"
+            kind, arena_end = "anon", 0
             for line in smaps:
                 head = line.split(None, 1)
                 if "-" in head[0] and len(head[0]) > 8 and not head[0].endswith(":"):
                     fields = line.split()
                     name = fields[5] if len(fields) > 5 else ""
                     start = int(head[0].split("-")[0], 16)
+                    anonymous = not name or name.startswith("[anon")
+                    if anonymous and "x" not in fields[1] and start % ARENA_ALIGNMENT == 0:
+                        arena_end = start + ARENA_ALIGNMENT  # a thread arena's heap (split where advice differs)
                     kind = ("heap" if name == "[heap]" else "stack" if name.startswith("[stack") else
-                            "file_rw" if name and not name.startswith("[anon") and "w" in fields[1] else
-                            "file_ro" if name and not name.startswith("[anon") else
+                            "file_rw" if not anonymous and "w" in fields[1] else
+                            "file_ro" if not anonymous else
                             "anon_x" if "x" in fields[1] else  # machine code compiled in this process
-                            "arena" if start % ARENA_ALIGNMENT == 0 else "anon")  # malloc's thread arenas
+                            "arena" if start < arena_end else "anon")
                     parts["mappings"] = parts.get("mappings", 0.0) + 1
                 elif head[0] == "Rss:":
                     parts[kind] = parts.get(kind, 0.0) + int(head[1].split()[0]) / 1024
+                elif head[0] == "AnonHugePages:":  # transparent huge pages, in any kind of mapping
+                    parts["huge"] = parts.get("huge", 0.0) + int(head[1].split()[0]) / 1024
     except OSError:
         pass
     try:
@@ -310,12 +315,39 @@ def mappings_rss() -> dict[int, tuple[str, float]]:
     return found
 
 
+def thread_stacks() -> dict[int, str]:
+    """The stack pointer of every thread of this process waiting in a system call -> the thread's name."""
+    pointers: dict[int, str] = {}
+    python_names = {thread.native_id: thread.name for thread in threading.enumerate()}
+    try:
+        tasks = os.listdir("/proc/self/task")
+    except OSError:
+        return pointers
+    for task in tasks:
+        try:
+            with open(f"/proc/self/task/{task}/syscall") as syscall, open(f"/proc/self/task/{task}/comm") as comm:
+                fields, name = syscall.read().split(), comm.read().strip()
+        except OSError:
+            continue
+        if len(fields) >= 9:
+            pointers[int(fields[7], 16)] = python_names.get(int(task), name)
+    return pointers
+
+
 def grown_mappings(before: dict[int, tuple[str, float]], count: int = 6) -> str:
-    """The mappings whose resident size grew most since ``before``, each as its name and growth [MB]."""
+    """The mappings whose resident size grew most since ``before``, each as its name and growth [MB]; a
+    thread's stack is named by the thread."""
     now = mappings_rss()
     growth = sorted(((rss - before.get(start, ("", 0.0))[1], start, label) for start, (label, rss) in now.items()),
                     reverse=True)[:count]
-    return ", ".join(f"{label} at {start:#x} {kib / 1024:+.1f}" for kib, start, label in growth)
+    stacks = thread_stacks()
+
+    def owner(start: int, label: str) -> str:
+        size = int(label.split()[-2]) << 20 if label.split()[-2].isdigit() else 0
+        names = [name for pointer, name in stacks.items() if start <= pointer < start + max(size, 1 << 20)]
+        return f" (stack of {', '.join(names)})" if names else ""
+
+    return ", ".join(f"{label} at {start:#x}{owner(start, label)} {kib / 1024:+.1f}" for kib, start, label in growth)
 
 
 def malloc_heaps() -> str:
@@ -1181,6 +1213,8 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                         description = description[:50] + "; " + " ".join(
                             f"{key} {now[key] - breakdown_start.get(key, 0.0):+.1f}" for key in now)
                     report.rss_probes.append((index, growth, description if BREAKDOWN else description[:70]))
+                    if BREAKDOWN:
+                        report.rss_probes.append((index, 0.0, "grown most: " + grown_mappings(mappings_start, 4)))
                 for exc_type, exc, tb in exceptions[seen_exceptions:]:
                     bug = _known_bug(exc, tb)
                     if bug is None and KEEP_GOING:
