@@ -213,6 +213,32 @@ def test_the_spectrum_tab_lets_go_of_its_spectrum_behind_another_and_shows_the_c
     assert panel.natural_line.value() == pytest.approx(2.0)  # ω₀ = √(k/m) of the current run
 
 
+def test_a_panel_closed_while_behind_another_tab_lets_go_of_what_it_computed_on_request(qtbot, window):
+    """Behind a tab the orbit diagram keeps the diagram it was asked for; its dock closed, it holds nothing."""
+    window.apply_preset(find_preset("Ueda, chaotic"))
+    dock = window.docks["orbit_diagram"]
+    dock.show()
+    show_tab(qtbot, window, dock)
+    panel = window.panel("orbit_diagram")
+    panel.parameter.setCurrentIndex(panel.parameter.findData("A"))
+    panel.low.setText("7")
+    panel.high.setText("8")
+    panel.values.setValue(5)
+    panel.periods.setValue(8)
+    panel.transient.setValue(10)
+    assert panel.compute()
+    qtbot.waitUntil(lambda: panel.diagram is not None, timeout=60_000)
+    other = window.docks["resonance"]
+    other.show()
+    window.tabifyDockWidget(other, dock)
+    show_tab(qtbot, window, other)
+    assert panel.diagram is not None  # behind a tab: the diagram asked for stays
+    dock.close()
+    settle(qtbot, window)
+    assert panel.diagram is None and len(panel.points.getData()[0]) == 0
+    assert window.engine.result("orbit_diagram") is None
+
+
 @pytest.mark.parametrize("preset", ["Resonance", "Duffing, hardening"])
 def test_the_resonance_legend_sits_above_every_curve_at_any_dock_size(qtbot, window, preset):
     window.apply_preset(find_preset(preset))

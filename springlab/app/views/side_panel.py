@@ -52,6 +52,7 @@ class SidePanel(QWidget):
         self._followed: dict[str, Subscription] = {}
         self._products: list[Subscription] = []
         self._dock: QDockWidget | None = None
+        self._closed = False  # closed down since it was last on screen
         self.plot = pg.PlotWidget(self)
         configure_plot(self.plot, f"{prefix}_plot", *labels)
         self.plot.setToolTip(tip)
@@ -105,19 +106,25 @@ class SidePanel(QWidget):
             self._followed[name].want(self.view_of(name))
 
     def set_active(self, shown: bool) -> None:
-        """On screen the panel shows its products for the current state; hidden it computes and holds nothing."""
-        if shown == self.active:
-            return
-        self.active = shown
-        for name, product in self._followed.items():
-            if shown:
-                product.want(self.view_of(name))
-            else:
-                self.engine.drop(name, forget=True)
-        if not shown:
-            self.release()
-            if self._dock is not None and self._dock.isHidden():
-                self.close_down()
+        """On screen the panel shows its products for the current state; hidden it computes and holds nothing.
+
+        Its dock closed, also what it computed on request goes; that dock may have been behind another's
+        tab (the panel already inactive) when it was closed.
+        """
+        if shown != self.active:
+            self.active = shown
+            for name, product in self._followed.items():
+                if shown:
+                    product.want(self.view_of(name))
+                else:
+                    self.engine.drop(name, forget=True)
+            if not shown:
+                self.release()
+        if shown:
+            self._closed = False
+        elif not self._closed and self._dock is not None and self._dock.isHidden():
+            self._closed = True
+            self.close_down()
 
     def release(self) -> None:
         """Drop what the followed products drew (a subclass clears its items)."""
