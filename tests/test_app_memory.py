@@ -56,6 +56,17 @@ def test_the_window_releases_memory_only_after_a_quiet_spell_and_off_the_gui_thr
     assert threads == ["springlab-memory"]  # a trim of a big heap takes a while: never on the GUI thread
 
 
+def test_the_wait_starts_again_when_the_engine_falls_quiet(qtbot):
+    """A job cancelled after the last redraw frees its arrays when it ends: the release follows that."""
+    window = MainWindow()
+    qtbot.addWidget(window)
+    trimmer = release_when_idle(window)
+    trimmer.stop()
+    assert trimmer.remaining_ms == -1
+    window.engine.quiet.emit()
+    assert trimmer.remaining_ms > 0
+
+
 def test_an_idle_release_empties_qts_pixmap_cache_except_while_playback_uses_it(qtbot):
     from PySide6.QtGui import QPixmap, QPixmapCache
 
@@ -78,3 +89,36 @@ def test_an_idle_release_empties_qts_pixmap_cache_except_while_playback_uses_it(
     finally:
         QPixmapCache.setCacheLimit(PIXMAP_CACHE_DEFAULT_KB)
         QPixmapCache.clear()
+
+
+HUGE_PAGES = """
+import os, sys
+os.environ["QT_QPA_PLATFORM"] = "offscreen"
+from numpy._core import multiarray
+before = multiarray._get_madvise_hugepage()
+import springlab.app
+from springlab.app.shell.main_window import ensure_application
+ensure_application()
+springlab.app.MainWindow().show()
+alone = multiarray._get_madvise_hugepage()
+from springlab.cli import _application
+_application()
+print(before, alone, multiarray._get_madvise_hugepage())
+"""
+
+
+@pytest.mark.parametrize("chosen, expected", [(None, "False"), ("1", "True")])
+def test_the_command_keeps_numpy_arrays_off_huge_pages_unless_the_user_chose(chosen, expected):
+    """numpy's huge-page advice marks malloc's heap for good (what the idle release gives back is filled
+    again): the command turns it off, a window alone leaves it, and NUMPY_MADVISE_HUGEPAGE=1 is kept."""
+    import os
+    import subprocess
+
+    env = {k: v for k, v in os.environ.items() if k != "NUMPY_MADVISE_HUGEPAGE"}
+    if chosen is not None:
+        env["NUMPY_MADVISE_HUGEPAGE"] = chosen
+    done = subprocess.run([sys.executable, "-c", HUGE_PAGES], env=env, capture_output=True, text=True, timeout=300,
+                          check=True)
+    before, alone, command = done.stdout.split()
+    assert alone == before, "building a window changed numpy's huge-page advice"
+    assert command == expected

@@ -1023,6 +1023,10 @@ def wait_for_panels(window, timeout_s: float = 30.0) -> None:
     settle(window)
 
 
+#: Jobs still running in the engine's pool (cancelled ones included) when each measure began to wait for them.
+STRAGGLERS: list[int] = []
+
+
 def measure(window) -> tuple[float, float]:
     """(tracemalloc current, RSS) [MB] in the base state after a full collection.
 
@@ -1038,6 +1042,11 @@ def measure(window) -> tuple[float, float]:
     # Each panel recomputes the base case on its own timer and worker: until it is done it still
     # shows (and holds) the last case of the soak, e.g. thousands of Poincaré points.
     wait_for_panels(window)
+    # A job cancelled by the soak's last actions runs on to its next checkpoint and frees its arrays then.
+    STRAGGLERS.append(window.engine.running)
+    deadline = time.perf_counter() + 30.0
+    while window.engine.running and time.perf_counter() < deadline:
+        QTest.qWait(20)
     gc.collect()
     QApplication.processEvents()
     # What the springlab command does for a window left alone for a few seconds: give freed heap back.
@@ -1210,7 +1219,7 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                     growth = measure(window)[1] - rss_start
                     if BREAKDOWN:
                         now = memory_breakdown()
-                        description = description[:50] + "; " + " ".join(
+                        description = description[:50] + f"; jobs running {STRAGGLERS[-1]}; " + " ".join(
                             f"{key} {now[key] - breakdown_start.get(key, 0.0):+.1f}" for key in now)
                     report.rss_probes.append((index, growth, description if BREAKDOWN else description[:70]))
                     if BREAKDOWN:
@@ -1267,7 +1276,8 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                 report.rss_growth_mb = rss_end - rss_start - report.tracer_mb
                 if BREAKDOWN:
                     now = memory_breakdown()
-                    report.rss_probes.append((actions, rss_end - rss_start, "end; " + " ".join(
+                    report.rss_probes.append((actions, rss_end - rss_start, f"end; jobs running {STRAGGLERS[-1]}; "
+                                              + " ".join(
                         f"{key} {now[key] - breakdown_start.get(key, 0.0):+.1f}" for key in now)))
                     report.rss_probes.append((actions, 0.0, "mappings grown most: " + grown_mappings(mappings_start)))
                     report.rss_probes.append((actions, 0.0, malloc_heaps()))

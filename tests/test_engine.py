@@ -231,6 +231,29 @@ def test_cancel_stops_the_model_call_and_nothing_is_shown_until_the_next_change(
     assert seen.values("slow") == [3]
 
 
+def test_a_cancelled_job_counts_as_running_until_it_reaches_its_checkpoint_then_the_engine_is_quiet(qtbot, state):
+    """A cancelled job holds its arrays until it ends: ``quiet`` (which starts the idle memory release) waits."""
+    started, go = threading.Event(), threading.Event()
+
+    def compute(doc, view, progress):
+        started.set()
+        go.wait(5)  # a long kernel call between two checkpoints
+        checkpoint()
+        return doc.a
+
+    engine, seen = make(state, Product("slow", ("a",), compute, "background"))
+    quiet: list[int] = []
+    engine.quiet.connect(lambda: quiet.append(engine.running))
+    engine.want("slow")
+    assert started.wait(5)
+    engine.cancel("slow")
+    settle(qtbot, engine)
+    assert not engine.busy and engine.running == 1 and quiet == []
+    go.set()
+    qtbot.waitUntil(lambda: bool(quiet), timeout=5000)
+    assert quiet == [0] and engine.running == 0 and seen.ready == []
+
+
 def test_a_failure_is_reported_with_the_exception_named_and_the_next_change_computes_again(qtbot, state):
     def fragile(doc, view, progress):
         if doc.a < 0:

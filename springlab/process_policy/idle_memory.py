@@ -122,9 +122,12 @@ class IdleTrimmer(QObject):
 def release_when_idle(window: QWidget) -> IdleTrimmer:
     """The command line's policy: ``window``'s freed memory goes back to the system a while after each redraw.
 
-    ``window`` is the main window: its ``redrawn`` signal starts the wait, and
-    its graphics views are those whose items' buffers are shrunk.
+    ``window`` is the main window: its ``redrawn`` signal starts the wait, and so
+    does its engine's ``quiet`` (a job cancelled after the last redraw frees its
+    arrays when it reaches its checkpoint, later); its graphics views are those
+    whose items' buffers are shrunk.
     """
     trimmer = IdleTrimmer(window, views=lambda: window.findChildren(QGraphicsView))
     window.redrawn.connect(trimmer.poke)
+    window.engine.quiet.connect(trimmer.poke)
     return trimmer

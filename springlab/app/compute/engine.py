@@ -1,20 +1,17 @@
 """The one place that turns the state into what the views show.
 
-Views say which products they need while shown (``want``, with their own
-input such as a plot's region) and let go of them (``drop``). On every state
-edit the engine recomputes only the wanted products whose ``reads`` changed:
-a cheap one on the GUI thread, a costly one in one shared pool of worker
-threads, newest request per product winning (the older one is cancelled at
-the model's next checkpoint). Results come back as ``ready(name, Result)``
-on the GUI thread, tagged with the state version they were computed for; a
-result of any request but a product's newest is dropped, so a view never
-shows a stale state.
+Views say which products they need while shown (``want``, with their own input such as a plot's
+region) and let go of them (``drop``). On every state edit the engine recomputes only the wanted
+products whose ``reads`` changed: a cheap one on the GUI thread, a costly one in one shared pool of
+worker threads, newest request per product winning (the older one is cancelled at the model's next
+checkpoint; ``quiet`` says when the last job has ended). Results come back as ``ready(name, Result)``
+on the GUI thread, tagged with the state version they were computed for; a result of any request
+but a product's newest is dropped, so a view never shows a stale state.
 
-Bursts (a slider drag) are coalesced: the first request computes at once;
-requests during a computation, or before the event loop has caught up,
-only mark the products owed, and one zero-delay timer then computes the
-newest state. ``hold`` defers everything until ``release`` (the window's
-first paint comes before its first simulation).
+Bursts (a slider drag) are coalesced: the first request computes at once; requests during a
+computation, or before the event loop has caught up, only mark the products owed, and one
+zero-delay timer then computes the newest state. ``hold`` defers everything until ``release``
+(the window's first paint comes before its first simulation).
 """
 
 from __future__ import annotations
@@ -72,7 +69,10 @@ class Engine(QObject):
     failed = Signal(str, str)
     #: (name, waiting): True while a product's result for the current state is being computed in the pool.
     pending_changed = Signal(str, bool)
+    #: The pool's last job ended (computed, failed or cancelled at its checkpoint): nothing runs in the background.
+    quiet = Signal()
     _finished = Signal(str, int, object, object)  # from a worker: name, request, Result or None, error or None
+    _ended = Signal()  # from a worker: one job of the pool ended
     _progress = Signal(str, int, float)
 
     def __init__(self, state: Any, products: Iterable[Product], parent: QObject | None = None, *,
@@ -82,6 +82,7 @@ class Engine(QObject):
         self._slots = {p.name: _Slot(p) for p in products}
         self._pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="springlab-engine")
         self._closed = False
+        self._running = 0  # jobs submitted to the pool and not ended, cancelled ones included
         self._owed = False
         self._flushing = False
         self._held = False
@@ -97,6 +98,7 @@ class Engine(QObject):
         self._timer.setInterval(0)
         self._timer.timeout.connect(self._turn)
         self._finished.connect(self._deliver)
+        self._ended.connect(self._job_ended)
         self._progress.connect(self._report)
         state.edited.connect(self._edited)
 
@@ -180,6 +182,11 @@ class Engine(QObject):
 
     def is_wanted(self, name: str) -> bool:
         return self._slot(name).wanted
+
+    @property
+    def running(self) -> int:
+        """Jobs in the pool not yet ended; a cancelled one runs on to its next checkpoint, holding its arrays."""
+        return self._running
 
     @property
     def busy(self) -> bool:
@@ -296,11 +303,24 @@ class Engine(QObject):
         token = CancelToken()
         slot.token = token
         self._set_pending(slot, True)
+        self._running += 1
         self._pool.submit(self._work, product, request, doc, view, version, slot.inputs, token)
 
-    def _work(self, product: Product, request: int, doc: Any, view: Any, version: int, inputs: tuple,
-              token: CancelToken) -> None:
-        """In a worker thread: compute, then post the outcome to the GUI thread (dropped there if superseded)."""
+    def _work(self, *job) -> None:
+        """In a worker thread: the job, then word to the GUI thread that it ended, whatever its outcome."""
+        try:
+            self._compute(*job)
+        finally:
+            self._ended.emit()
+
+    def _job_ended(self) -> None:
+        self._running -= 1
+        if self._running == 0:
+            self.quiet.emit()
+
+    def _compute(self, product: Product, request: int, doc: Any, view: Any, version: int, inputs: tuple,
+                 token: CancelToken) -> None:
+        """Compute, then post the outcome to the GUI thread (dropped there if superseded)."""
         if token.cancelled:
             return
 
