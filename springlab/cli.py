@@ -104,6 +104,9 @@ def _application():
     if not qt_platform.check():
         raise SystemExit(1)
     _import_the_model_before_qt()
+    from springlab.process_policy.huge_pages import keep_arrays_off_huge_pages
+
+    keep_arrays_off_huge_pages()  # this process's policy: freed heap stays freed (no huge pages refilled)
     from PySide6.QtGui import QGuiApplication
     from PySide6.QtWidgets import QApplication
 

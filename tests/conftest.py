@@ -26,6 +26,15 @@ def _gui_thread_collector(qapp):
     release_gui_thread_collection()
 
 
+@pytest.fixture(autouse=True, scope="session")
+def _arrays_off_huge_pages():
+    """As in the app, numpy advises no huge pages (``huge_pages``): the soak measures the memory a user's
+    window keeps."""
+    from springlab.process_policy.huge_pages import keep_arrays_off_huge_pages
+
+    keep_arrays_off_huge_pages()
+
+
 @pytest.fixture(autouse=True)
 def _collection_between_tests(_gui_thread_collector):
     """Run the collection that is due after each test, also one that never ran Qt's event loop.

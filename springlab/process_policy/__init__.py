@@ -1,7 +1,8 @@
 """Process-wide policies of the ``springlab`` command: only its entry point installs them.
 
-Collecting cycles in the GUI thread (``gui_thread_gc``) and handing freed heap
-back to the system when idle (``idle_memory``) change the whole process, so a
+Collecting cycles in the GUI thread (``gui_thread_gc``), handing freed heap
+back to the system when idle (``idle_memory``) and keeping numpy's arrays off
+huge pages (``huge_pages``) change the whole process, so a
 window built in a notebook or another program never installs them; the
 command line (``springlab.cli``) and the test session do.
 """
