@@ -1222,6 +1222,9 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                         description = description[:50] + f"; jobs running {STRAGGLERS[-1]}; " + " ".join(
                             f"{key} {now[key] - breakdown_start.get(key, 0.0):+.1f}" for key in now)
                     report.rss_probes.append((index, growth, description if BREAKDOWN else description[:70]))
+                    # Printed as it is measured too (seen with -s), so a long soak shows its curve while it runs.
+                    print(f"soak seed {seed} RSS after #{index}: {growth:+.1f} MB "
+                          f"({time.perf_counter() - started:.0f} s)", flush=True)
                     if BREAKDOWN:
                         report.rss_probes.append((index, 0.0, "grown most: " + grown_mappings(mappings_start, 4)))
                 for exc_type, exc, tb in exceptions[seen_exceptions:]:
