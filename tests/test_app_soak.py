@@ -1025,6 +1025,8 @@ def wait_for_panels(window, timeout_s: float = 30.0) -> None:
 
 #: Jobs still running in the engine's pool (cancelled ones included) when each measure began to wait for them.
 STRAGGLERS: list[int] = []
+#: Per soaked window, how many jobs ended and redraws happened (counted once the first measure began).
+ACTIVITY: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def measure(window) -> tuple[float, float]:
@@ -1044,18 +1046,25 @@ def measure(window) -> tuple[float, float]:
     wait_for_panels(window)
     # A job cancelled by the soak's last actions runs on to its next checkpoint and frees its arrays then.
     STRAGGLERS.append(window.engine.running)
-    deadline = time.perf_counter() + 30.0
-    while window.engine.running and time.perf_counter() < deadline:
-        QTest.qWait(20)
-    gc.collect()
-    QApplication.processEvents()
-    # What the springlab command does for a window left alone for a few seconds: give freed heap back.
+    events = ACTIVITY.get(window)
+    if events is None:  # jobs ended and redraws: either frees memory, which the release must come after
+        events = ACTIVITY[window] = [0]
+        window.engine.quiet.connect(lambda: events.__setitem__(0, events[0] + 1))
+        window.redrawn.connect(lambda *_: events.__setitem__(0, events[0] + 1))
     memory = window.findChild(IdleTrimmer) or release_when_idle(window)
-    released = memory.releases
-    memory.poke()
-    deadline = time.perf_counter() + IDLE_MS / 1e3 + 5.0
-    while memory.releases == released and time.perf_counter() < deadline:
-        QTest.qWait(50)
+    for _ in range(5):  # what the springlab command does for a window left alone: give freed heap back
+        deadline = time.perf_counter() + 30.0
+        while window.engine.running and time.perf_counter() < deadline:
+            QTest.qWait(20)
+        gc.collect()
+        QApplication.processEvents()
+        seen, released = events[0], memory.releases
+        memory.poke()
+        deadline = time.perf_counter() + IDLE_MS / 1e3 + 5.0
+        while memory.releases == released and time.perf_counter() < deadline:
+            QTest.qWait(50)
+        if events[0] == seen and not window.engine.running:
+            break  # nothing ran or redrew since the release began: it saw everything freed
     traced = tracemalloc.get_traced_memory()[0] / 2**20 if tracemalloc.is_tracing() else 0.0
     resident = rss_mb()
     for dock in hidden:
