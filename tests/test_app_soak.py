@@ -74,7 +74,7 @@ from springlab.app.state.seeds import MAX_SEEDS
 from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
 from springlab.model import MAX_SAMPLES, simulate
 from springlab.pg_setup import configure_pyqtgraph
-from springlab.process_policy.idle_memory import IDLE_MS, IdleTrimmer, release_when_idle
+from springlab.process_policy.idle_memory import IDLE_MS, IdleTrimmer, release_free_memory, release_when_idle
 
 configure_pyqtgraph()
 
@@ -332,6 +332,16 @@ def thread_stacks() -> dict[int, str]:
         if len(fields) >= 9:
             pointers[int(fields[7], 16)] = python_names.get(int(task), name)
     return pointers
+
+
+def thread_report() -> str:
+    """The process's threads: Python's by name, and how many others (Qt's, numba's, glibc's)."""
+    names = sorted(thread.name for thread in threading.enumerate())
+    try:
+        total = len(os.listdir("/proc/self/task"))
+    except OSError:
+        total = len(names)
+    return f"threads: {', '.join(names)} and {total - len(names)} not Python's"
 
 
 def grown_mappings(before: dict[int, tuple[str, float]], count: int = 6) -> str:
@@ -1293,6 +1303,10 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                         f"{key} {now[key] - breakdown_start.get(key, 0.0):+.1f}" for key in now)))
                     report.rss_probes.append((actions, 0.0, "mappings grown most: " + grown_mappings(mappings_start)))
                     report.rss_probes.append((actions, 0.0, malloc_heaps()))
+                    before_trim = rss_mb()
+                    release_free_memory()  # again, at once, in the GUI thread: what the release left
+                    report.rss_probes.append((actions, 0.0, f"a second malloc_trim at once: RSS "
+                                              f"{rss_mb() - before_trim:+.1f} MB, {thread_report()}"))
                     types = Counter(type(o).__name__ for o in gc.get_objects())
                     types.subtract(types_start)
                     report.rss_probes.append((actions, 0.0, "objects gained: " + ", ".join(
