@@ -107,6 +107,9 @@ def _application():
     from springlab.process_policy.huge_pages import keep_arrays_off_huge_pages
 
     keep_arrays_off_huge_pages()  # this process's policy: freed heap stays freed (no huge pages refilled)
+    from springlab.process_policy.malloc_thresholds import fix_malloc_thresholds
+
+    fix_malloc_thresholds()  # and large arrays in mappings of their own, worker heaps trimmed
     from PySide6.QtGui import QGuiApplication
     from PySide6.QtWidgets import QApplication
 

@@ -122,3 +122,35 @@ def test_the_command_keeps_numpy_arrays_off_huge_pages_unless_the_user_chose(cho
     before, alone, command = done.stdout.split()
     assert alone == before, "building a window changed numpy's huge-page advice"
     assert command == expected
+
+
+THRESHOLDS = """
+import ctypes, sys
+import numpy as np
+from springlab.process_policy.malloc_thresholds import fix_malloc_thresholds
+if sys.argv[1] == "fixed":
+    fix_malloc_thresholds()
+class Info(ctypes.Structure):
+    _fields_ = [(n, ctypes.c_size_t) for n in ("arena", "ordblks", "smblks", "hblks", "hblkhd", "usmblks",
+                                               "fsmblks", "uordblks", "fordblks", "keepcost")]
+libc = ctypes.CDLL("libc.so.6")
+libc.mallinfo2.restype = Info
+np.ones(16 << 17)  # a 16 MiB block, freed at once: glibc's sliding threshold rises to it
+before = libc.mallinfo2().hblkhd
+array = np.ones(8 << 17)  # 8 MiB
+print(libc.mallinfo2().hblkhd - before >= 8 << 20)
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's malloc")
+@pytest.mark.parametrize("policy, mapped", [("sliding", "False"), ("fixed", "True")])
+def test_the_commands_malloc_thresholds_keep_large_arrays_in_mappings_of_their_own(policy, mapped):
+    """After a 16 MiB array was freed, glibc serves an 8 MiB one from the heap; under the command's fixed
+    thresholds it gets a mapping of its own, unmapped when freed."""
+    import os
+    import subprocess
+
+    env = {k: v for k, v in os.environ.items() if not k.startswith("MALLOC_")}
+    done = subprocess.run([sys.executable, "-c", THRESHOLDS, policy], env=env, capture_output=True, text=True,
+                          timeout=120, check=True)
+    assert done.stdout.split() == [mapped]

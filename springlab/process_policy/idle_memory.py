@@ -18,10 +18,9 @@ live in that cache (its limit raised): then it is left alone.
 Trimming the heap and emptying Qt's cache act on the whole process, so only
 the ``springlab`` command installs this (``release_when_idle``); a window
 built in a notebook or another program leaves that program's memory to it.
-malloc's own settings (mmap threshold, arenas) are never changed: glibc's
-sliding mmap threshold costs a recording a fraction of the page faults a
-fixed one did (docs/upstream-notes.md has the figures). Elsewhere than glibc
-the heap is not trimmed.
+``malloc_trim`` returns the free pages of every heap but a worker thread's
+free top; the command's fixed thresholds (``malloc_thresholds``) keep that
+small. Elsewhere than glibc the heap is not trimmed.
 """
 
 from __future__ import annotations
