@@ -29,6 +29,7 @@ import functools
 import gc
 import os
 import random
+import re
 import subprocess
 import sys
 import tempfile
@@ -73,7 +74,7 @@ from springlab.app.state.seeds import MAX_SEEDS
 from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
 from springlab.model import MAX_SAMPLES, simulate
 from springlab.pg_setup import configure_pyqtgraph
-from springlab.process_policy.idle_memory import IDLE_MS, IdleTrimmer, release_when_idle
+from springlab.process_policy.idle_memory import IDLE_MS, IdleTrimmer, release_free_memory, release_when_idle
 
 configure_pyqtgraph()
 
@@ -260,20 +261,120 @@ def memory_breakdown() -> dict[str, float]:
     parts["python_blocks_k"] = sys.getallocatedblocks() / 1e3
     try:
         with open("/proc/self/smaps") as smaps:
-            kind = "anon"
+            kind, arena_end = "anon", 0
             for line in smaps:
                 head = line.split(None, 1)
                 if "-" in head[0] and len(head[0]) > 8 and not head[0].endswith(":"):
                     fields = line.split()
                     name = fields[5] if len(fields) > 5 else ""
+                    start = int(head[0].split("-")[0], 16)
+                    anonymous = not name or name.startswith("[anon")
+                    if anonymous and "x" not in fields[1] and start % ARENA_ALIGNMENT == 0:
+                        arena_end = start + ARENA_ALIGNMENT  # a thread arena's heap (split where advice differs)
                     kind = ("heap" if name == "[heap]" else "stack" if name.startswith("[stack") else
-                            "anon" if not name or name.startswith("[anon") else
-                            "file_rw" if "w" in fields[1] else "file_ro")
+                            "file_rw" if not anonymous and "w" in fields[1] else
+                            "file_ro" if not anonymous else
+                            "anon_x" if "x" in fields[1] else  # machine code compiled in this process
+                            "arena" if start < arena_end else "anon")
+                    parts["mappings"] = parts.get("mappings", 0.0) + 1
                 elif head[0] == "Rss:":
                     parts[kind] = parts.get(kind, 0.0) + int(head[1].split()[0]) / 1024
+                elif head[0] == "AnonHugePages:":  # transparent huge pages, in any kind of mapping
+                    parts["huge"] = parts.get("huge", 0.0) + int(head[1].split()[0]) / 1024
     except OSError:
         pass
+    try:
+        with open("/proc/self/status") as status:
+            parts["threads"] = float(next(line.split()[1] for line in status if line.startswith("Threads:")))
+    except (OSError, StopIteration):
+        pass
     return parts
+
+
+#: glibc's thread arenas are mappings aligned to their largest size (64 MiB on 64-bit): how they are told apart.
+ARENA_ALIGNMENT = 64 * 2**20
+
+
+def mappings_rss() -> dict[int, tuple[str, float]]:
+    """Every mapping's start address -> (its name and permissions, resident KiB); empty off Linux."""
+    found: dict[int, tuple[str, float]] = {}
+    start, label = 0, ""
+    try:
+        with open("/proc/self/smaps") as smaps:
+            for line in smaps:
+                head = line.split(None, 1)
+                if "-" in head[0] and len(head[0]) > 8 and not head[0].endswith(":"):
+                    fields = line.split()
+                    low, high = (int(part, 16) for part in head[0].split("-"))
+                    start = low
+                    label = f"{fields[1]} {fields[5] if len(fields) > 5 else 'anon'} {(high - low) >> 20} MiB"
+                elif head[0] == "Rss:":
+                    found[start] = (label, float(head[1].split()[0]))
+    except OSError:
+        pass
+    return found
+
+
+def thread_stacks() -> dict[int, str]:
+    """The stack pointer of every thread of this process waiting in a system call -> the thread's name."""
+    pointers: dict[int, str] = {}
+    python_names = {thread.native_id: thread.name for thread in threading.enumerate()}
+    try:
+        tasks = os.listdir("/proc/self/task")
+    except OSError:
+        return pointers
+    for task in tasks:
+        try:
+            with open(f"/proc/self/task/{task}/syscall") as syscall, open(f"/proc/self/task/{task}/comm") as comm:
+                fields, name = syscall.read().split(), comm.read().strip()
+        except OSError:
+            continue
+        if len(fields) >= 9:
+            pointers[int(fields[7], 16)] = python_names.get(int(task), name)
+    return pointers
+
+
+def thread_report() -> str:
+    """The process's threads: Python's by name, and how many others (Qt's, numba's, glibc's)."""
+    names = sorted(thread.name for thread in threading.enumerate())
+    try:
+        total = len(os.listdir("/proc/self/task"))
+    except OSError:
+        total = len(names)
+    return f"threads: {', '.join(names)} and {total - len(names)} not Python's"
+
+
+def grown_mappings(before: dict[int, tuple[str, float]], count: int = 6) -> str:
+    """The mappings whose resident size grew most since ``before``, each as its name and growth [MB]; a
+    thread's stack is named by the thread."""
+    now = mappings_rss()
+    growth = sorted(((rss - before.get(start, ("", 0.0))[1], start, label) for start, (label, rss) in now.items()),
+                    reverse=True)[:count]
+    stacks = thread_stacks()
+
+    def owner(start: int, label: str) -> str:
+        size = int(label.split()[-2]) << 20 if label.split()[-2].isdigit() else 0
+        names = [name for pointer, name in stacks.items() if start <= pointer < start + max(size, 1 << 20)]
+        return f" (stack of {', '.join(names)})" if names else ""
+
+    return ", ".join(f"{label} at {start:#x}{owner(start, label)} {kib / 1024:+.1f}" for kib, start, label in growth)
+
+
+def malloc_heaps() -> str:
+    """glibc's malloc_info, per arena: the bytes it has from the system and its free bytes in bins [MB]."""
+    libc = ctypes.CDLL("libc.so.6")
+    libc.fopen.restype = ctypes.c_void_p
+    with tempfile.NamedTemporaryFile(suffix=".xml") as out:
+        handle = libc.fopen(out.name.encode(), b"w")
+        libc.malloc_info(0, ctypes.c_void_p(handle))
+        libc.fclose(ctypes.c_void_p(handle))
+        text = out.read().decode()
+    heaps = []
+    for number, body in re.findall(r'<heap nr="(\d+)">(.*?)</heap>', text, re.S):
+        system = re.search(r'<system type="current" size="(\d+)"', body)
+        rest = re.search(r'<total type="rest" count="\d+" size="(\d+)"', body)
+        heaps.append(f"#{number} {int(system[1]) / 2**20:.1f}/{int(rest[1]) / 2**20:.1f}")
+    return "arenas (system/free in bins MB): " + " ".join(heaps)
 
 
 def settle(window, budget_s: float = 10.0) -> None:
@@ -932,6 +1033,12 @@ def wait_for_panels(window, timeout_s: float = 30.0) -> None:
     settle(window)
 
 
+#: Jobs still running in the engine's pool (cancelled ones included) when each measure began to wait for them.
+STRAGGLERS: list[int] = []
+#: Per soaked window, how many jobs ended and redraws happened (counted once the first measure began).
+ACTIVITY: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
 def measure(window) -> tuple[float, float]:
     """(tracemalloc current, RSS) [MB] in the base state after a full collection.
 
@@ -947,15 +1054,27 @@ def measure(window) -> tuple[float, float]:
     # Each panel recomputes the base case on its own timer and worker: until it is done it still
     # shows (and holds) the last case of the soak, e.g. thousands of Poincaré points.
     wait_for_panels(window)
-    gc.collect()
-    QApplication.processEvents()
-    # What the springlab command does for a window left alone for a few seconds: give freed heap back.
+    # A job cancelled by the soak's last actions runs on to its next checkpoint and frees its arrays then.
+    STRAGGLERS.append(window.engine.running)
+    events = ACTIVITY.get(window)
+    if events is None:  # jobs ended and redraws: either frees memory, which the release must come after
+        events = ACTIVITY[window] = [0]
+        window.engine.quiet.connect(lambda: events.__setitem__(0, events[0] + 1))
+        window.redrawn.connect(lambda *_: events.__setitem__(0, events[0] + 1))
     memory = window.findChild(IdleTrimmer) or release_when_idle(window)
-    released = memory.releases
-    memory.poke()
-    deadline = time.perf_counter() + IDLE_MS / 1e3 + 5.0
-    while memory.releases == released and time.perf_counter() < deadline:
-        QTest.qWait(50)
+    for _ in range(5):  # what the springlab command does for a window left alone: give freed heap back
+        deadline = time.perf_counter() + 30.0
+        while window.engine.running and time.perf_counter() < deadline:
+            QTest.qWait(20)
+        gc.collect()
+        QApplication.processEvents()
+        seen, released = events[0], memory.releases
+        memory.poke()
+        deadline = time.perf_counter() + IDLE_MS / 1e3 + 5.0
+        while memory.releases == released and time.perf_counter() < deadline:
+            QTest.qWait(50)
+        if events[0] == seen and not window.engine.running:
+            break  # nothing ran or redrew since the release began: it saw everything freed
     traced = tracemalloc.get_traced_memory()[0] / 2**20 if tracemalloc.is_tracing() else 0.0
     resident = rss_mb()
     for dock in hidden:
@@ -1080,6 +1199,7 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                         traced_start = tracemalloc.get_traced_memory()[0] / 2**20
                     report.rss_start_mb = rss_start
                     breakdown_start = memory_breakdown() if BREAKDOWN else {}
+                    mappings_start = mappings_rss() if BREAKDOWN else {}
                     types_start = Counter(type(o).__name__ for o in gc.get_objects()) if BREAKDOWN else Counter()
                     modules_start = set(sys.modules)
                     widgets_start = {id(w) for w in window.findChildren(QWidget)} if BREAKDOWN else set()
@@ -1118,9 +1238,14 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                     growth = measure(window)[1] - rss_start
                     if BREAKDOWN:
                         now = memory_breakdown()
-                        description = description[:50] + "; " + " ".join(
+                        description = description[:50] + f"; jobs running {STRAGGLERS[-1]}; " + " ".join(
                             f"{key} {now[key] - breakdown_start.get(key, 0.0):+.1f}" for key in now)
                     report.rss_probes.append((index, growth, description if BREAKDOWN else description[:70]))
+                    # Printed as it is measured too (seen with -s), so a long soak shows its curve while it runs.
+                    print(f"soak seed {seed} RSS after #{index}: {growth:+.1f} MB "
+                          f"({time.perf_counter() - started:.0f} s)", flush=True)
+                    if BREAKDOWN:
+                        report.rss_probes.append((index, 0.0, "grown most: " + grown_mappings(mappings_start, 4)))
                 for exc_type, exc, tb in exceptions[seen_exceptions:]:
                     bug = _known_bug(exc, tb)
                     if bug is None and KEEP_GOING:
@@ -1173,8 +1298,15 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                 report.rss_growth_mb = rss_end - rss_start - report.tracer_mb
                 if BREAKDOWN:
                     now = memory_breakdown()
-                    report.rss_probes.append((actions, rss_end - rss_start, "end; " + " ".join(
+                    report.rss_probes.append((actions, rss_end - rss_start, f"end; jobs running {STRAGGLERS[-1]}; "
+                                              + " ".join(
                         f"{key} {now[key] - breakdown_start.get(key, 0.0):+.1f}" for key in now)))
+                    report.rss_probes.append((actions, 0.0, "mappings grown most: " + grown_mappings(mappings_start)))
+                    report.rss_probes.append((actions, 0.0, malloc_heaps()))
+                    before_trim = rss_mb()
+                    release_free_memory()  # again, at once, in the GUI thread: what the release left
+                    report.rss_probes.append((actions, 0.0, f"a second malloc_trim at once: RSS "
+                                              f"{rss_mb() - before_trim:+.1f} MB, {thread_report()}"))
                     types = Counter(type(o).__name__ for o in gc.get_objects())
                     types.subtract(types_start)
                     report.rss_probes.append((actions, 0.0, "objects gained: " + ", ".join(
