@@ -12,7 +12,7 @@ import time
 
 import pytest
 from gui import settle
-from PySide6.QtCore import QPoint, QRect
+from PySide6.QtCore import QPoint, QRect, Qt
 from PySide6.QtWidgets import QApplication, QDockWidget, QGraphicsView, QScrollArea, QTabBar
 
 import springlab.app.shell.window_layout as window_layout
@@ -315,3 +315,18 @@ def test_reopened_after_closing_in_chaos_it_shows_only_its_own_tab_bars(qtbot, s
         expected = {"chaos": [["Poincaré section", "Orbit diagram", "Basins", "Spectrum, λ"]], "phase_plane": [],
                     "classroom": []}[workspace]
         assert tab_bars_on_screen(second) == expected, workspace
+
+
+def test_a_workspace_docks_again_a_panel_the_user_floated(qtbot):
+    """Floated, the Chaos workspace's front panel came back floating and its tabs went nowhere (Qt warned)."""
+    win = open_window(qtbot)
+    win.apply_workspace("chaos")
+    for key in ("poincare", "orbit_diagram"):
+        win.docks[key].setFloating(True)
+        qtbot.wait(10)
+        win.apply_workspace("chaos")
+        settle(qtbot, win)
+        assert not any(dock.isFloating() for dock in win.docks.values()), key
+        assert win.dockWidgetArea(win.docks["poincare"]) == Qt.DockWidgetArea.RightDockWidgetArea
+        assert set(win.tabifiedDockWidgets(win.docks["poincare"])) == {
+            win.docks[k] for k in ("orbit_diagram", "basins", "spectrum")}

@@ -196,18 +196,18 @@ def _place(window: QMainWindow, docks: list[QDockWidget], area: Qt.DockWidgetAre
            orientation: Qt.Orientation) -> None:
     """Dock ``docks`` into ``area`` in order, next to each other (not tabbed), and show them."""
     for dock in docks:
-        dock.setFloating(False)
         window.removeDockWidget(dock)
         window.addDockWidget(area, dock, orientation)
+        dock.setFloating(False)  # after adding: a floating dock added to an area stays floating
         dock.show()
 
 
 def _tab_behind(window: QMainWindow, front: QDockWidget, docks: list[QDockWidget]) -> None:
     """Tab ``docks`` with ``front`` and show them; ``front`` is raised after (see ``apply_workspace``)."""
     for dock in docks:
-        dock.setFloating(False)
         window.removeDockWidget(dock)  # out of any tab group it was in: tabifying it there would split the groups
         window.addDockWidget(window.dockWidgetArea(front), dock)
+        dock.setFloating(False)
         dock.show()  # before tabifying: a hidden dock shown later would come back beside the group, not in it
         window.tabifyDockWidget(front, dock)
 
