@@ -88,11 +88,17 @@ def main(argv: list[str] | None = None) -> int:
         return status
     except KeyboardInterrupt:  # Ctrl-C before the application's own handler was installed
         print("springlab: interrupted", file=sys.stderr)
+        interrupt.exit_now_if_interrupted(130)  # no teardown of what the interrupt left half-built
         return 130
     except BrokenPipeError:  # the reader went away (springlab --list-presets | head -1): nothing left to say
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())  # so that flushing stdout at exit does not raise again
         return 0
+    except Exception:
+        if interrupt.interrupted():  # Ctrl-C in C code that made it an error of its own (a module's import)
+            print("springlab: interrupted", file=sys.stderr)
+            interrupt.exit_now_if_interrupted(130)
+        raise
     finally:
         sys.excepthook = previous_hook
 
