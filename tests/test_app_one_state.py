@@ -304,3 +304,17 @@ def test_seeds_stop_ten_views_away_also_before_the_plane_has_a_view(qtbot):
     state.set_seeds((Seed(0.5, 0.0, id=1),), "Add seed")
     frame = compute_frame(state.session)
     assert frame.seed_runs[1].stop_reason  # run, not refused: the box comes from the run's extent
+
+
+def test_an_orbit_diagram_over_a_constant_a_new_law_drops_sweeps_the_default_instead(window, qtbot):
+    """The soak committed a law without the constant the orbit diagram swept: every later edit raised KeyError."""
+    assert window.state.set_laws(spring="k*x + abc*x**3")
+    assert window.state.set_panel("orbit", parameter="abc", value_range=(0.1, 0.5))
+    window.action("orbit_diagram").trigger()  # shown, its product is wanted from now on
+    qtbot.wait(20)
+    assert window.state.set_laws(spring="k*x")
+    assert "abc" not in window.state.oscillator.constants
+    assert window.state.session.panels.orbit.parameter == "A"
+    assert window.state.session.panels.orbit.value_range is None
+    window.state.update(b=0.3)  # an edit after it computes again, with no error
+    qtbot.wait(20)

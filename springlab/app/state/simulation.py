@@ -23,7 +23,7 @@ from psygnal import Signal
 from springlab.app.state.history import UNDO_LIMIT, History, Step
 from springlab.app.state.presets import DEFAULT_PRESET, Preset
 from springlab.app.state.value import UNDOABLE_FIELDS, Seed, Session, changed_fields
-from springlab.document import ConstantRange, Display, PhaseOptions, ViewRecord
+from springlab.document import ConstantRange, Display, OrbitSettings, PhaseOptions, ViewRecord
 from springlab.model import Oscillator, RunSettings, parse_formula
 
 __all__ = ["SimulationState", "MAX_INTERACTIVE_STEPS", "UNDO_LIMIT", "DrawWriteError"]
@@ -36,6 +36,19 @@ RUN_FIELDS = ("x0", "v0", "t_end", "dt", "scheme")
 LAW_FIELDS = ("spring", "damping", "forcing")
 #: The value a constant gets when a formula first names it.
 DEFAULT_CONSTANT = 1.0
+
+
+#: What an orbit diagram may sweep besides the laws' named constants.
+_SWEEPABLE = ("A", "omega", "b", "k", "m")
+
+
+def _orbit_follows_laws(session: Session) -> Session:
+    """An orbit diagram over a constant the laws no longer name sweeps the default parameter instead."""
+    orbit = session.panels.orbit
+    if orbit.parameter in _SWEEPABLE or orbit.parameter in session.oscillator.constants:
+        return session
+    orbit = dataclasses.replace(orbit, parameter=OrbitSettings().parameter, value_range=None)
+    return session.replace(panels=dataclasses.replace(session.panels, orbit=orbit))
 
 
 class DrawWriteError(RuntimeError):
@@ -273,7 +286,7 @@ class SimulationState:
         self._dropped.clear()
         self.history.clear()
         seeds = tuple(dataclasses.replace(seed, id=self.new_seed_id()) for seed in session.seeds)
-        value = session.replace(seeds=seeds)
+        value = _orbit_follows_laws(session.replace(seeds=seeds))
         before, self._session = self._session, value
         self.version += 1
         self.restored.emit(value)  # the look and the views first, so the new motion is drawn into them
@@ -297,6 +310,7 @@ class SimulationState:
         """Make ``after`` the value; ``changed`` if the motion must be computed again, ``edited`` with the fields."""
         if self._drawing:
             raise DrawWriteError("the state was written while a view was drawing it")
+        after = _orbit_follows_laws(after)
         fields = changed_fields(self._session, after)
         self._session = after
         if fields or always_changed:
