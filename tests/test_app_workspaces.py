@@ -18,7 +18,7 @@ from PySide6.QtWidgets import QApplication, QDockWidget, QGraphicsView, QScrollA
 import springlab.app.shell.window_layout as window_layout
 import springlab.app.shell.workspaces as workspaces
 from springlab.app import MainWindow
-from springlab.app.shell.workspaces import WORKSPACES, initial_geometry, phase_plane_side
+from springlab.app.shell.workspaces import WORKSPACES, by_key, initial_geometry, phase_plane_side
 from springlab.app.state.presets import find_preset
 from springlab.app.views.parameter_panel import SLIDER_CHARS
 
@@ -330,3 +330,23 @@ def test_a_workspace_docks_again_a_panel_the_user_floated(qtbot):
         assert win.dockWidgetArea(win.docks["poincare"]) == Qt.DockWidgetArea.RightDockWidgetArea
         assert set(win.tabifiedDockWidgets(win.docks["poincare"])) == {
             win.docks[k] for k in ("orbit_diagram", "basins", "spectrum")}
+
+
+@pytest.mark.parametrize("screen", [(1024, 768)], indirect=True)
+@pytest.mark.parametrize(("workspace", "extra"), [("chaos", "resonance"), ("resonance", "poincare")])
+def test_a_panel_opened_beside_a_workspace_column_joins_its_tabs(qtbot, screen, workspace, extra):
+    """Reopened where it last was, a side panel split the workspace's right column into strips too short for a
+    plot (Chaos' Resonance to 150 px, with its note over its axes) and cut the column's tabs."""
+    win = open_window(qtbot)
+    win.apply_workspace(workspace)
+    settle(qtbot, win)
+    column = win.docks[by_key(workspace).right[0]]
+    height = column.height()
+    action = win.findChild(type(win.quit_action), f"action_{extra}")
+    action.trigger()
+    settle(qtbot, win)
+    dock = win.docks[extra]
+    assert column in win.tabifiedDockWidgets(dock)
+    assert not dock.visibleRegion().isEmpty() and column.visibleRegion().isEmpty()  # in front of the column
+    assert dock.height() >= height - 30  # the column's whole height (less a tab bar's difference)
+    assert win.panel(extra).plot.height() >= 160

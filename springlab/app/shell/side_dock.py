@@ -1,7 +1,9 @@
 """A right-hand dock for an analysis panel, hidden until asked for from View.
 
 Opening one never resizes the window: the dock takes its width from the
-plots beside it, and comes to the front of the docks it is tabbed with.
+plots beside it, joins the tab group of the docks already shown on the right
+(so a crowded column is never split into strips too small to read), and comes
+to its front.
 """
 
 from __future__ import annotations
@@ -56,6 +58,23 @@ def add_side_dock(window, panel: Panel, build_on_show: Callable[[QDockWidget, Ca
     return dock
 
 
+def _join_shown_group(window, dock: QDockWidget) -> None:
+    """Tab ``dock`` with the docks shown in its area, unless it is tabbed with one of them already.
+
+    Reopened where it last was, it would split the area's column with the
+    docks shown there: with a workspace's full column (Chaos' four tabs) each
+    part is then too short for its plot, and the column's tabs are cut.
+    """
+    area = window.dockWidgetArea(dock)
+    shown = [other for other in window.findChildren(QDockWidget)
+             if other is not dock and not other.isHidden() and not other.isFloating()
+             and window.dockWidgetArea(other) == area]
+    if not shown or set(window.tabifiedDockWidgets(dock)) & set(shown):
+        return
+    in_front = [other for other in shown if not other.visibleRegion().isEmpty()]
+    window.tabifyDockWidget((in_front or shown)[0], dock)
+
+
 def _follow_window(window, panel) -> None:
     """From its build on (with the theme and zoom of that moment), the panel follows the window."""
     window.theme_changed.connect(panel.set_theme)
@@ -81,10 +100,12 @@ def follow_zoom(panel: QWidget, point_size: float, zoom: float) -> None:
 
 
 def _opened(window, dock: QDockWidget) -> None:
-    """A dock opened from View: in front of the docks it is tabbed with, and wide enough to read.
+    """A dock opened from View: tabbed with the docks shown beside it, in front of them, and wide enough to read.
 
     Its width comes from the plots beside it (``resizeDocks``); the window keeps its size.
     """
+    if not dock.isFloating():
+        _join_shown_group(window, dock)
     dock.raise_()
     if dock.isFloating():
         return

@@ -7,7 +7,8 @@ relative to the window: the plots of the central splitter (``"phase"``,
 their sizes from the window's size, which is first brought inside the
 available geometry of the window's screen. Nothing here resizes the window
 beyond that screen, and a view that a workspace does not name keeps the dock
-place it had, so reopening it from View puts it back where the user left it.
+area it had: reopened from View, it comes back there (a side panel in front of
+the docks shown on the right, tabbed with them).
 """
 
 from __future__ import annotations
