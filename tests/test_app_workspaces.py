@@ -350,3 +350,35 @@ def test_a_panel_opened_beside_a_workspace_column_joins_its_tabs(qtbot, screen, 
     assert not dock.visibleRegion().isEmpty() and column.visibleRegion().isEmpty()  # in front of the column
     assert dock.height() >= height - 30  # the column's whole height (less a tab bar's difference)
     assert win.panel(extra).plot.height() >= 160
+
+
+@pytest.mark.parametrize("screen", [(1024, 768)], indirect=True)
+def test_resonance_opened_over_the_classroom_keeps_both_its_plots_readable(qtbot, screen):
+    """Over the Classroom's bottom row, Resonance's amplitude plot was squeezed to 40 px, its note over its axes."""
+    win = open_window(qtbot)
+    win.apply_workspace("classroom")
+    settle(qtbot, win)
+    win.findChild(type(win.quit_action), "action_resonance").trigger()
+    panel = win.panel("resonance")
+    qtbot.waitUntil(lambda: panel.status.text().startswith("No driving"), timeout=20_000)
+    settle(qtbot, win)
+    amplitude = panel.plot.getPlotItem().getViewBox().boundingRect()
+    lag = panel.phase_plot.getViewBox().boundingRect()
+    assert amplitude.height() >= 80 and lag.height() >= 30, (amplitude, lag)
+    hint = panel.hint
+    assert hint.isVisible() and hint.textItem.boundingRect().height() <= amplitude.height()
+    for key in ("animation", "energy"):
+        assert win.docks[key].widget().height() >= win.docks[key].widget().minimumSizeHint().height()
+
+
+def test_the_no_driving_note_hides_where_it_would_cover_the_axes(qtbot):
+    win = open_window(qtbot)
+    win.findChild(type(win.quit_action), "action_resonance").trigger()
+    panel = win.panel("resonance")
+    qtbot.waitUntil(panel.hint.isVisible, timeout=20_000)
+    view = panel.plot.getPlotItem().getViewBox()
+    panel.hint.setTextWidth(60.0)  # as narrow as a word: taller than the plot area
+    view.resize(view.width(), 30.0)
+    qtbot.wait(10)
+    assert not panel.hint.isVisible()
+    assert panel.status.text().startswith("No driving")  # the status line still says it

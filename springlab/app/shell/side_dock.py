@@ -90,7 +90,9 @@ def follow_zoom(panel: QWidget, point_size: float, zoom: float) -> None:
     plot = getattr(panel, "plot", None)
     if plot is not None:
         apply_font_size(plot, point_size)
-        plot.setMinimumSize(round(MIN_PLOT_SIDE * zoom), round(MIN_PLOT_SIDE * zoom))
+        side = MIN_PLOT_SIDE * zoom
+        # A plot stacked over another in the same widget (resonance's lag) gets its own least height.
+        plot.setMinimumSize(round(side), round(side / getattr(panel, "main_plot_share", 1.0)))
     status = getattr(panel, "status", None)
     if isinstance(status, QLabel):
         status.setMinimumWidth(status.fontMetrics().averageCharWidth() * STATUS_CHARS)

@@ -35,7 +35,7 @@ from springlab.app.drawing.plot_style import top_above_legend
 from springlab.app.drawing.theme import Theme
 from springlab.app.state.specs import SPECS
 from springlab.app.views.phase_legend import LegendEntry, PhaseLegend
-from springlab.app.views.resonance_axes import ANALYTIC_WIDTH, SWEEP_WIDTH, LagAxes
+from springlab.app.views.resonance_axes import ANALYTIC_WIDTH, PLOT_STRETCH, SWEEP_WIDTH, LagAxes
 from springlab.app.views.side_panel import PENDING_OPACITY, SidePanel
 
 __all__ = ["ResonancePanel", "Sweeps", "sweeps", "sweep_both_ways", "sweep_omegas", "has_driving", "SWEEP_POINTS",
@@ -73,6 +73,9 @@ def points(curve: pg.PlotDataItem) -> int:
 class ResonancePanel(LagAxes, SidePanel):
     """Amplitude against ω with a draggable marker at the current ω."""
 
+    #: The amplitude plot's share of the plot widget's height (the lag plot is under it).
+    main_plot_share = PLOT_STRETCH[0] / sum(PLOT_STRETCH)
+
     def __init__(self, engine: Engine, theme: Theme, parent: QWidget | None = None) -> None:
         super().__init__(engine, theme, "resonance", ("Driving frequency ω [rad/s]", "Amplitude X [m]"),
                          "Steady-state amplitude (above) and phase lag (below) against driving frequency. "
@@ -97,6 +100,7 @@ class ResonancePanel(LagAxes, SidePanel):
         self.hint.textItem.document().setDefaultTextOption(QTextOption(Qt.AlignmentFlag.AlignCenter))
         self.hint.setParentItem(self.plot.getPlotItem().getViewBox())
         self.hint.setVisible(False)
+        self._hint_wanted = False  # nothing to respond to: the hint is shown where it fits
         self.plot.getPlotItem().getViewBox().sigResized.connect(self._place_hint)
         # The ω range and peak amplitude last fitted, shown again at a new size until the user pans or zooms.
         self._fitted: tuple[float, float, float] | None = None
@@ -207,6 +211,7 @@ class ResonancePanel(LagAxes, SidePanel):
         self._busy(waiting)
         if not waiting:
             return
+        self._hint_wanted = False
         self.hint.setVisible(False)
         self._clear((self.analytic, self.analytic_phase))
         self._sync_legend()
@@ -219,7 +224,8 @@ class ResonancePanel(LagAxes, SidePanel):
         curves: Resonance = result.value
         self._busy(False)
         self._fade(False)
-        self.hint.setVisible(curves.kind == "none")
+        self._hint_wanted = curves.kind == "none"
+        self.hint.setVisible(False)
         if curves.kind == "none":
             self._clear((self.analytic, self.up, self.down, *self.phase_of.values()))
             self._sync_legend()
@@ -276,10 +282,16 @@ class ResonancePanel(LagAxes, SidePanel):
         self.legend.set_entries([LegendEntry(self._names[curve], pg.mkPen(curve.opts["pen"])) for curve in drawn])
 
     def _place_hint(self, *_args) -> None:
-        """Keep the no-driving hint in the middle of the plot area, wrapped to its width."""
+        """Keep the no-driving hint in the middle of the plot area, wrapped to its width.
+
+        Where its lines are taller than the plot area it is hidden rather than drawn over the axes:
+        the status line under the plot says the same.
+        """
         rect = self.plot.getPlotItem().getViewBox().boundingRect()
         self.hint.setTextWidth(max(80.0, 0.9 * rect.width()))
         self.hint.setPos(rect.center())
+        fits = self.hint.textItem.boundingRect().height() <= rect.height()
+        self.hint.setVisible(self._hint_wanted and fits)
 
     def _fade(self, faded: bool) -> None:
         for curve in (self.up, self.down, self.up_phase, self.down_phase):
