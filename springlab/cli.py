@@ -8,7 +8,10 @@
 
 Parsing, ``--help``, ``--version`` and ``--list-presets`` import no Qt and need
 no display. Bad arguments print the usage and exit with status 2; a session
-file that cannot be used prints one line naming the problem and exits with 2.
+file that cannot be used prints one line naming the problem and exits with 2,
+except with ``--desktop`` (how the desktop entry starts the app, where nobody
+reads a terminal): the window then opens on the last session and says why the
+file was not opened.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from collections.abc import Callable, Sequence
 import springlab
 from springlab.cli_export import USAGE_ERROR, build_export_parser, parse_duration, parse_fps, parse_size, run_export
 
-__all__ = ["main", "build_parser", "build_export_parser", "parse_size", "parse_fps", "parse_duration",
+__all__ = ["main", "start_window", "build_parser", "build_export_parser", "parse_size", "parse_fps", "parse_duration",
            "NO_DISPLAY_MESSAGE"]
 
 NO_DISPLAY_MESSAGE = ("springlab: no display found (DISPLAY and WAYLAND_DISPLAY are unset). "
@@ -40,6 +43,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--preset", metavar="NAME",
                         help="open on a preset, e.g. resonance (case-insensitive; see --list-presets)")
     parser.add_argument("--list-presets", action="store_true", help="print the presets and exit")
+    parser.add_argument("--desktop", action="store_true",
+                        help="started from the desktop: a session file that cannot be opened is reported in the "
+                             "window, which opens on the last session, instead of on the terminal with status 2")
     parser.add_argument("--version", action="version", version=f"springlab {springlab.__version__}")
     # Handled by springlab.__main__ before anything imports numba; listed here for --help.
     parser.add_argument("--prepare", action="store_true",
@@ -130,7 +136,7 @@ def _application():
     return app
 
 
-def _run_app(session_path: str | None, preset) -> int:
+def _run_app(session_path: str | None, preset, *, refused: bool = False) -> int:
     app = _application()
     from springlab import interrupt
     from springlab.app import MainWindow
@@ -139,21 +145,35 @@ def _run_app(session_path: str | None, preset) -> int:
     from springlab.process_policy.idle_memory import release_when_idle
 
     release_when_idle(window)  # this process's policy: freed heap goes back to the system between bursts
-    sessions = window.sessions
     watch = interrupt.install(lambda number: _quit_on_signal(app, number))
     try:
-        sessions.start(restore_last=session_path is None and preset is None)
-        if session_path is not None:
-            sessions.open_path(session_path, confirmed=False)
-        elif preset is not None and sessions.maybe_discard():
-            window.apply_preset(preset)
-        window.show()
+        start_window(window, session_path, preset, refused=refused)
         return app.exec()
     finally:
         watch.uninstall()
         from springlab.app.shell.features.first_start import stop_loading
 
         stop_loading()  # the process never exits inside the loading of compiled code
+
+
+def start_window(window, session_path: str | None, preset, *, refused: bool = False) -> None:
+    """Start ``window``'s sessions on ``session_path``, ``preset`` or the last session, and show it.
+
+    A session file already ``refused`` (started from the desktop) is opened
+    once the window is on screen, so the window itself says why not, over the
+    last session, which stays as it was.
+    """
+    from PySide6.QtCore import QTimer
+
+    sessions = window.sessions
+    sessions.start(restore_last=(session_path is None or refused) and preset is None)
+    if session_path is not None and not refused:
+        sessions.open_path(session_path, confirmed=False)
+    elif preset is not None and sessions.maybe_discard():
+        window.apply_preset(preset)
+    window.show()
+    if session_path is not None and refused:
+        QTimer.singleShot(0, window, lambda: sessions.open_path(session_path, confirmed=False))
 
 
 def _quit_on_signal(app, number: int) -> None:
@@ -193,9 +213,10 @@ def main(argv: Sequence[str] | None = None, *, display_available: Callable[[], b
     if args.session is not None and args.preset is not None:
         parser.error("give a session file or --preset, not both")
     preset = _find_preset(parser, args.preset) if args.preset is not None else None
-    if args.session is not None and _load_session(args.session) is None:
+    refused = args.session is not None and _load_session(args.session) is None
+    if refused and not args.desktop:
         return USAGE_ERROR
     if not display_available():
         print(NO_DISPLAY_MESSAGE, file=sys.stderr)
         return USAGE_ERROR
-    return _run_app(args.session, preset)
+    return _run_app(args.session, preset, refused=refused)

@@ -118,3 +118,37 @@ def test_a_session_text_that_cannot_be_encoded_fails_the_save_and_the_autosave_i
     assert not win.sessions.save_to(target)
     assert "cannot be written as UTF-8 (character U+D800)" in win.sessions.errors[-1] and not target.exists()
     assert list(tmp_path.iterdir()) == [settings_dir]
+
+
+def test_from_the_desktop_a_refused_file_is_reported_in_the_window(monkeypatch, capsys):
+    """Started by the desktop entry (no terminal), a refused file opened nothing and said nothing anywhere seen."""
+    import springlab.cli as cli
+
+    started = []
+    monkeypatch.setattr(cli, "_run_app", lambda path, preset, refused=False: started.append((path, refused)) or 0)
+    bad = str(CORPUS / "negative_mass.springlab.json")
+    assert cli.main(["--desktop", bad]) == 0
+    assert started == [(bad, True)]
+    assert capsys.readouterr().err.count("oscillator.m: must") == 1  # the line for a journal, too
+    assert cli.main([bad]) == 2 and len(started) == 1  # from a terminal: one line and status 2, as ever
+    assert cli.main(["--desktop", str(CORPUS / "valid.springlab.json")]) == 0
+    assert started[-1] == (str(CORPUS / "valid.springlab.json"), False)
+
+
+def test_the_window_says_why_the_file_was_refused_over_the_last_session(qtbot, settings_dir, tmp_path):
+    from springlab.cli import start_window
+
+    last = tmp_path / "last.springlab.json"
+    shutil.copyfile(CORPUS / "valid.springlab.json", last)
+    session_io.open_settings().setValue(session_io.LAST_KEY, str(last))
+    win = make_window(qtbot)
+    start_window(win, str(CORPUS / "negative_mass.springlab.json"), None, refused=True)
+    try:
+        qtbot.waitUntil(lambda: bool(win.sessions.errors), timeout=5_000)
+        assert win.isVisible()
+        (message,) = win.sessions.errors
+        assert "negative_mass.springlab.json" in message and EXPECTED["negative_mass.springlab.json"] in message
+        assert win.sessions.path == last.resolve()  # the last session, as it was
+        assert not win.sessions.dirty
+    finally:
+        win.sessions.started = False
