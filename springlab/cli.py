@@ -116,6 +116,9 @@ def _application():
     from springlab.process_policy.malloc_thresholds import fix_malloc_thresholds
 
     fix_malloc_thresholds()  # and large arrays in mappings of their own, worker heaps trimmed
+    from springlab.process_policy.malloc_arenas import one_malloc_arena
+
+    one_malloc_arena()  # and the worker threads' freed memory in the heap that malloc_trim returns
     from PySide6.QtGui import QGuiApplication
     from PySide6.QtWidgets import QApplication
 

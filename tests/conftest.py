@@ -29,12 +29,15 @@ def _gui_thread_collector(qapp):
 @pytest.fixture(autouse=True, scope="session")
 def _arrays_off_huge_pages():
     """As in the app, numpy advises no huge pages (``huge_pages``) and malloc's thresholds are fixed
-    (``malloc_thresholds``): the soak measures the memory a user's window keeps."""
+    (``malloc_thresholds``), with one arena (``malloc_arenas``): the soak measures the memory a user's
+    window keeps."""
     from springlab.process_policy.huge_pages import keep_arrays_off_huge_pages
+    from springlab.process_policy.malloc_arenas import one_malloc_arena
     from springlab.process_policy.malloc_thresholds import fix_malloc_thresholds
 
     keep_arrays_off_huge_pages()
     fix_malloc_thresholds()
+    one_malloc_arena()
 
 
 @pytest.fixture(autouse=True)

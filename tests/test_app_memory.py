@@ -154,3 +154,46 @@ def test_the_commands_malloc_thresholds_keep_large_arrays_in_mappings_of_their_o
     done = subprocess.run([sys.executable, "-c", THRESHOLDS, policy], env=env, capture_output=True, text=True,
                           timeout=120, check=True)
     assert done.stdout.split() == [mapped]
+
+
+ARENAS = """
+import ctypes, sys, tempfile, threading
+from springlab.process_policy.malloc_arenas import one_malloc_arena
+if sys.argv[1] == "one":
+    assert one_malloc_arena()
+libc = ctypes.CDLL("libc.so.6")
+libc.fopen.restype = ctypes.c_void_p
+libc.fopen.argtypes = [ctypes.c_char_p, ctypes.c_char_p]
+libc.malloc_info.argtypes = [ctypes.c_int, ctypes.c_void_p]
+libc.fclose.argtypes = [ctypes.c_void_p]
+libc.malloc.restype = ctypes.c_void_p
+libc.malloc.argtypes = [ctypes.c_size_t]
+libc.free.argtypes = [ctypes.c_void_p]
+def work():
+    for block in [libc.malloc(1000) for _ in range(1000)]:
+        libc.free(block)
+threads = [threading.Thread(target=work) for _ in range(3)]
+for thread in threads:
+    thread.start()
+for thread in threads:
+    thread.join()
+with tempfile.NamedTemporaryFile(suffix=".xml") as out:
+    stream = libc.fopen(out.name.encode(), b"w")
+    libc.malloc_info(0, stream)
+    libc.fclose(stream)
+    print(open(out.name).read().count("<heap nr="))
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's malloc")
+@pytest.mark.parametrize("policy, heaps", [("glibc", lambda n: n > 1), ("one", lambda n: n == 1)])
+def test_the_commands_threads_allocate_from_the_heap_malloc_trim_returns(policy, heaps):
+    """Threads that allocate get heaps of their own, whose free top ``malloc_trim`` keeps; under the command's
+    policy every thread allocates from the main heap."""
+    import os
+    import subprocess
+
+    env = {k: v for k, v in os.environ.items() if not k.startswith("MALLOC_")}
+    done = subprocess.run([sys.executable, "-c", ARENAS, policy], env=env, capture_output=True, text=True,
+                          timeout=120, check=True)
+    assert heaps(int(done.stdout)), done.stdout

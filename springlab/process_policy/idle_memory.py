@@ -19,8 +19,8 @@ Trimming the heap and emptying Qt's cache act on the whole process, so only
 the ``springlab`` command installs this (``release_when_idle``); a window
 built in a notebook or another program leaves that program's memory to it.
 ``malloc_trim`` returns the free pages of every heap but a worker thread's
-free top; the command's fixed thresholds (``malloc_thresholds``) keep that
-small. Elsewhere than glibc the heap is not trimmed.
+free top; the command keeps every thread in the main heap
+(``malloc_arenas``). Elsewhere than glibc the heap is not trimmed.
 """
 
 from __future__ import annotations
