@@ -16,10 +16,9 @@ for each other's lock: every panel's stall per change stayed as it was
 
 from __future__ import annotations
 
-import ctypes
-import ctypes.util
 import os
-import sys
+
+from springlab.process_policy.malloc_thresholds import glibc_mallopt
 
 __all__ = ["one_malloc_arena"]
 
@@ -31,12 +30,7 @@ def one_malloc_arena() -> bool:
 
     Call it before the process starts its worker threads: a thread that has an arena keeps it.
     """
-    if not sys.platform.startswith("linux") or os.environ.get("MALLOC_ARENA_MAX"):
+    if os.environ.get("MALLOC_ARENA_MAX"):
         return False
-    try:
-        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
-        mallopt = libc.mallopt
-    except (OSError, AttributeError):  # not glibc (e.g. musl)
-        return False
-    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
-    return bool(mallopt(_M_ARENA_MAX, 1))
+    mallopt = glibc_mallopt()
+    return mallopt is not None and bool(mallopt(_M_ARENA_MAX, 1))

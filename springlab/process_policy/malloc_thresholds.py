@@ -20,7 +20,7 @@ import ctypes.util
 import os
 import sys
 
-__all__ = ["fix_malloc_thresholds", "MMAP_THRESHOLD", "TRIM_THRESHOLD"]
+__all__ = ["fix_malloc_thresholds", "glibc_mallopt", "MMAP_THRESHOLD", "TRIM_THRESHOLD"]
 
 #: Blocks this large or larger get a mapping of their own.
 MMAP_THRESHOLD = 4 * 2**20
@@ -33,12 +33,21 @@ _USER_CHOICES = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_")
 
 def fix_malloc_thresholds() -> bool:
     """Set glibc's mmap and trim thresholds (not sliding from then on); False where not glibc or the user chose."""
-    if not sys.platform.startswith("linux") or any(os.environ.get(name) for name in _USER_CHOICES):
+    if any(os.environ.get(name) for name in _USER_CHOICES):
         return False
-    try:
-        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
-        mallopt = libc.mallopt
-    except (OSError, AttributeError):  # not glibc (e.g. musl)
+    mallopt = glibc_mallopt()
+    if mallopt is None:
         return False
-    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
     return bool(mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD)) and bool(mallopt(_M_TRIM_THRESHOLD, TRIM_THRESHOLD))
+
+
+def glibc_mallopt():
+    """glibc's ``mallopt(param, value)``, or ``None`` where the C library is not glibc."""
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        mallopt = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6").mallopt
+    except (OSError, AttributeError):  # not glibc (e.g. musl)
+        return None
+    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
+    return mallopt
