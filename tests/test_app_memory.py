@@ -91,6 +91,69 @@ def test_an_idle_release_empties_qts_pixmap_cache_except_while_playback_uses_it(
         QPixmapCache.clear()
 
 
+def _live_heap_mb(qtbot) -> float:
+    """Bytes malloc has handed out and not had back (every arena, and the blocks it mapped)."""
+    import ctypes
+    import gc
+
+    class Info(ctypes.Structure):
+        _fields_ = [(name, ctypes.c_size_t) for name in ("arena", "ordblks", "smblks", "hblks", "hblkhd", "usmblks",
+                                                         "fsmblks", "uordblks", "fordblks", "keepcost")]
+
+    mallinfo2 = ctypes.CDLL("libc.so.6").mallinfo2
+    mallinfo2.restype = Info
+    gc.collect()
+    qtbot.wait(100)  # deleteLater's objects go with the event loop
+    info = mallinfo2()
+    return (info.uordblks + info.hblkhd) / 2**20
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's mallinfo2")
+def test_panels_hidden_after_a_large_window_keep_no_copy_of_their_background(qtbot):
+    """Every panel shown in a 3000 × 2000 window, then hidden again: their plots keep no viewport-sized pixmaps.
+
+    A plot that caches its background keeps a copy of it at the size it was last
+    painted, and a hidden plot is not painted again: about 14 MB here.
+    """
+    from PySide6.QtWidgets import QTabWidget
+
+    window = MainWindow()
+    qtbot.addWidget(window)
+    window.resize(1024, 700)
+    window.show()
+    qtbot.waitExposed(window)
+    for name in list(window.docks):
+        try:
+            window.panel(name)
+        except KeyError:  # built with the window
+            continue
+    layout = window.saveState()
+
+    def show_every_panel() -> None:
+        for dock in window.docks.values():
+            dock.show()
+            dock.raise_()
+            qtbot.wait(50)
+            for tabs in dock.findChildren(QTabWidget):
+                for index in range(tabs.count()):
+                    tabs.setCurrentIndex(index)
+                    qtbot.wait(30)
+
+    def back_to_the_first_layout() -> None:
+        window.restoreState(layout)
+        window.resize(1024, 700)
+        qtbot.wait(300)
+
+    show_every_panel()
+    back_to_the_first_layout()
+    before = _live_heap_mb(qtbot)
+    window.resize(3000, 2000)
+    qtbot.wait(300)
+    show_every_panel()
+    back_to_the_first_layout()
+    assert _live_heap_mb(qtbot) - before < 4.0
+
+
 HUGE_PAGES = """
 import os, sys
 os.environ["QT_QPA_PLATFORM"] = "offscreen"

@@ -7,6 +7,7 @@ import math
 import pyqtgraph as pg
 from PySide6.QtCore import QObject
 from PySide6.QtGui import QFont
+from PySide6.QtWidgets import QGraphicsView
 
 from springlab.app.drawing.auto_range import stable_range
 from springlab.app.drawing.axis_titles import AxisTitles
@@ -17,8 +18,16 @@ __all__ = ["configure_plot", "label_axes", "apply_theme", "apply_font_size", "Ra
 
 
 def configure_plot(plot: pg.PlotWidget, name: str, bottom: str, left: str) -> None:
-    """Name ``plot`` and give it quantity-and-unit axis labels, a grid, no SI prefixes."""
+    """Name ``plot`` and give it quantity-and-unit axis labels, a grid, no SI prefixes.
+
+    Its background is painted, not cached: the background is one brush, and
+    pyqtgraph's background cache is a viewport-sized copy of that fill, which a
+    plot in a hidden panel keeps at the size it was last painted (4 MB for a
+    plot on a 1920 × 1080 screen). Qt frees that copy only with the view, so the
+    cache is turned off before the first paint.
+    """
     plot.setObjectName(name)
+    plot.setCacheMode(QGraphicsView.CacheModeFlag.CacheNone)
     item = plot.getPlotItem()
     item.setLabel("bottom", bottom)
     item.setLabel("left", left)
