@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 from PySide6.QtGui import QGuiApplication
 
 from springlab.app.shell.declared import Action
+from springlab.app.views.dialog_lifetime import DialogSlot
 
 if TYPE_CHECKING:
     from springlab.app.shell.diagnostics import DiagnosticsDialog
@@ -18,25 +19,31 @@ _NO_WINDOW_STACK = ("offscreen", "minimal")
 
 
 class Diagnostics:
-    """The window's one diagnostics dialog, made when first asked for."""
+    """The window's one diagnostics dialog, made when asked for and deleted when closed (``DialogSlot``)."""
 
     def __init__(self, window) -> None:
         self.window = window
-        self.dialog: DiagnosticsDialog | None = None
+        self._slot = DialogSlot(self._make)
+
+    @property
+    def dialog(self) -> DiagnosticsDialog | None:
+        """The dialog while it is open."""
+        return self._slot.dialog
+
+    def _make(self) -> DiagnosticsDialog:
+        from springlab.app.shell.diagnostics import DiagnosticsDialog  # imported when first asked for
+
+        return DiagnosticsDialog(self.window)
 
     def show(self) -> DiagnosticsDialog:
         """Show the dialog, refreshed, without blocking the window."""
-        if self.dialog is None:
-            from springlab.app.shell.diagnostics import DiagnosticsDialog  # imported when first asked for
-
-            self.dialog = DiagnosticsDialog(self.window)
-        else:
-            self.dialog.refresh()
-        self.dialog.show()
+        dialog, made = self._slot.show()
+        if not made:
+            dialog.refresh()
         if QGuiApplication.platformName() not in _NO_WINDOW_STACK:
-            self.dialog.raise_()
-        self.dialog.activateWindow()
-        return self.dialog
+            dialog.raise_()
+        dialog.activateWindow()
+        return dialog
 
 
 def show_diagnostics(diagnostics: Diagnostics) -> DiagnosticsDialog:
