@@ -46,15 +46,16 @@ def _child(policy: str, steps: int) -> dict:
 
     configure_pyqtgraph()
     app = QApplication.instance() or QApplication([])
-    from springlab.model.warm_start import wait_for_kernels
-
     from springlab.app import MainWindow
 
     window = MainWindow()
     window.resize(1400, 900)
     window.show()
     app.processEvents()
-    wait_for_kernels(300)
+    began = time.perf_counter()  # the first curves load the kernels (compiled once, then from their cache)
+    while (window.engine.busy or time.perf_counter() - began < 1.0) and time.perf_counter() - began < 300:
+        app.processEvents()
+        time.sleep(0.005)
     if policy == "gui-timer":
         from springlab.process_policy.gui_thread_gc import collect_in_gui_thread
 
