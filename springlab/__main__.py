@@ -61,10 +61,17 @@ def main(argv: list[str] | None = None) -> int:
     """Run the command line (``springlab.cli``): the app, a preset, a session, or a headless export.
 
     ``argv`` are the arguments after the program name (default ``sys.argv[1:]``).
+    Without ``argv`` a start of the window first starts the process again with
+    malloc as Python's object allocator (``process_policy.object_allocator``).
     With no display on Linux the app prints one line about QT_QPA_PLATFORM
     instead of letting Qt abort.
     """
     arguments = sys.argv[1:] if argv is None else argv
+    if argv is None:  # the process's own command, not a call from a program or a test
+        from springlab.process_policy import object_allocator
+
+        if object_allocator.opens_a_window(arguments):
+            object_allocator.restart_with_malloc()  # returns only when the process is not started again
     previous_hook = sys.excepthook
     sys.excepthook = _guard_once_qt_runs
     from springlab import interrupt

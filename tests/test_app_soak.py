@@ -13,6 +13,7 @@ the end checks the window still answers.
 
 The short soak runs with the suite; the long one on demand::
 
+    export PYTHONMALLOC=malloc              # the allocator the springlab command gives Python's objects
     python -m pytest -m soak -s tests/test_app_soak.py
     SPRINGLAB_SOAK_ACTIONS=20000 SPRINGLAB_SOAK_SEED=7 python -m pytest -m soak -s tests/test_app_soak.py
     SPRINGLAB_SOAK_TRACEMALLOC=1 ...        # also where Python and numpy memory still held was allocated
@@ -74,6 +75,7 @@ from springlab.app.state.seeds import MAX_SEEDS
 from springlab.app.state.simulation import MAX_INTERACTIVE_STEPS
 from springlab.model import MAX_SAMPLES, simulate
 from springlab.pg_setup import configure_pyqtgraph
+from springlab.process_policy import object_allocator
 from springlab.process_policy.idle_memory import IDLE_MS, IdleTrimmer, release_free_memory, release_when_idle
 
 configure_pyqtgraph()
@@ -1414,7 +1416,14 @@ def test_short_soak(qtbot, qtlog, window, capsys):
 
 @pytest.mark.soak
 def test_long_soak(qtbot, qtlog, window, capsys):
-    """Thousands of actions (SPRINGLAB_SOAK_ACTIONS, default 5000): memory growth under 15 MB after warm-up."""
+    """Thousands of actions (SPRINGLAB_SOAK_ACTIONS, default 5000): memory growth under 15 MB after warm-up.
+
+    Measured with the allocator the ``springlab`` command gives Python's objects (``object_allocator``).
+    """
+    if object_allocator.wanted():
+        pytest.fail(f"the long soak measures the memory of the app, which runs with "
+                    f"{object_allocator.ENVIRONMENT}={object_allocator.CHOICE}: set it for pytest too, "
+                    f"or run tests/perf/bench_soak_memory.py, which does")
     report = _run_soak(qtbot, qtlog, window, LONG_ACTIONS, warm_up=LONG_WARM_UP, capsys=capsys, trace=False)
     assert report.actions == LONG_ACTIONS
     assert report.tracemalloc_growth_mb < MEMORY_BUDGET_MB, report.summary()

@@ -6,8 +6,10 @@ does not carry into the next::
     python tests/perf/bench_soak_memory.py                 # 20,000 actions, seeds 1 2 3
     python tests/perf/bench_soak_memory.py --actions 5000 --seeds 7 11
 
-Prints one line per seed: actions, minutes, RSS growth after the warm-up and
-the test's verdict, then the worst growth. It takes long (about an hour per
+The soak runs with the allocator the ``springlab`` command gives Python's
+objects (``PYTHONMALLOC=malloc`` on glibc, unless set already). Prints one
+line per seed: actions, minutes, RSS growth after the warm-up and the test's
+verdict, then the worst growth. It takes long (about an hour per
 seed of 20,000 actions on a loaded 2-core machine): run it niced, in the background.
 """
 
@@ -21,6 +23,8 @@ import sys
 import time
 from pathlib import Path
 
+from springlab.process_policy import object_allocator
+
 REPOSITORY = Path(__file__).resolve().parents[2]
 BUDGET_MB = 15.0
 SUMMARY = re.compile(r"soak seed (\d+): (\d+) actions in ([\d.]+) s.*?"
@@ -30,6 +34,8 @@ SUMMARY = re.compile(r"soak seed (\d+): (\d+) actions in ([\d.]+) s.*?"
 def run_seed(seed: int, actions: int) -> tuple[str, float | None]:
     env = {**os.environ, "QT_QPA_PLATFORM": "offscreen", "SPRINGLAB_SOAK_SEED": str(seed),
            "SPRINGLAB_SOAK_ACTIONS": str(actions), "PYTHONPATH": str(REPOSITORY)}
+    if object_allocator.wanted(env):  # as the springlab command starts the window
+        env[object_allocator.ENVIRONMENT] = object_allocator.CHOICE
     started = time.monotonic()
     result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-m", "soak", "-s",
                              "tests/test_app_soak.py::test_long_soak"], cwd=REPOSITORY, env=env,
@@ -51,8 +57,10 @@ def main() -> None:
     parser.add_argument("--actions", type=int, default=20_000)
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     args = parser.parse_args()
-    print(f"long soak, {args.actions:,} actions per seed, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}",
-          flush=True)
+    allocator = object_allocator.CHOICE if object_allocator.wanted() else os.environ.get(
+        object_allocator.ENVIRONMENT) or "Python's default"
+    print(f"long soak, {args.actions:,} actions per seed, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}, "
+          f"Python's objects from {allocator}", flush=True)
     growths = []
     for seed in args.seeds:
         line, growth = run_seed(seed, args.actions)
