@@ -4,7 +4,8 @@ Run: python tests/perf/bench_cold_start.py [--runs 3] [--prepare-only | --start-
 
 Each run is a fresh process of the app (``MainWindow(paint_first=True)``, as
 ``springlab`` starts it, offscreen) with its own empty ``NUMBA_CACHE_DIR``,
-as after a fresh install that skipped ``springlab --prepare``. It times,
+as after a fresh install that skipped ``springlab --prepare``, with the
+allocator the command gives Python's objects (``object_allocator``). It times,
 wall from the first line of the process:
 
 * the window's first paint, and whether the "preparing" note is on it;
@@ -43,6 +44,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from springlab.process_policy import object_allocator
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -146,6 +149,8 @@ def _child_env(cache: Path) -> dict:
     env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "QT_QPA_PLATFORM": "offscreen",
            "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))}
     env.pop("PYTHONDONTWRITEBYTECODE", None)
+    if object_allocator.wanted(env):  # the allocator the springlab command starts the window with
+        env[object_allocator.ENVIRONMENT] = object_allocator.CHOICE
     return env
 
 
