@@ -25,8 +25,16 @@ ENTRY = textwrap.dedent("""
     import os, sys
     print("started", os.getpid(), flush=True)
     import springlab.cli
-    springlab.cli._run_app = lambda *args, **kwargs: print(
-        "window", os.getpid(), sys.getallocatedblocks(), os.environ.get("PYTHONMALLOC"), sys.argv[1:], flush=True) or 0
+    import subprocess
+
+    def report(*args, **kwargs):
+        child = subprocess.run([sys.executable, "-c", "import sys; print(sys.getallocatedblocks())"],
+                               capture_output=True, text=True, check=True).stdout.strip()
+        print("window", os.getpid(), sys.getallocatedblocks(), child, os.environ.get("PYTHONMALLOC"), sys.argv[1:],
+              flush=True)
+        return 0
+
+    springlab.cli._run_app = report
     from springlab.__main__ import main
     sys.exit(main())
 """)
@@ -36,7 +44,8 @@ pytestmark = pytest.mark.skipif(not GLIBC, reason="the policy is for Linux with 
 
 
 def run_command(*arguments: str, **environment: str) -> list[list[str]]:
-    env = {key: value for key, value in os.environ.items() if key != object_allocator.ENVIRONMENT}
+    env = {key: value for key, value in os.environ.items()
+           if key not in (object_allocator.ENVIRONMENT, object_allocator.MARKER)}
     env.update(QT_QPA_PLATFORM="offscreen", PYTHONPATH=str(ROOT), **environment)
     result = subprocess.run([sys.executable, "-c", ENTRY, *arguments], env=env, capture_output=True, text=True,
                             timeout=120, check=False)
@@ -50,17 +59,26 @@ def test_a_start_of_the_window_runs_again_in_the_same_process_with_malloc_servin
     assert [kind for kind, _ in lines] == ["started", "started", "window"]
     first, second = lines[0][1], lines[1][1]
     assert first == second  # the same process: a launcher or a signal sent to it still reaches the app
-    pid, blocks, allocator, arguments = lines[2][1].split(" ", 3)
+    pid, blocks, child_blocks, allocator, arguments = lines[2][1].split(" ", 4)
     assert pid == first
-    assert (blocks, allocator) == ("0", "malloc")  # no object in Python's arenas
+    assert blocks == "0"  # no object in Python's arenas
     assert arguments == "['--preset', 'resonance']"
+    # What the window starts (the kernels' compilation) gets the user's environment and Python's allocator.
+    assert allocator == "None" and int(child_blocks) > 0
 
 
 def test_an_allocator_the_user_chose_is_kept():
     lines = run_command("--preset", "resonance", PYTHONMALLOC="pymalloc")
     assert [kind for kind, _ in lines] == ["started", "window"]
-    _pid, blocks, allocator, _arguments = lines[1][1].split(" ", 3)
-    assert allocator == "pymalloc" and int(blocks) > 0
+    _pid, blocks, child_blocks, allocator, _arguments = lines[1][1].split(" ", 4)
+    assert allocator == "pymalloc" and int(blocks) > 0 and int(child_blocks) > 0
+
+
+def test_malloc_chosen_by_the_user_is_kept_for_what_the_window_starts_too():
+    lines = run_command("--preset", "resonance", PYTHONMALLOC="malloc")
+    assert [kind for kind, _ in lines] == ["started", "window"]
+    _pid, blocks, child_blocks, allocator, _arguments = lines[1][1].split(" ", 4)
+    assert (blocks, child_blocks, allocator) == ("0", "0", "malloc")
 
 
 @pytest.mark.parametrize("arguments", [["--list-presets"], ["--version"], ["export", "--help"], ["fit", "--help"]])
