@@ -177,6 +177,20 @@ def _mallinfo2():
         return None
 
 
+def held_now(arrays_start: Counter) -> str:
+    """The numpy arrays gained since ``arrays_start`` by holder, and every visible top-level window with its size.
+
+    A probe that finds a block of megabytes held names what holds it: an array's holder, or a
+    window whose backing store is that large.
+    """
+    arrays = arrays_by_holder()
+    arrays.subtract(arrays_start)
+    gained = ", ".join(f"{where} {change / 2**20:+.2f}" for where, change in arrays.most_common(3) if change)
+    windows = ", ".join(f"{type(w).__name__} {w.objectName() or '?'} {w.width()}×{w.height()}"
+                        for w in QApplication.topLevelWidgets() if w.isVisible())
+    return f"arrays {gained or 'none gained'}; windows {windows}"
+
+
 def arrays_by_holder() -> Counter:
     """Bytes of every numpy array a gc-tracked object holds, by the holder's type (or dict key).
 
@@ -1248,6 +1262,7 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                           f"({time.perf_counter() - started:.0f} s)", flush=True)
                     if BREAKDOWN:
                         report.rss_probes.append((index, 0.0, "grown most: " + grown_mappings(mappings_start, 4)))
+                        report.rss_probes.append((index, 0.0, "arrays and windows: " + held_now(arrays_start)))
                 for exc_type, exc, tb in exceptions[seen_exceptions:]:
                     bug = _known_bug(exc, tb)
                     if bug is None and KEEP_GOING:
