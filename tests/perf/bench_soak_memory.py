@@ -44,7 +44,10 @@ def run_seed(seed: int, actions: int) -> tuple[str, float | None]:
     verdict = "passed" if result.returncode == 0 else f"FAILED (rc {result.returncode})"
     match = SUMMARY.search(result.stdout)
     if match is None:
-        tail = "\n    ".join((result.stdout + result.stderr).strip().splitlines()[-12:])
+        lines = (result.stdout + result.stderr).strip().splitlines()
+        failed = next((i for i, line in enumerate(lines) if line.startswith("E ") and "Failed:" in line), None)
+        shown = lines[failed:failed + 30] if failed is not None else lines[-12:]  # the failure's own message
+        tail = "\n    ".join(shown)
         return f"seed {seed}: no summary, {verdict} after {minutes:.1f} min\n    {tail}", None
     growth = float(match[4])
     return (f"seed {seed}: {match[2]} actions in {float(match[3]) / 60:.1f} min ({minutes:.1f} min with start-up), "
