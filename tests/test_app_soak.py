@@ -462,16 +462,25 @@ class StackSampler:
 
     def _run(self) -> None:
         while not self._stop.wait(self.interval_s):
-            if not self.active:
-                continue
-            frame = sys._current_frames().get(self.target)
-            chain: list[str] = []
-            while frame is not None and len(chain) < 3:
-                code = frame.f_code
-                if "springlab" in code.co_filename and "test_app_soak" not in code.co_filename:
-                    chain.append(f"{os.path.basename(code.co_filename)}:{code.co_name}")
-                frame = frame.f_back
-            self.counts[" < ".join(chain) or "outside springlab"] += 1
+            if self.active:
+                self.counts[self._chain()] += 1
+
+    def _chain(self) -> str:
+        """The innermost SpringLab functions on the GUI thread's stack now.
+
+        The frames are held only while they are read: a frame held after its call returned keeps
+        that call's locals, and a Qt object whose last reference this thread then dropped would be
+        deleted in the GUI thread at whatever Python call comes next (PySide's deferred deletion),
+        which can deadlock inside a signal's emission.
+        """
+        frame = sys._current_frames().get(self.target)
+        chain: list[str] = []
+        while frame is not None and len(chain) < 3:
+            code = frame.f_code
+            if "springlab" in code.co_filename and "test_app_soak" not in code.co_filename:
+                chain.append(f"{os.path.basename(code.co_filename)}:{code.co_name}")
+            frame = frame.f_back
+        return " < ".join(chain) or "outside springlab"
 
     def start_action(self) -> None:
         self.counts.clear()
