@@ -36,7 +36,7 @@ import os
 import sys
 from collections.abc import Mapping, Sequence
 
-__all__ = ["ENVIRONMENT", "CHOICE", "MARKER", "wanted", "in_effect", "opens_a_window", "restart_with_malloc"]
+__all__ = ["ENVIRONMENT", "CHOICE", "MARKER", "wanted", "opens_a_window", "restart_with_malloc"]
 
 #: Python's switch of its object allocator, read once when the interpreter starts.
 ENVIRONMENT = "PYTHONMALLOC"
@@ -67,11 +67,6 @@ def wanted(environ: Mapping[str, str] | None = None) -> bool:
     return (sys.platform.startswith("linux") and _glibc() and not environ.get(ENVIRONMENT)
             and not sys.flags.ignore_environment and not getattr(sys, "frozen", False)
             and bool(sys.executable) and bool(getattr(sys, "orig_argv", None)))
-
-
-def in_effect() -> bool:
-    """Whether Python's objects come from malloc in this process (no block is in Python's arenas)."""
-    return sys.getallocatedblocks() == 0
 
 
 def opens_a_window(arguments: Sequence[str]) -> bool:
