@@ -22,6 +22,7 @@ from springlab.app.compute.catalog import PRODUCTS
 from springlab.app.compute.engine import Engine
 from springlab.app.compute.frame import Frame
 from springlab.app.compute.seed_runs import SeedRun
+from springlab.app.drawing.font_faces import keep_font_faces
 from springlab.app.drawing.theme import Theme
 from springlab.app.shell import window_layout, window_menus
 from springlab.app.shell.bottom_dock import add_bottom_dock
@@ -100,6 +101,7 @@ class MainWindow(QMainWindow):
         self.zoom_control = WindowZoom(self)
         self.theme_control = WindowTheme(self)
         self.theme_control.actions = theme_actions
+        keep_font_faces(self.font())
         self.zoom_control.show(self.state.display.zoom)
         self.theme_control.show(self.theme_control.theme)
         self.splitter.setSizes([1000, 1000])
