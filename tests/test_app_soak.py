@@ -311,6 +311,13 @@ def memory_breakdown() -> dict[str, float]:
 ARENA_ALIGNMENT = 64 * 2**20
 
 
+def font_files_mapped() -> Counter:
+    """How many times each font file is mapped (``drawing.font_faces``: once each, however long the session)."""
+    with open("/proc/self/maps") as maps:
+        paths = [line.split(maxsplit=5)[-1].strip() for line in maps if line.count(" ") >= 5]
+    return Counter(path for path in paths if path.lower().endswith((".ttf", ".otf", ".ttc", ".pfb")))
+
+
 def mappings_rss() -> dict[int, tuple[str, float]]:
     """Every mapping's start address -> (its name and permissions, resident KiB); empty off Linux."""
     found: dict[int, tuple[str, float]] = {}
@@ -1349,6 +1356,9 @@ def soak(qtbot, qtlog, window, actions: int, seed: int, warm_up: int, trace: boo
                         if id(w) not in widgets_start)
                     report.rss_probes.append((actions, 0.0, "widgets gained: " + ", ".join(
                         f"{name} ×{count}" for name, count in new_widgets.most_common(12))))
+                    mapped = font_files_mapped()
+                    report.rss_probes.append((actions, 0.0, "font files mapped: " + ", ".join(
+                        f"{path.rsplit('/', 1)[-1]} ×{count}" for path, count in mapped.most_common())))
                 report.rss_peak_mb = max(report.rss_peak_mb, rss_end)
                 report.laws_compiled = laws_compiled() - laws_at_start
                 report.kernels_loaded = sorted(kernel_specialisations() - kernels_at_start)
