@@ -155,6 +155,28 @@ def test_constants_of_the_laws_can_be_swept(qtbot):
     assert panel.parameter.findData("eps") >= 0
 
 
+def test_a_click_on_a_diagram_of_a_constant_the_laws_dropped_is_refused_in_words(qtbot):
+    """Swept over a law's constant, then the law changed (or undone) so the constant is gone: a click on the
+    old diagram sets nothing and says why."""
+    state = SimulationState(find_preset("Duffing, period 1"))
+    state.set_laws(spring="k*x + eps*x**3")
+    panel = shown(qtbot, OrbitDiagramPanel(engine_over(state), LIGHT))
+    panel.parameter.setCurrentIndex(panel.parameter.findData("eps"))
+    panel.low.setText("0.1")
+    panel.high.setText("0.3")
+    panel.values.setValue(3)
+    panel.periods.setValue(4)
+    panel.transient.setValue(4)
+    assert panel.compute()
+    wait_idle(qtbot, panel.row)
+    assert panel.diagram.parameter == "eps"
+    assert state.set_laws(spring="k*x")
+    before = state.session
+    assert panel.select(0.2) is False
+    assert state.session is before
+    assert "eps, which the force laws no longer use" in panel.status.text()
+
+
 # -- basins ----------------------------------------------------------------------------------------------------
 @pytest.fixture
 def double_well():

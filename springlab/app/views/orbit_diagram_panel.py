@@ -307,6 +307,10 @@ class OrbitDiagramPanel(SidePanel):
         if value is None:
             return False
         name = self.diagram.parameter
+        if name not in BUILT_IN_PARAMETERS and name not in self._state.oscillator.constants:
+            self.status.setText(f"The diagram sweeps {name}, which the force laws no longer use: "
+                                f"choose a parameter and compute it again.")
+            return False
         value = float(short_number(value))
         if not self._state.set_value(name, value):
             self.status.setText(f"{name} = {value:g} was refused: see the message above the plots.")
