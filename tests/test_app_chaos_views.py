@@ -46,8 +46,8 @@ def ueda():
     return SimulationState(find_preset("Ueda, chaotic"))
 
 
-def small_orbit_diagram(panel, low="7", high="8", values=5, periods=8, transient=10):
-    panel.parameter.setCurrentIndex(panel.parameter.findData("A"))
+def small_orbit_diagram(panel, low="7", high="8", values=5, periods=8, transient=10, parameter="A"):
+    panel.parameter.setCurrentIndex(panel.parameter.findData(parameter))
     panel.low.setText(low)
     panel.high.setText(high)
     panel.values.setValue(values)
@@ -161,12 +161,7 @@ def test_a_click_on_a_diagram_of_a_constant_the_laws_dropped_is_refused_in_words
     state = SimulationState(find_preset("Duffing, period 1"))
     state.set_laws(spring="k*x + eps*x**3")
     panel = shown(qtbot, OrbitDiagramPanel(engine_over(state), LIGHT))
-    panel.parameter.setCurrentIndex(panel.parameter.findData("eps"))
-    panel.low.setText("0.1")
-    panel.high.setText("0.3")
-    panel.values.setValue(3)
-    panel.periods.setValue(4)
-    panel.transient.setValue(4)
+    small_orbit_diagram(panel, low="0.1", high="0.3", values=3, periods=4, transient=4, parameter="eps")
     assert panel.compute()
     wait_idle(qtbot, panel.row)
     assert panel.diagram.parameter == "eps"
